@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.18)
+project(vasotone VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(VASOTONE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(VASOTONE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(VASOTONE_WITH_FE "Link the offline finite-element model into the vasotone executable (local commands, full-FE fallback)" ON)
+option(VASOTONE_WITH_MPI "Distributed table builds with MPI (if found)" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(SuiteSparseLibs REQUIRED)
+
+# Warnings only for our own targets (no global flag edits).
+add_library(vasotone_warnings INTERFACE)
+target_compile_options(vasotone_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_subdirectory(common)
+add_subdirectory(runtime)
+if(VASOTONE_WITH_FE)
+  add_subdirectory(offline)
+endif()
+add_subdirectory(runtime/cli)
+
+if(VASOTONE_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(VASOTONE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

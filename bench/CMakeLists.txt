@@ -1,0 +1,10 @@
+# Benchmarks: not tests. Their figures go to docs/benchmarks.md with machine and date.
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE vasotone::runtime vasotone::common vasotone_warnings)
+  if(VASOTONE_WITH_FE)
+    target_link_libraries(${name} PRIVATE vasotone::offline)
+  endif()
+endforeach()

@@ -1,0 +1,8 @@
+# vasotone::common — units, parameters (one struct per config section), config parsing,
+# the closed-form maps of the paper (Eq. 1, 24, 25, 26, 27, 28, 29), JSON output, errors.
+file(GLOB VASOTONE_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(vasotone_common ${VASOTONE_COMMON_SOURCES})
+add_library(vasotone::common ALIAS vasotone_common)
+target_include_directories(vasotone_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vasotone_common PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus vasotone_warnings)
+target_compile_definitions(vasotone_common PUBLIC VASOTONE_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,359 @@
+#include "common/config.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "common/errors.h"
+
+namespace vasotone {
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string describe_bounds(const KeySpec& s) {
+  std::string out;
+  if (std::isfinite(s.min)) out += (s.min_exclusive ? "> " : ">= ") + fmt(s.min);
+  if (std::isfinite(s.max)) out += (out.empty() ? "" : " and ") + std::string("<= ") + fmt(s.max);
+  return out;
+}
+
+// Set one key from a TOML node, with all checks. `where` is "origin: section.key".
+void set_value(const KeySpec& s, const toml::node& node, const std::string& where) {
+  switch (s.kind) {
+    case KeySpec::Kind::Real: {
+      double v;
+      if (auto i = node.as_integer()) {
+        v = static_cast<double>(i->get());
+      } else if (auto f = node.as_floating_point()) {
+        v = f->get();
+      } else {
+        throw InputError(where + ": expected a number");
+      }
+      if (!std::isfinite(v)) throw InputError(where + ": must be finite, got " + fmt(v));
+      const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
+      if (low || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
+      *s.real = v * s.to_si;
+      break;
+    }
+    case KeySpec::Kind::Integer: {
+      auto i = node.as_integer();
+      if (!i) throw InputError(where + ": expected an integer");
+      const double v = static_cast<double>(i->get());
+      if (v < s.min || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
+      *s.integer = static_cast<int>(i->get());
+      break;
+    }
+    case KeySpec::Kind::Boolean: {
+      auto b = node.as_boolean();
+      if (!b) throw InputError(where + ": expected true or false");
+      *s.boolean = b->get();
+      break;
+    }
+    case KeySpec::Kind::Text: {
+      auto t = node.as_string();
+      if (!t) throw InputError(where + ": expected a string");
+      const std::string v = t->get();
+      if (!s.choices.empty()) {
+        bool ok = false;
+        std::string list;
+        for (const auto& c : s.choices) {
+          ok = ok || c == v;
+          list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+        }
+        if (!ok) throw InputError(where + ": must be one of " + list + ", got \"" + v + "\"");
+      }
+      *s.text = v;
+      break;
+    }
+  }
+}
+
+KeySpec* find_key(std::vector<KeySpec>& keys, const std::string& name) {
+  for (auto& k : keys)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+std::string key_names(const std::vector<KeySpec>& keys) {
+  std::string out;
+  for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k.name;
+  return out;
+}
+
+void apply_segment(SegmentParams& seg, const toml::table& t, const std::string& where) {
+  auto keys = describe_segment(seg);
+  for (const auto& [k, node] : t) {
+    const std::string key(k.str());
+    KeySpec* s = find_key(keys, key);
+    if (!s) throw InputError(where + "." + key + ": unknown key (known: " + key_names(keys) + ")");
+    set_value(*s, node, where + "." + key);
+  }
+}
+
+void apply_table(Parameters& p, const toml::table& root, const std::string& origin) {
+  auto sections = describe_sections(p);
+  for (const auto& [sk, snode] : root) {
+    const std::string section(sk.str());
+    const auto* table = snode.as_table();
+    if (!table) throw InputError(origin + ": " + section + ": expected a [" + section + "] table");
+    std::vector<KeySpec>* keys = nullptr;
+    for (auto& [name, ks] : sections)
+      if (name == section) keys = &ks;
+    if (!keys) {
+      std::string known;
+      for (auto& [name, ks] : sections) known += (known.empty() ? "" : ", ") + name;
+      throw InputError(origin + ": unknown section [" + section + "] (known: " + known + ")");
+    }
+    bool replaced_segments = false;
+    for (const auto& [k, node] : *table) {
+      const std::string key(k.str());
+      const std::string where = origin + ": " + section + "." + key;
+      if (section == "network" && key == "segments") {
+        const auto* segs = node.as_table();
+        if (!segs) throw InputError(where + ": expected [network.segments.NAME] tables");
+        if (!replaced_segments) {  // a config that lists segments defines the whole network
+          p.network.segments.clear();
+          replaced_segments = true;
+        }
+        for (const auto& [nk, snode2] : *segs) {
+          const std::string name(nk.str());
+          const auto* st = snode2.as_table();
+          if (!st) throw InputError(where + "." + name + ": expected a table");
+          SegmentParams seg;
+          seg.name = name;
+          seg.length = p.geometry.length;
+          apply_segment(seg, *st, where + "." + name);
+          p.network.segments[name] = seg;
+        }
+        continue;
+      }
+      KeySpec* s = find_key(*keys, key);
+      if (!s) throw InputError(where + ": unknown key (known: " + key_names(*keys) + ")");
+      set_value(*s, node, where);
+    }
+  }
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t");
+  const auto b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+}  // namespace
+
+void apply_toml_text(Parameters& p, const std::string& text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(origin + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                     ": TOML parse error: " + std::string(e.description()));
+  }
+  apply_table(p, root, origin);
+}
+
+void apply_override(Parameters& p, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string where = "--set " + assignment;
+  if (eq == std::string::npos) throw InputError(where + ": expected section.key=value");
+  const std::string path = trim(assignment.substr(0, eq));
+  const std::string value = trim(assignment.substr(eq + 1));
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  if (parts.size() < 2 || value.empty()) throw InputError(where + ": expected section.key=value");
+  for (const auto& part : parts)
+    if (part.empty()) throw InputError(where + ": empty name in '" + path + "'");
+
+  // Parse the value as TOML; a bare word is taken as a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    const bool bare = value.find_first_of("\"'[]{}=") == std::string::npos;
+    if (!bare) throw InputError(where + ": cannot parse value '" + value + "'");
+    parsed = toml::table{{"v", value}};
+  }
+  const toml::node& node = *parsed.get("v");
+
+  if (parts[0] == "network" && parts.size() == 4 && parts[1] == "segments") {
+    auto it = p.network.segments.find(parts[2]);
+    if (it == p.network.segments.end()) {
+      SegmentParams seg;
+      seg.name = parts[2];
+      seg.length = p.geometry.length;
+      it = p.network.segments.emplace(parts[2], seg).first;
+    }
+    auto keys = describe_segment(it->second);
+    KeySpec* s = find_key(keys, parts[3]);
+    if (!s) throw InputError(where + ": unknown key '" + parts[3] + "' (known: " + key_names(keys) + ")");
+    set_value(*s, node, "--set " + path);
+    return;
+  }
+  if (parts.size() != 2) throw InputError(where + ": expected section.key=value");
+  auto sections = describe_sections(p);
+  for (auto& [name, keys] : sections) {
+    if (name != parts[0]) continue;
+    KeySpec* s = find_key(keys, parts[1]);
+    if (!s) throw InputError(where + ": unknown key '" + parts[1] + "' in [" + name + "] (known: " + key_names(keys) + ")");
+    set_value(*s, node, "--set " + path);
+    return;
+  }
+  throw InputError(where + ": unknown section '" + parts[0] + "'");
+}
+
+Parameters load_parameters(const std::string& config_path, const std::vector<std::string>& overrides) {
+  Parameters p;
+  if (!config_path.empty()) {
+    std::ifstream in(config_path);
+    if (!in) throw InputError("cannot read config file '" + config_path + "'");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    if (in.bad()) throw InputError("cannot read config file '" + config_path + "'");
+    apply_toml_text(p, buf.str(), config_path);
+    // A waveform path in a config file is relative to that file.
+    if (!p.heart.waveform_csv.empty() && p.heart.waveform_csv[0] != '/') {
+      const auto slash = config_path.find_last_of('/');
+      if (slash != std::string::npos) p.heart.waveform_csv = config_path.substr(0, slash + 1) + p.heart.waveform_csv;
+    }
+  }
+  for (const auto& o : overrides) apply_override(p, o);
+  validate(p);
+  return p;
+}
+
+namespace {
+Json key_value(const KeySpec& s) {
+  switch (s.kind) {
+    case KeySpec::Kind::Real: return Json(*s.real / s.to_si);
+    case KeySpec::Kind::Integer: return Json(*s.integer);
+    case KeySpec::Kind::Boolean: return Json(*s.boolean);
+    case KeySpec::Kind::Text: return Json(*s.text);
+  }
+  return Json();
+}
+std::string key_text(const KeySpec& s) {
+  switch (s.kind) {
+    case KeySpec::Kind::Real: {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", *s.real / s.to_si);
+      return buf;
+    }
+    case KeySpec::Kind::Integer: return std::to_string(*s.integer);
+    case KeySpec::Kind::Boolean: return *s.boolean ? "true" : "false";
+    case KeySpec::Kind::Text: return "\"" + *s.text + "\"";
+  }
+  return "";
+}
+}  // namespace
+
+Json parameters_to_json(const Parameters& p_in) {
+  Parameters p = p_in;  // describe() binds pointers to a mutable instance
+  Json out = Json::object();
+  for (auto& [name, keys] : describe_sections(p)) {
+    Json sec = Json::object();
+    for (const auto& k : keys) sec[k.name] = key_value(k);
+    if (name == "network") {
+      Json segs = Json::object();
+      for (auto& [sname, seg] : p.network.segments) {
+        Json js = Json::object();
+        for (const auto& k : describe_segment(seg)) js[k.name] = key_value(k);
+        segs[sname] = js;
+      }
+      sec["segments"] = segs;
+    }
+    out[name] = sec;
+  }
+  const DerivedParams d = p.derived();
+  Json dj = Json::object();
+  dj["ros_basal_concentration_nM"] = d.ros_basal_concentration / units::nM;
+  dj["ros_basal_production_nM_per_s"] = d.ros_basal_production / units::nM_per_s;
+  dj["a_lambda"] = d.a_lambda;
+  dj["b_lambda"] = d.b_lambda;
+  dj["c_lambda"] = d.c_lambda;
+  dj["endothelial_slope_nM_per_s_per_Pa"] = d.endothelial_slope / units::nM_per_s_per_Pa;
+  dj["cardiac_output_L_per_min"] = p.heart.stroke_volume * p.heart.rate * 60.0 / units::L;
+  out["derived"] = dj;
+  return out;
+}
+
+std::string parameters_canonical(const Parameters& p_in, const std::vector<std::string>& wanted) {
+  Parameters p = p_in;
+  std::string out;
+  for (auto& [name, keys] : describe_sections(p)) {
+    bool take = wanted.empty();
+    for (const auto& w : wanted) take = take || w == name;
+    if (!take) continue;
+    for (const auto& k : keys) out += name + "." + k.name + "=" + key_text(k) + "\n";
+    if (name == "network")
+      for (auto& [sname, seg] : p.network.segments)
+        for (const auto& k : describe_segment(seg))
+          out += "network.segments." + sname + "." + k.name + "=" + key_text(k) + "\n";
+  }
+  return out;
+}
+
+std::string parameters_markdown() {
+  Parameters p;
+  std::string md =
+      "# Parameters\n\n"
+      "Generated by `vasotone params --markdown`; a test keeps this file equal to that output.\n"
+      "Every key below can be set in a TOML config file (`[section]` then `key = value`) or on the command line\n"
+      "with `--set section.key=value`. Key names carry the unit the config uses; vasotone converts to SI once,\n"
+      "when it reads them. Unknown keys, wrong types, non-finite or out-of-range values are errors (exit 2).\n"
+      "The corrections to the printed paper are explained in [model.md](model.md).\n\n";
+  for (auto& [name, keys] : describe_sections(p)) {
+    md += "## [" + name + "]\n\n| key | default | allowed | meaning | source |\n|---|---|---|---|---|\n";
+    for (const auto& k : keys) {
+      std::string allowed = describe_bounds(k);
+      if (k.kind == KeySpec::Kind::Boolean) allowed = "true, false";
+      if (k.kind == KeySpec::Kind::Text) {
+        allowed.clear();
+        for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");
+        if (allowed.empty()) allowed = "text";
+      }
+      std::string def = key_text(k);
+      if (k.kind == KeySpec::Kind::Real) def = fmt(*k.real / k.to_si);
+      md += "| `" + k.name + "` | " + def + " | " + allowed + " | " + k.doc + " | " + k.source + " |\n";
+    }
+    if (name == "network") {
+      md +=
+          "\nSegments are tables `[network.segments.NAME]`; a config file that lists any segment defines the whole\n"
+          "network (the defaults below are dropped). Each segment puts its compliance at its upstream node and its\n"
+          "resistance between its two nodes (paper Eq. 2). Default network (paper Sect. 2.4.2, Table 3):\n\n"
+          "| segment | from | to | R (mmHg s/mL) | C (mL/mmHg) | active | length (cm) |\n|---|---|---|---|---|---|---|\n";
+      for (auto& [sname, s] : p.network.segments)
+        md += "| " + sname + " | " + s.from + " | " + s.to + " | " + fmt(s.resistance / units::mmHg_s_per_mL) + " | " +
+              fmt(s.compliance / units::mL_per_mmHg) + " | " + (s.active ? "yes" : "no") + " | " +
+              fmt(s.length / units::cm) + " |\n";
+      md += "\nSegment keys:\n\n| key | meaning | source |\n|---|---|---|\n";
+      SegmentParams s;
+      for (const auto& k : describe_segment(s)) md += "| `" + k.name + "` | " + k.doc + " | " + k.source + " |\n";
+    }
+    md += "\n";
+  }
+  const DerivedParams d = p.derived();
+  md += "## Derived values (not settable)\n\n| quantity | value | from |\n|---|---|---|\n";
+  md += "| C_ROS^b | " + fmt(d.ros_basal_concentration / units::nM) + " nM | Eq. 28 |\n";
+  md += "| P_ROS^b | " + fmt(d.ros_basal_production / units::nM_per_s) + " nM/s | Eq. 28 |\n";
+  md += "| a_lambda | " + fmt(d.a_lambda) + " | Eq. 25b, corrected denominator 2(λ+ − λb) |\n";
+  md += "| b_lambda | " + fmt(d.b_lambda) + " | Eq. 25b |\n";
+  md += "| c_lambda | " + fmt(d.c_lambda) + " | Eq. 25b |\n";
+  md += "| endothelial slope R_NO^max P_O2/(K_m+P_O2) | " + fmt(d.endothelial_slope / units::nM_per_s_per_Pa) +
+        " nM/(s Pa) | Eq. 24b |\n";
+  md += "| basal TAWSS τ̄_b | computed by the global model at uniform λa = λb | Sect. 2.4.2 |\n";
+  return md;
+}
+
+}  // namespace vasotone

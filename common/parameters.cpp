@@ -1,0 +1,374 @@
+#include "common/parameters.h"
+
+#include <cmath>
+#include <set>
+
+#include "common/errors.h"
+
+namespace vasotone {
+
+namespace {
+constexpr double deg = units::pi / 180.0;
+const std::string kT2 = "paper Table 2";
+const std::string kT3 = "paper Table 3";
+const std::string kAppA = "paper Appendix A";
+}  // namespace
+
+KeyList& KeyList::real(const std::string& name, double& field, double to_si, const std::string& doc,
+                       const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::Real;
+  s.real = &field;
+  s.to_si = to_si;
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(s);
+  return *this;
+}
+KeyList& KeyList::integer(const std::string& name, int& field, const std::string& doc, const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::Integer;
+  s.integer = &field;
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(s);
+  return *this;
+}
+KeyList& KeyList::boolean(const std::string& name, bool& field, const std::string& doc, const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::Boolean;
+  s.boolean = &field;
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(s);
+  return *this;
+}
+KeyList& KeyList::text(const std::string& name, std::string& field, std::vector<std::string> choices,
+                       const std::string& doc, const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::Text;
+  s.text = &field;
+  s.choices = std::move(choices);
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(s);
+  return *this;
+}
+KeyList& KeyList::positive() {
+  keys_.back().min = 0.0;
+  keys_.back().min_exclusive = true;
+  return *this;
+}
+KeyList& KeyList::non_negative() {
+  keys_.back().min = 0.0;
+  keys_.back().min_exclusive = false;
+  return *this;
+}
+KeyList& KeyList::range(double lo, double hi) {
+  keys_.back().min = lo;
+  keys_.back().max = hi;
+  keys_.back().min_exclusive = false;
+  return *this;
+}
+
+void BloodParams::describe(KeyList& k) {
+  k.real("viscosity_mPa_s", viscosity, units::mPa_s, "dynamic blood viscosity mu_b (Eq. 1, 3)",
+         "MODEL.md §2 (paper gives none)").positive();
+  k.real("density_kg_per_m3", density, 1.0, "blood density rho_b (enters only as rho_b K_R = 8 pi mu_b)",
+         "MODEL.md §2").positive();
+}
+
+void HeartParams::describe(KeyList& k) {
+  k.real("rate_bpm", rate, units::bpm, "heart rate f_h (Eq. 31)", kT3).positive();
+  k.real("stroke_volume_mL", stroke_volume, units::mL,
+         "stroke volume V_h, held constant when the rate changes (Eq. 31b)",
+         "Table 3 cardiac output 5.6 L/min at 60 bpm (MODEL.md §1)").positive();
+  k.text("waveform_csv", waveform_csv, {},
+         "optional CSV file of one period of inflow (columns t_s, Q_mL_per_s); empty = Eq. 31 cosine pulse",
+         "vasotone");
+}
+
+void SegmentParams::describe(KeyList& k) {
+  k.text("from", from, {}, "upstream node name", "vasotone");
+  k.text("to", to, {}, "downstream node name", "vasotone");
+  k.real("resistance_mmHg_s_per_mL", resistance, units::mmHg_s_per_mL, "constant resistance R_s (passive)", kT3)
+      .non_negative();
+  k.real("compliance_mL_per_mmHg", compliance, units::mL_per_mmHg, "constant compliance C_s (passive)", kT3)
+      .non_negative();
+  k.boolean("active", active, "A(p) from the local model (Eq. 1, 27) instead of constant R, C", "paper Sect. 2.4.2");
+  k.real("length_cm", length, units::cm, "segment length l_s (active segments)", kT2).positive();
+  k.text("pathology", pathology, {"healthy", "calcified"}, "local-model pathology of an active segment",
+         "paper Sect. 2.4.1");
+}
+
+std::map<std::string, SegmentParams> NetworkParams::default_segments() {
+  std::map<std::string, SegmentParams> m;
+  SegmentParams up;
+  up.name = "upstream";
+  up.from = "heart";
+  up.to = "active_inlet";
+  up.resistance = 0.1 * units::mmHg_s_per_mL;
+  up.compliance = 0.5 * units::mL_per_mmHg;
+  SegmentParams act;
+  act.name = "active";
+  act.from = "active_inlet";
+  act.to = "active_outlet";
+  act.active = true;
+  act.length = 0.30;
+  SegmentParams down;
+  down.name = "downstream";
+  down.from = "active_outlet";
+  down.to = "venous";
+  down.resistance = 1.0 * units::mmHg_s_per_mL;
+  down.compliance = 0.001 * units::mL_per_mmHg;
+  m[up.name] = up;
+  m[act.name] = act;
+  m[down.name] = down;
+  return m;
+}
+
+void NetworkParams::describe(KeyList& k) {
+  k.text("inlet_node", inlet_node, {}, "node that receives the heart inflow Q_h", "vasotone");
+  k.text("outlet_node", outlet_node, {}, "node held at the outlet pressure P_out", "vasotone");
+  k.real("outlet_pressure_mmHg", outlet_pressure, units::mmHg, "outlet pressure P_out", "MODEL.md §2");
+}
+
+void IntegrationParams::describe(KeyList& k) {
+  k.text("method", method, {"cvode", "backward-euler"},
+         "fast-time integrator: SUNDIALS CVODE BDF (default) or backward Euler (the paper's)", "vasotone / paper Sect. 2.4.2");
+  k.integer("steps_per_beat", steps_per_beat, "backward Euler steps per heartbeat", "vasotone").range(10, 1e7);
+  k.integer("samples_per_beat", samples_per_beat, "output and TAWSS quadrature samples per beat", "vasotone")
+      .range(10, 1e7);
+  k.real("relative_tolerance", relative_tolerance, 1.0, "CVODE relative tolerance", "vasotone").range(1e-14, 1e-2);
+  k.real("absolute_tolerance_mmHg", absolute_tolerance, units::mmHg, "CVODE absolute tolerance on pressures",
+         "vasotone").positive();
+  k.real("periodic_tolerance", periodic_tolerance, 1.0,
+         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest pulse pressure",
+         "MODEL.md §2").range(1e-14, 1e-1);
+  k.integer("max_beats", max_beats, "preliminary beats allowed before the periodic solve fails", "vasotone")
+      .range(1, 1e6);
+  k.integer("physical_beats", physical_beats, "n_h, beats averaged for TAWSS (Eq. 4)", "paper Sect. 2.4.2")
+      .range(1, 1000);
+}
+
+void GeometryParams::describe(KeyList& k) {
+  k.text("shape", shape, {"lobed", "circular"}, "cross-section: Appendix A lobed or perfectly circular", kAppA);
+  k.real("inner_radius_mm", inner_radius, units::mm, "unloaded mean internal radius R_{s,0}^i", kT2).positive();
+  k.real("intima_media_thickness_mm", intima_media_thickness, units::mm, "unloaded mean intima-media thickness", kT2)
+      .positive();
+  k.real("adventitia_thickness_mm", adventitia_thickness, units::mm, "unloaded mean adventitia thickness", kT2)
+      .positive();
+  k.real("length_cm", length, units::cm, "vessel segment length l_s (default for active segments)", kT2).positive();
+  k.real("axial_stretch", axial_stretch, 1.0, "axial pre-stretch lambda_z", kT2).positive();
+  k.real("eta_I", eta_I, 1.0, "intima shape amplitude", kAppA).range(0, 0.99);
+  k.real("eta_M", eta_M, 1.0, "media-adventitia shape amplitude", kAppA).range(0, 0.99);
+  k.real("eta_A", eta_A, 1.0, "outer boundary shape amplitude", kAppA).range(0, 0.99);
+  k.real("gamma_I", gamma_I, 1.0, "intima lobe number", kAppA).non_negative();
+  k.real("gamma_M", gamma_M, 1.0, "media-adventitia lobe number", kAppA).non_negative();
+  k.real("gamma_A", gamma_A, 1.0, "outer boundary lobe number", kAppA).non_negative();
+  k.real("theta_I_deg", theta_I, deg, "intima phase", kAppA);
+  k.real("theta_M_deg", theta_M, deg, "media-adventitia phase", kAppA);
+  k.real("theta_A_deg", theta_A, deg, "outer boundary phase", kAppA);
+  k.integer("mesh_circumferential", mesh_circumferential, "elements around the circumference", "vasotone (≈1500 elements, Sect. 2.4.1)")
+      .range(8, 1e5);
+  k.integer("mesh_radial_media", mesh_radial_media, "elements across the media", "vasotone").range(1, 1e4);
+  k.integer("mesh_radial_adventitia", mesh_radial_adventitia, "elements across the adventitia", "vasotone")
+      .range(1, 1e4);
+  k.integer("mesh_refinement", mesh_refinement, "multiplies the three element counts (2 gives 4x elements)",
+            "vasotone").range(1, 16);
+}
+
+void LayerParams::describe(KeyList& k) {
+  k.real("elastin_shear_modulus_kPa", elastin_shear_modulus, units::kPa, "elastin shear modulus mu (Eq. 11)", kT2)
+      .positive();
+  k.real("collagen_k1_kPa", collagen_k1, units::kPa, "collagen k_1 (Eq. 11, corrected form)", kT2).non_negative();
+  k.real("collagen_k2", collagen_k2, 1.0, "collagen k_2 (Eq. 11)", kT2).positive();
+  k.real("collagen_angle_deg", collagen_angle, deg, "collagen helix angle from e_theta, families at +-angle", kT2)
+      .range(0, 90);
+  k.real("bulk_modulus_MPa", bulk_modulus, units::MPa, "bulk modulus kappa (Eq. 5, 18)", kT2).positive();
+  k.real("smc_stiffness_kPa", smc_stiffness, units::kPa, "SMC stiffness C_smc (Eq. 16)", kT2).positive();
+  k.real("smc_max_stress_kPa", smc_max_stress, units::kPa, "SMC maximum stress P_smc^max (Eq. 16)", kT2).positive();
+  k.boolean("smc", smc, "layer carries smooth muscle (media: yes, adventitia: no)", "paper Eq. 5");
+}
+
+LayerParams Parameters::adventitia_defaults() {
+  LayerParams a;
+  a.smc = false;
+  return a;
+}
+
+void ToneParams::describe(KeyList& k) {
+  k.real("lambda_min", lambda_min, 1.0, "minimum SMC active stretch lambda^{a,-}", "Table 2 (label typo, MODEL.md §1)")
+      .positive();
+  k.real("lambda_basal", lambda_basal, 1.0, "basal SMC active stretch lambda^{a,b}", kT2).positive();
+  k.real("lambda_max", lambda_max, 1.0, "maximum SMC active stretch lambda^{a,+}", kT2).positive();
+  k.real("k_lambda", k_lambda, 1.0, "NO-stretch sensitivity k_lambda (Eq. 25a)", kT2).positive();
+  k.real("xi_c", xi_c, 1.0, "fraction of active stretch transferred to collagen (Eq. 26)", kT2).range(0, 1);
+  k.boolean("regulation", regulation, "NO controls lambda_a (false: held at lambda_basal, Sect. 3.2.2)", "paper Sect. 3.2.2");
+}
+
+void ChemistryParams::describe(KeyList& k) {
+  k.real("no_diffusivity_um2_per_s", no_diffusivity, units::um2_per_s, "NO diffusion constant D_NO", kT2).positive();
+  k.real("ros_diffusivity_um2_per_s", ros_diffusivity, units::um2_per_s, "ROS diffusion constant D_ROS", kT2)
+      .positive();
+  k.real("no_decay_rate_per_s", no_decay_rate, 1.0, "NO first-order decay eta_NO", "Table 2 (unit corrected, MODEL.md §1)")
+      .positive();
+  k.real("no_basal_production_nM_per_s", no_basal_production, units::nM_per_s, "NO basal production P_NO^b", kT2)
+      .positive();
+  k.real("no_basal_concentration_nM", no_basal_concentration, units::nM, "NO basal concentration C_NO^b", kT2)
+      .positive();
+  k.real("rns_rate_per_nM_per_s", rns_rate, units::per_nM_per_s, "NO-ROS reaction constant K_RNS",
+         "Table 2 (unit corrected, MODEL.md §1)").positive();
+  k.text("ros_basal", ros_basal, {"derived", "printed"},
+         "C_ROS^b, P_ROS^b: 'derived' by Eq. 28 (default) or the 'printed' Table 2 pair (1.74 nM, 69.9 nM/s)",
+         "MODEL.md §1");
+  k.text("diffusion_configuration", diffusion_configuration, {"current", "reference"},
+         "diffusion in the current (J C^-1, Eq. 22) or reference configuration", "MODEL.md §2");
+  k.real("time_step_s", time_step, 1.0, "internal time step of slow-time chemistry transients", "vasotone").positive();
+}
+
+void EndotheliumParams::describe(KeyList& k) {
+  k.real("no_max_production_nM_per_s_per_Pa", no_max_production, units::nM_per_s_per_Pa,
+         "R_NO^max (Eq. 24b)", "Table 2 (unit corrected, MODEL.md §1)").non_negative();
+  k.real("oxygen_partial_pressure_mmHg", oxygen_partial_pressure, units::mmHg, "P_O2 (Eq. 24b)", kT2).positive();
+  k.real("michaelis_menten_mmHg", michaelis_menten, units::mmHg, "K_m (Eq. 24b)", kT2).positive();
+  k.real("alpha_dys", alpha_dys, 1.0, "endothelial dysfunction alpha_dys (Eq. 29)", "paper Sect. 2.4.1").range(0, 1);
+}
+
+void CalcificationParams::describe(KeyList& k) {
+  k.boolean("enabled", enabled, "calcified sector in the media", "paper Sect. 2.4.1");
+  k.real("span_deg", span, deg, "angular span of the calcified sector", "MODEL.md §2 (one third)").range(0, 360)
+      .positive();
+  k.real("center_deg", center, deg, "centre angle of the sector", "MODEL.md §2");
+  k.real("radial_start_fraction", radial_start, 1.0, "inner edge, fraction of media thickness from the intima",
+         "MODEL.md §2").range(0, 1);
+  k.real("radial_end_fraction", radial_end, 1.0, "outer edge, fraction of media thickness", "MODEL.md §2").range(0, 1);
+  k.real("diffusivity_factor", diffusivity_factor, 1.0, "epsilon: diffusivity in the calcification is epsilon D",
+         "MODEL.md §2").positive();
+  k.real("yeoh_c1_kPa", yeoh_c1, units::kPa, "Yeoh c1", "Buckler et al. 2022 via paper Sect. 2.4.1");
+  k.real("yeoh_c2_kPa", yeoh_c2, units::kPa, "Yeoh c2", "Buckler et al. 2022 via paper Sect. 2.4.1");
+  k.real("yeoh_c3_kPa", yeoh_c3, units::kPa, "Yeoh c3", "Buckler et al. 2022 via paper Sect. 2.4.1");
+}
+
+void SweepParams::describe(KeyList& k) {
+  k.real("max_pressure_mmHg", max_pressure, units::mmHg, "p_max of the pressure sweep", "paper Sect. 2.4.1")
+      .positive();
+  k.integer("steps", steps, "n_p load steps of the sweep", "paper Sect. 2.4.1").range(2, 10000);
+}
+
+void CouplingParams::describe(KeyList& k) {
+  k.real("tolerance", tolerance, 1.0, "Aitken-Steffensen tolerance on |C_{j+1}-C_j|/C_NO^b (Eq. 33)", "paper Sect. 2.4.3")
+      .positive();
+  k.integer("max_iterations", max_iterations, "fixed-point iterations allowed per slow step", "vasotone").range(1, 10000);
+  k.real("slow_time_step_min", slow_time_step, units::minute, "slow-time step delta t_k", "MODEL.md §2").positive();
+}
+
+std::vector<std::pair<std::string, std::vector<KeySpec>>> describe_sections(Parameters& p) {
+  std::vector<std::pair<std::string, std::vector<KeySpec>>> out;
+  auto add = [&out](const std::string& name, auto& section) {
+    KeyList k;
+    section.describe(k);
+    out.emplace_back(name, k.keys());
+  };
+  add("blood", p.blood);
+  add("heart", p.heart);
+  add("network", p.network);
+  add("integration", p.integration);
+  add("geometry", p.geometry);
+  add("media", p.media);
+  add("adventitia", p.adventitia);
+  add("tone", p.tone);
+  add("chemistry", p.chemistry);
+  add("endothelium", p.endothelium);
+  add("calcification", p.calcification);
+  add("sweep", p.sweep);
+  add("coupling", p.coupling);
+  return out;
+}
+
+std::vector<KeySpec> describe_segment(SegmentParams& s) {
+  KeyList k;
+  s.describe(k);
+  return k.keys();
+}
+
+DerivedParams Parameters::derived() const {
+  DerivedParams d{};
+  const auto& c = chemistry;
+  if (c.ros_basal == "printed") {
+    d.ros_basal_concentration = 1.74 * units::nM;
+    d.ros_basal_production = 69.9 * units::nM_per_s;
+  } else {
+    d.ros_basal_concentration = (c.no_basal_production / c.no_basal_concentration - c.no_decay_rate) / c.rns_rate;
+    d.ros_basal_production = c.rns_rate * d.ros_basal_concentration * c.no_basal_concentration;
+  }
+  const double lm = tone.lambda_min, lb = tone.lambda_basal, lp = tone.lambda_max;
+  d.a_lambda = (lb * (lp - 3 * lm) + lm * (lp + lm)) / (2 * (lp - lb));  // MODEL.md §1 correction
+  d.b_lambda = (lp - lm) * (lb - lm) / (2 * (lp - lb));
+  d.c_lambda = (lb - lm) / (lp - lb);
+  const auto& e = endothelium;
+  d.endothelial_slope = e.no_max_production * e.oxygen_partial_pressure / (e.michaelis_menten + e.oxygen_partial_pressure);
+  return d;
+}
+
+void validate(const Parameters& p) {
+  if (!(p.tone.lambda_min < p.tone.lambda_basal && p.tone.lambda_basal < p.tone.lambda_max))
+    throw InputError("tone: need lambda_min < lambda_basal < lambda_max, got " + std::to_string(p.tone.lambda_min) +
+                     ", " + std::to_string(p.tone.lambda_basal) + ", " + std::to_string(p.tone.lambda_max));
+  if (p.chemistry.no_basal_production / p.chemistry.no_basal_concentration <= p.chemistry.no_decay_rate)
+    throw InputError(
+        "chemistry: no_basal_production_nM_per_s / no_basal_concentration_nM must exceed no_decay_rate_per_s "
+        "(else C_ROS^b of Eq. 28 is not positive)");
+  if (p.calcification.radial_end <= p.calcification.radial_start)
+    throw InputError("calcification: radial_end_fraction must be > radial_start_fraction");
+
+  // Network topology: every segment named, nodes connected, compliance at every free node.
+  const auto& net = p.network;
+  if (net.segments.empty()) throw InputError("network: no segments");
+  if (net.inlet_node == net.outlet_node) throw InputError("network: inlet_node and outlet_node must differ");
+  std::set<std::string> starts, ends;
+  for (const auto& [name, s] : net.segments) {
+    const std::string where = "network.segments." + name;
+    if (s.from.empty()) throw InputError(where + ".from: missing");
+    if (s.to.empty()) throw InputError(where + ".to: missing");
+    if (s.from == s.to) throw InputError(where + ": from and to are the same node '" + s.from + "'");
+    if (s.from == net.outlet_node)
+      throw InputError(where + ".from: segment starts at the outlet node '" + net.outlet_node + "'");
+    if (s.to == net.inlet_node) throw InputError(where + ".to: segment flows back into the inlet node");
+    if (!s.active) {
+      if (!(s.resistance > 0)) throw InputError(where + ".resistance_mmHg_s_per_mL must be > 0 for a passive segment");
+    }
+    starts.insert(s.from);
+    ends.insert(s.to);
+  }
+  if (!starts.count(net.inlet_node))
+    throw InputError("network.inlet_node: no segment starts at '" + net.inlet_node + "'");
+  if (!ends.count(net.outlet_node))
+    throw InputError("network.outlet_node: no segment ends at '" + net.outlet_node + "'");
+  for (const auto& [name, s] : net.segments) {
+    if (s.to != net.outlet_node && !starts.count(s.to))
+      throw InputError("network.segments." + name + ".to: node '" + s.to +
+                       "' is a dead end (no segment leaves it and it is not the outlet node)");
+    if (s.from != net.inlet_node && !ends.count(s.from))
+      throw InputError("network.segments." + name + ".from: node '" + s.from +
+                       "' receives no flow (no segment ends there and it is not the inlet node)");
+  }
+  // Each free node needs a positive total compliance (its ODE, Eq. 2).
+  for (const auto& node : starts) {
+    double c = 0;
+    bool any_active = false;
+    for (const auto& [name, s] : net.segments)
+      if (s.from == node) {
+        c += s.compliance;
+        any_active = any_active || s.active;
+      }
+    if (!(c > 0) && !any_active)
+      throw InputError("network: node '" + node + "' has zero compliance (give a segment starting there compliance_mL_per_mmHg > 0)");
+  }
+}
+
+}  // namespace vasotone

@@ -1,0 +1,218 @@
+#pragma once
+// The model's parameters: one struct per config section, SI values inside, defaults from the paper
+// (Tables 2-3) with the corrections of shared/MODEL.md. Each struct lists its config keys in
+// describe(): the key name carries the unit the config uses, and the registry converts to SI once.
+// docs/parameters.md is generated from these descriptions (`vasotone params --markdown`).
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/units.h"
+
+namespace vasotone {
+
+// One config key bound to a field of a section struct.
+struct KeySpec {
+  enum class Kind { Real, Integer, Boolean, Text };
+  std::string name;
+  Kind kind = Kind::Real;
+  double* real = nullptr;
+  int* integer = nullptr;
+  bool* boolean = nullptr;
+  std::string* text = nullptr;
+  double to_si = 1.0;  // SI value = config value * to_si
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  std::vector<std::string> choices;  // for Text keys; empty = free text
+  std::string doc;
+  std::string source;
+};
+
+// Collects the KeySpecs of one section; the fluent setters refine the last key added.
+class KeyList {
+ public:
+  KeyList& real(const std::string& name, double& field, double to_si, const std::string& doc,
+                const std::string& source);
+  KeyList& integer(const std::string& name, int& field, const std::string& doc, const std::string& source);
+  KeyList& boolean(const std::string& name, bool& field, const std::string& doc, const std::string& source);
+  KeyList& text(const std::string& name, std::string& field, std::vector<std::string> choices,
+                const std::string& doc, const std::string& source);
+  KeyList& positive();              // > 0
+  KeyList& non_negative();          // >= 0
+  KeyList& range(double lo, double hi);  // lo <= v <= hi (config units)
+  std::vector<KeySpec>& keys() { return keys_; }
+
+ private:
+  std::vector<KeySpec> keys_;
+};
+
+struct BloodParams {
+  double viscosity = 4.0 * units::mPa_s;  // mu_b, dynamic (MODEL.md §1, §2)
+  double density = 1060.0;                // rho_b; enters only via rho_b K_R = 8 pi mu_b
+  void describe(KeyList& k);
+};
+
+struct HeartParams {
+  double rate = 60.0 * units::bpm;                       // f_h (Table 3)
+  double stroke_volume = 5.6 * units::L / 60.0;          // V_h = 5.6 L/min at 60 bpm (MODEL.md §1)
+  std::string waveform_csv;                              // optional periodic inflow Q(t) from a CSV file
+  void describe(KeyList& k);
+};
+
+// One vessel segment of the 0D network (Eq. 1-2): compliance at its upstream node, then resistance.
+struct SegmentParams {
+  std::string name;
+  std::string from;  // upstream node
+  std::string to;    // downstream node
+  double resistance = 0.0;   // Pa s/m^3 (passive segments)
+  double compliance = 0.0;   // m^3/Pa (passive segments)
+  bool active = false;       // A(p) from the local model (Eq. 27 surrogate or tables)
+  double length = 0.30;      // l_s, m (active segments)
+  std::string pathology = "healthy";  // "healthy" | "calcified" (active segments)
+  void describe(KeyList& k);
+};
+
+struct NetworkParams {
+  std::string inlet_node = "heart";
+  std::string outlet_node = "venous";
+  double outlet_pressure = 0.0;  // P_out (MODEL.md §2)
+  std::map<std::string, SegmentParams> segments = default_segments();
+  static std::map<std::string, SegmentParams> default_segments();  // Table 3 / Sect. 2.4.2
+  void describe(KeyList& k);   // scalar keys only; segments are [network.segments.NAME] tables
+};
+
+struct IntegrationParams {
+  std::string method = "cvode";           // "cvode" (SUNDIALS BDF, default) | "backward-euler" (paper)
+  int steps_per_beat = 2000;              // backward Euler steps per heartbeat
+  int samples_per_beat = 1000;            // output/quadrature samples per beat (both methods)
+  double relative_tolerance = 1e-8;       // CVODE
+  double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures
+  double periodic_tolerance = 1e-6;       // max cycle-to-cycle change of node pressures / pulse pressure scale
+  int max_beats = 200;                    // preliminary beats allowed before giving up
+  int physical_beats = 3;                 // n_h (Sect. 2.4.2)
+  void describe(KeyList& k);
+};
+
+struct GeometryParams {
+  std::string shape = "lobed";                      // "lobed" (Appendix A) | "circular"
+  double inner_radius = 5.55 * units::mm;           // R_{s,0}^i
+  double intima_media_thickness = 0.8 * units::mm;  // Delta^IM
+  double adventitia_thickness = 0.4 * units::mm;    // Delta^A
+  double length = 30.0 * units::cm;                 // l_s of the active segment
+  double axial_stretch = 1.3;                       // lambda_z
+  double eta_I = 0.25, eta_M = 0.25, eta_A = 0.25;  // Appendix A
+  double gamma_I = 4, gamma_M = 3, gamma_A = 3;
+  double theta_I = 0.0, theta_M = units::pi / 3, theta_A = units::pi / 6;  // rad
+  int mesh_circumferential = 96;       // elements around
+  int mesh_radial_media = 10;          // elements across the media
+  int mesh_radial_adventitia = 6;      // elements across the adventitia
+  int mesh_refinement = 1;             // multiplies all three counts (2 = 4x elements)
+  void describe(KeyList& k);
+};
+
+// Passive ECM of one layer (Eq. 11) plus the bulk modulus; SMC constants used in the media only.
+struct LayerParams {
+  double elastin_shear_modulus = 10.0 * units::kPa;  // mu
+  double collagen_k1 = 10.0 * units::kPa;            // k_{1,j}
+  double collagen_k2 = 2.5;                          // k_{2,j}
+  double collagen_angle = units::pi / 4;             // phi_{c,j} = +-45 deg from e_theta
+  double bulk_modulus = 100.0 * units::MPa;          // kappa
+  double smc_stiffness = 100.0 * units::kPa;         // C_smc (media)
+  double smc_max_stress = 35.0 * units::kPa;         // P_smc^max (media)
+  bool smc = true;                                   // SMC present (media true, adventitia false)
+  void describe(KeyList& k);
+};
+
+struct ToneParams {
+  double lambda_min = 0.59;    // lambda^{a,-} (Table 2 label typo, MODEL.md §1)
+  double lambda_basal = 0.75;  // lambda^{a,b}
+  double lambda_max = 1.3;     // lambda^{a,+}
+  double k_lambda = 100.0;     // NO-stretch sensitivity
+  double xi_c = 0.15;          // collagen inelastic stretch fraction (Eq. 26)
+  bool regulation = true;      // false: lambda_a held at lambda_basal (no tone regulation, Sect. 3.2.2)
+  void describe(KeyList& k);
+};
+
+struct ChemistryParams {
+  double no_diffusivity = 848.0 * units::um2_per_s;     // D_NO
+  double ros_diffusivity = 848.0 * units::um2_per_s;    // D_ROS
+  double no_decay_rate = 0.01;                          // eta_NO, 1/s (MODEL.md §1)
+  double no_basal_production = 80.0 * units::nM_per_s;  // P_NO^b
+  double no_basal_concentration = 10.0 * units::nM;     // C_NO^b
+  double rns_rate = 4.0 * units::per_nM_per_s;          // K_RNS
+  std::string ros_basal = "derived";                    // "derived" (Eq. 28) | "printed" (Table 2 pair)
+  std::string diffusion_configuration = "current";      // "current" | "reference"
+  double time_step = 10.0;                              // s, internal step of slow-time transients
+  void describe(KeyList& k);
+};
+
+struct EndotheliumParams {
+  double no_max_production = 75.0 * units::nM_per_s_per_Pa;  // R_NO^max
+  double oxygen_partial_pressure = 90.0 * units::mmHg;       // P_O2
+  double michaelis_menten = 5.5 * units::mmHg;               // K_m
+  double alpha_dys = 0.0;                                    // Eq. 29
+  void describe(KeyList& k);
+};
+
+struct CalcificationParams {
+  bool enabled = false;
+  double span = 2.0 * units::pi / 3;  // angular span of the sector, rad (MODEL.md §2)
+  double center = 0.0;                // sector centre, rad
+  double radial_start = 0.0;          // fraction of media thickness from the intima
+  double radial_end = 1.0;
+  double diffusivity_factor = 1e-3;   // epsilon
+  double yeoh_c1 = 302.0 * units::kPa, yeoh_c2 = -228.0 * units::kPa, yeoh_c3 = 261.0 * units::kPa;
+  void describe(KeyList& k);
+};
+
+struct SweepParams {
+  double max_pressure = 250.0 * units::mmHg;  // p_max
+  int steps = 10;                              // n_p
+  void describe(KeyList& k);
+};
+
+struct CouplingParams {
+  double tolerance = 1e-3;        // Eq. 33
+  int max_iterations = 50;
+  double slow_time_step = 60.0;   // delta t_k, s
+  void describe(KeyList& k);
+};
+
+// Values that follow from the parameters (never typed in).
+struct DerivedParams {
+  double ros_basal_concentration;  // C_ROS^b, Eq. 28 (or the printed preset)
+  double ros_basal_production;     // P_ROS^b
+  double a_lambda, b_lambda, c_lambda;  // Eq. 25b with MODEL.md's corrected a_lambda
+  double endothelial_slope;        // R_NO^max P_O2 / (K_m + P_O2), mol/(m^3 s Pa)
+};
+
+struct Parameters {
+  BloodParams blood;
+  HeartParams heart;
+  NetworkParams network;
+  IntegrationParams integration;
+  GeometryParams geometry;
+  LayerParams media;
+  LayerParams adventitia = adventitia_defaults();
+  ToneParams tone;
+  ChemistryParams chemistry;
+  EndotheliumParams endothelium;
+  CalcificationParams calcification;
+  SweepParams sweep;
+  CouplingParams coupling;
+
+  static LayerParams adventitia_defaults();
+  DerivedParams derived() const;
+};
+
+// Sections in config order, each with its key list bound to p's fields.
+std::vector<std::pair<std::string, std::vector<KeySpec>>> describe_sections(Parameters& p);
+// Key list of one network segment, bound to s's fields.
+std::vector<KeySpec> describe_segment(SegmentParams& s);
+
+// Cross-key checks (lambda ordering, network topology, ...). Throws InputError naming the key.
+void validate(const Parameters& p);
+
+}  // namespace vasotone

@@ -1,0 +1,8 @@
+# The single `vasotone` executable: parse, build, run, report.
+file(GLOB VASOTONE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(vasotone ${VASOTONE_CLI_SOURCES})
+target_link_libraries(vasotone PRIVATE vasotone::runtime vasotone::common CLI11::CLI11 vasotone_warnings)
+if(VASOTONE_WITH_FE)
+  target_link_libraries(vasotone PRIVATE vasotone::offline)
+  target_compile_definitions(vasotone PRIVATE VASOTONE_WITH_FE=1)
+endif()

@@ -1,0 +1,44 @@
+#include "runtime/cli/commands.h"
+
+#include <cstdlib>
+#include <iostream>
+
+#include "common/config.h"
+
+namespace vasotone::cli {
+
+namespace {
+int g_exit_code = 0;
+}
+int exit_code() { return g_exit_code; }
+void set_exit_code(int code) { g_exit_code = code; }
+
+Parameters CommonOptions::load() const { return load_parameters(config, sets); }
+
+void add_common_options(CLI::App* sub, CommonOptions& o) {
+  sub->add_option("--config", o.config, "TOML config file (defaults built in)");
+  sub->add_option("--set", o.sets, "override one key: section.key=value (repeatable)")->take_all();
+  sub->add_flag("--json", o.json, "print one JSON object with the results on stdout");
+}
+
+void emit(const CommonOptions& o, const Json& result, const std::string& human) {
+  if (o.json)
+    std::cout << result.dump(2) << "\n";
+  else
+    std::cout << human;
+  std::cout.flush();
+}
+
+void note(const CommonOptions& o, const std::string& line) {
+  if (!o.json || std::getenv("VASOTONE_VERBOSE")) std::cerr << line << "\n";
+}
+
+void register_all(CLI::App& app) {
+  register_params(app);
+  register_global(app);
+#ifdef VASOTONE_WITH_FE
+  register_local(app);
+#endif
+}
+
+}  // namespace vasotone::cli

@@ -1,0 +1,37 @@
+// vasotone: one executable, CLI11 subcommands. Parse, build, run, report; every failure is one line.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/errors.h"
+#include "runtime/cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vasotone: multiscale simulator of vascular tone regulation"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("vasotone ") + VASOTONE_VERSION);
+  vasotone::cli::register_all(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "vasotone: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const vasotone::InputError& e) {
+    std::cerr << "vasotone: error: " << e.what() << "\n";
+    return 2;
+  } catch (const vasotone::SolverError& e) {
+    std::cerr << "vasotone: solver failed: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "vasotone: error: " << e.what() << "\n";
+    return 1;
+  }
+  return vasotone::cli::exit_code();
+}

@@ -1,0 +1,1 @@
+// The runtime library: see network.h

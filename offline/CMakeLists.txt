@@ -1,7 +1,28 @@
-# vasotone::offline — geometry + mesh, materials, FE (assembly, Newton, linear solvers),
-# chemistry, sweep + fit, table builder. Sources live in sub-folders, one job each.
-file(GLOB_RECURSE VASOTONE_OFFLINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(vasotone_offline ${VASOTONE_OFFLINE_SOURCES})
+# vasotone::offline — the local model, one library per sub-folder (one folder, one job):
+#   mesh/ (geometry + mesh), materials/ (constitutive laws), fe/ (assembly, Newton, linear solvers),
+#   chemistry/ (NO/ROS reaction-diffusion, tone coupling), sweep/ (pressure sweep, Eq. 27 fit, VTU),
+#   tables/ (HDF5 table builder). vasotone::offline links them all.
+function(vasotone_offline_module name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT srcs)
+    add_library(vasotone_offline_${name} INTERFACE)
+    target_link_libraries(vasotone_offline_${name} INTERFACE vasotone::common ${ARGN})
+  else()
+    add_library(vasotone_offline_${name} ${srcs})
+    target_link_libraries(vasotone_offline_${name} PUBLIC vasotone::common ${ARGN})
+    target_link_libraries(vasotone_offline_${name} PRIVATE vasotone_warnings)
+  endif()
+  add_library(vasotone::offline_${name} ALIAS vasotone_offline_${name})
+endfunction()
+
+vasotone_offline_module(mesh Eigen3::Eigen)
+vasotone_offline_module(materials Eigen3::Eigen)
+vasotone_offline_module(fe vasotone::offline_mesh vasotone::offline_materials SuiteSparse::UMFPACK SuiteSparse::CHOLMOD)
+vasotone_offline_module(chemistry vasotone::offline_mesh vasotone::offline_fe SuiteSparse::UMFPACK SuiteSparse::CHOLMOD)
+vasotone_offline_module(sweep vasotone::offline_fe vasotone::offline_chemistry NLopt::nlopt)
+vasotone_offline_module(tables vasotone::offline_sweep HDF5::HDF5)
+
+add_library(vasotone_offline INTERFACE)
+target_link_libraries(vasotone_offline INTERFACE vasotone::offline_mesh vasotone::offline_materials vasotone::offline_fe
+  vasotone::offline_chemistry vasotone::offline_sweep vasotone::offline_tables)
 add_library(vasotone::offline ALIAS vasotone_offline)
-target_link_libraries(vasotone_offline PUBLIC vasotone::common Eigen3::Eigen
-  PRIVATE SuiteSparse::CHOLMOD SuiteSparse::UMFPACK NLopt::nlopt vasotone_warnings)

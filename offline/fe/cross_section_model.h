@@ -1,0 +1,127 @@
+#pragma once
+// The FE model of the arterial cross-section (paper Sect. 2.2.2, 2.4.1): total-Lagrangian plane
+// deformation F = [[F2D, 0], [0, lambda_z]] with fixed axial pre-stretch lambda_z, Q1 displacement and
+// element-constant pressure (Q1P0) statically condensed: p_e = kappa (Jbar_e - 1), Jbar_e the element
+// mean of J, which is the per-element stationarity of Eq. 5's p (J - 1) - p^2 / (2 kappa) (Eq. 18).
+// Lumen pressure is a follower load on the current intima (Eq. 20); three dofs are fixed against rigid
+// motion. Newton with line search and load-step cutting, UMFPACK with the sparsity analysed once.
+//
+// Everything is SI: m, Pa, per unit reference length along the axis where an extensive quantity is meant.
+// This header is the API the chemistry (offline/chemistry) and the sweep build on: keep it stable.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "common/parameters.h"
+#include "offline/materials/material.h"
+#include "offline/mesh/mesh.h"
+
+namespace vasotone::offline {
+
+// One constitutive law per tissue tag, indexed by static_cast<int>(Tissue).
+using TissueLaws = std::array<std::shared_ptr<const Material>, 3>;
+// The paper's laws from the parameters: media ECM + SMC (Eq. 11, 16), adventitia ECM, calcified Yeoh.
+TissueLaws tissue_laws(const Parameters& p);
+
+// Per-element inelastic state from a per-element SMC active stretch lambda_a (element-wise constant,
+// Sect. 2.4.1): elements with SMC (healthy media, media.smc = true) get (lambda_a, lambda_s) with
+// lambda_s = 1 + xi_c (lambda_a - 1) (Eq. 26); adventitia (no SMC, lambda_s = 1 by Sect. 2.2.2) and
+// calcified elements (no SMC) get (1, 1) whatever lambda_a says.
+std::vector<InelasticState> element_state_from_active_stretch(const Parameters& p, const Mesh& mesh,
+                                                              const std::vector<double>& lambda_a);
+// The same for a uniform lambda_a in the healthy media (Fig. 4 / Table 4 runs).
+std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh& mesh, double lambda_a);
+
+struct NewtonOptions {
+  double residual_tolerance = 1e-9;   // ||r|| <= tol * max(||f_ext||, force scale), relative
+  double increment_tolerance = 1e-11;  // ||du|| <= tol * (mesh size)
+  int max_iterations = 25;            // per load step
+  int max_step_cuts = 12;             // bisections of the load step before SolverError
+  int max_line_search = 8;            // backtracking halvings of the Newton step
+};
+
+// Per-element output fields (element means over the 2x2 Gauss points).
+struct ElementFields {
+  std::vector<double> lambda_theta;        // sqrt(e_theta . C e_theta), reference e_theta (Fig. 9)
+  std::vector<double> J;                   // volume ratio det F (lambda_z included)
+  std::vector<double> pressure;            // p_e = kappa (Jbar_e - 1), Pa
+  std::vector<Eigen::Matrix3d> cauchy;     // total Cauchy stress sigma = -p_e I + J^-1 P_dev F^T, Cartesian, Pa
+  std::vector<double> sigma_theta;         // e'_theta . sigma e'_theta, e'_theta = F e_theta / |F e_theta|, Pa
+  std::vector<double> sigma_theta_smc;     // e'_theta . sigma_smc e'_theta, the SMC share (Fig. 9, see .cpp), Pa
+};
+
+class CrossSectionModel {
+ public:
+  // Mesh from p.geometry / p.calcification, laws from tissue_laws(p).
+  explicit CrossSectionModel(const Parameters& p);
+  // Explicit mesh and laws (tests, other geometries).
+  CrossSectionModel(const Parameters& p, Mesh mesh, TissueLaws laws);
+  ~CrossSectionModel();
+  CrossSectionModel(const CrossSectionModel&) = delete;
+  CrossSectionModel& operator=(const CrossSectionModel&) = delete;
+
+  const Mesh& mesh() const;
+  const Parameters& parameters() const;
+  NewtonOptions& newton_options();
+
+  // Equilibrium at lumen pressure (Pa) for the per-element state; warm-starts from the last converged
+  // (pressure, state). If the direct Newton solve fails, it walks from the last converged pair to the
+  // requested one (pressure and state interpolated together) with step cutting; throws SolverError
+  // (step, pressure, residual) if even the smallest step fails. The first solve starts at the reference
+  // configuration with state (1, 1) and p = 0, which is an exact equilibrium only at lambda_z = 1; the
+  // homotopy handles the rest (the unloaded state at a given lambda_a is NOT the reference).
+  void solve(double lumen_pressure, const std::vector<InelasticState>& element_state);
+
+  // Last converged solution.
+  double pressure() const;
+  const std::vector<InelasticState>& element_state() const;
+  Eigen::Matrix2Xd displacement() const;   // u at the nodes, m
+  Eigen::Matrix2Xd current_nodes() const;  // x = X + u, m
+  double lumen_area() const;               // area enclosed by the deformed intima polygon, m^2
+  double reference_lumen_area() const;     // same for the reference configuration, m^2
+  double axial_stretch() const;            // lambda_z
+  // In-plane deformation gradient F2D at Gauss point q (q1::gauss_point order) of element e.
+  Eigen::Matrix2d deformation_gradient(int e, int q) const;
+  ElementFields element_fields() const;
+  // Reaction forces at the three constrained dofs (N per unit reference length): zero at an exact
+  // equilibrium of a self-equilibrated load, so their size measures the constraint's minimality.
+  Eigen::Vector3d reactions() const;
+
+  // Save / restore the converged solution (warm starts, e.g. back to the unloaded state after a sweep).
+  struct Snapshot {
+    Eigen::VectorXd u;
+    double pressure = 0.0;
+    std::vector<InelasticState> state;
+  };
+  Snapshot snapshot() const;
+  void restore(const Snapshot& s);
+
+  // Global residual / tangent at a given dof vector (2 per node, x then y), constrained dofs included;
+  // for tests (finite-difference checks) and diagnostics. Residual = internal - external.
+  Eigen::VectorXd residual(const Eigen::VectorXd& u, double lumen_pressure,
+                           const std::vector<InelasticState>& state) const;
+  Eigen::MatrixXd dense_tangent(const Eigen::VectorXd& u, double lumen_pressure,
+                                const std::vector<InelasticState>& state) const;
+  // Total potential energy (internal energy - lambda_z p * lumen area) per unit reference length.
+  double potential(const Eigen::VectorXd& u, double lumen_pressure, const std::vector<InelasticState>& state) const;
+
+  struct Stats {
+    int newton_iterations = 0;   // all Newton iterations (= residual + tangent assemblies)
+    int residual_evaluations = 0;  // including line-search trials
+    int factorizations = 0;      // numeric LU factorizations (symbolic analysis once)
+    int load_steps = 0;          // accepted load steps (after cuts)
+    int step_cuts = 0;
+    double assembly_seconds = 0, factor_seconds = 0, solve_seconds = 0;
+    std::vector<double> last_residual_history;  // ||r|| per iteration of the last load step
+  };
+  const Stats& stats() const;
+  void reset_stats();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vasotone::offline

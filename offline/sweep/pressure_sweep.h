@@ -1,0 +1,43 @@
+#pragma once
+// The pressure sweep of the local model (paper Sect. 2.3, 2.4.1): from the unloaded state at the given
+// inelastic field, p = 0 .. p_max in n_p equal steps (n_p + 1 points including p = 0), the current lumen
+// area at each point, and the constrained fit of the Eq. 27 surrogate to those pairs.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "common/surrogate.h"
+#include "offline/fe/cross_section_model.h"
+
+namespace vasotone::offline {
+
+// Least-squares fit of Eq. 27, A(p) = a / (1 + exp(-b (p/c - 1))) + d, to (p_k, A_k) with c > 0 (SI).
+struct SurrogateFit {
+  Surrogate surrogate;   // SI: a, d in m^2, c in Pa
+  double rms = 0.0;      // sqrt(mean (A(p_k) - A_k)^2), m^2
+  int starts = 0;        // multi-start local solves tried
+  int evaluations = 0;   // objective evaluations in all
+};
+SurrogateFit fit_surrogate(const std::vector<double>& pressure, const std::vector<double>& area);
+
+struct SweepResult {
+  std::vector<double> pressure;  // Pa
+  std::vector<double> area;      // m^2
+  SurrogateFit fit;
+  int newton_iterations = 0;     // for the whole sweep including reaching the unloaded state
+  int factorizations = 0;
+  double seconds = 0.0;          // wall time of the FE solves (fit excluded)
+  double fit_seconds = 0.0;
+};
+
+// Called after every converged sweep point (index k, pressure p) with the model in that state, e.g. to
+// write a VTU file or to evaluate fields at that pressure.
+using SweepObserver = std::function<void(int k, double pressure, const CrossSectionModel& model)>;
+
+// Runs the sweep from the unloaded state at `state` (reached by solve(0, state), i.e. by continuation
+// from the model's last converged solution). The model is left at p = 0 with `state` at the end.
+SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
+                           const SweepObserver& observer = {});
+
+}  // namespace vasotone::offline

@@ -15,15 +15,12 @@
 #include <Eigen/Dense>
 
 #include "common/parameters.h"
+#include "offline/fe/tissue_laws.h"
 #include "offline/materials/material.h"
 #include "offline/mesh/mesh.h"
 
 namespace vasotone::offline {
 
-// One constitutive law per tissue tag, indexed by static_cast<int>(Tissue).
-using TissueLaws = std::array<std::shared_ptr<const Material>, 3>;
-// The paper's laws from the parameters: media ECM + SMC (Eq. 11, 16), adventitia ECM, calcified Yeoh.
-TissueLaws tissue_laws(const Parameters& p);
 
 // Per-element inelastic state from a per-element SMC active stretch lambda_a (element-wise constant,
 // Sect. 2.4.1): elements with SMC (healthy media, media.smc = true) get (lambda_a, lambda_s) with
@@ -46,8 +43,8 @@ struct NewtonOptions {
 struct ElementFields {
   std::vector<double> lambda_theta;        // sqrt(e_theta . C e_theta), reference e_theta (Fig. 9)
   std::vector<double> J;                   // volume ratio det F (lambda_z included)
-  std::vector<double> pressure;            // p_e = kappa (Jbar_e - 1), Pa
-  std::vector<Eigen::Matrix3d> cauchy;     // total Cauchy stress sigma = -p_e I + J^-1 P_dev F^T, Cartesian, Pa
+  std::vector<double> pressure;            // p_e = kappa (Jbar_e - 1), Pa: mean-stress part, tension positive
+  std::vector<Eigen::Matrix3d> cauchy;     // total Cauchy stress sigma = p_e I + J^-1 P_law F^T, Cartesian, Pa
   std::vector<double> sigma_theta;         // e'_theta . sigma e'_theta, e'_theta = F e_theta / |F e_theta|, Pa
   std::vector<double> sigma_theta_smc;     // e'_theta . sigma_smc e'_theta, the SMC share (Fig. 9, see .cpp), Pa
 };

@@ -147,8 +147,11 @@ void IntegrationParams::describe(KeyList& k) {
   k.real("absolute_tolerance_mmHg", absolute_tolerance, units::mmHg, "CVODE absolute tolerance on pressures",
          "vasotone").positive();
   k.real("periodic_tolerance", periodic_tolerance, 1.0,
-         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest pulse pressure",
+         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg)",
          "MODEL.md §2").range(1e-14, 1e-1);
+  k.text("periodic_acceleration", periodic_acceleration, {"anderson", "none"},
+         "start of each preliminary beat: Anderson mixing of earlier beats, or the previous beat's end (paper)",
+         "vasotone");
   k.integer("max_beats", max_beats, "preliminary beats allowed before the periodic solve fails", "vasotone")
       .range(1, 1e6);
   k.integer("physical_beats", physical_beats, "n_h, beats averaged for TAWSS (Eq. 4)", "paper Sect. 2.4.2")

@@ -86,10 +86,11 @@ struct NetworkParams {
 struct IntegrationParams {
   std::string method = "cvode";           // "cvode" (SUNDIALS BDF, default) | "backward-euler" (paper)
   int steps_per_beat = 2000;              // backward Euler steps per heartbeat
-  int samples_per_beat = 1000;            // output/quadrature samples per beat (both methods)
-  double relative_tolerance = 1e-8;       // CVODE
+  int samples_per_beat = 200;             // output/quadrature samples per beat (both methods)
+  double relative_tolerance = 1e-6;       // CVODE
   double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures
-  double periodic_tolerance = 1e-6;       // max cycle-to-cycle change of node pressures / pulse pressure scale
+  double periodic_tolerance = 1e-5;       // max cycle-to-cycle change of node pressures / max node pressure
+  std::string periodic_acceleration = "anderson";  // "anderson" | "none" (plain beat-after-beat, the paper's)
   int max_beats = 200;                    // preliminary beats allowed before giving up
   int physical_beats = 3;                 // n_h (Sect. 2.4.2)
   void describe(KeyList& k);

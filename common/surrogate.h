@@ -20,6 +20,10 @@ struct Surrogate {
     const double e = std::exp(-b * (p / c - 1.0));
     return a * e * (b / c) / ((1.0 + e) * (1.0 + e));
   }
+  double d2area_dp2(double p) const {
+    const double s = b / c, e = std::exp(-b * (p / c - 1.0));
+    return a * s * s * e * (e - 1.0) / ((1.0 + e) * (1.0 + e) * (1.0 + e));
+  }
 };
 
 // Eq. 1 with rho_b K_R = 8 pi mu_b (MODEL.md §1): R = 8 pi mu l / A^2, C = l dA/dp.

@@ -1,0 +1,110 @@
+// SUNDIALS CVODE (BDF, Newton, dense direct linear solver, analytic Jacobian) for the network ODE.
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <string>
+
+#include "common/errors.h"
+#include "runtime/time_stepper.h"
+
+namespace vasotone {
+
+namespace {
+class CvodeStepper : public TimeStepper {
+ public:
+  CvodeStepper(const Network& net, const Inflow& inflow, double rtol, double atol)
+      : net_(net), inflow_(inflow), rtol_(rtol), atol_(atol), n_(net.num_states()), y_(n_), f_(n_), J_(n_, n_) {
+    check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
+    nv_ = N_VNew_Serial(n_, ctx_);
+    mem_ = CVodeCreate(CV_BDF, ctx_);
+    A_ = SUNDenseMatrix(n_, n_, ctx_);
+    ls_ = SUNLinSol_Dense(nv_, A_, ctx_);
+    if (!nv_ || !mem_ || !A_ || !ls_) throw SolverError("CVODE: allocation failed");
+  }
+  ~CvodeStepper() override {
+    if (mem_) CVodeFree(&mem_);
+    if (ls_) SUNLinSolFree(ls_);
+    if (A_) SUNMatDestroy(A_);
+    if (nv_) N_VDestroy(nv_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+
+  void start(double t0, const Eigen::VectorXd& y0) override {
+    for (int i = 0; i < n_; ++i) NV_Ith_S(nv_, i) = y0[i];
+    if (!initialised_) {
+      check(CVodeInit(mem_, &CvodeStepper::rhs_cb, t0, nv_), "CVodeInit");
+      check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+      check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+      check(CVodeSetJacFn(mem_, &CvodeStepper::jac_cb), "CVodeSetJacFn");
+      check(CVodeSetMaxNumSteps(mem_, 1000000), "CVodeSetMaxNumSteps");
+      // The inflow switches on and off each beat: never step across more than a fiftieth of a beat.
+      check(CVodeSetMaxStep(mem_, inflow_.period() / 50.0), "CVodeSetMaxStep");
+      initialised_ = true;
+    } else {
+      check(CVodeReInit(mem_, t0, nv_), "CVodeReInit");
+    }
+    check(CVodeSStolerances(mem_, rtol_, atol_), "CVodeSStolerances");
+    t_ = t0;
+    steps0_ = 0;
+  }
+
+  void advance(double t_end, Eigen::VectorXd& y) override {
+    double t_reached = t_;
+    const int flag = CVode(mem_, t_end, nv_, &t_reached, CV_NORMAL);
+    if (flag < 0) throw SolverError("CVODE failed (flag " + std::to_string(flag) + ") before t = " + std::to_string(t_end) + " s");
+    t_ = t_end;
+    y.resize(n_);
+    for (int i = 0; i < n_; ++i) y[i] = NV_Ith_S(nv_, i);
+  }
+
+  long steps() const override {
+    long int ns = 0;
+    CVodeGetNumSteps(mem_, &ns);
+    return ns;
+  }
+
+ private:
+  static void check(int flag, const char* what) {
+    if (flag < 0) throw SolverError(std::string("CVODE: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  }
+  static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<CvodeStepper*>(user);
+    for (int i = 0; i < self->n_; ++i) self->y_[i] = NV_Ith_S(y, i);
+    self->net_.rhs(self->inflow_.flow(t), self->y_, self->f_);
+    for (int i = 0; i < self->n_; ++i) NV_Ith_S(ydot, i) = self->f_[i];
+    return self->f_.allFinite() ? 0 : 1;  // recoverable: CVODE retries with a smaller step
+  }
+  static int jac_cb(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* user, N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<CvodeStepper*>(user);
+    for (int i = 0; i < self->n_; ++i) self->y_[i] = NV_Ith_S(y, i);
+    self->net_.jacobian(self->inflow_.flow(t), self->y_, self->J_);
+    for (int i = 0; i < self->n_; ++i)
+      for (int j = 0; j < self->n_; ++j) SM_ELEMENT_D(Jm, i, j) = self->J_(i, j);
+    return 0;
+  }
+
+  const Network& net_;
+  const Inflow& inflow_;
+  double rtol_, atol_;
+  int n_;
+  Eigen::VectorXd y_, f_;
+  Eigen::MatrixXd J_;
+  SUNContext ctx_ = nullptr;
+  N_Vector nv_ = nullptr;
+  void* mem_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  bool initialised_ = false;
+  double t_ = 0;
+  long steps0_ = 0;
+};
+}  // namespace
+
+std::unique_ptr<TimeStepper> make_cvode(const Network& net, const Inflow& inflow, double rtol, double atol) {
+  return std::make_unique<CvodeStepper>(net, inflow, rtol, atol);
+}
+
+}  // namespace vasotone

@@ -1,0 +1,191 @@
+#include "runtime/network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "common/errors.h"
+
+namespace vasotone {
+
+Network::Network(const Parameters& p) : p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
+  validate(p);
+  std::map<std::string, int> index;
+  auto node = [&](const std::string& n) {
+    if (n == p.network.outlet_node) return -1;
+    auto it = index.find(n);
+    if (it != index.end()) return it->second;
+    const int k = static_cast<int>(free_nodes_.size());
+    free_nodes_.push_back(n);
+    index[n] = k;
+    return k;
+  };
+  node(p.network.inlet_node);  // the inlet is state 0
+  for (const auto& [name, s] : p.network.segments) {
+    Seg g;
+    g.from = node(s.from);
+    g.to = node(s.to);
+    g.active = s.active;
+    g.R = s.resistance;
+    g.C = s.compliance;
+    g.length = s.length;
+    seg_.push_back(g);
+    names_.push_back(name);
+  }
+  inlet_ = 0;
+  // Every free node must be reachable from the inlet (validate() checked in/out degrees).
+  std::vector<bool> seen(free_nodes_.size(), false);
+  std::vector<int> stack{inlet_};
+  seen[inlet_] = true;
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    for (const auto& g : seg_)
+      if (g.from == n && g.to >= 0 && !seen[g.to]) {
+        seen[g.to] = true;
+        stack.push_back(g.to);
+      }
+  }
+  for (std::size_t n = 0; n < seen.size(); ++n)
+    if (!seen[n]) throw InputError("network: node '" + free_nodes_[n] + "' is not reachable from the inlet node");
+}
+
+std::vector<int> Network::active_segments() const {
+  std::vector<int> out;
+  for (std::size_t s = 0; s < seg_.size(); ++s)
+    if (seg_[s].active) out.push_back(static_cast<int>(s));
+  return out;
+}
+
+int Network::segment_index(const std::string& name) const {
+  for (std::size_t s = 0; s < names_.size(); ++s)
+    if (names_[s] == name) return static_cast<int>(s);
+  throw InputError("network: no segment named '" + name + "'");
+}
+
+void Network::set_surrogate(int segment, const Surrogate& s) {
+  if (!(s.c > 0) || !std::isfinite(s.a) || !std::isfinite(s.b) || !std::isfinite(s.d))
+    throw InputError("segment '" + names_[segment] + "': surrogate needs finite a, b, d and c > 0");
+  seg_[segment].law = s;
+  seg_[segment].has_law = true;
+}
+
+void Network::require_laws() const {
+  for (std::size_t s = 0; s < seg_.size(); ++s)
+    if (seg_[s].active && !seg_[s].has_law)
+      throw InputError("segment '" + names_[s] + "' is active but has no A(p) law");
+}
+
+void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const {
+  const int n = num_states();
+  f.setZero(n);
+  double cap[64];
+  std::vector<double> cap_big;
+  double* c = cap;
+  if (n > 64) {
+    cap_big.assign(static_cast<std::size_t>(n), 0.0);
+    c = cap_big.data();
+  }
+  std::fill(c, c + n, 0.0);
+  f[inlet_] += inflow;
+  for (const auto& g : seg_) {
+    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
+    double R = g.R, C = g.C;
+    if (g.active) {
+      const double ps = 0.5 * (pa + pb);
+      const double A = g.law.area(ps);
+      R = segment_resistance(mu_, g.length, A);
+      C = segment_compliance(g.length, g.law.darea_dp(ps));
+    }
+    const double q = (pa - pb) / R;
+    f[g.from] -= q;
+    if (g.to >= 0) f[g.to] += q;
+    c[g.from] += C;
+  }
+  for (int k = 0; k < n; ++k) f[k] /= c[k];
+}
+
+void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const {
+  const int n = num_states();
+  Eigen::VectorXd N = Eigen::VectorXd::Zero(n), cap = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd dN = Eigen::MatrixXd::Zero(n, n), dcap = Eigen::MatrixXd::Zero(n, n);
+  N[inlet_] += inflow;
+  for (const auto& g : seg_) {
+    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
+    double G = 1.0 / g.R, dG = 0.0, C = g.C, dC = 0.0;  // conductance and d/dp_s
+    if (g.active) {
+      const double ps = 0.5 * (pa + pb);
+      const double A = g.law.area(ps), Ap = g.law.darea_dp(ps);
+      const double k = 8.0 * units::pi * mu_ * g.length;
+      G = A * A / k;
+      dG = 2.0 * A * Ap / k;
+      C = g.length * Ap;
+      dC = g.length * g.law.d2area_dp2(ps);
+    }
+    const double q = (pa - pb) * G;
+    const double dq_da = G + 0.5 * (pa - pb) * dG, dq_db = -G + 0.5 * (pa - pb) * dG;
+    N[g.from] -= q;
+    dN(g.from, g.from) -= dq_da;
+    if (g.to >= 0) {
+      dN(g.from, g.to) -= dq_db;
+      N[g.to] += q;
+      dN(g.to, g.from) += dq_da;
+      dN(g.to, g.to) += dq_db;
+    }
+    cap[g.from] += C;
+    dcap(g.from, g.from) += 0.5 * dC;
+    if (g.to >= 0) dcap(g.from, g.to) += 0.5 * dC;
+  }
+  J.resize(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int col = 0; col < n; ++col) J(r, col) = dN(r, col) / cap[r] - N[r] * dcap(r, col) / (cap[r] * cap[r]);
+}
+
+SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen::VectorXd& f) const {
+  const Seg& g = seg_[s];
+  SegmentState st{};
+  st.p_up = pressure(y, g.from);
+  st.p_down = pressure(y, g.to);
+  st.p = 0.5 * (st.p_up + st.p_down);
+  st.resistance = g.R;
+  st.compliance = g.C;
+  st.area = std::numeric_limits<double>::quiet_NaN();
+  if (g.active) {
+    st.area = g.law.area(st.p);
+    st.resistance = segment_resistance(mu_, g.length, st.area);
+    st.compliance = segment_compliance(g.length, g.law.darea_dp(st.p));
+  }
+  st.q_down = (st.p_up - st.p_down) / st.resistance;
+  st.q_up = st.q_down + st.compliance * f[g.from];
+  st.q = 0.5 * (st.q_up + st.q_down);
+  st.radius = g.active ? std::sqrt(st.area / units::pi) : std::numeric_limits<double>::quiet_NaN();
+  st.tau = g.active ? wall_shear_stress(mu_, st.q, st.area) : std::numeric_limits<double>::quiet_NaN();
+  return st;
+}
+
+Eigen::VectorXd Network::steady_state(double inflow) const {
+  require_laws();
+  // dy/dt = 0 <=> N(y) = 0 (the capacitances drop out). Newton on N via J * cap.
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_), f;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < 100; ++it) {
+    rhs(inflow, y, f);
+    jacobian(inflow, y, J);
+    const Eigen::VectorXd dy = J.partialPivLu().solve(-f);
+    // Plain Newton converges from P_out for physiological networks; halve only a step that leaves the
+    // domain where the laws are finite.
+    double step = 1.0;
+    Eigen::VectorXd trial = y + dy;
+    for (int ls = 0; ls < 30; ++ls) {
+      rhs(inflow, trial, f);
+      if (f.allFinite()) break;
+      step *= 0.5;
+      trial = y + step * dy;
+    }
+    y = trial;
+    if (step * dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, y.lpNorm<Eigen::Infinity>())) return y;
+  }
+  throw SolverError("network steady state: Newton did not converge in 100 iterations");
+}
+
+}  // namespace vasotone

@@ -1,0 +1,31 @@
+#pragma once
+// Fast-time integrators of dy/dt = f(t, y) for the network: backward Euler (the paper's, Sect. 2.4.2,
+// Newton on each implicit step with the analytic Jacobian) and SUNDIALS CVODE BDF (variable order and
+// step, error-controlled; vasotone's accurate default).
+#include <memory>
+
+#include <Eigen/Dense>
+
+#include "common/parameters.h"
+#include "runtime/inflow.h"
+#include "runtime/network.h"
+
+namespace vasotone {
+
+class TimeStepper {
+ public:
+  virtual ~TimeStepper() = default;
+  virtual void start(double t0, const Eigen::VectorXd& y0) = 0;
+  // Advance from the current time to t_end; y receives the state at t_end.
+  virtual void advance(double t_end, Eigen::VectorXd& y) = 0;
+  virtual long steps() const = 0;  // steps taken since start
+};
+
+// Backward Euler with fixed step period/steps_per_beat (adjusted so each advance takes whole steps).
+std::unique_ptr<TimeStepper> make_backward_euler(const Network& net, const Inflow& inflow, int steps_per_beat);
+// CVODE BDF with dense direct linear solver and the analytic Jacobian.
+std::unique_ptr<TimeStepper> make_cvode(const Network& net, const Inflow& inflow, double rtol, double atol);
+// The one the parameters select (integration.method).
+std::unique_ptr<TimeStepper> make_time_stepper(const Network& net, const Inflow& inflow, const IntegrationParams& ip);
+
+}  // namespace vasotone

@@ -1,0 +1,197 @@
+#include "offline/materials/laws.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+
+namespace vasotone::offline {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------- Elastin
+Elastin::Elastin(double mu_) : mu(mu_) {
+  require(std::isfinite(mu) && mu > 0.0, "elastin: shear modulus mu must be > 0, got " + num(mu) + " Pa");
+}
+
+void Elastin::accumulate(const Kinematics& k, const LocalBasis&, const InelasticState&, MaterialResponse& out) const {
+  // Eq. 11: W = mu/2 (Ibar1 - 3), so dW/dIbar1 = mu/2, d2W/dIbar1^2 = 0.
+  out.W += 0.5 * mu * (k.Ibar1() - 3.0);
+  add_isochoric_I1(k, 0.5 * mu, 0.0, out.P, out.A);
+}
+
+MaterialResponse Elastin::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+// --------------------------------------------------------------------------------------------- Collagen
+Collagen::Collagen(double k1_, double k2_, double angle_)
+    : k1(k1_), k2(k2_), angle(angle_), cos_phi(std::cos(angle_)), sin_phi(std::sin(angle_)) {
+  require(std::isfinite(k1) && k1 >= 0.0, "collagen: k1 must be >= 0, got " + num(k1) + " Pa");
+  require(std::isfinite(k2) && k2 > 0.0, "collagen: k2 must be > 0 (it divides k1 in Eq. 11), got " + num(k2));
+  require(std::isfinite(angle) && angle >= 0.0 && angle <= 0.5 * units::pi + 1e-12,
+          "collagen: fibre angle must lie in [0, 90] deg from e_theta, got " + num(angle * 180.0 / units::pi) +
+              " deg");
+}
+
+void Collagen::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                          MaterialResponse& out) const {
+  if (k1 == 0.0) return;
+  assert(state.lambda_s > 0.0);
+  const double inv_ls2 = 1.0 / (state.lambda_s * state.lambda_s);
+  for (int j = 0; j < 2; ++j) {
+    const Vec3 a = fibre(basis, j);
+    const double I4 = a.dot(k.C * a);
+    const double E = I4 * inv_ls2 - 1.0;  // I4e - 1 (Eq. 10 with Eq. 8)
+    if (E <= 0.0) continue;               // Macaulay bracket: fibres bear no compression
+    const double q = k2 * E * E;
+    const double ex = std::exp(q);
+    // Corrected Eq. 11 (MODEL.md §1); expm1 keeps precision for small q, ex - 1 is exact enough above.
+    out.W += 0.5 * k1 / k2 * (q < 1e-3 ? std::expm1(q) : ex - 1.0);
+    // d/dI4 through dI4e/dI4 = 1/lambda_s^2.
+    const double psi1 = k1 * E * ex * inv_ls2;
+    const double psi11 = k1 * (1.0 + 2.0 * q) * ex * inv_ls2 * inv_ls2;
+    add_fibre(k, a, psi1, psi11, out.P, out.A);
+  }
+}
+
+MaterialResponse Collagen::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------- Smooth muscle
+SmoothMuscle::SmoothMuscle(double stiffness_, double max_stress_)
+    : C_smc(stiffness_), P_max(max_stress_), two_C_over_P(2.0 * stiffness_ / max_stress_) {
+  require(std::isfinite(C_smc) && C_smc > 0.0, "SMC: stiffness C_smc must be > 0, got " + num(C_smc) + " Pa");
+  require(std::isfinite(P_max) && P_max > 0.0, "SMC: maximum stress P_max must be > 0, got " + num(P_max) + " Pa");
+}
+
+double SmoothMuscle::energy(double lambda_e) const {
+  // Eq. 16, with log(1 + exp(x)) evaluated without overflow.
+  return P_max / C_smc * (P_max * softplus(two_C_over_P * (lambda_e - 1.0)) - C_smc * lambda_e);
+}
+double SmoothMuscle::stress(double lambda_e) const {
+  // d/dlambda_e of Eq. 16: Pmax [2 sigmoid(x) - 1] = Pmax tanh(x/2), x = 2 Csmc/Pmax (lambda_e - 1).
+  return P_max * std::tanh(C_smc * (lambda_e - 1.0) / P_max);
+}
+double SmoothMuscle::stiffness(double lambda_e) const {
+  const double t = std::tanh(C_smc * (lambda_e - 1.0) / P_max);
+  return C_smc * (1.0 - t * t);
+}
+
+void SmoothMuscle::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                              MaterialResponse& out) const {
+  assert(state.lambda_a > 0.0);
+  const Vec3& e = basis.e_theta;
+  const double I = e.dot(k.C * e);       // e_theta . C e_theta
+  const double sqrtI = std::sqrt(I);
+  const double la = state.lambda_a;
+  const double lambda_e = sqrtI / la;    // Eq. 15 with Eq. 13-14
+  const double g = stress(lambda_e);
+  const double h = stiffness(lambda_e);
+  out.W += energy(lambda_e);
+  // Chain rule to I: dlambda_e/dI = 1 / (2 lambda_a sqrt(I)).
+  const double psi1 = g / (2.0 * la * sqrtI);
+  const double psi11 = h / (4.0 * la * la * I) - g / (4.0 * la * I * sqrtI);
+  add_fibre(k, e, psi1, psi11, out.P, out.A);
+}
+
+MaterialResponse SmoothMuscle::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------------- Yeoh
+Yeoh::Yeoh(double c1_, double c2_, double c3_) : c1(c1_), c2(c2_), c3(c3_) {
+  require(std::isfinite(c1) && std::isfinite(c2) && std::isfinite(c3), "Yeoh: constants must be finite");
+  require(c1 > 0.0, "Yeoh: c1 (half the initial shear modulus) must be > 0, got " + num(c1) + " Pa");
+  // dW/dIbar1 = c1 + 2 c2 x + 3 c3 x^2 with x = Ibar1 - 3 >= 0 must stay > 0 (else the law loses
+  // ellipticity in simple shear at finite strain).
+  bool ok = true;
+  double x_bad = 0.0;
+  if (c3 < 0.0 || (c3 == 0.0 && c2 < 0.0)) {
+    ok = false;
+    x_bad = c3 < 0.0 ? (-c2 - std::sqrt(c2 * c2 - 3.0 * c1 * c3)) / (3.0 * c3) : -c1 / (2.0 * c2);
+  } else if (c3 > 0.0) {
+    const double x_min = -c2 / (3.0 * c3);
+    if (x_min > 0.0 && c1 - c2 * c2 / (3.0 * c3) <= 0.0) {
+      ok = false;
+      x_bad = x_min;
+    }
+  }
+  require(ok, "Yeoh: dW/dIbar1 = c1 + 2 c2 (Ibar1-3) + 3 c3 (Ibar1-3)^2 is not positive at Ibar1 - 3 = " +
+                  num(x_bad) + " (c1 = " + num(c1) + ", c2 = " + num(c2) + ", c3 = " + num(c3) + " Pa)");
+}
+
+void Yeoh::accumulate(const Kinematics& k, const LocalBasis&, const InelasticState&, MaterialResponse& out) const {
+  const double x = k.Ibar1() - 3.0;
+  out.W += x * (c1 + x * (c2 + x * c3));
+  const double psi1 = c1 + x * (2.0 * c2 + 3.0 * c3 * x);
+  const double psi11 = 2.0 * c2 + 6.0 * c3 * x;
+  add_isochoric_I1(k, psi1, psi11, out.P, out.A);
+}
+
+MaterialResponse Yeoh::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------- Tissue
+Tissue Tissue::layer(const LayerParams& p, const std::string& section) {
+  try {
+    Flags f;
+    f.elastin = true;
+    f.collagen = p.collagen_k1 > 0.0;
+    f.smc = p.smc;
+    f.collagen_straightening = p.smc;
+    return Tissue(f, Elastin(p.elastin_shear_modulus), Collagen(p.collagen_k1, p.collagen_k2, p.collagen_angle),
+                  SmoothMuscle(p.smc_stiffness, p.smc_max_stress), Yeoh(1.0, 0.0, 0.0));
+  } catch (const InputError& e) {
+    throw InputError(section + ": " + e.what());
+  }
+}
+
+Tissue Tissue::calcified(const CalcificationParams& p, const std::string& section) {
+  try {
+    Flags f;
+    f.yeoh = true;
+    return Tissue(f, Elastin(1.0), Collagen(0.0, 1.0, 0.0), SmoothMuscle(1.0, 1.0), Yeoh(p.yeoh_c1, p.yeoh_c2, p.yeoh_c3));
+  } catch (const InputError& e) {
+    throw InputError(section + ": " + e.what());
+  }
+}
+
+void Tissue::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                        MaterialResponse& out) const {
+  if (has_elastin_) elastin_.accumulate(k, basis, state, out);
+  if (has_collagen_) {
+    const InelasticState s{state.lambda_a, collagen_straightening_ ? state.lambda_s : 1.0};
+    collagen_.accumulate(k, basis, s, out);
+  }
+  if (has_smc_) smc_.accumulate(k, basis, state, out);
+  if (has_yeoh_) yeoh_.accumulate(k, basis, state, out);
+}
+
+MaterialResponse Tissue::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+}  // namespace vasotone::offline

@@ -1,0 +1,118 @@
+#pragma once
+// The constitutive laws of the arterial wall (paper Sect. 2.2.2, Eq. 6-16) and of calcified tissue
+// (Sect. 2.4.1), each a small pure struct: energy W per reference volume, P = dW/dF, A = dP/dF, all
+// closed form. The laws are fully 3D; the 2D cross-section uses F = [[F2D, 0], [0, lambda_z]].
+// The volumetric part of Eq. 5 is not here (see Volumetric in kinematics.h and material.h).
+//
+// Each law offers
+//   accumulate(k, basis, state, out)  adds its W, P, A to `out` (non-virtual, used by the composite),
+//   evaluate(F, basis, state)         the offline::Material interface.
+// Constructors check their constants and throw InputError naming the bad one.
+#include <string>
+
+#include "common/parameters.h"
+#include "offline/materials/kinematics.h"
+#include "offline/materials/material.h"
+
+namespace vasotone::offline {
+
+// Elastin: neo-Hookean on the isochoric invariant, W = mu/2 (Ibar1 - 3) (Eq. 11, first term).
+struct Elastin final : Material {
+  explicit Elastin(double mu);
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                  MaterialResponse& out) const;
+  MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+
+  const double mu;
+};
+
+// Collagen: two fibre families a_{1,2} = cos(phi) e_theta +- sin(phi) e_z (Eq. 6), with the inelastic
+// straightening of Eq. 8: since F_s^{-1} a = a / lambda_s, Eq. 9-10 give I4e = I4 / lambda_s^2 with
+// I4 = a . C a on the full C (MODEL.md §2). Energy per family, corrected Eq. 11 (MODEL.md §1):
+//   W = k1/(2 k2) [exp(k2 <I4e - 1>^2) - 1],   tension only (Macaulay bracket: W = 0 for I4e < 1).
+// W is C1 in F; its second derivative jumps by k1/lambda_s^4 (d2W/dI4^2) where a family crosses I4e = 1.
+struct Collagen final : Material {
+  Collagen(double k1, double k2, double angle);
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                  MaterialResponse& out) const;
+  MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  // Fibre direction of family j (0: +phi, 1: -phi) in the reference basis.
+  Vec3 fibre(const LocalBasis& basis, int j) const {
+    return cos_phi * basis.e_theta + (j == 0 ? sin_phi : -sin_phi) * basis.e_z;
+  }
+
+  const double k1, k2, angle;
+  const double cos_phi, sin_phi;  // derived
+};
+
+// Smooth muscle, active strain along e_theta (Eq. 12-16). With F_a of Eq. 13, F_a^{-1} e_theta =
+// e_theta / lambda_a, so Eq. 14-15 give lambda_e = sqrt(e_theta . C e_theta) / lambda_a. Energy Eq. 16:
+//   W = Pmax/Csmc { Pmax log[1 + exp(2 Csmc/Pmax (lambda_e - 1))] - Csmc lambda_e },
+// whose scalar Piola stress is dW/dlambda_e = Pmax tanh(Csmc (lambda_e - 1) / Pmax) (MODEL.md §2).
+// Note W(lambda_e = 1) = Pmax/Csmc (Pmax log 2 - Csmc) != 0: Eq. 16 as printed; a constant shift of
+// the energy changes no stress.
+struct SmoothMuscle final : Material {
+  SmoothMuscle(double stiffness, double max_stress);
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                  MaterialResponse& out) const;
+  MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  // Eq. 16 and its first two derivatives with respect to the elastic stretch lambda_e.
+  double energy(double lambda_e) const;
+  double stress(double lambda_e) const;     // P_smc = dW/dlambda_e
+  double stiffness(double lambda_e) const;  // d2W/dlambda_e^2
+
+  const double C_smc, P_max;
+  const double two_C_over_P;  // derived: 2 Csmc / Pmax (Eq. 16 exponent)
+};
+
+// Calcified tissue: Yeoh, W = sum_{i=1..3} c_i (Ibar1 - 3)^i (Sect. 2.4.1, Buckler et al. 2022).
+// The constructor checks that dW/dIbar1 > 0 for all Ibar1 >= 3 (c2 < 0 is allowed as long as that holds).
+struct Yeoh final : Material {
+  Yeoh(double c1, double c2, double c3);
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                  MaterialResponse& out) const;
+  MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+
+  const double c1, c2, c3;
+};
+
+// A tissue: the sum of the parts present (no virtual calls inside the sum).
+//   media      = elastin + collagen (state lambda_s) + SMC (state lambda_a)      [LayerParams, smc = true]
+//   adventitia = elastin + collagen (lambda_s = 1)                              [LayerParams, smc = false]
+//   calcified  = Yeoh                                                           [CalcificationParams]
+// In a layer without SMC the collagen ignores the state's lambda_s (Sect. 2.2.2 after Eq. 18: the
+// adventitia is passive with lambda_s = 1; lambda_s is driven by the SMC through Eq. 26).
+class Tissue final : public Material {
+ public:
+  // Factories. `section` names the config section in error messages ("media", "adventitia", ...).
+  static Tissue layer(const LayerParams& p, const std::string& section);
+  static Tissue calcified(const CalcificationParams& p, const std::string& section = "calcification");
+
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                  MaterialResponse& out) const;
+  MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+
+  bool has_elastin() const { return has_elastin_; }
+  bool has_collagen() const { return has_collagen_; }
+  bool has_smc() const { return has_smc_; }
+  bool has_yeoh() const { return has_yeoh_; }
+  bool collagen_straightening() const { return collagen_straightening_; }
+
+ private:
+  struct Flags {
+    bool elastin = false, collagen = false, smc = false, yeoh = false, collagen_straightening = false;
+  };
+  Tissue(Flags f, const Elastin& e, const Collagen& c, const SmoothMuscle& s, const Yeoh& y)
+      : has_elastin_(f.elastin), has_collagen_(f.collagen), has_smc_(f.smc), has_yeoh_(f.yeoh),
+        collagen_straightening_(f.collagen_straightening), elastin_(e), collagen_(c), smc_(s), yeoh_(y) {}
+
+  bool has_elastin_, has_collagen_, has_smc_, has_yeoh_;
+  bool collagen_straightening_;
+  // Parts that are absent hold harmless valid constants; the flags decide what is summed.
+  Elastin elastin_;
+  Collagen collagen_;
+  SmoothMuscle smc_;
+  Yeoh yeoh_;
+};
+
+}  // namespace vasotone::offline

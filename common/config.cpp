@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -216,6 +217,11 @@ void apply_override(Parameters& p, const std::string& assignment) {
 Parameters load_parameters(const std::string& config_path, const std::vector<std::string>& overrides) {
   Parameters p;
   if (!config_path.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(config_path, ec))
+      throw InputError("config file '" + config_path + "' does not exist");
+    if (!std::filesystem::is_regular_file(config_path, ec))
+      throw InputError("config file '" + config_path + "' is not a regular file");
     std::ifstream in(config_path);
     if (!in) throw InputError("cannot read config file '" + config_path + "'");
     std::stringstream buf;

@@ -1,0 +1,90 @@
+// Config loading: every class of mistake is an InputError naming the key; good input lands in SI.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "common/config.h"
+#include "common/errors.h"
+
+using namespace vasotone;
+
+namespace {
+std::string error_of(const std::string& toml) {
+  Parameters p;
+  try {
+    apply_toml_text(p, toml, "test.toml");
+    validate(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string error_of_set(const std::string& set) {
+  Parameters p;
+  try {
+    apply_override(p, set);
+    validate(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("config: values are converted to SI once", "[config]") {
+  Parameters p;
+  apply_toml_text(p, "[blood]\nviscosity_mPa_s = 3.5\n[heart]\nrate_bpm = 120\n[sweep]\nmax_pressure_mmHg = 200\n", "t");
+  REQUIRE(p.blood.viscosity == Approx(3.5e-3));
+  REQUIRE(p.heart.rate == Approx(2.0));
+  REQUIRE(p.sweep.max_pressure == Approx(200 * 133.322387415));
+  apply_override(p, "network.segments.upstream.resistance_mmHg_s_per_mL=0.2");
+  REQUIRE(p.network.segments.at("upstream").resistance == Approx(0.2 * 133.322387415e6));
+  apply_override(p, "integration.method=backward-euler");
+  REQUIRE(p.integration.method == "backward-euler");
+}
+
+TEST_CASE("config: each class of mistake names the key", "[config][errors]") {
+  CHECK_THAT(error_of("[media]\nfoo = 1\n"), Catch::Contains("media.foo") && Catch::Contains("unknown key"));
+  CHECK_THAT(error_of("[nosuch]\nx = 1\n"), Catch::Contains("unknown section [nosuch]"));
+  CHECK_THAT(error_of("[blood]\nviscosity_mPa_s = \"thick\"\n"), Catch::Contains("blood.viscosity_mPa_s") && Catch::Contains("number"));
+  CHECK_THAT(error_of("[blood]\nviscosity_mPa_s = nan\n"), Catch::Contains("finite"));
+  CHECK_THAT(error_of("[blood]\nviscosity_mPa_s = inf\n"), Catch::Contains("finite"));
+  CHECK_THAT(error_of("[blood]\nviscosity_mPa_s = -1\n"), Catch::Contains("> 0"));
+  CHECK_THAT(error_of("[sweep]\nsteps = 2.5\n"), Catch::Contains("sweep.steps") && Catch::Contains("integer"));
+  CHECK_THAT(error_of("[integration]\nmethod = \"rk4\"\n"), Catch::Contains("integration.method") && Catch::Contains("one of"));
+  CHECK_THAT(error_of("[blood\nviscosity_mPa_s = 1\n"), Catch::Contains("test.toml:1") && Catch::Contains("parse error"));
+  CHECK_THAT(error_of("[network.segments.a]\nfrom = \"heart\"\nto = \"venous\"\nresistance_mmHg_s_per_mL = -1\n"),
+             Catch::Contains("network.segments.a.resistance_mmHg_s_per_mL"));
+  CHECK_THAT(error_of("[network.segments.a]\nfrom = \"heart\"\nto = \"x\"\nresistance_mmHg_s_per_mL = 1\n"
+                      "compliance_mL_per_mmHg = 1\n[network.segments.b]\nfrom = \"heart\"\nto = \"venous\"\n"
+                      "resistance_mmHg_s_per_mL = 1\n"),
+             Catch::Contains("'x' is a dead end"));
+  CHECK_THAT(error_of("[tone]\nlambda_basal = 2\n"), Catch::Contains("lambda_min < lambda_basal < lambda_max"));
+  CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa"), Catch::Contains("section.key=value"));
+  CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa=abc"), Catch::Contains("number"));
+  CHECK_THAT(error_of_set("nosuch.key=1"), Catch::Contains("unknown section"));
+  CHECK_THAT(error_of_set("network.segments.upstream.nokey=1"), Catch::Contains("unknown key 'nokey'"));
+}
+
+TEST_CASE("config: a missing config file is an error naming it", "[config][errors]") {
+  REQUIRE_THROWS_WITH(load_parameters("/nonexistent/vasotone.toml", {}), Catch::Contains("/nonexistent/vasotone.toml"));
+}
+
+TEST_CASE("docs/parameters.md is the generated key reference", "[config][docs]") {
+  std::ifstream in(std::string(VASOTONE_SOURCE_DIR) + "/docs/parameters.md");
+  REQUIRE(in.good());
+  std::stringstream buf;
+  buf << in.rdbuf();
+  REQUIRE(buf.str() == parameters_markdown());  // regenerate with: vasotone params --markdown > docs/parameters.md
+}
+
+TEST_CASE("params: derived values and the effective set round-trip through JSON", "[config]") {
+  Parameters p;
+  const std::string j = parameters_to_json(p).dump(0);
+  REQUIRE_THAT(j, Catch::Contains("\"ros_basal_concentration_nM\":1.9975"));
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "\"endothelial_slope_nM_per_s_per_Pa\":%.12g", 75.0 * 90.0 / (5.5 + 90.0));
+  REQUIRE_THAT(j, Catch::Contains(expected));
+}

@@ -1,0 +1,152 @@
+// The 0D network against closed-form solutions: steady chain, sinusoidally driven RC compartment,
+// junction mass balance, and the analytic Jacobian against finite differences.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "common/units.h"
+#include "runtime/inflow.h"
+#include "runtime/network.h"
+#include "runtime/periodic.h"
+
+using namespace vasotone;
+
+namespace {
+// A sampled inflow Q0 + Q1 sin(2 pi t / T) (tabulated finely; linear interpolation error ~ (dt)^2).
+TabulatedInflow sine_inflow(double Q0, double Q1, double T, int n = 20000) {
+  std::vector<double> t(n + 1), q(n + 1);
+  for (int i = 0; i <= n; ++i) {
+    t[i] = T * i / n;
+    q[i] = Q0 + Q1 * std::sin(2 * units::pi * t[i] / T);
+  }
+  return TabulatedInflow(t, q);
+}
+
+Parameters chain(double R1, double C1, double R2, double C2) {
+  Parameters p;
+  p.network.segments.clear();
+  SegmentParams a, b;
+  a.name = "a";
+  a.from = "heart";
+  a.to = "mid";
+  a.resistance = R1;
+  a.compliance = C1;
+  b.name = "b";
+  b.from = "mid";
+  b.to = "venous";
+  b.resistance = R2;
+  b.compliance = C2;
+  p.network.segments["a"] = a;
+  p.network.segments["b"] = b;
+  p.network.outlet_pressure = 5 * units::mmHg;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("network: steady inflow through a passive chain gives P = P_out + Q sum(R)", "[network][analytic]") {
+  const double R1 = 0.1 * units::mmHg_s_per_mL, R2 = 1.0 * units::mmHg_s_per_mL;
+  Parameters p = chain(R1, 0.5 * units::mL_per_mmHg, R2, 0.01 * units::mL_per_mmHg);
+  Network net(p);
+  const double Q = 90 * units::mL_per_s;
+  TabulatedInflow steady({0.0, 1.0}, {Q, Q});
+  for (const std::string method : {"cvode", "backward-euler"}) {
+    p.integration.method = method;
+    const PeriodicSolution sol = solve_periodic(net, steady, p.integration);
+    const double p_in = sol.y.back()[0];
+    const double expected = p.network.outlet_pressure + Q * (R1 + R2);
+    REQUIRE(p_in == Approx(expected).epsilon(1e-8));
+    const int sa = net.segment_index("a");
+    REQUIRE(sol.segments[sa].q_mean == Approx(Q).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("network: sinusoidal inflow into one RC compartment has the analytic amplitude and phase",
+          "[network][analytic]") {
+  // C dP/dt = Q0 + Q1 sin(w t) - (P - P_out)/R  =>  P = P_out + R Q0 + R Q1 sin(w t - phi)/sqrt(1 + (w R C)^2),
+  // phi = atan(w R C).
+  Parameters p;
+  p.network.segments.clear();
+  SegmentParams s;
+  s.name = "rc";
+  s.from = "heart";
+  s.to = "venous";
+  s.resistance = 1.0 * units::mmHg_s_per_mL;
+  s.compliance = 0.3 * units::mL_per_mmHg;
+  p.network.segments["rc"] = s;
+  Network net(p);
+  const double T = 1.0, Q0 = 80 * units::mL_per_s, Q1 = 40 * units::mL_per_s, w = 2 * units::pi / T;
+  const TabulatedInflow inflow = sine_inflow(Q0, Q1, T);
+  const double R = s.resistance, C = s.compliance;
+  const double amp = R * Q1 / std::sqrt(1 + w * R * C * w * R * C), phi = std::atan(w * R * C);
+  for (const std::string method : {"cvode", "backward-euler"}) {
+    p.integration.method = method;
+    p.integration.steps_per_beat = 20000;  // BE phase error ~ w dt / 2
+    p.integration.samples_per_beat = 400;
+    const PeriodicSolution sol = solve_periodic(net, inflow, p.integration);
+    double max_err = 0;
+    for (std::size_t k = 0; k < sol.t.size(); ++k) {
+      const double exact = p.network.outlet_pressure + R * Q0 + amp * std::sin(w * sol.t[k] - phi);
+      max_err = std::max(max_err, std::fabs(sol.y[k][0] - exact));
+    }
+    INFO(method << ": max error " << max_err / units::mmHg << " mmHg of amplitude " << amp / units::mmHg);
+    REQUIRE(max_err < 2e-3 * amp);
+  }
+}
+
+TEST_CASE("network: flow splits at a bifurcation conserve mass at every instant", "[network][conservation]") {
+  Parameters p;
+  p.network.segments.clear();
+  auto seg = [&](const std::string& n, const std::string& f, const std::string& t, double R, double C, bool active) {
+    SegmentParams s;
+    s.name = n;
+    s.from = f;
+    s.to = t;
+    s.resistance = R * units::mmHg_s_per_mL;
+    s.compliance = C * units::mL_per_mmHg;
+    s.active = active;
+    p.network.segments[n] = s;
+  };
+  seg("aorta", "heart", "bif", 0.05, 0.5, false);
+  seg("left", "bif", "l_out", 0, 0, true);
+  seg("right", "bif", "r_out", 0.5, 0.05, false);
+  seg("left_bed", "l_out", "venous", 1.5, 0.001, false);
+  seg("right_bed", "r_out", "venous", 2.0, 0.001, false);
+  Network net(p);
+  net.set_surrogate(net.segment_index("left"), Surrogate::table4_basal());
+  const auto inflow = make_inflow(p);
+  const PeriodicSolution sol = solve_periodic(net, *inflow, p.integration);
+  const int a = net.segment_index("aorta"), l = net.segment_index("left"), r = net.segment_index("right");
+  double worst = 0;
+  for (std::size_t k = 0; k < sol.t.size(); ++k) {
+    const auto sa = net.segment_state(a, sol.y[k], sol.f[k]);
+    const auto sl = net.segment_state(l, sol.y[k], sol.f[k]);
+    const auto sr = net.segment_state(r, sol.y[k], sol.f[k]);
+    worst = std::max(worst, std::fabs(sa.q_down - sl.q_up - sr.q_up) / (units::mL_per_s));
+    REQUIRE(sa.q_up == Approx(inflow->flow(sol.t[k])).margin(1e-12));  // inlet takes Q_h
+  }
+  REQUIRE(worst < 1e-9);  // mL/s
+  // Over a period, what enters leaves: mean outflows of the beds add up to the mean inflow.
+  const double out = sol.segments[net.segment_index("left_bed")].q_mean + sol.segments[net.segment_index("right_bed")].q_mean;
+  REQUIRE(out == Approx(inflow->mean_flow()).epsilon(1e-4));
+}
+
+TEST_CASE("network: analytic Jacobian matches central differences", "[network][jacobian]") {
+  Parameters p;
+  Network net(p);
+  net.set_surrogate(net.segment_index("active"), Surrogate::table4_basal());
+  Eigen::VectorXd y(3);
+  y << 120 * units::mmHg, 95 * units::mmHg, 93 * units::mmHg;
+  const double q = 200 * units::mL_per_s;
+  Eigen::MatrixXd J;
+  net.jacobian(q, y, J);
+  for (int c = 0; c < 3; ++c) {
+    const double h = 1e-3 * units::mmHg;
+    Eigen::VectorXd yp = y, ym = y, fp, fm;
+    yp[c] += h;
+    ym[c] -= h;
+    net.rhs(q, yp, fp);
+    net.rhs(q, ym, fm);
+    const Eigen::VectorXd fd = (fp - fm) / (2 * h);
+    for (int r = 0; r < 3; ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(1e-6).margin(1e-9 * J.norm()));
+  }
+}

@@ -6,3 +6,5 @@ if(VASOTONE_WITH_FE)
   target_link_libraries(vasotone PRIVATE vasotone::offline)
   target_compile_definitions(vasotone PRIVATE VASOTONE_WITH_FE=1)
 endif()
+# The executable sits at the top of the build tree: build/vasotone.
+set_target_properties(vasotone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -59,10 +59,14 @@ inline void add_isochoric_I1(const Kinematics& k, double psi1, double psi11, Mat
   const double c_HHt = psi1 * s * (2.0 / 3.0) * k.I1;
   const double c_id = psi1 * s * 2.0;
   // Rank-one and block updates on the flattened tensors (vectorised by Eigen, no temporaries on the heap).
-  const Vec9 f = flatten(F), h = flatten(H), d = flatten(D);
-  A.noalias() += f * (c_FH * h).transpose();
-  A.noalias() += h * (c_FH * f + c_HH * h).transpose();
-  if (psi11 != 0.0) A.noalias() += d * (psi11 * d).transpose();
+  Eigen::Matrix<double, 9, 3> U, V;
+  U.col(0) = flatten(F);
+  U.col(1) = flatten(H);
+  U.col(2) = flatten(D);
+  V.col(0) = c_FH * U.col(1);
+  V.col(1) = c_FH * U.col(0) + c_HH * U.col(1);
+  V.col(2) = psi11 * U.col(2);
+  A.noalias() += U.lazyProduct(V.transpose());
   A.diagonal().array() += c_id;
   // H_iL H_kJ: block (i, k) of A, indexed (J, L), is the outer product H.row(k)^T H.row(i).
   for (int i = 0; i < 3; ++i)
@@ -78,10 +82,48 @@ inline void add_fibre(const Kinematics& k, const Vec3& a, double psi1, double ps
   const Mat3 dI = Fa * a.transpose();  // half of dI/dF
   P += (2.0 * psi1) * dI;
   const Vec9 v = flatten(dI);
-  A.noalias() += v * (4.0 * psi11 * v).transpose();
+  A.noalias() += v.lazyProduct((4.0 * psi11 * v).transpose());
   const Mat3 aa = (2.0 * psi1) * (a * a.transpose());
   for (int i = 0; i < 3; ++i) A.block<3, 3>(3 * i, 3 * i) += aa;
 }
+
+// Value and first two derivatives of a scalar energy with respect to one invariant.
+struct InvariantTerms {
+  double W = 0.0, d1 = 0.0, d2 = 0.0;
+};
+
+// Fibre terms of a composite law, summed before they touch the tangent: the block-diagonal parts
+// 2 psi1 d_ik a_J a_L of all fibres become one 3x3 matrix, the rank-one parts one 9x3 product.
+class FibreSum {
+ public:
+  static constexpr int kMax = 3;  // two collagen families + the SMC direction
+  FibreSum() {
+    U_.setZero();
+    w_.setZero();
+  }
+  void add(const Kinematics& k, const Vec3& a, double psi1, double psi11, Mat3& P) {
+    assert(n_ < kMax);
+    const Mat3 dI = (k.F * a) * a.transpose();  // half of dI/dF
+    P += (2.0 * psi1) * dI;
+    U_.col(n_) = flatten(dI);
+    w_(n_) = 4.0 * psi11;
+    M_ += (2.0 * psi1) * (a * a.transpose());
+    ++n_;
+  }
+  void add_tangent(Tangent& A) const {
+    if (n_ == 0) return;
+    // lazyProduct: coefficient-based product (Eigen would otherwise take its GEMM path here).
+    const Eigen::Matrix<double, 9, kMax> Uw = U_ * w_.asDiagonal();
+    A.noalias() += Uw.lazyProduct(U_.transpose());
+    for (int i = 0; i < 3; ++i) A.block<3, 3>(3 * i, 3 * i) += M_;
+  }
+
+ private:
+  Eigen::Matrix<double, 9, kMax> U_;
+  Eigen::Matrix<double, kMax, 1> w_;
+  Mat3 M_ = Mat3::Zero();
+  int n_ = 0;
+};
 
 // Numerically safe softplus log(1 + exp(x)): never overflows, keeps full precision for x << 0.
 inline double softplus(double x) {

@@ -26,8 +26,9 @@ Elastin::Elastin(double mu_) : mu(mu_) {
 
 void Elastin::accumulate(const Kinematics& k, const LocalBasis&, const InelasticState&, MaterialResponse& out) const {
   // Eq. 11: W = mu/2 (Ibar1 - 3), so dW/dIbar1 = mu/2, d2W/dIbar1^2 = 0.
-  out.W += 0.5 * mu * (k.Ibar1() - 3.0);
-  add_isochoric_I1(k, 0.5 * mu, 0.0, out.P, out.A);
+  const InvariantTerms t = of_Ibar1(k.Ibar1());
+  out.W += t.W;
+  add_isochoric_I1(k, t.d1, t.d2, out.P, out.A);
 }
 
 MaterialResponse Elastin::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
@@ -46,24 +47,31 @@ Collagen::Collagen(double k1_, double k2_, double angle_)
               " deg");
 }
 
+InvariantTerms Collagen::of_I4(double I4, double lambda_s) const {
+  assert(lambda_s > 0.0);
+  const double inv_ls2 = 1.0 / (lambda_s * lambda_s);
+  const double E = I4 * inv_ls2 - 1.0;  // I4e - 1 (Eq. 10 with Eq. 8)
+  if (E <= 0.0 || k1 == 0.0) return {};  // Macaulay bracket: fibres bear no compression
+  const double q = k2 * E * E;
+  const double ex = std::exp(q);
+  InvariantTerms t;
+  // Corrected Eq. 11 (MODEL.md §1); expm1 keeps precision for small q, ex - 1 is exact enough above.
+  t.W = 0.5 * k1 / k2 * (q < 1e-3 ? std::expm1(q) : ex - 1.0);
+  // d/dI4 through dI4e/dI4 = 1/lambda_s^2.
+  t.d1 = k1 * E * ex * inv_ls2;
+  t.d2 = k1 * (1.0 + 2.0 * q) * ex * inv_ls2 * inv_ls2;
+  return t;
+}
+
 void Collagen::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                           MaterialResponse& out) const {
   if (k1 == 0.0) return;
-  assert(state.lambda_s > 0.0);
-  const double inv_ls2 = 1.0 / (state.lambda_s * state.lambda_s);
   for (int j = 0; j < 2; ++j) {
     const Vec3 a = fibre(basis, j);
-    const double I4 = a.dot(k.C * a);
-    const double E = I4 * inv_ls2 - 1.0;  // I4e - 1 (Eq. 10 with Eq. 8)
-    if (E <= 0.0) continue;               // Macaulay bracket: fibres bear no compression
-    const double q = k2 * E * E;
-    const double ex = std::exp(q);
-    // Corrected Eq. 11 (MODEL.md §1); expm1 keeps precision for small q, ex - 1 is exact enough above.
-    out.W += 0.5 * k1 / k2 * (q < 1e-3 ? std::expm1(q) : ex - 1.0);
-    // d/dI4 through dI4e/dI4 = 1/lambda_s^2.
-    const double psi1 = k1 * E * ex * inv_ls2;
-    const double psi11 = k1 * (1.0 + 2.0 * q) * ex * inv_ls2 * inv_ls2;
-    add_fibre(k, a, psi1, psi11, out.P, out.A);
+    const InvariantTerms t = of_I4(a.dot(k.C * a), state.lambda_s);
+    if (t.d1 == 0.0 && t.d2 == 0.0) continue;
+    out.W += t.W;
+    add_fibre(k, a, t.d1, t.d2, out.P, out.A);
   }
 }
 
@@ -93,21 +101,23 @@ double SmoothMuscle::stiffness(double lambda_e) const {
   return C_smc * (1.0 - t * t);
 }
 
-void SmoothMuscle::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
-                              MaterialResponse& out) const {
-  assert(state.lambda_a > 0.0);
-  const Vec3& e = basis.e_theta;
-  const double I = e.dot(k.C * e);       // e_theta . C e_theta
+InvariantTerms SmoothMuscle::of_I(double I, double lambda_a) const {
+  assert(lambda_a > 0.0 && I > 0.0);
   const double sqrtI = std::sqrt(I);
-  const double la = state.lambda_a;
-  const double lambda_e = sqrtI / la;    // Eq. 15 with Eq. 13-14
+  const double lambda_e = sqrtI / lambda_a;  // Eq. 15 with Eq. 13-14
   const double g = stress(lambda_e);
   const double h = stiffness(lambda_e);
-  out.W += energy(lambda_e);
   // Chain rule to I: dlambda_e/dI = 1 / (2 lambda_a sqrt(I)).
-  const double psi1 = g / (2.0 * la * sqrtI);
-  const double psi11 = h / (4.0 * la * la * I) - g / (4.0 * la * I * sqrtI);
-  add_fibre(k, e, psi1, psi11, out.P, out.A);
+  return {energy(lambda_e), g / (2.0 * lambda_a * sqrtI),
+          h / (4.0 * lambda_a * lambda_a * I) - g / (4.0 * lambda_a * I * sqrtI)};
+}
+
+void SmoothMuscle::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                              MaterialResponse& out) const {
+  const Vec3& e = basis.e_theta;
+  const InvariantTerms t = of_I(e.dot(k.C * e), state.lambda_a);
+  out.W += t.W;
+  add_fibre(k, e, t.d1, t.d2, out.P, out.A);
 }
 
 MaterialResponse SmoothMuscle::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
@@ -139,11 +149,9 @@ Yeoh::Yeoh(double c1_, double c2_, double c3_) : c1(c1_), c2(c2_), c3(c3_) {
 }
 
 void Yeoh::accumulate(const Kinematics& k, const LocalBasis&, const InelasticState&, MaterialResponse& out) const {
-  const double x = k.Ibar1() - 3.0;
-  out.W += x * (c1 + x * (c2 + x * c3));
-  const double psi1 = c1 + x * (2.0 * c2 + 3.0 * c3 * x);
-  const double psi11 = 2.0 * c2 + 6.0 * c3 * x;
-  add_isochoric_I1(k, psi1, psi11, out.P, out.A);
+  const InvariantTerms t = of_Ibar1(k.Ibar1());
+  out.W += t.W;
+  add_isochoric_I1(k, t.d1, t.d2, out.P, out.A);
 }
 
 MaterialResponse Yeoh::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
@@ -152,43 +160,69 @@ MaterialResponse Yeoh::evaluate(const Mat3& F, const LocalBasis& basis, const In
   return r;
 }
 
-// ----------------------------------------------------------------------------------------------- Tissue
-Tissue Tissue::layer(const LayerParams& p, const std::string& section) {
+// ----------------------------------------------------------------------------------------------- TissueMaterial
+TissueMaterial TissueMaterial::layer(const LayerParams& p, const std::string& section) {
   try {
     Flags f;
     f.elastin = true;
     f.collagen = p.collagen_k1 > 0.0;
     f.smc = p.smc;
     f.collagen_straightening = p.smc;
-    return Tissue(f, Elastin(p.elastin_shear_modulus), Collagen(p.collagen_k1, p.collagen_k2, p.collagen_angle),
+    return TissueMaterial(f, Elastin(p.elastin_shear_modulus), Collagen(p.collagen_k1, p.collagen_k2, p.collagen_angle),
                   SmoothMuscle(p.smc_stiffness, p.smc_max_stress), Yeoh(1.0, 0.0, 0.0));
   } catch (const InputError& e) {
     throw InputError(section + ": " + e.what());
   }
 }
 
-Tissue Tissue::calcified(const CalcificationParams& p, const std::string& section) {
+TissueMaterial TissueMaterial::calcified(const CalcificationParams& p, const std::string& section) {
   try {
     Flags f;
     f.yeoh = true;
-    return Tissue(f, Elastin(1.0), Collagen(0.0, 1.0, 0.0), SmoothMuscle(1.0, 1.0), Yeoh(p.yeoh_c1, p.yeoh_c2, p.yeoh_c3));
+    return TissueMaterial(f, Elastin(1.0), Collagen(0.0, 1.0, 0.0), SmoothMuscle(1.0, 1.0), Yeoh(p.yeoh_c1, p.yeoh_c2, p.yeoh_c3));
   } catch (const InputError& e) {
     throw InputError(section + ": " + e.what());
   }
 }
 
-void Tissue::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
-                        MaterialResponse& out) const {
-  if (has_elastin_) elastin_.accumulate(k, basis, state, out);
-  if (has_collagen_) {
-    const InelasticState s{state.lambda_a, collagen_straightening_ ? state.lambda_s : 1.0};
-    collagen_.accumulate(k, basis, s, out);
+void TissueMaterial::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
+                                MaterialResponse& out) const {
+  // Same sum as calling each part's accumulate(), fused: one isochoric update for elastin + Yeoh and
+  // one tangent update for all fibre directions (collagen families, SMC).
+  InvariantTerms iso;
+  const double Ibar1 = k.Ibar1();
+  for (const auto& [present, t] : {std::pair{has_elastin_, has_elastin_ ? elastin_.of_Ibar1(Ibar1) : InvariantTerms{}},
+                                   std::pair{has_yeoh_, has_yeoh_ ? yeoh_.of_Ibar1(Ibar1) : InvariantTerms{}}})
+    if (present) {
+      iso.W += t.W;
+      iso.d1 += t.d1;
+      iso.d2 += t.d2;
+    }
+  if (has_elastin_ || has_yeoh_) {
+    out.W += iso.W;
+    add_isochoric_I1(k, iso.d1, iso.d2, out.P, out.A);
   }
-  if (has_smc_) smc_.accumulate(k, basis, state, out);
-  if (has_yeoh_) yeoh_.accumulate(k, basis, state, out);
+  FibreSum fibres;
+  if (has_collagen_) {
+    const double lambda_s = collagen_straightening_ ? state.lambda_s : 1.0;
+    for (int j = 0; j < 2; ++j) {
+      const Vec3 a = collagen_.fibre(basis, j);
+      const InvariantTerms t = collagen_.of_I4(a.dot(k.C * a), lambda_s);
+      if (t.d1 == 0.0 && t.d2 == 0.0) continue;
+      out.W += t.W;
+      fibres.add(k, a, t.d1, t.d2, out.P);
+    }
+  }
+  if (has_smc_) {
+    const Vec3& e = basis.e_theta;
+    const InvariantTerms t = smc_.of_I(e.dot(k.C * e), state.lambda_a);
+    out.W += t.W;
+    fibres.add(k, e, t.d1, t.d2, out.P);
+  }
+  fibres.add_tangent(out.A);
 }
 
-MaterialResponse Tissue::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+MaterialResponse TissueMaterial::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
   MaterialResponse r;
   accumulate(Kinematics(F), basis, state, r);
   return r;

@@ -22,6 +22,7 @@ struct Elastin final : Material {
   void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                   MaterialResponse& out) const;
   MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  InvariantTerms of_Ibar1(double Ibar1) const { return {0.5 * mu * (Ibar1 - 3.0), 0.5 * mu, 0.0}; }
 
   const double mu;
 };
@@ -36,6 +37,8 @@ struct Collagen final : Material {
   void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                   MaterialResponse& out) const;
   MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  // Energy of one family and its derivatives with respect to I4 = a . C a (zero when slack).
+  InvariantTerms of_I4(double I4, double lambda_s) const;
   // Fibre direction of family j (0: +phi, 1: -phi) in the reference basis.
   Vec3 fibre(const LocalBasis& basis, int j) const {
     return cos_phi * basis.e_theta + (j == 0 ? sin_phi : -sin_phi) * basis.e_z;
@@ -56,6 +59,8 @@ struct SmoothMuscle final : Material {
   void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                   MaterialResponse& out) const;
   MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  // Energy and derivatives with respect to I = e_theta . C e_theta.
+  InvariantTerms of_I(double I, double lambda_a) const;
   // Eq. 16 and its first two derivatives with respect to the elastic stretch lambda_e.
   double energy(double lambda_e) const;
   double stress(double lambda_e) const;     // P_smc = dW/dlambda_e
@@ -72,6 +77,10 @@ struct Yeoh final : Material {
   void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                   MaterialResponse& out) const;
   MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  InvariantTerms of_Ibar1(double Ibar1) const {
+    const double x = Ibar1 - 3.0;
+    return {x * (c1 + x * (c2 + x * c3)), c1 + x * (2.0 * c2 + 3.0 * c3 * x), 2.0 * c2 + 6.0 * c3 * x};
+  }
 
   const double c1, c2, c3;
 };
@@ -82,11 +91,11 @@ struct Yeoh final : Material {
 //   calcified  = Yeoh                                                           [CalcificationParams]
 // In a layer without SMC the collagen ignores the state's lambda_s (Sect. 2.2.2 after Eq. 18: the
 // adventitia is passive with lambda_s = 1; lambda_s is driven by the SMC through Eq. 26).
-class Tissue final : public Material {
+class TissueMaterial final : public Material {
  public:
   // Factories. `section` names the config section in error messages ("media", "adventitia", ...).
-  static Tissue layer(const LayerParams& p, const std::string& section);
-  static Tissue calcified(const CalcificationParams& p, const std::string& section = "calcification");
+  static TissueMaterial layer(const LayerParams& p, const std::string& section);
+  static TissueMaterial calcified(const CalcificationParams& p, const std::string& section = "calcification");
 
   void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
                   MaterialResponse& out) const;
@@ -102,7 +111,7 @@ class Tissue final : public Material {
   struct Flags {
     bool elastin = false, collagen = false, smc = false, yeoh = false, collagen_straightening = false;
   };
-  Tissue(Flags f, const Elastin& e, const Collagen& c, const SmoothMuscle& s, const Yeoh& y)
+  TissueMaterial(Flags f, const Elastin& e, const Collagen& c, const SmoothMuscle& s, const Yeoh& y)
       : has_elastin_(f.elastin), has_collagen_(f.collagen), has_smc_(f.smc), has_yeoh_(f.yeoh),
         collagen_straightening_(f.collagen_straightening), elastin_(e), collagen_(c), smc_(s), yeoh_(y) {}
 

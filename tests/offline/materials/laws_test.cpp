@@ -146,9 +146,9 @@ TEST_CASE("materials: Yeoh P and A match central differences", "[materials][fd]"
 TEST_CASE("materials: media, adventitia and calcified tissues match central differences", "[materials][fd]") {
   std::mt19937 rng(15);
   const Parameters p;
-  const Tissue media = Tissue::layer(p.media, "media");
-  const Tissue adventitia = Tissue::layer(p.adventitia, "adventitia");
-  const Tissue calcified = Tissue::calcified(p.calcification);
+  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   const Collagen fibres(p.media.collagen_k1, p.media.collagen_k2, p.media.collagen_angle);
   std::uniform_real_distribution<double> angle(0, 2 * units::pi);
   double worst_P = 0, worst_A = 0;
@@ -160,7 +160,7 @@ TEST_CASE("materials: media, adventitia and calcified tissues match central diff
       if (collagen_switch_distance(fibres, F, b, s.lambda_s) < 1e-2 ||
           collagen_switch_distance(fibres, F, b, 1.0) < 1e-2)
         continue;
-      for (const Tissue* t : {&media, &adventitia, &calcified}) {
+      for (const TissueMaterial* t : {&media, &adventitia, &calcified}) {
         const FdErrors e = fd_check(*t, F, b, s);
         worst_P = std::max(worst_P, e.stress);
         worst_A = std::max(worst_A, e.tangent);
@@ -182,11 +182,11 @@ TEST_CASE("materials: passive laws are stress free at F = I", "[materials]") {
   CHECK(Elastin(10e3).evaluate(I, b, {}).W == Approx(0.0).margin(1e-9));
   CHECK(Collagen(10e3, 2.5, units::pi / 4).evaluate(I, b, {1.0, 1.0}).P.norm() == 0.0);
   CHECK(Yeoh(302e3, -228e3, 261e3).evaluate(I, b, {}).P.norm() < 1e-12 * 302e3);
-  CHECK(Tissue::layer(adventitia_params(), "adventitia").evaluate(I, b, {0.75, 0.9}).P.norm() < 1e-12 * 10e3);
+  CHECK(TissueMaterial::layer(adventitia_params(), "adventitia").evaluate(I, b, {0.75, 0.9}).P.norm() < 1e-12 * 10e3);
   // With lambda_a = 1 (no activation, lambda_s = 1) the SMC is at lambda_e = 1, where Eq. 16 has zero slope.
-  CHECK(Tissue::layer(media_params(), "media").evaluate(I, b, {1.0, 1.0}).P.norm() < 1e-12 * 100e3);
+  CHECK(TissueMaterial::layer(media_params(), "media").evaluate(I, b, {1.0, 1.0}).P.norm() < 1e-12 * 100e3);
   // ...but an active, contracted SMC (lambda_a < 1) pulls: the reference state is not stress free.
-  const Mat3 P_active = Tissue::layer(media_params(), "media").evaluate(I, b, state_for(0.75)).P;
+  const Mat3 P_active = TissueMaterial::layer(media_params(), "media").evaluate(I, b, state_for(0.75)).P;
   CHECK(b.e_theta.dot(P_active * b.e_theta) > 0.0);
 }
 
@@ -299,9 +299,9 @@ TEST_CASE("materials: elastin and Yeoh stresses in closed form for diagonal F", 
 TEST_CASE("materials: objectivity, basis consistency and symmetries", "[materials]") {
   std::mt19937 rng(21);
   const Parameters p;
-  const Tissue media = Tissue::layer(p.media, "media");
-  const Tissue adventitia = Tissue::layer(p.adventitia, "adventitia");
-  const Tissue calcified = Tissue::calcified(p.calcification);
+  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   std::uniform_real_distribution<double> angle(0, 2 * units::pi);
   double w_err = 0, p_err = 0, a_err = 0, basis_err = 0, major = 0, cauchy = 0;
   for (double la : kActive) {
@@ -309,7 +309,7 @@ TEST_CASE("materials: objectivity, basis consistency and symmetries", "[material
     for (const Mat3& F : sample_deformations(rng, 4)) {
       const double t = angle(rng);
       const LocalBasis b = basis_at(t);
-      for (const Tissue* law : {&media, &adventitia, &calcified}) {
+      for (const TissueMaterial* law : {&media, &adventitia, &calcified}) {
         const MaterialResponse r = law->evaluate(F, b, s);
         for (const Mat3& Q : {rotation_z(angle(rng)), random_rotation(rng)}) {
           // Spatial rotation: W(QF) = W(F), P(QF) = Q P(F), A(QF) = Q Q A(F).
@@ -354,9 +354,9 @@ TEST_CASE("materials: tissues are the sums of their parts; adventitia ignores th
           "[materials]") {
   std::mt19937 rng(31);
   const Parameters p;
-  const Tissue media = Tissue::layer(p.media, "media");
-  const Tissue adventitia = Tissue::layer(p.adventitia, "adventitia");
-  const Tissue calcified = Tissue::calcified(p.calcification);
+  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   CHECK(media.has_smc());
   CHECK(media.collagen_straightening());
   CHECK(!adventitia.has_smc());
@@ -402,10 +402,10 @@ TEST_CASE("materials: constructors reject bad constants and name the section", "
   CHECK_NOTHROW(Yeoh(302e3, -228e3, 261e3));           // the paper's calcification: 228^2 < 3 * 302 * 261
   LayerParams bad = Parameters{}.media;
   bad.collagen_k2 = 0.0;
-  CHECK_THROWS_WITH(Tissue::layer(bad, "media"), Catch::Contains("media: collagen: k2"));
+  CHECK_THROWS_WITH(TissueMaterial::layer(bad, "media"), Catch::Contains("media: collagen: k2"));
   CalcificationParams cbad;
   cbad.yeoh_c1 = -1.0;
-  CHECK_THROWS_WITH(Tissue::calcified(cbad), Catch::Contains("calcification: Yeoh: c1"));
+  CHECK_THROWS_WITH(TissueMaterial::calcified(cbad), Catch::Contains("calcification: Yeoh: c1"));
 }
 
 TEST_CASE("materials: volumetric helper dJ/dF and d2J/dF2 match central differences", "[materials][fd]") {

@@ -1,8 +1,9 @@
 // Benchmark: one periodic solve of the default network (paper Sect. 2.4.2) with Table 4's basal
 // surrogate, both integrators, cold start (mean-flow steady state) and warm start (previous periodic
-// state, as in the coupling iterations). Prints the median wall time of repeated solves.
+// state, as in the coupling iterations). Prints the median CPU time (one thread) of repeated solves.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -12,6 +13,13 @@
 
 using namespace vasotone;
 
+// CPU time of this thread: on a shared 2-core machine it is steadier than wall time.
+static double cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 static double median_ms(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -19,7 +27,7 @@ static double median_ms(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 50;
-  for (const char* method : {"cvode", "backward-euler"}) {
+  for (const char* method : {"cvode", "backward-euler", "sdirk3"}) {
     Parameters p;
     p.integration.method = method;
     Network net(p);
@@ -28,10 +36,9 @@ int main(int argc, char** argv) {
     PeriodicSolution sol;
     std::vector<double> cold, warm;
     for (int r = 0; r < reps; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
+      const double t0 = cpu_ms();
       sol = solve_periodic(net, *inflow, p.integration);
-      auto t1 = std::chrono::steady_clock::now();
-      cold.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      cold.push_back(cpu_ms() - t0);
     }
     const int cold_beats = sol.beats_to_periodic;
     const long cold_steps = sol.steps;
@@ -41,10 +48,9 @@ int main(int argc, char** argv) {
     for (int s : net.active_segments()) net.set_surrogate(s, law);
     PeriodicSolution w;
     for (int r = 0; r < reps; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
+      const double t0 = cpu_ms();
       w = solve_periodic(net, *inflow, p.integration, sol.y_start);
-      auto t1 = std::chrono::steady_clock::now();
-      warm.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      warm.push_back(cpu_ms() - t0);
     }
     std::printf("%-15s cold: %8.3f ms (%d beats + %d physical, %ld steps) | warm (1%% change): %8.3f ms (%d beats, %ld steps) | TAWSS %.5f Pa\n",
                 method, median_ms(cold), cold_beats, p.integration.physical_beats, cold_steps, median_ms(warm),

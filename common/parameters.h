@@ -84,9 +84,10 @@ struct NetworkParams {
 };
 
 struct IntegrationParams {
-  std::string method = "cvode";           // "cvode" (SUNDIALS BDF, default) | "backward-euler" (paper)
+  std::string method = "cvode";           // "cvode" (SUNDIALS BDF) | "backward-euler" (paper) | "sdirk3"
   int steps_per_beat = 2000;              // backward Euler steps per heartbeat
-  int samples_per_beat = 200;             // output/quadrature samples per beat (both methods)
+  int sdirk_steps_per_beat = 50;          // SDIRK3 steps per heartbeat
+  int samples_per_beat = 100;             // output/quadrature samples per beat (both methods)
   double relative_tolerance = 1e-6;       // CVODE
   double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures
   double periodic_tolerance = 1e-5;       // max cycle-to-cycle change of node pressures / max node pressure

@@ -20,6 +20,13 @@ struct Surrogate {
     const double e = std::exp(-b * (p / c - 1.0));
     return a * e * (b / c) / ((1.0 + e) * (1.0 + e));
   }
+  // A(p) and dA/dp with one exponential (the network's inner loop).
+  void area_and_slope(double p, double& A, double& dA) const {
+    const double e = std::exp(-b * (p / c - 1.0));
+    const double inv = 1.0 / (1.0 + e);
+    A = a * inv + d;
+    dA = a * e * (b / c) * inv * inv;
+  }
   double d2area_dp2(double p) const {
     const double s = b / c, e = std::exp(-b * (p / c - 1.0));
     return a * s * s * e * (e - 1.0) / ((1.0 + e) * (1.0 + e) * (1.0 + e));

@@ -23,19 +23,29 @@ class BackwardEuler : public TimeStepper {
     const long n = std::max(1L, std::lround((t_end - t_) / dt_nominal_));
     const double dt = (t_end - t_) / static_cast<double>(n);
     const int m = net_.num_states();
-    Eigen::VectorXd f(m), r(m), yn(m);
-    Eigen::MatrixXd J(m, m), K(m, m);
+    f_.resize(m);
+    r_.resize(m);
+    yn_.resize(m);
+    dy_.resize(m);
     for (long k = 0; k < n; ++k) {
       const double t1 = (k + 1 == n) ? t_end : t_ + dt;
       const double q = inflow_.flow(t1);
+      Eigen::VectorXd& yn = yn_;
       yn = y_;  // previous step as the predictor
       bool converged = false;
       for (int it = 0; it < 30; ++it) {
-        net_.rhs(q, yn, f);
-        r = yn - y_ - dt * f;
-        net_.jacobian(q, yn, J);
-        K = Eigen::MatrixXd::Identity(m, m) - dt * J;
-        const Eigen::VectorXd dy = K.partialPivLu().solve(-r);
+        net_.rhs(q, yn, f_);
+        r_ = yn - y_ - dt * f_;
+        // Simplified Newton: the iteration matrix I - dt J is refreshed on the first iteration of each
+        // step (and when convergence is slow), then reused.
+        if (it == 0 || it % 4 == 3) {
+          net_.jacobian(q, yn, J_);
+          K_ = -dt * J_;
+          K_.diagonal().array() += 1.0;
+          lu_.compute(K_);
+        }
+        dy_ = lu_.solve(-r_);
+        const Eigen::VectorXd& dy = dy_;
         yn += dy;
         if (dy.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + yn.lpNorm<Eigen::Infinity>())) {
           converged = true;
@@ -59,6 +69,10 @@ class BackwardEuler : public TimeStepper {
   double t_ = 0;
   Eigen::VectorXd y_;
   long steps_ = 0;
+  // Scratch, kept between calls so the inner loop does not allocate.
+  Eigen::VectorXd f_, r_, yn_, dy_;
+  Eigen::MatrixXd J_, K_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 }  // namespace
 
@@ -68,6 +82,7 @@ std::unique_ptr<TimeStepper> make_backward_euler(const Network& net, const Inflo
 
 std::unique_ptr<TimeStepper> make_time_stepper(const Network& net, const Inflow& inflow, const IntegrationParams& ip) {
   if (ip.method == "backward-euler") return make_backward_euler(net, inflow, ip.steps_per_beat);
+  if (ip.method == "sdirk3") return make_sdirk3(net, inflow, ip.sdirk_steps_per_beat);
   return make_cvode(net, inflow, ip.relative_tolerance, ip.absolute_tolerance);
 }
 

@@ -5,6 +5,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "common/errors.h"
@@ -52,10 +54,19 @@ class CvodeStepper : public TimeStepper {
   }
 
   void advance(double t_end, Eigen::VectorXd& y) override {
-    double t_reached = t_;
-    const int flag = CVode(mem_, t_end, nv_, &t_reached, CV_NORMAL);
-    if (flag < 0) throw SolverError("CVODE failed (flag " + std::to_string(flag) + ") before t = " + std::to_string(t_end) + " s");
-    t_ = t_end;
+    // Never step across the inflow's switching times (every half beat): the pulse of Eq. 31 has a jump in
+    // its second derivative there, and stopping exactly on it spares the error test its failures.
+    const double half = 0.5 * inflow_.period();
+    while (t_ < t_end) {
+      const double kink = (std::floor(t_ / half + 1e-9) + 1.0) * half;
+      const double target = std::min(t_end, kink);
+      check(CVodeSetStopTime(mem_, target), "CVodeSetStopTime");
+      double t_reached = t_;
+      const int flag = CVode(mem_, target, nv_, &t_reached, CV_NORMAL);
+      if (flag < 0)
+        throw SolverError("CVODE failed (flag " + std::to_string(flag) + ") before t = " + std::to_string(target) + " s");
+      t_ = target;
+    }
     y.resize(n_);
     for (int i = 0; i < n_; ++i) y[i] = NV_Ith_S(nv_, i);
   }

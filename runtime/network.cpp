@@ -92,10 +92,10 @@ void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) c
     const double pa = pressure(y, g.from), pb = pressure(y, g.to);
     double R = g.R, C = g.C;
     if (g.active) {
-      const double ps = 0.5 * (pa + pb);
-      const double A = g.law.area(ps);
+      double A, dA;
+      g.law.area_and_slope(0.5 * (pa + pb), A, dA);
       R = segment_resistance(mu_, g.length, A);
-      C = segment_compliance(g.length, g.law.darea_dp(ps));
+      C = segment_compliance(g.length, dA);
     }
     const double q = (pa - pb) / R;
     f[g.from] -= q;
@@ -106,39 +106,63 @@ void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) c
 }
 
 void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const {
+  // f_r = N_r / cap_r  =>  df_r/dy_c = dN_r/dy_c / cap_r - N_r dcap_r/dy_c / cap_r^2.
+  // First pass: N and cap; second pass: add each segment's sparse derivative entries. No allocation
+  // beyond J itself (this runs every Newton iteration of the implicit steppers).
   const int n = num_states();
-  Eigen::VectorXd N = Eigen::VectorXd::Zero(n), cap = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd dN = Eigen::MatrixXd::Zero(n, n), dcap = Eigen::MatrixXd::Zero(n, n);
+  J.setZero(n, n);
+  double N_small[64], cap_small[64];
+  std::vector<double> N_big, cap_big;
+  double* N = N_small;
+  double* cap = cap_small;
+  if (n > 64) {
+    N_big.assign(static_cast<std::size_t>(n), 0.0);
+    cap_big.assign(static_cast<std::size_t>(n), 0.0);
+    N = N_big.data();
+    cap = cap_big.data();
+  }
+  std::fill(N, N + n, 0.0);
+  std::fill(cap, cap + n, 0.0);
   N[inlet_] += inflow;
   for (const auto& g : seg_) {
     const double pa = pressure(y, g.from), pb = pressure(y, g.to);
-    double G = 1.0 / g.R, dG = 0.0, C = g.C, dC = 0.0;  // conductance and d/dp_s
+    double G = 1.0 / g.R, C = g.C;
+    if (g.active) {
+      const double ps = 0.5 * (pa + pb);
+      const double A = g.law.area(ps);
+      G = A * A / (8.0 * units::pi * mu_ * g.length);
+      C = g.length * g.law.darea_dp(ps);
+    }
+    const double q = (pa - pb) * G;
+    N[g.from] -= q;
+    if (g.to >= 0) N[g.to] += q;
+    cap[g.from] += C;
+  }
+  for (const auto& g : seg_) {
+    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
+    double G = 1.0 / g.R, dG = 0.0, dC = 0.0;  // conductance and derivatives in p_s
     if (g.active) {
       const double ps = 0.5 * (pa + pb);
       const double A = g.law.area(ps), Ap = g.law.darea_dp(ps);
       const double k = 8.0 * units::pi * mu_ * g.length;
       G = A * A / k;
       dG = 2.0 * A * Ap / k;
-      C = g.length * Ap;
       dC = g.length * g.law.d2area_dp2(ps);
     }
-    const double q = (pa - pb) * G;
     const double dq_da = G + 0.5 * (pa - pb) * dG, dq_db = -G + 0.5 * (pa - pb) * dG;
-    N[g.from] -= q;
-    dN(g.from, g.from) -= dq_da;
-    if (g.to >= 0) {
-      dN(g.from, g.to) -= dq_db;
-      N[g.to] += q;
-      dN(g.to, g.from) += dq_da;
-      dN(g.to, g.to) += dq_db;
+    const int a = g.from, b = g.to;
+    J(a, a) -= dq_da / cap[a];
+    if (b >= 0) {
+      J(a, b) -= dq_db / cap[a];
+      J(b, a) += dq_da / cap[b];
+      J(b, b) += dq_db / cap[b];
     }
-    cap[g.from] += C;
-    dcap(g.from, g.from) += 0.5 * dC;
-    if (g.to >= 0) dcap(g.from, g.to) += 0.5 * dC;
+    if (dC != 0.0) {  // the upstream node's capacitance depends on p_s = (P_a + P_b)/2
+      const double w = -N[a] / (cap[a] * cap[a]) * 0.5 * dC;
+      J(a, a) += w;
+      if (b >= 0) J(a, b) += w;
+    }
   }
-  J.resize(n, n);
-  for (int r = 0; r < n; ++r)
-    for (int col = 0; col < n; ++col) J(r, col) = dN(r, col) / cap[r] - N[r] * dcap(r, col) / (cap[r] * cap[r]);
 }
 
 SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen::VectorXd& f) const {

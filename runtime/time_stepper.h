@@ -1,7 +1,7 @@
 #pragma once
 // Fast-time integrators of dy/dt = f(t, y) for the network: backward Euler (the paper's, Sect. 2.4.2,
-// Newton on each implicit step with the analytic Jacobian) and SUNDIALS CVODE BDF (variable order and
-// step, error-controlled; vasotone's accurate default).
+// Newton on each implicit step with the analytic Jacobian), SUNDIALS CVODE BDF (variable order and
+// step, error-controlled) and a fixed-step third-order L-stable SDIRK (fast, for the coupling loops).
 #include <memory>
 
 #include <Eigen/Dense>
@@ -23,6 +23,8 @@ class TimeStepper {
 
 // Backward Euler with fixed step period/steps_per_beat (adjusted so each advance takes whole steps).
 std::unique_ptr<TimeStepper> make_backward_euler(const Network& net, const Inflow& inflow, int steps_per_beat);
+// Fixed-step L-stable SDIRK of order 3 (steps_per_beat steps, aligned with the half beats).
+std::unique_ptr<TimeStepper> make_sdirk3(const Network& net, const Inflow& inflow, int steps_per_beat);
 // CVODE BDF with dense direct linear solver and the analytic Jacobian.
 std::unique_ptr<TimeStepper> make_cvode(const Network& net, const Inflow& inflow, double rtol, double atol);
 // The one the parameters select (integration.method).

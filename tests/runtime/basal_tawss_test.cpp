@@ -26,10 +26,12 @@ TEST_CASE("global: basal TAWSS within 3 % of the paper's 1.74 Pa, step and integ
   const double cv = basal_tawss("cvode", 0);
   const double be = basal_tawss("backward-euler", 2000);
   const double be_half = basal_tawss("backward-euler", 4000);
+  const double sd = basal_tawss("sdirk3", 0);
   INFO("cvode " << cv << " Pa, BE " << be << " Pa, BE dt/2 " << be_half << " Pa");
   REQUIRE(std::fabs(cv / 1.74 - 1) < 0.03);
   REQUIRE(std::fabs(be_half / be - 1) < 1e-3);  // halving the time step: < 0.1 %
   REQUIRE(std::fabs(be / cv - 1) < 5e-3);       // backward Euler vs SUNDIALS: < 0.5 %
+  REQUIRE(std::fabs(sd / cv - 1) < 1e-4);       // the fast fixed-step SDIRK3 vs SUNDIALS
 }
 
 TEST_CASE("global: cosine pulse of Eq. 31 delivers the stroke volume each beat", "[global][inflow]") {

@@ -49,7 +49,7 @@ TEST_CASE("network: steady inflow through a passive chain gives P = P_out + Q su
   Network net(p);
   const double Q = 90 * units::mL_per_s;
   TabulatedInflow steady({0.0, 1.0}, {Q, Q});
-  for (const std::string method : {"cvode", "backward-euler"}) {
+  for (const std::string method : {"cvode", "backward-euler", "sdirk3"}) {
     p.integration.method = method;
     const PeriodicSolution sol = solve_periodic(net, steady, p.integration);
     const double p_in = sol.y.back()[0];
@@ -78,7 +78,7 @@ TEST_CASE("network: sinusoidal inflow into one RC compartment has the analytic a
   const TabulatedInflow inflow = sine_inflow(Q0, Q1, T);
   const double R = s.resistance, C = s.compliance;
   const double amp = R * Q1 / std::sqrt(1 + w * R * C * w * R * C), phi = std::atan(w * R * C);
-  for (const std::string method : {"cvode", "backward-euler"}) {
+  for (const std::string method : {"cvode", "backward-euler", "sdirk3"}) {
     p.integration.method = method;
     p.integration.steps_per_beat = 20000;  // BE phase error ~ w dt / 2
     p.integration.samples_per_beat = 400;

@@ -1,0 +1,105 @@
+// Three-stage, third-order, L-stable, stiffly accurate SDIRK (Alexander 1977) with a fixed step of
+// period/steps_per_beat, rounded so that every half beat (the switching times of Eq. 31) is a step
+// boundary. Simplified Newton: one Jacobian and one LU of (I - h gamma J) per step, shared by the stages.
+// L-stability damps the network's very fast modes (e.g. the downstream node, tau ~ 1e-5 s) in one step.
+#include <cmath>
+
+#include "common/errors.h"
+#include "runtime/time_stepper.h"
+
+namespace vasotone {
+
+namespace {
+constexpr double kGamma = 0.43586652150845899941;  // root of x^3 - 3x^2 + 3x/2 - 1/6 in (1/6, 1/2)
+constexpr double kB1 = -(6 * kGamma * kGamma - 16 * kGamma + 1) / 4;
+constexpr double kB2 = (6 * kGamma * kGamma - 20 * kGamma + 5) / 4;
+constexpr double kA[3][3] = {{kGamma, 0, 0}, {(1 - kGamma) / 2, kGamma, 0}, {kB1, kB2, kGamma}};
+constexpr double kC[3] = {kGamma, (1 + kGamma) / 2, 1.0};
+
+class Sdirk3 : public TimeStepper {
+ public:
+  Sdirk3(const Network& net, const Inflow& inflow, int steps_per_beat)
+      : net_(net), inflow_(inflow), steps_per_half_(std::max(1, (steps_per_beat + 1) / 2)) {}
+
+  void start(double t0, const Eigen::VectorXd& y0) override {
+    t_ = t0;
+    y_ = y0;
+    steps_ = 0;
+    const int m = net_.num_states();
+    for (auto& k : K_) k.resize(m);
+    Y_.resize(m);
+    r_.resize(m);
+    f_.resize(m);
+    base_.resize(m);
+    dY_.resize(m);
+  }
+
+  void advance(double t_end, Eigen::VectorXd& y) override {
+    const double half = 0.5 * inflow_.period();
+    while (t_ < t_end - 1e-12 * half) {
+      // Step within the current half beat so that no step straddles a switching time.
+      const double kink = (std::floor(t_ / half + 1e-9) + 1.0) * half;
+      const double stop = std::min(t_end, kink);
+      const double h_nominal = half / steps_per_half_;
+      const long n = std::max(1L, std::lround((stop - t_) / h_nominal));
+      const double h = (stop - t_) / static_cast<double>(n);
+      for (long k = 0; k < n; ++k) step(k + 1 == n ? stop - t_ : h);
+    }
+    y = y_;
+  }
+  long steps() const override { return steps_; }
+
+ private:
+  void step(double h) {
+    const int m = net_.num_states();
+    net_.jacobian(inflow_.flow(t_ + h), y_, J_);
+    M_ = -h * kGamma * J_;
+    M_.diagonal().array() += 1.0;
+    lu_.compute(M_);
+    for (int i = 0; i < 3; ++i) {
+      const double ti = t_ + kC[i] * h, q = inflow_.flow(ti);
+      base_ = y_;
+      for (int j = 0; j < i; ++j) base_.noalias() += (h * kA[i][j]) * K_[j];
+      Y_ = base_;  // predictor: the previous stage's slope over this stage's implicit part
+      if (i > 0) Y_.noalias() += (h * kGamma) * K_[i - 1];
+      bool converged = false;
+      for (int it = 0; it < 25; ++it) {
+        net_.rhs(q, Y_, f_);
+        r_ = base_ - Y_;
+        r_.noalias() += (h * kGamma) * f_;
+        dY_ = lu_.solve(r_);
+        Y_ += dY_;
+        // Simplified Newton converges linearly; 1e-9 relative is far below the step's local error.
+        if (dY_.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + Y_.lpNorm<Eigen::Infinity>())) {
+          converged = true;
+          break;
+        }
+      }
+      if (!converged || !Y_.allFinite())
+        throw SolverError("SDIRK3: stage Newton did not converge at t = " + std::to_string(ti) + " s");
+      net_.rhs(q, Y_, f_);
+      K_[i] = f_;
+    }
+    y_ = Y_;  // stiffly accurate: the last stage is the new state
+    t_ += h;
+    ++steps_;
+    (void)m;
+  }
+
+  const Network& net_;
+  const Inflow& inflow_;
+  int steps_per_half_;
+  double t_ = 0;
+  long steps_ = 0;
+  Eigen::VectorXd y_, Y_, r_, f_, base_, dY_;
+  Eigen::VectorXd K_[3];
+  Eigen::MatrixXd J_, M_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+};
+}  // namespace
+
+std::unique_ptr<TimeStepper> make_sdirk3(const Network& net, const Inflow& inflow, int steps_per_beat) {
+  return std::make_unique<Sdirk3>(net, inflow, steps_per_beat);
+}
+
+}  // namespace vasotone

@@ -228,7 +228,8 @@ class ThickTube {
     return {p, r, r_of_R(r, R_o()), 3.14159265358979323846 * r * r, std::abs(f(r))};
   }
 
-  // Stresses at reference radii Rs (each in [R_i, R_o]) for the lumen radius r_i.
+  // Stresses at reference radii Rs (each in [R_i, R_o]) for the lumen radius r_i. At a layer interface
+  // sigma_thth and sigma_zz jump; there the inner layer's values are returned (sigma_rr is continuous).
   std::vector<Point> profile(double r_i, const std::vector<double>& Rs) const {
     const double p = pressure(r_i);
     std::vector<Point> out;

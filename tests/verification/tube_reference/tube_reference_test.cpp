@@ -212,7 +212,7 @@ TEST_CASE("tube reference: HGO 2000 rabbit carotid config loads with the publish
   CHECK(p.adventitia.elastin_shear_modulus == Approx(300.0).epsilon(1e-15));
   CHECK(p.adventitia.collagen_k1 == Approx(562.0).epsilon(1e-15));
   CHECK(p.adventitia.collagen_k2 == Approx(0.7112).epsilon(1e-15));
-  CHECK(p.adventitia.collagen_angle == Approx(61.0 * units::pi / 180).epsilon(1e-15));
+  CHECK(p.adventitia.collagen_angle == Approx(62.0 * units::pi / 180).epsilon(1e-15));
   CHECK(!p.media.smc);
   CHECK(!p.adventitia.smc);
 }

@@ -4,7 +4,8 @@
 // element-constant pressure (Q1P0) statically condensed: p_e = kappa (Jbar_e - 1), Jbar_e the element
 // mean of J, which is the per-element stationarity of Eq. 5's p (J - 1) - p^2 / (2 kappa) (Eq. 18).
 // Lumen pressure is a follower load on the current intima (Eq. 20); three dofs are fixed against rigid
-// motion. Newton with line search and load-step cutting, UMFPACK with the sparsity analysed once.
+// motion. Newton with line search and load-step cutting; CHOLMOD LDL^T (UMFPACK LU when the tangent is
+// not positive definite), sparsity analysed once.
 //
 // Everything is SI: m, Pa, per unit reference length along the axis where an extensive quantity is meant.
 // This header is the API the chemistry (offline/chemistry) and the sweep build on: keep it stable.
@@ -37,6 +38,7 @@ struct NewtonOptions {
   int max_iterations = 25;            // per load step
   int max_step_cuts = 12;             // bisections of the load step before SolverError
   int max_line_search = 8;            // backtracking halvings of the Newton step
+  bool cholesky = true;               // CHOLMOD LDL^T when positive definite, else UMFPACK LU (false: LU always)
 };
 
 // Per-element output fields (element means over the 2x2 Gauss points).
@@ -107,7 +109,8 @@ class CrossSectionModel {
   struct Stats {
     int newton_iterations = 0;   // all Newton iterations (= residual + tangent assemblies)
     int residual_evaluations = 0;  // including line-search trials
-    int factorizations = 0;      // numeric LU factorizations (symbolic analysis once)
+    int factorizations = 0;      // numeric factorizations (symbolic analysis once per solver)
+    int lu_fallbacks = 0;        // of which the LDL^T found the tangent indefinite and UMFPACK LU was used
     int load_steps = 0;          // accepted load steps (after cuts)
     int step_cuts = 0;
     double assembly_seconds = 0, factor_seconds = 0, solve_seconds = 0;

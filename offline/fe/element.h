@@ -38,11 +38,12 @@ struct ElementGeometry {
 ElementGeometry element_geometry(const Mat24& X);
 
 struct ElementOutput {
-  double energy = 0.0;  // Pi_e
-  Vec8 residual = Vec8::Zero();
-  Mat8 tangent = Mat8::Zero();
+  double energy = 0.0;  // int W dV + V [p (Jbar - 1) - p^2 / (2 kappa)]  (= Pi_e when p = kappa (Jbar - 1))
+  Vec8 residual = Vec8::Zero();  // int (P + p dJ/dF) : grad(dN) dV at the element pressure p
+  Vec8 G = Vec8::Zero();         // int dJ/dF : grad(dN) dV, the gradient of the current element volume
+  Mat8 tangent = Mat8::Zero();   // K_uu(p) + kappa / V G G^T (K_uu: material + p d2J/dF2 part)
   double Jbar = 1.0;
-  double p = 0.0;       // kappa (Jbar - 1)
+  double p = 0.0;                // the element pressure used
 };
 
 // In-plane deformation gradient F2D = I + sum_a u_a (x) dN_a/dX at Gauss point q.
@@ -58,10 +59,18 @@ inline Mat3 embed_F(const Eigen::Matrix2d& F2D, double lambda_z) {
   return F;
 }
 
-// Evaluates the condensed Q1P0 element. Returns false (output undefined) if det F <= 0 at a Gauss point
-// or a non-finite value appears, so a line search can back off. `with_tangent` = false skips K_e.
+// Evaluates the Q1P0 element. With element_pressure == nullptr the pressure is condensed,
+// p = kappa (Jbar - 1), and (energy, residual, tangent) are Pi_e, its gradient and its Hessian. With a
+// given p (the mixed Newton iteration, where p_e is an unknown updated from its linearised equation
+// Delta p = kappa (Jbar - 1) - p + kappa / V G . Delta u), the residual is the u-equation at that p and
+// the tangent the condensed Newton matrix. Condensing the mixed Newton step this way keeps the geometric
+// stiffness p d2J/dF2 at the iterate's p instead of at kappa (Jbar - 1), whose O(kappa |du|^2) error
+// after a large step would make the tangent indefinite; it is what keeps Newton fast at kappa/mu = 1e4.
+// Returns false (output undefined) if det F <= 0 at a Gauss point or a non-finite value appears, so a
+// line search can back off. `with_tangent` = false skips the tangent.
 bool q1p0_element(const ElementGeometry& g, const Material& law, const InelasticState& state, double kappa,
-                  double lambda_z, const Vec8& ue, bool with_tangent, ElementOutput& out);
+                  double lambda_z, const Vec8& ue, bool with_tangent, ElementOutput& out,
+                  const double* element_pressure = nullptr);
 
 // Follower lumen pressure on one straight intima edge from node a to node b (current positions), the
 // lumen on the left of a -> b (the intima loop runs counter-clockwise). The traction p n acts on the

@@ -1,6 +1,5 @@
 #pragma once
-// The constitutive laws the cross-section uses, one per tissue tag. Kept apart from mesh.h so that the
-// translation unit building them from offline/materials needs no mesh types.
+// The constitutive laws the cross-section uses, one per tissue tag.
 #include <array>
 #include <memory>
 

@@ -1,0 +1,688 @@
+#include "offline/fe/cross_section_model.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Sparse>
+#include <Eigen/CholmodSupport>
+#include <Eigen/UmfPackSupport>
+
+#include "common/errors.h"
+#include "common/tone_maps.h"
+#include "offline/fe/element.h"
+#include "offline/fe/q1.h"
+
+namespace vasotone::offline {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+}  // namespace
+
+std::vector<InelasticState> element_state_from_active_stretch(const Parameters& p, const Mesh& mesh,
+                                                              const std::vector<double>& lambda_a) {
+  if (static_cast<int>(lambda_a.size()) != mesh.num_elements())
+    throw InputError("element_state_from_active_stretch: " + std::to_string(lambda_a.size()) +
+                     " values for " + std::to_string(mesh.num_elements()) + " elements");
+  std::vector<InelasticState> s(lambda_a.size());
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    if (mesh.tissue[e] != Tissue::Media || !p.media.smc) continue;  // (1, 1): no SMC here
+    if (!(lambda_a[e] > 0.0)) throw InputError("element_state_from_active_stretch: lambda_a must be > 0");
+    s[e].lambda_a = lambda_a[e];
+    s[e].lambda_s = collagen_inelastic_stretch(p.tone.xi_c, lambda_a[e]);  // Eq. 26
+  }
+  return s;
+}
+
+std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh& mesh, double lambda_a) {
+  return element_state_from_active_stretch(p, mesh, std::vector<double>(mesh.num_elements(), lambda_a));
+}
+
+struct CrossSectionModel::Impl {
+  Parameters params;
+  Mesh mesh;
+  TissueLaws laws;
+  double lambda_z = 1.0;
+  int n_dofs = 0;
+  std::vector<ElementGeometry> geo;
+  std::vector<double> kappa;                 // per element
+  std::vector<const Material*> law;          // per element
+  std::vector<std::array<int, 2>> edges;     // intima edges (counter-clockwise)
+  std::array<int, 3> fixed{};                // constrained dofs
+  std::vector<char> is_fixed;
+  double force_scale = 1.0;                  // ||f_ext|| of 1 kPa on the reference intima, N/m
+  double length_scale = 1.0;                 // mean inner radius, m
+  double merit_weight = 1e-4;                // mu / kappa of the media (line-search merit, see Norms)
+
+  // Sparse tangent with a fixed pattern; scatter maps into its value array (-1: constrained, skipped).
+  Eigen::SparseMatrix<double> K;
+  std::vector<int> element_map;  // 64 per element, row-major (local row, local col)
+  std::vector<int> edge_map;     // 16 per edge
+  std::vector<int> fixed_diag;   // value index of the constrained diagonals
+  // Linear solvers, symbolic analysis once each. The tangent is symmetric (hyperelastic elements; the
+  // follower pressure is conservative on the closed intima loop, tests/offline/fe). CHOLMOD's simplicial
+  // LDL^T is used whenever it proves the matrix positive definite (all pivots D_kk > 0, i.e. a finite
+  // log-determinant); otherwise (an unstable iterate) that iteration falls back to UMFPACK's LU.
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  bool analysed = false, lu_analysed = false;
+
+  // Last converged solution: u, lumen pressure, lambda_z used, state.
+  Eigen::VectorXd u;
+  Eigen::VectorXd pe;                        // element pressures (mixed unknowns; = kappa (Jbar - 1) at convergence)
+  std::vector<Vec8> G;                       // scratch of assemble(): element volume gradients
+  Eigen::VectorXd mismatch;                  // scratch of assemble(): kappa (Jbar - 1) - p_e
+  double pressure = 0.0;
+  double lz_current = 1.0;
+  std::vector<InelasticState> state;
+  bool solved = false;
+  struct Secant {  // start of the last solve() when it changed only the pressure
+    bool valid = false;
+    Eigen::VectorXd u, pe;
+    double pressure = 0.0;
+  } secant;
+  Eigen::Vector3d reactions = Eigen::Vector3d::Zero();
+
+  NewtonOptions options;
+  Stats stats;
+
+  Impl(const Parameters& p, Mesh m, TissueLaws l) : params(p), mesh(std::move(m)), laws(std::move(l)) {
+    lambda_z = p.geometry.axial_stretch;
+    const int ne = mesh.num_elements();
+    n_dofs = 2 * mesh.num_nodes();
+    geo.resize(ne);
+    kappa.resize(ne);
+    law.resize(ne);
+    for (int e = 0; e < ne; ++e) {
+      Mat24 X;
+      for (int a = 0; a < 4; ++a) X.col(a) = mesh.nodes.col(mesh.elements(a, e));
+      geo[e] = element_geometry(X);
+      const int t = static_cast<int>(mesh.tissue[e]);
+      if (!laws.law[t]) throw InputError(std::string("CrossSectionModel: no constitutive law for tissue ") +
+                                         tissue_name(mesh.tissue[e]));
+      law[e] = laws.law[t].get();
+      kappa[e] = mesh.tissue[e] == Tissue::Adventitia ? p.adventitia.bulk_modulus : p.media.bulk_modulus;
+    }
+    const auto& ring = mesh.intima_nodes;
+    const int n_ring = static_cast<int>(ring.size());
+    for (int k = 0; k < n_ring; ++k) edges.push_back({ring[k], ring[(k + 1) % n_ring]});
+
+    // Minimal constraints against the three rigid motions: both components of the intima node at
+    // theta = 0 (translation) and the y component of the intima node opposite to it (rotation about
+    // the first: it moves the opposite node along y). The lumen pressure is self-equilibrated, so the
+    // reactions vanish at equilibrium.
+    const int n0 = mesh.node_index(0, 0), n1 = mesh.node_index(mesh.n_circumferential / 2, 0);
+    fixed = {2 * n0, 2 * n0 + 1, 2 * n1 + 1};
+    is_fixed.assign(n_dofs, 0);
+    for (int d : fixed) is_fixed[d] = 1;
+
+    double r_mean = 0.0;
+    for (int n : ring) r_mean += mesh.nodes.col(n).norm();
+    length_scale = r_mean / n_ring;
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(n_dofs);
+    for (const auto& ed : edges) {
+      Eigen::Vector4d fe;
+      Eigen::Matrix4d Ke;
+      follower_edge(mesh.nodes.col(ed[0]), mesh.nodes.col(ed[1]), 1e3, lambda_z, fe, Ke);
+      f.segment<2>(2 * ed[0]) += fe.head<2>();
+      f.segment<2>(2 * ed[1]) += fe.tail<2>();
+    }
+    force_scale = f.norm();
+    merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
+
+    build_pattern();
+    // The tangent is structurally symmetric (and numerically symmetric: hyperelastic elements plus a
+    // conservative pressure on a closed loop): AMD on A + A^T with diagonal pivoting preference is
+    // several times faster than UMFPACK's default unsymmetric COLAMD strategy here.
+    lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+    u = Eigen::VectorXd::Zero(n_dofs);
+    pe = Eigen::VectorXd::Zero(ne);
+    G.resize(ne);
+    mismatch = Eigen::VectorXd::Zero(ne);
+    state.assign(ne, InelasticState{});
+  }
+
+  void build_pattern() {
+    std::vector<Eigen::Triplet<double>> trip;
+    const int ne = mesh.num_elements();
+    trip.reserve(64 * ne + fixed.size());
+    for (int e = 0; e < ne; ++e)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b)
+          for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 2; ++k)
+              trip.emplace_back(2 * mesh.elements(a, e) + i, 2 * mesh.elements(b, e) + k, 1.0);
+    K.resize(n_dofs, n_dofs);
+    K.setFromTriplets(trip.begin(), trip.end());
+    K.makeCompressed();
+    auto index_of = [&](int r, int c) -> int {
+      if (is_fixed[r] || is_fixed[c]) return -1;
+      const int* outer = K.outerIndexPtr();
+      const int* inner = K.innerIndexPtr();
+      const int* lo = inner + outer[c];
+      const int* hi = inner + outer[c + 1];
+      const int* it = std::lower_bound(lo, hi, r);
+      if (it == hi || *it != r) throw SolverError("CrossSectionModel: sparsity pattern misses an entry");
+      return static_cast<int>(it - inner);
+    };
+    element_map.resize(64 * ne);
+    for (int e = 0; e < ne; ++e)
+      for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < 8; ++c)
+          element_map[64 * e + 8 * r + c] =
+              index_of(2 * mesh.elements(r / 2, e) + r % 2, 2 * mesh.elements(c / 2, e) + c % 2);
+    edge_map.resize(16 * edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k)
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+          edge_map[16 * k + 4 * r + c] = index_of(2 * edges[k][r / 2] + r % 2, 2 * edges[k][c / 2] + c % 2);
+    fixed_diag.clear();
+    for (int d : fixed) {
+      is_fixed[d] = 0;  // temporarily, to look the diagonal up
+      fixed_diag.push_back(index_of(d, d));
+      is_fixed[d] = 1;
+    }
+  }
+
+  // Element dof values of a global vector.
+  Vec8 gather(const Eigen::VectorXd& v, int e) const {
+    Vec8 ue;
+    for (int a = 0; a < 4; ++a) ue.segment<2>(2 * a) = v.segment<2>(2 * mesh.elements(a, e));
+    return ue;
+  }
+
+  // Assembles, at displacement uv and element pressures pv (the mixed unknowns of Eq. 5), the raw
+  // u-residual r (internal - external, all dofs), the pressure mismatch m_e = kappa (Jbar_e - 1) - p_e,
+  // the element volume gradients G_e, the potential (exact when p_e = kappa (Jbar_e - 1)) and
+  // optionally the Newton matrix into K (constrained rows/columns replaced by the identity). With pv ==
+  // nullptr the pressure is condensed (m = 0). Returns false if an element is inverted or a value is
+  // not finite.
+  bool assemble(const Eigen::VectorXd& uv, const Eigen::VectorXd* pv, double p, double lz,
+                const std::vector<InelasticState>& s, Eigen::VectorXd& r, double& potential, bool with_tangent) {
+    const auto t0 = Clock::now();
+    r.setZero(n_dofs);
+    potential = 0.0;
+    double* val = K.valuePtr();
+    if (with_tangent) std::fill(val, val + K.nonZeros(), 0.0);
+    ElementOutput out;
+    bool ok = true;
+    for (int e = 0; e < mesh.num_elements() && ok; ++e) {
+      const Vec8 ue = gather(uv, e);
+      const double* pe_ptr = pv ? &(*pv)[e] : nullptr;
+      if (!q1p0_element(geo[e], *law[e], s[e], kappa[e], lz, ue, with_tangent, out, pe_ptr)) {
+        ok = false;
+        break;
+      }
+      potential += out.energy;
+      G[e] = out.G;
+      mismatch[e] = kappa[e] * (out.Jbar - 1.0) - out.p;
+      for (int a = 0; a < 4; ++a) r.segment<2>(2 * mesh.elements(a, e)) += out.residual.segment<2>(2 * a);
+      if (with_tangent) {
+        const int* map = &element_map[64 * e];
+        for (int i = 0; i < 8; ++i)
+          for (int j = 0; j < 8; ++j)
+            if (map[8 * i + j] >= 0) val[map[8 * i + j]] += out.tangent(i, j);
+      }
+    }
+    if (ok) {
+      // Follower lumen pressure on the current intima; potential -lambda_z p (enclosed area).
+      double area2 = 0.0;
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        const int a = edges[k][0], b = edges[k][1];
+        const Eigen::Vector2d xa = mesh.nodes.col(a) + uv.segment<2>(2 * a);
+        const Eigen::Vector2d xb = mesh.nodes.col(b) + uv.segment<2>(2 * b);
+        area2 += xa.x() * xb.y() - xb.x() * xa.y();
+        Eigen::Vector4d fe;
+        Eigen::Matrix4d Ke;
+        follower_edge(xa, xb, p, lz, fe, Ke);
+        r.segment<2>(2 * a) -= fe.head<2>();
+        r.segment<2>(2 * b) -= fe.tail<2>();
+        if (with_tangent) {
+          const int* map = &edge_map[16 * k];
+          for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j)
+              if (map[4 * i + j] >= 0) val[map[4 * i + j]] += Ke(i, j);
+        }
+      }
+      potential -= lz * p * 0.5 * area2;
+      if (with_tangent)
+        for (int idx : fixed_diag) val[idx] = 1.0;
+      ok = r.allFinite() && std::isfinite(potential);
+    }
+    stats.assembly_seconds += seconds_since(t0);
+    return ok;
+  }
+
+  // Norms of the mixed residual over the free dofs: the u-equation and the pressure equations, the
+  // latter as forces (||G_e|| m_e) so both have the same unit (N/m). The line-search merit weighs the
+  // pressure equations by mu/kappa, i.e. measures their volume error with the deviatoric stiffness: a
+  // linearised step of strain eps leaves a volume error O(eps^2), which the next Newton step removes;
+  // weighed by kappa it would make every large but good step look like a failure.
+  struct Norms {
+    double u = 0, p = 0, weight = 1;
+    double merit() const { return std::sqrt(u * u + weight * weight * p * p); }
+    double strict() const { return std::sqrt(u * u + p * p); }
+  };
+  Norms norms(const Eigen::VectorXd& r) const {
+    Norms n;
+    for (int d = 0; d < n_dofs; ++d)
+      if (!is_fixed[d]) n.u += r[d] * r[d];
+    for (int e = 0; e < mesh.num_elements(); ++e) n.p += G[e].squaredNorm() * mismatch[e] * mismatch[e];
+    n.u = std::sqrt(n.u);
+    n.p = std::sqrt(n.p);
+    n.weight = merit_weight;
+    return n;
+  }
+
+  double residual_tolerance(double p) const {
+    // Scale: the external force at this pressure, but at least that of 1 kPa (p = 0 is a valid target).
+    return options.residual_tolerance * force_scale * std::max(1.0, std::abs(p) / 1e3);
+  }
+
+  Eigen::VectorXd condensed_pressures(const Eigen::VectorXd& uv, double lz) const {
+    Eigen::VectorXd pv(mesh.num_elements());
+    for (int e = 0; e < mesh.num_elements(); ++e) {
+      const Vec8 ue = gather(uv, e);
+      double Jint = 0.0;
+      for (int q = 0; q < 4; ++q) Jint += lz * element_F2D(geo[e], q, ue).determinant() * geo[e].JxW[q];
+      pv[e] = kappa[e] * (Jint / geo[e].volume - 1.0);
+    }
+    return pv;
+  }
+
+  // Mixed Newton (u and the element pressures) with backtracking line search on the residual norm, for
+  // the target (p, lz, s), starting from (uv, pv), updated in place. Returns true on convergence; `why`
+  // and `last_residual` describe a failure.
+  bool newton(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
+              std::string& why, double& last_residual) {
+    const int ne = mesh.num_elements();
+    Eigen::VectorXd r(n_dofs), r_try(n_dofs), u_try(n_dofs), p_try(ne), du(n_dofs), dp(ne), rhs(n_dofs);
+    std::vector<Vec8> G_keep(ne);
+    Eigen::VectorXd m_keep(ne);
+    double pot = 0.0;
+    stats.last_residual_history.clear();
+    ++stats.residual_evaluations;
+    if (!assemble(uv, &pv, p, lz, s, r, pot, true)) {
+      why = "inverted element at the start point";
+      last_residual = NAN;
+      return false;
+    }
+    const double tol = residual_tolerance(p);
+    Norms nr = norms(r);
+    for (int it = 0; it <= options.max_iterations; ++it) {
+      stats.last_residual_history.push_back(nr.strict());
+      last_residual = nr.strict();
+      if (nr.u <= tol && nr.p <= tol) return true;
+      if (it == options.max_iterations) break;
+      ++stats.newton_iterations;
+      auto t0 = Clock::now();
+      bool use_lu = !options.cholesky;
+      if (!use_lu) {
+        if (!analysed) {
+          ldlt.analyzePattern(K);
+          analysed = true;
+        }
+        ldlt.factorize(K);
+        use_lu = ldlt.info() != Eigen::Success || !std::isfinite(ldlt.logDeterminant());
+        if (use_lu) ++stats.lu_fallbacks;
+      }
+      if (use_lu) {
+        if (!lu_analysed) {
+          lu.analyzePattern(K);
+          lu_analysed = true;
+        }
+        lu.factorize(K);
+      }
+      ++stats.factorizations;
+      stats.factor_seconds += seconds_since(t0);
+      if (use_lu && lu.info() != Eigen::Success) {
+        why = "singular tangent (UMFPACK factorization failed)";
+        return false;
+      }
+      // Condensed right-hand side -(r_u + sum_e G_e m_e) (element.h).
+      t0 = Clock::now();
+      rhs = -r;
+      for (int e = 0; e < ne; ++e)
+        for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
+      for (int d : fixed) rhs[d] = 0.0;
+      du = use_lu ? Eigen::VectorXd(lu.solve(rhs)) : Eigen::VectorXd(ldlt.solve(rhs));
+      for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
+      stats.solve_seconds += seconds_since(t0);
+      if (!du.allFinite() || !dp.allFinite()) {
+        why = "non-finite Newton increment";
+        return false;
+      }
+      G_keep = G;
+      m_keep = mismatch;
+      double alpha = 1.0;
+      bool accepted = false;
+      Norms n_try;
+      for (int ls = 0; ls <= options.max_line_search; ++ls, alpha *= 0.5) {
+        u_try = uv + alpha * du;
+        p_try = pv + alpha * dp;
+        ++stats.residual_evaluations;
+        if (!assemble(u_try, &p_try, p, lz, s, r_try, pot, true)) continue;
+        n_try = norms(r_try);
+        if (n_try.merit() < nr.merit()) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        G = G_keep;
+        mismatch = m_keep;
+        why = "line search found no decrease";
+        return false;
+      }
+      const double step = alpha * du.lpNorm<Eigen::Infinity>();
+      uv.swap(u_try);
+      pv.swap(p_try);
+      r.swap(r_try);
+      nr = n_try;
+      // Round-off plateau: the increment is at machine precision of the geometry and the residual is
+      // within a factor 1e3 of the tolerance.
+      if (step <= options.increment_tolerance * length_scale && nr.strict() <= 1e3 * tol) {
+        stats.last_residual_history.push_back(nr.strict());
+        return true;
+      }
+    }
+    why = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
+    return false;
+  }
+
+  void store_reactions(const Eigen::VectorXd& uv) {
+    Eigen::VectorXd r(n_dofs);
+    double pot = 0.0;
+    ++stats.residual_evaluations;
+    assemble(uv, nullptr, pressure, lz_current, state, r, pot, false);
+    for (int k = 0; k < 3; ++k) reactions[k] = -r[fixed[k]];
+  }
+
+  // Homotopy from the current (pressure, lz_current, state; u, pe) to the target: t in [0, 1],
+  // pressure, lambda_z and the state linear in t, step doubling after success, halving after failure.
+  void homotopy(double p1, const std::vector<InelasticState>& s1) {
+    const double p0 = pressure, lz0 = lz_current;
+    const std::vector<InelasticState> s0 = state;
+    const Eigen::VectorXd u_start = u, p_start = pe;
+    std::vector<InelasticState> st(s1.size());
+    auto at = [&](double t, double& p, double& lz) {
+      p = p0 + t * (p1 - p0);
+      lz = lz0 + t * (lambda_z - lz0);
+      for (std::size_t e = 0; e < s1.size(); ++e) {
+        st[e].lambda_a = s0[e].lambda_a + t * (s1[e].lambda_a - s0[e].lambda_a);
+        st[e].lambda_s = s0[e].lambda_s + t * (s1[e].lambda_s - s0[e].lambda_s);
+      }
+    };
+    double t = 0.0, dt = 1.0, dt_prev = 0.0;
+    Eigen::VectorXd u_prev = u, p_prev = pe, u_trial, p_trial;
+    // Pressure continuation at a fixed state (a sweep): the secant through the previous call's start
+    // and end predicts the first step of this one.
+    const bool same_state = std::equal(s0.begin(), s0.end(), s1.begin(), [](const InelasticState& a, const InelasticState& b) {
+      return a.lambda_a == b.lambda_a && a.lambda_s == b.lambda_s;
+    });
+    if (same_state && secant.valid && lz0 == lambda_z && p1 != p0) {
+      const double ratio = (p0 - secant.pressure) / (p1 - p0);  // previous increment in this call's t units
+      if (ratio > 0.2 && ratio < 5.0) {
+        u_prev = secant.u;
+        p_prev = secant.pe;
+        dt_prev = ratio;
+      }
+    }
+    int cuts = 0, step = 0;
+    while (t < 1.0) {
+      const double t_new = std::min(1.0, t + dt);
+      double p, lz;
+      at(t_new, p, lz);
+      // Secant predictor from the previous accepted step of this homotopy.
+      u_trial = u;
+      p_trial = pe;
+      if (dt_prev > 0.0) {
+        u_trial += (u - u_prev) * ((t_new - t) / dt_prev);
+        p_trial += (pe - p_prev) * ((t_new - t) / dt_prev);
+      }
+      std::string why;
+      double res = 0.0;
+      bool ok = newton(u_trial, p_trial, p, lz, st, why, res);
+      if (!ok && dt_prev > 0.0) {  // retry without the predictor before cutting
+        u_trial = u;
+        p_trial = pe;
+        ok = newton(u_trial, p_trial, p, lz, st, why, res);
+      }
+      if (ok) {
+        u_prev = u;
+        p_prev = pe;
+        u = u_trial;
+        pe = p_trial;
+        dt_prev = t_new - t;
+        t = t_new;
+        ++step;
+        ++stats.load_steps;
+        dt = std::min(2.0 * dt, 1.0);
+        continue;
+      }
+      ++cuts;
+      ++stats.step_cuts;
+      if (cuts > options.max_step_cuts) {
+        u = u_start;  // leave the model at its last converged solution
+        pe = p_start;
+        throw SolverError("CrossSectionModel: Newton failed (" + why + ") at load step " + std::to_string(step + 1) +
+                          " (homotopy t = " + fmt("%.4g", t) + " -> " + fmt("%.4g", t_new) + ", lumen pressure " +
+                          fmt("%.4g", p / units::mmHg) + " mmHg, target " + fmt("%.4g", p1 / units::mmHg) +
+                          " mmHg), residual " + fmt("%.3e", res) + " N/m (tolerance " +
+                          fmt("%.3e", residual_tolerance(p)) + "), after " + std::to_string(cuts - 1) +
+                          " step cuts");
+      }
+      dt *= 0.5;
+    }
+    secant.valid = same_state && lz0 == lambda_z;
+    secant.u = u_start;
+    secant.pe = p_start;
+    secant.pressure = p0;
+    pressure = p1;
+    lz_current = lambda_z;
+    state = s1;
+  }
+
+  void solve(double p1, const std::vector<InelasticState>& s1) {
+    if (static_cast<int>(s1.size()) != mesh.num_elements())
+      throw InputError("CrossSectionModel::solve: state has " + std::to_string(s1.size()) + " entries for " +
+                       std::to_string(mesh.num_elements()) + " elements");
+    if (!solved) {
+      // First solve: the reference is stress-free only at lambda_z = 1. Try the homogeneous isochoric
+      // guess u = (lambda_z^{-1/2} - 1) X at p = 0, state (1, 1); if Newton cannot finish it, fall
+      // back to the homotopy in lambda_z from the exact equilibrium u = 0 at lambda_z = 1.
+      pressure = 0.0;
+      state.assign(mesh.num_elements(), InelasticState{});
+      Eigen::VectorXd u0(n_dofs);
+      const double c = 1.0 / std::sqrt(lambda_z) - 1.0;
+      for (int n = 0; n < mesh.num_nodes(); ++n) u0.segment<2>(2 * n) = c * mesh.nodes.col(n);
+      Eigen::VectorXd p0 = condensed_pressures(u0, lambda_z);
+      std::string why;
+      double res;
+      if (newton(u0, p0, 0.0, lambda_z, state, why, res)) {
+        u = u0;
+        pe = p0;
+        lz_current = lambda_z;
+      } else {
+        u.setZero(n_dofs);
+        pe.setZero(mesh.num_elements());
+        lz_current = 1.0;
+      }
+      solved = true;
+    }
+    homotopy(p1, s1);
+    store_reactions(u);
+  }
+};
+
+CrossSectionModel::CrossSectionModel(const Parameters& p)
+    : CrossSectionModel(p, build_mesh(p.geometry, p.calcification), tissue_laws(p)) {}
+
+CrossSectionModel::CrossSectionModel(const Parameters& p, Mesh mesh, TissueLaws laws)
+    : impl_(std::make_unique<Impl>(p, std::move(mesh), std::move(laws))) {}
+
+CrossSectionModel::~CrossSectionModel() = default;
+
+const Mesh& CrossSectionModel::mesh() const { return impl_->mesh; }
+const Parameters& CrossSectionModel::parameters() const { return impl_->params; }
+NewtonOptions& CrossSectionModel::newton_options() { return impl_->options; }
+
+void CrossSectionModel::solve(double lumen_pressure, const std::vector<InelasticState>& element_state) {
+  impl_->solve(lumen_pressure, element_state);
+}
+
+double CrossSectionModel::pressure() const { return impl_->pressure; }
+const std::vector<InelasticState>& CrossSectionModel::element_state() const { return impl_->state; }
+double CrossSectionModel::axial_stretch() const { return impl_->lz_current; }
+
+Eigen::Matrix2Xd CrossSectionModel::displacement() const {
+  return Eigen::Map<const Eigen::Matrix2Xd>(impl_->u.data(), 2, impl_->mesh.num_nodes());
+}
+Eigen::Matrix2Xd CrossSectionModel::current_nodes() const { return impl_->mesh.nodes + displacement(); }
+
+namespace {
+double polygon_area(const Eigen::Matrix2Xd& x, const std::vector<int>& ring) {
+  double a2 = 0.0;
+  const std::size_t n = ring.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto p = x.col(ring[k]);
+    const auto q = x.col(ring[(k + 1) % n]);
+    a2 += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a2;
+}
+}  // namespace
+
+double CrossSectionModel::lumen_area() const { return polygon_area(current_nodes(), impl_->mesh.intima_nodes); }
+double CrossSectionModel::reference_lumen_area() const {
+  return polygon_area(impl_->mesh.nodes, impl_->mesh.intima_nodes);
+}
+
+Eigen::Matrix2d CrossSectionModel::deformation_gradient(int e, int q) const {
+  return element_F2D(impl_->geo[e], q, impl_->gather(impl_->u, e));
+}
+
+Eigen::Vector3d CrossSectionModel::reactions() const { return impl_->reactions; }
+
+ElementFields CrossSectionModel::element_fields() const {
+  const Impl& m = *impl_;
+  const int ne = m.mesh.num_elements();
+  ElementFields f;
+  f.lambda_theta.resize(ne);
+  f.J.resize(ne);
+  f.pressure.resize(ne);
+  f.cauchy.resize(ne);
+  f.sigma_theta.resize(ne);
+  f.sigma_theta_smc.resize(ne);
+  const double lz = m.lz_current;
+  for (int e = 0; e < ne; ++e) {
+    const ElementGeometry& g = m.geo[e];
+    const Vec8 ue = m.gather(m.u, e);
+    double Jint = 0.0;
+    for (int q = 0; q < 4; ++q) Jint += lz * element_F2D(g, q, ue).determinant() * g.JxW[q];
+    const double Jbar = Jint / g.volume;
+    const double pe = m.kappa[e] * (Jbar - 1.0);
+    double lt = 0.0, st = 0.0, ss = 0.0;
+    Mat3 sig = Mat3::Zero();
+    const bool smc = m.laws.smc && m.mesh.tissue[e] == Tissue::Media && m.params.media.smc;
+    for (int q = 0; q < 4; ++q) {
+      const Mat3 F = embed_F(element_F2D(g, q, ue), lz);
+      const double J = F.determinant();
+      const double w = g.JxW[q] / g.volume;
+      const Vec3& et = g.basis[q].e_theta;
+      const Vec3 Fet = F * et;
+      const Vec3 et_cur = Fet.normalized();  // push-forward of e_theta (Fig. 9's e'_theta)
+      lt += w * Fet.norm();                  // sqrt(e_theta . C e_theta)
+      const MaterialResponse r = m.law[e]->evaluate(F, g.basis[q], m.state[e]);
+      const Mat3 s = r.P * F.transpose() / J + pe * Mat3::Identity();
+      sig += w * s;
+      st += w * et_cur.dot(s * et_cur);
+      if (smc) {
+        // Fig. 9 prints sigma_theta,smc = (e'_theta . sigma_smc e'_theta)^{1/2}; the square root of a
+        // stress is dimensionally inconsistent, so the projection itself is reported (Pa).
+        const MaterialResponse rs = m.laws.smc->evaluate(F, g.basis[q], m.state[e]);
+        ss += w * et_cur.dot((rs.P * F.transpose() / J) * et_cur);
+      }
+    }
+    f.lambda_theta[e] = lt;
+    f.J[e] = Jbar;
+    f.pressure[e] = pe;
+    f.cauchy[e] = sig;
+    f.sigma_theta[e] = st;
+    f.sigma_theta_smc[e] = ss;
+  }
+  return f;
+}
+
+CrossSectionModel::Snapshot CrossSectionModel::snapshot() const {
+  return {impl_->u, impl_->pressure, impl_->state};
+}
+void CrossSectionModel::restore(const Snapshot& s) {
+  if (s.u.size() != impl_->n_dofs || static_cast<int>(s.state.size()) != impl_->mesh.num_elements())
+    throw InputError("CrossSectionModel::restore: snapshot of a different mesh");
+  impl_->u = s.u;
+  impl_->pressure = s.pressure;
+  impl_->state = s.state;
+  impl_->lz_current = impl_->lambda_z;
+  impl_->pe = impl_->condensed_pressures(impl_->u, impl_->lambda_z);
+  impl_->secant.valid = false;
+  impl_->solved = true;
+  impl_->store_reactions(impl_->u);
+}
+
+Eigen::VectorXd CrossSectionModel::residual(const Eigen::VectorXd& u, double lumen_pressure,
+                                            const std::vector<InelasticState>& state) const {
+  Eigen::VectorXd r;
+  double pot;
+  if (!impl_->assemble(u, nullptr, lumen_pressure, impl_->lambda_z, state, r, pot, false))
+    throw SolverError("CrossSectionModel::residual: inverted element");
+  return r;
+}
+
+double CrossSectionModel::potential(const Eigen::VectorXd& u, double lumen_pressure,
+                                    const std::vector<InelasticState>& state) const {
+  Eigen::VectorXd r;
+  double pot;
+  if (!impl_->assemble(u, nullptr, lumen_pressure, impl_->lambda_z, state, r, pot, false))
+    throw SolverError("CrossSectionModel::potential: inverted element");
+  return pot;
+}
+
+Eigen::MatrixXd CrossSectionModel::dense_tangent(const Eigen::VectorXd& u, double lumen_pressure,
+                                                 const std::vector<InelasticState>& state) const {
+  // Unconstrained tangent, assembled densely from the same element kernels (tests only).
+  const Impl& m = *impl_;
+  Eigen::MatrixXd Kd = Eigen::MatrixXd::Zero(m.n_dofs, m.n_dofs);
+  ElementOutput out;
+  for (int e = 0; e < m.mesh.num_elements(); ++e) {
+    if (!q1p0_element(m.geo[e], *m.law[e], state[e], m.kappa[e], m.lambda_z, m.gather(u, e), true, out))
+      throw SolverError("CrossSectionModel::dense_tangent: inverted element");
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        Kd(2 * m.mesh.elements(i / 2, e) + i % 2, 2 * m.mesh.elements(j / 2, e) + j % 2) += out.tangent(i, j);
+  }
+  for (const auto& ed : m.edges) {
+    const Eigen::Vector2d xa = m.mesh.nodes.col(ed[0]) + u.segment<2>(2 * ed[0]);
+    const Eigen::Vector2d xb = m.mesh.nodes.col(ed[1]) + u.segment<2>(2 * ed[1]);
+    Eigen::Vector4d fe;
+    Eigen::Matrix4d Ke;
+    follower_edge(xa, xb, lumen_pressure, m.lambda_z, fe, Ke);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) Kd(2 * ed[i / 2] + i % 2, 2 * ed[j / 2] + j % 2) += Ke(i, j);
+  }
+  return Kd;
+}
+
+const CrossSectionModel::Stats& CrossSectionModel::stats() const { return impl_->stats; }
+void CrossSectionModel::reset_stats() { impl_->stats = Stats{}; }
+
+}  // namespace vasotone::offline

@@ -59,6 +59,29 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
       *s.boolean = b->get();
       break;
     }
+    case KeySpec::Kind::RealList: {
+      auto arr = node.as_array();
+      if (!arr) throw InputError(where + ": expected a list of numbers, e.g. [0, 5, 10]");
+      std::vector<double> out;
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const toml::node& item = *arr->get(i);
+        double v;
+        if (auto ii = item.as_integer()) {
+          v = static_cast<double>(ii->get());
+        } else if (auto f = item.as_floating_point()) {
+          v = f->get();
+        } else {
+          throw InputError(where + "[" + std::to_string(i) + "]: expected a number");
+        }
+        if (!std::isfinite(v)) throw InputError(where + "[" + std::to_string(i) + "]: must be finite");
+        const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
+        if (low || v > s.max)
+          throw InputError(where + "[" + std::to_string(i) + "]: must be " + describe_bounds(s) + ", got " + fmt(v));
+        out.push_back(v * s.to_si);
+      }
+      *s.list = out;
+      break;
+    }
     case KeySpec::Kind::Text: {
       auto t = node.as_string();
       if (!t) throw InputError(where + ": expected a string");
@@ -246,6 +269,11 @@ Json key_value(const KeySpec& s) {
     case KeySpec::Kind::Integer: return Json(*s.integer);
     case KeySpec::Kind::Boolean: return Json(*s.boolean);
     case KeySpec::Kind::Text: return Json(*s.text);
+    case KeySpec::Kind::RealList: {
+      Json a = Json::array();
+      for (double v : *s.list) a.push_back(Json(v / s.to_si));
+      return a;
+    }
   }
   return Json();
 }
@@ -259,6 +287,15 @@ std::string key_text(const KeySpec& s) {
     case KeySpec::Kind::Integer: return std::to_string(*s.integer);
     case KeySpec::Kind::Boolean: return *s.boolean ? "true" : "false";
     case KeySpec::Kind::Text: return "\"" + *s.text + "\"";
+    case KeySpec::Kind::RealList: {
+      std::string out = "[";
+      for (std::size_t i = 0; i < s.list->size(); ++i) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", (*s.list)[i] / s.to_si);
+        out += (i ? ", " : "") + std::string(buf);
+      }
+      return out + "]";
+    }
   }
   return "";
 }
@@ -324,6 +361,7 @@ std::string parameters_markdown() {
     for (const auto& k : keys) {
       std::string allowed = describe_bounds(k);
       if (k.kind == KeySpec::Kind::Boolean) allowed = "true, false";
+      if (k.kind == KeySpec::Kind::RealList) allowed = "list, each " + describe_bounds(k);
       if (k.kind == KeySpec::Kind::Text) {
         allowed.clear();
         for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");

@@ -58,6 +58,18 @@ KeyList& KeyList::text(const std::string& name, std::string& field, std::vector<
   keys_.push_back(s);
   return *this;
 }
+KeyList& KeyList::real_list(const std::string& name, std::vector<double>& field, double to_si, const std::string& doc,
+                            const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::RealList;
+  s.list = &field;
+  s.to_si = to_si;
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(s);
+  return *this;
+}
 KeyList& KeyList::positive() {
   keys_.back().min = 0.0;
   keys_.back().min_exclusive = true;
@@ -272,6 +284,22 @@ void CouplingParams::describe(KeyList& k) {
   k.real("slow_time_step_min", slow_time_step, units::minute, "slow-time step delta t_k", "MODEL.md §2").positive();
 }
 
+void ScenarioParams::describe(KeyList& k) {
+  k.text("name", name, {}, "study name (written into the outputs)", "vasotone");
+  k.text("mode", mode, {"coupled", "local"},
+         "coupled: global-local fixed point each slow step; local: TAWSS prescribed (Sect. 3.1)", "paper Sect. 3");
+  k.real("duration_min", duration, units::minute, "length of the slow-time run (0: the equilibrium at t = 0)",
+         "paper Sect. 3").non_negative();
+  k.real_list("heart_rate_times_min", heart_rate_times, units::minute, "times of the heart-rate schedule",
+              "MODEL.md §2 (Fig. 10)").non_negative();
+  k.real_list("heart_rate_bpm", heart_rate_values, units::bpm, "heart rate at those times (linear in between)",
+              "MODEL.md §2 (Fig. 10)").positive();
+  k.real_list("tawss_ratio_times_min", tawss_ratio_times, units::minute, "times of the prescribed TAWSS schedule",
+              "paper Sect. 3.1").non_negative();
+  k.real_list("tawss_ratio", tawss_ratio_values, 1.0, "prescribed TAWSS / tau_b at those times (local mode)",
+              "paper Sect. 3.1").non_negative();
+}
+
 std::vector<std::pair<std::string, std::vector<KeySpec>>> describe_sections(Parameters& p) {
   std::vector<std::pair<std::string, std::vector<KeySpec>>> out;
   auto add = [&out](const std::string& name, auto& section) {
@@ -292,6 +320,7 @@ std::vector<std::pair<std::string, std::vector<KeySpec>>> describe_sections(Para
   add("calcification", p.calcification);
   add("sweep", p.sweep);
   add("coupling", p.coupling);
+  add("scenario", p.scenario);
   return out;
 }
 
@@ -328,6 +357,16 @@ void validate(const Parameters& p) {
     throw InputError(
         "chemistry: no_basal_production_nM_per_s / no_basal_concentration_nM must exceed no_decay_rate_per_s "
         "(else C_ROS^b of Eq. 28 is not positive)");
+  auto check_schedule = [](const std::vector<double>& t, const std::vector<double>& v, const std::string& tk,
+                           const std::string& vk) {
+    if (t.size() != v.size())
+      throw InputError("scenario." + tk + " and scenario." + vk + " must have the same length (" +
+                       std::to_string(t.size()) + " vs " + std::to_string(v.size()) + ")");
+    for (std::size_t i = 1; i < t.size(); ++i)
+      if (!(t[i] > t[i - 1])) throw InputError("scenario." + tk + ": times must increase strictly");
+  };
+  check_schedule(p.scenario.heart_rate_times, p.scenario.heart_rate_values, "heart_rate_times_min", "heart_rate_bpm");
+  check_schedule(p.scenario.tawss_ratio_times, p.scenario.tawss_ratio_values, "tawss_ratio_times_min", "tawss_ratio");
   if (p.calcification.radial_end <= p.calcification.radial_start)
     throw InputError("calcification: radial_end_fraction must be > radial_start_fraction");
 

@@ -14,13 +14,14 @@ namespace vasotone {
 
 // One config key bound to a field of a section struct.
 struct KeySpec {
-  enum class Kind { Real, Integer, Boolean, Text };
+  enum class Kind { Real, Integer, Boolean, Text, RealList };
   std::string name;
   Kind kind = Kind::Real;
   double* real = nullptr;
   int* integer = nullptr;
   bool* boolean = nullptr;
   std::string* text = nullptr;
+  std::vector<double>* list = nullptr;  // RealList: each entry converted with to_si and range-checked
   double to_si = 1.0;  // SI value = config value * to_si
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
@@ -39,6 +40,8 @@ class KeyList {
   KeyList& boolean(const std::string& name, bool& field, const std::string& doc, const std::string& source);
   KeyList& text(const std::string& name, std::string& field, std::vector<std::string> choices,
                 const std::string& doc, const std::string& source);
+  KeyList& real_list(const std::string& name, std::vector<double>& field, double to_si, const std::string& doc,
+                     const std::string& source);
   KeyList& positive();              // > 0
   KeyList& non_negative();          // >= 0
   KeyList& range(double lo, double hi);  // lo <= v <= hi (config units)
@@ -182,6 +185,19 @@ struct CouplingParams {
   void describe(KeyList& k);
 };
 
+// A slow-time study (paper Sect. 3): what is prescribed over the slow time t. Piecewise-linear schedules are
+// given as parallel lists of times and values; the value is held constant outside the listed times.
+struct ScenarioParams {
+  std::string name = "basal";
+  std::string mode = "coupled";            // "coupled" (global-local, Sect. 3.2-3.3) | "local" (prescribed TAWSS, Sect. 3.1)
+  double duration = 0.0;                   // s; 0 = the equilibrium at t = 0 only
+  std::vector<double> heart_rate_times;    // s
+  std::vector<double> heart_rate_values;   // Hz; empty = heart.rate_bpm throughout
+  std::vector<double> tawss_ratio_times;   // s (local mode)
+  std::vector<double> tawss_ratio_values;  // TAWSS / tau_b (local mode)
+  void describe(KeyList& k);
+};
+
 // Values that follow from the parameters (never typed in).
 struct DerivedParams {
   double ros_basal_concentration;  // C_ROS^b, Eq. 28 (or the printed preset)
@@ -204,6 +220,7 @@ struct Parameters {
   CalcificationParams calcification;
   SweepParams sweep;
   CouplingParams coupling;
+  ScenarioParams scenario;
 
   static LayerParams adventitia_defaults();
   DerivedParams derived() const;

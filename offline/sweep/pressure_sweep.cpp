@@ -1,0 +1,38 @@
+#include "offline/sweep/pressure_sweep.h"
+
+#include <chrono>
+
+namespace vasotone::offline {
+
+SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
+                           const SweepObserver& observer) {
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  SweepResult out;
+  const int it0 = model.stats().newton_iterations, f0 = model.stats().factorizations;
+  // Sect. 2.3: p from 0 to p_max in n_p increments, starting from the unloaded state at this field.
+  auto t = Clock::now();
+  model.solve(0.0, state);
+  out.seconds += since(t);
+  const CrossSectionModel::Snapshot unloaded = model.snapshot();
+  for (int k = 0; k <= sweep.steps; ++k) {
+    const double p = sweep.max_pressure * k / sweep.steps;
+    if (k > 0) {
+      t = Clock::now();
+      model.solve(p, state);
+      out.seconds += since(t);
+    }
+    out.pressure.push_back(p);
+    out.area.push_back(model.lumen_area());
+    if (observer) observer(k, p, model);  // not FE time (e.g. writing files)
+  }
+  model.restore(unloaded);
+  out.newton_iterations = model.stats().newton_iterations - it0;
+  out.factorizations = model.stats().factorizations - f0;
+  t = Clock::now();
+  out.fit = fit_surrogate(out.pressure, out.area);
+  out.fit_seconds = since(t);
+  return out;
+}
+
+}  // namespace vasotone::offline

@@ -36,6 +36,21 @@ struct FixedPointResult {
   std::string message;            // why it stopped, when not converged
 };
 
+// Several active segments coupled through the network: tau and g are vectors (one entry per segment, one
+// global solve evaluates all of them) and the update is Steffensen's componentwise; err is the largest
+// component's. For one segment this is exactly the scalar method.
+struct VectorFixedPointResult {
+  bool converged = false;
+  std::vector<double> tau;
+  int iterations = 0, evaluations = 0, restarts = 0;
+  std::vector<double> errors;  // err_j per iteration
+  std::string message;
+};
+VectorFixedPointResult solve_tawss_fixed_point(
+    const std::function<std::vector<double>(const std::vector<double>&)>& g,
+    const std::function<double(int, double)>& no_ratio, const std::vector<double>& tau_start,
+    const FixedPointOptions& options);
+
 // g: the transfer function; no_ratio: tau -> C_NO,e / C_NO^b (Eq. 24a-b, 29), used by the stopping rule.
 FixedPointResult solve_tawss_fixed_point(const std::function<double(double)>& g,
                                          const std::function<double(double)>& no_ratio, double tau_start,

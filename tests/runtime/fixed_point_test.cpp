@@ -79,3 +79,25 @@ TEST_CASE("fixed point: a transfer function without fixed point fails cleanly", 
   REQUIRE(!r.message.empty());
   REQUIRE(r.history.size() > 0);  // partial history kept for the caller to write out
 }
+
+TEST_CASE("fixed point: two segments coupled through g converge componentwise", "[coupling]") {
+  // tau_0* = 1.5, tau_1* = 2.5 for a weakly coupled affine-plus-quadratic map.
+  auto g = [](const std::vector<double>& t) {
+    const double e0 = t[0] - 1.5, e1 = t[1] - 2.5;
+    return std::vector<double>{1.5 + 0.5 * e0 + 0.05 * e1 + 0.1 * e0 * e0, 2.5 + 0.03 * e0 + 0.6 * e1};
+  };
+  FixedPointOptions o;
+  o.tolerance = 1e-12;
+  const auto r = solve_tawss_fixed_point(g, [](int, double t) { return t; }, {1.74, 1.74}, o);
+  INFO(r.message);
+  REQUIRE(r.converged);
+  REQUIRE(r.tau[0] == Approx(1.5).epsilon(1e-10));
+  REQUIRE(r.tau[1] == Approx(2.5).epsilon(1e-10));
+  // The scalar and the one-component vector method take the same path.
+  auto gs = [](double t) { const double e = t - 1.9; return 1.9 + 0.7 * e + 0.4 * e * e; };
+  const auto a = solve_tawss_fixed_point(gs, [](double t) { return t; }, 1.2, o);
+  const auto b = solve_tawss_fixed_point([&](const std::vector<double>& t) { return std::vector<double>{gs(t[0])}; },
+                                         [](int, double t) { return t; }, {1.2}, o);
+  REQUIRE(a.iterations == b.iterations);
+  REQUIRE(a.tau == b.tau[0]);
+}

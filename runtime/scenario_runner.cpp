@@ -1,0 +1,193 @@
+#include "runtime/scenario_runner.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "common/errors.h"
+#include "common/tone_maps.h"
+#include "common/units.h"
+#include "runtime/fixed_point.h"
+#include "runtime/inflow.h"
+#include "runtime/network.h"
+
+namespace vasotone {
+
+double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback) {
+  if (times.empty()) return fallback;
+  if (t <= times.front()) return values.front();
+  if (t >= times.back()) return values.back();
+  std::size_t i = 1;
+  while (times[i] < t) ++i;
+  const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
+  return (1 - w) * values[i - 1] + w * values[i];
+}
+
+namespace {
+
+std::unique_ptr<Inflow> inflow_at(const Parameters& p, double rate) {
+  if (!p.heart.waveform_csv.empty()) return make_inflow(p);  // a measured waveform fixes its own period
+  return std::make_unique<CosinePulse>(rate, p.heart.stroke_volume);
+}
+
+SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol, const LocalResponse& r, double N) {
+  SegmentStep st;
+  st.segment = net.segment_names()[s];
+  const SegmentSummary& m = sol.segments[s];
+  st.p_mean = m.p_mean;
+  st.pulse_pressure = m.p_max - m.p_min;
+  st.tawss = m.tawss;
+  st.r_mean = m.r_mean;
+  st.R_mean = m.R_mean;
+  st.C_mean = m.C_mean;
+  st.r_unloaded = r.unloaded_radius;
+  st.no_endothelial_ratio = N;
+  st.no_media_mean_ratio = r.no_media_mean;
+  st.ros_media_mean_ratio = r.ros_media_mean;
+  st.lambda_a_media_mean = r.lambda_a_media_mean;
+  st.surrogate = r.surrogate;
+  return st;
+}
+
+}  // namespace
+
+ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
+                            const std::function<void(const std::string&)>& progress) {
+  ScenarioResult res;
+  res.name = p.scenario.name;
+  Network net(p);
+  const std::vector<int> active = net.active_segments();
+  if (active.empty()) throw InputError("scenario: the network has no active segment (network.segments.*.active)");
+  for (int s : active) res.active.push_back(net.segment_names()[s]);
+  const std::size_t na = active.size();
+  const auto& sc = p.scenario;
+  const bool local_mode = sc.mode == "local";
+  const double dt = p.coupling.slow_time_step;
+  const int n_steps = static_cast<int>(std::floor(sc.duration / dt + 1e-9));
+
+  std::vector<std::unique_ptr<LocalModel>> models;
+  std::vector<Pathology> pathology;
+  for (int s : active) {
+    models.push_back(make_local());
+    pathology.push_back(parse_pathology(p.network.segments.at(net.segment_names()[s]).pathology));
+  }
+  const double alpha = p.endothelium.alpha_dys;
+
+  // tau_b: the basal state, healthy cross-sections at N = 1 (Sect. 2.4.2).
+  const double rate0 = schedule_value(sc.heart_rate_times, sc.heart_rate_values, 0.0, p.heart.rate);
+  auto inflow = inflow_at(p, rate0);
+  const double p_guess = 100.0 * units::mmHg;  // first guess of the cycle-mean pressure; iterated below
+  PeriodicSolution basal;
+  {
+    std::vector<double> pm(na, p_guess);
+    // p_mean enters the chemistry's deformation; iterate it to consistency (a few passes suffice).
+    for (int pass = 0; pass < 4; ++pass) {
+      for (std::size_t i = 0; i < na; ++i)
+        net.set_surrogate(active[i], models[i]->steady({1.0, pm[i], Pathology::Healthy}).surrogate);
+      basal = solve_periodic(net, *inflow, p.integration, basal.y_start);
+      double change = 0;
+      for (std::size_t i = 0; i < na; ++i) {
+        change = std::max(change, std::fabs(basal.segments[active[i]].p_mean - pm[i]) / pm[i]);
+        pm[i] = basal.segments[active[i]].p_mean;
+      }
+      if (change < 1e-6) break;
+    }
+  }
+  res.tau_b = basal.segments[active.front()].tawss;
+  std::vector<double> tau_b(na);
+  for (std::size_t i = 0; i < na; ++i) tau_b[i] = basal.segments[active[i]].tawss;
+  auto no_ratio = [&](int i, double tau) {
+    return tau_b[static_cast<std::size_t>(i)] > 0 ? endothelial_no_ratio(p, tau, tau_b[static_cast<std::size_t>(i)], alpha)
+                                                  : 1.0;
+  };
+
+  // Committed chemistry states and the warm starts carried between steps.
+  std::vector<ChemistryState> state(na);
+  std::vector<double> tau(na), p_mean(na);
+  for (std::size_t i = 0; i < na; ++i) {
+    tau[i] = tau_b[i];
+    p_mean[i] = basal.segments[active[i]].p_mean;
+  }
+  Eigen::VectorXd y_warm = basal.y_start;
+  FixedPointOptions fpo;
+  fpo.tolerance = p.coupling.tolerance;
+  fpo.max_iterations = p.coupling.max_iterations;
+
+  for (int k = 0; k <= n_steps; ++k) {
+    const double t = k * dt;
+    const double rate = schedule_value(sc.heart_rate_times, sc.heart_rate_values, t, p.heart.rate);
+    inflow = inflow_at(p, rate);
+    SlowStep step;
+    step.t = t;
+    step.heart_rate = 1.0 / inflow->period();
+    std::vector<LocalResponse> resp(na);
+    std::vector<ChemistryState> trial(na);
+    try {
+      // The local responses for a TAWSS vector (steady at k = 0, transient from the committed state after).
+      auto local_at = [&](const std::vector<double>& tv) {
+        for (std::size_t i = 0; i < na; ++i) {
+          const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
+          if (k == 0) {
+            resp[i] = models[i]->steady(q);
+            trial[i] = models[i]->steady_state(q);
+          } else {
+            resp[i] = models[i]->advance(state[i], q, dt, &trial[i]);
+          }
+          net.set_surrogate(active[i], resp[i].surrogate);
+        }
+      };
+      PeriodicSolution sol;
+      if (local_mode) {
+        for (std::size_t i = 0; i < na; ++i)
+          tau[i] = tau_b[i] * schedule_value(sc.tawss_ratio_times, sc.tawss_ratio_values, t, 1.0);
+        local_at(tau);
+        sol = solve_periodic(net, *inflow, p.integration, y_warm);
+      } else {
+        // g(tau): local model at N(tau), then the global model's TAWSS.
+        auto g = [&](const std::vector<double>& tv) {
+          local_at(tv);
+          sol = solve_periodic(net, *inflow, p.integration, y_warm);
+          std::vector<double> out(na);
+          for (std::size_t i = 0; i < na; ++i) {
+            out[i] = sol.segments[active[i]].tawss;
+            p_mean[i] = sol.segments[active[i]].p_mean;  // the chemistry's configuration follows the flow
+          }
+          return out;
+        };
+        const VectorFixedPointResult fp = solve_tawss_fixed_point(g, no_ratio, tau, fpo);
+        step.iterations = fp.iterations;
+        step.evaluations = fp.evaluations;
+        step.converged = fp.converged;
+        if (!fp.converged) throw SolverError("slow step t = " + std::to_string(t / 60.0) + " min: " + fp.message);
+        tau = fp.tau;
+        g(tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
+      }
+      y_warm = sol.y_start;
+      for (std::size_t i = 0; i < na; ++i) {
+        const double N = no_ratio(static_cast<int>(i), tau[i]);
+        step.segments.push_back(segment_step(net, active[i], sol, resp[i], N));
+        if (local_mode) step.segments.back().tawss = tau[i];
+        state[i] = trial[i];
+      }
+      step.global = std::move(sol);
+    } catch (const SolverError& e) {
+      res.failure = e.what();
+      step.converged = false;
+      res.steps.push_back(std::move(step));
+      return res;
+    }
+    if (progress) {
+      char buf[256];
+      const SegmentStep& s0 = step.segments.front();
+      std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations)",
+                    k, n_steps, t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio,
+                    s0.lambda_a_media_mean, step.iterations);
+      progress(buf);
+    }
+    res.steps.push_back(std::move(step));
+  }
+  res.complete = true;
+  return res;
+}
+
+}  // namespace vasotone

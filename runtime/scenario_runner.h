@@ -1,0 +1,56 @@
+#pragma once
+// The slow-time driver of a study (paper Sect. 2.3, 2.4.3, Fig. 6): at every slow step t_k the heart rate
+// f_h(t_k) sets the inflow, and for every active segment the TAWSS fixed point (Eq. 32-33) couples its
+// local model (through N = C_NO,e/C_NO^b, Eq. 24/29) with the global network. Step 0 is the equilibrium at
+// t = 0 with steady chemistry; later steps advance the chemistry over delta t_k from the committed state.
+// In "local" mode (Sect. 3.1) the TAWSS is prescribed and only the local model runs.
+//
+// tau_b (Eq. 24b) is computed first: the TAWSS of the basal state (healthy cross-sections, N = 1, i.e.
+// uniform lambda_a = lambda_b) from the global model at the schedule's t = 0 heart rate (Sect. 2.4.2).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "runtime/local_model.h"
+#include "runtime/periodic.h"
+
+namespace vasotone {
+
+// Per active segment and slow step; units SI.
+struct SegmentStep {
+  std::string segment;
+  double p_mean = 0, pulse_pressure = 0, tawss = 0, r_mean = 0, r_unloaded = 0;
+  double no_endothelial_ratio = 1, no_media_mean_ratio = 1, ros_media_mean_ratio = 1, lambda_a_media_mean = 0;
+  double R_mean = 0, C_mean = 0;
+  Surrogate surrogate;
+};
+
+struct SlowStep {
+  double t = 0;           // s
+  double heart_rate = 0;  // Hz
+  int iterations = 0;     // Aitken-Steffensen updates (0 in local mode)
+  int evaluations = 0;    // global solves of the fixed point
+  bool converged = true;
+  std::vector<SegmentStep> segments;  // active segments, network order
+  PeriodicSolution global;            // the converged global solution (fast-time waveforms)
+};
+
+struct ScenarioResult {
+  std::string name;
+  double tau_b = 0;                 // Pa
+  std::vector<std::string> active;  // active segment names
+  std::vector<SlowStep> steps;
+  bool complete = false;            // false when a step failed: steps holds what was done
+  std::string failure;
+};
+
+// Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
+double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback);
+
+// One local model per active segment (the factory is called once per segment); progress gets one line per
+// slow step. Never throws for a solver failure inside the run: the result is marked incomplete instead.
+ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
+                            const std::function<void(const std::string&)>& progress);
+
+}  // namespace vasotone

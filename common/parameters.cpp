@@ -246,6 +246,17 @@ void ChemistryParams::describe(KeyList& k) {
   k.text("diffusion_configuration", diffusion_configuration, {"current", "reference"},
          "diffusion in the current (J C^-1, Eq. 22) or reference configuration", "MODEL.md §2");
   k.real("time_step_s", time_step, 1.0, "internal time step of slow-time chemistry transients", "vasotone").positive();
+  k.integer("intima_sublayers", intima_sublayers,
+            "graded sub-layers the chemistry mesh puts into the first media element row (1 = none): the fast "
+            "NO-ROS mode makes a ~4 um layer at the intima that the mechanics mesh does not resolve",
+            "vasotone (docs/verification-chemistry.md)").range(1, 100);
+  k.real("intima_sublayer_ratio", intima_sublayer_ratio, 1.0, "thickness growth ratio of those sub-layers from the intima",
+         "vasotone").range(1, 10);
+  k.real("lambda_tolerance", lambda_tolerance, 1.0,
+         "chemistry <-> mechanics fixed point at the mean pressure: stop when the largest change of lambda_a is below this",
+         "vasotone").positive();
+  k.integer("max_coupling_iterations", max_coupling_iterations, "iterations allowed for that fixed point", "vasotone")
+      .range(1, 10000);
 }
 
 void EndotheliumParams::describe(KeyList& k) {

@@ -4,4 +4,4 @@ add_library(vasotone_runtime ${VASOTONE_RUNTIME_SOURCES})
 add_library(vasotone::runtime ALIAS vasotone_runtime)
 target_link_libraries(vasotone_runtime PUBLIC vasotone::common
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
-          SUNDIALS::sunlinsoldense_shared vasotone_warnings)
+          SUNDIALS::sunlinsoldense_shared HDF5::HDF5 vasotone_warnings)

@@ -36,6 +36,7 @@ void note(const CommonOptions& o, const std::string& line) {
 void register_all(CLI::App& app) {
   register_params(app);
   register_global(app);
+  register_run(app);
 #ifdef VASOTONE_WITH_FE
   register_local(app);
 #endif

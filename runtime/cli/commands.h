@@ -8,6 +8,7 @@
 
 #include "common/json.h"
 #include "common/parameters.h"
+#include "runtime/local_model.h"
 
 namespace vasotone::cli {
 
@@ -27,6 +28,9 @@ void note(const CommonOptions& o, const std::string& line);
 void register_all(CLI::App& app);
 void register_params(CLI::App& app);
 void register_global(CLI::App& app);
+void register_run(CLI::App& app);
+// The full FE local model, or an empty factory when this executable has no FE code.
+LocalModelFactory full_model_factory();
 #ifdef VASOTONE_WITH_FE
 void register_local(CLI::App& app);
 #endif

@@ -1,0 +1,64 @@
+// `vasotone run SCENARIO.toml [--full] [--table FILE] [--fallback full|error] [--out DIR] [--json]`:
+// a paper study on the slow time scale (issue 6), on the tables (fast) or the full FE model.
+#include <iostream>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "common/units.h"
+#include "runtime/cli/commands.h"
+#include "runtime/local_model.h"
+#include "runtime/network.h"
+#include "runtime/run_output.h"
+#include "runtime/scenario_runner.h"
+
+namespace vasotone::cli {
+
+void register_run(CLI::App& app) {
+  auto* sub = app.add_subcommand("run", "run a study (scenario TOML) on the slow time scale, tables or full FE");
+  static CommonOptions o;
+  static std::string scenario, table, out_dir, fallback = "full";
+  static bool full = false;
+  add_common_options(sub, o);
+  sub->add_option("scenario", scenario, "scenario file (a config file with a [scenario] section)")->required();
+  sub->add_flag("--full", full, "use the full FE local model at every evaluation (no tables)");
+  sub->add_option("--table", table, "local-model table (default: the shipped tables/default.h5)");
+  sub->add_option("--fallback", fallback, "when the table does not cover a query: full (solve it) or error")
+      ->check(CLI::IsMember({"full", "error"}));
+  sub->add_option("--out", out_dir, "output directory (default: out/<scenario name>)");
+  sub->callback([] {
+    CommonOptions with_scenario = o;
+    if (!o.config.empty()) throw InputError("run: give the scenario file as the argument, not --config");
+    with_scenario.config = scenario;
+    const Parameters p = with_scenario.load();
+    Network net(p);  // topology errors before anything runs
+
+    LocalModelOptions lo;
+    lo.table_path = table;
+    lo.fallback = fallback == "error" ? Fallback::Error : Fallback::Full;
+    lo.full_factory = full_model_factory();
+    lo.notify = [](const std::string& line) { std::cerr << "vasotone: " << line << "\n"; };
+    std::function<std::unique_ptr<LocalModel>()> make_local;
+    if (full) {
+      if (!lo.full_factory) throw InputError("--full: this vasotone was built without the FE model (VASOTONE_WITH_FE=OFF)");
+      make_local = [&p, &lo] { return lo.full_factory(p); };
+    } else {
+      make_local = [&p, &lo] { return make_table_local_model(p, lo); };
+    }
+    const std::string dir = out_dir.empty() ? "out/" + p.scenario.name : out_dir;
+    note(o, "run: scenario '" + p.scenario.name + "' (" + p.scenario.mode + ", " +
+                std::to_string(p.scenario.duration / units::minute) + " min), " + (full ? "full FE" : "table"));
+    const ScenarioResult r = run_scenario(p, make_local, [](const std::string& line) { std::cerr << line << "\n"; });
+    const RunOutputPaths paths = write_run_outputs(dir, r, p, net);
+    const Json j = scenario_json(r, p);
+    std::string human = "scenario '" + r.name + "': tau_b " + std::to_string(r.tau_b) + " Pa, " +
+                        std::to_string(r.steps.size()) + " slow steps\nresults: " + paths.h5 + ", " + paths.csv + "\n";
+    if (!r.complete) human += "INCOMPLETE: " + r.failure + "\n";
+    emit(o, j, human);
+    if (!r.complete) {
+      std::cerr << "vasotone: run incomplete: " << r.failure << "\n";
+      set_exit_code(1);
+    }
+  });
+}
+
+}  // namespace vasotone::cli

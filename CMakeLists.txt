@@ -21,6 +21,15 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SuiteSparseLibs REQUIRED)
+# MPI for distributed table builds, optional: vasotone_mpi carries MPI::MPI_CXX and VASOTONE_HAVE_MPI when found.
+add_library(vasotone_mpi INTERFACE)
+if(VASOTONE_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(vasotone_mpi INTERFACE MPI::MPI_CXX)
+    target_compile_definitions(vasotone_mpi INTERFACE VASOTONE_HAVE_MPI=1)
+  endif()
+endif()
 
 # Warnings only for our own targets (no global flag edits).
 add_library(vasotone_warnings INTERFACE)

@@ -1,6 +1,7 @@
 # vasotone::offline — the local model, one library per sub-folder (one folder, one job):
 #   mesh/ (geometry + mesh), materials/ (constitutive laws), fe/ (assembly, Newton, linear solvers),
 #   chemistry/ (NO/ROS reaction-diffusion, tone coupling), sweep/ (pressure sweep, Eq. 27 fit, VTU),
+#   local/ (the full local model: steady chemistry + tone + sweep + fit, the full-FE LocalModel),
 #   tables/ (HDF5 table builder). vasotone::offline links them all.
 function(vasotone_offline_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -20,9 +21,10 @@ vasotone_offline_module(materials Eigen3::Eigen)
 vasotone_offline_module(fe vasotone::offline_mesh vasotone::offline_materials SuiteSparse::UMFPACK SuiteSparse::CHOLMOD)
 vasotone_offline_module(chemistry vasotone::offline_mesh vasotone::offline_fe SuiteSparse::UMFPACK SuiteSparse::CHOLMOD)
 vasotone_offline_module(sweep vasotone::offline_fe vasotone::offline_chemistry NLopt::nlopt)
-vasotone_offline_module(tables vasotone::offline_sweep HDF5::HDF5)
+vasotone_offline_module(local vasotone::offline_sweep vasotone::offline_chemistry)
+vasotone_offline_module(tables vasotone::offline_local HDF5::HDF5 vasotone_mpi)
 
 add_library(vasotone_offline INTERFACE)
 target_link_libraries(vasotone_offline INTERFACE vasotone::offline_mesh vasotone::offline_materials vasotone::offline_fe
-  vasotone::offline_chemistry vasotone::offline_sweep vasotone::offline_tables)
+  vasotone::offline_chemistry vasotone::offline_sweep vasotone::offline_local vasotone::offline_tables)
 add_library(vasotone::offline ALIAS vasotone_offline)

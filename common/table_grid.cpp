@@ -1,0 +1,101 @@
+// Grid files of `vasotone tables build` (common/table_io.h): TOML with the axes and parameter overrides.
+#include <fstream>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "common/errors.h"
+#include "common/table_io.h"
+#include "common/units.h"
+
+namespace vasotone::table {
+
+namespace {
+std::vector<double> real_list(const toml::table& root, const std::string& key, const std::string& origin) {
+  const toml::node* n = root.get(key);
+  if (!n) throw InputError(origin + ": " + key + " is required (a list of numbers)");
+  const toml::array* arr = n->as_array();
+  if (!arr) throw InputError(origin + ": " + key + " must be a list of numbers");
+  std::vector<double> v;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& item = *arr->get(i);
+    if (auto x = item.as_integer())
+      v.push_back(static_cast<double>(x->get()));
+    else if (auto f = item.as_floating_point())
+      v.push_back(f->get());
+    else
+      throw InputError(origin + ": " + key + "[" + std::to_string(i) + "] is not a number");
+  }
+  return v;
+}
+}  // namespace
+
+GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << origin << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(msg.str());
+  }
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    if (k != "no_ratio" && k != "mean_pressure_mmHg" && k != "pathology" && k != "regulation" && k != "set")
+      throw InputError(origin + ": unknown key '" + k +
+                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, set)");
+  }
+  GridFile g;
+  g.grid.no_ratio = real_list(root, "no_ratio", origin);
+  for (double p : real_list(root, "mean_pressure_mmHg", origin)) g.grid.mean_pressure.push_back(p * units::mmHg);
+
+  std::vector<std::string> pathologies = {"healthy"};
+  if (const toml::node* n = root.get("pathology")) {
+    const toml::array* arr = n->as_array();
+    if (!arr) throw InputError(origin + ": pathology must be a list of strings");
+    pathologies.clear();
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      auto s = arr->get(i)->as_string();
+      if (!s) throw InputError(origin + ": pathology[" + std::to_string(i) + "] is not a string");
+      pathologies.push_back(s->get());
+    }
+  }
+  std::vector<bool> regulation = {true};
+  if (const toml::node* n = root.get("regulation")) {
+    const toml::array* arr = n->as_array();
+    if (!arr) throw InputError(origin + ": regulation must be a list of booleans, e.g. [true, false]");
+    regulation.clear();
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      auto b = arr->get(i)->as_boolean();
+      if (!b) throw InputError(origin + ": regulation[" + std::to_string(i) + "] is not true/false");
+      regulation.push_back(b->get());
+    }
+  }
+  for (const auto& path : pathologies)
+    for (bool reg : regulation) g.grid.variants.push_back({path, reg});
+  if (const toml::node* n = root.get("set")) {
+    const toml::array* arr = n->as_array();
+    if (!arr) throw InputError(origin + ": set must be a list of \"section.key=value\" strings");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      auto s = arr->get(i)->as_string();
+      if (!s) throw InputError(origin + ": set[" + std::to_string(i) + "] is not a string");
+      g.overrides.push_back(s->get());
+    }
+  }
+  try {
+    g.grid.validate();
+  } catch (const InputError& e) {
+    throw InputError(origin + ": " + e.what());
+  }
+  return g;
+}
+
+GridFile read_grid_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("grid file " + path + ": cannot read it");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_grid_toml(ss.str(), path);
+}
+
+}  // namespace vasotone::table

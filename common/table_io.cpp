@@ -1,0 +1,617 @@
+// HDF5 reading and writing of local-model tables (common/table_io.h, docs/tables.md).
+#include "common/table_io.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "common/config.h"
+#include "common/errors.h"
+
+namespace vasotone::table {
+
+// ---- hashing --------------------------------------------------------------------------------------
+const std::vector<std::string>& hashed_sections() {
+  static const std::vector<std::string> s = {"geometry", "media",        "adventitia", "tone",
+                                             "chemistry", "calcification", "sweep"};
+  return s;
+}
+
+std::string hashed_canonical(const Parameters& p_in) {
+  Parameters p = p_in;
+  p.calcification.enabled = false;  // set per point by the variant axis
+  p.tone.regulation = true;
+  return "vasotone-local-model\n" + parameters_canonical(p, hashed_sections());
+}
+
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t h) {
+  const auto* c = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) {
+    h ^= c[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text.data(), text.size())));
+  return buf;
+}
+
+std::string parameter_hash(const Parameters& p) { return fnv1a_hex(hashed_canonical(p)); }
+
+// ---- grid -----------------------------------------------------------------------------------------
+std::string Variant::name() const { return pathology + (regulation ? "" : "/no-regulation"); }
+
+void Grid::validate() const {
+  auto increasing = [](const std::vector<double>& v, const std::string& what) {
+    if (v.empty()) throw InputError("grid: " + what + " needs at least one value");
+    for (double x : v)
+      if (!std::isfinite(x)) throw InputError("grid: " + what + " values must be finite");
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (!(v[i] > v[i - 1]))
+        throw InputError("grid: " + what + " must be strictly increasing (entry " + std::to_string(i) + ")");
+  };
+  increasing(no_ratio, "no_ratio");
+  increasing(mean_pressure, "mean_pressure_mmHg");
+  if (no_ratio.front() < 0) throw InputError("grid: no_ratio must be >= 0 (it is C_NO,e / C_NO^b)");
+  if (!(mean_pressure.front() > 0)) throw InputError("grid: mean_pressure_mmHg must be > 0");
+  if (variants.empty()) throw InputError("grid: no variant (pathology x regulation) to tabulate");
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    if (variants[i].pathology != "healthy" && variants[i].pathology != "calcified")
+      throw InputError("grid: pathology must be \"healthy\" or \"calcified\", got \"" + variants[i].pathology + "\"");
+    for (std::size_t j = 0; j < i; ++j)
+      if (variants[i] == variants[j]) throw InputError("grid: variant " + variants[i].name() + " listed twice");
+  }
+}
+
+std::string Grid::canonical() const {
+  std::string s = "no_ratio=";
+  char buf[40];
+  for (double x : no_ratio) {
+    std::snprintf(buf, sizeof buf, "%.17g,", x);
+    s += buf;
+  }
+  s += "\nmean_pressure=";
+  for (double x : mean_pressure) {
+    std::snprintf(buf, sizeof buf, "%.17g,", x);
+    s += buf;
+  }
+  s += "\nvariants=";
+  for (const auto& v : variants) s += v.name() + ",";
+  return s + "\n";
+}
+
+const std::vector<double>& transient_rates() {
+  static const std::vector<double> r = [] {
+    std::vector<double> v(kTransientRates);
+    for (int k = 0; k < kTransientRates; ++k) v[k] = 1e-3 * std::pow(1e4, k / double(kTransientRates - 1));
+    return v;
+  }();
+  return r;
+}
+
+int TableData::points_done() const {
+  return static_cast<int>(std::count(done.begin(), done.end(), static_cast<std::uint8_t>(1)));
+}
+
+// ---- HDF5 helpers -----------------------------------------------------------------------------------
+namespace {
+
+// Owns one HDF5 identifier.
+class Id {
+ public:
+  Id() = default;
+  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Id& operator=(Id&& o) noexcept {
+    std::swap(id_, o.id_);
+    std::swap(close_, o.close_);
+    return *this;
+  }
+  ~Id() {
+    if (id_ >= 0 && close_) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// HDF5 prints its error stack by default; we turn failures into one-line InputErrors instead.
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+struct Writer {
+  std::string path;
+  hid_t file;
+
+  void fail(const std::string& what) const { throw InputError("table " + path + ": cannot write " + what); }
+
+  Id group(const std::string& name) {
+    Id g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) fail("group " + name);
+    return g;
+  }
+
+  static void string_attr(hid_t obj, const std::string& name, const std::string& value, const std::string& where,
+                          const Writer& w) {
+    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), std::max<std::size_t>(1, value.size()));
+    H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+    H5Tset_cset(type.get(), H5T_CSET_UTF8);
+    Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    Id attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    std::string buf = value;
+    buf.resize(std::max<std::size_t>(1, value.size()), '\0');
+    if (!attr.ok() || H5Awrite(attr.get(), type.get(), buf.data()) < 0) w.fail("attribute " + where + "/" + name);
+  }
+  void attr(const std::string& name, const std::string& value) { string_attr(file, name, value, "/", *this); }
+  void attr(const std::string& name, long long value) {
+    Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    Id a(H5Acreate2(file, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    const std::int64_t v = value;
+    if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("attribute /" + name);
+  }
+  void attr_double(const std::string& name, double value) {
+    Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    Id a(H5Acreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("attribute /" + name);
+  }
+
+  // Dataset of rows x cols (cols = 0: 1-D of `rows`), native type `mem`, file type `ftype`.
+  void dataset(const std::string& name, hid_t ftype, hid_t mem, const void* data, hsize_t rows, hsize_t cols,
+               const std::string& units, const std::string& doc, bool compress = false) {
+    const int rank = cols == 0 ? 1 : 2;
+    const hsize_t dims[2] = {rows, cols};
+    Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl.get(), 0);  // no timestamps: equal data give equal files
+    if (compress && rows > 0 && (rank == 1 || cols > 0)) {
+      const hsize_t chunk[2] = {1, rank == 2 ? cols : rows};
+      if (rank == 2) {
+        H5Pset_chunk(dcpl.get(), 2, chunk);
+      } else {
+        H5Pset_chunk(dcpl.get(), 1, &chunk[1]);
+      }
+      H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), 6);
+    }
+    Id ds(H5Dcreate2(file, name.c_str(), ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail("dataset " + name);
+    if (rows > 0 && H5Dwrite(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("dataset " + name);
+    string_attr(ds.get(), "units", units, name, *this);
+    if (!doc.empty()) string_attr(ds.get(), "description", doc, name, *this);
+  }
+  void doubles(const std::string& name, const std::vector<double>& v, hsize_t rows, hsize_t cols,
+               const std::string& units, const std::string& doc, bool compress = false) {
+    dataset(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), rows, cols, units, doc, compress);
+  }
+  void ints(const std::string& name, const std::vector<int>& v, hsize_t rows, hsize_t cols, const std::string& doc) {
+    std::vector<std::int32_t> w(v.begin(), v.end());
+    dataset(name, H5T_STD_I32LE, H5T_NATIVE_INT32, w.data(), rows, cols, "1", doc, false);
+  }
+  void bytes(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& doc) {
+    dataset(name, H5T_STD_U8LE, H5T_NATIVE_UINT8, v.data(), v.size(), 0, "1", doc, false);
+  }
+  // One variable-length UTF-8 string per entry (1-D), or a scalar text dataset when `scalar`.
+  void strings(const std::string& name, const std::vector<std::string>& v, const std::string& doc, bool scalar = false) {
+    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), H5T_VARIABLE);
+    H5Tset_cset(type.get(), H5T_CSET_UTF8);
+    const hsize_t n = v.size();
+    Id space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl.get(), 0);
+    Id ds(H5Dcreate2(file, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail("dataset " + name);
+    std::vector<const char*> ptr;
+    for (const auto& s : v) ptr.push_back(s.c_str());
+    if (!ptr.empty() && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0)
+      fail("dataset " + name);
+    string_attr(ds.get(), "units", "1", name, *this);
+    if (!doc.empty()) string_attr(ds.get(), "description", doc, name, *this);
+  }
+};
+
+struct Reader {
+  std::string path;
+  hid_t file;
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError("table " + path + ": " + what); }
+
+  bool exists(const std::string& name) const {
+    // H5Lexists needs every intermediate group to exist: check the path step by step.
+    std::size_t pos = 0;
+    while (true) {
+      pos = name.find('/', pos + 1);
+      const std::string part = name.substr(0, pos);
+      if (H5Lexists(file, part.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (pos == std::string::npos) return true;
+    }
+  }
+  Id open(const std::string& name) const {
+    if (!exists(name)) fail("dataset " + name + " missing (schema " + std::to_string(kSchemaVersion) + ", see docs/tables.md)");
+    Id ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail("cannot open dataset " + name);
+    return ds;
+  }
+  std::vector<hsize_t> dims(hid_t ds) const {
+    Id space(H5Dget_space(ds), H5Sclose);
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    std::vector<hsize_t> d(std::max(rank, 0));
+    if (rank > 0) H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+    return d;
+  }
+  // Read a numeric dataset, checking its shape (cols = 0: 1-D).
+  template <class T>
+  std::vector<T> read(const std::string& name, hid_t mem, hsize_t rows, hsize_t cols) const {
+    Id ds = open(name);
+    const auto d = dims(ds.get());
+    const bool shape_ok = cols == 0 ? (d.size() == 1 && d[0] == rows) : (d.size() == 2 && d[0] == rows && d[1] == cols);
+    if (!shape_ok) {
+      std::string got;
+      for (auto x : d) got += (got.empty() ? "" : " x ") + std::to_string(x);
+      fail("dataset " + name + " has shape " + (got.empty() ? "scalar" : got) + ", expected " + std::to_string(rows) +
+           (cols ? " x " + std::to_string(cols) : ""));
+    }
+    std::vector<T> v(rows * std::max<hsize_t>(cols, 1));
+    if (!v.empty() && H5Dread(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      fail("dataset " + name + " unreadable (truncated file?)");
+    return v;
+  }
+  std::vector<double> doubles(const std::string& name, hsize_t rows, hsize_t cols = 0) const {
+    return read<double>(name, H5T_NATIVE_DOUBLE, rows, cols);
+  }
+  std::vector<int> ints(const std::string& name, hsize_t rows, hsize_t cols = 0) const {
+    auto v = read<std::int32_t>(name, H5T_NATIVE_INT32, rows, cols);
+    return {v.begin(), v.end()};
+  }
+  hsize_t length(const std::string& name) const {
+    Id ds = open(name);
+    const auto d = dims(ds.get());
+    if (d.size() != 1) fail("dataset " + name + " must be 1-D");
+    return d[0];
+  }
+  std::vector<std::string> strings(const std::string& name, bool scalar = false) const {
+    Id ds = open(name);
+    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), H5T_VARIABLE);
+    H5Tset_cset(type.get(), H5T_CSET_UTF8);
+    Id space(H5Dget_space(ds.get()), H5Sclose);
+    const hssize_t n = scalar ? 1 : H5Sget_simple_extent_npoints(space.get());
+    std::vector<char*> ptr(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), nullptr);
+    if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0)
+      fail("dataset " + name + " unreadable (truncated file?)");
+    std::vector<std::string> out;
+    for (char* c : ptr) out.emplace_back(c ? c : "");
+    if (n > 0) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptr.data());
+    return out;
+  }
+  std::string text(const std::string& name) const { return strings(name, true).at(0); }
+  bool has_attr(const std::string& name) const { return H5Aexists(file, name.c_str()) > 0; }
+  std::string attr_string(const std::string& name) const {
+    if (!has_attr(name)) fail("attribute /" + name + " missing");
+    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    Id ftype(H5Aget_type(a.get()), H5Tclose);
+    if (H5Tget_class(ftype.get()) != H5T_STRING) fail("attribute /" + name + " is not a string");
+    std::string buf(H5Tget_size(ftype.get()), '\0');
+    Id mtype(H5Tcopy(ftype.get()), H5Tclose);
+    if (H5Tis_variable_str(ftype.get()) > 0) fail("attribute /" + name + ": variable-length strings not expected");
+    if (H5Aread(a.get(), mtype.get(), buf.data()) < 0) fail("attribute /" + name + " unreadable");
+    return std::string(buf.c_str());
+  }
+  long long attr_int(const std::string& name) const {
+    if (!has_attr(name)) fail("attribute /" + name + " missing");
+    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    std::int64_t v = 0;
+    if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("attribute /" + name + " is not an integer");
+    return v;
+  }
+  double attr_double(const std::string& name) const {
+    if (!has_attr(name)) fail("attribute /" + name + " missing");
+    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    double v = 0;
+    if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("attribute /" + name + " is not a number");
+    return v;
+  }
+};
+
+}  // namespace
+
+// ---- write ----------------------------------------------------------------------------------------
+void write_table(const std::string& path, const TableData& t) {
+  QuietErrors quiet;
+  const int np = t.grid.num_points();
+  if (static_cast<int>(t.points.size()) != np || static_cast<int>(t.done.size()) != np)
+    throw std::logic_error("write_table: points/done sizes differ from the grid");
+  Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw InputError("table " + path + ": cannot create the file (directory missing or not writable?)");
+  Writer w{path, file.get()};
+
+  w.attr("schema_version", static_cast<long long>(t.schema_version));
+  w.attr("vasotone_version", t.vasotone_version);
+  w.attr("build_time", t.build_time);
+  w.attr("parameter_hash", t.parameter_hash);
+  w.attr("complete", static_cast<long long>(t.complete() ? 1 : 0));
+  w.attr("points_done", static_cast<long long>(t.points_done()));
+  w.attr("points_total", static_cast<long long>(np));
+  w.attr("shard", t.shard);
+  w.attr("point_index", std::string("i = (variant * n_mean_pressure + j_pressure) * n_no_ratio + j_no"));
+
+  {
+    auto g = w.group("/parameters");
+    w.strings("/parameters/canonical", {t.parameters_canonical}, "all parameters, config units (key names carry them)", true);
+    w.strings("/parameters/json", {t.parameters_json}, "the same as JSON, with derived values", true);
+    w.strings("/parameters/hashed", {t.hashed_canonical}, "the text whose FNV-1a 64 is /parameter_hash", true);
+  }
+  const Grid& G = t.grid;
+  {
+    auto g = w.group("/grid");
+    w.doubles("/grid/no_ratio", G.no_ratio, G.no_ratio.size(), 0, "1", "endothelial NO ratio N = C_NO,e / C_NO^b (Eq. 24a)");
+    w.doubles("/grid/mean_pressure", G.mean_pressure, G.mean_pressure.size(), 0, "Pa",
+              "cycle-mean segment pressure at which the chemistry's configuration is taken");
+    std::vector<std::string> path_names, names;
+    std::vector<std::uint8_t> reg;
+    for (const auto& v : G.variants) {
+      path_names.push_back(v.pathology);
+      reg.push_back(v.regulation ? 1 : 0);
+      names.push_back(v.name());
+    }
+    w.strings("/grid/variant_pathology", path_names, "pathology of each variant");
+    w.bytes("/grid/variant_regulation", reg, "tone.regulation of each variant (1 = on)");
+    w.strings("/grid/variant_name", names, "");
+  }
+  const TableMesh& M = t.mesh;
+  {
+    auto g = w.group("/mesh");
+    std::vector<double> nodes(2 * M.num_nodes());
+    for (int a = 0; a < M.num_nodes(); ++a) {
+      nodes[2 * a] = M.nodes(0, a);
+      nodes[2 * a + 1] = M.nodes(1, a);
+    }
+    w.doubles("/mesh/nodes", nodes, M.num_nodes(), 2, "m", "reference (unloaded) node coordinates x, y");
+    std::vector<int> el(4 * M.num_elements());
+    for (int e = 0; e < M.num_elements(); ++e)
+      for (int k = 0; k < 4; ++k) el[4 * e + k] = M.elements(k, e);
+    w.ints("/mesh/elements", el, M.num_elements(), 4, "bilinear quadrilaterals, node indices, counter-clockwise");
+    std::vector<int> tissue;
+    for (const auto& tv : M.tissue) tissue.insert(tissue.end(), tv.begin(), tv.end());
+    w.ints("/mesh/tissue", tissue, M.tissue.size(), M.num_elements(), "per variant and element: 0 media, 1 adventitia, 2 calcified");
+    w.ints("/mesh/intima_nodes", M.intima_nodes, M.intima_nodes.size(), 0, "lumen boundary nodes, counter-clockwise");
+    w.ints("/mesh/structure", {M.n_circumferential, M.n_radial, M.n_radial_media}, 3, 0,
+           "n_circumferential, n_radial, n_radial_media (node (i,j) = j * n_circumferential + i)");
+  }
+  {
+    auto g = w.group("/points");
+    const int nn = M.num_nodes(), ne = M.num_elements(), ns = t.n_sweep;
+    std::vector<double> no(np), pm(np), c_no(std::size_t(np) * nn, 0.0), c_ros(c_no.size(), 0.0),
+        la(std::size_t(np) * ne, 0.0), ls(la.size(), 0.0), sp(std::size_t(np) * ns, 0.0), sa(sp.size(), 0.0),
+        fit(std::size_t(np) * 4, 0.0), rms(np, 0.0), nom(np, 0.0), rosm(np, 0.0), lam(np, 0.0), ua(np, 0.0);
+    std::vector<int> var(np), stats(std::size_t(np) * kStatsColumns, 0);
+    std::vector<double> tw(std::size_t(np) * kTransientRates, 0.0), trms(np, 0.0);
+    std::vector<std::uint8_t> has_tr(np, 0);
+    for (int i = 0; i < np; ++i) {
+      no[i] = G.no_ratio[G.no_of(i)];
+      pm[i] = G.mean_pressure[G.pressure_of(i)];
+      var[i] = G.variant_of(i);
+      if (!t.done[i]) continue;
+      const PointData& P = t.points[i];
+      auto copy = [&](const std::vector<double>& src, std::vector<double>& dst, int n, const char* what) {
+        if (static_cast<int>(src.size()) != n)
+          throw std::logic_error(std::string("write_table: point field ") + what + " has the wrong size");
+        std::copy(src.begin(), src.end(), dst.begin() + std::size_t(i) * n);
+      };
+      copy(P.c_no, c_no, nn, "c_no");
+      copy(P.c_ros, c_ros, nn, "c_ros");
+      copy(P.lambda_a, la, ne, "lambda_a");
+      copy(P.lambda_s, ls, ne, "lambda_s");
+      copy(P.sweep_pressure, sp, ns, "sweep_pressure");
+      copy(P.sweep_area, sa, ns, "sweep_area");
+      std::copy(P.fit, P.fit + 4, fit.begin() + 4 * i);
+      rms[i] = P.fit_rms;
+      nom[i] = P.no_media_mean;
+      rosm[i] = P.ros_media_mean;
+      lam[i] = P.lambda_a_media_mean;
+      ua[i] = P.unloaded_area;
+      const int s[kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
+                                    P.stats.fit_evaluations};
+      std::copy(s, s + kStatsColumns, stats.begin() + kStatsColumns * i);
+      has_tr[i] = P.has_transient ? 1 : 0;
+      std::copy(P.transient_weights, P.transient_weights + kTransientRates, tw.begin() + std::size_t(kTransientRates) * i);
+      trms[i] = P.transient_rms;
+    }
+    w.bytes("/points/done", t.done, "1 = the point was computed (rows of points not done are zero)");
+    w.doubles("/points/no_ratio", no, np, 0, "1", "N of each point");
+    w.doubles("/points/mean_pressure", pm, np, 0, "Pa", "p_mean of each point");
+    w.ints("/points/variant", var, np, 0, "variant index of each point (into /grid/variant_*)");
+    w.doubles("/points/c_no", c_no, np, nn, "mol/m^3", "steady NO concentration C_NO at the nodes (material, Eq. 22a)", true);
+    w.doubles("/points/c_ros", c_ros, np, nn, "mol/m^3", "steady ROS concentration C_ROS at the nodes (Eq. 22b)", true);
+    w.doubles("/points/lambda_a", la, np, ne, "1", "SMC active stretch per element (Eq. 25; 1 without SMC)", true);
+    w.doubles("/points/lambda_s", ls, np, ne, "1", "collagen inelastic stretch per element (Eq. 26)", true);
+    w.doubles("/points/sweep_pressure", sp, np, ns, "Pa", "sweep pressures p_k = k p_max / n_p");
+    w.doubles("/points/sweep_area", sa, np, ns, "m^2", "FE lumen area at p_k");
+    w.doubles("/points/fit", fit, np, 4, "m^2, 1, Pa, m^2", "Eq. 27 coefficients a, b, c, d (columns)");
+    w.doubles("/points/fit_rms", rms, np, 0, "m^2", "rms of A_fit(p_k) - A_k");
+    w.doubles("/points/no_media_mean", nom, np, 0, "1", "area mean of C_NO / C_NO^b over the healthy media");
+    w.doubles("/points/ros_media_mean", rosm, np, 0, "1", "area mean of C_ROS / C_ROS^b over the healthy media");
+    w.doubles("/points/lambda_a_media_mean", lam, np, 0, "1", "area mean of lambda_a over the healthy media");
+    w.doubles("/points/unloaded_area", ua, np, 0, "m^2", "FE lumen area at p = 0");
+    w.ints("/points/iterations", stats, np, kStatsColumns,
+           "tone fixed-point iterations, chemistry Newton iterations, FE Newton iterations, fit evaluations");
+    auto gt = w.group("/transient");
+    w.doubles("/transient/rates", transient_rates(), kTransientRates, 0, "1/s", "rates r_k of the first-order lags");
+    w.bytes("/transient/has_weights", has_tr, "1 = the point holds a step-response fit (one per variant and p_mean)");
+    w.doubles("/transient/weights", tw, np, kTransientRates, "1",
+              "weights w_k (sum 1) of the normalised media-mean NO step response sum_k w_k (1 - exp(-r_k t))");
+    w.doubles("/transient/rms", trms, np, 0, "1", "rms misfit of that fit (normalised response)");
+  }
+  {
+    auto g = w.group("/build");
+    std::vector<double> sec = t.point_seconds;
+    sec.resize(np, 0.0);
+    w.doubles("/build/point_seconds", sec, np, 0, "s", "wall time per point (machine dependent, not reproducible)");
+    w.doubles("/build/build_seconds", {t.build_seconds}, 1, 0, "s", "wall time of the build (not reproducible)");
+  }
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw InputError("table " + path + ": flush failed (disk full?)");
+}
+
+// ---- read -----------------------------------------------------------------------------------------
+TableData read_table(const std::string& path, bool with_fields) {
+  QuietErrors quiet;
+  if (!std::ifstream(path).good()) throw InputError("table " + path + ": no such file (build one with `vasotone tables build`)");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw InputError("table " + path + ": not an HDF5 file, or truncated (no valid superblock)");
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw InputError("table " + path + ": cannot open as HDF5 (truncated or damaged file?)");
+  Reader r{path, file.get()};
+  TableData t;
+  if (!r.has_attr("schema_version")) r.fail("attribute /schema_version missing: not a vasotone table");
+  t.schema_version = static_cast<int>(r.attr_int("schema_version"));
+  if (t.schema_version != kSchemaVersion)
+    r.fail("schema version " + std::to_string(t.schema_version) + ", this vasotone reads version " +
+           std::to_string(kSchemaVersion) + " (rebuild the table with this version)");
+  t.vasotone_version = r.attr_string("vasotone_version");
+  t.build_time = r.attr_string("build_time");
+  t.parameter_hash = r.attr_string("parameter_hash");
+  t.shard = r.attr_string("shard");
+  t.parameters_canonical = r.text("/parameters/canonical");
+  t.parameters_json = r.text("/parameters/json");
+  t.hashed_canonical = r.text("/parameters/hashed");
+
+  Grid& G = t.grid;
+  G.no_ratio = r.doubles("/grid/no_ratio", r.length("/grid/no_ratio"));
+  G.mean_pressure = r.doubles("/grid/mean_pressure", r.length("/grid/mean_pressure"));
+  const auto path_names = r.strings("/grid/variant_pathology");
+  const hsize_t nv = path_names.size();
+  const auto reg = r.read<std::uint8_t>("/grid/variant_regulation", H5T_NATIVE_UINT8, nv, 0);
+  for (hsize_t v = 0; v < nv; ++v) G.variants.push_back({path_names[v], reg[v] != 0});
+  try {
+    G.validate();
+  } catch (const InputError& e) {
+    r.fail(std::string("invalid axes: ") + e.what());
+  }
+  const int np = G.num_points();
+
+  TableMesh& M = t.mesh;
+  const auto structure = r.ints("/mesh/structure", 3);
+  M.n_circumferential = structure[0];
+  M.n_radial = structure[1];
+  M.n_radial_media = structure[2];
+  {
+    Id ds = r.open("/mesh/nodes");
+    const auto d = r.dims(ds.get());
+    if (d.size() != 2 || d[1] != 2) r.fail("dataset /mesh/nodes must be n_nodes x 2");
+    const auto nodes = r.doubles("/mesh/nodes", d[0], 2);
+    M.nodes.resize(2, static_cast<Eigen::Index>(d[0]));
+    for (hsize_t a = 0; a < d[0]; ++a) {
+      M.nodes(0, a) = nodes[2 * a];
+      M.nodes(1, a) = nodes[2 * a + 1];
+    }
+  }
+  {
+    Id ds = r.open("/mesh/elements");
+    const auto d = r.dims(ds.get());
+    if (d.size() != 2 || d[1] != 4) r.fail("dataset /mesh/elements must be n_elements x 4");
+    const auto el = r.ints("/mesh/elements", d[0], 4);
+    M.elements.resize(4, static_cast<Eigen::Index>(d[0]));
+    for (hsize_t e = 0; e < d[0]; ++e)
+      for (int k = 0; k < 4; ++k) {
+        M.elements(k, e) = el[4 * e + k];
+        if (el[4 * e + k] < 0 || el[4 * e + k] >= M.num_nodes()) r.fail("dataset /mesh/elements: node index out of range");
+      }
+  }
+  const int nn = M.num_nodes(), ne = M.num_elements();
+  const auto tissue = r.ints("/mesh/tissue", nv, ne);
+  M.tissue.assign(nv, std::vector<int>(ne));
+  for (hsize_t v = 0; v < nv; ++v) std::copy(tissue.begin() + v * ne, tissue.begin() + (v + 1) * ne, M.tissue[v].begin());
+  M.intima_nodes = r.ints("/mesh/intima_nodes", r.length("/mesh/intima_nodes"));
+
+  t.done = r.read<std::uint8_t>("/points/done", H5T_NATIVE_UINT8, np, 0);
+  {
+    Id ds = r.open("/points/sweep_pressure");
+    const auto d = r.dims(ds.get());
+    if (d.size() != 2 || d[0] != static_cast<hsize_t>(np)) r.fail("dataset /points/sweep_pressure must be n_points x n_sweep");
+    t.n_sweep = static_cast<int>(d[1]);
+  }
+  const int ns = t.n_sweep;
+  const auto sp = r.doubles("/points/sweep_pressure", np, ns), sa = r.doubles("/points/sweep_area", np, ns),
+             fit = r.doubles("/points/fit", np, 4), rms = r.doubles("/points/fit_rms", np),
+             nom = r.doubles("/points/no_media_mean", np), rosm = r.doubles("/points/ros_media_mean", np),
+             lam = r.doubles("/points/lambda_a_media_mean", np), ua = r.doubles("/points/unloaded_area", np);
+  const auto stats = r.ints("/points/iterations", np, kStatsColumns);
+  std::vector<double> c_no, c_ros, la, ls;
+  if (with_fields) {
+    c_no = r.doubles("/points/c_no", np, nn);
+    c_ros = r.doubles("/points/c_ros", np, nn);
+    la = r.doubles("/points/lambda_a", np, ne);
+    ls = r.doubles("/points/lambda_s", np, ne);
+  } else {
+    for (const char* name : {"/points/c_no", "/points/c_ros", "/points/lambda_a", "/points/lambda_s"}) r.open(name);
+  }
+  t.points.resize(np);
+  for (int i = 0; i < np; ++i) {
+    PointData& P = t.points[i];
+    P.sweep_pressure.assign(sp.begin() + std::size_t(i) * ns, sp.begin() + std::size_t(i + 1) * ns);
+    P.sweep_area.assign(sa.begin() + std::size_t(i) * ns, sa.begin() + std::size_t(i + 1) * ns);
+    std::copy(fit.begin() + 4 * i, fit.begin() + 4 * i + 4, P.fit);
+    P.fit_rms = rms[i];
+    P.no_media_mean = nom[i];
+    P.ros_media_mean = rosm[i];
+    P.lambda_a_media_mean = lam[i];
+    P.unloaded_area = ua[i];
+    P.stats = {stats[kStatsColumns * i], stats[kStatsColumns * i + 1], stats[kStatsColumns * i + 2],
+               stats[kStatsColumns * i + 3]};
+    if (with_fields) {
+      P.c_no.assign(c_no.begin() + std::size_t(i) * nn, c_no.begin() + std::size_t(i + 1) * nn);
+      P.c_ros.assign(c_ros.begin() + std::size_t(i) * nn, c_ros.begin() + std::size_t(i + 1) * nn);
+      P.lambda_a.assign(la.begin() + std::size_t(i) * ne, la.begin() + std::size_t(i + 1) * ne);
+      P.lambda_s.assign(ls.begin() + std::size_t(i) * ne, ls.begin() + std::size_t(i + 1) * ne);
+    }
+  }
+  {
+    const auto rates = r.doubles("/transient/rates", r.length("/transient/rates"));
+    if (rates != transient_rates())
+      r.fail("dataset /transient/rates differs from this vasotone's lag rates (schema " + std::to_string(kSchemaVersion) + ")");
+    const auto has = r.read<std::uint8_t>("/transient/has_weights", H5T_NATIVE_UINT8, np, 0);
+    const auto tw = r.doubles("/transient/weights", np, kTransientRates);
+    const auto trms = r.doubles("/transient/rms", np);
+    for (int i = 0; i < np; ++i) {
+      PointData& P = t.points[i];
+      P.has_transient = has[i] != 0;
+      std::copy(tw.begin() + std::size_t(kTransientRates) * i, tw.begin() + std::size_t(kTransientRates) * (i + 1),
+                P.transient_weights);
+      P.transient_rms = trms[i];
+    }
+  }
+  if (r.exists("/build/point_seconds")) t.point_seconds = r.doubles("/build/point_seconds", np);
+  if (r.exists("/build/build_seconds")) t.build_seconds = r.doubles("/build/build_seconds", 1)[0];
+  const long long complete = r.attr_int("complete");
+  if ((complete != 0) != t.complete())
+    r.fail("attribute /complete = " + std::to_string(complete) + " contradicts /points/done (" +
+           std::to_string(t.points_done()) + " of " + std::to_string(np) + " points done)");
+  return t;
+}
+
+}  // namespace vasotone::table

@@ -1,0 +1,148 @@
+#pragma once
+// The local-model table: its grid, its per-point results and its HDF5 file format (schema in
+// docs/tables.md). Shared by the offline builder (offline/tables) and the runtime interpolation
+// (runtime/table_local_model.cpp); plain HDF5 C API, readable with h5dump or h5py without vasotone.
+//
+// A table is a tensor grid over
+//   variant v  = (pathology, tone regulation on/off)             (categorical)
+//   p_mean     = cycle-mean segment pressure at which the chemistry's configuration is taken, Pa
+//   N          = C_NO,e / C_NO^b, the endothelial NO ratio (Eq. 24a), increasing, non-uniform
+// with the flat point index  i = (v * n_p + j_p) * n_N + j_N  (N fastest). Each point holds the steady
+// chemistry (nodal C_NO, C_ROS), the element lambda_a, lambda_s, the pressure sweep (p_k, A_k), the
+// Eq. 27 fit and its residual, media means and solver statistics.
+//
+// Files are written whole (write_table) under a temporary name and renamed by the caller; every
+// dataset carries a `units` attribute ("1" for dimensionless).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "common/parameters.h"
+
+namespace vasotone::table {
+
+// Version of the file layout. Readers refuse other versions (InputError naming both).
+inline constexpr int kSchemaVersion = 1;
+
+// ---- parameters and their hash ---------------------------------------------------------------------
+// Config sections that determine the local model at a given N (and p_mean, variant): geometry, media,
+// adventitia, tone, chemistry, calcification, sweep. Not hashed: blood, heart, network, integration,
+// coupling (global model only) and endothelium (it maps TAWSS to N through Eq. 24b/29 at runtime, so
+// alpha_dys needs no axis). The axis-controlled keys calcification.enabled and tone.regulation are
+// reset to false / true before hashing (the variant axis sets them per point).
+const std::vector<std::string>& hashed_sections();
+std::string hashed_canonical(const Parameters& p);   // the text that is hashed
+std::string parameter_hash(const Parameters& p);     // FNV-1a 64 of hashed_canonical, 16 hex digits
+std::string fnv1a_hex(const std::string& text);
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 0xcbf29ce484222325ULL);
+
+// ---- grid -----------------------------------------------------------------------------------------
+struct Variant {
+  std::string pathology = "healthy";  // "healthy" | "calcified"
+  bool regulation = true;             // tone.regulation
+  std::string name() const;           // "healthy", "calcified", "calcified/no-regulation"
+  bool operator==(const Variant& o) const { return pathology == o.pathology && regulation == o.regulation; }
+};
+
+struct Grid {
+  std::vector<double> no_ratio;       // N, strictly increasing, >= 0
+  std::vector<double> mean_pressure;  // Pa, strictly increasing, > 0 (one entry: no p_mean dependence)
+  std::vector<Variant> variants;      // distinct
+  int num_points() const { return static_cast<int>(variants.size() * mean_pressure.size() * no_ratio.size()); }
+  int index(int v, int jp, int jn) const {
+    return (v * static_cast<int>(mean_pressure.size()) + jp) * static_cast<int>(no_ratio.size()) + jn;
+  }
+  int variant_of(int i) const { return i / static_cast<int>(mean_pressure.size() * no_ratio.size()); }
+  int pressure_of(int i) const { return (i / static_cast<int>(no_ratio.size())) % static_cast<int>(mean_pressure.size()); }
+  int no_of(int i) const { return i % static_cast<int>(no_ratio.size()); }
+  void validate() const;              // InputError naming the axis
+  std::string canonical() const;      // exact text of the axes (hashing, comparisons)
+};
+
+// Grid file (`vasotone tables build GRID.toml`), TOML, top-level keys:
+//   no_ratio = [0.0, 0.5, 0.9, 1.0, ...]        # required, increasing
+//   mean_pressure_mmHg = [70, 100, 130]          # required, increasing (mmHg, converted to Pa)
+//   pathology = ["healthy", "calcified"]         # default ["healthy"]
+//   regulation = [true, false]                   # default [true]; variants = pathology x regulation
+//   set = ["sweep.max_pressure_mmHg=350", ...]   # parameter overrides applied before the CLI's --set
+// Unknown keys are errors.
+struct GridFile {
+  Grid grid;
+  std::vector<std::string> overrides;
+};
+GridFile parse_grid_toml(const std::string& text, const std::string& origin);
+GridFile read_grid_file(const std::string& path);
+
+// ---- data -----------------------------------------------------------------------------------------
+struct TableMesh {
+  Eigen::Matrix2Xd nodes;                  // reference coordinates, m
+  Eigen::Matrix4Xi elements;               // node indices, counter-clockwise
+  std::vector<std::vector<int>> tissue;    // per variant, per element: 0 media, 1 adventitia, 2 calcified
+  std::vector<int> intima_nodes;           // ordered around the lumen
+  int n_circumferential = 0, n_radial = 0, n_radial_media = 0;
+  int num_nodes() const { return static_cast<int>(nodes.cols()); }
+  int num_elements() const { return static_cast<int>(elements.cols()); }
+};
+
+// Solver statistics of one point (deterministic counts only).
+struct PointStats {
+  int tone_iterations = 0;     // chemistry <-> mechanics fixed-point iterations at p_mean
+  int chem_iterations = 0;     // Newton iterations of the chemistry solves
+  int fe_iterations = 0;       // Newton iterations of the FE solves (tone iteration + sweep)
+  int fit_evaluations = 0;     // objective evaluations of the Eq. 27 fit
+};
+inline constexpr int kStatsColumns = 4;
+
+// Slow-time transients from the table (docs/tables.md, runtime/local_model_table.h): the media-mean NO
+// response of the chemistry to a step in N is fitted, at one point per (variant, p_mean) line (the N node
+// closest to 1), by a sum of first-order lags with these fixed rates (1/s) and non-negative weights that
+// sum to 1. At runtime the same lags filter N(t) into an effective N_eff, and the tabulated steady state
+// at N_eff stands for the transient state (same media-mean NO for a linear chemistry).
+inline constexpr int kTransientRates = 10;
+const std::vector<double>& transient_rates();  // 1e-3 .. 10 1/s, log-spaced
+
+struct PointData {
+  std::vector<double> c_no, c_ros;           // nodal, mol/m^3 (empty when read without fields)
+  std::vector<double> lambda_a, lambda_s;    // per element (empty when read without fields)
+  std::vector<double> sweep_pressure;        // Pa, n_sweep
+  std::vector<double> sweep_area;            // m^2, n_sweep
+  double fit[4] = {0, 0, 1, 0};              // Eq. 27 a (m^2), b (1), c (Pa), d (m^2)
+  double fit_rms = 0;                        // m^2
+  double no_media_mean = 1, ros_media_mean = 1, lambda_a_media_mean = 0.75;  // ratios to basal / stretch
+  double unloaded_area = 0;                  // FE lumen area at p = 0, m^2
+  PointStats stats;
+  bool has_transient = false;                // the step-response fit below was computed at this point
+  double transient_weights[kTransientRates] = {};  // weights of transient_rates() (sum 1)
+  double transient_rms = 0;                  // rms misfit of the normalised step response (1)
+};
+
+struct TableData {
+  int schema_version = kSchemaVersion;
+  std::string vasotone_version;
+  std::string build_time;             // UTC, ISO 8601
+  std::string parameter_hash;         // parameter_hash(p) of the build
+  std::string hashed_canonical;       // the hashed text
+  std::string parameters_canonical;   // all sections (config units), reproduces the build
+  std::string parameters_json;        // same as JSON
+  std::string shard;                  // "" or "K/N" (a shard file of a sharded build)
+  Grid grid;
+  TableMesh mesh;
+  int n_sweep = 0;                    // sweep points per grid point (n_p + 1)
+  std::vector<PointData> points;      // grid.num_points()
+  std::vector<std::uint8_t> done;     // 1 = point computed
+  std::vector<double> point_seconds;  // wall time per point (not reproducible; /build group)
+  double build_seconds = 0;           // wall time of the whole build (not reproducible)
+  int points_done() const;
+  bool complete() const { return points_done() == grid.num_points(); }
+};
+
+// Write the whole table to `path` (overwrites). Throws InputError if the file cannot be created.
+void write_table(const std::string& path, const TableData& t);
+// Read a table. with_fields = false skips the nodal/element fields (the runtime needs the rest only).
+// Throws InputError with the file name and what is wrong: not an HDF5 file / truncated, schema version,
+// missing dataset or attribute, inconsistent sizes.
+TableData read_table(const std::string& path, bool with_fields = true);
+
+}  // namespace vasotone::table

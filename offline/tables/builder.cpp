@@ -1,0 +1,323 @@
+// The table builder (offline/tables/builder.h).
+#include "offline/tables/builder.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "offline/mesh/mesh.h"
+#include "offline/tables/checkpoint.h"
+
+namespace vasotone::offline {
+
+namespace fs = std::filesystem;
+
+Parameters variant_parameters(const Parameters& p, const table::Variant& v) {
+  Parameters q = p;
+  q.calcification.enabled = v.pathology == "calcified";
+  q.tone.regulation = v.regulation;
+  return q;
+}
+
+table::TableMesh table_mesh(const Parameters& p, const table::Grid& g) {
+  table::TableMesh M;
+  for (std::size_t v = 0; v < g.variants.size(); ++v) {
+    const Parameters q = variant_parameters(p, g.variants[v]);
+    const Mesh mesh = build_mesh(q.geometry, q.calcification);
+    if (v == 0) {
+      M.nodes = mesh.nodes;
+      M.elements = mesh.elements;
+      M.intima_nodes = mesh.intima_nodes;
+      M.n_circumferential = mesh.n_circumferential;
+      M.n_radial = mesh.n_radial;
+      M.n_radial_media = mesh.n_radial_media;
+    } else if (mesh.nodes != M.nodes || mesh.elements != M.elements) {
+      throw std::logic_error("table_mesh: variants must share nodes and elements (only tissue tags differ)");
+    }
+    std::vector<int> tissue(mesh.num_elements());
+    for (int e = 0; e < mesh.num_elements(); ++e) tissue[e] = static_cast<int>(mesh.tissue[e]);
+    M.tissue.push_back(std::move(tissue));
+  }
+  return M;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  int k = -1, n = -1;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    std::size_t used_k = 0, used_n = 0;
+    k = std::stoi(text.substr(0, slash), &used_k);
+    n = std::stoi(text.substr(slash + 1), &used_n);
+    if (used_k != slash || used_n != text.size() - slash - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw InputError("--shard: expected K/N with integers 0 <= K < N, got '" + text + "'");
+  }
+  if (n < 1 || k < 0 || k >= n) throw InputError("--shard: expected 0 <= K < N, got '" + text + "'");
+  return {k, n};
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+namespace {
+
+std::string duration_text(double s) {
+  char buf[64];
+  if (!std::isfinite(s)) return "?";
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(std::fmod(s, 60)));
+  else
+    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(std::fmod(s, 3600) / 60));
+  return buf;
+}
+
+std::vector<std::string> checkpoint_files(const std::string& out) {
+  std::vector<std::string> files;
+  const fs::path p(out);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string prefix = p.filename().string() + ".ckpt.";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The N node closest to 1 (the basal state): where the step response is fitted.
+int transient_node(const table::Grid& g) {
+  int best = 0;
+  for (int j = 1; j < static_cast<int>(g.no_ratio.size()); ++j)
+    if (std::abs(g.no_ratio[j] - 1.0) < std::abs(g.no_ratio[best] - 1.0)) best = j;
+  return best;
+}
+
+table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
+  table::TableData t;
+  t.vasotone_version = VASOTONE_VERSION;
+  t.build_time = utc_now();
+  t.parameter_hash = table::parameter_hash(p);
+  t.hashed_canonical = table::hashed_canonical(p);
+  t.parameters_canonical = parameters_canonical(p, {});
+  t.parameters_json = parameters_to_json(p).dump(2);
+  t.grid = g;
+  t.mesh = table_mesh(p, g);
+  t.n_sweep = p.sweep.steps + 1;
+  t.points.resize(g.num_points());
+  t.done.assign(g.num_points(), 0);
+  t.point_seconds.assign(g.num_points(), 0.0);
+  return t;
+}
+
+void write_and_rename(const std::string& out, const table::TableData& t) {
+  const std::string partial = out + ".partial";
+  write_table(partial, t);
+  std::error_code ec;
+  fs::rename(partial, out, ec);
+  if (ec) throw InputError("table " + out + ": cannot rename " + partial + " to it: " + ec.message());
+}
+
+}  // namespace
+
+BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointSolver& solve, const BuildOptions& o,
+                         Communicator& comm) {
+  g.validate();
+  if (o.out.empty()) throw InputError("tables build: --out FILE.h5 is required");
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards) throw InputError("tables build: invalid shard");
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool root = comm.rank() == 0;
+  auto log = [&](const std::string& s) {
+    if (root && o.log) o.log(s);
+  };
+
+  table::TableData t = table_skeleton(p, g);
+  CheckpointLayout layout;
+  layout.n_nodes = t.mesh.num_nodes();
+  layout.n_elements = t.mesh.num_elements();
+  layout.n_sweep = t.n_sweep;
+  layout.key = checkpoint_key(t.hashed_canonical, g, layout.n_nodes, layout.n_elements, layout.n_sweep);
+
+  if (o.fresh) {
+    if (root)
+      for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
+    comm.barrier();
+  }
+  // Which points are done already: every rank reads every checkpoint (from any earlier rank count).
+  std::vector<std::string> error_files;
+  std::string read_error;
+  for (const auto& f : checkpoint_files(o.out)) {
+    try {
+      for (auto& rec : read_checkpoint(f, layout)) {
+        if (rec.index < 0 || rec.index >= g.num_points()) continue;
+        t.points[rec.index] = std::move(rec.data);
+        t.point_seconds[rec.index] = rec.seconds;
+        t.done[rec.index] = 1;
+      }
+    } catch (const InputError& e) {
+      read_error = e.what();
+    }
+  }
+  if (!comm.all(read_error.empty())) throw InputError(read_error.empty() ? "another rank could not read a checkpoint" : read_error);
+
+  BuildSummary S;
+  S.total = g.num_points();
+  std::vector<int> todo;
+  for (int i = 0; i < S.total; ++i) {
+    if (i % o.shards != o.shard) continue;
+    ++S.shard_points;
+    if (t.done[i])
+      ++S.resumed;
+    else
+      todo.push_back(i);
+  }
+  std::vector<int> mine;
+  for (std::size_t k = 0; k < todo.size(); ++k)
+    if (static_cast<int>(k % comm.size()) == comm.rank()) mine.push_back(todo[k]);
+
+  char line[256];
+  std::snprintf(line, sizeof line, "tables: %d grid points%s, %d to compute (%d from checkpoints), %s", S.shard_points,
+                o.shards > 1 ? (" in shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards)).c_str() : "",
+                static_cast<int>(todo.size()), S.resumed, comm.describe().c_str());
+  log(line);
+  comm.barrier();  // everybody has read the checkpoints before anybody truncates its own
+
+  const std::string my_ckpt = o.out + ".ckpt." + std::to_string(comm.rank());
+  std::string failure;
+  {
+    CheckpointWriter writer(my_ckpt, layout);
+    double last_report = -1e300;
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      const int i = mine[k];
+      PointSpec spec;
+      spec.index = i;
+      spec.variant_index = g.variant_of(i);
+      spec.variant = g.variants[spec.variant_index];
+      spec.no_ratio = g.no_ratio[g.no_of(i)];
+      spec.mean_pressure = g.mean_pressure[g.pressure_of(i)];
+      spec.transient = g.no_of(i) == transient_node(g);
+      const auto ts = std::chrono::steady_clock::now();
+      table::PointData d;
+      try {
+        d = solve(variant_parameters(p, spec.variant), spec);
+      } catch (const std::exception& e) {
+        char where[160];
+        std::snprintf(where, sizeof where, "point %d (%s, p_mean = %.6g mmHg, N = %.6g): ", i, spec.variant.name().c_str(),
+                      spec.mean_pressure / units::mmHg, spec.no_ratio);
+        failure = where + std::string(e.what());
+        break;
+      }
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+      writer.append(i, d, sec);
+      if (root && o.log) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        int done_all = 0;
+        for (const auto& f : checkpoint_files(o.out)) done_all += checkpoint_record_count(f, layout);
+        done_all = std::min(done_all, S.shard_points);
+        if (elapsed - last_report >= o.progress_interval || k + 1 == mine.size()) {
+          last_report = elapsed;
+          const int now = done_all - S.resumed;
+          const double per = now > 0 ? elapsed / now : NAN;
+          const double eta = per * (S.shard_points - done_all);
+          std::snprintf(line, sizeof line, "tables: %d/%d points (%.0f %%), %.2f s/point over %d rank%s, ETA %s",
+                        done_all, S.shard_points, 100.0 * done_all / std::max(1, S.shard_points),
+                        per * comm.size(), comm.size(), comm.size() > 1 ? "s" : "", duration_text(eta).c_str());
+          log(line);
+        }
+      }
+    }
+  }
+  const bool ok = comm.all(failure.empty());
+  if (!ok) {
+    if (!failure.empty()) throw SolverError("tables build: " + failure + " (finished points are checkpointed)");
+    throw SolverError("tables build: a point failed on another rank (finished points are checkpointed)");
+  }
+  comm.barrier();
+
+  S.computed = static_cast<int>(todo.size());
+  S.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (root) {
+    // Assemble from all checkpoints (the other ranks' points), check, write, rename, clean up.
+    for (const auto& f : checkpoint_files(o.out))
+      for (auto& rec : read_checkpoint(f, layout)) {
+        if (rec.index < 0 || rec.index >= S.total || rec.index % o.shards != o.shard) continue;
+        t.points[rec.index] = std::move(rec.data);
+        t.point_seconds[rec.index] = rec.seconds;
+        t.done[rec.index] = 1;
+      }
+    for (int i = 0; i < S.total; ++i)
+      if (i % o.shards == o.shard && !t.done[i])
+        throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
+    if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
+    double total = 0;
+    for (double s : t.point_seconds) total += s;
+    t.build_seconds = total;
+    write_and_rename(o.out, t);
+    for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
+    S.complete = t.complete();
+    std::snprintf(line, sizeof line, "tables: wrote %s (%d/%d points%s) in %s", o.out.c_str(), t.points_done(), S.total,
+                  S.complete ? "" : ", incomplete: merge the shards", duration_text(S.seconds).c_str());
+    log(line);
+  }
+  comm.barrier();
+  S.complete = o.shards == 1;
+  return S;
+}
+
+table::TableData merge_tables(const std::string& out, const std::vector<std::string>& inputs) {
+  if (inputs.empty()) throw InputError("tables merge: no input tables");
+  table::TableData m = table::read_table(inputs[0], true);
+  for (std::size_t k = 1; k < inputs.size(); ++k) {
+    const table::TableData t = table::read_table(inputs[k], true);
+    const std::string who = "tables merge: " + inputs[k] + " and " + inputs[0];
+    if (t.parameter_hash != m.parameter_hash)
+      throw InputError(who + " were built with different parameters (hash " + t.parameter_hash + " vs " + m.parameter_hash + ")");
+    if (t.grid.canonical() != m.grid.canonical()) throw InputError(who + " have different grids");
+    if (t.mesh.nodes != m.mesh.nodes || t.mesh.elements != m.mesh.elements || t.mesh.tissue != m.mesh.tissue)
+      throw InputError(who + " have different meshes");
+    if (t.n_sweep != m.n_sweep) throw InputError(who + " have different sweep sizes");
+    for (int i = 0; i < m.grid.num_points(); ++i) {
+      if (!t.done[i]) continue;
+      if (m.done[i]) {
+        const auto& a = m.points[i];
+        const auto& b = t.points[i];
+        const bool same = a.c_no == b.c_no && a.c_ros == b.c_ros && a.lambda_a == b.lambda_a &&
+                          a.lambda_s == b.lambda_s && a.sweep_pressure == b.sweep_pressure &&
+                          a.sweep_area == b.sweep_area && std::equal(a.fit, a.fit + 4, b.fit) &&
+                          a.fit_rms == b.fit_rms && a.no_media_mean == b.no_media_mean &&
+                          a.ros_media_mean == b.ros_media_mean && a.lambda_a_media_mean == b.lambda_a_media_mean &&
+                          a.unloaded_area == b.unloaded_area && a.has_transient == b.has_transient &&
+                          std::equal(a.transient_weights, a.transient_weights + table::kTransientRates,
+                                     b.transient_weights);
+        if (!same) throw InputError(who + " disagree at point " + std::to_string(i));
+        continue;
+      }
+      m.points[i] = t.points[i];
+      m.done[i] = 1;
+      if (i < static_cast<int>(t.point_seconds.size()) && i < static_cast<int>(m.point_seconds.size()))
+        m.point_seconds[i] = t.point_seconds[i];
+    }
+    m.build_seconds += t.build_seconds;
+  }
+  m.shard = m.complete() ? "" : "merged";
+  m.build_time = utc_now();
+  m.point_seconds.resize(m.grid.num_points(), 0.0);
+  write_and_rename(out, m);
+  return m;
+}
+
+}  // namespace vasotone::offline

@@ -1,0 +1,180 @@
+// Checkpoint records of table builds (offline/tables/checkpoint.h).
+#include "offline/tables/checkpoint.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "common/errors.h"
+
+namespace vasotone::offline {
+
+namespace {
+constexpr char kMagic[8] = {'V', 'T', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr std::uint32_t kRecordMagic = 0x31524b43u;
+
+std::size_t n_doubles(const CheckpointLayout& L) {
+  // c_no, c_ros, lambda_a, lambda_s, sweep p, sweep A, then 11 scalars: fit[4], rms, 3 media means,
+  // unloaded area, seconds, has_transient (0/1); then transient weights and their rms
+  return 2 * std::size_t(L.n_nodes) + 2 * std::size_t(L.n_elements) + 2 * std::size_t(L.n_sweep) + 11 +
+         table::kTransientRates + 1;
+}
+
+void put(std::vector<char>& buf, const void* p, std::size_t n) {
+  const char* c = static_cast<const char*>(p);
+  buf.insert(buf.end(), c, c + n);
+}
+void put_doubles(std::vector<char>& buf, const std::vector<double>& v, int n, const char* what) {
+  if (static_cast<int>(v.size()) != n)
+    throw std::logic_error(std::string("checkpoint: point field ") + what + " has the wrong size");
+  put(buf, v.data(), v.size() * sizeof(double));
+}
+}  // namespace
+
+std::size_t CheckpointLayout::record_bytes() const {
+  return 4 + 4 + n_doubles(*this) * sizeof(double) + table::kStatsColumns * 4 + 8;
+}
+
+std::uint64_t checkpoint_key(const std::string& hashed_canonical, const table::Grid& g, int n_nodes, int n_elements,
+                             int n_sweep) {
+  const std::string text = "schema " + std::to_string(table::kSchemaVersion) + "\n" + hashed_canonical + g.canonical() +
+                           std::to_string(n_nodes) + " " + std::to_string(n_elements) + " " + std::to_string(n_sweep);
+  return table::fnv1a(text.data(), text.size());
+}
+
+std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const CheckpointLayout& L,
+                                              std::size_t* valid_bytes) {
+  std::vector<CheckpointRecord> out;
+  if (valid_bytes) *valid_bytes = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return out;
+  std::vector<char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (all.size() < L.header_bytes()) return out;  // torn header: treated as empty
+  std::uint64_t key = 0;
+  std::memcpy(&key, all.data() + 8, 8);
+  if (std::memcmp(all.data(), kMagic, 8) != 0 || key != L.key)
+    throw InputError("checkpoint " + path +
+                     " belongs to another build (different parameters, grid or mesh): delete it, or pass --fresh");
+  std::size_t pos = L.header_bytes();
+  const std::size_t rb = L.record_bytes(), nd = n_doubles(L);
+  while (pos + rb <= all.size()) {
+    const char* r = all.data() + pos;
+    std::uint32_t magic;
+    std::memcpy(&magic, r, 4);
+    std::uint64_t sum;
+    std::memcpy(&sum, r + rb - 8, 8);
+    if (magic != kRecordMagic || table::fnv1a(r, rb - 8) != sum) break;  // torn or damaged: stop here
+    CheckpointRecord rec;
+    std::int32_t index;
+    std::memcpy(&index, r + 4, 4);
+    rec.index = index;
+    std::vector<double> d(nd);
+    std::memcpy(d.data(), r + 8, nd * sizeof(double));
+    std::int32_t s[table::kStatsColumns];
+    std::memcpy(s, r + 8 + nd * sizeof(double), sizeof s);
+    auto take = [&, k = std::size_t(0)](int n) mutable {
+      std::vector<double> v(d.begin() + k, d.begin() + k + n);
+      k += n;
+      return v;
+    };
+    table::PointData& P = rec.data;
+    P.c_no = take(L.n_nodes);
+    P.c_ros = take(L.n_nodes);
+    P.lambda_a = take(L.n_elements);
+    P.lambda_s = take(L.n_elements);
+    P.sweep_pressure = take(L.n_sweep);
+    P.sweep_area = take(L.n_sweep);
+    const auto tail = take(11);
+    const auto tr = take(table::kTransientRates + 1);
+    P.has_transient = tail[10] != 0.0;
+    std::copy(tr.begin(), tr.begin() + table::kTransientRates, P.transient_weights);
+    P.transient_rms = tr[table::kTransientRates];
+    std::copy(tail.begin(), tail.begin() + 4, P.fit);
+    P.fit_rms = tail[4];
+    P.no_media_mean = tail[5];
+    P.ros_media_mean = tail[6];
+    P.lambda_a_media_mean = tail[7];
+    P.unloaded_area = tail[8];
+    rec.seconds = tail[9];
+    P.stats = {s[0], s[1], s[2], s[3]};
+    out.push_back(std::move(rec));
+    pos += rb;
+  }
+  if (valid_bytes) *valid_bytes = pos;
+  return out;
+}
+
+int checkpoint_record_count(const std::string& path, const CheckpointLayout& L) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 || st.st_size < static_cast<off_t>(L.header_bytes())) return 0;
+  return static_cast<int>((static_cast<std::size_t>(st.st_size) - L.header_bytes()) / L.record_bytes());
+}
+
+CheckpointWriter::CheckpointWriter(const std::string& path, const CheckpointLayout& L) : path_(path), layout_(L) {
+  std::size_t valid = 0;
+  read_checkpoint(path, L, &valid);  // throws for another build's file
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT, 0644);
+  if (fd_ < 0) throw InputError("checkpoint " + path + ": cannot open for writing: " + std::strerror(errno));
+  if (valid < L.header_bytes()) {
+    // New (or torn-header) file: write the header.
+    char header[16];
+    std::memcpy(header, kMagic, 8);
+    std::memcpy(header + 8, &L.key, 8);
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, header, 16, 0) != 16)
+      throw InputError("checkpoint " + path + ": cannot write the header");
+    valid = 16;
+  } else if (::ftruncate(fd_, static_cast<off_t>(valid)) != 0) {  // drop a torn record
+    throw InputError("checkpoint " + path + ": cannot truncate the torn tail");
+  }
+  if (::lseek(fd_, static_cast<off_t>(valid), SEEK_SET) < 0) throw InputError("checkpoint " + path + ": seek failed");
+}
+
+CheckpointWriter::~CheckpointWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CheckpointWriter::append(int index, const table::PointData& P, double seconds) {
+  const CheckpointLayout& L = layout_;
+  std::vector<char> buf;
+  buf.reserve(L.record_bytes());
+  const std::uint32_t magic = kRecordMagic;
+  const std::int32_t idx = index;
+  put(buf, &magic, 4);
+  put(buf, &idx, 4);
+  put_doubles(buf, P.c_no, L.n_nodes, "c_no");
+  put_doubles(buf, P.c_ros, L.n_nodes, "c_ros");
+  put_doubles(buf, P.lambda_a, L.n_elements, "lambda_a");
+  put_doubles(buf, P.lambda_s, L.n_elements, "lambda_s");
+  put_doubles(buf, P.sweep_pressure, L.n_sweep, "sweep_pressure");
+  put_doubles(buf, P.sweep_area, L.n_sweep, "sweep_area");
+  const double tail[11] = {P.fit[0],          P.fit[1],           P.fit[2],
+                           P.fit[3],          P.fit_rms,          P.no_media_mean,
+                           P.ros_media_mean,  P.lambda_a_media_mean, P.unloaded_area,
+                           seconds,           P.has_transient ? 1.0 : 0.0};
+  put(buf, tail, sizeof tail);
+  put(buf, P.transient_weights, sizeof P.transient_weights);
+  put(buf, &P.transient_rms, sizeof(double));
+  const std::int32_t s[table::kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
+                                                P.stats.fit_evaluations};
+  put(buf, s, sizeof s);
+  const std::uint64_t sum = table::fnv1a(buf.data(), buf.size());
+  put(buf, &sum, 8);
+  if (buf.size() != L.record_bytes()) throw std::logic_error("checkpoint: record size mismatch");
+  std::size_t written = 0;
+  while (written < buf.size()) {
+    const ssize_t n = ::write(fd_, buf.data() + written, buf.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError("checkpoint " + path_ + ": write failed: " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  ::fsync(fd_);
+}
+
+}  // namespace vasotone::offline

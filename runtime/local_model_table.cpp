@@ -1,0 +1,434 @@
+// The table-interpolating LocalModel (runtime/local_model.h, runtime/local_model_table.h).
+#include "runtime/local_model_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/units.h"
+
+namespace vasotone {
+
+// ---- PCHIP ----------------------------------------------------------------------------------------
+void pchip_slopes(const double* x, const double* y, int n, double* d) {
+  if (n == 1) {
+    d[0] = 0.0;
+    return;
+  }
+  auto delta = [&](int k) { return (y[k + 1] - y[k]) / (x[k + 1] - x[k]); };
+  if (n == 2) {
+    d[0] = d[1] = delta(0);
+    return;
+  }
+  for (int k = 1; k < n - 1; ++k) {
+    const double hl = x[k] - x[k - 1], hr = x[k + 1] - x[k], dl = delta(k - 1), dr = delta(k);
+    if (dl * dr <= 0.0) {
+      d[k] = 0.0;  // local extremum (or flat): zero slope keeps the interpolant inside the data
+    } else {
+      const double w1 = 2 * hr + hl, w2 = hr + 2 * hl;
+      d[k] = (w1 + w2) / (w1 / dl + w2 / dr);
+    }
+  }
+  // Three-point end slopes, limited so the end intervals stay shape-preserving.
+  auto end = [](double h0, double h1, double d0, double d1) {
+    double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (s * d0 <= 0.0)
+      s = 0.0;
+    else if (d0 * d1 < 0.0 && std::abs(s) > std::abs(3 * d0))
+      s = 3 * d0;
+    return s;
+  };
+  d[0] = end(x[1] - x[0], x[2] - x[1], delta(0), delta(1));
+  d[n - 1] = end(x[n - 1] - x[n - 2], x[n - 2] - x[n - 3], delta(n - 2), delta(n - 3));
+}
+
+double lag_update(double x, double r, double n0, double n1, double dt) {
+  // x' = r (n0 + beta s - x), beta = (n1 - n0)/dt: x(dt) = n1 - beta/r + (x0 - n0 + beta/r) e^{-r dt}.
+  const double beta = (n1 - n0) / dt, e = std::exp(-r * dt);
+  return n1 - beta / r + (x - n0 + beta / r) * e;
+}
+
+// ---- interpolator ---------------------------------------------------------------------------------
+TableInterpolator::TableInterpolator(const table::TableData& t)
+    : variants_(t.grid.variants), no_(t.grid.no_ratio), pm_(t.grid.mean_pressure) {
+  const table::Grid& G = t.grid;
+  if (!t.complete()) throw InputError("table: incomplete (" + std::to_string(t.points_done()) + " points)");
+  const int nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
+  values_.assign(variants_.size(), std::vector<double>(std::size_t(kQuantities) * np * nn));
+  slopes_ = values_;
+  weights_.assign(variants_.size(), {});
+  p_max_ = 0;
+  for (std::size_t v = 0; v < variants_.size(); ++v) {
+    bool all_transient = true;
+    std::vector<double> w(std::size_t(np) * table::kTransientRates, 0.0);
+    for (int jp = 0; jp < np; ++jp) {
+      bool found = false;
+      for (int jn = 0; jn < nn; ++jn) {
+        const table::PointData& P = t.points[G.index(static_cast<int>(v), jp, jn)];
+        const double a = P.fit[0], b = P.fit[1], c = P.fit[2], d = P.fit[3];
+        const double q[kQuantities] = {a,
+                                       b,
+                                       b / c,
+                                       d,
+                                       P.no_media_mean,
+                                       P.ros_media_mean,
+                                       P.lambda_a_media_mean,
+                                       std::sqrt(std::max(P.unloaded_area, 0.0) / units::pi),
+                                       P.fit_rms};
+        for (int k = 0; k < kQuantities; ++k) values_[v][(std::size_t(k) * np + jp) * nn + jn] = q[k];
+        if (!P.sweep_pressure.empty()) p_max_ = std::max(p_max_, P.sweep_pressure.back());
+        if (P.has_transient && !found) {
+          std::copy(P.transient_weights, P.transient_weights + table::kTransientRates,
+                    w.begin() + std::size_t(jp) * table::kTransientRates);
+          found = true;
+        }
+      }
+      all_transient = all_transient && found;
+      for (int k = 0; k < kQuantities; ++k) {
+        const std::size_t off = (std::size_t(k) * np + jp) * nn;
+        pchip_slopes(no_.data(), values_[v].data() + off, nn, slopes_[v].data() + off);
+      }
+    }
+    if (all_transient) weights_[v] = std::move(w);
+  }
+}
+
+int TableInterpolator::variant(Pathology pathology, bool regulation) const {
+  for (std::size_t v = 0; v < variants_.size(); ++v)
+    if (variants_[v].pathology == pathology_name(pathology) && variants_[v].regulation == regulation)
+      return static_cast<int>(v);
+  return -1;
+}
+
+int TableInterpolator::bracket(const std::vector<double>& x, double v) {
+  const int n = static_cast<int>(x.size());
+  if (n < 2) return 0;
+  // first node > v, minus one, clamped to [0, n-2]
+  const int k = static_cast<int>(std::upper_bound(x.begin(), x.end(), v) - x.begin()) - 1;
+  return std::clamp(k, 0, n - 2);
+}
+
+double TableInterpolator::value_in_n(int v, int q, int jp, int jn, double N) const {
+  const int nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
+  const std::size_t off = (std::size_t(q) * np + jp) * nn;
+  const double* y = values_[v].data() + off;
+  if (nn == 1) return y[0];
+  const double* d = slopes_[v].data() + off;
+  return hermite(no_[jn], no_[jn + 1], y[jn], y[jn + 1], d[jn], d[jn + 1], N);
+}
+
+void TableInterpolator::evaluate(int v, double p_mean, double N, double out[kQuantities]) const {
+  const int np = static_cast<int>(pm_.size());
+  N = std::clamp(N, no_.front(), no_.back());
+  const int jn = bracket(no_, N);
+  if (np == 1) {
+    for (int q = 0; q < kQuantities; ++q) out[q] = value_in_n(v, q, 0, jn, N);
+    return;
+  }
+  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
+  const int jp = bracket(pm_, p_mean);
+  const double x0 = pm_[jp], x1 = pm_[jp + 1], h = x1 - x0;
+  if (np == 2) {
+    const double t = (p_mean - x0) / h;
+    for (int q = 0; q < kQuantities; ++q)
+      out[q] = (1 - t) * value_in_n(v, q, 0, jn, N) + t * value_in_n(v, q, 1, jn, N);
+    return;
+  }
+  const bool has_left = jp > 0, has_right = jp + 2 < np;
+  for (int q = 0; q < kQuantities; ++q) {
+    const double y0 = value_in_n(v, q, jp, jn, N), y1 = value_in_n(v, q, jp + 1, jn, N);
+    const double dc = (y1 - y0) / h;
+    double d0, d1;
+    // Three-point (parabola) slopes: linear in the data, so the result stays C^1 in N.
+    if (has_left) {
+      const double hl = x0 - pm_[jp - 1], dl = (y0 - value_in_n(v, q, jp - 1, jn, N)) / hl;
+      d0 = (h * dl + hl * dc) / (hl + h);
+    } else {
+      const double h1 = pm_[jp + 2] - x1, d2 = (value_in_n(v, q, jp + 2, jn, N) - y1) / h1;
+      d0 = ((2 * h + h1) * dc - h * d2) / (h + h1);
+    }
+    if (has_right) {
+      const double hr = pm_[jp + 2] - x1, dr = (value_in_n(v, q, jp + 2, jn, N) - y1) / hr;
+      d1 = (hr * dc + h * dr) / (h + hr);
+    } else {
+      const double hl = x0 - pm_[jp - 1], dl = (y0 - value_in_n(v, q, jp - 1, jn, N)) / hl;
+      d1 = ((2 * h + hl) * dc - h * dl) / (h + hl);
+    }
+    out[q] = hermite(x0, x1, y0, y1, d0, d1, p_mean);
+  }
+}
+
+double TableInterpolator::evaluate(int v, double p_mean, double N, Quantity q) const {
+  double out[kQuantities];
+  evaluate(v, p_mean, N, out);
+  return out[q];
+}
+
+LocalResponse TableInterpolator::response(int v, double p_mean, double N) const {
+  double q[kQuantities];
+  evaluate(v, p_mean, N, q);
+  LocalResponse r;
+  const double b = std::max(q[B], 1e-12), s = std::max(q[S], 1e-300);
+  r.surrogate = {q[A], b, b / s, q[D]};
+  r.no_media_mean = q[NoMean];
+  r.ros_media_mean = q[RosMean];
+  r.lambda_a_media_mean = q[LambdaMean];
+  r.unloaded_radius = q[UnloadedRadius];
+  r.fit_rms = q[FitRms];
+  r.max_pressure = p_max_;
+  r.source = LocalSource::Table;
+  return r;
+}
+
+double TableInterpolator::no_ratio_for_media_mean(int v, double p_mean, double m) const {
+  double lo = no_.front(), hi = no_.back();
+  double f_lo = evaluate(v, p_mean, lo, NoMean) - m, f_hi = evaluate(v, p_mean, hi, NoMean) - m;
+  if (f_lo * f_hi > 0) return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
+  for (int it = 0; it < 100 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++it) {
+    const double mid = 0.5 * (lo + hi), f = evaluate(v, p_mean, mid, NoMean) - m;
+    if ((f < 0) == (f_lo < 0)) {
+      lo = mid;
+      f_lo = f;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::array<double, table::kTransientRates> TableInterpolator::transient_weights(int v, double p_mean) const {
+  std::array<double, table::kTransientRates> w{};
+  const auto& W = weights_[v];
+  const int np = static_cast<int>(pm_.size());
+  if (np == 1) {
+    std::copy(W.begin(), W.begin() + table::kTransientRates, w.begin());
+    return w;
+  }
+  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
+  const int jp = bracket(pm_, p_mean);
+  const double t = (p_mean - pm_[jp]) / (pm_[jp + 1] - pm_[jp]);
+  for (int k = 0; k < table::kTransientRates; ++k)
+    w[k] = (1 - t) * W[std::size_t(jp) * table::kTransientRates + k] + t * W[std::size_t(jp + 1) * table::kTransientRates + k];
+  return w;  // convex combination of weight vectors that sum to 1: sums to 1
+}
+
+// ---- the LocalModel -------------------------------------------------------------------------------
+namespace {
+
+std::string mmHg_text(double pa) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", pa / units::mmHg);
+  return buf;
+}
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// The keys whose values differ between two canonical texts ("section.key=value" lines).
+std::string differing_keys(const std::string& a, const std::string& b) {
+  auto lines = [](const std::string& s) {
+    std::vector<std::string> v;
+    std::stringstream ss(s);
+    for (std::string l; std::getline(ss, l);) v.push_back(l);
+    return v;
+  };
+  const auto la = lines(a), lb = lines(b);
+  std::string out;
+  int shown = 0;
+  for (const auto& l : lb) {
+    if (std::find(la.begin(), la.end(), l) != la.end()) continue;
+    const auto eq = l.find('=');
+    const std::string key = l.substr(0, eq);
+    std::string table_value = "(absent)";
+    for (const auto& m : la)
+      if (m.rfind(key + "=", 0) == 0) table_value = m.substr(eq + 1);
+    if (shown++ < 4) out += (out.empty() ? "" : ", ") + key + " = " + l.substr(eq + 1) + " (table: " + table_value + ")";
+  }
+  if (shown > 4) out += ", ... (" + std::to_string(shown) + " keys)";
+  return out;
+}
+
+class TableLocalModel final : public LocalModel {
+ public:
+  TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o) {
+    path_ = o.table_path.empty() ? default_table_path() : o.table_path;
+    try {
+      const table::TableData t = table::read_table(path_, false);
+      if (!t.complete())
+        throw InputError("table " + path_ + ": incomplete, " + std::to_string(t.points_done()) + " of " +
+                         std::to_string(t.grid.num_points()) + " points" +
+                         (t.shard.empty() ? "" : " (shard " + t.shard + ": `vasotone tables merge` the shards first)"));
+      hash_ = t.parameter_hash;
+      const std::string run_hash = table::parameter_hash(p);
+      if (run_hash != hash_)
+        hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
+                       "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
+      interp_ = std::make_unique<TableInterpolator>(t);
+    } catch (const InputError& e) {
+      unusable_ = e.what();
+      if (o_.fallback == Fallback::Error || !o_.full_factory)
+        throw InputError(unusable_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
+    }
+    if (!unusable_.empty()) say("unusable", unusable_ + ": using the full FE model for every query");
+    if (!hash_reason_.empty()) {
+      if (o_.fallback == Fallback::Error || !o_.full_factory)
+        throw InputError(hash_reason_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
+      say("hash", hash_reason_ + ": using the full FE model for every query");
+    }
+  }
+
+  LocalResponse steady(const LocalQuery& q) override {
+    int v = -1;
+    if (usable(q, v)) return interp_->response(v, q.mean_pressure, q.no_ratio);
+    return full().steady(q);
+  }
+
+  ChemistryState steady_state(const LocalQuery& q) override {
+    int v = -1;
+    if (!usable(q, v)) return full().steady_state(q);
+    ChemistryState s;
+    s.no_ratio = q.no_ratio;
+    s.mean_pressure = q.mean_pressure;
+    s.pathology = q.pathology;
+    double out[TableInterpolator::kQuantities];
+    interp_->evaluate(v, q.mean_pressure, q.no_ratio, out);
+    s.no_media_mean = out[TableInterpolator::NoMean];
+    s.ros_media_mean = out[TableInterpolator::RosMean];
+    s.owner = LocalSource::Table;
+    s.data.assign(table::kTransientRates, q.no_ratio);  // every lag at rest at N
+    return s;
+  }
+
+  LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
+    if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + num(dt) + " s");
+    int v = -1;
+    const bool table_ok = usable(q, v) && transient_ok(v);
+    if (!table_ok) {
+      if (start.owner == LocalSource::Full) return full().advance(start, q, dt, end);
+      // Continue on the full model from the tabulated steady state that stands for the table state.
+      say("convert-full", "transient continued on the full FE model from the tabulated steady state at N_eff");
+      ChemistryState s = full().steady_state({effective_no(start, q), start.mean_pressure, start.pathology});
+      s.no_ratio = start.no_ratio;
+      return full().advance(s, q, dt, end);
+    }
+    std::array<double, table::kTransientRates> x{};
+    if (start.owner == LocalSource::Table && start.data.size() == x.size()) {
+      std::copy(start.data.begin(), start.data.end(), x.begin());
+    } else {
+      // A state of the full model: the tabulated steady state with the same media-mean NO.
+      say("convert-table", "transient state of the full model mapped onto the table by its media-mean NO");
+      x.fill(interp_->no_ratio_for_media_mean(v, q.mean_pressure, start.no_media_mean));
+    }
+    const auto& rates = table::transient_rates();
+    for (int k = 0; k < table::kTransientRates; ++k) x[k] = lag_update(x[k], rates[k], start.no_ratio, q.no_ratio, dt);
+    const auto w = interp_->transient_weights(v, q.mean_pressure);
+    double n_eff = 0;
+    for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
+    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff);
+    if (end) {
+      end->no_ratio = q.no_ratio;
+      end->mean_pressure = q.mean_pressure;
+      end->pathology = q.pathology;
+      end->no_media_mean = r.no_media_mean;
+      end->ros_media_mean = r.ros_media_mean;
+      end->owner = LocalSource::Table;
+      end->data.assign(x.begin(), x.end());
+    }
+    return r;
+  }
+
+  std::string describe() const override {
+    if (!unusable_.empty()) return "full FE (table unusable: " + unusable_ + ")";
+    std::string s = "table " + path_ + " (hash " + hash_ + ", N " + num(interp_->no_axis().front()) + ".." +
+                    num(interp_->no_axis().back()) + ", p_mean " + mmHg_text(interp_->pressure_axis().front()) + ".." +
+                    mmHg_text(interp_->pressure_axis().back()) + " mmHg, sweep to " +
+                    mmHg_text(interp_->max_sweep_pressure()) + " mmHg, variants";
+    for (int v = 0; v < interp_->num_variants(); ++v) s += " " + interp_->variant_info(v).name();
+    s += ")";
+    if (!hash_reason_.empty()) s += " NOT USED: parameter hash differs";
+    return s;
+  }
+
+ private:
+  void say(const std::string& kind, const std::string& text) {
+    if (!said_.insert(kind).second) return;
+    if (o_.notify)
+      o_.notify(text);
+    else
+      std::cerr << "vasotone: note: " << text << "\n";
+  }
+
+  // Whether the table answers q; if not, notes the reason once (per kind) or throws with Fallback::Error.
+  bool usable(const LocalQuery& q, int& v) {
+    if (!unusable_.empty() || !hash_reason_.empty()) return false;
+    std::string kind, reason;
+    v = interp_->variant(q.pathology, p_.tone.regulation);
+    if (v < 0) {
+      kind = "variant";
+      reason = std::string("variant ") + pathology_name(q.pathology) + (p_.tone.regulation ? "" : "/no-regulation") +
+               " is not in table " + path_;
+    } else if (!(q.no_ratio >= 0) || !interp_->covers_no(q.no_ratio)) {
+      kind = "no";
+      reason = "N = " + num(q.no_ratio) + " outside the table's no_ratio axis [" + num(interp_->no_axis().front()) + ", " +
+               num(interp_->no_axis().back()) + "]";
+    } else if (!interp_->covers_pressure(q.mean_pressure)) {
+      kind = "pressure";
+      reason = "p_mean = " + mmHg_text(q.mean_pressure) + " mmHg outside the table's mean_pressure axis [" +
+               mmHg_text(interp_->pressure_axis().front()) + ", " + mmHg_text(interp_->pressure_axis().back()) + "] mmHg";
+    } else {
+      return true;
+    }
+    if (o_.fallback == Fallback::Error) throw InputError(reason + " (--fallback=error)");
+    if (!o_.full_factory) throw InputError(reason + " (and this vasotone has no FE fallback)");
+    say(kind, reason + ": falling back to the full FE model (said once)");
+    return false;
+  }
+
+  bool transient_ok(int v) {
+    if (interp_->has_transient(v)) return true;
+    const std::string reason = "table " + path_ + " has no transient (step-response) fit for " + interp_->variant_info(v).name();
+    if (o_.fallback == Fallback::Error) throw InputError(reason + " (--fallback=error)");
+    if (!o_.full_factory) throw InputError(reason + " (and this vasotone has no FE fallback)");
+    say("transient", reason + ": transients on the full FE model");
+    return false;
+  }
+
+  double effective_no(const ChemistryState& s, const LocalQuery& q) const {
+    if (!interp_ || s.data.size() != static_cast<std::size_t>(table::kTransientRates)) return s.no_ratio;
+    const int v = interp_->variant(q.pathology, p_.tone.regulation);
+    if (v < 0 || !interp_->has_transient(v)) return s.no_ratio;
+    const auto w = interp_->transient_weights(v, s.mean_pressure);
+    double n = 0;
+    for (int k = 0; k < table::kTransientRates; ++k) n += w[k] * s.data[k];
+    return n;
+  }
+
+  LocalModel& full() {
+    if (!full_) {
+      if (!o_.full_factory) throw InputError("table " + path_ + ": a query needs the full FE model, which this vasotone lacks");
+      full_ = o_.full_factory(p_);
+    }
+    return *full_;
+  }
+
+  Parameters p_;
+  LocalModelOptions o_;
+  std::string path_, hash_, unusable_, hash_reason_;
+  std::unique_ptr<TableInterpolator> interp_;
+  std::unique_ptr<LocalModel> full_;
+  std::set<std::string> said_;
+};
+
+}  // namespace
+
+std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o) {
+  return std::make_unique<TableLocalModel>(p, o);
+}
+
+}  // namespace vasotone

@@ -1,0 +1,82 @@
+#pragma once
+// Interpolation of a local-model table (common/table_io.h) for the runtime (runtime/local_model.h).
+//
+// What is interpolated, and how (docs/tables.md):
+//   per variant, on the (p_mean, N) grid, the quantities
+//     a, b, s = b/c, d       (Eq. 27 in the well-conditioned form A = a / (1 + exp(b - s p)) + d: near
+//                             lambda_a = 1.3 the fit has b -> 0.013 and c -> 0.748 mmHg (Table 4), so c
+//                             alone is ill-conditioned while the slope s = b/c stays smooth)
+//     media means of C_NO/C_NO^b, C_ROS/C_ROS^b and lambda_a, unloaded radius sqrt(A(0)/pi), fit rms;
+//   in N: monotone piecewise-cubic Hermite (PCHIP, Fritsch-Butland slopes), C^1, no overshoot at the
+//         sharp lambda_a(N) transition around N = 1 (k_lambda = 100 in Eq. 25a), so the Aitken-Steffensen
+//         iteration of the coupling sees no kinks;
+//   in p_mean: cubic Hermite with three-point (parabola) slopes, linear in the data, so the result stays
+//         C^1 in N for every p_mean (two nodes: linear; one node: constant).
+// A query is a bracket search in each axis and a few dozen flops per quantity (bench/table_query_bench).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/table_io.h"
+#include "runtime/local_model.h"
+
+namespace vasotone {
+
+// PCHIP slopes d[k] of data y[k] at strictly increasing x[k], k = 0..n-1 (Fritsch-Butland interior
+// harmonic mean, three-point shape-preserving end slopes as in Moler's pchip). n = 1: 0; n = 2: secant.
+void pchip_slopes(const double* x, const double* y, int n, double* d);
+// Cubic Hermite on [x0, x1] with values y0, y1 and slopes d0, d1.
+inline double hermite(double x0, double x1, double y0, double y1, double d0, double d1, double x) {
+  const double h = x1 - x0, t = (x - x0) / h, t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * d1;
+}
+
+class TableInterpolator {
+ public:
+  enum Quantity : int { A, B, S, D, NoMean, RosMean, LambdaMean, UnloadedRadius, FitRms, kQuantities };
+
+  explicit TableInterpolator(const table::TableData& t);  // t may be read without fields
+
+  int num_variants() const { return static_cast<int>(variants_.size()); }
+  // Variant index for (pathology, regulation), -1 if not tabulated.
+  int variant(Pathology pathology, bool regulation) const;
+  const table::Variant& variant_info(int v) const { return variants_[v]; }
+  const std::vector<double>& no_axis() const { return no_; }
+  const std::vector<double>& pressure_axis() const { return pm_; }
+  double max_sweep_pressure() const { return p_max_; }
+  bool covers_no(double N) const { return N >= no_.front() && N <= no_.back(); }
+  // One p_mean node means the table was built for one configuration: every p_mean is "covered".
+  bool covers_pressure(double p) const { return pm_.size() == 1 || (p >= pm_.front() && p <= pm_.back()); }
+
+  // All quantities at (v, p_mean, N), N and p_mean inside the axes (clamped otherwise).
+  void evaluate(int v, double p_mean, double N, double out[kQuantities]) const;
+  double evaluate(int v, double p_mean, double N, Quantity q) const;
+  // The LocalResponse at (v, p_mean, N).
+  LocalResponse response(int v, double p_mean, double N) const;
+  // N with media-mean NO ratio m (inverse of the monotone N -> m map, bisection on the interpolant),
+  // clamped to the axis; used to map a state of another model onto the table.
+  double no_ratio_for_media_mean(int v, double p_mean, double m) const;
+
+  // Transient filter (common/table_io.h: kTransientRates lags): weights at p_mean (linear in p_mean
+  // between the fitted lines). false if the table has no fit for variant v.
+  bool has_transient(int v) const { return !weights_[v].empty(); }
+  std::array<double, table::kTransientRates> transient_weights(int v, double p_mean) const;
+
+ private:
+  // index of the interval [x_k, x_k+1] containing x (clamped)
+  static int bracket(const std::vector<double>& x, double v);
+  double value_in_n(int v, int q, int jp, int jn, double N) const;
+
+  std::vector<table::Variant> variants_;
+  std::vector<double> no_, pm_;
+  double p_max_ = 0;
+  // values_[v][(q * n_p + jp) * n_N + jn], slopes_ the PCHIP slopes in N of the same
+  std::vector<std::vector<double>> values_, slopes_;
+  // weights_[v][jp * K + k] (empty: none)
+  std::vector<std::vector<double>> weights_;
+};
+
+// Exact update of one first-order lag x' = r (N(t) - x) over dt with N ramping linearly from n0 to n1.
+double lag_update(double x, double r, double n0, double n1, double dt);
+
+}  // namespace vasotone

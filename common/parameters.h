@@ -150,8 +150,8 @@ struct ChemistryParams {
   std::string ros_basal = "derived";                    // "derived" (Eq. 28) | "printed" (Table 2 pair)
   std::string diffusion_configuration = "current";      // "current" | "reference"
   double time_step = 10.0;                              // s, internal step of slow-time transients
-  int intima_sublayers = 6;            // the chemistry splits the first media element row into this many
-  double intima_sublayer_ratio = 1.6;  //   graded layers (growth ratio) to resolve the ~4 um NO-ROS layer
+  int intima_sublayers = 8;            // the chemistry splits the first media element row into this many
+  double intima_sublayer_ratio = 1.4;  //   graded layers (growth ratio) to resolve the ~4 um NO-ROS layer
   double lambda_tolerance = 1e-6;      // chemistry <-> mechanics fixed point: max |delta lambda_a|
   int max_coupling_iterations = 50;
   void describe(KeyList& k);

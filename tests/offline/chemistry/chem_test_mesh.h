@@ -14,6 +14,8 @@ struct AnnulusSpec {
   double r_i = 5.55e-3, r_m = 6.35e-3, r_o = 6.75e-3;  // intima, interface, outer radius (m)
   int n_circ = 96, n_media = 10, n_adv = 6;
   double grading = 1.0;            // radial size ratio between consecutive layers (1 = uniform)
+  int intima_sublayers = 0;        // > 0: the first media layer split into this many layers, geometric
+  double intima_ratio = 1.6;       //   with this growth ratio from the intima
   bool calcified = false;          // media sector |theta| <= span/2 tagged calcified
   double calc_span = 2.0 * 3.14159265358979323846 / 3.0;
 };
@@ -33,10 +35,17 @@ inline std::vector<double> graded(double a, double b, int n, double q) {
 inline vasotone::offline::Mesh annulus(const AnnulusSpec& s) {
   using vasotone::offline::Tissue;
   vasotone::offline::Mesh m;
-  m.n_circumferential = s.n_circ;
-  m.n_radial = s.n_media + s.n_adv;
-  m.n_radial_media = s.n_media;
   std::vector<double> rad = graded(s.r_i, s.r_m, s.n_media, s.grading);
+  int n_media = s.n_media;
+  if (s.intima_sublayers > 0) {
+    const std::vector<double> sub = graded(rad[0], rad[1], s.intima_sublayers, s.intima_ratio);
+    rad.erase(rad.begin(), rad.begin() + 2);
+    rad.insert(rad.begin(), sub.begin(), sub.end());
+    n_media += s.intima_sublayers - 1;
+  }
+  m.n_circumferential = s.n_circ;
+  m.n_radial = n_media + s.n_adv;
+  m.n_radial_media = n_media;
   const std::vector<double> ra = graded(s.r_m, s.r_o, s.n_adv, s.grading);
   rad.insert(rad.end(), ra.begin() + 1, ra.end());
   const double pi = 3.14159265358979323846;
@@ -52,7 +61,7 @@ inline vasotone::offline::Mesh annulus(const AnnulusSpec& s) {
     for (int i = 0; i < s.n_circ; ++i) {
       const int e = j * s.n_circ + i;
       m.elements.col(e) << m.node_index(i, j), m.node_index(i, j + 1), m.node_index(i + 1, j + 1), m.node_index(i + 1, j);
-      if (j >= s.n_media) {
+      if (j >= n_media) {
         m.tissue[e] = Tissue::Adventitia;
       } else if (s.calcified) {
         double th = 2 * pi * (i + 0.5) / s.n_circ;
@@ -62,7 +71,7 @@ inline vasotone::offline::Mesh annulus(const AnnulusSpec& s) {
     }
   for (int i = 0; i < s.n_circ; ++i) {
     m.intima_nodes.push_back(m.node_index(i, 0));
-    m.interface_nodes.push_back(m.node_index(i, s.n_media));
+    m.interface_nodes.push_back(m.node_index(i, n_media));
     m.outer_nodes.push_back(m.node_index(i, m.n_radial));
   }
   return m;

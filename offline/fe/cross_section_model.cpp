@@ -380,6 +380,9 @@ struct CrossSectionModel::Impl {
       if (!accepted) {
         G = G_keep;
         mismatch = m_keep;
+        // Round-off plateau: no step lowers a residual that is already within 1e3 of the tolerance
+        // (the floor grows with kappa and the number of dofs; on fine meshes it can exceed tol).
+        if (nr.strict() <= 1e3 * tol) return true;
         why = "line search found no decrease";
         return false;
       }
@@ -429,6 +432,7 @@ struct CrossSectionModel::Impl {
     const bool same_state = std::equal(s0.begin(), s0.end(), s1.begin(), [](const InelasticState& a, const InelasticState& b) {
       return a.lambda_a == b.lambda_a && a.lambda_s == b.lambda_s;
     });
+    if (same_state && lz0 == lambda_z && p1 == p0) return;  // already there
     if (same_state && secant.valid && lz0 == lambda_z && p1 != p0) {
       const double ratio = (p0 - secant.pressure) / (p1 - p0);  // previous increment in this call's t units
       if (ratio > 0.2 && ratio < 5.0) {
@@ -497,25 +501,30 @@ struct CrossSectionModel::Impl {
       throw InputError("CrossSectionModel::solve: state has " + std::to_string(s1.size()) + " entries for " +
                        std::to_string(mesh.num_elements()) + " elements");
     if (!solved) {
-      // First solve: the reference is stress-free only at lambda_z = 1. Try the homogeneous isochoric
-      // guess u = (lambda_z^{-1/2} - 1) X at p = 0, state (1, 1); if Newton cannot finish it, fall
-      // back to the homotopy in lambda_z from the exact equilibrium u = 0 at lambda_z = 1.
-      pressure = 0.0;
-      state.assign(mesh.num_elements(), InelasticState{});
+      // First solve: the reference is stress-free only at lambda_z = 1. Newton from the homogeneous
+      // isochoric guess u = (lambda_z^{-1/2} - 1) X at p = 0, first with the target state directly,
+      // then with the state (1, 1); if neither converges, the homotopy starts from the exact
+      // equilibrium u = 0 at lambda_z = 1, p = 0, state (1, 1).
       Eigen::VectorXd u0(n_dofs);
       const double c = 1.0 / std::sqrt(lambda_z) - 1.0;
       for (int n = 0; n < mesh.num_nodes(); ++n) u0.segment<2>(2 * n) = c * mesh.nodes.col(n);
-      Eigen::VectorXd p0 = condensed_pressures(u0, lambda_z);
-      std::string why;
-      double res;
-      if (newton(u0, p0, 0.0, lambda_z, state, why, res)) {
-        u = u0;
-        pe = p0;
-        lz_current = lambda_z;
-      } else {
-        u.setZero(n_dofs);
-        pe.setZero(mesh.num_elements());
-        lz_current = 1.0;
+      pressure = 0.0;
+      lz_current = 1.0;
+      u.setZero(n_dofs);
+      pe.setZero(mesh.num_elements());
+      state.assign(mesh.num_elements(), InelasticState{});
+      const std::vector<InelasticState> unit(mesh.num_elements());
+      for (const std::vector<InelasticState>* s_try : {&s1, &unit}) {
+        Eigen::VectorXd u_try = u0, p_try = condensed_pressures(u0, lambda_z);
+        std::string why;
+        double res;
+        if (newton(u_try, p_try, 0.0, lambda_z, *s_try, why, res)) {
+          u = u_try;
+          pe = p_try;
+          lz_current = lambda_z;
+          state = *s_try;
+          break;
+        }
       }
       solved = true;
     }

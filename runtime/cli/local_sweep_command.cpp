@@ -121,6 +121,8 @@ void register_local_sweep(CLI::App* local) {
     fit["c_mmHg"] = s.c / units::mmHg;
     fit["d_cm2"] = s.d / units::cm2;
     fit["rms_cm2"] = r.fit.rms / units::cm2;
+    // The slope b/c stays finite when the c > 0 bound is active (b, c -> 0 together, sigmoid centre at p <= 0).
+    fit["slope_per_mmHg"] = s.b / (s.c / units::mmHg);
     fit["starts"] = r.fit.starts;
     j["fit"] = fit;
     j["state"] = st.description;

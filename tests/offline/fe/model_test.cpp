@@ -194,3 +194,29 @@ TEST_CASE("model: failure is a SolverError naming step, pressure and residual", 
     CHECK(msg.find("residual") != std::string::npos);
   }
 }
+
+TEST_CASE("element state helper: Eq. 26 in the healthy media, (1, 1) in adventitia and calcification", "[fe][state]") {
+  Parameters p = small_params();
+  p.calcification.enabled = true;
+  const Mesh m = build_mesh(p.geometry, p.calcification);
+  const double la = 0.62;
+  const auto s = uniform_active_state(p, m, la);
+  int n_media = 0, n_calc = 0;
+  for (int e = 0; e < m.num_elements(); ++e) {
+    if (m.tissue[e] == Tissue::Media) {
+      ++n_media;
+      CHECK(s[e].lambda_a == la);
+      CHECK(s[e].lambda_s == Approx(1.0 + p.tone.xi_c * (la - 1.0)).epsilon(1e-15));
+    } else {
+      n_calc += m.tissue[e] == Tissue::Calcified;
+      CHECK(s[e].lambda_a == 1.0);
+      CHECK(s[e].lambda_s == 1.0);
+    }
+  }
+  CHECK(n_media > 0);
+  CHECK(n_calc > 0);
+  // A layer without SMC (media.smc = false) gets no active state either.
+  p.media.smc = false;
+  for (const auto& x : uniform_active_state(p, m, la)) CHECK((x.lambda_a == 1.0 && x.lambda_s == 1.0));
+  CHECK_THROWS_AS(element_state_from_active_stretch(p, m, std::vector<double>(3, 0.7)), InputError);
+}

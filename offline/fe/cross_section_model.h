@@ -33,8 +33,12 @@ std::vector<InelasticState> element_state_from_active_stretch(const Parameters& 
 std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh& mesh, double lambda_a);
 
 struct NewtonOptions {
-  double residual_tolerance = 1e-9;   // ||r|| <= tol * max(||f_ext||, force scale), relative
-  double increment_tolerance = 1e-11;  // ||du|| <= tol * (mesh size)
+  // Converged when both the u-residual and the element pressure equations (as forces) are below
+  // tol * F(p), F(p) = ||f_ext|| of max(|p|, 1 kPa) on the reference intima; or when the increment is
+  // below increment_tolerance * (mean inner radius) / no step lowers the residual, with the residual
+  // within 1e3 tol * F(p) (the round-off plateau at kappa/mu = 1e4).
+  double residual_tolerance = 1e-9;
+  double increment_tolerance = 1e-11;
   int max_iterations = 25;            // per load step
   int max_step_cuts = 12;             // bisections of the load step before SolverError
   int max_line_search = 8;            // backtracking halvings of the Newton step

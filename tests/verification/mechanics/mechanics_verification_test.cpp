@@ -95,6 +95,15 @@ TEST_CASE("circular cross-section: hoop stretch profile and hoop-force equilibri
   CHECK(hoop == Approx(pressure * r_i).epsilon(0.02));
   // The reactions at the three pinned dofs vanish (self-equilibrated load, minimal constraints).
   CHECK(model.reactions().norm() < 1e-6 * pressure * r_i);
+  // Quadratic convergence with the paper's laws too: one 25 mmHg step, best observed order over the
+  // iterations above round-off.
+  model.solve(pressure + 25 * units::mmHg, uniform_active_state(p, model.mesh(), la));
+  const auto& h = model.stats().last_residual_history;
+  double q_best = 0;
+  for (std::size_t k = 1; k + 1 < h.size(); ++k)
+    if (h[k + 1] > 1e-10 * h.front() && h[k] < h[k - 1] && h[k + 1] < h[k])
+      q_best = std::max(q_best, std::log(h[k + 1] / h[k]) / std::log(h[k] / h[k - 1]));
+  CHECK(q_best > 1.7);
 }
 
 TEST_CASE("HGO 2000 rabbit carotid (SMC off): FE within 1 % of the thick-walled tube", "[verification][hgo]") {

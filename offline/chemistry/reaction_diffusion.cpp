@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <Eigen/Sparse>
+#include <Eigen/SparseLU>
 #include <Eigen/UmfPackSupport>
 
 #include "common/errors.h"
@@ -78,7 +79,10 @@ struct WallReactionDiffusion::Impl {
   std::vector<int> pos_no, pos_ros;          // S entry -> Jm entry, -1 if a Dirichlet row/column
   std::vector<int> diag_no, diag_ros, pos_uv, pos_vu;  // per free node
   Eigen::VectorXd base_values;               // diffusion part of Jm's values (per configuration)
-  Eigen::UmfPackLU<SpMat> lu;
+  // Sparse LU of the Newton matrix (pattern analysed once, numeric factorisation per refresh).
+  ChemLinearSolver solver_kind = ChemLinearSolver::SparseLU;
+  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> slu;
+  Eigen::UmfPackLU<SpMat> umf;
   bool analysed = false;
   bool factor_valid = false;                 // lu holds a factorisation of the current operator
   double factor_ct = 0.0;                    // ... with this time coefficient
@@ -289,7 +293,8 @@ void WallReactionDiffusion::Impl::assemble_diffusion(const Eigen::Matrix2Xd* x) 
     base_values[pos_no[k]] += c.D_no * val[k];
     base_values[pos_ros[k]] += c.D_ros * val[k];
   }
-  factor_valid = false;
+  // The factorisation of the previous configuration is kept: modified Newton uses it while it contracts
+  // (a new configuration of the same wall differs little), the monotonicity test refreshes it otherwise.
   stats.assembly_seconds += seconds_since(t0);
 }
 
@@ -374,14 +379,25 @@ void WallReactionDiffusion::Impl::jacobian(const ChemFields& y, double ct) {
 bool WallReactionDiffusion::Impl::factorize_at(const ChemFields& y, double ct) {
   jacobian(y, ct);
   const auto t0 = Clock::now();
-  if (!analysed) {
-    lu.analyzePattern(Jm);
+  if (!analysed || solver_kind != options.linear_solver) {
+    solver_kind = options.linear_solver;
+    if (solver_kind == ChemLinearSolver::SparseLU)
+      slu.analyzePattern(Jm);
+    else
+      umf.analyzePattern(Jm);
     analysed = true;
   }
-  lu.factorize(Jm);
+  bool ok;
+  if (solver_kind == ChemLinearSolver::SparseLU) {
+    slu.factorize(Jm);
+    ok = slu.info() == Eigen::Success;
+  } else {
+    umf.factorize(Jm);
+    ok = umf.info() == Eigen::Success;
+  }
   ++stats.factorizations;
   stats.factor_seconds += seconds_since(t0);
-  factor_valid = lu.info() == Eigen::Success;
+  factor_valid = ok;
   factor_ct = ct;
   return factor_valid;
 }
@@ -413,7 +429,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
       rhs[2 * k + 1] = -res(1, free_nodes[k]);
     }
     const auto t0 = Clock::now();
-    out = lu.solve(rhs);
+    out = solver_kind == ChemLinearSolver::SparseLU ? Eigen::VectorXd(slu.solve(rhs)) : Eigen::VectorXd(umf.solve(rhs));
     stats.solve_seconds += seconds_since(t0);
     return out.cwiseAbs().maxCoeff();
   };
@@ -430,6 +446,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
     fresh = true;
   }
   double inc = solve(r, delta);
+  double theta_last = 1.0;  // contraction of the last accepted step (1: unknown)
   for (int it = 0; it < options.max_iterations; ++it) {
     ++rep.iterations;
     if (!std::isfinite(inc)) {
@@ -439,7 +456,9 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
       inc = solve(r, delta);
       continue;
     }
-    if (inc <= options.increment_tolerance) {
+    // Error estimate after taking delta: theta / (1 - theta) |delta| with the last observed contraction.
+    const double est = (theta_last < 0.5 ? theta_last / (1 - theta_last) : 1.0) * inc;
+    if (est <= options.increment_tolerance || inc <= options.increment_tolerance) {
       set_trial(1.0);
       std::swap(y.u, trial.u);
       std::swap(y.v, trial.v);
@@ -489,6 +508,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
     rep.residual = scaled_norm(r);
     rep.increment = alpha * inc;
     if (rep.residual <= options.residual_tolerance) return true;
+    theta_last = alpha == 1.0 ? theta : 1.0;
     if (!options.reuse_factorization || alpha < 1.0 || theta > options.refactor_contraction) {
       if (!factorize_at(y, ct)) return false;
       fresh = true;
@@ -511,6 +531,7 @@ const ChemistryConstants& WallReactionDiffusion::constants() const { return impl
 ChemNewtonOptions& WallReactionDiffusion::newton_options() { return impl_->options; }
 void WallReactionDiffusion::use_reference_configuration() { impl_->assemble_diffusion(nullptr); }
 void WallReactionDiffusion::use_current_configuration(const Eigen::Matrix2Xd& x) { impl_->assemble_diffusion(&x); }
+void WallReactionDiffusion::drop_factorization() { impl_->factor_valid = false; }
 void WallReactionDiffusion::set_dirichlet(DirichletFn f) { impl_->dirichlet_fn = std::move(f); }
 void WallReactionDiffusion::set_forcing(ChemForcing f) { impl_->forcing = std::move(f); }
 const Eigen::VectorXd& WallReactionDiffusion::lumped_mass() const { return impl_->m; }
@@ -604,8 +625,16 @@ bool WallReactionDiffusion::Impl::try_step(ChemTransient& s, double h, ChemSolve
   ChemFields hist;
   hist.u = (a1 * s.y.u + (a2 != 0.0 ? (a2 * s.y_prev.u).eval() : Eigen::VectorXd::Zero(I.n))) / h;
   hist.v = (a1 * s.y.v + (a2 != 0.0 ? (a2 * s.y_prev.v).eval() : Eigen::VectorXd::Zero(I.n))) / h;
+  // Newton start: quadratic (or, after one step, linear) extrapolation of the last levels to t + h.
   ChemFields y = s.y;
-  if (s.steps > 0) {  // linear extrapolation as the Newton start
+  if (s.steps > 1) {
+    const double t2 = 0.0, t1 = -s.h_prev, t0 = -s.h_prev - s.h_prev2, t = h;
+    const double L0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2));
+    const double L1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2));
+    const double L2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));
+    y.u = L0 * s.y_prev2.u + L1 * s.y_prev.u + L2 * s.y.u;
+    y.v = L0 * s.y_prev2.v + L1 * s.y_prev.v + L2 * s.y.v;
+  } else if (s.steps > 0) {
     const double w = h / s.h_prev;
     y.u += w * (s.y.u - s.y_prev.u);
     y.v += w * (s.y.v - s.y_prev.v);
@@ -615,8 +644,10 @@ bool WallReactionDiffusion::Impl::try_step(ChemTransient& s, double h, ChemSolve
   rep.iterations += r.iterations;
   rep.residual = r.residual;
   rep.increment = r.increment;
+  s.y_prev2 = std::move(s.y_prev);
   s.y_prev = std::move(s.y);
   s.y = std::move(y);
+  s.h_prev2 = s.h_prev;
   s.h_prev = h;
   s.t += h;
   ++s.steps;

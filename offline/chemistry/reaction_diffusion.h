@@ -19,8 +19,9 @@
 // mesh resolves; with a consistent mass it rings from element to element (ratio 2 - sqrt 3 with the
 // sign alternating), with nodal quadrature it decays monotonically and stays in the first element.
 // Nodal quadrature keeps second order in space (checked by the manufactured-solution tests).
-// Time: BDF2 with variable step (a backward-Euler first step), Newton on the bilinear term, UMFPACK with
-// the sparsity pattern analysed once and a numeric refactorisation per Newton iteration.
+// Time: BDF2 with variable step (a backward-Euler first step), damped / modified Newton on the bilinear
+// term, a sparse LU (Eigen SparseLU or UMFPACK) with the sparsity pattern analysed once and numeric
+// refactorisations only when the modified-Newton contraction asks for one.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -56,18 +57,26 @@ struct ChemTransient {
   double t = 0.0;
   ChemFields y;        // at t
   ChemFields y_prev;   // at t - h_prev (valid when steps > 0)
-  double h_prev = 0.0;
+  ChemFields y_prev2;  // at t - h_prev - h_prev2 (valid when steps > 1; only the Newton predictor uses it)
+  double h_prev = 0.0, h_prev2 = 0.0;
   int steps = 0;       // 0: the next step is backward Euler
 };
 
+// Sparse direct solver of the Newton systems. Eigen's SparseLU (COLAMD) is the default: on this problem
+// (2 unknowns per node, periodic structured mesh) it factorises 2.5 times faster than UMFPACK with the
+// reference BLAS the project builds against (docs/benchmarks.md, Chemistry).
+enum class ChemLinearSolver { SparseLU, Umfpack };
+
 struct ChemNewtonOptions {
-  // Converged when the last Newton increment max |delta u|, |delta v| (dimensionless ratios) is below
-  // increment_tolerance (the error after it is ~ its square), or the scaled residual (steady_residual)
-  // is below residual_tolerance. The residual test is kept at round-off level on purpose: the scaling
+  ChemLinearSolver linear_solver = ChemLinearSolver::SparseLU;
+  // Converged when the estimated error after the last Newton increment, max |delta u|, |delta v|
+  // (dimensionless ratios) times theta / (1 - theta) with theta the observed contraction (1 for the first
+  // increment of a solve), is below increment_tolerance, or the scaled residual (steady_residual) is below
+  // residual_tolerance. The residual test is kept at round-off level on purpose: the scaling
   // uses the fastest reaction rate (~48/s), and slow modes (the NO-ROS slow mode, ~0.008/s, or ROS in
   // a calcified sector, eps D / h^2 ~ 1e-4/s) would let a looser residual hide errors ~1e5 times larger.
   double residual_tolerance = 1e-14;
-  double increment_tolerance = 1e-10;
+  double increment_tolerance = 1e-10;  // estimated error in C / C^b: far below any time or space error
   int max_iterations = 30;
   int max_line_search = 10;            // backtracking halvings
   // Modified Newton: keep the LU factorisation across iterations, steps and solves while the increments
@@ -116,6 +125,10 @@ class WallReactionDiffusion {
   // Diffusion tensor K = J C^{-1} from current nodal coordinates (2 x n_nodes, m). Throws SolverError if
   // an element is inverted at a Gauss point.
   void use_current_configuration(const Eigen::Matrix2Xd& current_nodes);
+
+  // Forget the kept LU factorisation (the next Newton iteration factorises afresh); for benchmarks and
+  // for callers that know the operator changed a lot.
+  void drop_factorization();
 
   void set_dirichlet(DirichletFn f);
   void set_forcing(ChemForcing f);  // verification only; default: none

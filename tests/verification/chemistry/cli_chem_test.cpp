@@ -1,0 +1,120 @@
+// `vasotone local chem` through the real executable: its JSON agrees with the library (WallChemistry)
+// for the same case, the transient's time series and profile are well formed, bad input exits 2.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "offline/chemistry/wall_chemistry.h"
+#include "offline/mesh/mesh.h"
+
+using namespace vasotone;
+using namespace vasotone::offline;
+
+namespace {
+struct Run {
+  int code;
+  std::string out;
+};
+Run run(const std::string& args, bool with_stderr) {
+  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* f = popen(cmd.c_str(), "r");
+  REQUIRE(f);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, f)) out += buf;
+  const int status = pclose(f);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+// The number after "key": at its first occurrence (enough for the flat keys checked here).
+double number(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const auto pos = json.find(k);
+  REQUIRE(pos != std::string::npos);
+  return std::strtod(json.c_str() + pos + k.size(), nullptr);
+}
+// The numbers of the array "key": [ ... ] at its first occurrence after `from`.
+std::vector<double> array(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::string k = "\"" + key + "\":";
+  auto pos = json.find(k, from);
+  REQUIRE(pos != std::string::npos);
+  pos = json.find('[', pos);
+  const auto end = json.find(']', pos);
+  std::vector<double> v;
+  const char* c = json.c_str() + pos + 1;
+  while (c < json.c_str() + end) {
+    char* next = nullptr;
+    const double x = std::strtod(c, &next);
+    if (next == c) {
+      ++c;
+      continue;
+    }
+    v.push_back(x);
+    c = next;
+  }
+  return v;
+}
+}  // namespace
+
+TEST_CASE("local chem --steady --json equals the library result (circular, reference configuration)", "[chemistry][cli]") {
+  const std::string sets = " --set geometry.shape=circular --set chemistry.diffusion_configuration=reference";
+  const Run r = run("local chem --steady --tawss-ratio 1.5 --json" + sets, false);
+  INFO(r.out.substr(0, 2000));
+  REQUIRE(r.code == 0);
+  Parameters p;
+  p.geometry.shape = "circular";
+  p.chemistry.diffusion_configuration = "reference";
+  WallChemistry wc(p, build_mesh(p.geometry, p.calcification));
+  wc.set_endothelium(endothelium_for_tawss(p, 1.5 * 1.74, 1.74));
+  wc.solve_steady();
+  const WallSummary s = wc.summary();
+  CHECK(number(r.out, "media_mean_no_ratio") == Approx(s.media_mean_no_ratio).epsilon(1e-9));
+  CHECK(number(r.out, "media_mean_ros_ratio") == Approx(s.media_mean_ros_ratio).epsilon(1e-9));
+  CHECK(number(r.out, "media_mean_lambda_a") == Approx(s.media_mean_lambda_a).epsilon(1e-9));
+  CHECK(number(r.out, "endothelial_no_ratio") == Approx(endothelium_for_tawss(p, 1.5 * 1.74, 1.74).no_ratio).epsilon(1e-12));
+  CHECK(number(r.out, "tau_basal_Pa") == 1.74);
+  CHECK(r.out.find("\"tau_basal_source\"") != std::string::npos);
+  const std::vector<double> depth = array(r.out, "depth_mm"), no = array(r.out, "no_ratio");
+  const RadialProfile pr = wc.profile(0.0);
+  REQUIRE(depth.size() == pr.depth_mm.size());
+  REQUIRE(no.size() == pr.no_ratio.size());
+  for (std::size_t k = 0; k < no.size(); ++k) CHECK(no[k] == Approx(pr.no_ratio[k]).epsilon(1e-9));
+}
+
+TEST_CASE("local chem transient --json: time series from basal, ramp, profile times", "[chemistry][cli]") {
+  const std::string sets = " --set geometry.shape=circular --set chemistry.diffusion_configuration=reference";
+  const Run r = run("local chem --no-ratio 1.4 --ramp-min 1 --duration-min 3 --profile-times-min 1,2 --json" + sets, false);
+  INFO(r.out.substr(0, 2000));
+  REQUIRE(r.code == 0);
+  const auto ts = r.out.find("\"time_series\"");
+  REQUIRE(ts != std::string::npos);
+  const std::vector<double> t = array(r.out, "t_min", ts), en = array(r.out, "endothelial_no_ratio", ts),
+                            no = array(r.out, "media_mean_no_ratio", ts);
+  REQUIRE(t.size() == 19);  // t = 0 plus 18 steps of 10 s
+  REQUIRE(en.size() == t.size());
+  REQUIRE(no.size() == t.size());
+  CHECK(t.front() == 0.0);
+  CHECK(t.back() == Approx(3.0).epsilon(1e-12));
+  CHECK(no.front() == Approx(1.0).margin(1e-14));  // basal start
+  CHECK(en[3] == Approx(1.2).epsilon(1e-12));     // half-way up the 1-min ramp (t = 0.5 min)
+  CHECK(en.back() == Approx(1.4).epsilon(1e-12));
+  for (std::size_t k = 1; k < t.size(); ++k) CHECK(no[k] > no[k - 1]);  // NO rises monotonically here
+  const auto pf = r.out.find("\"profiles\"");
+  REQUIRE(pf != std::string::npos);
+  CHECK(number(r.out.substr(pf), "t_min") == Approx(1.0));
+}
+
+TEST_CASE("local chem: bad input exits 2 with one line", "[chemistry][cli]") {
+  const Run both = run("local chem --tawss-ratio 1.5 --no-ratio 1.2", true);
+  CHECK(both.code == 2);
+  const Run neg = run("local chem --no-ratio -1 --steady --set chemistry.diffusion_configuration=reference", true);
+  CHECK(neg.code == 2);
+  CHECK(neg.out.find("NO ratio") != std::string::npos);
+  const Run dur = run("local chem --duration-min 0", true);
+  CHECK(dur.code == 2);
+}

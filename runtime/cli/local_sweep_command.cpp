@@ -1,11 +1,16 @@
 // `vasotone local sweep` — pressure sweep of the FE cross-section and its Eq. 27 fit (issue 3; paper
 // Sect. 2.3, 2.4.1, Fig. 4 / Table 4 runs).
 //
-//   vasotone local sweep [--lambda-a X] [--vtu DIR] [--config F] [--set k=v ...] [--json]
+//   vasotone local sweep [--lambda-a X | --tawss-ratio R | --no-ratio N] [--tau-basal-Pa T]
+//                        [--mean-pressure-mmHg P] [--vtu DIR] [--config F] [--set k=v ...] [--json]
 //
 // --lambda-a imposes a uniform SMC active stretch in the healthy media with lambda_s from Eq. 26
 // (default: tone.lambda_basal). The element state is built by one function, sweep_element_state(), so
 // other state sources (e.g. the chemistry's NO field) plug in there.
+// --tawss-ratio / --no-ratio (chemistry, issue 4): the lambda_a field is the steady chemistry's (Eq. 22-26,
+// offline/chemistry/wall_chemistry.h) for that endothelial level, with the diffusion in the wall state at
+// --mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean) and tau_b = --tau-basal-Pa
+// (default 1.74 Pa, the paper's value; the global model's basal TAWSS is not wired in here).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +22,7 @@
 #include "common/errors.h"
 #include "common/tone_maps.h"
 #include "common/units.h"
+#include "offline/chemistry/wall_chemistry.h"
 #include "offline/fe/cross_section_model.h"
 #include "offline/sweep/pressure_sweep.h"
 #include "offline/sweep/vtu.h"
@@ -29,6 +35,11 @@ namespace {
 struct SweepOptions {
   double lambda_a = std::numeric_limits<double>::quiet_NaN();  // NaN: tone.lambda_basal
   std::string vtu_dir;
+  // Chemistry-determined lambda_a field (issue 4): NaN = not used.
+  double tawss_ratio = std::numeric_limits<double>::quiet_NaN();
+  double no_ratio = std::numeric_limits<double>::quiet_NaN();
+  double tau_basal_Pa = 1.74;
+  double mean_pressure_mmHg = 94.0;
 };
 
 // The per-element inelastic state of the sweep and how it was chosen (for the output).
@@ -38,7 +49,55 @@ struct SweepState {
   std::string summary;
 };
 
-SweepState sweep_element_state(const Parameters& p, const offline::CrossSectionModel& model, const SweepOptions& o) {
+// --- chemistry state source (issue 4, owned by the chemistry) ---
+// Steady chemistry <-> mechanics fixed point at the mean pressure; the sweep then runs on its lambda_a field.
+SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionModel& model, const SweepOptions& o) {
+  if (!(o.tau_basal_Pa > 0)) throw InputError("--tau-basal-Pa must be > 0");
+  if (!(o.mean_pressure_mmHg >= 0)) throw InputError("--mean-pressure-mmHg must be >= 0");
+  if (!std::isnan(o.tawss_ratio) && !(o.tawss_ratio >= 0)) throw InputError("--tawss-ratio must be >= 0");
+  const bool by_no = !std::isnan(o.no_ratio);
+  const offline::EndothelialState e =
+      by_no ? offline::endothelium_for_no_ratio(o.no_ratio)
+            : offline::endothelium_for_tawss(p, o.tawss_ratio * o.tau_basal_Pa, o.tau_basal_Pa);
+  offline::WallChemistry wc(p, model, o.mean_pressure_mmHg * units::mmHg);
+  wc.set_endothelium(e);
+  const offline::ChemCouplingReport r = wc.solve_steady();
+  const offline::WallSummary sm = wc.summary();
+  SweepState s;
+  s.state = wc.element_state();
+  s.description["source"] = "chemistry";
+  if (by_no) {
+    s.description["no_ratio"] = o.no_ratio;
+  } else {
+    s.description["tawss_ratio"] = o.tawss_ratio;
+    s.description["tau_basal_Pa"] = o.tau_basal_Pa;
+    s.description["tau_basal_source"] = "--tau-basal-Pa (default: the paper's Table 2 value 1.74 Pa)";
+  }
+  s.description["endothelial_no_ratio"] = e.no_ratio;
+  s.description["endothelial_ros_ratio"] = e.ros_ratio;
+  s.description["mean_pressure_mmHg"] = o.mean_pressure_mmHg;
+  s.description["mean_pressure_source"] = "--mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean)";
+  s.description["diffusion_configuration"] = p.chemistry.diffusion_configuration;
+  s.description["media_mean_no_ratio"] = sm.media_mean_no_ratio;
+  s.description["media_mean_ros_ratio"] = sm.media_mean_ros_ratio;
+  s.description["media_mean_lambda_a"] = sm.media_mean_lambda_a;
+  s.description["media_min_lambda_a"] = sm.media_min_lambda_a;
+  s.description["media_max_lambda_a"] = sm.media_max_lambda_a;
+  s.description["coupling_iterations"] = r.iterations;
+  s.description["chemistry_seconds"] = r.chemistry_seconds;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "chemistry lambda_a field (endothelial NO ratio %.4g at %.4g mmHg): media mean lambda_a %.4g [%.4g, %.4g], "
+                "NO ratio %.4g",
+                e.no_ratio, o.mean_pressure_mmHg, sm.media_mean_lambda_a, sm.media_min_lambda_a, sm.media_max_lambda_a,
+                sm.media_mean_no_ratio);
+  s.summary = buf;
+  return s;
+}
+// --- end chemistry state source ---
+
+SweepState sweep_element_state(const Parameters& p, offline::CrossSectionModel& model, const SweepOptions& o) {
+  if (!std::isnan(o.tawss_ratio) || !std::isnan(o.no_ratio)) return chemistry_element_state(p, model, o);
   const double la = std::isnan(o.lambda_a) ? p.tone.lambda_basal : o.lambda_a;
   if (!(la > 0.0) || !std::isfinite(la)) throw InputError("--lambda-a must be a positive number");
   SweepState s;
@@ -69,6 +128,18 @@ void register_local_sweep(CLI::App* local) {
   sub->add_option("--lambda-a", so.lambda_a,
                   "uniform SMC active stretch in the healthy media, lambda_s from Eq. 26 (default: tone.lambda_basal)");
   sub->add_option("--vtu", so.vtu_dir, "write the deformed mesh at every sweep pressure to DIR (VTU + sweep.pvd)");
+  // Chemistry-determined lambda_a (issue 4).
+  auto* la_opt = sub->get_option("--lambda-a");
+  auto* tr = sub->add_option("--tawss-ratio", so.tawss_ratio,
+                             "lambda_a field from the steady chemistry at endothelial TAWSS R tau_b (Eq. 22-26)");
+  auto* nr = sub->add_option("--no-ratio", so.no_ratio,
+                             "lambda_a field from the steady chemistry at endothelial NO ratio N (ROS at basal)");
+  tr->excludes(nr);
+  tr->excludes(la_opt);
+  nr->excludes(la_opt);
+  sub->add_option("--tau-basal-Pa", so.tau_basal_Pa, "tau_b of Eq. 24b for --tawss-ratio, Pa (default 1.74, paper Table 2)");
+  sub->add_option("--mean-pressure-mmHg", so.mean_pressure_mmHg,
+                  "cycle-mean pressure of the wall state the chemistry diffuses in (default 94, the paper's basal mean)");
   sub->callback([] {
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();

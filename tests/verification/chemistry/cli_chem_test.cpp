@@ -118,3 +118,25 @@ TEST_CASE("local chem: bad input exits 2 with one line", "[chemistry][cli]") {
   const Run dur = run("local chem --duration-min 0", true);
   CHECK(dur.code == 2);
 }
+
+TEST_CASE("local sweep --no-ratio 1: the chemistry's basal lambda_a field gives the basal sweep", "[chemistry][cli]") {
+  // Basal endothelium -> C = C^b everywhere (Eq. 28) -> lambda_a = lambda_b exactly (Eq. 25c), so the
+  // sweep on the chemistry's field must reproduce the uniform-lambda_b sweep point by point.
+  const Run chem = run("local sweep --no-ratio 1 --json", false);
+  const Run unif = run("local sweep --json", false);
+  INFO(chem.out.substr(0, 1500));
+  REQUIRE(chem.code == 0);
+  REQUIRE(unif.code == 0);
+  CHECK(chem.out.find("\"source\": \"chemistry\"") != std::string::npos);
+  CHECK(number(chem.out, "media_mean_lambda_a") == Approx(0.75).epsilon(1e-12));
+  const std::vector<double> a1 = array(chem.out, "area_cm2"), a0 = array(unif.out, "area_cm2");
+  REQUIRE(a1.size() == a0.size());
+  REQUIRE(a1.size() >= 11);
+  for (std::size_t k = 0; k < a1.size(); ++k) CHECK(a1[k] == Approx(a0[k]).epsilon(1e-8));
+  // Raised TAWSS relaxes the SMCs (NO up, lambda_a up): a larger lumen at every loaded pressure.
+  const Run up = run("local sweep --tawss-ratio 1.5 --json", false);
+  REQUIRE(up.code == 0);
+  const std::vector<double> a2 = array(up.out, "area_cm2");
+  REQUIRE(a2.size() == a0.size());
+  for (std::size_t k = 1; k < a2.size(); ++k) CHECK(a2[k] > a0[k]);
+}

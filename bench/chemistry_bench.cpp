@@ -6,6 +6,8 @@
 //   1-min   - one slow-time step of the transient: new configuration (as every slow step), then 60 s of
 //             BDF2 with chemistry.time_step_s (10 s: six steps), from the state 1 min into the Sect. 3.1 ramp;
 //   1-step  - the same minute as a single 60 s step (chemistry.time_step_s = 60).
+// "cold": the LU factorisation is dropped first; "warm": the one kept from the previous minute is reused
+// (what a transient run does). The steady solve is also timed with UMFPACK instead of SparseLU.
 // Prints the median wall time of N repetitions (argument, default 20) and the solver counters.
 #include <algorithm>
 #include <chrono>
@@ -43,8 +45,10 @@ int main(int argc, char** argv) {
               wc.mesh().num_elements(), wc.chemistry_mesh().mesh.num_elements(), n,
               2 * (n - static_cast<int>(wc.chemistry_mesh().mesh.intima_nodes.size())));
 
-  // Steady.
+  // Steady (SparseLU, the default; then UMFPACK for comparison).
   rd.set_dirichlet([&](int, double) { return Eigen::Vector2d(target.no_ratio - 1, target.ros_ratio - 1); });
+  for (ChemLinearSolver ls : {ChemLinearSolver::Umfpack, ChemLinearSolver::SparseLU}) {
+  rd.newton_options().linear_solver = ls;
   std::vector<double> t_steady;
   int it_steady = 0, fact_steady = 0;
   for (int r = 0; r < reps; ++r) {
@@ -59,9 +63,11 @@ int main(int argc, char** argv) {
     fact_steady = rd.stats().factorizations;
   }
   const auto st = rd.stats();
-  std::printf("steady solve (basal -> +50 %% TAWSS): median %.4f s; %d Newton iterations, %d factorisations "
+  std::printf("steady solve (basal -> +50 %% TAWSS, %s): median %.4f s; %d Newton iterations, %d factorisations "
               "(assembly %.4f s, factorisation %.4f s, solves %.4f s in the last run)\n",
-              median(t_steady), it_steady, fact_steady, st.assembly_seconds, st.factor_seconds, st.solve_seconds);
+              ls == ChemLinearSolver::SparseLU ? "SparseLU" : "UMFPACK", median(t_steady), it_steady, fact_steady,
+              st.assembly_seconds, st.factor_seconds, st.solve_seconds);
+  }
 
   // The state 1 min into the 2-min ramp to +50 %.
   const EndothelialSchedule ramp = linear_ramp({1, 1}, target, 0.0, 120.0);

@@ -278,6 +278,7 @@ RadialProfile WallChemistry::profile(double theta) const {
   RadialProfile pr;
   const auto X0 = m.nodes.col(m.node_index(best, 0));
   pr.theta = std::atan2(X0.y(), X0.x());
+  pr.interface_index = m.n_radial_media;
   const double total = (m.nodes.col(m.node_index(best, m.n_radial)) - X0).norm();
   for (int j = 0; j <= m.n_radial; ++j) {
     const int a = m.node_index(best, j);

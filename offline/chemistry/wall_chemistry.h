@@ -58,6 +58,7 @@ struct WallSummary {
 struct RadialProfile {
   double theta = 0;                     // polar angle of the column, rad
   std::vector<double> depth_mm, depth_fraction, no_ratio, ros_ratio;
+  int interface_index = 0;              // entry of the media-adventitia interface node
 };
 
 struct ChemCouplingReport {

@@ -65,6 +65,8 @@ Json profile_json(const offline::RadialProfile& pr) {
   j["depth_fraction"] = array_json(pr.depth_fraction);
   j["no_ratio"] = array_json(pr.no_ratio);
   j["ros_ratio"] = array_json(pr.ros_ratio);
+  j["interface_depth_mm"] = pr.depth_mm[pr.interface_index];  // media-adventitia interface on this line
+  j["interface_fraction"] = pr.depth_fraction[pr.interface_index];
   return j;
 }
 
@@ -106,7 +108,7 @@ void register_local_chem(CLI::App* local) {
       ->delimiter(',');
   sub->add_option("--profile-theta-deg", co.profile_theta_deg, "polar angle of the radial profile line (default 0)");
   sub->add_flag("--element-fields", co.element_fields,
-                "JSON: per-element reference centroids, tissue, lambda_a, NO and ROS ratios (for plots)");
+                "JSON: reference mesh, per-element centroids, tissue, lambda_a, NO and ROS ratios (for plots)");
   sub->add_option("--vtu", co.vtu_dir, "write the wall at the mean pressure with C_NO, C_ROS, dNO, dROS, lambda_a (VTU)");
   sub->callback([] {
     using Clock = std::chrono::steady_clock;
@@ -290,6 +292,17 @@ void register_local_chem(CLI::App* local) {
       ef["lambda_a"] = array_json(la);
       ef["no_ratio"] = array_json(std::vector<double>(eno.data(), eno.data() + eno.size()));
       ef["ros_ratio"] = array_json(std::vector<double>(eros.data(), eros.data() + eros.size()));
+      // Reference mesh for patch plots: node coordinates and 4 node indices per element (counter-clockwise).
+      std::vector<double> nx, ny, conn;
+      for (int a = 0; a < mesh.num_nodes(); ++a) {
+        nx.push_back(mesh.nodes(0, a) / units::mm);
+        ny.push_back(mesh.nodes(1, a) / units::mm);
+      }
+      for (int e = 0; e < mesh.num_elements(); ++e)
+        for (int a = 0; a < 4; ++a) conn.push_back(mesh.elements(a, e));
+      ef["nodes_x_mm"] = array_json(nx);
+      ef["nodes_y_mm"] = array_json(ny);
+      ef["element_nodes"] = array_json(conn);
       ef["n_circumferential"] = mesh.n_circumferential;
       ef["n_radial"] = mesh.n_radial;
       j["element_fields"] = ef;

@@ -46,12 +46,11 @@ std::vector<mms::L2> steady_errors(const ChemistryConstants& c, int levels, bool
 void check_orders(const std::vector<mms::L2>& e, const char* label) {
   for (std::size_t l = 0; l < e.size(); ++l)
     std::cout << label << " level " << l << ": L2 error u " << e[l].err_u / e[l].norm_u << ", v "
-              << e[l].err_v / e[l].norm_v << " (relative)";
+              << e[l].err_v / e[l].norm_v << " (relative)\n";
   for (std::size_t l = 1; l < e.size(); ++l) {
     const double pu = std::log2(e[l - 1].err_u / e[l].err_u), pv = std::log2(e[l - 1].err_v / e[l].err_v);
-    std::cout << "\n  order " << l - 1 << "->" << l << ": u " << pu << ", v " << pv;
+    std::cout << "  order " << l - 1 << "->" << l << ": u " << pu << ", v " << pv << "\n";
   }
-  std::cout << "\n";
   const std::size_t n = e.size();
   const double pu = std::log2(e[n - 2].err_u / e[n - 1].err_u), pv = std::log2(e[n - 2].err_v / e[n - 1].err_v);
   INFO(label << ": finest observed orders u " << pu << ", v " << pv);

@@ -10,6 +10,7 @@
 #include "common/parameters.h"
 #include "common/tone_maps.h"
 #include "offline/chemistry/wall_chemistry.h"
+#include "offline/mesh/mesh.h"
 
 using namespace vasotone;
 using namespace vasotone::offline;
@@ -43,6 +44,8 @@ TEST_CASE("chemistry basal state is an exact steady state (default lobed mesh, c
     worst = std::max(worst, max_abs(w.fields()));
   });
   INFO("max |C/C^b - 1| over the 60 min transient = " << worst);
+  std::cout << "basal transient, 60 min: max |C/C^b - 1| = " << worst << ", " << rt.newton_iterations
+            << " Newton iterations, " << rt.mechanics_solves << " mechanics solves\n";
   CHECK(wc.time() == 60 * units::minute);
   CHECK(rt.iterations == 60);  // one deformation update per 1-min slow step
   CHECK(worst < 1e-13);
@@ -50,6 +53,21 @@ TEST_CASE("chemistry basal state is an exact steady state (default lobed mesh, c
   CHECK(std::abs(s.media_mean_no_ratio - 1) < 1e-13);
   CHECK(std::abs(s.media_mean_ros_ratio - 1) < 1e-13);
   CHECK(std::abs(s.media_mean_lambda_a - p.tone.lambda_basal) < 1e-13);
+}
+
+TEST_CASE("negative control: with Table 2's printed C_ROS^b, P_ROS^b the basal state is not steady", "[chemistry][basal]") {
+  // MODEL.md §1: the printed pair (1.74 nM, 69.9 nM/s) violates Eq. 28 with eta_NO = 0.01/s; the same
+  // basal test must then see the fields move (it would need eta_NO ~ 1.01/s).
+  Parameters p;
+  p.chemistry.ros_basal = "printed";
+  p.chemistry.diffusion_configuration = "reference";
+  WallChemistry wc(p, build_mesh(p.geometry, p.calcification));
+  wc.reset_to_basal();
+  wc.advance(10 * units::minute);
+  const WallSummary s = wc.summary();
+  std::cout << "printed ROS pair, 10 min from 'basal': media mean NO ratio " << s.media_mean_no_ratio << ", ROS "
+            << s.media_mean_ros_ratio << "\n";
+  CHECK(std::abs(s.media_mean_no_ratio - 1) > 0.05);
 }
 
 TEST_CASE("chemistry <-> mechanics fixed point at p_mean is consistent (+50 % TAWSS)", "[chemistry][coupling]") {

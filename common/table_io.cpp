@@ -467,6 +467,33 @@ void write_table(const std::string& path, const TableData& t) {
               "weights w_k (sum 1) of the normalised media-mean NO step response sum_k w_k (1 - exp(-r_k t))");
     w.doubles("/transient/rms", trms, np, 0, "1", "rms misfit of that fit (normalised response)");
   }
+  if (!t.lines.empty()) {
+    if (t.lines.size() != G.variants.size() * G.mean_pressure.size())
+      throw std::logic_error("write_table: one surrogate line per variant and p_mean node expected");
+    auto g = w.group("/surrogate");
+    std::vector<int> start = {0}, kstart = {0}, kinks;
+    std::vector<double> no, coef;
+    std::vector<std::uint8_t> refit;
+    for (const auto& L : t.lines) {
+      for (std::size_t k = 0; k < L.no_ratio.size(); ++k) {
+        no.push_back(L.no_ratio[k]);
+        coef.insert(coef.end(), L.coef[k].begin(), L.coef[k].end());
+        refit.push_back(L.refit[k]);
+      }
+      start.push_back(static_cast<int>(no.size()));
+      kinks.insert(kinks.end(), L.kinks.begin(), L.kinks.end());
+      kstart.push_back(static_cast<int>(kinks.size()));
+    }
+    w.ints("/surrogate/line_start", start, start.size(), 0,
+           "line l = variant * n_mean_pressure + j_pressure holds nodes line_start[l] .. line_start[l+1]-1");
+    w.doubles("/surrogate/no_ratio", no, no.size(), 0, "1", "N of each node of the lines");
+    w.doubles("/surrogate/coefficients", coef, no.size(), 4, "m^2, 1, 1/Pa, m^2",
+              "constrained Eq. 27 fit as a, b, s = b/c, d (A = a / (1 + exp(b - s p)) + d)");
+    w.bytes("/surrogate/refit", refit, "0 = FE node (the full model's fit), 1 = fit of PCHIP-interpolated FE sweep areas");
+    w.ints("/surrogate/kink_start", kstart, kstart.size(), 0, "kinks of line l: kinks[kink_start[l] .. kink_start[l+1]-1]");
+    w.ints("/surrogate/kinks", kinks, kinks.size(), 0,
+           "node index within its line where b reaches its bound (c > 0 constraint active on one side)");
+  }
   {
     auto g = w.group("/build");
     std::vector<double> sec = t.point_seconds;
@@ -604,6 +631,33 @@ TableData read_table(const std::string& path, bool with_fields) {
                 P.transient_weights);
       P.transient_rms = trms[i];
     }
+  }
+  if (r.exists("/surrogate/line_start")) {
+    const hsize_t n_lines = nv * G.mean_pressure.size();
+    const auto start = r.ints("/surrogate/line_start", n_lines + 1);
+    const hsize_t total = static_cast<hsize_t>(start.back());
+    const auto no = r.doubles("/surrogate/no_ratio", total);
+    const auto coef = r.doubles("/surrogate/coefficients", total, 4);
+    const auto refit = r.read<std::uint8_t>("/surrogate/refit", H5T_NATIVE_UINT8, total, 0);
+    const auto kstart = r.ints("/surrogate/kink_start", n_lines + 1);
+    const auto kinks = r.ints("/surrogate/kinks", static_cast<hsize_t>(kstart.back()));
+    for (hsize_t l = 0; l < n_lines; ++l) {
+      SurrogateLine L;
+      if (start[l + 1] - start[l] < 1) r.fail("surrogate line " + std::to_string(l) + " is empty");
+      for (int k = start[l]; k < start[l + 1]; ++k) {
+        L.no_ratio.push_back(no[k]);
+        L.coef.push_back({coef[4 * k], coef[4 * k + 1], coef[4 * k + 2], coef[4 * k + 3]});
+        L.refit.push_back(refit[k]);
+        if (k > start[l] && !(no[k] > no[k - 1])) r.fail("surrogate line " + std::to_string(l) + ": N not increasing");
+      }
+      for (int k = kstart[l]; k < kstart[l + 1]; ++k) {
+        if (kinks[k] < 0 || kinks[k] >= start[l + 1] - start[l]) r.fail("surrogate kink index out of range");
+        L.kinks.push_back(kinks[k]);
+      }
+      t.lines.push_back(std::move(L));
+    }
+  } else if (t.complete()) {
+    r.fail("dataset /surrogate/line_start missing (schema " + std::to_string(kSchemaVersion) + ", see docs/tables.md)");
   }
   if (r.exists("/build/point_seconds")) t.point_seconds = r.doubles("/build/point_seconds", np);
   if (r.exists("/build/build_seconds")) t.build_seconds = r.doubles("/build/build_seconds", 1)[0];

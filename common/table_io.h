@@ -13,7 +13,9 @@
 //
 // Files are written whole (write_table) under a temporary name and renamed by the caller; every
 // dataset carries a `units` attribute ("1" for dimensionless).
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,18 @@ struct PointData {
   double transient_rms = 0;                  // rms misfit of the normalised step response (1)
 };
 
+// One (variant, p_mean node) line of the Eq. 27 coefficient grid the runtime interpolates (docs/tables.md,
+// "Surrogate lines"). The constrained fit (c > 0) has a kink in N where b reaches 0 (the sigmoid's centre
+// reaches p = 0; offline/tables/surrogate_grid.h): the line holds the FE nodes plus nodes refined from
+// PCHIP-interpolated FE sweep areas (refit = 1), including a node exactly at each kink, and the runtime
+// interpolates each side of a kink separately.
+struct SurrogateLine {
+  std::vector<double> no_ratio;              // increasing
+  std::vector<std::array<double, 4>> coef;   // a (m^2), b (1), s = b/c (1/Pa), d (m^2)
+  std::vector<std::uint8_t> refit;           // 0 = FE node (the full model's own fit), 1 = refined node
+  std::vector<int> kinks;                    // node indices where b switches to its bound
+};
+
 struct TableData {
   int schema_version = kSchemaVersion;
   std::string vasotone_version;
@@ -132,6 +146,7 @@ struct TableData {
   int n_sweep = 0;                    // sweep points per grid point (n_p + 1)
   std::vector<PointData> points;      // grid.num_points()
   std::vector<std::uint8_t> done;     // 1 = point computed
+  std::vector<SurrogateLine> lines;   // variant * n_p + jp; built when the table is complete
   std::vector<double> point_seconds;  // wall time per point (not reproducible; /build group)
   double build_seconds = 0;           // wall time of the whole build (not reproducible)
   int points_done() const;
@@ -144,5 +159,20 @@ void write_table(const std::string& path, const TableData& t);
 // Throws InputError with the file name and what is wrong: not an HDF5 file / truncated, schema version,
 // missing dataset or attribute, inconsistent sizes.
 TableData read_table(const std::string& path, bool with_fields = true);
+// write_table to path + ".partial", then rename to path: a file under the final name is always whole.
+void write_table_atomic(const std::string& path, const TableData& t);
+
+// The lines with the FE nodes only (kinks where the stored fit's b changes branch, no refinement): what a
+// table has before offline::refine_surrogate_lines; also used by tests.
+std::vector<SurrogateLine> coarse_surrogate_lines(const TableData& t, double b_bound = 1e-6);
+
+// Joins tables (shards, or partial builds) of the same build into `out` (written atomically).
+// InputError if they differ in parameter hash, grid, mesh or sweep size, or if a point present in two
+// inputs differs. `finalize` runs on the joined table when it is complete (the surrogate lines).
+TableData merge_tables(const std::string& out, const std::vector<std::string>& inputs,
+                       const std::function<void(TableData&)>& finalize);
+
+// UTC time, ISO 8601 ("2026-01-31T12:00:00Z").
+std::string utc_now();
 
 }  // namespace vasotone::table

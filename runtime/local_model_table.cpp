@@ -95,6 +95,107 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
     }
     if (all_transient) weights_[v] = std::move(w);
   }
+  // Surrogate lines: one-sided PCHIP pieces between kinks.
+  if (t.lines.size() != variants_.size() * pm_.size())
+    throw InputError("table: surrogate lines missing (" + std::to_string(t.lines.size()) + " for " +
+                     std::to_string(variants_.size() * pm_.size()) + " variant x p_mean lines)");
+  lines_.assign(variants_.size(), std::vector<Line>(np));
+  aligned_.assign(variants_.size(), true);
+  for (std::size_t v = 0; v < variants_.size(); ++v) {
+    for (int jp = 0; jp < np; ++jp) {
+      const table::SurrogateLine& S = t.lines[v * np + jp];
+      Line& L = lines_[v][jp];
+      L.x = S.no_ratio;
+      L.y = S.coef;
+      const int m = static_cast<int>(L.x.size());
+      L.d_left.assign(m, {});
+      L.d_right.assign(m, {});
+      std::vector<int> cuts = {0};
+      for (int k : S.kinks)
+        if (k > 0 && k < m - 1) cuts.push_back(k);
+      cuts.push_back(m - 1);
+      for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+        const int lo = cuts[c], hi = cuts[c + 1], n = hi - lo + 1;
+        std::vector<double> y(n), d(n);
+        for (int q = 0; q < 4; ++q) {
+          for (int k = 0; k < n; ++k) y[k] = L.y[lo + k][q];
+          pchip_slopes(L.x.data() + lo, y.data(), n, d.data());
+          for (int k = 0; k < n; ++k) {
+            if (k > 0) L.d_left[lo + k][q] = d[k];
+            if (k < n - 1) L.d_right[lo + k][q] = d[k];
+          }
+        }
+      }
+      if (S.kinks.size() == 1)
+        L.kink = L.x[S.kinks[0]];
+      else
+        aligned_[v] = false;
+    }
+  }
+}
+
+std::array<double, 4> TableInterpolator::line_value(const Line& L, double N) const {
+  if (L.x.size() == 1) return L.y[0];
+  N = std::clamp(N, L.x.front(), L.x.back());
+  const int j = bracket(L.x, N);
+  std::array<double, 4> out;
+  for (int q = 0; q < 4; ++q)
+    out[q] = hermite(L.x[j], L.x[j + 1], L.y[j][q], L.y[j + 1][q], L.d_right[j][q], L.d_left[j + 1][q], N);
+  return out;
+}
+
+template <int M, class F>
+void TableInterpolator::combine_in_p(double p_mean, const F& f, double* out) const {
+  const int np = static_cast<int>(pm_.size());
+  if (np == 1) {
+    const auto y = f(0);
+    for (int q = 0; q < M; ++q) out[q] = y[q];
+    return;
+  }
+  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
+  const int jp = bracket(pm_, p_mean);
+  const double x0 = pm_[jp], x1 = pm_[jp + 1], h = x1 - x0;
+  const auto y0 = f(jp), y1 = f(jp + 1);
+  if (np == 2) {
+    const double t = (p_mean - x0) / h;
+    for (int q = 0; q < M; ++q) out[q] = (1 - t) * y0[q] + t * y1[q];
+    return;
+  }
+  const bool has_left = jp > 0, has_right = jp + 2 < np;
+  const auto yl = has_left ? f(jp - 1) : y0;
+  const auto yr = has_right ? f(jp + 2) : y1;
+  const double hl = has_left ? x0 - pm_[jp - 1] : 0, hr = has_right ? pm_[jp + 2] - x1 : 0;
+  for (int q = 0; q < M; ++q) {
+    const double dc = (y1[q] - y0[q]) / h;
+    double d0, d1;
+    // Three-point (parabola) slopes: linear in the data, so the result stays C^1 in N.
+    if (has_left) {
+      d0 = (h * ((y0[q] - yl[q]) / hl) + hl * dc) / (hl + h);
+    } else {
+      const double d2 = (yr[q] - y1[q]) / hr;
+      d0 = ((2 * h + hr) * dc - h * d2) / (h + hr);
+    }
+    if (has_right) {
+      d1 = (hr * dc + h * ((yr[q] - y1[q]) / hr)) / (h + hr);
+    } else {
+      const double dl = (y0[q] - yl[q]) / hl;
+      d1 = ((2 * h + hl) * dc - h * dl) / (h + hl);
+    }
+    out[q] = hermite(x0, x1, y0[q], y1[q], d0, d1, p_mean);
+  }
+}
+
+void TableInterpolator::coefficients(int v, double p_mean, double N, double out[4]) const {
+  const auto& lines = lines_[v];
+  if (aligned_[v]) {
+    // Distance from the kink, N* interpolated in p_mean like any other quantity.
+    double n_star;
+    combine_in_p<1>(p_mean, [&](int jp) { return std::array<double, 1>{lines[jp].kink}; }, &n_star);
+    const double xi = N - n_star;
+    combine_in_p<4>(p_mean, [&](int jp) { return line_value(lines[jp], lines[jp].kink + xi); }, out);
+  } else {
+    combine_in_p<4>(p_mean, [&](int jp) { return line_value(lines[jp], N); }, out);
+  }
 }
 
 int TableInterpolator::variant(Pathology pathology, bool regulation) const {
@@ -122,44 +223,18 @@ double TableInterpolator::value_in_n(int v, int q, int jp, int jn, double N) con
 }
 
 void TableInterpolator::evaluate(int v, double p_mean, double N, double out[kQuantities]) const {
-  const int np = static_cast<int>(pm_.size());
   N = std::clamp(N, no_.front(), no_.back());
   const int jn = bracket(no_, N);
-  if (np == 1) {
-    for (int q = 0; q < kQuantities; ++q) out[q] = value_in_n(v, q, 0, jn, N);
-    return;
-  }
-  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
-  const int jp = bracket(pm_, p_mean);
-  const double x0 = pm_[jp], x1 = pm_[jp + 1], h = x1 - x0;
-  if (np == 2) {
-    const double t = (p_mean - x0) / h;
-    for (int q = 0; q < kQuantities; ++q)
-      out[q] = (1 - t) * value_in_n(v, q, 0, jn, N) + t * value_in_n(v, q, 1, jn, N);
-    return;
-  }
-  const bool has_left = jp > 0, has_right = jp + 2 < np;
-  for (int q = 0; q < kQuantities; ++q) {
-    const double y0 = value_in_n(v, q, jp, jn, N), y1 = value_in_n(v, q, jp + 1, jn, N);
-    const double dc = (y1 - y0) / h;
-    double d0, d1;
-    // Three-point (parabola) slopes: linear in the data, so the result stays C^1 in N.
-    if (has_left) {
-      const double hl = x0 - pm_[jp - 1], dl = (y0 - value_in_n(v, q, jp - 1, jn, N)) / hl;
-      d0 = (h * dl + hl * dc) / (hl + h);
-    } else {
-      const double h1 = pm_[jp + 2] - x1, d2 = (value_in_n(v, q, jp + 2, jn, N) - y1) / h1;
-      d0 = ((2 * h + h1) * dc - h * d2) / (h + h1);
-    }
-    if (has_right) {
-      const double hr = pm_[jp + 2] - x1, dr = (value_in_n(v, q, jp + 2, jn, N) - y1) / hr;
-      d1 = (hr * dc + h * dr) / (h + hr);
-    } else {
-      const double hl = x0 - pm_[jp - 1], dl = (y0 - value_in_n(v, q, jp - 1, jn, N)) / hl;
-      d1 = ((2 * h + hl) * dc - h * dl) / (h + hl);
-    }
-    out[q] = hermite(x0, x1, y0, y1, d0, d1, p_mean);
-  }
+  constexpr int first = NoMean, m = kQuantities - NoMean;
+  combine_in_p<m>(
+      p_mean,
+      [&](int jp) {
+        std::array<double, m> y;
+        for (int q = 0; q < m; ++q) y[q] = value_in_n(v, first + q, jp, jn, N);
+        return y;
+      },
+      out + first);
+  coefficients(v, p_mean, N, out);
 }
 
 double TableInterpolator::evaluate(int v, double p_mean, double N, Quantity q) const {

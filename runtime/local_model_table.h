@@ -2,14 +2,19 @@
 // Interpolation of a local-model table (common/table_io.h) for the runtime (runtime/local_model.h).
 //
 // What is interpolated, and how (docs/tables.md):
-//   per variant, on the (p_mean, N) grid, the quantities
-//     a, b, s = b/c, d       (Eq. 27 in the well-conditioned form A = a / (1 + exp(b - s p)) + d: near
-//                             lambda_a = 1.3 the fit has b -> 0.013 and c -> 0.748 mmHg (Table 4), so c
-//                             alone is ill-conditioned while the slope s = b/c stays smooth)
-//     media means of C_NO/C_NO^b, C_ROS/C_ROS^b and lambda_a, unloaded radius sqrt(A(0)/pi), fit rms;
-//   in N: monotone piecewise-cubic Hermite (PCHIP, Fritsch-Butland slopes), C^1, no overshoot at the
-//         sharp lambda_a(N) transition around N = 1 (k_lambda = 100 in Eq. 25a), so the Aitken-Steffensen
-//         iteration of the coupling sees no kinks;
+//   the Eq. 27 coefficients as a, b, s = b/c, d (A = a / (1 + exp(b - s p)) + d): near lambda_a = 1.3
+//     the fit has b -> 0 and c -> 0 (Table 4: b = 0.013, c = 0.748 mmHg; vasotone's FE wall reaches the
+//     bound b = 1e-8), so c alone is ill-conditioned while the slope s = b/c stays smooth. They come from
+//     the table's surrogate lines (common/table_io.h SurrogateLine): per variant and p_mean node, the FE
+//     nodes plus offline-refined nodes, split at the kink where the c > 0 constraint becomes active
+//     (offline/tables/surrogate_grid.h); each side is interpolated separately, and in p_mean the lines
+//     are combined at the same distance xi = N - N*(p_mean) from the kink (N* interpolated in p_mean),
+//     so the kink stays a kink and is not smeared across the p_mean interval;
+//   on the FE grid: media means of C_NO/C_NO^b, C_ROS/C_ROS^b and lambda_a, unloaded radius
+//     sqrt(A(0)/pi), fit rms;
+//   in N: monotone piecewise-cubic Hermite (PCHIP, Fritsch-Butland slopes), C^1 (except at the fit's own
+//         kink), no overshoot at the sharp lambda_a(N) transition around N = 1 (k_lambda = 100 in
+//         Eq. 25a), so the Aitken-Steffensen iteration of the coupling sees no spurious kinks;
 //   in p_mean: cubic Hermite with three-point (parabola) slopes, linear in the data, so the result stays
 //         C^1 in N for every p_mean (two nodes: linear; one node: constant).
 // A query is a bracket search in each axis and a few dozen flops per quantity (bench/table_query_bench).
@@ -66,6 +71,17 @@ class TableInterpolator {
   // index of the interval [x_k, x_k+1] containing x (clamped)
   static int bracket(const std::vector<double>& x, double v);
   double value_in_n(int v, int q, int jp, int jn, double N) const;
+  // Combine per-p-node values f(jp) (array of m) into out at p_mean (three-point cubic Hermite).
+  template <int M, class F>
+  void combine_in_p(double p_mean, const F& f, double* out) const;
+  // Eq. 27 coefficients (a, b, s, d) of line (v, jp) at N.
+  struct Line {
+    std::vector<double> x;
+    std::vector<std::array<double, 4>> y, d_left, d_right;  // slopes at node k for the interval ending / starting there
+    double kink = 0;                                        // N* (when the variant is kink-aligned)
+  };
+  std::array<double, 4> line_value(const Line& L, double N) const;
+  void coefficients(int v, double p_mean, double N, double out[4]) const;
 
   std::vector<table::Variant> variants_;
   std::vector<double> no_, pm_;
@@ -74,6 +90,8 @@ class TableInterpolator {
   std::vector<std::vector<double>> values_, slopes_;
   // weights_[v][jp * K + k] (empty: none)
   std::vector<std::vector<double>> weights_;
+  std::vector<std::vector<Line>> lines_;  // [v][jp]
+  std::vector<bool> aligned_;             // every line of v has exactly one kink: combine in xi = N - N*
 };
 
 // Exact update of one first-order lag x' = r (N(t) - x) over dt with N ramping linearly from n0 to n1.

@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "offline/mesh/mesh.h"
 #include "offline/tables/checkpoint.h"
+#include "offline/tables/surrogate_grid.h"
 
 namespace vasotone::offline {
 
@@ -62,14 +63,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k, n};
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 namespace {
 
@@ -110,7 +103,7 @@ int transient_node(const table::Grid& g) {
 table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
   table::TableData t;
   t.vasotone_version = VASOTONE_VERSION;
-  t.build_time = utc_now();
+  t.build_time = table::utc_now();
   t.parameter_hash = table::parameter_hash(p);
   t.hashed_canonical = table::hashed_canonical(p);
   t.parameters_canonical = parameters_canonical(p, {});
@@ -124,13 +117,6 @@ table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
   return t;
 }
 
-void write_and_rename(const std::string& out, const table::TableData& t) {
-  const std::string partial = out + ".partial";
-  write_table(partial, t);
-  std::error_code ec;
-  fs::rename(partial, out, ec);
-  if (ec) throw InputError("table " + out + ": cannot rename " + partial + " to it: " + ec.message());
-}
 
 }  // namespace
 
@@ -266,7 +252,15 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     double total = 0;
     for (double s : t.point_seconds) total += s;
     t.build_seconds = total;
-    write_and_rename(o.out, t);
+    if (t.complete()) {
+      const RefineReport R = refine_surrogate_lines(t);
+      std::snprintf(line, sizeof line,
+                    "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
+                    "error %.2g)",
+                    R.kinks, R.nodes_added, R.refits, R.max_midpoint_error);
+      log(line);
+    }
+    table::write_table_atomic(o.out, t);
     for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
     S.complete = t.complete();
     std::snprintf(line, sizeof line, "tables: wrote %s (%d/%d points%s) in %s", o.out.c_str(), t.points_done(), S.total,
@@ -276,48 +270,6 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   comm.barrier();
   S.complete = o.shards == 1;
   return S;
-}
-
-table::TableData merge_tables(const std::string& out, const std::vector<std::string>& inputs) {
-  if (inputs.empty()) throw InputError("tables merge: no input tables");
-  table::TableData m = table::read_table(inputs[0], true);
-  for (std::size_t k = 1; k < inputs.size(); ++k) {
-    const table::TableData t = table::read_table(inputs[k], true);
-    const std::string who = "tables merge: " + inputs[k] + " and " + inputs[0];
-    if (t.parameter_hash != m.parameter_hash)
-      throw InputError(who + " were built with different parameters (hash " + t.parameter_hash + " vs " + m.parameter_hash + ")");
-    if (t.grid.canonical() != m.grid.canonical()) throw InputError(who + " have different grids");
-    if (t.mesh.nodes != m.mesh.nodes || t.mesh.elements != m.mesh.elements || t.mesh.tissue != m.mesh.tissue)
-      throw InputError(who + " have different meshes");
-    if (t.n_sweep != m.n_sweep) throw InputError(who + " have different sweep sizes");
-    for (int i = 0; i < m.grid.num_points(); ++i) {
-      if (!t.done[i]) continue;
-      if (m.done[i]) {
-        const auto& a = m.points[i];
-        const auto& b = t.points[i];
-        const bool same = a.c_no == b.c_no && a.c_ros == b.c_ros && a.lambda_a == b.lambda_a &&
-                          a.lambda_s == b.lambda_s && a.sweep_pressure == b.sweep_pressure &&
-                          a.sweep_area == b.sweep_area && std::equal(a.fit, a.fit + 4, b.fit) &&
-                          a.fit_rms == b.fit_rms && a.no_media_mean == b.no_media_mean &&
-                          a.ros_media_mean == b.ros_media_mean && a.lambda_a_media_mean == b.lambda_a_media_mean &&
-                          a.unloaded_area == b.unloaded_area && a.has_transient == b.has_transient &&
-                          std::equal(a.transient_weights, a.transient_weights + table::kTransientRates,
-                                     b.transient_weights);
-        if (!same) throw InputError(who + " disagree at point " + std::to_string(i));
-        continue;
-      }
-      m.points[i] = t.points[i];
-      m.done[i] = 1;
-      if (i < static_cast<int>(t.point_seconds.size()) && i < static_cast<int>(m.point_seconds.size()))
-        m.point_seconds[i] = t.point_seconds[i];
-    }
-    m.build_seconds += t.build_seconds;
-  }
-  m.shard = m.complete() ? "" : "merged";
-  m.build_time = utc_now();
-  m.point_seconds.resize(m.grid.num_points(), 0.0);
-  write_and_rename(out, m);
-  return m;
 }
 
 }  // namespace vasotone::offline

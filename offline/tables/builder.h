@@ -7,7 +7,7 @@
 //    with the same table. The table is written to <out>.partial and renamed to <out> only when all the
 //    points of the build are done; then the checkpoints are removed.
 //  - Shards: --shard K/N takes the points with index % N == K (job arrays); the shard file is marked
-//    incomplete (attribute complete = 0, shard = "K/N") and `merge_tables` joins shards.
+//    incomplete (attribute complete = 0, shard = "K/N") and table::merge_tables joins shards.
 //  - Ranks: under MPI the points still to do are dealt round-robin to the ranks; rank 0 reports progress
 //    and writes the file. The point solver must be deterministic and must not depend on which points were
 //    solved before in the same process: then serial, resumed and parallel builds are bitwise equal.
@@ -62,15 +62,7 @@ struct BuildSummary {
 BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointSolver& solve, const BuildOptions& o,
                          Communicator& comm);
 
-// Joins tables (shards, or partial builds) of the same build into `out` (written as out.partial, then
-// renamed). InputError if they differ in schema, parameter hash, grid, mesh or sweep size, or if a point
-// present in two inputs differs. Returns the joined table's metadata (without fields).
-table::TableData merge_tables(const std::string& out, const std::vector<std::string>& inputs);
-
 // "K/N" -> (K, N), 0 <= K < N; InputError otherwise.
 std::pair<int, int> parse_shard(const std::string& text);
-
-// UTC time, ISO 8601 ("2026-01-31T12:00:00Z").
-std::string utc_now();
 
 }  // namespace vasotone::offline

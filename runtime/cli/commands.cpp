@@ -37,6 +37,7 @@ void register_all(CLI::App& app) {
   register_params(app);
   register_global(app);
   register_run(app);
+  register_tables(app);
 #ifdef VASOTONE_WITH_FE
   register_local(app);
 #endif

@@ -78,6 +78,7 @@ inline table::TableData synthetic_table(const std::vector<double>& no_ratio, con
       for (int k = 0; k < table::kTransientRates; ++k) P.transient_weights[k] = w[k];
     }
   }
+  t.lines = table::coarse_surrogate_lines(t);
   return t;
 }
 

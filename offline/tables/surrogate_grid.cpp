@@ -1,0 +1,195 @@
+// Refinement of the Eq. 27 coefficient lines (offline/tables/surrogate_grid.h).
+#include "offline/tables/surrogate_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/errors.h"
+#include "common/surrogate.h"
+#include "offline/sweep/pressure_sweep.h"
+
+namespace vasotone::offline {
+
+namespace {
+
+// PCHIP slopes (same as the runtime's runtime/local_model_table.cpp pchip_slopes; kept here so the
+// offline library does not link the runtime).
+void pchip(const std::vector<double>& x, const std::vector<double>& y, std::vector<double>& d) {
+  const int n = static_cast<int>(x.size());
+  d.assign(n, 0.0);
+  if (n < 2) return;
+  auto delta = [&](int k) { return (y[k + 1] - y[k]) / (x[k + 1] - x[k]); };
+  if (n == 2) {
+    d[0] = d[1] = delta(0);
+    return;
+  }
+  for (int k = 1; k < n - 1; ++k) {
+    const double hl = x[k] - x[k - 1], hr = x[k + 1] - x[k], dl = delta(k - 1), dr = delta(k);
+    if (dl * dr <= 0.0) {
+      d[k] = 0.0;
+    } else {
+      const double w1 = 2 * hr + hl, w2 = hr + 2 * hl;
+      d[k] = (w1 + w2) / (w1 / dl + w2 / dr);
+    }
+  }
+  auto end = [](double h0, double h1, double d0, double d1) {
+    double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (s * d0 <= 0.0)
+      s = 0.0;
+    else if (d0 * d1 < 0.0 && std::abs(s) > std::abs(3 * d0))
+      s = 3 * d0;
+    return s;
+  };
+  d[0] = end(x[1] - x[0], x[2] - x[1], delta(0), delta(1));
+  d[n - 1] = end(x[n - 1] - x[n - 2], x[n - 2] - x[n - 3], delta(n - 2), delta(n - 3));
+}
+
+double hermite(double x0, double x1, double y0, double y1, double d0, double d1, double x) {
+  const double h = x1 - x0, t = (x - x0) / h, t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * d1;
+}
+
+Surrogate from_coef(const std::array<double, 4>& c) {
+  const double b = std::max(c[1], 1e-12), s = std::max(c[2], 1e-300);
+  return {c[0], b, b / s, c[3]};
+}
+
+// One line: FE areas per sweep pressure as PCHIP interpolants in N.
+struct LineData {
+  std::vector<double> N;                   // FE nodes
+  std::vector<std::vector<double>> A, dA;  // [k][node]
+  std::vector<double> p;                   // sweep pressures
+  std::vector<double> area_at(double n) const {
+    int j = 0;
+    while (j + 2 < static_cast<int>(N.size()) && n > N[j + 1]) ++j;
+    std::vector<double> out(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      out[k] = N.size() == 1 ? A[k][0] : hermite(N[j], N[j + 1], A[k][j], A[k][j + 1], dA[k][j], dA[k][j + 1], n);
+    return out;
+  }
+};
+
+// Coefficient predictions on a line whose interpolation is split at its kinks.
+std::array<double, 4> predict(const table::SurrogateLine& L, double n) {
+  const int m = static_cast<int>(L.no_ratio.size());
+  int j = 0;
+  while (j + 2 < m && n > L.no_ratio[j + 1]) ++j;
+  // segment [lo, hi] containing interval j
+  int lo = 0, hi = m - 1;
+  for (int k : L.kinks) {
+    if (k <= j) lo = std::max(lo, k);
+    if (k >= j + 1) hi = std::min(hi, k);
+  }
+  std::vector<double> x(L.no_ratio.begin() + lo, L.no_ratio.begin() + hi + 1), y(x.size()), d;
+  std::array<double, 4> out{};
+  for (int c = 0; c < 4; ++c) {
+    for (int k = lo; k <= hi; ++k) y[k - lo] = L.coef[k][c];
+    pchip(x, y, d);
+    out[c] = hermite(x[j - lo], x[j + 1 - lo], y[j - lo], y[j + 1 - lo], d[j - lo], d[j + 1 - lo], n);
+  }
+  return out;
+}
+
+void insert_node(table::SurrogateLine& L, double n, const std::array<double, 4>& c) {
+  const auto it = std::upper_bound(L.no_ratio.begin(), L.no_ratio.end(), n);
+  const int pos = static_cast<int>(it - L.no_ratio.begin());
+  L.no_ratio.insert(it, n);
+  L.coef.insert(L.coef.begin() + pos, c);
+  L.refit.insert(L.refit.begin() + pos, 1);
+  for (int& k : L.kinks)
+    if (k >= pos) ++k;
+}
+
+}  // namespace
+
+RefineReport refine_surrogate_lines(table::TableData& t, const RefineOptions& o) {
+  if (!t.complete()) throw std::logic_error("refine_surrogate_lines: the table is not complete");
+  const table::Grid& G = t.grid;
+  RefineReport rep;
+  t.lines.clear();
+  for (std::size_t v = 0; v < G.variants.size(); ++v)
+    for (std::size_t jp = 0; jp < G.mean_pressure.size(); ++jp) {
+      LineData D;
+      D.N = G.no_ratio;
+      const int nn = static_cast<int>(D.N.size());
+      const auto& first = t.points[G.index(static_cast<int>(v), static_cast<int>(jp), 0)];
+      D.p = first.sweep_pressure;
+      D.A.assign(D.p.size(), std::vector<double>(nn));
+      D.dA.resize(D.p.size());
+      table::SurrogateLine L;
+      for (int jn = 0; jn < nn; ++jn) {
+        const auto& P = t.points[G.index(static_cast<int>(v), static_cast<int>(jp), jn)];
+        for (std::size_t k = 0; k < D.p.size(); ++k) D.A[k][jn] = P.sweep_area[k];
+        L.no_ratio.push_back(D.N[jn]);
+        L.coef.push_back({P.fit[0], P.fit[1], P.fit[1] / P.fit[2], P.fit[3]});
+        L.refit.push_back(0);
+      }
+      for (std::size_t k = 0; k < D.p.size(); ++k) pchip(D.N, D.A[k], D.dA[k]);
+      auto refit = [&](double n) {
+        ++rep.refits;
+        const SurrogateFit f = fit_surrogate(D.p, D.area_at(n));
+        return std::array<double, 4>{f.surrogate.a, f.surrogate.b, f.surrogate.b / f.surrogate.c, f.surrogate.d};
+      };
+      auto on_bound = [&](const std::array<double, 4>& c) { return c[1] <= o.b_bound; };
+
+      // 1. kinks between FE nodes on different branches
+      std::vector<std::pair<double, std::array<double, 4>>> kink_nodes;
+      for (int jn = 0; jn + 1 < nn; ++jn) {
+        if (on_bound(L.coef[jn]) == on_bound(L.coef[jn + 1])) continue;
+        double lo = D.N[jn], hi = D.N[jn + 1];
+        const bool lo_bound = on_bound(L.coef[jn]);
+        std::array<double, 4> c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
+        double n_bound = lo_bound ? lo : hi;
+        for (int it = 0; it < o.kink_bisections; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const auto c = refit(mid);
+          if (on_bound(c) == lo_bound) {
+            lo = mid;
+          } else {
+            hi = mid;
+          }
+          if (on_bound(c)) {
+            n_bound = mid;
+            c_bound = c;
+          }
+        }
+        // The node on the bound side closest to the switch: there both branches (nearly) coincide.
+        if (n_bound > D.N[jn] && n_bound < D.N[jn + 1]) kink_nodes.push_back({n_bound, c_bound});
+        else kink_nodes.push_back({lo_bound ? D.N[jn] : D.N[jn + 1], c_bound});
+      }
+      for (const auto& [n, c] : kink_nodes) {
+        const auto it = std::find(L.no_ratio.begin(), L.no_ratio.end(), n);
+        if (it == L.no_ratio.end()) {
+          insert_node(L, n, c);
+          ++rep.nodes_added;
+        }
+        L.kinks.push_back(static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin()));
+        ++rep.kinks;
+      }
+      std::sort(L.kinks.begin(), L.kinks.end());
+
+      // 2. refinement at midpoints
+      double last_max = 0;
+      for (int round = 0; round < o.max_rounds; ++round) {
+        std::vector<std::pair<double, std::array<double, 4>>> add;
+        last_max = 0;
+        for (std::size_t j = 0; j + 1 < L.no_ratio.size(); ++j) {
+          const double mid = 0.5 * (L.no_ratio[j] + L.no_ratio[j + 1]);
+          const auto c = refit(mid);
+          const Surrogate S = from_coef(c), P = from_coef(predict(L, mid));
+          double e = 0;
+          for (double p : D.p) e = std::max(e, std::abs(P.area(p) / S.area(p) - 1));
+          last_max = std::max(last_max, e);
+          if (e > o.tolerance) add.push_back({mid, c});
+        }
+        if (add.empty()) break;
+        for (const auto& [n, c] : add) insert_node(L, n, c);
+        rep.nodes_added += static_cast<int>(add.size());
+      }
+      rep.max_midpoint_error = std::max(rep.max_midpoint_error, last_max);
+      t.lines.push_back(std::move(L));
+    }
+  return rep;
+}
+
+}  // namespace vasotone::offline

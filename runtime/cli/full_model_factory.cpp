@@ -2,12 +2,18 @@
 // links FE code; the executable provides the factory when built with VASOTONE_WITH_FE.
 #include "runtime/cli/commands.h"
 
+#ifdef VASOTONE_WITH_FE
+#include "offline/local/full_local_model.h"
+#endif
+
 namespace vasotone::cli {
 
 LocalModelFactory full_model_factory() {
-  // Wired to the offline full local model once it exists (issue 5): until then the executable has none,
-  // and --full / a needed fallback say so.
-  return {};
+#ifdef VASOTONE_WITH_FE
+  return [](const Parameters& p) { return offline::make_full_local_model(p); };
+#else
+  return {};  // no FE code in this executable: --full / a needed fallback say so
+#endif
 }
 
 }  // namespace vasotone::cli

@@ -6,8 +6,8 @@
 // TABLE.h5, e.g. pipelines/grids/default-check.toml. For every reference point the interpolated surrogate
 // of TABLE.h5 is compared with the reference point's own Eq. 27 surrogate (what the full model hands the
 // coupling) and with its FE sweep areas, over the reference's sweep pressures. At reference points on a
-// p_mean node of the table it also reports the error of interpolating (a, b, c, d) directly in N, which
-// the table avoids (it interpolates (a, b, s = b/c, d)).
+// p_mean node of the table it also reports the error of interpolating the same surrogate lines in
+// (a, b, c, d) instead of (a, b, s = b/c, d).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,19 +84,25 @@ int main(int argc, char** argv) {
       no_err[key].add(std::abs(r.no_media_mean - P.no_media_mean), where);
       lambda_err[key].add(std::abs(r.lambda_a_media_mean - P.lambda_a_media_mean), where);
       radius_err[key].add(std::abs(r.unloaded_radius / std::sqrt(P.unloaded_area / units::pi) - 1), where);
-      // Direct (a, b, c, d) PCHIP in N at a p_mean node of the table.
+      // The same surrogate line interpolated in (a, b, c, d) instead of (a, b, s = b/c, d), at p_mean nodes.
       const auto& pn = T.grid.mean_pressure;
       const auto it = std::find(pn.begin(), pn.end(), pm);
       if (it != pn.end()) {
-        const int jp = static_cast<int>(it - pn.begin()), nn = static_cast<int>(T.grid.no_ratio.size());
+        const table::SurrogateLine& L = T.lines[v * pn.size() + (it - pn.begin())];
+        const int m = static_cast<int>(L.no_ratio.size());
+        int j = 0;
+        while (j + 2 < m && N > L.no_ratio[j + 1]) ++j;
+        int lo = 0, hi = m - 1;
+        for (int k : L.kinks) {
+          if (k <= j) lo = std::max(lo, k);
+          if (k >= j + 1) hi = std::min(hi, k);
+        }
         double coef[4];
         for (int c = 0; c < 4; ++c) {
-          std::vector<double> y(nn), d(nn);
-          for (int jn = 0; jn < nn; ++jn) y[jn] = T.points[T.grid.index(v, jp, jn)].fit[c];
-          pchip_slopes(T.grid.no_ratio.data(), y.data(), nn, d.data());
-          int k = 0;
-          while (k + 2 < nn && N > T.grid.no_ratio[k + 1]) ++k;
-          coef[c] = hermite(T.grid.no_ratio[k], T.grid.no_ratio[k + 1], y[k], y[k + 1], d[k], d[k + 1], N);
+          std::vector<double> x(L.no_ratio.begin() + lo, L.no_ratio.begin() + hi + 1), y, d(x.size());
+          for (int k = lo; k <= hi; ++k) y.push_back(c == 2 ? L.coef[k][1] / L.coef[k][2] : L.coef[k][c]);
+          pchip_slopes(x.data(), y.data(), static_cast<int>(x.size()), d.data());
+          coef[c] = hermite(x[j - lo], x[j + 1 - lo], y[j - lo], y[j + 1 - lo], d[j - lo], d[j + 1 - lo], N);
         }
         const Surrogate direct{coef[0], coef[1], std::max(coef[2], 1e-300), coef[3]};
         double e = 0;

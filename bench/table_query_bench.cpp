@@ -4,12 +4,14 @@
 //
 // Times LocalModel::steady at pseudo-random (N, p_mean) inside the axes (a different point every call, so
 // nothing is cached), after a warm-up; prints ns per query, best of 5 repetitions.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "common/config.h"
 #include "common/table_io.h"
+#include "common/units.h"
 #include "runtime/local_model.h"
 
 using namespace vasotone;
@@ -58,10 +60,25 @@ int main(int argc, char** argv) {
       const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
       if (rep > 0) best = std::min(best, ns);  // the first repetition is the warm-up
     }
+    // One transient step (lag update, transient lambda_a field, bisection), from a steady start.
+    double best_t = 1e300;
+    const int m = 2000;
+    for (int rep = 0; rep < 4; ++rep) {
+      ChemistryState st = model->steady_state({1.0, 100 * units::mmHg, path_kind}), next;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < m; ++i) {
+        const LocalQuery q{n0 + (std::min(n1, 3.0) - n0) * uniform(), p0 + (p1 - p0) * uniform(), path_kind};
+        sink += model->advance(st, q, 60.0, &next).surrogate.a;
+        st = next;
+      }
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / m;
+      if (rep > 0) best_t = std::min(best_t, us);
+    }
     std::printf("table %s: %d N x %d p_mean nodes, %zu variants\n", path.c_str(), static_cast<int>(t.grid.no_ratio.size()),
                 static_cast<int>(t.grid.mean_pressure.size()), t.grid.variants.size());
     std::printf("one steady query (LocalModel::steady, random N and p_mean): %.1f ns (best of 5 x %d)   [checksum %.3g]\n",
                 best, n, sink);
+    std::printf("one transient step (LocalModel::advance, 60 s, random N and p_mean): %.1f us (best of 3 x %d)\n", best_t, m);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "table_query_bench: %s\n", e.what());
     return 1;

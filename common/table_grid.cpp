@@ -41,9 +41,10 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
   }
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    if (k != "no_ratio" && k != "mean_pressure_mmHg" && k != "pathology" && k != "regulation" && k != "set")
+    if (k != "no_ratio" && k != "mean_pressure_mmHg" && k != "pathology" && k != "regulation" && k != "variants" &&
+        k != "set")
       throw InputError(origin + ": unknown key '" + k +
-                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, set)");
+                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, variants, set)");
   }
   GridFile g;
   g.grid.no_ratio = real_list(root, "no_ratio", origin);
@@ -71,8 +72,28 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
       regulation.push_back(b->get());
     }
   }
-  for (const auto& path : pathologies)
-    for (bool reg : regulation) g.grid.variants.push_back({path, reg});
+  if (const toml::node* n = root.get("variants")) {
+    if (root.get("pathology") || root.get("regulation"))
+      throw InputError(origin + ": give either variants or pathology/regulation, not both");
+    const toml::array* arr = n->as_array();
+    if (!arr) throw InputError(origin + ": variants must be a list like [\"healthy\", \"calcified/no-regulation\"]");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      auto s = arr->get(i)->as_string();
+      if (!s) throw InputError(origin + ": variants[" + std::to_string(i) + "] is not a string");
+      std::string name = s->get();
+      Variant v;
+      const std::string suffix = "/no-regulation";
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        v.regulation = false;
+        name.resize(name.size() - suffix.size());
+      }
+      v.pathology = name;
+      g.grid.variants.push_back(v);
+    }
+  } else {
+    for (const auto& path : pathologies)
+      for (bool reg : regulation) g.grid.variants.push_back({path, reg});
+  }
   if (const toml::node* n = root.get("set")) {
     const toml::array* arr = n->as_array();
     if (!arr) throw InputError(origin + ": set must be a list of \"section.key=value\" strings");

@@ -410,7 +410,9 @@ void write_table(const std::string& path, const TableData& t) {
         la(std::size_t(np) * ne, 0.0), ls(la.size(), 0.0), sp(std::size_t(np) * ns, 0.0), sa(sp.size(), 0.0),
         fit(std::size_t(np) * 4, 0.0), rms(np, 0.0), nom(np, 0.0), rosm(np, 0.0), lam(np, 0.0), ua(np, 0.0);
     std::vector<int> var(np), stats(std::size_t(np) * kStatsColumns, 0);
-    std::vector<double> tw(std::size_t(np) * kTransientRates, 0.0), trms(np, 0.0);
+    std::vector<double> tw(std::size_t(np) * kTransientRates, 0.0), trms(np, 0.0),
+        trw(std::size_t(np) * kMaxTransientRows * kTransientRates, 0.0);
+    std::vector<int> trows(np, 0);
     std::vector<std::uint8_t> has_tr(np, 0);
     for (int i = 0; i < np; ++i) {
       no[i] = G.no_ratio[G.no_of(i)];
@@ -441,6 +443,9 @@ void write_table(const std::string& path, const TableData& t) {
       has_tr[i] = P.has_transient ? 1 : 0;
       std::copy(P.transient_weights, P.transient_weights + kTransientRates, tw.begin() + std::size_t(kTransientRates) * i);
       trms[i] = P.transient_rms;
+      trows[i] = P.transient_rows;
+      std::copy(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates,
+                trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i);
     }
     w.bytes("/points/done", t.done, "1 = the point was computed (rows of points not done are zero)");
     w.doubles("/points/no_ratio", no, np, 0, "1", "N of each point");
@@ -466,6 +471,9 @@ void write_table(const std::string& path, const TableData& t) {
     w.doubles("/transient/weights", tw, np, kTransientRates, "1",
               "weights w_k (sum 1) of the normalised media-mean NO step response sum_k w_k (1 - exp(-r_k t))");
     w.doubles("/transient/rms", trms, np, 0, "1", "rms misfit of that fit (normalised response)");
+    w.ints("/transient/rows", trows, np, 0, "radial media element rows with their own lag weights");
+    w.doubles("/transient/row_weights", trw, np, kMaxTransientRows * kTransientRates, "1",
+              "per row j (intima j = 0) the weights w_jk of its mean element NO step response, j-major");
   }
   if (!t.lines.empty()) {
     if (t.lines.size() != G.variants.size() * G.mean_pressure.size())
@@ -505,6 +513,15 @@ void write_table(const std::string& path, const TableData& t) {
 }
 
 // ---- read -----------------------------------------------------------------------------------------
+std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns) {
+  QuietErrors quiet;
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError("table " + path + ": not an HDF5 file, or truncated");
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw InputError("table " + path + ": cannot open as HDF5");
+  Reader r{path, file.get()};
+  return r.doubles(name, static_cast<hsize_t>(n_points), static_cast<hsize_t>(columns));
+}
+
 TableData read_table(const std::string& path, bool with_fields) {
   QuietErrors quiet;
   if (!std::ifstream(path).good()) throw InputError("table " + path + ": no such file (build one with `vasotone tables build`)");
@@ -624,12 +641,17 @@ TableData read_table(const std::string& path, bool with_fields) {
     const auto has = r.read<std::uint8_t>("/transient/has_weights", H5T_NATIVE_UINT8, np, 0);
     const auto tw = r.doubles("/transient/weights", np, kTransientRates);
     const auto trms = r.doubles("/transient/rms", np);
+    const auto trows = r.ints("/transient/rows", np);
+    const auto trw = r.doubles("/transient/row_weights", np, kMaxTransientRows * kTransientRates);
     for (int i = 0; i < np; ++i) {
       PointData& P = t.points[i];
       P.has_transient = has[i] != 0;
       std::copy(tw.begin() + std::size_t(kTransientRates) * i, tw.begin() + std::size_t(kTransientRates) * (i + 1),
                 P.transient_weights);
       P.transient_rms = trms[i];
+      P.transient_rows = trows[i];
+      std::copy(trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i,
+                trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * (i + 1), &P.transient_row_weights[0][0]);
     }
   }
   if (r.exists("/surrogate/line_start")) {

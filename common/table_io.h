@@ -68,6 +68,7 @@ struct Grid {
 //   mean_pressure_mmHg = [70, 100, 130]          # required, increasing (mmHg, converted to Pa)
 //   pathology = ["healthy", "calcified"]         # default ["healthy"]
 //   regulation = [true, false]                   # default [true]; variants = pathology x regulation
+//   variants = ["healthy", "calcified/no-regulation"]   # instead of pathology/regulation: an explicit list
 //   set = ["sweep.max_pressure_mmHg=350", ...]   # parameter overrides applied before the CLI's --set
 // Unknown keys are errors.
 struct GridFile {
@@ -97,12 +98,16 @@ struct PointStats {
 };
 inline constexpr int kStatsColumns = 4;
 
-// Slow-time transients from the table (docs/tables.md, runtime/local_model_table.h): the media-mean NO
-// response of the chemistry to a step in N is fitted, at one point per (variant, p_mean) line (the N node
-// closest to 1), by a sum of first-order lags with these fixed rates (1/s) and non-negative weights that
-// sum to 1. At runtime the same lags filter N(t) into an effective N_eff, and the tabulated steady state
-// at N_eff stands for the transient state (same media-mean NO for a linear chemistry).
+// Slow-time transients from the table (docs/tables.md, runtime/local_model_table.h): the NO response of
+// the chemistry to a step in N is fitted, at one point per (variant, p_mean) line (the N node closest to
+// 1), by sums of first-order lags with these fixed rates (1/s) and non-negative weights that sum to 1:
+// once for the media-mean NO, and once per radial row of media elements (the deep rows lag the ones at
+// the intima). At runtime the lags filter N(t); the media mean uses N_eff = sum w_k x_k (the tabulated
+// steady state at N_eff has the same media-mean NO for a linear chemistry), and each media element
+// takes the tabulated lambda_a at its row's N_eff: the transient lambda_a field, whose mean picks the
+// tabulated steady state that stands in for the mechanics.
 inline constexpr int kTransientRates = 10;
+inline constexpr int kMaxTransientRows = 32;  // radial media element rows with their own lag weights
 const std::vector<double>& transient_rates();  // 1e-3 .. 10 1/s, log-spaced
 
 struct PointData {
@@ -118,6 +123,8 @@ struct PointData {
   bool has_transient = false;                // the step-response fit below was computed at this point
   double transient_weights[kTransientRates] = {};  // weights of transient_rates() (sum 1)
   double transient_rms = 0;                  // rms misfit of the normalised step response (1)
+  int transient_rows = 0;                    // radial media rows fitted (<= kMaxTransientRows)
+  double transient_row_weights[kMaxTransientRows][kTransientRates] = {};  // per row j (j = 0 at the intima)
 };
 
 // One (variant, p_mean node) line of the Eq. 27 coefficient grid the runtime interpolates (docs/tables.md,
@@ -159,6 +166,9 @@ void write_table(const std::string& path, const TableData& t);
 // Throws InputError with the file name and what is wrong: not an HDF5 file / truncated, schema version,
 // missing dataset or attribute, inconsistent sizes.
 TableData read_table(const std::string& path, bool with_fields = true);
+// One per-point field dataset ("/points/lambda_a", ...) as n_points x columns, row-major (InputError if
+// missing or of another shape).
+std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns);
 // write_table to path + ".partial", then rename to path: a file under the final name is always whole.
 void write_table_atomic(const std::string& path, const TableData& t);
 

@@ -71,7 +71,11 @@ TableData merge_tables(const std::string& out, const std::vector<std::string>& i
                           a.ros_media_mean == b.ros_media_mean && a.lambda_a_media_mean == b.lambda_a_media_mean &&
                           a.unloaded_area == b.unloaded_area && a.has_transient == b.has_transient &&
                           std::equal(a.transient_weights, a.transient_weights + kTransientRates,
-                                     b.transient_weights);
+                                     b.transient_weights) &&
+                          a.transient_rows == b.transient_rows &&
+                          std::equal(&a.transient_row_weights[0][0],
+                                     &a.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates,
+                                     &b.transient_row_weights[0][0]);
         if (!same) throw InputError(who + " disagree at point " + std::to_string(i));
         continue;
       }

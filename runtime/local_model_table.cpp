@@ -100,7 +100,6 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
     throw InputError("table: surrogate lines missing (" + std::to_string(t.lines.size()) + " for " +
                      std::to_string(variants_.size() * pm_.size()) + " variant x p_mean lines)");
   lines_.assign(variants_.size(), std::vector<Line>(np));
-  aligned_.assign(variants_.size(), true);
   for (std::size_t v = 0; v < variants_.size(); ++v) {
     for (int jp = 0; jp < np; ++jp) {
       const table::SurrogateLine& S = t.lines[v * np + jp];
@@ -126,10 +125,6 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
           }
         }
       }
-      if (S.kinks.size() == 1)
-        L.kink = L.x[S.kinks[0]];
-      else
-        aligned_[v] = false;
     }
   }
 }
@@ -186,16 +181,10 @@ void TableInterpolator::combine_in_p(double p_mean, const F& f, double* out) con
 }
 
 void TableInterpolator::coefficients(int v, double p_mean, double N, double out[4]) const {
+  // Each line at the same N. (Combining the lines at the same distance from their kinks instead was
+  // tried: no measurable gain on the default table's check points, and it loses exactness at N nodes.)
   const auto& lines = lines_[v];
-  if (aligned_[v]) {
-    // Distance from the kink, N* interpolated in p_mean like any other quantity.
-    double n_star;
-    combine_in_p<1>(p_mean, [&](int jp) { return std::array<double, 1>{lines[jp].kink}; }, &n_star);
-    const double xi = N - n_star;
-    combine_in_p<4>(p_mean, [&](int jp) { return line_value(lines[jp], lines[jp].kink + xi); }, out);
-  } else {
-    combine_in_p<4>(p_mean, [&](int jp) { return line_value(lines[jp], N); }, out);
-  }
+  combine_in_p<4>(p_mean, [&](int jp) { return line_value(lines[jp], N); }, out);
 }
 
 int TableInterpolator::variant(Pathology pathology, bool regulation) const {
@@ -291,6 +280,142 @@ std::array<double, table::kTransientRates> TableInterpolator::transient_weights(
   return w;  // convex combination of weight vectors that sum to 1: sums to 1
 }
 
+void TableInterpolator::load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a) {
+  const table::Grid& G = t.grid;
+  const int ne = t.mesh.num_elements(), nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
+  fields_.assign(variants_.size(), {});
+  // reference element areas (bilinear quadrilateral: shoelace formula is exact)
+  std::vector<double> area(ne);
+  for (int e = 0; e < ne; ++e) {
+    double a = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int i = t.mesh.elements(k, e), j = t.mesh.elements((k + 1) % 4, e);
+      a += t.mesh.nodes(0, i) * t.mesh.nodes(1, j) - t.mesh.nodes(0, j) * t.mesh.nodes(1, i);
+    }
+    area[e] = 0.5 * std::abs(a);
+  }
+  for (std::size_t v = 0; v < variants_.size(); ++v) {
+    std::vector<ElementField> lines(np);
+    bool ok = true;
+    for (int jp = 0; jp < np && ok; ++jp) {
+      ElementField& F = lines[jp];
+      // the step-response point of this line
+      const table::PointData* T = nullptr;
+      for (int jn = 0; jn < nn; ++jn)
+        if (t.points[G.index(static_cast<int>(v), jp, jn)].has_transient) T = &t.points[G.index(static_cast<int>(v), jp, jn)];
+      if (!T || T->transient_rows < 1) {
+        ok = false;
+        break;
+      }
+      F.rows = T->transient_rows;
+      F.row_w.assign(&T->transient_row_weights[0][0], &T->transient_row_weights[0][0] + F.rows * table::kTransientRates);
+      double total = 0;
+      std::vector<int> elems;
+      for (int e = 0; e < ne; ++e) {
+        const int j = e / std::max(t.mesh.n_circumferential, 1);
+        if (t.mesh.tissue[v][e] != 0 || j >= t.mesh.n_radial_media) continue;
+        elems.push_back(e);
+        F.row.push_back(std::min(j, F.rows - 1));
+        F.weight.push_back(area[e]);
+        total += area[e];
+      }
+      for (double& w : F.weight) w /= total;
+      F.y.resize(elems.size() * nn);
+      F.d.resize(elems.size() * nn);
+      std::vector<double> y(nn);
+      for (std::size_t q = 0; q < elems.size(); ++q) {
+        for (int jn = 0; jn < nn; ++jn)
+          y[jn] = lambda_a[std::size_t(G.index(static_cast<int>(v), jp, jn)) * ne + elems[q]];
+        std::copy(y.begin(), y.end(), F.y.begin() + q * nn);
+        pchip_slopes(no_.data(), y.data(), nn, F.d.data() + q * nn);
+      }
+    }
+    if (ok) fields_[v] = std::move(lines);
+  }
+}
+
+double TableInterpolator::lambda_mean_at(const ElementField& F, const double* n_rows) const {
+  const int nn = static_cast<int>(no_.size());
+  // Hermite basis per row (all elements of a row share N_j)
+  double b[table::kMaxTransientRows][4];
+  int jr[table::kMaxTransientRows];
+  for (int j = 0; j < F.rows; ++j) {
+    const double N = std::clamp(n_rows[j], no_.front(), no_.back());
+    const int k = nn > 1 ? bracket(no_, N) : 0;
+    jr[j] = k;
+    if (nn == 1) {
+      b[j][0] = 1;
+      b[j][1] = b[j][2] = b[j][3] = 0;
+      continue;
+    }
+    const double h = no_[k + 1] - no_[k], t = (N - no_[k]) / h, t2 = t * t, t3 = t2 * t;
+    b[j][0] = 2 * t3 - 3 * t2 + 1;
+    b[j][1] = (t3 - 2 * t2 + t) * h;
+    b[j][2] = -2 * t3 + 3 * t2;
+    b[j][3] = (t3 - t2) * h;
+  }
+  double mean = 0;
+  const std::size_t m = F.weight.size();
+  for (std::size_t q = 0; q < m; ++q) {
+    const int j = F.row[q], k = jr[j];
+    const double* y = F.y.data() + q * nn;
+    const double* d = F.d.data() + q * nn;
+    const double la = nn == 1 ? y[0] : b[j][0] * y[k] + b[j][1] * d[k] + b[j][2] * y[k + 1] + b[j][3] * d[k + 1];
+    mean += F.weight[q] * la;
+  }
+  return mean;
+}
+
+double TableInterpolator::transient_lambda_mean(int v, double p_mean, const double* x) const {
+  const auto& lines = fields_[v];
+  auto at_line = [&](int jp) {
+    const ElementField& F = lines[jp];
+    double n_rows[table::kMaxTransientRows];
+    for (int j = 0; j < F.rows; ++j) {
+      n_rows[j] = 0;
+      for (int k = 0; k < table::kTransientRates; ++k) n_rows[j] += F.row_w[j * table::kTransientRates + k] * x[k];
+    }
+    return lambda_mean_at(F, n_rows);
+  };
+  const int np = static_cast<int>(pm_.size());
+  if (np == 1) return at_line(0);
+  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
+  const int jp = bracket(pm_, p_mean);
+  const double t = (p_mean - pm_[jp]) / (pm_[jp + 1] - pm_[jp]);
+  return (1 - t) * at_line(jp) + t * at_line(jp + 1);
+}
+
+double TableInterpolator::no_ratio_for_lambda_mean(int v, double p_mean, double lambda_mean, double N_fallback) const {
+  double x[table::kTransientRates];
+  auto f = [&](double N) {
+    std::fill(x, x + table::kTransientRates, N);
+    return transient_lambda_mean(v, p_mean, x) - lambda_mean;
+  };
+  double a = no_.front(), b = no_.back(), fa = f(a), fb = f(b);
+  if (std::abs(fb - fa) < 1e-9) return N_fallback;  // lambda_a does not depend on N (no regulation)
+  if (fa * fb > 0) return std::abs(fa) < std::abs(fb) ? a : b;
+  // Illinois (regula falsi with halving of the retained end): superlinear on this monotone function,
+  // always bracketed.
+  int side = 0;
+  for (int it = 0; it < 100; ++it) {
+    const double c = (a * fb - b * fa) / (fb - fa), fc = f(c);
+    if (fc == 0 || std::abs(b - a) < 1e-12 * (1 + std::abs(c))) return c;
+    if (fc * fb > 0) {
+      b = c;
+      fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      fa = fc;
+      if (side == +1) fb *= 0.5;
+      side = +1;
+    }
+    if (std::abs(fc) < 1e-13) return c;  // lambda_a units: far below the interpolation error
+  }
+  return 0.5 * (a + b);
+}
+
 // ---- the LocalModel -------------------------------------------------------------------------------
 namespace {
 
@@ -345,6 +470,7 @@ class TableLocalModel final : public LocalModel {
         hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
                        "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
       interp_ = std::make_unique<TableInterpolator>(t);
+      meta_ = std::make_unique<table::TableData>(t);
     } catch (const InputError& e) {
       unusable_ = e.what();
       if (o_.fallback == Fallback::Error || !o_.full_factory)
@@ -406,6 +532,17 @@ class TableLocalModel final : public LocalModel {
     double n_eff = 0;
     for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
     LocalResponse r = interp_->response(v, q.mean_pressure, n_eff);
+    load_fields();
+    if (interp_->has_lambda_fields(v)) {
+      // Mechanics from the tabulated state with the transient field's mean lambda_a; NO/ROS from N_eff.
+      const double lambda_mean = interp_->transient_lambda_mean(v, q.mean_pressure, x.data());
+      const double n_lambda = interp_->no_ratio_for_lambda_mean(v, q.mean_pressure, lambda_mean, n_eff);
+      const LocalResponse m = interp_->response(v, q.mean_pressure, n_lambda);
+      r.surrogate = m.surrogate;
+      r.unloaded_radius = m.unloaded_radius;
+      r.fit_rms = m.fit_rms;
+      r.lambda_a_media_mean = lambda_mean;
+    }
     if (end) {
       end->no_ratio = q.no_ratio;
       end->mean_pressure = q.mean_pressure;
@@ -474,6 +611,18 @@ class TableLocalModel final : public LocalModel {
     return false;
   }
 
+  // The element lambda_a fields, read on the first transient step only (steady queries never need them).
+  void load_fields() {
+    if (fields_loaded_) return;
+    fields_loaded_ = true;
+    try {
+      const auto la = table::read_point_field(path_, "/points/lambda_a", meta_->grid.num_points(), meta_->mesh.num_elements());
+      interp_->load_lambda_fields(*meta_, la);
+    } catch (const InputError& e) {
+      say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
+    }
+  }
+
   double effective_no(const ChemistryState& s, const LocalQuery& q) const {
     if (!interp_ || s.data.size() != static_cast<std::size_t>(table::kTransientRates)) return s.no_ratio;
     const int v = interp_->variant(q.pathology, p_.tone.regulation);
@@ -496,6 +645,8 @@ class TableLocalModel final : public LocalModel {
   LocalModelOptions o_;
   std::string path_, hash_, unusable_, hash_reason_;
   std::unique_ptr<TableInterpolator> interp_;
+  std::unique_ptr<table::TableData> meta_;  // the table without fields (for the lazy field read)
+  bool fields_loaded_ = false;
   std::unique_ptr<LocalModel> full_;
   std::set<std::string> said_;
 };

@@ -7,9 +7,7 @@
 //     bound b = 1e-8), so c alone is ill-conditioned while the slope s = b/c stays smooth. They come from
 //     the table's surrogate lines (common/table_io.h SurrogateLine): per variant and p_mean node, the FE
 //     nodes plus offline-refined nodes, split at the kink where the c > 0 constraint becomes active
-//     (offline/tables/surrogate_grid.h); each side is interpolated separately, and in p_mean the lines
-//     are combined at the same distance xi = N - N*(p_mean) from the kink (N* interpolated in p_mean),
-//     so the kink stays a kink and is not smeared across the p_mean interval;
+//     (offline/tables/surrogate_grid.h); each side of a kink is interpolated separately;
 //   on the FE grid: media means of C_NO/C_NO^b, C_ROS/C_ROS^b and lambda_a, unloaded radius
 //     sqrt(A(0)/pi), fit rms;
 //   in N: monotone piecewise-cubic Hermite (PCHIP, Fritsch-Butland slopes), C^1 (except at the fit's own
@@ -67,6 +65,17 @@ class TableInterpolator {
   bool has_transient(int v) const { return !weights_[v].empty(); }
   std::array<double, table::kTransientRates> transient_weights(int v, double p_mean) const;
 
+  // Transient lambda_a field (needs the tabulated element lambda_a: load_lambda_fields). Every healthy
+  // media element of radial row j takes lambda_a of the tabulated steady states at its row's effective
+  // N_j = sum_k w_jk x_k (PCHIP in N per element); their area-weighted mean is returned (linear in
+  // p_mean between the bracketing nodes). With x_k = N for all k it is the steady mean at N.
+  void load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a);
+  bool has_lambda_fields(int v) const { return v < static_cast<int>(fields_.size()) && !fields_[v].empty(); }
+  double transient_lambda_mean(int v, double p_mean, const double* x) const;
+  // N whose steady state has the same mean as a transient lambda_a field (bisection on the same
+  // element-wise mean, so a steady state maps onto itself); N_fallback if lambda_a does not vary with N.
+  double no_ratio_for_lambda_mean(int v, double p_mean, double lambda_mean, double N_fallback) const;
+
  private:
   // index of the interval [x_k, x_k+1] containing x (clamped)
   static int bracket(const std::vector<double>& x, double v);
@@ -78,7 +87,6 @@ class TableInterpolator {
   struct Line {
     std::vector<double> x;
     std::vector<std::array<double, 4>> y, d_left, d_right;  // slopes at node k for the interval ending / starting there
-    double kink = 0;                                        // N* (when the variant is kink-aligned)
   };
   std::array<double, 4> line_value(const Line& L, double N) const;
   void coefficients(int v, double p_mean, double N, double out[4]) const;
@@ -91,7 +99,15 @@ class TableInterpolator {
   // weights_[v][jp * K + k] (empty: none)
   std::vector<std::vector<double>> weights_;
   std::vector<std::vector<Line>> lines_;  // [v][jp]
-  std::vector<bool> aligned_;             // every line of v has exactly one kink: combine in xi = N - N*
+  struct ElementField {                   // one (variant, p_mean node) line of healthy media elements
+    std::vector<int> row;                 // radial row of each element
+    std::vector<double> weight;           // area / total area
+    std::vector<double> y, d;             // lambda_a and its PCHIP slope in N: [element * n_N + jn]
+    std::vector<double> row_w;            // [row * K + k]
+    int rows = 0;
+  };
+  std::vector<std::vector<ElementField>> fields_;  // [v][jp], empty: not loaded / no row fits
+  double lambda_mean_at(const ElementField& F, const double* n_rows) const;
 };
 
 // Exact update of one first-order lag x' = r (N(t) - x) over dt with N ramping linearly from n0 to n1.

@@ -12,7 +12,16 @@
 
 namespace vasotone::offline {
 
-LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure) {
+SweepResult unregulated_sweep(const Parameters& p) {
+  if (p.tone.regulation) throw InputError("unregulated_sweep: needs tone.regulation = false");
+  CrossSectionModel model(p);
+  const Mesh& mesh = model.mesh();
+  std::vector<double> la(mesh.num_elements(), p.tone.lambda_basal);
+  return pressure_sweep(model, element_state_from_active_stretch(p, mesh, la), p.sweep);
+}
+
+LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
+                                       const SweepResult* given_sweep) {
   if (!(no_ratio >= 0)) throw InputError("local model: N = C_NO,e / C_NO^b must be >= 0");
   if (!(mean_pressure >= 0)) throw InputError("local model: the mean pressure must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
@@ -51,10 +60,15 @@ LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, dou
 
   model.reset_stats();
   SweepResult sw;
-  try {
-    sw = pressure_sweep(model, state, p.sweep);
-  } catch (const SolverError& e) {
-    throw SolverError(std::string("pressure sweep") + where + ": " + e.what());
+  if (given_sweep) {
+    sw = *given_sweep;
+    sw.newton_iterations = 0;
+  } else {
+    try {
+      sw = pressure_sweep(model, state, p.sweep);
+    } catch (const SolverError& e) {
+      throw SolverError(std::string("pressure sweep") + where + ": " + e.what());
+    }
   }
   S.fe_newton_iterations += sw.newton_iterations;
   S.sweep_pressure = sw.pressure;

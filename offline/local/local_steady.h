@@ -37,6 +37,14 @@ struct LocalSteadySolution {
 
 // Throws SolverError (what failed, at which N and p_mean) when the chemistry, the mechanics or the fit
 // fails; InputError for N < 0 or p_mean < 0.
-LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure);
+// `sweep` (optional): a sweep already computed for this element state, used instead of running one (the
+// table builder passes the one sweep of a variant without tone regulation, whose lambda_a field does not
+// depend on N or p_mean).
+LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
+                                       const SweepResult* sweep = nullptr);
+// The sweep of a variant without tone regulation (lambda_a = lambda_b in the healthy media, Sect. 3.2.2),
+// computed on a fresh model from the reference state: the same for every N and p_mean. InputError if
+// p.tone.regulation is true.
+SweepResult unregulated_sweep(const Parameters& p);
 
 }  // namespace vasotone::offline

@@ -94,15 +94,42 @@ StepResponse no_step_response(const Parameters& p, double N, double mean_pressur
   R.m0 = chem.summary().media_mean_no_ratio;
   if (!(std::abs(R.m_inf - R.m0) > 1e-9))
     throw SolverError("no_step_response: the media-mean NO does not respond to N (calcified everywhere?)");
+  const Mesh& mesh = chem.mesh();
+  const int rows = mesh.n_radial_media;
+  // Row means of the element NO over healthy media elements (reference-area weighted).
+  auto row_means = [&](const Eigen::VectorXd& el) {
+    std::vector<double> sum(rows, 0.0), w(rows, 0.0);
+    for (int e = 0; e < mesh.num_elements(); ++e) {
+      if (mesh.tissue[e] != Tissue::Media) continue;
+      const int j = mesh.element_j(e);
+      if (j >= rows) continue;
+      const double a = mesh.element_area(e);
+      sum[j] += a * el[e];
+      w[j] += a;
+    }
+    for (int j = 0; j < rows; ++j) sum[j] = w[j] > 0 ? sum[j] / w[j] : 1.0;
+    return sum;
+  };
+  const std::vector<double> r0 = row_means(chem.element_no_ratio());
   const ChemFields start = chem.fields();
+  // steady row means at N + dN (normalisation of the row responses)
+  chem.set_endothelium(endothelium_for_no_ratio(N + dN));
+  chem.solve_steady();
+  const std::vector<double> r_inf = row_means(chem.element_no_ratio());
   chem.set_fields(start, 0.0);
   chem.update_mechanics();
   chem.set_endothelium(endothelium_for_no_ratio(N + dN));  // the step at t = 0
+  R.row_y.assign(rows, {});
   chem.advance(duration, [&](const WallChemistry& c) {
     R.t.push_back(c.time());
     R.y.push_back((c.summary().media_mean_no_ratio - R.m0) / (R.m_inf - R.m0));
+    const std::vector<double> r = row_means(c.element_no_ratio());
+    for (int j = 0; j < rows; ++j)
+      R.row_y[j].push_back(std::abs(r_inf[j] - r0[j]) > 1e-12 ? (r[j] - r0[j]) / (r_inf[j] - r0[j]) : 1.0);
   });
   R.fit = fit_lags(R.t, R.y);
+  for (int j = 0; j < rows; ++j)
+    R.row_fit.push_back(std::abs(r_inf[j] - r0[j]) > 1e-9 * std::abs(dN) ? fit_lags(R.t, R.row_y[j]) : R.fit);
   return R;
 }
 

@@ -27,6 +27,10 @@ struct StepResponse {
   std::vector<double> y;   // normalised media-mean NO response (0 before, -> 1)
   double m0 = 1, m_inf = 1;  // media-mean NO ratio before and at the new steady state
   LagFit fit;
+  // Per radial row j of healthy media elements (j = 0 at the intima): normalised row-mean NO response
+  // and its lag fit (rows whose NO does not respond are given the media-mean fit).
+  std::vector<std::vector<double>> row_y;
+  std::vector<LagFit> row_fit;
 };
 // Steady state at N and p_mean, then a step N -> N + dN at t = 0 held for `duration` s, with the
 // transient of WallChemistry::advance (deformation updated every coupling.slow_time_step). Throws

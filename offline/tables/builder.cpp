@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "common/config.h"
@@ -118,6 +119,53 @@ table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
 }
 
 
+// Surrogate lines of one rank, exchanged through a small binary file (no MPI messages needed).
+void write_lines(const std::string& path, const std::vector<std::pair<int, table::SurrogateLine>>& lines,
+                 const RefineReport& R) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  auto put = [&](const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); };
+  const std::int64_t head[4] = {static_cast<std::int64_t>(lines.size()), R.refits, R.kinks, R.nodes_added};
+  put(head, sizeof head);
+  put(&R.max_midpoint_error, sizeof(double));
+  for (const auto& [l, L] : lines) {
+    const std::int64_t h[3] = {l, static_cast<std::int64_t>(L.no_ratio.size()), static_cast<std::int64_t>(L.kinks.size())};
+    put(h, sizeof h);
+    put(L.no_ratio.data(), L.no_ratio.size() * sizeof(double));
+    put(L.coef.data(), L.coef.size() * sizeof(L.coef[0]));
+    put(L.refit.data(), L.refit.size());
+    put(L.kinks.data(), L.kinks.size() * sizeof(int));
+  }
+  if (!f) throw InputError("tables build: cannot write " + path);
+}
+
+std::vector<std::pair<int, table::SurrogateLine>> read_lines(const std::string& path, RefineReport* R) {
+  std::ifstream f(path, std::ios::binary);
+  auto get = [&](void* p, std::size_t n) { f.read(static_cast<char*>(p), static_cast<std::streamsize>(n)); };
+  std::int64_t head[4] = {0, 0, 0, 0};
+  get(head, sizeof head);
+  get(&R->max_midpoint_error, sizeof(double));
+  R->refits = static_cast<int>(head[1]);
+  R->kinks = static_cast<int>(head[2]);
+  R->nodes_added = static_cast<int>(head[3]);
+  std::vector<std::pair<int, table::SurrogateLine>> out;
+  for (std::int64_t k = 0; k < head[0]; ++k) {
+    std::int64_t h[3];
+    get(h, sizeof h);
+    table::SurrogateLine L;
+    L.no_ratio.resize(h[1]);
+    L.coef.resize(h[1]);
+    L.refit.resize(h[1]);
+    L.kinks.resize(h[2]);
+    get(L.no_ratio.data(), L.no_ratio.size() * sizeof(double));
+    get(L.coef.data(), L.coef.size() * sizeof(L.coef[0]));
+    get(L.refit.data(), L.refit.size());
+    get(L.kinks.data(), L.kinks.size() * sizeof(int));
+    out.push_back({static_cast<int>(h[0]), std::move(L)});
+  }
+  if (!f) throw InputError("tables build: cannot read " + path + " (written by another rank)");
+  return out;
+}
+
 }  // namespace
 
 BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointSolver& solve, const BuildOptions& o,
@@ -171,9 +219,27 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     else
       todo.push_back(i);
   }
+  // Static schedule, the same on every rank: longest estimated cost first to the least loaded rank (the
+  // step-response points cost ~4 ordinary ones, points without tone regulation reuse their sweep).
   std::vector<int> mine;
-  for (std::size_t k = 0; k < todo.size(); ++k)
-    if (static_cast<int>(k % comm.size()) == comm.rank()) mine.push_back(todo[k]);
+  {
+    const int tn = transient_node(g);
+    auto cost = [&](int i) {
+      double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.6;
+      if (g.no_of(i) == tn) c += 4.0;
+      return c;
+    };
+    std::vector<int> order = todo;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
+    std::vector<double> load(comm.size(), 0.0);
+    std::vector<std::vector<int>> share(comm.size());
+    for (int i : order) {
+      const int r = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+      load[r] += cost(i);
+      share[r].push_back(i);
+    }
+    mine = share[comm.rank()];
+  }
 
   char line[256];
   std::snprintf(line, sizeof line, "tables: %d grid points%s, %d to compute (%d from checkpoints), %s", S.shard_points,
@@ -235,31 +301,54 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   comm.barrier();
 
   S.computed = static_cast<int>(todo.size());
-  S.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (root) {
-    // Assemble from all checkpoints (the other ranks' points), check, write, rename, clean up.
-    for (const auto& f : checkpoint_files(o.out))
-      for (auto& rec : read_checkpoint(f, layout)) {
-        if (rec.index < 0 || rec.index >= S.total || rec.index % o.shards != o.shard) continue;
-        t.points[rec.index] = std::move(rec.data);
-        t.point_seconds[rec.index] = rec.seconds;
-        t.done[rec.index] = 1;
+  // Every rank assembles the table from all checkpoints (the other ranks' points too).
+  for (const auto& f : checkpoint_files(o.out))
+    for (auto& rec : read_checkpoint(f, layout)) {
+      if (rec.index < 0 || rec.index >= S.total || rec.index % o.shards != o.shard) continue;
+      t.points[rec.index] = std::move(rec.data);
+      t.point_seconds[rec.index] = rec.seconds;
+      t.done[rec.index] = 1;
+    }
+  for (int i = 0; i < S.total; ++i)
+    if (i % o.shards == o.shard && !t.done[i])
+      throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
+  if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
+  if (t.complete()) {
+    // Surrogate lines, dealt round-robin to the ranks; each writes its lines to <out>.lines.<rank>.
+    const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
+    RefineReport R;
+    std::vector<std::pair<int, table::SurrogateLine>> mine_lines;
+    for (int l = comm.rank(); l < n_lines; l += comm.size())
+      mine_lines.push_back({l, refine_surrogate_line(t, l / static_cast<int>(g.mean_pressure.size()),
+                                                     l % static_cast<int>(g.mean_pressure.size()), RefineOptions{}, &R)});
+    write_lines(o.out + ".lines." + std::to_string(comm.rank()), mine_lines, R);
+    comm.barrier();
+    if (root) {
+      t.lines.assign(n_lines, {});
+      RefineReport total;
+      for (int r = 0; r < comm.size(); ++r) {
+        const std::string f = o.out + ".lines." + std::to_string(r);
+        RefineReport rr;
+        for (auto& [l, line] : read_lines(f, &rr)) t.lines[l] = std::move(line);
+        total.refits += rr.refits;
+        total.kinks += rr.kinks;
+        total.nodes_added += rr.nodes_added;
+        total.max_midpoint_error = std::max(total.max_midpoint_error, rr.max_midpoint_error);
+        fs::remove(f);
       }
-    for (int i = 0; i < S.total; ++i)
-      if (i % o.shards == o.shard && !t.done[i])
-        throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
-    if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
-    double total = 0;
-    for (double s : t.point_seconds) total += s;
-    t.build_seconds = total;
-    if (t.complete()) {
-      const RefineReport R = refine_surrogate_lines(t);
       std::snprintf(line, sizeof line,
                     "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
                     "error %.2g)",
-                    R.kinks, R.nodes_added, R.refits, R.max_midpoint_error);
+                    total.kinks, total.nodes_added, total.refits, total.max_midpoint_error);
       log(line);
     }
+  }
+  comm.barrier();  // every rank has read the checkpoints before rank 0 removes them
+  S.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (root) {
+    double total = 0;
+    for (double s : t.point_seconds) total += s;
+    t.build_seconds = total;
     table::write_table_atomic(o.out, t);
     for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
     S.complete = t.complete();

@@ -22,7 +22,7 @@ std::size_t n_doubles(const CheckpointLayout& L) {
   // c_no, c_ros, lambda_a, lambda_s, sweep p, sweep A, then 11 scalars: fit[4], rms, 3 media means,
   // unloaded area, seconds, has_transient (0/1); then transient weights and their rms
   return 2 * std::size_t(L.n_nodes) + 2 * std::size_t(L.n_elements) + 2 * std::size_t(L.n_sweep) + 11 +
-         table::kTransientRates + 1;
+         table::kTransientRates + 1 + 1 + table::kMaxTransientRows * table::kTransientRates;
 }
 
 void put(std::vector<char>& buf, const void* p, std::size_t n) {
@@ -91,6 +91,9 @@ std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const Che
     P.sweep_area = take(L.n_sweep);
     const auto tail = take(11);
     const auto tr = take(table::kTransientRates + 1);
+    const auto rows = take(1 + table::kMaxTransientRows * table::kTransientRates);
+    P.transient_rows = static_cast<int>(rows[0]);
+    std::copy(rows.begin() + 1, rows.end(), &P.transient_row_weights[0][0]);
     P.has_transient = tail[10] != 0.0;
     std::copy(tr.begin(), tr.begin() + table::kTransientRates, P.transient_weights);
     P.transient_rms = tr[table::kTransientRates];
@@ -159,6 +162,9 @@ void CheckpointWriter::append(int index, const table::PointData& P, double secon
   put(buf, tail, sizeof tail);
   put(buf, P.transient_weights, sizeof P.transient_weights);
   put(buf, &P.transient_rms, sizeof(double));
+  const double n_rows = P.transient_rows;
+  put(buf, &n_rows, sizeof(double));
+  put(buf, &P.transient_row_weights[0][0], sizeof P.transient_row_weights);
   const std::int32_t s[table::kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
                                                 P.stats.fit_evaluations};
   put(buf, s, sizeof s);

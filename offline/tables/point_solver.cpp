@@ -1,13 +1,30 @@
 // Real table points (offline/tables/point_solver.h).
 #include "offline/tables/point_solver.h"
 
+#include <map>
+#include <string>
+
 #include "offline/local/local_steady.h"
 #include "offline/local/step_response.h"
 
 namespace vasotone::offline {
 
+namespace {
+// Without tone regulation the lambda_a field, hence the sweep, is the same at every point of a variant:
+// computed once per (parameters, variant) on a fresh model, so the result does not depend on which
+// point came first (bitwise equal builds in any order or rank count).
+const SweepResult* cached_unregulated_sweep(const Parameters& vp) {
+  static std::map<std::string, SweepResult> cache;
+  if (vp.tone.regulation) return nullptr;
+  const std::string key = table::hashed_canonical(vp) + (vp.calcification.enabled ? "calcified" : "healthy");
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, unregulated_sweep(vp)).first;
+  return &it->second;
+}
+}  // namespace
+
 table::PointData solve_table_point(const Parameters& vp, const PointSpec& s, const PointSolverOptions& o) {
-  const LocalSteadySolution L = solve_local_steady(vp, s.no_ratio, s.mean_pressure);
+  const LocalSteadySolution L = solve_local_steady(vp, s.no_ratio, s.mean_pressure, cached_unregulated_sweep(vp));
   table::PointData d;
   d.c_no.assign(L.c_no.data(), L.c_no.data() + L.c_no.size());
   d.c_ros.assign(L.c_ros.data(), L.c_ros.data() + L.c_ros.size());
@@ -30,6 +47,9 @@ table::PointData solve_table_point(const Parameters& vp, const PointSpec& s, con
     d.has_transient = true;
     std::copy(R.fit.weights.begin(), R.fit.weights.end(), d.transient_weights);
     d.transient_rms = R.fit.rms;
+    d.transient_rows = std::min(static_cast<int>(R.row_fit.size()), table::kMaxTransientRows);
+    for (int j = 0; j < d.transient_rows; ++j)
+      std::copy(R.row_fit[j].weights.begin(), R.row_fit[j].weights.end(), d.transient_row_weights[j]);
   }
   return d;
 }

@@ -104,11 +104,22 @@ void insert_node(table::SurrogateLine& L, double n, const std::array<double, 4>&
 
 RefineReport refine_surrogate_lines(table::TableData& t, const RefineOptions& o) {
   if (!t.complete()) throw std::logic_error("refine_surrogate_lines: the table is not complete");
-  const table::Grid& G = t.grid;
   RefineReport rep;
-  t.lines.clear();
-  for (std::size_t v = 0; v < G.variants.size(); ++v)
-    for (std::size_t jp = 0; jp < G.mean_pressure.size(); ++jp) {
+  std::vector<table::SurrogateLine> lines;
+  for (std::size_t v = 0; v < t.grid.variants.size(); ++v)
+    for (std::size_t jp = 0; jp < t.grid.mean_pressure.size(); ++jp)
+      lines.push_back(refine_surrogate_line(t, static_cast<int>(v), static_cast<int>(jp), o, &rep));
+  t.lines = std::move(lines);
+  return rep;
+}
+
+table::SurrogateLine refine_surrogate_line(const table::TableData& t, int v_, int jp_, const RefineOptions& o,
+                                           RefineReport* report) {
+  const table::Grid& G = t.grid;
+  RefineReport& rep = *report;
+  const std::size_t v = static_cast<std::size_t>(v_), jp = static_cast<std::size_t>(jp_);
+  {
+    {
       LineData D;
       D.N = G.no_ratio;
       const int nn = static_cast<int>(D.N.size());
@@ -168,28 +179,47 @@ RefineReport refine_surrogate_lines(table::TableData& t, const RefineOptions& o)
       }
       std::sort(L.kinks.begin(), L.kinks.end());
 
-      // 2. refinement at midpoints
+      // 2. refinement at midpoints. Only intervals next to new nodes can change their prediction (PCHIP
+      // slopes are local), so later rounds test those; a final pass over all intervals confirms.
       double last_max = 0;
-      for (int round = 0; round < o.max_rounds; ++round) {
+      std::vector<double> dirty;  // left ends of intervals to test (empty: all)
+      bool full_pass = true;
+      for (int round = 0; round < 4 * o.max_rounds; ++round) {
         std::vector<std::pair<double, std::array<double, 4>>> add;
-        last_max = 0;
+        double round_max = 0;
         for (std::size_t j = 0; j + 1 < L.no_ratio.size(); ++j) {
+          if (!full_pass && !std::binary_search(dirty.begin(), dirty.end(), L.no_ratio[j])) continue;
           const double mid = 0.5 * (L.no_ratio[j] + L.no_ratio[j + 1]);
           const auto c = refit(mid);
           const Surrogate S = from_coef(c), P = from_coef(predict(L, mid));
           double e = 0;
           for (double p : D.p) e = std::max(e, std::abs(P.area(p) / S.area(p) - 1));
-          last_max = std::max(last_max, e);
+          round_max = std::max(round_max, e);
           if (e > o.tolerance) add.push_back({mid, c});
         }
-        if (add.empty()) break;
+        if (full_pass) last_max = round_max;
+        if (add.empty()) {
+          if (full_pass) break;
+          full_pass = true;  // confirm everything once more
+          continue;
+        }
+        if (round >= 2 * o.max_rounds) break;  // give up refining: last_max reports what is left
         for (const auto& [n, c] : add) insert_node(L, n, c);
         rep.nodes_added += static_cast<int>(add.size());
+        // intervals within two of a new node
+        dirty.clear();
+        for (const auto& [n, c] : add) {
+          const int k = static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin());
+          for (int q = std::max(0, k - 2); q <= std::min(static_cast<int>(L.no_ratio.size()) - 2, k + 1); ++q)
+            dirty.push_back(L.no_ratio[q]);
+        }
+        std::sort(dirty.begin(), dirty.end());
+        full_pass = false;
       }
       rep.max_midpoint_error = std::max(rep.max_midpoint_error, last_max);
-      t.lines.push_back(std::move(L));
+      return L;
     }
-  return rep;
+  }
 }
 
 }  // namespace vasotone::offline

@@ -21,10 +21,10 @@
 namespace vasotone::offline {
 
 struct RefineOptions {
-  double tolerance = 2e-4;  // max |A_pred / A_refit - 1| at interval midpoints
+  double tolerance = 5e-4;  // max |A_pred / A_refit - 1| at interval midpoints
   int max_rounds = 8;       // halvings of the worst intervals
   double b_bound = 1e-6;    // b below this: the fit sits on the c > 0 boundary (fit_surrogate's bound is 1e-8)
-  int kink_bisections = 24;
+  int kink_bisections = 16;  // N* to 2^-16 of the FE node spacing
 };
 
 struct RefineReport {
@@ -36,5 +36,8 @@ struct RefineReport {
 
 // Replaces t.lines (t must be complete).
 RefineReport refine_surrogate_lines(table::TableData& t, const RefineOptions& o = {});
+// One line (variant v, p_mean node jp) of a complete table; adds to *report.
+table::SurrogateLine refine_surrogate_line(const table::TableData& t, int v, int jp, const RefineOptions& o,
+                                           RefineReport* report);
 
 }  // namespace vasotone::offline

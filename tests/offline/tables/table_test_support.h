@@ -18,7 +18,7 @@ namespace vasotone::testing {
 
 // Coarse mesh and a short sweep: real FE points in ~0.2 s.
 inline Parameters coarse_parameters() {
-  return load_parameters("", {"geometry.mesh_circumferential=24", "geometry.mesh_radial_media=3",
+  return load_parameters("", {"geometry.mesh_circumferential=32", "geometry.mesh_radial_media=4",
                               "geometry.mesh_radial_adventitia=2", "sweep.steps=6"});
 }
 
@@ -92,6 +92,10 @@ inline std::string tables_differ(const table::TableData& a, const table::TableDa
     if (p.has_transient != q.has_transient || p.transient_rms != q.transient_rms) return "transient at point " + std::to_string(i);
     for (int k = 0; k < table::kTransientRates; ++k)
       if (p.transient_weights[k] != q.transient_weights[k]) return "transient weights at point " + std::to_string(i);
+    if (p.transient_rows != q.transient_rows ||
+        !std::equal(&p.transient_row_weights[0][0], &p.transient_row_weights[0][0] + table::kMaxTransientRows * table::kTransientRates,
+                    &q.transient_row_weights[0][0]))
+      return "transient row weights at point " + std::to_string(i);
   }
   if (a.lines.size() != b.lines.size()) return "surrogate line count";
   for (std::size_t l = 0; l < a.lines.size(); ++l)

@@ -39,11 +39,17 @@ struct FixedPointResult {
 // Several active segments coupled through the network: tau and g are vectors (one entry per segment, one
 // global solve evaluates all of them) and the update is Steffensen's componentwise; err is the largest
 // component's. For one segment this is exactly the scalar method.
+struct VectorFixedPointIterate {
+  std::vector<double> tau, g, gg;  // tau_j, g(tau_j), g(g(tau_j)) (gg empty when not evaluated)
+  double error;                    // err_j: the largest component's
+  bool restarted;
+};
 struct VectorFixedPointResult {
   bool converged = false;
   std::vector<double> tau;
   int iterations = 0, evaluations = 0, restarts = 0;
   std::vector<double> errors;  // err_j per iteration
+  std::vector<VectorFixedPointIterate> history;
   std::string message;
 };
 VectorFixedPointResult solve_tawss_fixed_point(
@@ -51,6 +57,7 @@ VectorFixedPointResult solve_tawss_fixed_point(
     const std::function<double(int, double)>& no_ratio, const std::vector<double>& tau_start,
     const FixedPointOptions& options);
 
+// One segment: the vector method with one component.
 // g: the transfer function; no_ratio: tau -> C_NO,e / C_NO^b (Eq. 24a-b, 29), used by the stopping rule.
 FixedPointResult solve_tawss_fixed_point(const std::function<double(double)>& g,
                                          const std::function<double(double)>& no_ratio, double tau_start,

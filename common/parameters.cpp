@@ -1,6 +1,7 @@
 #include "common/parameters.h"
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "common/errors.h"
@@ -12,6 +13,12 @@ constexpr double deg = units::pi / 180.0;
 const std::string kT2 = "paper Table 2";
 const std::string kT3 = "paper Table 3";
 const std::string kAppA = "paper Appendix A";
+
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
 }  // namespace
 
 KeyList& KeyList::real(const std::string& name, double& field, double to_si, const std::string& doc,
@@ -161,7 +168,7 @@ void IntegrationParams::describe(KeyList& k) {
   k.real("absolute_tolerance_mmHg", absolute_tolerance, units::mmHg, "CVODE absolute tolerance on pressures",
          "vasotone").positive();
   k.real("periodic_tolerance", periodic_tolerance, 1.0,
-         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg)",
+         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg); with cvode not below relative_tolerance",
          "MODEL.md §2").range(1e-14, 1e-1);
   k.text("periodic_acceleration", periodic_acceleration, {"anderson", "none"},
          "start of each preliminary beat: Anderson mixing of earlier beats, or the previous beat's end (paper)",
@@ -378,6 +385,14 @@ void validate(const Parameters& p) {
   };
   check_schedule(p.scenario.heart_rate_times, p.scenario.heart_rate_values, "heart_rate_times_min", "heart_rate_bpm");
   check_schedule(p.scenario.tawss_ratio_times, p.scenario.tawss_ratio_values, "tawss_ratio_times_min", "tawss_ratio");
+  // CVODE's beat map is only accurate to about its relative tolerance: a periodic tolerance below it makes the
+  // cycle-to-cycle change stall at the integrator's noise (measured: rtol 1e-6 with periodic_tolerance 1e-7 never
+  // converges, 1e-6 needs 38 beats instead of 5). The fixed-step integrators have a smooth beat map.
+  if (p.integration.method == "cvode" && p.integration.periodic_tolerance < p.integration.relative_tolerance)
+    throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
+                     ") must not be below integration.relative_tolerance (" +
+                     format_number(p.integration.relative_tolerance) +
+                     ") with method \"cvode\": lower relative_tolerance too (10x below is the default ratio)");
   if (p.calcification.radial_end <= p.calcification.radial_start)
     throw InputError("calcification: radial_end_fraction must be > radial_start_fraction");
 

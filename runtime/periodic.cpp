@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "common/errors.h"
@@ -37,10 +38,12 @@ PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const 
     sol.periodic_change = g.lpNorm<Eigen::Infinity>() / scale;
     if (!phi.allFinite()) throw SolverError("periodic steady state: non-finite pressures after beat " + std::to_string(beats));
     if (sol.periodic_change < ip.periodic_tolerance) break;
-    if (beats >= ip.max_beats)
-      throw SolverError("periodic steady state not reached after " + std::to_string(beats) +
-                        " beats (cycle-to-cycle change " + std::to_string(sol.periodic_change) +
-                        " > integration.periodic_tolerance " + std::to_string(ip.periodic_tolerance) + ")");
+    if (beats >= ip.max_beats) {
+      char detail[160];
+      std::snprintf(detail, sizeof detail, " beats (cycle-to-cycle change %.3g > integration.periodic_tolerance %.3g)",
+                    sol.periodic_change, ip.periodic_tolerance);
+      throw SolverError("periodic steady state not reached after " + std::to_string(beats) + detail);
+    }
     if (!anderson) {
       x = phi;
       continue;

@@ -62,6 +62,11 @@ TEST_CASE("config: each class of mistake names the key", "[config][errors]") {
                       "resistance_mmHg_s_per_mL = 1\n"),
              Catch::Contains("'x' is a dead end"));
   CHECK_THAT(error_of("[tone]\nlambda_basal = 2\n"), Catch::Contains("lambda_min < lambda_basal < lambda_max"));
+  CHECK_THAT(error_of("[integration]\nperiodic_tolerance = 1e-7\n"),
+             Catch::Contains("integration.periodic_tolerance (1e-07)") &&
+                 Catch::Contains("integration.relative_tolerance (1e-06)"));
+  CHECK(error_of("[integration]\nperiodic_tolerance = 1e-7\nrelative_tolerance = 1e-8\n").empty());
+  CHECK(error_of("[integration]\nmethod = \"sdirk3\"\nperiodic_tolerance = 1e-9\n").empty());
   CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa"), Catch::Contains("section.key=value"));
   CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa=abc"), Catch::Contains("number"));
   CHECK_THAT(error_of_set("nosuch.key=1"), Catch::Contains("unknown section"));

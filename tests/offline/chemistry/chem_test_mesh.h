@@ -77,4 +77,14 @@ inline vasotone::offline::Mesh annulus(const AnnulusSpec& s) {
   return m;
 }
 
+// The common case: uniform layers, the given counts, optionally the calcified sector.
+inline vasotone::offline::Mesh annulus(int n_circ, int n_media, int n_adv, bool calcified = false) {
+  AnnulusSpec s;
+  s.n_circ = n_circ;
+  s.n_media = n_media;
+  s.n_adv = n_adv;
+  s.calcified = calcified;
+  return annulus(s);
+}
+
 }  // namespace chem_test

@@ -44,11 +44,7 @@ Eigen::Vector2d centroid(const Mesh& m, int e) {
 }  // namespace
 
 TEST_CASE("chemistry mesh: one sub-layer is the mechanics mesh", "[chemistry][mesh]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 12;
-  s.n_media = 3;
-  s.n_adv = 2;
-  const Mesh m = chem_test::annulus(s);
+  const Mesh m = chem_test::annulus(12, 3, 2);
   const ChemistryMesh cm = refine_intima(m, 1, 1.4);
   CHECK(cm.mesh.num_nodes() == m.num_nodes());
   CHECK((cm.mesh.nodes - m.nodes).cwiseAbs().maxCoeff() == 0.0);
@@ -57,12 +53,7 @@ TEST_CASE("chemistry mesh: one sub-layer is the mechanics mesh", "[chemistry][me
 
 TEST_CASE("chemistry mesh: graded intima sub-layers partition the parents and carry their deformation",
           "[chemistry][mesh]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 12;
-  s.n_media = 3;
-  s.n_adv = 2;
-  s.calcified = true;
-  const Mesh m = chem_test::annulus(s);
+  const Mesh m = chem_test::annulus(12, 3, 2, true);
   const int sub = 5;
   const double q = 1.5;
   const ChemistryMesh cm = refine_intima(m, sub, q);
@@ -128,12 +119,7 @@ TEST_CASE("wall chemistry: lambda_a is Eq. 25 of the element-mean C_NO in health
           "[chemistry][tone]") {
   Parameters p;
   p.chemistry.diffusion_configuration = "reference";
-  chem_test::AnnulusSpec s;
-  s.n_circ = 16;
-  s.n_media = 3;
-  s.n_adv = 2;
-  s.calcified = true;
-  const Mesh m = chem_test::annulus(s);
+  const Mesh m = chem_test::annulus(16, 3, 2, true);
   WallChemistry wc(p, m);
   const Mesh& c = wc.chemistry_mesh().mesh;
   // u linear in X: element means are centroid values (see above).
@@ -186,9 +172,5 @@ TEST_CASE("wall chemistry: endothelial schedules (Eq. 24, linear ramp) and input
   CHECK(r(500).no_ratio == 1.8);
   CHECK(linear_ramp({1, 1}, {2, 1}, 10.0, 0.0)(10.0).no_ratio == 2.0);
   CHECK_THROWS_AS(endothelium_for_no_ratio(-0.1), InputError);
-  chem_test::AnnulusSpec s;
-  s.n_circ = 8;
-  s.n_media = 1;
-  s.n_adv = 1;
-  CHECK_THROWS_AS(WallChemistry(p, chem_test::annulus(s)), InputError);  // "current" needs the mechanics
+  CHECK_THROWS_AS(WallChemistry(p, chem_test::annulus(8, 1, 1)), InputError);  // "current" needs the mechanics
 }

@@ -57,12 +57,7 @@ TEST_CASE("chemistry constants: Eq. 28 with eta_NO = 0.01/s gives C_ROS^b = 1.99
 
 TEST_CASE("chemistry: Newton matrix equals central differences of the residual (deformed, calcified mesh)",
           "[chemistry]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 12;
-  s.n_media = 2;
-  s.n_adv = 2;
-  s.calcified = true;
-  const Mesh mesh = chem_test::annulus(s);
+  const Mesh mesh = chem_test::annulus(12, 2, 2, true);
   Parameters p;
   WallReactionDiffusion rd(mesh, ChemistryConstants::from(p));
   rd.use_current_configuration(deformed_nodes(mesh));
@@ -92,11 +87,7 @@ TEST_CASE("chemistry: J C^-1 pull-back equals the diffusion matrix assembled on 
   // so the current-configuration operator must match a reference-configuration operator built on the
   // deformed node coordinates, times lambda_z (J includes the axial stretch). Off-diagonal u-u entries
   // of the Newton matrix are D S_ab (the reactions are nodal).
-  chem_test::AnnulusSpec s;
-  s.n_circ = 16;
-  s.n_media = 3;
-  s.n_adv = 2;
-  const Mesh mesh = chem_test::annulus(s);
+  const Mesh mesh = chem_test::annulus(16, 3, 2);
   Parameters p;
   ChemistryConstants c = ChemistryConstants::from(p);
   const Eigen::Matrix2Xd x = deformed_nodes(mesh);
@@ -122,11 +113,7 @@ TEST_CASE("chemistry: J C^-1 pull-back equals the diffusion matrix assembled on 
 }
 
 TEST_CASE("chemistry: a rigid motion with dilation leaves the operator unchanged (lambda_z = 1)", "[chemistry]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 16;
-  s.n_media = 3;
-  s.n_adv = 2;
-  const Mesh mesh = chem_test::annulus(s);
+  const Mesh mesh = chem_test::annulus(16, 3, 2);
   Parameters p;
   ChemistryConstants c = ChemistryConstants::from(p);
   c.lambda_z = 1.0;
@@ -179,12 +166,7 @@ TEST_CASE("chemistry: element averages of a linear field are its centroid values
 
 TEST_CASE("chemistry: steady solves from basal and from a random state reach the same, physical root",
           "[chemistry]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 24;
-  s.n_media = 6;
-  s.n_adv = 3;
-  s.calcified = true;
-  const Mesh mesh = chem_test::annulus(s);
+  const Mesh mesh = chem_test::annulus(24, 6, 3, true);
   Parameters p;
   WallReactionDiffusion rd(mesh, ChemistryConstants::from(p));
   rd.use_current_configuration(deformed_nodes(mesh));
@@ -215,11 +197,7 @@ TEST_CASE("chemistry: a long transient from an arbitrary state ends at the stead
   // Healthy wall: the slowest mode decays at >= ~0.008/s (the reaction's slow eigenvalue), so after 4 h
   // the transient must sit on the steady state to solver precision. (A calcified sector relaxes on
   // (Delta)^2 / (eps D), days; it is left out here.)
-  chem_test::AnnulusSpec s;
-  s.n_circ = 24;
-  s.n_media = 6;
-  s.n_adv = 3;
-  const Mesh mesh = chem_test::annulus(s);
+  const Mesh mesh = chem_test::annulus(24, 6, 3);
   Parameters p;
   WallReactionDiffusion rd(mesh, ChemistryConstants::from(p));
   rd.use_current_configuration(deformed_nodes(mesh));
@@ -240,11 +218,7 @@ TEST_CASE("chemistry: a long transient from an arbitrary state ends at the stead
 }
 
 TEST_CASE("chemistry: inverted current elements and bad meshes are reported", "[chemistry]") {
-  chem_test::AnnulusSpec s;
-  s.n_circ = 8;
-  s.n_media = 1;
-  s.n_adv = 1;
-  Mesh mesh = chem_test::annulus(s);
+  Mesh mesh = chem_test::annulus(8, 1, 1);
   Parameters p;
   WallReactionDiffusion rd(mesh, ChemistryConstants::from(p));
   Eigen::Matrix2Xd x = mesh.nodes;

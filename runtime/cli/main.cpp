@@ -7,11 +7,20 @@
 #include "common/errors.h"
 #include "runtime/cli/commands.h"
 
+#ifdef VASOTONE_WITH_FE
+namespace vasotone::cli {
+void register_check(CLI::App& app);  // runtime/cli/check_command.cpp (needs the FE model)
+}
+#endif
+
 int main(int argc, char** argv) {
   CLI::App app{"vasotone: multiscale simulator of vascular tone regulation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vasotone ") + VASOTONE_VERSION);
   vasotone::cli::register_all(app);
+#ifdef VASOTONE_WITH_FE
+  vasotone::cli::register_check(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

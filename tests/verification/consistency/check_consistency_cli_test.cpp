@@ -1,0 +1,194 @@
+// `vasotone check consistency` end to end, reduced (issue 7): tables built in the test with `tables build` on a coarse
+// mesh (32 x (4+2) elements, 6 sweep steps), short scenarios written by the test, few point checks. A table dense in N
+// around the tone switch passes against the full FE model; the same table with a coarsened grid fails (exit 1, the
+// failing quantities named); a table whose parameter hash differs from the run's is refused (exit 2, the reason and
+// the differing key named); the JSON report carries the table's SHA-256 (checked against sha256sum) and parameter
+// hash.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+using namespace std::string_literals;
+namespace fs = std::filesystem;
+
+namespace {
+const char* kSets =
+    "\"geometry.mesh_circumferential=32\", \"geometry.mesh_radial_media=4\", "
+    "\"geometry.mesh_radial_adventitia=2\", \"sweep.steps=6\", "
+    "\"chemistry.intima_sublayers=2\"";
+const char* kCliSets =
+    " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4"
+    " --set geometry.mesh_radial_adventitia=2 --set sweep.steps=6 --set "
+    "chemistry.intima_sublayers=2";
+
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+Run run(const std::string& args) {
+  static int n = 0;
+  const std::string o = "/tmp/vasotone_check_cli_" + std::to_string(::getpid()) + "_" + std::to_string(++n);
+  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + " > " + o + ".out 2> " + o + ".err";
+  Run r;
+  const int s = std::system(cmd.c_str());
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  std::ifstream a(o + ".out"), b(o + ".err");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  r.out = sa.str();
+  r.err = sb.str();
+  fs::remove(o + ".out");
+  fs::remove(o + ".err");
+  return r;
+}
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+// The test files, written once per process; each table is built on first use (ctest runs every test case in its own
+// process: the dense table, ~10 s, only where it is needed).
+struct Fixture {
+  std::string dir, steady, ramp;
+  Fixture() {
+    dir = "/tmp/vasotone_check_consistency_" + std::to_string(::getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Dense in N where the tone switches (k_lambda = 100 in Eq. 25a; 0.0125 apart as in the default grid), p_mean
+    // around the basal 94 mmHg (at 80 mmHg this coarse mesh's sweep fails at N = 1).
+    write(dir + "/fine.toml",
+          "no_ratio = [0.8, 0.9, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, "
+          "1.025, 1.0375, 1.05, 1.0625, 1.075, 1.1, 1.2, 1.5]\n"
+          "mean_pressure_mmHg = [90, 100, 110]\nvariants = [\"healthy\"]\nset = ["s +
+              kSets + "]\n");
+    // The same wall with the grid coarsened: three N nodes, one p_mean.
+    write(dir + "/coarse.toml",
+          "no_ratio = [0.8, 1.0, 1.5]\nmean_pressure_mmHg = [100]\nvariants = [\"healthy\"]\nset = ["s + kSets + "]\n");
+    // TAWSS held at +2 %: N ~ 1.02, inside the tone switch and off the grid (Eq. 24); a steady equilibrium.
+    steady = dir + "/steady.toml";
+    write(steady,
+          "[scenario]\nname = \"steady-off-grid\"\nmode = "
+          "\"local\"\nduration_min = 0\n"
+          "tawss_ratio_times_min = [0]\ntawss_ratio = [1.02]\n");
+    // A short transient: TAWSS +5 % over 1 min, two slow steps of 1 min.
+    ramp = dir + "/ramp.toml";
+    write(ramp,
+          "[scenario]\nname = \"short-ramp\"\nmode = "
+          "\"local\"\nduration_min = 2\n"
+          "tawss_ratio_times_min = [0, 1]\ntawss_ratio = [1.0, "
+          "1.05]\n[coupling]\nslow_time_step_min = 1\n");
+  }
+  ~Fixture() { fs::remove_all(dir); }
+  std::string table(const std::string& name) const {
+    const std::string out = dir + "/" + name + ".h5";
+    if (!fs::exists(out)) {
+      const Run r = run("tables build " + dir + "/" + name + ".toml --out " + out);
+      if (r.status != 0) throw std::runtime_error("tables build " + name + " failed: " + r.err);
+    }
+    return out;
+  }
+};
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+}  // namespace
+
+TEST_CASE(
+    "check consistency: a table dense around the tone switch passes "
+    "against the full model") {
+  const Fixture& f = fixture();
+  const std::string fine = f.table("fine");
+  SECTION("a steady equilibrium off the grid and random off-grid points pass") {
+    const Run r =
+        run("check consistency --table " + fine + " --scenario " + f.steady + " --points 6 --seed 5 --json" + kCliSets);
+    INFO(r.err);
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK(has(r.out, "\"pass\": true"));
+    CHECK(!has(r.out, "\"pass\": false"));
+    CHECK(has(r.out, "\"scenario\": \"steady-off-grid\""));
+    CHECK(has(r.out, "\"steady\": true"));
+    CHECK(has(r.out, "\"key\": \"tau_Pa\""));
+    CHECK(has(r.out, "\"key\": \"r_unloaded_mm\""));
+    CHECK(has(r.out, "\"count\": 6"));
+    CHECK(has(r.out, "\"source_table\": \"table\""));
+    CHECK(!has(r.out, "\"source_table\": \"full\""));
+    // Progress per scenario and per point on stderr.
+    CHECK(has(r.err, "[1/1] 'steady-off-grid': full path"));
+    CHECK(has(r.err, "point 6/6"));
+    // The table's SHA-256 is the file's (sha256sum).
+    std::string sum;
+    if (FILE* pipe = ::popen(("sha256sum " + fine).c_str(), "r")) {
+      char buf[65] = {};
+      if (std::fread(buf, 1, 64, pipe) == 64) sum = buf;
+      ::pclose(pipe);
+    }
+    if (!sum.empty()) CHECK(has(r.out, "\"sha256\": \"" + sum + "\""));
+  }
+  SECTION("a transient run is compared step by step, waveforms included") {
+    const Run r = run("check consistency --table " + fine + " --scenario " + f.ramp + " --json" + kCliSets);
+    INFO(r.err);
+    // Pass or fail is the table's business (docs/consistency.md); the report must be complete either way.
+    CHECK((r.status == 0 || r.status == 1));
+    CHECK(has(r.out, "\"slow_steps\": 3"));
+    CHECK(has(r.out, "\"steady\": false"));
+    for (const char* k : {"p_mean_mmHg", "pulse_pressure_mmHg", "tawss_Pa", "r_mean_mm", "r_unloaded_mm",
+                          "no_endothelial_ratio", "no_media_mean_ratio", "ros_media_mean_ratio", "lambda_a_media_mean",
+                          "R_mmHg_s_per_mL", "C_mL_per_mmHg", "tau_b_Pa", "p_mmHg", "q_mL_per_s", "r_mm", "tau_Pa"}) {
+      INFO(k);
+      CHECK(has(r.out, "\"key\": \""s + k + "\""));
+    }
+    CHECK(has(r.out, "\"at_t_s\""));
+    CHECK(has(r.out, "\"table_notes\": []"));  // the table covered every query
+  }
+}
+
+TEST_CASE(
+    "check consistency: the same wall with a coarsened grid fails, "
+    "naming the quantities") {
+  const Fixture& f = fixture();
+  const Run r = run("check consistency --table " + f.table("coarse") + " --scenario " + f.steady +
+                    " --points 3 --seed 5" + kCliSets);
+  INFO(r.err);
+  INFO(r.out);
+  CHECK(r.status == 1);
+  CHECK(has(r.out, "result: FAIL"));
+  CHECK(has(r.err, "check consistency: FAIL"));
+  // The radius (and A(p) at the points) are off by far more than 0.5 % between N = 1 and 1.5.
+  std::istringstream lines(r.out);
+  bool radius_fails = false;
+  for (std::string l; std::getline(lines, l);)
+    if (has(l, "r_unloaded_mm") && has(l, "FAIL")) radius_fails = true;
+  CHECK(radius_fails);
+  CHECK(has(r.out, "max over the points"));
+}
+
+TEST_CASE(
+    "check consistency: a table built with other parameters is refused "
+    "with the reason") {
+  const Fixture& f = fixture();
+  const std::string coarse = f.table("coarse");
+  const Run r =
+      run("check consistency --table " + coarse + " --scenario " + f.steady + kCliSets + " --set sweep.steps=5");
+  CHECK(r.status == 2);
+  INFO(r.err);
+  CHECK(has(r.err, "built with other parameters"));
+  CHECK(has(r.err, "sweep.steps = 5 (table: 6)"));
+  CHECK(has(r.err, f.steady));
+  CHECK(r.out.empty());  // refused before anything ran
+  // The point checks alone are refused the same way.
+  const Run q =
+      run("check consistency --table " + coarse + " --points-only --points 2" + kCliSets + " --set sweep.steps=5");
+  CHECK(q.status == 2);
+  CHECK(has(q.err, "point checks: table"));
+  // An incomplete or missing table is refused too.
+  const Run m = run("check consistency --table " + f.dir + "/missing.h5 --scenario " + f.steady + kCliSets);
+  CHECK(m.status == 2);
+  CHECK(has(m.err, "missing.h5"));
+}

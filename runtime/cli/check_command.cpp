@@ -60,6 +60,10 @@ std::vector<std::string> default_scenarios() {
     for (const auto& e : fs::directory_iterator(d, ec))
       if (e.path().extension() == ".toml") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
+    for (auto& f : files) {  // relative to the working directory when below it (shorter reports)
+      const fs::path r = fs::path(f).lexically_relative(fs::current_path(ec));
+      if (!ec && !r.empty() && *r.begin() != "..") f = r.string();
+    }
     if (!files.empty()) return files;
   }
   throw InputError(

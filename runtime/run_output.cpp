@@ -34,7 +34,8 @@ const Column kColumns[] = {
 };
 
 std::string unit_of(const std::string& key) {
-  for (const char* suffix : {"_mmHg_s_per_mL", "_mL_per_mmHg", "_mL_per_s", "_mmHg", "_Pa", "_mm", "_min", "_bpm", "_s"})
+  for (const char* suffix :
+       {"_mmHg_s_per_mL", "_mL_per_mmHg", "_mL_per_s", "_mmHg", "_cm2", "_Pa", "_mm", "_min", "_bpm", "_s"})
     if (key.size() > std::string(suffix).size() && key.compare(key.size() - std::string(suffix).size(), std::string::npos, suffix) == 0)
       return std::string(suffix).substr(1);
   return "1";
@@ -78,6 +79,11 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
   if (!r.complete) j["failure"] = r.failure;
   j["active_segments"] = Json::array();
   for (const auto& a : r.active) j["active_segments"].push_back(Json(a));
+  if (r.active.size() > 1 && r.tau_b_segments.size() == r.active.size()) {
+    Json tb = Json::object();
+    for (std::size_t i = 0; i < r.active.size(); ++i) tb[r.active[i]] = r.tau_b_segments[i];
+    j["tau_b_segments_Pa"] = tb;
+  }
   Json steps = Json::array();
   for (const auto& s : r.steps) {
     Json js = Json::object();
@@ -161,11 +167,29 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
     write_vector(slow, "t_min", t);
     write_vector(slow, "heart_rate_bpm", hr);
     write_vector(slow, "iterations", it);
+    std::vector<double> ev;
+    for (const auto& s : r.steps) ev.push_back(s.evaluations);
+    write_vector(slow, "evaluations", ev);
     for (std::size_t i = 0; i < r.active.size(); ++i) {
       hid_t g = H5Gcreate2(slow, r.active[i].c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      if (i < r.tau_b_segments.size()) set_double_attribute(g, "tau_b_Pa", r.tau_b_segments[i]);
       for (const auto& c : kColumns) {
         std::vector<double> v;
         for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
+        write_vector(g, c.key, v);
+      }
+      // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
+      const struct {
+        const char* key;
+        double scale;
+        double Surrogate::*field;
+      } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
+                  {"surrogate_b", 1.0, &Surrogate::b},
+                  {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
+                  {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
+      for (const auto& c : coef) {
+        std::vector<double> v;
+        for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
         write_vector(g, c.key, v);
       }
       H5Gclose(g);
@@ -174,28 +198,36 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
   }
   {
     hid_t fast = H5Gcreate2(file, "fast", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    // The waveforms of a step need that step's lumen-area laws on the active segments.
+    Network step_net = net;
+    const std::vector<int> active = net.active_segments();
     for (std::size_t k = 0; k < r.steps.size(); ++k) {
       const PeriodicSolution& sol = r.steps[k].global;
-      if (sol.t.empty()) continue;
+      if (sol.t.empty() || r.steps[k].segments.size() != active.size()) continue;
+      for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], r.steps[k].segments[i].surrogate);
       char name[32];
       std::snprintf(name, sizeof name, "step_%04zu", k);
       hid_t g = H5Gcreate2(fast, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
       set_double_attribute(g, "t_min", r.steps[k].t / units::minute);
       write_vector(g, "t_s", sol.t);
       for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
-        std::vector<double> pp, qq, rr, tt;
+        std::vector<double> pp, qq, rr, tt, RR, CC;
         for (std::size_t n = 0; n < sol.t.size(); ++n) {
-          const SegmentState st = net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
+          const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
           pp.push_back(st.p / units::mmHg);
           qq.push_back(st.q / units::mL_per_s);
           rr.push_back(st.radius / units::mm);
           tt.push_back(st.tau);
+          RR.push_back(st.resistance / units::mmHg_s_per_mL);
+          CC.push_back(st.compliance / units::mL_per_mmHg);
         }
         hid_t sg = H5Gcreate2(g, net.segment_names()[s].c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         write_vector(sg, "p_mmHg", pp);
         write_vector(sg, "q_mL_per_s", qq);
         write_vector(sg, "r_mm", rr);
         write_vector(sg, "tau_Pa", tt);
+        write_vector(sg, "R_mmHg_s_per_mL", RR);
+        write_vector(sg, "C_mL_per_mmHg", CC);
         H5Gclose(sg);
       }
       H5Gclose(g);

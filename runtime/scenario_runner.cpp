@@ -96,6 +96,7 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
   res.tau_b = basal.segments[active.front()].tawss;
   std::vector<double> tau_b(na);
   for (std::size_t i = 0; i < na; ++i) tau_b[i] = basal.segments[active[i]].tawss;
+  res.tau_b_segments = tau_b;
   auto no_ratio = [&](int i, double tau) {
     return tau_b[static_cast<std::size_t>(i)] > 0 ? endothelial_no_ratio(p, tau, tau_b[static_cast<std::size_t>(i)], alpha)
                                                   : 1.0;

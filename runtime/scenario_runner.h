@@ -38,8 +38,9 @@ struct SlowStep {
 
 struct ScenarioResult {
   std::string name;
-  double tau_b = 0;                 // Pa
+  double tau_b = 0;                 // Pa, of the first active segment
   std::vector<std::string> active;  // active segment names
+  std::vector<double> tau_b_segments;  // Pa, tau_b of every active segment (same order)
   std::vector<SlowStep> steps;
   bool complete = false;            // false when a step failed: steps holds what was done
   std::string failure;

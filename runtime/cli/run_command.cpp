@@ -1,6 +1,8 @@
 // `vasotone run SCENARIO.toml [--full] [--table FILE] [--fallback full|error] [--out DIR] [--json]`:
 // a paper study on the slow time scale (issue 6), on the tables (fast) or the full FE model.
+#include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "common/config.h"
 #include "common/errors.h"
@@ -45,9 +47,15 @@ void register_run(CLI::App& app) {
       make_local = [&p, &lo] { return make_table_local_model(p, lo); };
     }
     const std::string dir = out_dir.empty() ? "out/" + p.scenario.name : out_dir;
-    note(o, "run: scenario '" + p.scenario.name + "' (" + p.scenario.mode + ", " +
-                std::to_string(p.scenario.duration / units::minute) + " min), " + (full ? "full FE" : "table"));
-    const ScenarioResult r = run_scenario(p, make_local, [](const std::string& line) { std::cerr << line << "\n"; });
+    // The first local model is made before anything is printed, so an unusable table (--fallback error)
+    // is a one-line input error; run_scenario gets it back on its first call.
+    std::unique_ptr<LocalModel> first = make_local();
+    auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
+    char what[160];
+    std::snprintf(what, sizeof what, " (%s, %g min), %s", p.scenario.mode.c_str(), p.scenario.duration / units::minute,
+                  full ? "full FE" : "table");
+    note(o, "run: scenario '" + p.scenario.name + "'" + what);
+    const ScenarioResult r = run_scenario(p, models, [](const std::string& line) { std::cerr << line << "\n"; });
     const RunOutputPaths paths = write_run_outputs(dir, r, p, net);
     const Json j = scenario_json(r, p);
     std::string human = "scenario '" + r.name + "': tau_b " + std::to_string(r.tau_b) + " Pa, " +

@@ -4,9 +4,17 @@
 // tests/verification.
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
+
 #include <cmath>
+#include <filesystem>
 
 #include "common/tone_maps.h"
+#include "common/units.h"
+#include "runtime/inflow.h"
+#include "runtime/network.h"
+#include "runtime/periodic.h"
+#include "runtime/run_output.h"
 #include "runtime/scenario_runner.h"
 
 using namespace vasotone;
@@ -50,6 +58,37 @@ class StandInLocal : public LocalModel {
   Parameters p_;
   double gain_, tau_c_;
 };
+
+SegmentParams passive(const std::string& name, const std::string& from, const std::string& to, double R_mmHg_s_per_mL,
+                      double C_mL_per_mmHg) {
+  SegmentParams s;
+  s.name = name;
+  s.from = from;
+  s.to = to;
+  s.resistance = R_mmHg_s_per_mL * units::mmHg_s_per_mL;
+  s.compliance = C_mL_per_mmHg * units::mL_per_mmHg;
+  return s;
+}
+SegmentParams active_segment(const std::string& name, const std::string& from, const std::string& to, double length) {
+  SegmentParams s;
+  s.name = name;
+  s.from = from;
+  s.to = to;
+  s.active = true;
+  s.length = length;
+  return s;
+}
+
+std::vector<double> read_dataset(hid_t file, const std::string& path) {
+  hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  REQUIRE(ds >= 0);
+  hid_t space = H5Dget_space(ds);
+  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(ds);
+  return v;
+}
 
 Parameters heart_rate_study(double alpha) {
   Parameters p;
@@ -116,4 +155,118 @@ TEST_CASE("scenario: a fixed point that cannot converge leaves a partial, incomp
   REQUIRE(!r.failure.empty());
   REQUIRE(!r.steps.empty());
   REQUIRE(!r.steps.back().converged);
+}
+
+namespace {
+// A scenario with two active segments, each with its own stand-in local model (different gains): every
+// converged step must be a fixed point of the coupled problem, which is checked against an independent
+// global solve with the reported lumen-area laws.
+void check_two_active_segments(Parameters p, double gain_second) {
+  p.integration.method = "sdirk3";
+  p.scenario.duration = 8 * 60.0;
+  p.scenario.heart_rate_times = {0, 120, 360};
+  p.scenario.heart_rate_values = {1.0, 1.0, 2.0};
+  p.coupling.slow_time_step = 120.0;
+  p.endothelium.alpha_dys = 0.5;
+  p.coupling.tolerance = 1e-6;
+  int made = 0;
+  const ScenarioResult r = run_scenario(
+      p,
+      [&]() -> std::unique_ptr<LocalModel> {
+        return std::make_unique<StandInLocal>(p, made++ == 0 ? 2.0 : gain_second, 300.0);
+      },
+      nullptr);
+  REQUIRE(made == 2);  // one local model per active segment
+  INFO(r.failure);
+  REQUIRE(r.complete);
+  REQUIRE(r.active.size() == 2);
+  REQUIRE(r.tau_b_segments.size() == 2);
+  REQUIRE(r.tau_b_segments[0] == r.tau_b);
+  Network net(p);
+  const std::vector<int> act = net.active_segments();
+  const auto& s0 = r.steps.front();
+  for (const auto& step : r.steps) {
+    REQUIRE(step.converged);
+    REQUIRE(step.segments.size() == 2);
+    // Independent check: the global model with the reported A(p) laws gives back the reported TAWSS, and each
+    // segment's N is Eq. 24/29 of its own TAWSS against its own tau_b.
+    for (int i = 0; i < 2; ++i) net.set_surrogate(act[i], step.segments[i].surrogate);
+    const CosinePulse inflow(step.heart_rate, p.heart.stroke_volume);
+    const PeriodicSolution sol = solve_periodic(net, inflow, p.integration, step.global.y_start);
+    for (int i = 0; i < 2; ++i) {
+      const auto& seg = step.segments[i];
+      REQUIRE(sol.segments[act[i]].tawss == Approx(seg.tawss).epsilon(1e-6));
+      // N comes from the fixed point tau*, the TAWSS from g(tau*): they agree to the Eq. 33 tolerance.
+      const double N_of_tawss = endothelial_no_ratio(p, seg.tawss, r.tau_b_segments[i], p.endothelium.alpha_dys);
+      REQUIRE(std::fabs(seg.no_endothelial_ratio - N_of_tawss) < p.coupling.tolerance);
+    }
+  }
+  // At t = 0 both (healthy) segments sit at the basal state; the doubled heart rate raises both TAWSS (less than the flow: the stand-in dilates).
+  for (int i = 0; i < 2; ++i) {
+    REQUIRE(s0.segments[i].tawss == Approx(r.tau_b_segments[i]).epsilon(1e-7));
+    REQUIRE(s0.segments[i].no_endothelial_ratio == Approx(1.0).epsilon(1e-7));
+    REQUIRE(r.steps.back().segments[i].tawss > s0.segments[i].tawss);
+  }
+}
+}  // namespace
+
+TEST_CASE("scenario: two active segments in parallel, each its own local model, converge coupled", "[scenario]") {
+  Parameters p;
+  p.network.segments.clear();
+  for (const SegmentParams& s :
+       {passive("upstream", "heart", "bifurcation", 0.1, 0.5), active_segment("left", "bifurcation", "left_bed", 0.30),
+        active_segment("right", "bifurcation", "right_bed", 0.20), passive("left_runoff", "left_bed", "venous", 2.0, 0.001),
+        passive("right_runoff", "right_bed", "venous", 2.5, 0.001)})
+    p.network.segments[s.name] = s;
+  check_two_active_segments(p, 1.0);
+}
+
+TEST_CASE("scenario: two active segments in series (the same flow through both) converge coupled", "[scenario]") {
+  Parameters p;
+  p.network.segments.clear();
+  for (const SegmentParams& s :
+       {passive("upstream", "heart", "first_inlet", 0.1, 0.5), active_segment("first", "first_inlet", "middle", 0.30),
+        active_segment("second", "middle", "second_outlet", 0.15), passive("downstream", "second_outlet", "venous", 1.0, 0.001)})
+    p.network.segments[s.name] = s;
+  check_two_active_segments(p, 3.0);
+}
+
+TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lumen-area law", "[scenario][output]") {
+  const Parameters p = heart_rate_study(0.9);
+  const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<StandInLocal>(p, 2.0, 300.0); }, nullptr);
+  REQUIRE(r.complete);
+  const auto dir = std::filesystem::temp_directory_path() / "vasotone_scenario_output_test";
+  std::filesystem::remove_all(dir);
+  const RunOutputPaths out = write_run_outputs(dir.string(), r, p, Network(p));
+  REQUIRE(out.h5 == (dir / "results.h5").string());
+  REQUIRE(!std::filesystem::exists(out.h5 + ".partial"));
+  hid_t f = H5Fopen(out.h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const auto a = read_dataset(f, "/slow/active/surrogate_a_cm2"), b = read_dataset(f, "/slow/active/surrogate_b"),
+             c = read_dataset(f, "/slow/active/surrogate_c_mmHg"), d = read_dataset(f, "/slow/active/surrogate_d_cm2");
+  const auto r_mean = read_dataset(f, "/slow/active/r_mean_mm"), tawss = read_dataset(f, "/slow/active/tawss_Pa");
+  REQUIRE(a.size() == r.steps.size());
+  for (std::size_t k : {std::size_t{0}, r.steps.size() - 1}) {
+    char g[64];
+    std::snprintf(g, sizeof g, "/fast/step_%04zu/active/", k);
+    const auto t = read_dataset(f, std::string(g).substr(0, 16) + "t_s");
+    const auto pp = read_dataset(f, std::string(g) + "p_mmHg"), rr = read_dataset(f, std::string(g) + "r_mm"),
+               tt = read_dataset(f, std::string(g) + "tau_Pa");
+    REQUIRE(rr.size() == t.size());
+    // r = sqrt(A(p)/pi) with Eq. 27 written out from the stored coefficients (cm^2 -> mm^2: x 100).
+    double r_int = 0, tau_int = 0;
+    for (std::size_t n = 0; n < t.size(); ++n) {
+      const double A = a[k] / (1 + std::exp(-b[k] * (pp[n] / c[k] - 1))) + d[k];
+      REQUIRE(rr[n] == Approx(std::sqrt(100 * A / units::pi)).epsilon(1e-12));
+      if (n) {
+        r_int += 0.5 * (rr[n] + rr[n - 1]) * (t[n] - t[n - 1]);
+        tau_int += 0.5 * (tt[n] + tt[n - 1]) * (t[n] - t[n - 1]);
+      }
+    }
+    // Time means over the physical beats reproduce the slow series (same samples, trapezoidal rule).
+    REQUIRE(r_int / (t.back() - t.front()) == Approx(r_mean[k]).epsilon(1e-6));
+    REQUIRE(tau_int / (t.back() - t.front()) == Approx(tawss[k]).epsilon(1e-6));
+  }
+  H5Fclose(f);
+  std::filesystem::remove_all(dir);
 }

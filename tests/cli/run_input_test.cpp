@@ -1,0 +1,174 @@
+// `vasotone run` with bad scenario files, through the real executable: one line on stderr naming the key,
+// exit code 2, and no results file in --out. And a run with two active segments on the shipped table.
+#include <catch2/catch.hpp>
+
+#include <hdf5.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "common/tone_maps.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Run {
+  int code;
+  std::string out;
+};
+Run run(const std::string& args, bool merge_stderr = true) {
+  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* f = popen(cmd.c_str(), "r");
+  REQUIRE(f);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, f)) out += buf;
+  const int status = pclose(f);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+fs::path test_dir() {
+  const auto dir = fs::temp_directory_path() / "vasotone_run_input_test";
+  fs::create_directories(dir);
+  return dir;
+}
+std::string scenario_file(const std::string& name, const std::string& text) {
+  const auto path = test_dir() / (name + ".toml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+// A scenario that is valid except for `extra` (appended to its [scenario] section) and `tail`.
+std::string scenario(const std::string& extra, const std::string& tail = "", const std::string& mode = "coupled",
+                     const std::string& duration = "2") {
+  return "[scenario]\nname = \"bad\"\nmode = \"" + mode + "\"\nduration_min = " + duration + "\n" + extra + "\n" + tail;
+}
+void require_refused(const std::string& name, const std::string& text, const std::string& needle,
+                     const std::string& more_args = "") {
+  const fs::path out = test_dir() / ("out-" + name);
+  fs::remove_all(out);
+  const Run r = run("run " + scenario_file(name, text) + " --out " + out.string() + " " + more_args);
+  INFO(name << ": " << r.out);
+  REQUIRE(r.code == 2);
+  REQUIRE(r.out.find(needle) != std::string::npos);
+  REQUIRE(std::count(r.out.begin(), r.out.end(), '\n') == 1);
+  for (const char* f : {"results.h5", "slow.csv", "results-incomplete.h5", "results.h5.partial"})
+    REQUIRE(!fs::exists(out / f));
+}
+}  // namespace
+
+TEST_CASE("cli run: bad scenario files are refused with the key named", "[cli][run][errors]") {
+  require_refused("unknown-key", scenario("durration_min = 5"), "durration_min");
+  require_refused("unknown-section", scenario("", "[senario]\nname = \"x\"\n"), "senario");
+  require_refused("unequal-lengths", scenario("heart_rate_times_min = [0, 5, 10]\nheart_rate_bpm = [60, 120]"),
+                  "heart_rate_times_min");
+  require_refused("non-increasing", scenario("heart_rate_times_min = [0, 5, 5]\nheart_rate_bpm = [60, 90, 120]"),
+                  "heart_rate_times_min: times must increase strictly");
+  require_refused("decreasing-tawss", scenario("tawss_ratio_times_min = [0, 2, 1]\ntawss_ratio = [1, 1.5, 1.5]"),
+                  "tawss_ratio_times_min");
+  require_refused("unknown-mode", scenario("", "", "global"), "scenario.mode");
+  require_refused("negative-duration", scenario("", "", "coupled", "-2"), "duration_min");
+  require_refused("zero-heart-rate", scenario("heart_rate_times_min = [0]\nheart_rate_bpm = [0]"), "heart_rate_bpm");
+  require_refused("negative-tawss", scenario("tawss_ratio_times_min = [0]\ntawss_ratio = [-0.5]"), "tawss_ratio");
+  require_refused("wrong-type", scenario("heart_rate_bpm = \"fast\"\nheart_rate_times_min = [0]"), "heart_rate_bpm");
+  require_refused("unknown-pathology", scenario(""), "pathology", "--set network.segments.active.pathology=stenosed");
+  require_refused("bad-slow-step", scenario("", "[coupling]\nslow_time_step_min = 0\n"), "slow_time_step_min");
+  require_refused("table-missing", scenario(""), "/nonexistent/table.h5", "--table /nonexistent/table.h5 --fallback error");
+}
+
+TEST_CASE("cli run: a missing scenario file or --config instead of the argument", "[cli][run][errors]") {
+  const Run missing = run("run /nonexistent/scenario.toml");
+  INFO(missing.out);
+  REQUIRE(missing.code == 2);
+  REQUIRE(missing.out.find("/nonexistent/scenario.toml") != std::string::npos);
+  REQUIRE(std::count(missing.out.begin(), missing.out.end(), '\n') == 1);
+  const std::string ok = scenario_file("ok", scenario(""));
+  const Run both = run("run " + ok + " --config " + ok);
+  INFO(both.out);
+  REQUIRE(both.code == 2);
+  REQUIRE(both.out.find("--config") != std::string::npos);
+}
+
+namespace {
+// slow.csv as columns by header name.
+std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream h(line);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string v;
+    for (std::size_t i = 0; i < names.size() && std::getline(row, v, ','); ++i) cols[names[i]].push_back(std::stod(v));
+  }
+  return cols;
+}
+double group_attribute(const fs::path& h5, const std::string& group, const char* name) {
+  hid_t f = H5Fopen(h5.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  hid_t g = H5Gopen2(f, group.c_str(), H5P_DEFAULT);
+  REQUIRE(g >= 0);
+  hid_t a = H5Aopen(g, name, H5P_DEFAULT);
+  REQUIRE(a >= 0);
+  double v = NAN;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(a);
+  H5Gclose(g);
+  H5Fclose(f);
+  return v;
+}
+}  // namespace
+
+TEST_CASE("cli run: two active segments (healthy and calcified branch) on the shipped table", "[cli][run]") {
+  // The bifurcation of docs/user-guide.md with both branches active, one calcified; heart rate 60 -> 120 bpm.
+  const std::string toml =
+      "[scenario]\nname = \"two-branches\"\nmode = \"coupled\"\nduration_min = 4\n"
+      "heart_rate_times_min = [0, 1, 3]\nheart_rate_bpm = [60, 60, 120]\n"
+      "[endothelium]\nalpha_dys = 0.5\n"
+      "[network.segments.upstream]\nfrom = \"heart\"\nto = \"bifurcation\"\n"
+      "resistance_mmHg_s_per_mL = 0.1\ncompliance_mL_per_mmHg = 0.5\n"
+      "[network.segments.left]\nfrom = \"bifurcation\"\nto = \"left_bed\"\nactive = true\nlength_cm = 30\n"
+      "[network.segments.right]\nfrom = \"bifurcation\"\nto = \"right_bed\"\nactive = true\nlength_cm = 20\n"
+      "pathology = \"calcified\"\n"
+      "[network.segments.left_runoff]\nfrom = \"left_bed\"\nto = \"venous\"\n"
+      "resistance_mmHg_s_per_mL = 2.0\ncompliance_mL_per_mmHg = 0.001\n"
+      "[network.segments.right_runoff]\nfrom = \"right_bed\"\nto = \"venous\"\n"
+      "resistance_mmHg_s_per_mL = 2.0\ncompliance_mL_per_mmHg = 0.001\n";
+  const fs::path out = test_dir() / "out-two-branches";
+  fs::remove_all(out);
+  // --fallback error: the table must answer every query of both segments (no silent FE time).
+  const Run r = run("run " + scenario_file("two-branches", toml) + " --fallback error --out " + out.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  auto cols = read_csv(out / "slow.csv");
+  REQUIRE(cols["t_min"].size() == 5);
+  vasotone::Parameters p;
+  p.endothelium.alpha_dys = 0.5;
+  for (const std::string seg : {"left", "right"}) {
+    const double tau_b = group_attribute(out / "results.h5", "/slow/" + seg, "tau_b_Pa");
+    const auto& tawss = cols[seg + ".tawss_Pa"];
+    const auto& N = cols[seg + ".no_endothelial_ratio"];
+    REQUIRE(tawss.size() == 5);
+    for (std::size_t k = 0; k < tawss.size(); ++k) {
+      INFO(seg << " step " << k);
+      // Each segment's endothelium sees its own TAWSS against its own tau_b (Eq. 24b/29), to the Eq. 33 tolerance.
+      REQUIRE(std::fabs(N[k] - vasotone::endothelial_no_ratio(p, tawss[k], tau_b, 0.5)) < 1e-3);
+    }
+    REQUIRE(tawss.back() > tawss.front());  // the doubled heart rate raises the TAWSS of both branches
+  }
+  // The calcified branch relaxes (higher mean lambda_a) and carries a higher TAWSS, as in calcification.toml.
+  REQUIRE(cols["right.lambda_a_media_mean"][0] > cols["left.lambda_a_media_mean"][0] + 0.05);
+  REQUIRE(cols["right.tawss_Pa"][0] > cols["left.tawss_Pa"][0]);
+  REQUIRE(std::fabs(cols["left.lambda_a_media_mean"][0] - p.tone.lambda_basal) < 1e-3);
+}

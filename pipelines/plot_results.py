@@ -16,8 +16,13 @@ are skipped with a note) and writes into FIG_DIR:
   results-heart-rate-dysfunction.png  Fig. 14: N_e, lambda_a, radius, TAWSS over t for alpha_dys = 0, 0.5, 0.9
   results-heart-rate-pressure-radius.png       Fig. 15: p-r from the unloaded state to the mean pressure
 
-and prints a markdown summary of the numbers quoted in docs/results.md.
-Usage: pipelines/plot_results.py RESULTS_DIR [FIG_DIR]     (FIG_DIR default: RESULTS_DIR/figures)
+and prints a markdown summary of the numbers quoted in docs/results.md. With --compare OTHER_DIR (e.g. the
+--full results of the same studies) also
+
+  results-table-vs-full.png           slow-time series of both runs of every study present in both
+
+Usage: pipelines/plot_results.py RESULTS_DIR [FIG_DIR] [--compare OTHER_DIR]
+       (FIG_DIR default: RESULTS_DIR/figures)
 Needs Debian's python3-matplotlib, python3-h5py, python3-numpy: run with /usr/bin/python3.
 """
 import json
@@ -335,6 +340,34 @@ def plot_heart_rate(hr, fig_dir):
     save(fig, fig_dir, "results-heart-rate-pressure-radius.png")
 
 
+def plot_compare(runs, other, fig_dir, label="table", other_label="full FE"):
+    """The slow series of the same studies from two runs (table path vs full path)."""
+    names = [n for n in ("tawss-ramp-up", "tawss-ramp-down", "heart-rate-healthy", "heart-rate-mild",
+                         "heart-rate-severe") if n in runs and n in other]
+    if not names:
+        print("plot_results.py: --compare: no study in both directories", file=sys.stderr)
+        return
+    keys = [("tawss_Pa", "TAWSS [Pa]"), ("no_media_mean_ratio", "NO media mean / $C_{NO}^b$"),
+            ("lambda_a_media_mean", "media mean $\\lambda_a$"), ("r_mean_mm", "radius at mean pressure [mm]")]
+    fig, axs = plt.subplots(len(keys), len(names), figsize=(max(3.2 * len(names), 7.0), 2.4 * len(keys)), squeeze=False)
+    for j, n in enumerate(names):
+        for i, (k, lab) in enumerate(keys):
+            ax = axs[i, j]
+            ax.plot(runs[n].t, runs[n].slow[k], "k-", lw=1.5, label=label)
+            ax.plot(other[n].t, other[n].slow[k], "r--", lw=1.2, label=other_label)
+            if i == 0:
+                ax.set_title(n, fontsize=9)
+            if j == 0:
+                ax.set_ylabel(lab, fontsize=8)
+            if i == len(keys) - 1:
+                ax.set_xlabel("t [min]")
+            ax.grid(alpha=0.3)
+            ax.tick_params(labelsize=7)
+    axs[0, 0].legend(fontsize=7)
+    fig.suptitle(f"The same studies on the {label} path and the {other_label} path")
+    save(fig, fig_dir, "results-table-vs-full.png")
+
+
 def pct(x, ref):
     return 100.0 * (x / ref - 1.0)
 
@@ -395,8 +428,17 @@ def main():
     if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
         print(__doc__)
         sys.exit(0 if len(sys.argv) > 1 else 2)
-    results_dir = sys.argv[1]
-    fig_dir = sys.argv[2] if len(sys.argv) > 2 else os.path.join(results_dir, "figures")
+    args = sys.argv[1:]
+    compare = None
+    if "--compare" in args:
+        i = args.index("--compare")
+        if i + 1 >= len(args):
+            print("plot_results.py: --compare needs a directory", file=sys.stderr)
+            sys.exit(2)
+        compare = args[i + 1]
+        del args[i:i + 2]
+    results_dir = args[0]
+    fig_dir = args[1] if len(args) > 1 else os.path.join(results_dir, "figures")
     if not os.path.isdir(results_dir):
         print(f"plot_results.py: '{results_dir}' is not a directory", file=sys.stderr)
         sys.exit(2)
@@ -422,6 +464,8 @@ def main():
     hr = {alpha: g(name) for name, alpha, _ in ALPHAS if g(name)}
     if hr:
         plot_heart_rate(hr, fig_dir)
+    if compare:
+        plot_compare(runs, load_runs(compare), fig_dir)
     print(summary(runs))
 
 

@@ -7,7 +7,8 @@
 #            OUTDIR/table/figures/*.png, OUTDIR/table/summary.md, OUTDIR/table/timings.txt
 #   --full   also run every study with `--full` (the FE model at every evaluation, ~0.5-2 min per study)
 #            into OUTDIR/full/ (same layout)
-#   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md)
+#   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md; with
+#            --full also results-table-vs-full.png)
 # Environment: VASOTONE (default build/vasotone), PYTHON (default /usr/bin/python3, Debian's matplotlib).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,7 +19,7 @@ for arg in "$@"; do
   case "$arg" in
     --full) full=1 ;;
     --docs) docs=1 ;;
-    -h | --help) sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "run_studies.sh: unknown option '$arg' (use --full, --docs, OUTDIR)" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "run_studies.sh: more than one OUTDIR given" >&2; exit 2; }; out=$arg ;;
   esac
@@ -59,11 +60,16 @@ run_all() {  # $1 = table|full, extra vasotone options after
 
 echo "run_studies.sh: table path ($bin, shipped table)" >&2
 run_all table
+compare=()
 if [ "$full" = 1 ]; then
   echo "run_studies.sh: full FE path (--full)" >&2
   run_all full --full
+  compare=(--compare "$out/full")
+  "$python" "$here/pipelines/plot_results.py" "$out/table" "$out/compare" "${compare[@]}" > /dev/null 2> "$out/compare.log"
+  echo "table vs full: $out/compare/results-table-vs-full.png"
 fi
 if [ "$docs" = 1 ]; then
-  "$python" "$here/pipelines/plot_results.py" "$out/table" "$here/docs/figures" > /dev/null 2> "$out/table/plot-docs.log"
+  "$python" "$here/pipelines/plot_results.py" "$out/table" "$here/docs/figures" "${compare[@]}" > /dev/null \
+    2> "$out/table/plot-docs.log"
   echo "docs: figures written to $here/docs/figures/results-*.png"
 fi

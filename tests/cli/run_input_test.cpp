@@ -172,3 +172,26 @@ TEST_CASE("cli run: two active segments (healthy and calcified branch) on the sh
   REQUIRE(cols["right.tawss_Pa"][0] > cols["left.tawss_Pa"][0]);
   REQUIRE(std::fabs(cols["left.lambda_a_media_mean"][0] - p.tone.lambda_basal) < 1e-3);
 }
+
+TEST_CASE("cli run: a fixed point that does not converge exits 1 and leaves only an incomplete result",
+          "[cli][run][errors]") {
+  const fs::path out = test_dir() / "out-no-convergence";
+  fs::remove_all(out);
+  const Run r = run("run " + std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/heart-rate-severe.toml --out " +
+                    out.string() + " --set coupling.max_iterations=1 --set coupling.tolerance=1e-12");
+  INFO(r.out);
+  REQUIRE(r.code == 1);
+  REQUIRE(r.out.find("incomplete") != std::string::npos);
+  REQUIRE(!fs::exists(out / "results.h5"));
+  REQUIRE(!fs::exists(out / "slow.csv"));
+  REQUIRE(fs::exists(out / "results-incomplete.h5"));
+  REQUIRE(fs::exists(out / "slow-incomplete.csv"));
+  hid_t f = H5Fopen((out / "results-incomplete.h5").string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  hid_t a = H5Aopen(f, "complete", H5P_DEFAULT);
+  double complete = -1;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &complete);
+  H5Aclose(a);
+  H5Fclose(f);
+  REQUIRE(complete == 0.0);
+}

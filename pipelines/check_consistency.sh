@@ -3,7 +3,7 @@
 # (pipelines/scenarios/*.toml) on the table path and on the full FE path, plus random off-grid point checks,
 # on tables/default.h5; writes docs/consistency.md (command, table hash, date, machine, the report tables).
 #
-#   pipelines/check_consistency.sh [POINTS [SEED]]        # default 24 points, seed 1
+#   pipelines/check_consistency.sh [POINTS [SEED [JOBS]]]   # default 24 points, seed 1, JOBS = nproc processes
 #
 # Environment: VASOTONE_BUILD (build dir, default build/), VASOTONE (the executable), VASOTONE_TABLE_FILE
 # (default tables/default.h5), VASOTONE_CONSISTENCY_OUT (default docs/consistency.md), VASOTONE_CONSISTENCY_ARGS
@@ -18,25 +18,92 @@ table=${VASOTONE_TABLE_FILE:-$root/tables/default.h5}
 out=${VASOTONE_CONSISTENCY_OUT:-$root/docs/consistency.md}
 points=${1:-24}
 seed=${2:-1}
+jobs=${3:-$(nproc)}
 read -r -a extra <<< "${VASOTONE_CONSISTENCY_ARGS:-}"
 
 [ -x "$exe" ] || { echo "check_consistency: no executable $exe (set VASOTONE or VASOTONE_BUILD)" >&2; exit 2; }
-body=$(mktemp) log=$(mktemp)
-trap 'rm -f "$body" "$log" "$out.partial"' EXIT
-
+work=$(mktemp -d)
+trap 'rm -rf "$work" "$out.partial"' EXIT
 rel_table=${table#"$root/"}
-cmd_text="vasotone check consistency --table $rel_table --points $points --seed $seed --markdown${extra[*]:+ ${extra[*]}}"
+
+# The scenarios split over `jobs` processes (each `check consistency` is serial): longest first onto the least
+# loaded process, with a cost estimate from the scenario file (coupled slow steps cost about twice local ones);
+# the point checks go to the least loaded process at the end. VASOTONE_CONSISTENCY_ARGS go to every process;
+# if they name scenarios (--scenario), one process runs those.
+declare -a chunk_args chunk_load
+if [[ " ${extra[*]} " == *" --scenario "* ]] || [ "$jobs" -lt 2 ]; then
+  jobs=1
+  chunk_args[0]="--points $points --seed $seed"
+  [[ " ${extra[*]} " == *" --scenario "* ]] || for f in "$root"/pipelines/scenarios/*.toml; do chunk_args[0]+=" --scenario ${f#"$root/"}"; done
+else
+  costed=()
+  for f in "$root"/pipelines/scenarios/*.toml; do
+    d=$(sed -n 's/^duration_min *= *\([0-9.]*\).*/\1/p' "$f" | head -1)
+    m=$(sed -n 's/^mode *= *"\([a-z]*\)".*/\1/p' "$f" | head -1)
+    costed+=("$(awk -v d="${d:-0}" -v m="$m" 'BEGIN { printf "%d", 10 + d * (m == "local" ? 1.5 : 3) }') ${f#"$root/"}")
+  done
+  mapfile -t sorted < <(printf '%s\n' "${costed[@]}" | sort -k1,1nr -k2)
+  [ "$jobs" -gt ${#sorted[@]} ] && jobs=${#sorted[@]}
+  for ((k = 0; k < jobs; ++k)); do chunk_args[k]=""; chunk_load[k]=0; done
+  least() {
+    local best=0
+    for ((k = 1; k < jobs; ++k)); do [ "${chunk_load[k]}" -lt "${chunk_load[best]}" ] && best=$k; done
+    echo "$best"
+  }
+  for entry in "${sorted[@]}"; do
+    k=$(least)
+    chunk_args[k]="${chunk_args[k]} --scenario ${entry#* }"
+    chunk_load[k]=$(( chunk_load[k] + ${entry%% *} ))
+  done
+  if [ "$points" -gt 0 ]; then
+    k=$(least)
+    chunk_args[k]="${chunk_args[k]} --points $points --seed $seed"
+  fi
+fi
+
 started=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 t0=$(date +%s)
-(cd "$root" && "$exe" check consistency --table "$rel_table" --points "$points" --seed "$seed" --markdown "${extra[@]}") 2>&1 > "$body" |
-  tee "$log" >&2
-status=${PIPESTATUS[0]}
+pids=()
+cmd_text=""
+for ((k = 0; k < jobs; ++k)); do
+  chunk_args[k]="${chunk_args[k]}${extra[*]:+ ${extra[*]}}"
+  read -r -a args <<< "${chunk_args[k]}"
+  cmd_text+="${cmd_text:+; }\`vasotone check consistency --table $rel_table ${chunk_args[k]# } --markdown\`"
+  (cd "$root" && "$exe" check consistency --table "$rel_table" "${args[@]}" --markdown > "$work/body.$k" 2> >(tee "$work/log.$k" >&2)) &
+  pids+=($!)
+done
+status=0
+for pid in "${pids[@]}"; do
+  wait "$pid"
+  s=$?
+  if [ "$s" -gt "$status" ]; then status=$s; fi
+done
+sleep 1  # the tee of the last process
 seconds=$(( $(date +%s) - t0 ))
 if [ "$status" -ne 0 ] && [ "$status" -ne 1 ]; then
   echo "check_consistency: vasotone check consistency refused or failed (exit $status); $out not written" >&2
   exit "$status"
 fi
+# One report from the processes' Markdown: the summary rows joined under one header, then every section.
+{
+  for ((k = 0; k < jobs; ++k)); do
+    awk '/^\| scenario \| slow steps/ { h = 1; next } h && /^\|---/ { next } h && /^\|/ { print } h && /^$/ { exit }' "$work/body.$k"
+  done | sort > "$work/rows"
+  header=$(grep -h -m1 -A1 '^| scenario | slow steps' "$work"/body.* | head -2)
+  if [ -s "$work/rows" ]; then
+    printf '%s\n' "$header"
+    cat "$work/rows"
+    echo
+  fi
+  for ((k = 0; k < jobs; ++k)); do  # the scenario sections; the point checks last
+    awk -v pts="$work/points" 'NR <= 2 { next } /^\| scenario \| slow steps/ { s = 1; next } s && /^$/ { s = 0; next }
+         s { next } /^\*\*Result: / { exit } /^### point checks/ { p = 1 } p { print > pts; next } { print }' "$work/body.$k"
+  done
+  [ -f "$work/points" ] && cat "$work/points"
+} > "$work/body"
+cat "$work"/log.* > "$work/log"
+body=$work/body log=$work/log
 result=PASS
 [ "$status" -eq 1 ] && result=FAIL
 machine=$(lscpu 2> /dev/null | sed -n 's/^Model name: *//p' | head -1)
@@ -58,7 +125,7 @@ the table in [tables.md](tables.md).
 
 | | |
 |---|---|
-| command | \`$cmd_text\` (from the repository root; \`pipelines/check_consistency.sh $points $seed\`) |
+| command | \`pipelines/check_consistency.sh $points $seed $jobs\`: $jobs process(es), from the repository root: $cmd_text |
 | table | \`$rel_table\`, SHA-256 \`$sha\`, parameter hash \`$hash\`, built $built |
 | code | vasotone commit $commit |
 | date | $started (UTC), $seconds s wall time |
@@ -93,6 +160,7 @@ are ill-conditioned where the fit meets its c > 0 bound, tables.md section 6; A(
 
 EOF
   cat "$body"
+  printf '**Result: %s**\n' "$result"
   if grep -q "note:" "$log"; then
     printf '\n## Notes printed during the run\n\n```\n'
     grep "note:" "$log" | sort -u

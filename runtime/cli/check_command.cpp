@@ -66,9 +66,7 @@ std::vector<std::string> default_scenarios() {
     }
     if (!files.empty()) return files;
   }
-  throw InputError(
-      "check consistency: no --scenario given and no "
-      "pipelines/scenarios/*.toml found");
+  throw InputError("check consistency: no --scenario given and no pipelines/scenarios/*.toml found");
 }
 
 // The reason a table is not used for parameters p, "" if it is (the table model's own note).
@@ -124,8 +122,7 @@ std::string scenario_table(const ScenarioReport& s, bool markdown) {
   std::ostringstream h;
   const auto& c = s.cmp;
   if (markdown) {
-    h << "| quantity | segment | kind | max rel. difference | threshold | pass "
-         "| at t [min] | table | full |\n";
+    h << "| quantity | segment | kind | max rel. difference | threshold | pass | at t [min] | table | full |\n";
     h << "|---|---|---|---|---|---|---|---|---|\n";
   } else {
     char line[200];
@@ -151,9 +148,8 @@ std::string scenario_table(const ScenarioReport& s, bool markdown) {
 }
 
 void register_consistency(CLI::App* check) {
-  auto* sub = check->add_subcommand("consistency",
-                                    "run scenarios on the table and on the full FE model and "
-                                    "compare (docs/consistency.md)");
+  auto* sub = check->add_subcommand(
+      "consistency", "run scenarios on the table and on the full FE model and compare (docs/consistency.md)");
   static CommonOptions o;
   static std::string table_file, fallback = "full";
   static std::vector<std::string> scenarios;
@@ -162,19 +158,14 @@ void register_consistency(CLI::App* check) {
   static bool markdown = false, points_only = false;
   add_common_options(sub, o);
   sub->add_option("--table", table_file, "local-model table (default: the shipped tables/default.h5)");
-  sub->add_option("--scenario", scenarios,
-                  "scenario file (repeatable; default: every "
-                  "pipelines/scenarios/*.toml)")
+  sub->add_option("--scenario", scenarios, "scenario file (repeatable; default: every pipelines/scenarios/*.toml)")
       ->take_all();
-  sub->add_option("--points", points,
-                  "random off-grid point checks of the table against full FE "
-                  "solves (default 0)")
+  sub->add_option("--points", points, "random off-grid point checks of the table against full FE solves (default 0)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", seed, "seed of the point checks (default 1)");
   sub->add_flag("--points-only", points_only, "run the point checks only (no scenarios)");
   sub->add_option("--fallback", fallback,
-                  "table path: full (solve uncovered queries with the FE "
-                  "model, noted) or error")
+                  "table path: full (solve uncovered queries with the FE model, noted) or error")
       ->check(CLI::IsMember({"full", "error"}));
   sub->add_flag("--markdown", markdown, "print the report as Markdown tables (docs/consistency.md)");
   sub->callback([] {
@@ -321,10 +312,8 @@ void register_consistency(CLI::App* check) {
     h << (markdown ? "" : "check consistency: ") << "table `" << path << "`, sha256 `" << sha << "`, parameter hash `"
       << t.parameter_hash << "`, built " << t.build_time << " by vasotone " << t.vasotone_version << "\n\n";
     if (markdown && !reports.empty()) {
-      h << "| scenario | slow steps | result | worst quantity (max rel. "
-           "difference / threshold) | table path [s] | full "
-           "path [s] | coupling iterations table / full "
-           "|\n|---|---|---|---|---|---|---|\n";
+      h << "| scenario | slow steps | result | worst quantity (max rel. difference / threshold) | table path [s] | "
+           "full path [s] | coupling iterations table / full |\n|---|---|---|---|---|---|---|\n";
       for (const auto& r : reports) {
         const auto* w = r.cmp.worst();
         h << "| " << r.cmp.scenario << " | " << r.steps << " | " << (r.cmp.pass ? "pass" : "**FAIL**") << " | "

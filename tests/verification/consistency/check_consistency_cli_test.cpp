@@ -19,13 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 const char* kSets =
-    "\"geometry.mesh_circumferential=32\", \"geometry.mesh_radial_media=4\", "
-    "\"geometry.mesh_radial_adventitia=2\", \"sweep.steps=6\", "
-    "\"chemistry.intima_sublayers=2\"";
+    "\"geometry.mesh_circumferential=32\", \"geometry.mesh_radial_media=4\", \"geometry.mesh_radial_adventitia=2\", "
+    "\"sweep.steps=6\", \"chemistry.intima_sublayers=2\"";
 const char* kCliSets =
-    " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4"
-    " --set geometry.mesh_radial_adventitia=2 --set sweep.steps=6 --set "
-    "chemistry.intima_sublayers=2";
+    " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4 --set "
+    "geometry.mesh_radial_adventitia=2 --set sweep.steps=6 --set chemistry.intima_sublayers=2";
 
 struct Run {
   int status = -1;
@@ -62,8 +60,8 @@ struct Fixture {
     // Dense in N where the tone switches (k_lambda = 100 in Eq. 25a; 0.0125 apart as in the default grid), p_mean
     // around the basal 94 mmHg (at 80 mmHg this coarse mesh's sweep fails at N = 1).
     write(dir + "/fine.toml",
-          "no_ratio = [0.8, 0.9, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, "
-          "1.025, 1.0375, 1.05, 1.0625, 1.075, 1.1, 1.2, 1.5]\n"
+          "no_ratio = [0.8, 0.9, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.0625, 1.075, 1.1, "
+          "1.2, 1.5]\n"
           "mean_pressure_mmHg = [90, 100, 110]\nvariants = [\"healthy\"]\nset = ["s +
               kSets + "]\n");
     // The same wall with the grid coarsened: three N nodes, one p_mean.
@@ -72,16 +70,13 @@ struct Fixture {
     // TAWSS held at +2 %: N ~ 1.02, inside the tone switch and off the grid (Eq. 24); a steady equilibrium.
     steady = dir + "/steady.toml";
     write(steady,
-          "[scenario]\nname = \"steady-off-grid\"\nmode = "
-          "\"local\"\nduration_min = 0\n"
+          "[scenario]\nname = \"steady-off-grid\"\nmode = \"local\"\nduration_min = 0\n"
           "tawss_ratio_times_min = [0]\ntawss_ratio = [1.02]\n");
     // A short transient: TAWSS +5 % over 1 min, two slow steps of 1 min.
     ramp = dir + "/ramp.toml";
     write(ramp,
-          "[scenario]\nname = \"short-ramp\"\nmode = "
-          "\"local\"\nduration_min = 2\n"
-          "tawss_ratio_times_min = [0, 1]\ntawss_ratio = [1.0, "
-          "1.05]\n[coupling]\nslow_time_step_min = 1\n");
+          "[scenario]\nname = \"short-ramp\"\nmode = \"local\"\nduration_min = 2\n"
+          "tawss_ratio_times_min = [0, 1]\ntawss_ratio = [1.0, 1.05]\n[coupling]\nslow_time_step_min = 1\n");
   }
   ~Fixture() { fs::remove_all(dir); }
   std::string table(const std::string& name) const {
@@ -99,9 +94,7 @@ Fixture& fixture() {
 }
 }  // namespace
 
-TEST_CASE(
-    "check consistency: a table dense around the tone switch passes "
-    "against the full model") {
+TEST_CASE("check consistency: a table dense around the tone switch passes against the full model") {
   const Fixture& f = fixture();
   const std::string fine = f.table("fine");
   SECTION("a steady equilibrium off the grid and random off-grid points pass") {
@@ -149,9 +142,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE(
-    "check consistency: the same wall with a coarsened grid fails, "
-    "naming the quantities") {
+TEST_CASE("check consistency: the same wall with a coarsened grid fails, naming the quantities") {
   const Fixture& f = fixture();
   const Run r = run("check consistency --table " + f.table("coarse") + " --scenario " + f.steady +
                     " --points 3 --seed 5" + kCliSets);
@@ -169,9 +160,7 @@ TEST_CASE(
   CHECK(has(r.out, "max over the points"));
 }
 
-TEST_CASE(
-    "check consistency: a table built with other parameters is refused "
-    "with the reason") {
+TEST_CASE("check consistency: a table built with other parameters is refused with the reason") {
   const Fixture& f = fixture();
   const std::string coarse = f.table("coarse");
   const Run r =

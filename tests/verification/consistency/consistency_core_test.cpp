@@ -81,9 +81,7 @@ const cs::QuantityResult& find(const cs::RunComparison& c, const std::string& ke
 }
 }  // namespace
 
-TEST_CASE(
-    "consistency: identical runs pass with zero differences; a rerun is "
-    "identical") {
+TEST_CASE("consistency: identical runs pass with zero differences; a rerun is identical") {
   const Parameters p = short_study();
   const Network net(p);
   const ScenarioResult r1 = run_with(p, 1.0), r2 = run_with(p, 1.0);
@@ -117,9 +115,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE(
-    "consistency: a perturbed waveform fails on that quantity only, at "
-    "the right place") {
+TEST_CASE("consistency: a perturbed waveform fails on that quantity only, at the right place") {
   const Parameters p = short_study();
   const Network net(p);
   const cs::RunRecord b = cs::record_run(run_with(p, 1.0), net);
@@ -165,9 +161,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE(
-    "consistency: a surrogate 3 % larger in a fails the radii by what "
-    "Eq. 27 predicts") {
+TEST_CASE("consistency: a surrogate 3 % larger in a fails the radii by what Eq. 27 predicts") {
   const Parameters p = short_study();
   const Network net(p);
   const cs::RunComparison c =
@@ -202,9 +196,7 @@ TEST_CASE("consistency: runs that cannot be compared fail with the reason") {
   CHECK(c.failure.find("different slow steps") != std::string::npos);
 }
 
-TEST_CASE(
-    "consistency: a one-step run is a steady equilibrium with the "
-    "stricter TAWSS threshold") {
+TEST_CASE("consistency: a one-step run is a steady equilibrium with the stricter TAWSS threshold") {
   Parameters p = short_study();
   p.scenario.duration = 0;
   const Network net(p);
@@ -246,9 +238,7 @@ TEST_CASE("consistency: near-zero values are measured against the quantity's sca
   CHECK(std::isinf(cs::series_difference({NAN}, {1.0})));
 }
 
-TEST_CASE(
-    "consistency: the compared slow quantities are exactly the run's "
-    "JSON step keys") {
+TEST_CASE("consistency: the compared slow quantities are exactly the run's JSON step keys") {
   Parameters p = short_study();
   p.scenario.duration = 0;
   const ScenarioResult r = run_with(p, 1.0);
@@ -267,9 +257,7 @@ TEST_CASE(
   CHECK(ours == run_keys);
 }
 
-TEST_CASE(
-    "consistency: point draws are reproducible, seed dependent and off "
-    "the grid") {
+TEST_CASE("consistency: point draws are reproducible, seed dependent and off the grid") {
   const std::vector<double> N = {0.0, 0.5, 0.9, 1.0, 1.0125, 1.1, 2.0, 5.0}, P = {60, 100, 300};
   const auto a = cs::draw_points(N, P, 3, 200, 7), b = cs::draw_points(N, P, 3, 200, 7),
              c = cs::draw_points(N, P, 3, 200, 8);

@@ -5,7 +5,7 @@
 # Usage: bash pipelines/run_studies.sh [--full] [--docs] [OUTDIR]
 #   OUTDIR   where results go (default: out/studies, git-ignored): OUTDIR/table/<scenario>/results.h5,
 #            OUTDIR/table/figures/*.png, OUTDIR/table/summary.md, OUTDIR/table/timings.txt
-#   --full   also run every study with `--full` (the FE model at every evaluation, ~0.5-2 min per study)
+#   --full   also run every study with `--full` (the FE model at every evaluation, up to ~4 min CPU each)
 #            into OUTDIR/full/ (same layout)
 #   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md; with
 #            --full also results-table-vs-full.png)

@@ -81,7 +81,9 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
                                        P.fit_rms};
         for (int k = 0; k < kQuantities; ++k) values_[v][(std::size_t(k) * np + jp) * nn + jn] = q[k];
         if (!P.sweep_pressure.empty()) p_max_ = std::max(p_max_, P.sweep_pressure.back());
-        if (P.has_transient && !found) {
+        // Media-mean lags: the line's step-response point with the highest N (the saturated tone,
+        // docs/tables.md section 7); a table with one such point per line uses that one.
+        if (P.has_transient) {
           std::copy(P.transient_weights, P.transient_weights + table::kTransientRates,
                     w.begin() + std::size_t(jp) * table::kTransientRates);
           found = true;
@@ -294,21 +296,51 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
     }
     area[e] = 0.5 * std::abs(a);
   }
+  // depth of each element's centroid below the lumen: distance to the intima polygon (reference mesh)
+  std::vector<double> depth(ne, 0.0);
+  {
+    const auto& I = t.mesh.intima_nodes;
+    const int ni = static_cast<int>(I.size());
+    for (int e = 0; e < ne; ++e) {
+      double cx = 0, cy = 0;
+      for (int k = 0; k < 4; ++k) {
+        cx += 0.25 * t.mesh.nodes(0, t.mesh.elements(k, e));
+        cy += 0.25 * t.mesh.nodes(1, t.mesh.elements(k, e));
+      }
+      double best = ni > 0 ? 1e300 : 0.0;
+      for (int k = 0; k < ni; ++k) {
+        const double ax = t.mesh.nodes(0, I[k]), ay = t.mesh.nodes(1, I[k]);
+        const double bx = t.mesh.nodes(0, I[(k + 1) % ni]), by = t.mesh.nodes(1, I[(k + 1) % ni]);
+        const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+        const double u = l2 > 0 ? std::clamp(((cx - ax) * ex + (cy - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+        const double dx = cx - ax - u * ex, dy = cy - ay - u * ey;
+        best = std::min(best, dx * dx + dy * dy);
+      }
+      depth[e] = std::sqrt(best);
+    }
+  }
   for (std::size_t v = 0; v < variants_.size(); ++v) {
     std::vector<ElementField> lines(np);
     bool ok = true;
     for (int jp = 0; jp < np && ok; ++jp) {
       ElementField& F = lines[jp];
-      // the step-response point of this line
+      // the line's step-response point closest to N = 1 (where the tone switches; docs/tables.md section 7)
       const table::PointData* T = nullptr;
-      for (int jn = 0; jn < nn; ++jn)
-        if (t.points[G.index(static_cast<int>(v), jp, jn)].has_transient) T = &t.points[G.index(static_cast<int>(v), jp, jn)];
+      double dist = 1e300;
+      for (int jn = 0; jn < nn; ++jn) {
+        const table::PointData& P = t.points[G.index(static_cast<int>(v), jp, jn)];
+        if (P.has_transient && std::abs(no_[jn] - 1.0) < dist) {
+          T = &P;
+          dist = std::abs(no_[jn] - 1.0);
+        }
+      }
       if (!T || T->transient_rows < 1) {
         ok = false;
         break;
       }
       F.rows = T->transient_rows;
-      F.row_w.assign(&T->transient_row_weights[0][0], &T->transient_row_weights[0][0] + F.rows * table::kTransientRates);
+      const double* row_w = &T->transient_row_weights[0][0];
+      F.row_w.assign(row_w, row_w + F.rows * table::kTransientRates);
       double total = 0;
       std::vector<int> elems;
       for (int e = 0; e < ne; ++e) {
@@ -320,6 +352,41 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
         total += area[e];
       }
       for (double& w : F.weight) w /= total;
+      // Per-element lag weights: the row fits interpolated at the element's depth below the lumen. The
+      // media is thicker at some angles (lobed intima and media, MODEL.md §2), so the elements of one
+      // row are at different depths and the NO front reaches them at different times; a row fit is the
+      // mean over its depths. Element e at depth d_e gets the fractional row rho_e with
+      // dbar(rho_e) = d_e (dbar_j: area-mean depth of row j, linear between rows, clamped) and the
+      // weights interpolated linearly between the rows around rho_e (convex: they still sum to 1).
+      // Without the lumen nodes in the file: the row fits as they are.
+      if (!t.mesh.intima_nodes.empty()) {
+        std::vector<double> dbar(F.rows, 0.0), abar(F.rows, 0.0);
+        for (std::size_t q = 0; q < elems.size(); ++q) {
+          F.depth.push_back(depth[elems[q]]);
+          dbar[F.row[q]] += F.weight[q] * depth[elems[q]];
+          abar[F.row[q]] += F.weight[q];
+        }
+        for (int j = 0; j < F.rows; ++j) dbar[j] = abar[j] > 0 ? dbar[j] / abar[j] : (j > 0 ? dbar[j - 1] : 0.0);
+        F.elem_w.resize(elems.size() * table::kTransientRates);
+        for (std::size_t q = 0; q < elems.size(); ++q) {
+          const double d = depth[elems[q]];
+          int j0 = 0;
+          double f = 0;
+          if (F.rows > 1 && d > dbar[0]) {
+            if (d >= dbar[F.rows - 1]) {
+              j0 = F.rows - 2;
+              f = 1;
+            } else {
+              while (j0 + 2 < F.rows && dbar[j0 + 1] < d) ++j0;
+              f = dbar[j0 + 1] > dbar[j0] ? (d - dbar[j0]) / (dbar[j0 + 1] - dbar[j0]) : 0.0;
+            }
+          }
+          const int j1 = std::min(j0 + 1, F.rows - 1);
+          for (int k = 0; k < table::kTransientRates; ++k)
+            F.elem_w[q * table::kTransientRates + k] = (1 - f) * row_w[j0 * table::kTransientRates + k] +
+                                                       f * row_w[j1 * table::kTransientRates + k];
+        }
+      }
       F.y.resize(elems.size() * nn);
       F.d.resize(elems.size() * nn);
       std::vector<double> y(nn);
@@ -332,6 +399,26 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
     }
     if (ok) fields_[v] = std::move(lines);
   }
+}
+
+double TableInterpolator::lambda_mean_elements(const ElementField& F, const double* x) const {
+  const int nn = static_cast<int>(no_.size()), K = table::kTransientRates;
+  double mean = 0;
+  const std::size_t m = F.weight.size();
+  for (std::size_t q = 0; q < m; ++q) {
+    const double* w = F.elem_w.data() + q * K;
+    double N = 0;
+    for (int k = 0; k < K; ++k) N += w[k] * x[k];
+    const double* y = F.y.data() + q * nn;
+    double la = y[0];
+    if (nn > 1) {
+      N = std::clamp(N, no_.front(), no_.back());
+      const int j = bracket(no_, N);
+      la = hermite(no_[j], no_[j + 1], y[j], y[j + 1], F.d[q * nn + j], F.d[q * nn + j + 1], N);
+    }
+    mean += F.weight[q] * la;
+  }
+  return mean;
 }
 
 double TableInterpolator::lambda_mean_at(const ElementField& F, const double* n_rows) const {
@@ -370,6 +457,10 @@ double TableInterpolator::transient_lambda_mean(int v, double p_mean, const doub
   const auto& lines = fields_[v];
   auto at_line = [&](int jp) {
     const ElementField& F = lines[jp];
+    // Per-element lags; with every lag at the same value (a steady state, and the bisection of
+    // no_ratio_for_lambda_mean) all elements see that N, which the cheaper row path gives exactly.
+    const bool uniform = std::all_of(x, x + table::kTransientRates, [&](double xk) { return xk == x[0]; });
+    if (!F.elem_w.empty() && !uniform) return lambda_mean_elements(F, x);
     double n_rows[table::kMaxTransientRows];
     for (int j = 0; j < F.rows; ++j) {
       n_rows[j] = 0;

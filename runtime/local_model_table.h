@@ -60,15 +60,17 @@ class TableInterpolator {
   // clamped to the axis; used to map a state of another model onto the table.
   double no_ratio_for_media_mean(int v, double p_mean, double m) const;
 
-  // Transient filter (common/table_io.h: kTransientRates lags): weights at p_mean (linear in p_mean
-  // between the fitted lines). false if the table has no fit for variant v.
+  // Transient filter (common/table_io.h: kTransientRates lags): media-mean weights at p_mean (linear in
+  // p_mean between the fitted lines), from each line's step-response point with the highest N (N ~ 1.2
+  // in tables built since 2026-12-14, docs/tables.md section 7). false if the table has no fit for v.
   bool has_transient(int v) const { return !weights_[v].empty(); }
   std::array<double, table::kTransientRates> transient_weights(int v, double p_mean) const;
 
   // Transient lambda_a field (needs the tabulated element lambda_a: load_lambda_fields). Every healthy
-  // media element of radial row j takes lambda_a of the tabulated steady states at its row's effective
-  // N_j = sum_k w_jk x_k (PCHIP in N per element); their area-weighted mean is returned (linear in
-  // p_mean between the bracketing nodes). With x_k = N for all k it is the steady mean at N.
+  // media element takes lambda_a of the tabulated steady states at its own effective N_e = sum_k w_ek x_k
+  // (PCHIP in N per element), w_e the row fits of the line's step-response point closest to N = 1,
+  // interpolated at the element's depth below the lumen; their area-weighted mean is returned (linear
+  // in p_mean between the bracketing nodes). With x_k = N for all k it is the steady mean at N.
   void load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a);
   bool has_lambda_fields(int v) const { return v < static_cast<int>(fields_.size()) && !fields_[v].empty(); }
   double transient_lambda_mean(int v, double p_mean, const double* x) const;
@@ -104,10 +106,13 @@ class TableInterpolator {
     std::vector<double> weight;           // area / total area
     std::vector<double> y, d;             // lambda_a and its PCHIP slope in N: [element * n_N + jn]
     std::vector<double> row_w;            // [row * K + k]
+    std::vector<double> depth;            // element centroid's distance below the lumen, m (reference)
+    std::vector<double> elem_w;           // [element * K + k]: row fits interpolated at the element's depth
     int rows = 0;
   };
   std::vector<std::vector<ElementField>> fields_;  // [v][jp], empty: not loaded / no row fits
   double lambda_mean_at(const ElementField& F, const double* n_rows) const;
+  double lambda_mean_elements(const ElementField& F, const double* x) const;
 };
 
 // Exact update of one first-order lag x' = r (N(t) - x) over dt with N ramping linearly from n0 to n1.

@@ -93,12 +93,24 @@ std::vector<std::string> checkpoint_files(const std::string& out) {
   return files;
 }
 
-// The N node closest to 1 (the basal state): where the step response is fitted.
-int transient_node(const table::Grid& g) {
+// Step responses (docs/tables.md section 7) are fitted at two N nodes of every (variant, p_mean) line:
+//  - the node closest to N = 1 (basal): its per-row fits give the transient lambda_a field. lambda_a
+//    varies with N only across the tone switch (Eq. 25a, N ~ 1 .. 1.05) and a step from N = 1 crosses
+//    it, so these fits hold the row dynamics where the mechanics is sensitive;
+//  - the node closest to N = 1.2 (tone saturated, lambda_a = 1.296): its media-mean fit gives the
+//    media-mean NO and ROS. A step from N = 1 relaxes the wall during the response and that geometry
+//    change slows the fitted lags (measured: the media-mean NO of the +50 % TAWSS ramp then lagged the
+//    full model by 1.6 %, 0.17 % with the N = 1.2 fit).
+// One node when both are the same.
+constexpr double kMechanicsStepNoRatio = 1.0, kChemistryStepNoRatio = 1.2;
+int closest_no_node(const table::Grid& g, double target) {
   int best = 0;
   for (int j = 1; j < static_cast<int>(g.no_ratio.size()); ++j)
-    if (std::abs(g.no_ratio[j] - 1.0) < std::abs(g.no_ratio[best] - 1.0)) best = j;
+    if (std::abs(g.no_ratio[j] - target) < std::abs(g.no_ratio[best] - target)) best = j;
   return best;
+}
+bool transient_node(const table::Grid& g, int jn) {
+  return jn == closest_no_node(g, kMechanicsStepNoRatio) || jn == closest_no_node(g, kChemistryStepNoRatio);
 }
 
 table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
@@ -223,10 +235,9 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   // step-response points cost ~4 ordinary ones, points without tone regulation reuse their sweep).
   std::vector<int> mine;
   {
-    const int tn = transient_node(g);
     auto cost = [&](int i) {
       double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.6;
-      if (g.no_of(i) == tn) c += 4.0;
+      if (transient_node(g, g.no_of(i))) c += 4.0;
       return c;
     };
     std::vector<int> order = todo;
@@ -261,7 +272,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
       spec.variant = g.variants[spec.variant_index];
       spec.no_ratio = g.no_ratio[g.no_of(i)];
       spec.mean_pressure = g.mean_pressure[g.pressure_of(i)];
-      spec.transient = g.no_of(i) == transient_node(g);
+      spec.transient = transient_node(g, g.no_of(i));
       const auto ts = std::chrono::steady_clock::now();
       table::PointData d;
       try {

@@ -27,8 +27,8 @@ struct PointSpec {
   table::Variant variant;
   double no_ratio = 1.0;    // N
   double mean_pressure = 0; // Pa
-  bool transient = false;   // also fit the step response (PointData::transient_weights): the N node
-                            // closest to 1 of each (variant, p_mean) line
+  bool transient = false;   // also fit the step response (PointData::transient_weights): the N nodes
+                            // closest to N = 1 and to N = 1.2 of each (variant, p_mean) line
 };
 // Solves one grid point with the parameters of its variant (variant_parameters). Throws SolverError
 // when it cannot.

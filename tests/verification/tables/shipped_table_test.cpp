@@ -28,7 +28,7 @@ TEST_CASE("shipped table: complete, built with the default parameters, recompute
   INFO("rebuild with pipelines/build_default_table.sh if the defaults changed");
   REQUIRE(t.parameter_hash == table::parameter_hash(p));
   const table::Grid& G = t.grid;
-  // One healthy point in the tone switch and one calcified point, away from the transient (N = 1) nodes.
+  // One healthy point in the tone switch and one calcified point, away from the step-response (N = 1, 1.2) nodes.
   struct Probe {
     int v;
     double N, p_mmHg;

@@ -88,11 +88,13 @@ TEST_CASE("table transients (lag filter + tabulated steady states) against the f
   std::printf("max errors: up A(p) %.2f %%, NO %.4f, lambda_a %.4f; down A(p) %.2f %%, NO %.4f, lambda_a %.4f\n",
               100 * up.area, up.no, up.lambda, 100 * down.area, down.no, down.lambda);
   // Bounds with a margin over the measured errors (docs/tables.md, "Transients"): media-mean NO within
-  // 0.03 (ratio to basal) throughout; lambda_a within 0.06 while the tone switches (the first minute of
-  // the up-ramp: the row-wise lags do not resolve the NO front inside a row); A(p) within 1.5 % on the
-  // down-ramp (the tone saturates quickly) and within 0.1 % once the tone has settled.
-  CHECK(up.no < 0.03);
-  CHECK(down.no < 0.03);
+  // 0.016 (ratio to basal) throughout (measured 0.011 up, 0.008 down with the media-mean lags fitted at
+  // N = 1.2; the former fit at N = 1, whose step crosses the tone switch, erred by 0.024 up); lambda_a
+  // within 0.06 while the tone switches (the first minute of the up-ramp: the lags do not resolve the NO
+  // front); A(p) within 1.5 % on the down-ramp (the tone saturates quickly) and within 0.1 % once the
+  // tone has settled.
+  CHECK(up.no < 0.016);
+  CHECK(down.no < 0.016);
   CHECK(up.lambda < 0.06);
   CHECK(down.lambda < 0.06);
   CHECK(down.area < 0.015);

@@ -258,7 +258,12 @@ Parameters load_parameters(const std::string& config_path, const std::vector<std
     }
   }
   for (const auto& o : overrides) apply_override(p, o);
-  validate(p);
+  try {
+    validate(p);
+  } catch (const InputError& e) {  // a combination of keys is wrong: say where they came from
+    if (config_path.empty()) throw;
+    throw InputError(config_path + (overrides.empty() ? "" : " (with --set)") + ": " + e.what());
+  }
   return p;
 }
 

@@ -73,6 +73,17 @@ TEST_CASE("config: each class of mistake names the key", "[config][errors]") {
   CHECK_THAT(error_of_set("network.segments.upstream.nokey=1"), Catch::Contains("unknown key 'nokey'"));
 }
 
+TEST_CASE("config: an inconsistent combination of keys names the file and the keys", "[config][errors]") {
+  const std::string path = "/tmp/vasotone_config_test_schedule.toml";
+  {
+    std::ofstream out(path);
+    out << "[scenario]\nheart_rate_times_min = [0, 5]\nheart_rate_bpm = [60]\n";
+  }
+  REQUIRE_THROWS_WITH(load_parameters(path, {}), Catch::Contains(path + ": scenario.heart_rate_times_min") &&
+                                                     Catch::Contains("same length"));
+  std::remove(path.c_str());
+}
+
 TEST_CASE("config: a missing config file is an error naming it", "[config][errors]") {
   REQUIRE_THROWS_WITH(load_parameters("/nonexistent/vasotone.toml", {}), Catch::Contains("/nonexistent/vasotone.toml"));
 }

@@ -62,6 +62,9 @@ else
 fi
 
 started=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+# The source state at the start (the executable is assumed to be built from it).
+commit=$(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)
+git -C "$root" diff --quiet HEAD -- 2> /dev/null || commit="$commit (working tree with uncommitted changes)"
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 t0=$(date +%s)
 pids=()
@@ -107,8 +110,6 @@ body=$work/body log=$work/log
 result=PASS
 [ "$status" -eq 1 ] && result=FAIL
 machine=$(lscpu 2> /dev/null | sed -n 's/^Model name: *//p' | head -1)
-commit=$(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)
-git -C "$root" diff --quiet HEAD -- 2> /dev/null || commit="$commit (working tree with uncommitted changes)"
 sha=$(sha256sum "$table" | cut -d' ' -f1)
 hash=$("$exe" tables info "$table" --json 2> /dev/null | sed -n 's/.*"parameter_hash": "\([0-9a-f]*\)".*/\1/p' | head -1)
 built=$("$exe" tables info "$table" --json 2> /dev/null | sed -n 's/.*"build_time": "\([^"]*\)".*/\1/p' | head -1)

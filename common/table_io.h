@@ -99,13 +99,14 @@ struct PointStats {
 inline constexpr int kStatsColumns = 4;
 
 // Slow-time transients from the table (docs/tables.md, runtime/local_model_table.h): the NO response of
-// the chemistry to a step in N is fitted, at one point per (variant, p_mean) line (the N node closest to
-// 1), by sums of first-order lags with these fixed rates (1/s) and non-negative weights that sum to 1:
-// once for the media-mean NO, and once per radial row of media elements (the deep rows lag the ones at
-// the intima). At runtime the lags filter N(t); the media mean uses N_eff = sum w_k x_k (the tabulated
-// steady state at N_eff has the same media-mean NO for a linear chemistry), and each media element
-// takes the tabulated lambda_a at its row's N_eff: the transient lambda_a field, whose mean picks the
-// tabulated steady state that stands in for the mechanics.
+// the chemistry to a step in N is fitted, at two points per (variant, p_mean) line (the N nodes closest to
+// 1 and to 1.2; older tables: one, at N ~ 1), by sums of first-order lags with these fixed rates (1/s) and
+// non-negative weights that sum to 1: once for the media-mean NO, and once per radial row of media elements
+// (the deep rows lag the ones at the intima). At runtime the lags filter N(t); the media means use
+// N_eff = sum w_k x_k of the N ~ 1.2 fit (tone saturated: the chemistry's own response), and each media
+// element takes the tabulated lambda_a at the N_eff of the N ~ 1 row fits interpolated at its depth: the
+// transient lambda_a field, whose mean picks the tabulated steady state that stands in for the mechanics
+// (docs/tables.md section 7).
 inline constexpr int kTransientRates = 10;
 inline constexpr int kMaxTransientRows = 32;  // radial media element rows with their own lag weights
 const std::vector<double>& transient_rates();  // 1e-3 .. 10 1/s, log-spaced

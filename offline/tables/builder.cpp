@@ -231,13 +231,14 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     else
       todo.push_back(i);
   }
-  // Static schedule, the same on every rank: longest estimated cost first to the least loaded rank (the
-  // step-response points cost ~4 ordinary ones, points without tone regulation reuse their sweep).
+  // Static schedule, the same on every rank: longest estimated cost first to the least loaded rank. Costs
+  // relative to a regulated point, measured on the default table (/build/point_seconds, 2026-12-14): points
+  // without tone regulation reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
   std::vector<int> mine;
   {
     auto cost = [&](int i) {
-      double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.6;
-      if (transient_node(g, g.no_of(i))) c += 4.0;
+      double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.35;
+      if (transient_node(g, g.no_of(i))) c *= 2.5;
       return c;
     };
     std::vector<int> order = todo;

@@ -2,6 +2,8 @@
 // and no output file left behind.
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_cli.h"
+
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -11,20 +13,8 @@
 #include <string>
 
 namespace {
-struct Run {
-  int code;
-  std::string out;
-};
-Run run(const std::string& args) {
-  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  REQUIRE(f);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) out += buf;
-  const int status = pclose(f);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Run = vasotone_test::CliResult;
+Run run(const std::string& args) { return vasotone_test::run_vasotone(args, vasotone_test::Stderr::IntoStdout); }
 std::string tmp_file(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() / "vasotone_cli_test";
   std::filesystem::create_directories(dir);
@@ -34,7 +24,7 @@ std::string tmp_file(const std::string& name, const std::string& text) {
 }
 void require_one_line_error(const Run& r, const std::string& needle) {
   INFO(r.out);
-  REQUIRE(r.code == 2);
+  REQUIRE(r.status == 2);
   REQUIRE(r.out.find(needle) != std::string::npos);
   REQUIRE(std::count(r.out.begin(), r.out.end(), '\n') == 1);
 }
@@ -80,12 +70,12 @@ TEST_CASE("cli: no partial waveform file on failure", "[cli][errors]") {
   const Run r = run("global --set integration.max_beats=1 --set integration.periodic_acceleration=none --waveform " +
                     out.string());
   INFO(r.out);
-  REQUIRE(r.code == 1);  // a solver failure, not an input error
+  REQUIRE(r.status == 1);  // a solver failure, not an input error
   REQUIRE(!std::filesystem::exists(out));
 }
 TEST_CASE("cli: global --json prints the documented keys", "[cli]") {
   const Run r = run("global --json");
-  REQUIRE(r.code == 0);
+  REQUIRE(r.status == 0);
   for (const char* key : {"tawss_Pa", "p_mean_mmHg", "p_min_mmHg", "p_max_mmHg", "q_mean_mL_per_s", "r_mean_mm",
                           "r_min_mm", "r_max_mm", "beats_to_periodic"})
     REQUIRE(r.out.find(std::string("\"") + key + "\"") != std::string::npos);

@@ -2,6 +2,8 @@
 // exit code 2, and no results file in --out. And a run with two active segments on the shipped table.
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_cli.h"
+
 #include <hdf5.h>
 #include <sys/wait.h>
 
@@ -21,19 +23,10 @@
 namespace {
 namespace fs = std::filesystem;
 
-struct Run {
-  int code;
-  std::string out;
-};
+using Run = vasotone_test::CliResult;
 Run run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* f = popen(cmd.c_str(), "r");
-  REQUIRE(f);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) out += buf;
-  const int status = pclose(f);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return vasotone_test::run_vasotone(args, merge_stderr ? vasotone_test::Stderr::IntoStdout
+                                                         : vasotone_test::Stderr::Discard);
 }
 fs::path test_dir() {
   const auto dir = fs::temp_directory_path() / "vasotone_run_input_test";
@@ -56,7 +49,7 @@ void require_refused(const std::string& name, const std::string& text, const std
   fs::remove_all(out);
   const Run r = run("run " + scenario_file(name, text) + " --out " + out.string() + " " + more_args);
   INFO(name << ": " << r.out);
-  REQUIRE(r.code == 2);
+  REQUIRE(r.status == 2);
   REQUIRE(r.out.find(needle) != std::string::npos);
   REQUIRE(std::count(r.out.begin(), r.out.end(), '\n') == 1);
   for (const char* f : {"results.h5", "slow.csv", "results-incomplete.h5", "results.h5.partial"})
@@ -86,13 +79,13 @@ TEST_CASE("cli run: bad scenario files are refused with the key named", "[cli][r
 TEST_CASE("cli run: a missing scenario file or --config instead of the argument", "[cli][run][errors]") {
   const Run missing = run("run /nonexistent/scenario.toml");
   INFO(missing.out);
-  REQUIRE(missing.code == 2);
+  REQUIRE(missing.status == 2);
   REQUIRE(missing.out.find("/nonexistent/scenario.toml") != std::string::npos);
   REQUIRE(std::count(missing.out.begin(), missing.out.end(), '\n') == 1);
   const std::string ok = scenario_file("ok", scenario(""));
   const Run both = run("run " + ok + " --config " + ok);
   INFO(both.out);
-  REQUIRE(both.code == 2);
+  REQUIRE(both.status == 2);
   REQUIRE(both.out.find("--config") != std::string::npos);
 }
 
@@ -150,7 +143,7 @@ TEST_CASE("cli run: two active segments (healthy and calcified branch) on the sh
   // --fallback error: the table must answer every query of both segments (no silent FE time).
   const Run r = run("run " + scenario_file("two-branches", toml) + " --fallback error --out " + out.string());
   INFO(r.out);
-  REQUIRE(r.code == 0);
+  REQUIRE(r.status == 0);
   auto cols = read_csv(out / "slow.csv");
   REQUIRE(cols["t_min"].size() == 5);
   vasotone::Parameters p;
@@ -180,7 +173,7 @@ TEST_CASE("cli run: a fixed point that does not converge exits 1 and leaves only
   const Run r = run("run " + std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/heart-rate-severe.toml --out " +
                     out.string() + " --set coupling.max_iterations=1 --set coupling.tolerance=1e-12");
   INFO(r.out);
-  REQUIRE(r.code == 1);
+  REQUIRE(r.status == 1);
   REQUIRE(r.out.find("incomplete") != std::string::npos);
   REQUIRE(!fs::exists(out / "results.h5"));
   REQUIRE(!fs::exists(out / "slow.csv"));

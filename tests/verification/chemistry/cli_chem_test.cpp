@@ -2,6 +2,8 @@
 // for the same case, the transient's time series and profile are well formed, bad input exits 2.
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_cli.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -17,19 +19,10 @@ using namespace vasotone;
 using namespace vasotone::offline;
 
 namespace {
-struct Run {
-  int code;
-  std::string out;
-};
+using Run = vasotone_test::CliResult;
 Run run(const std::string& args, bool with_stderr) {
-  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* f = popen(cmd.c_str(), "r");
-  REQUIRE(f);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) out += buf;
-  const int status = pclose(f);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return vasotone_test::run_vasotone(args, with_stderr ? vasotone_test::Stderr::IntoStdout
+                                                        : vasotone_test::Stderr::Discard);
 }
 // The number after "key": at its first occurrence (enough for the flat keys checked here).
 double number(const std::string& json, const std::string& key) {
@@ -65,7 +58,7 @@ TEST_CASE("local chem --steady --json equals the library result (circular, refer
   const std::string sets = " --set geometry.shape=circular --set chemistry.diffusion_configuration=reference";
   const Run r = run("local chem --steady --tawss-ratio 1.5 --json" + sets, false);
   INFO(r.out.substr(0, 2000));
-  REQUIRE(r.code == 0);
+  REQUIRE(r.status == 0);
   Parameters p;
   p.geometry.shape = "circular";
   p.chemistry.diffusion_configuration = "reference";
@@ -90,7 +83,7 @@ TEST_CASE("local chem transient --json: time series from basal, ramp, profile ti
   const std::string sets = " --set geometry.shape=circular --set chemistry.diffusion_configuration=reference";
   const Run r = run("local chem --no-ratio 1.4 --ramp-min 1 --duration-min 3 --profile-times-min 1,2 --json" + sets, false);
   INFO(r.out.substr(0, 2000));
-  REQUIRE(r.code == 0);
+  REQUIRE(r.status == 0);
   const auto ts = r.out.find("\"time_series\"");
   REQUIRE(ts != std::string::npos);
   const std::vector<double> t = array(r.out, "t_min", ts), en = array(r.out, "endothelial_no_ratio", ts),
@@ -111,12 +104,12 @@ TEST_CASE("local chem transient --json: time series from basal, ramp, profile ti
 
 TEST_CASE("local chem: bad input exits 2 with one line", "[chemistry][cli]") {
   const Run both = run("local chem --tawss-ratio 1.5 --no-ratio 1.2", true);
-  CHECK(both.code == 2);
+  CHECK(both.status == 2);
   const Run neg = run("local chem --no-ratio -1 --steady --set chemistry.diffusion_configuration=reference", true);
-  CHECK(neg.code == 2);
+  CHECK(neg.status == 2);
   CHECK(neg.out.find("NO ratio") != std::string::npos);
   const Run dur = run("local chem --duration-min 0", true);
-  CHECK(dur.code == 2);
+  CHECK(dur.status == 2);
 }
 
 TEST_CASE("local sweep --no-ratio 1: the chemistry's basal lambda_a field gives the basal sweep", "[chemistry][cli]") {
@@ -125,8 +118,8 @@ TEST_CASE("local sweep --no-ratio 1: the chemistry's basal lambda_a field gives 
   const Run chem = run("local sweep --no-ratio 1 --json", false);
   const Run unif = run("local sweep --json", false);
   INFO(chem.out.substr(0, 1500));
-  REQUIRE(chem.code == 0);
-  REQUIRE(unif.code == 0);
+  REQUIRE(chem.status == 0);
+  REQUIRE(unif.status == 0);
   CHECK(chem.out.find("\"source\": \"chemistry\"") != std::string::npos);
   CHECK(number(chem.out, "media_mean_lambda_a") == Approx(0.75).epsilon(1e-12));
   const std::vector<double> a1 = array(chem.out, "area_cm2"), a0 = array(unif.out, "area_cm2");
@@ -135,7 +128,7 @@ TEST_CASE("local sweep --no-ratio 1: the chemistry's basal lambda_a field gives 
   for (std::size_t k = 0; k < a1.size(); ++k) CHECK(a1[k] == Approx(a0[k]).epsilon(1e-8));
   // Raised TAWSS relaxes the SMCs (NO up, lambda_a up): a larger lumen at every loaded pressure.
   const Run up = run("local sweep --tawss-ratio 1.5 --json", false);
-  REQUIRE(up.code == 0);
+  REQUIRE(up.status == 0);
   const std::vector<double> a2 = array(up.out, "area_cm2");
   REQUIRE(a2.size() == a0.size());
   for (std::size_t k = 1; k < a2.size(); ++k) CHECK(a2[k] > a0[k]);

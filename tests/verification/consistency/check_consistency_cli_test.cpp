@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/support/run_cli.h"
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,27 +27,8 @@ const char* kCliSets =
     " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4 --set "
     "geometry.mesh_radial_adventitia=2 --set sweep.steps=6 --set chemistry.intima_sublayers=2";
 
-struct Run {
-  int status = -1;
-  std::string out, err;
-};
-Run run(const std::string& args) {
-  static int n = 0;
-  const std::string o = "/tmp/vasotone_check_cli_" + std::to_string(::getpid()) + "_" + std::to_string(++n);
-  const std::string cmd = std::string(VASOTONE_BINARY) + " " + args + " > " + o + ".out 2> " + o + ".err";
-  Run r;
-  const int s = std::system(cmd.c_str());
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  std::ifstream a(o + ".out"), b(o + ".err");
-  std::stringstream sa, sb;
-  sa << a.rdbuf();
-  sb << b.rdbuf();
-  r.out = sa.str();
-  r.err = sb.str();
-  fs::remove(o + ".out");
-  fs::remove(o + ".err");
-  return r;
-}
+using Run = vasotone_test::CliResult;
+Run run(const std::string& args) { return vasotone_test::run_vasotone(args); }
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/pchip.h"
 #include "common/surrogate.h"
 #include "offline/sweep/pressure_sweep.h"
 
@@ -12,41 +13,9 @@ namespace vasotone::offline {
 
 namespace {
 
-// PCHIP slopes (same as the runtime's runtime/local_model_table.cpp pchip_slopes; kept here so the
-// offline library does not link the runtime).
 void pchip(const std::vector<double>& x, const std::vector<double>& y, std::vector<double>& d) {
-  const int n = static_cast<int>(x.size());
-  d.assign(n, 0.0);
-  if (n < 2) return;
-  auto delta = [&](int k) { return (y[k + 1] - y[k]) / (x[k + 1] - x[k]); };
-  if (n == 2) {
-    d[0] = d[1] = delta(0);
-    return;
-  }
-  for (int k = 1; k < n - 1; ++k) {
-    const double hl = x[k] - x[k - 1], hr = x[k + 1] - x[k], dl = delta(k - 1), dr = delta(k);
-    if (dl * dr <= 0.0) {
-      d[k] = 0.0;
-    } else {
-      const double w1 = 2 * hr + hl, w2 = hr + 2 * hl;
-      d[k] = (w1 + w2) / (w1 / dl + w2 / dr);
-    }
-  }
-  auto end = [](double h0, double h1, double d0, double d1) {
-    double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-    if (s * d0 <= 0.0)
-      s = 0.0;
-    else if (d0 * d1 < 0.0 && std::abs(s) > std::abs(3 * d0))
-      s = 3 * d0;
-    return s;
-  };
-  d[0] = end(x[1] - x[0], x[2] - x[1], delta(0), delta(1));
-  d[n - 1] = end(x[n - 1] - x[n - 2], x[n - 2] - x[n - 3], delta(n - 2), delta(n - 3));
-}
-
-double hermite(double x0, double x1, double y0, double y1, double d0, double d1, double x) {
-  const double h = x1 - x0, t = (x - x0) / h, t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * d1;
+  d.assign(x.size(), 0.0);
+  if (!x.empty()) pchip_slopes(x.data(), y.data(), static_cast<int>(x.size()), d.data());
 }
 
 Surrogate from_coef(const std::array<double, 4>& c) {

@@ -231,26 +231,19 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     else
       todo.push_back(i);
   }
-  // Static schedule, the same on every rank: longest estimated cost first to the least loaded rank. Costs
-  // relative to a regulated point, measured on the default table (/build/point_seconds, 2026-12-14): points
-  // without tone regulation reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
-  std::vector<int> mine;
+  // Dynamic schedule: the points in order of decreasing estimated cost (longest first), each rank takes the
+  // next one from a counter shared by all ranks when it is free. Which rank computes a point does not change
+  // its result, so the table does not depend on the rank count or the timing. Costs relative to a regulated
+  // point, measured on the default table (/build/point_seconds, 2026-12-14): points without tone regulation
+  // reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
+  std::vector<int> order = todo;
   {
     auto cost = [&](int i) {
       double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.35;
       if (transient_node(g, g.no_of(i))) c *= 2.5;
       return c;
     };
-    std::vector<int> order = todo;
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
-    std::vector<double> load(comm.size(), 0.0);
-    std::vector<std::vector<int>> share(comm.size());
-    for (int i : order) {
-      const int r = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
-      load[r] += cost(i);
-      share[r].push_back(i);
-    }
-    mine = share[comm.rank()];
   }
 
   char line[256];
@@ -263,10 +256,11 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   const std::string my_ckpt = o.out + ".ckpt." + std::to_string(comm.rank());
   std::string failure;
   {
+    const std::unique_ptr<SharedCounter> counter = comm.shared_counter();  // collective
     CheckpointWriter writer(my_ckpt, layout);
     double last_report = -1e300;
-    for (std::size_t k = 0; k < mine.size(); ++k) {
-      const int i = mine[k];
+    for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
+      const int i = order[static_cast<std::size_t>(k)];
       PointSpec spec;
       spec.index = i;
       spec.variant_index = g.variant_of(i);
@@ -292,7 +286,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
         int done_all = 0;
         for (const auto& f : checkpoint_files(o.out)) done_all += checkpoint_record_count(f, layout);
         done_all = std::min(done_all, S.shard_points);
-        if (elapsed - last_report >= o.progress_interval || k + 1 == mine.size()) {
+        if (elapsed - last_report >= o.progress_interval || done_all == S.shard_points) {
           last_report = elapsed;
           const int now = done_all - S.resumed;
           const double per = now > 0 ? elapsed / now : NAN;
@@ -311,6 +305,12 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     throw SolverError("tables build: a point failed on another rank (finished points are checkpointed)");
   }
   comm.barrier();
+  {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::snprintf(line, sizeof line, "tables: %d points computed in %s", static_cast<int>(todo.size()),
+                  duration_text(elapsed).c_str());
+    log(line);
+  }
 
   S.computed = static_cast<int>(todo.size());
   // Every rank assembles the table from all checkpoints (the other ranks' points too).

@@ -12,6 +12,14 @@
 namespace vasotone::offline {
 
 namespace {
+class LocalCounter final : public SharedCounter {
+ public:
+  long next() override { return n_++; }
+
+ private:
+  long n_ = 0;
+};
+
 class Serial final : public Communicator {
  public:
   int rank() const override { return 0; }
@@ -19,9 +27,45 @@ class Serial final : public Communicator {
   void barrier() override {}
   bool all(bool ok) override { return ok; }
   std::string describe() const override { return "serial"; }
+  std::unique_ptr<SharedCounter> shared_counter() override { return std::make_unique<LocalCounter>(); }
 };
 
 #ifdef VASOTONE_HAVE_MPI
+// One long in an MPI window on rank 0, incremented with MPI_Fetch_and_op under a passive-target lock: no rank
+// has to serve requests, so rank 0 computes points like the others.
+class MpiCounter final : public SharedCounter {
+ public:
+  MpiCounter() {
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    const MPI_Aint bytes = rank == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0;
+    MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &base_, &win_);
+    if (rank == 0) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win_);
+      *base_ = 0;
+      MPI_Win_unlock(0, win_);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+  ~MpiCounter() override {
+    int finalised = 0;
+    MPI_Finalized(&finalised);
+    if (!finalised) MPI_Win_free(&win_);
+  }
+  long next() override {
+    const long one = 1;
+    long got = -1;
+    MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, win_);
+    MPI_Fetch_and_op(&one, &got, MPI_LONG, 0, 0, MPI_SUM, win_);
+    MPI_Win_unlock(0, win_);
+    return got;
+  }
+
+ private:
+  long* base_ = nullptr;
+  MPI_Win win_ = MPI_WIN_NULL;
+};
+
 class Mpi final : public Communicator {
  public:
   Mpi() {
@@ -48,6 +92,7 @@ class Mpi final : public Communicator {
     return out != 0;
   }
   std::string describe() const override { return "MPI, " + std::to_string(size_) + " ranks"; }
+  std::unique_ptr<SharedCounter> shared_counter() override { return std::make_unique<MpiCounter>(); }
 
  private:
   int rank_ = 0, size_ = 1;

@@ -8,6 +8,14 @@
 
 namespace vasotone::offline {
 
+// A counter shared by all ranks: next() returns 0, 1, 2, ... in the order the calls reach it, each value
+// to exactly one caller. The table builder deals grid points with it (dynamic schedule).
+class SharedCounter {
+ public:
+  virtual ~SharedCounter() = default;
+  virtual long next() = 0;
+};
+
 class Communicator {
  public:
   virtual ~Communicator() = default;
@@ -17,6 +25,8 @@ class Communicator {
   // Logical AND of `ok` over all ranks (collective).
   virtual bool all(bool ok) = 0;
   virtual std::string describe() const = 0;
+  // A new counter starting at 0 (collective: every rank calls it; destroy it on every rank too).
+  virtual std::unique_ptr<SharedCounter> shared_counter() = 0;
 };
 
 std::unique_ptr<Communicator> serial_communicator();

@@ -16,48 +16,26 @@
 #include "runtime/periodic.h"
 #include "runtime/run_output.h"
 #include "runtime/scenario_runner.h"
+#include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;
 
 namespace {
 // Lumen area law: Table 4's basal surrogate with `a` scaled by (lambda_a(N)/lambda_b)^gain; chemistry that
 // relaxes the media NO towards the endothelial value with a first-order time constant tau_c.
-class StandInLocal : public LocalModel {
- public:
-  StandInLocal(const Parameters& p, double gain, double tau_c) : p_(p), gain_(gain), tau_c_(tau_c) {}
-  LocalResponse at(double media_no) const {
+std::unique_ptr<vasotone_test::StandInLocal> stand_in(const Parameters& p, double gain, double tau_c) {
+  auto response = [p, gain](double media_no) {
     LocalResponse r;
-    const double la = active_stretch(p_, media_no * p_.chemistry.no_basal_concentration);
+    const double la = active_stretch(p, media_no * p.chemistry.no_basal_concentration);
     r.surrogate = Surrogate::table4_basal();
-    r.surrogate.a *= std::pow(la / p_.tone.lambda_basal, gain_);
+    r.surrogate.a *= std::pow(la / p.tone.lambda_basal, gain);
     r.no_media_mean = media_no;
     r.lambda_a_media_mean = la;
     r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
     return r;
-  }
-  LocalResponse steady(const LocalQuery& q) override { return at(q.no_ratio); }
-  ChemistryState steady_state(const LocalQuery& q) override {
-    ChemistryState s;
-    s.no_ratio = q.no_ratio;
-    s.no_media_mean = q.no_ratio;
-    return s;
-  }
-  LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-    const double w = 1.0 - std::exp(-dt / tau_c_);
-    const double m = start.no_media_mean + w * (q.no_ratio - start.no_media_mean);
-    if (end) {
-      *end = start;
-      end->no_ratio = q.no_ratio;
-      end->no_media_mean = m;
-    }
-    return at(m);
-  }
-  std::string describe() const override { return "stand-in"; }
-
- private:
-  Parameters p_;
-  double gain_, tau_c_;
-};
+  };
+  return std::make_unique<vasotone_test::StandInLocal>(response, tau_c);
+}
 
 SegmentParams passive(const std::string& name, const std::string& from, const std::string& to, double R_mmHg_s_per_mL,
                       double C_mL_per_mmHg) {
@@ -114,7 +92,7 @@ TEST_CASE("scenario: the basal state is an exact equilibrium of the coupled mode
   Parameters p;
   p.integration.method = "sdirk3";
   p.scenario.duration = 3 * 60.0;
-  const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<StandInLocal>(p, 2.0, 300.0); }, nullptr);
+  const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
   REQUIRE(r.complete);
   REQUIRE(r.steps.size() == 4);
   for (const auto& s : r.steps) {
@@ -132,7 +110,7 @@ TEST_CASE("scenario: a heart-rate rise raises TAWSS, more with endothelial dysfu
   int idx = 0;
   for (double alpha : {0.0, 0.9}) {
     const Parameters p = heart_rate_study(alpha);
-    const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<StandInLocal>(p, 2.0, 300.0); }, nullptr);
+    const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
     REQUIRE(r.complete);
     for (const auto& s : r.steps) REQUIRE(s.converged);
     const auto& last = r.steps.back().segments.front();
@@ -150,7 +128,7 @@ TEST_CASE("scenario: a fixed point that cannot converge leaves a partial, incomp
   Parameters p = heart_rate_study(0.0);
   p.coupling.max_iterations = 2;
   p.coupling.tolerance = 1e-14;
-  const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<StandInLocal>(p, 2.0, 300.0); }, nullptr);
+  const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
   REQUIRE(!r.complete);
   REQUIRE(!r.failure.empty());
   REQUIRE(!r.steps.empty());
@@ -173,7 +151,7 @@ void check_two_active_segments(Parameters p, double gain_second) {
   const ScenarioResult r = run_scenario(
       p,
       [&]() -> std::unique_ptr<LocalModel> {
-        return std::make_unique<StandInLocal>(p, made++ == 0 ? 2.0 : gain_second, 300.0);
+        return stand_in(p, made++ == 0 ? 2.0 : gain_second, 300.0);
       },
       nullptr);
   REQUIRE(made == 2);  // one local model per active segment
@@ -233,7 +211,7 @@ TEST_CASE("scenario: two active segments in series (the same flow through both) 
 
 TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lumen-area law", "[scenario][output]") {
   const Parameters p = heart_rate_study(0.9);
-  const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<StandInLocal>(p, 2.0, 300.0); }, nullptr);
+  const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
   REQUIRE(r.complete);
   const auto dir = std::filesystem::temp_directory_path() / "vasotone_scenario_output_test";
   std::filesystem::remove_all(dir);

@@ -16,46 +16,26 @@
 #include "runtime/network.h"
 #include "runtime/run_output.h"
 #include "runtime/scenario_runner.h"
+#include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;
 namespace cs = vasotone::consistency;
 
 namespace {
 // Table 4's basal surrogate with `a` scaled by (media NO)^gain * scale; media NO relaxes to N in tau_c.
-class StandInLocal : public LocalModel {
- public:
-  StandInLocal(double scale, double gain, double tau_c) : scale_(scale), gain_(gain), tau_c_(tau_c) {}
-  LocalResponse at(double m) const {
+std::unique_ptr<vasotone_test::StandInLocal> stand_in(double scale, double gain, double tau_c) {
+  auto response = [scale, gain](double m) {
     LocalResponse r;
     r.surrogate = Surrogate::table4_basal();
-    r.surrogate.a *= scale_ * std::pow(m, gain_);
+    r.surrogate.a *= scale * std::pow(m, gain);
     r.no_media_mean = m;
     r.ros_media_mean = 1.0 / m;
     r.lambda_a_media_mean = 0.75 / m;
     r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
     return r;
-  }
-  LocalResponse steady(const LocalQuery& q) override { return at(q.no_ratio); }
-  ChemistryState steady_state(const LocalQuery& q) override {
-    ChemistryState s;
-    s.no_ratio = q.no_ratio;
-    s.no_media_mean = q.no_ratio;
-    return s;
-  }
-  LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-    const double m = start.no_media_mean + (1.0 - std::exp(-dt / tau_c_)) * (q.no_ratio - start.no_media_mean);
-    if (end) {
-      *end = start;
-      end->no_ratio = q.no_ratio;
-      end->no_media_mean = m;
-    }
-    return at(m);
-  }
-  std::string describe() const override { return "stand-in"; }
-
- private:
-  double scale_, gain_, tau_c_;
-};
+  };
+  return std::make_unique<vasotone_test::StandInLocal>(response, tau_c);
+}
 
 Parameters short_study() {
   Parameters p;
@@ -70,7 +50,7 @@ Parameters short_study() {
 
 ScenarioResult run_with(const Parameters& p, double scale) {
   return run_scenario(
-      p, [scale] { return std::make_unique<StandInLocal>(scale, 0.3, 200.0); }, nullptr);
+      p, [scale] { return stand_in(scale, 0.3, 200.0); }, nullptr);
 }
 
 const cs::QuantityResult& find(const cs::RunComparison& c, const std::string& key) {

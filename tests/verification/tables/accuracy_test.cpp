@@ -6,27 +6,21 @@
 #include <cmath>
 #include <filesystem>
 
-#include "../../offline/tables/table_test_support.h"
 #include "offline/local/local_steady.h"
-#include "offline/tables/point_solver.h"
 #include "runtime/local_model_table.h"
+#include "tests/verification/tables/fe_line_table.h"
 
 using namespace vasotone;
 
 TEST_CASE("table A(p) at off-grid N within 0.5 % of the full model, refined lines beat plain node lines") {
   const Parameters p = testing::coarse_parameters();
   const std::string dir = testing::temp_dir("accuracy");
-  table::Grid g;
-  g.no_ratio = {0.8, 0.9, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.0625, 1.075, 1.0875, 1.1, 1.2, 1.5};
   const double pm = 100 * units::mmHg;
-  g.mean_pressure = {pm};
-  g.variants = {{"healthy", true}};
-  offline::BuildOptions bo;
-  bo.out = dir + "/t.h5";
-  auto comm = offline::serial_communicator();
-  offline::build_table(p, g, [](const Parameters& vp, const offline::PointSpec& s) { return offline::solve_table_point(vp, s); },
-                       bo, *comm);
-  const table::TableData t = table::read_table(bo.out, false);
+  const std::string out = dir + "/t.h5";
+  testing::build_fe_line_table(p, {0.8, 0.9, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.0625, 1.075,
+                                   1.0875, 1.1, 1.2, 1.5},
+                               pm, out);
+  const table::TableData t = table::read_table(out, false);
   table::TableData plain = t;
   plain.lines = table::coarse_surrogate_lines(plain);
   const TableInterpolator refined(t), coarse(plain);

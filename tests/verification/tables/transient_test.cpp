@@ -14,6 +14,7 @@
 #include "offline/local/full_local_model.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/surrogate_grid.h"
+#include "tests/verification/tables/fe_line_table.h"
 
 using namespace vasotone;
 
@@ -67,24 +68,19 @@ Errors compare_ramp(const Parameters& p, const std::string& table_path, double n
 TEST_CASE("table transients (lag filter + tabulated steady states) against the full model's transient") {
   const Parameters p = testing::coarse_parameters();
   const std::string dir = testing::temp_dir("transient");
-  table::Grid g;
-  g.no_ratio = {0.0, 0.5, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375,
-                1.05, 1.075, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0};
   const double p_mean = 100 * units::mmHg;
-  g.mean_pressure = {p_mean};
-  g.variants = {{"healthy", true}};
-  offline::BuildOptions bo;
-  bo.out = dir + "/t.h5";
-  auto comm = offline::serial_communicator();
-  offline::build_table(p, g, [](const Parameters& vp, const offline::PointSpec& s) { return offline::solve_table_point(vp, s); },
-                       bo, *comm);
+  const std::string out = dir + "/t.h5";
+  testing::build_fe_line_table(p,
+                               {0.0, 0.5, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025,
+                                1.0375, 1.05, 1.075, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0},
+                               p_mean, out);
   // Eq. 24 at +-50 % TAWSS (the basal TAWSS value cancels in N - 1 = slope (tau - tau_b) / P_NO^b).
   const double tau_b = 1.7;
   const double n_up = endothelial_no_ratio(p, 1.5 * tau_b, tau_b, 0.0), n_down = endothelial_no_ratio(p, 0.5 * tau_b, tau_b, 0.0);
   std::printf("ramp up to N = %.3f:\n", n_up);
-  const Errors up = compare_ramp(p, bo.out, n_up, p_mean);
+  const Errors up = compare_ramp(p, out, n_up, p_mean);
   std::printf("ramp down to N = %.3f:\n", n_down);
-  const Errors down = compare_ramp(p, bo.out, n_down, p_mean);
+  const Errors down = compare_ramp(p, out, n_down, p_mean);
   std::printf("max errors: up A(p) %.2f %%, NO %.4f, lambda_a %.4f; down A(p) %.2f %%, NO %.4f, lambda_a %.4f\n",
               100 * up.area, up.no, up.lambda, 100 * down.area, down.no, down.lambda);
   // Bounds with a margin over the measured errors (docs/tables.md, "Transients"): media-mean NO within

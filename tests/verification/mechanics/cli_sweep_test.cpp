@@ -2,27 +2,17 @@
 // printed curve is a consistent Eq. 27 fit of the printed points.
 #include <catch2/catch.hpp>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "common/surrogate.h"
 #include "common/units.h"
+#include "tests/support/run_cli.h"
 
 namespace {
-std::string run(const std::string& cmd, int& status) {
-  std::array<char, 4096> buf;
-  std::string out;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe);
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  status = pclose(pipe);
-  return out;
-}
 // Numbers of a flat JSON array "key": [ ... ] (the first occurrence of the key).
 std::vector<double> json_array(const std::string& text, const std::string& key) {
   const auto pos = text.find("\"" + key + "\": [");
@@ -47,9 +37,9 @@ double json_number(const std::string& text, const std::string& key) {
 }  // namespace
 
 TEST_CASE("CLI: vasotone local sweep --json prints the sweep and its Eq. 27 fit", "[cli][sweep]") {
-  int status = 0;
-  const std::string out = run(std::string(VASOTONE_BINARY) + " local sweep --lambda-a 0.59 --set sweep.steps=10 --json", status);
-  REQUIRE(status == 0);
+  const vasotone_test::CliResult r = vasotone_test::run_vasotone("local sweep --lambda-a 0.59 --set sweep.steps=10 --json");
+  REQUIRE(r.status == 0);
+  const std::string& out = r.out;
   const auto p = json_array(out, "pressure_mmHg");
   const auto A = json_array(out, "area_cm2");
   REQUIRE(p.size() == 11);
@@ -69,7 +59,7 @@ TEST_CASE("CLI: vasotone local sweep --json prints the sweep and its Eq. 27 fit"
 }
 
 TEST_CASE("CLI: vasotone local sweep rejects a bad --lambda-a", "[cli][sweep]") {
-  int status = 0;
-  run(std::string(VASOTONE_BINARY) + " local sweep --lambda-a -1 2>/dev/null", status);
-  CHECK(status != 0);
+  const vasotone_test::CliResult r = vasotone_test::run_vasotone("local sweep --lambda-a -1");
+  CHECK(r.status != 0);
+  CHECK(r.err.find("lambda") != std::string::npos);
 }

@@ -47,6 +47,24 @@ std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh
   return element_state_from_active_stretch(p, mesh, std::vector<double>(mesh.num_elements(), lambda_a));
 }
 
+// A warm start: a converged solution and its own factorization objects (symbolic analysis once each).
+struct CrossSectionModel::WarmStart::Data {
+  const void* owner = nullptr;  // the Impl it was stored from (same mesh, same sparsity pattern)
+  Eigen::VectorXd u, pe;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  bool ldlt_analysed = false, lu_analysed = false;
+  bool use_lu = false, factored = false;
+  Data() { lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
+};
+
+CrossSectionModel::WarmStart::WarmStart() = default;
+CrossSectionModel::WarmStart::~WarmStart() = default;
+CrossSectionModel::WarmStart::WarmStart(WarmStart&&) noexcept = default;
+CrossSectionModel::WarmStart& CrossSectionModel::WarmStart::operator=(WarmStart&&) noexcept = default;
+bool CrossSectionModel::WarmStart::valid() const { return d_ && d_->owner; }
+void CrossSectionModel::WarmStart::clear() { d_.reset(); }
+
 struct CrossSectionModel::Impl {
   Parameters params;
   Mesh mesh;
@@ -94,6 +112,7 @@ struct CrossSectionModel::Impl {
 
   NewtonOptions options;
   Stats stats;
+  WarmStats warm;
 
   Impl(const Parameters& p, Mesh m, TissueLaws l) : params(p), mesh(std::move(m)), laws(std::move(l)) {
     lambda_z = p.geometry.axial_stretch;
@@ -402,6 +421,132 @@ struct CrossSectionModel::Impl {
     return false;
   }
 
+  // ---- Warm starts (solve_warm / store_warm_start); nothing below is called by solve(). ----
+  using WarmData = WarmStart::Data;
+  static constexpr int chord_max_iterations = 8;
+  static constexpr double chord_max_rate = 0.5;     // merit ratio per chord iteration above which it stalls
+  static constexpr double chord_refresh_rate = 0.2; // slower than this: refactorize at the solution
+  static constexpr int chord_refresh_iterations = 4;
+
+  // Tangent at (uv, pv, p, s) factorized into w. False (w.factored = false) if it cannot be.
+  bool factor_into(WarmData& w, const Eigen::VectorXd& uv, const Eigen::VectorXd& pv, double p,
+                   const std::vector<InelasticState>& s) {
+    w.factored = false;
+    Eigen::VectorXd r(n_dofs);
+    double pot = 0.0;
+    ++stats.residual_evaluations;
+    if (!assemble(uv, &pv, p, lambda_z, s, r, pot, true)) return false;
+    const auto t0 = Clock::now();
+    w.use_lu = !options.cholesky;
+    if (!w.use_lu) {
+      if (!w.ldlt_analysed) {
+        w.ldlt.analyzePattern(K);
+        w.ldlt_analysed = true;
+      }
+      w.ldlt.factorize(K);
+      w.use_lu = w.ldlt.info() != Eigen::Success || !std::isfinite(w.ldlt.logDeterminant());
+    }
+    if (w.use_lu) {
+      if (!w.lu_analysed) {
+        w.lu.analyzePattern(K);
+        w.lu_analysed = true;
+      }
+      w.lu.factorize(K);
+    }
+    ++stats.factorizations;
+    ++warm.refactorizations;
+    stats.factor_seconds += seconds_since(t0);
+    w.factored = !w.use_lu || w.lu.info() == Eigen::Success;
+    return w.factored;
+  }
+
+  // Chord iterations for (p, lambda_z, s) from (uv, pv) with w's factorization: the Newton step of
+  // newton() with the stored matrix in place of the current tangent, full steps, stopping when a step
+  // lowers the merit by less than chord_max_rate. (uv, pv) end at the last accepted iterate. True when the
+  // residual test of newton() is met; `rate` is the largest merit ratio of an accepted step.
+  bool chord(WarmData& w, Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, const std::vector<InelasticState>& s,
+             int& iterations, double& rate) {
+    const int ne = mesh.num_elements();
+    Eigen::VectorXd r(n_dofs), r_try(n_dofs), u_try(n_dofs), p_try(ne), du(n_dofs), dp(ne), rhs(n_dofs);
+    double pot = 0.0;
+    ++stats.residual_evaluations;
+    if (!assemble(uv, &pv, p, lambda_z, s, r, pot, false)) return false;
+    const double tol = residual_tolerance(p);
+    Norms nr = norms(r);
+    iterations = 0;
+    rate = 0.0;
+    for (int it = 0;; ++it) {
+      if (nr.u <= tol && nr.p <= tol) return true;
+      if (it == chord_max_iterations) return false;
+      const auto t0 = Clock::now();
+      rhs = -r;
+      for (int e = 0; e < ne; ++e)
+        for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
+      for (int d : fixed) rhs[d] = 0.0;
+      du = w.use_lu ? Eigen::VectorXd(w.lu.solve(rhs)) : Eigen::VectorXd(w.ldlt.solve(rhs));
+      for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
+      stats.solve_seconds += seconds_since(t0);
+      if (!du.allFinite() || !dp.allFinite()) return false;
+      u_try = uv + du;
+      p_try = pv + dp;
+      ++stats.residual_evaluations;
+      ++warm.chord_iterations;
+      ++iterations;
+      if (!assemble(u_try, &p_try, p, lambda_z, s, r_try, pot, false)) return false;
+      const Norms n_try = norms(r_try);
+      const double q = n_try.merit() / nr.merit();
+      if (!(q < chord_max_rate)) return false;
+      rate = std::max(rate, q);
+      uv.swap(u_try);
+      pv.swap(p_try);
+      r.swap(r_try);
+      nr = n_try;
+    }
+  }
+
+  bool solve_warm(double p1, const std::vector<InelasticState>& s1, WarmData* w) {
+    if (static_cast<int>(s1.size()) != mesh.num_elements())
+      throw InputError("CrossSectionModel::solve_warm: state has " + std::to_string(s1.size()) + " entries for " +
+                       std::to_string(mesh.num_elements()) + " elements");
+    if (!w || w->owner != this || !solved || lz_current != lambda_z) return false;
+    Eigen::VectorXd uv = w->u, pv = w->pe;
+    int iterations = 0;
+    double rate = 0.0;
+    bool ok = w->factored && chord(*w, uv, pv, p1, s1, iterations, rate);
+    const bool refresh = !ok || iterations > chord_refresh_iterations || rate > chord_refresh_rate;
+    if (ok) {
+      ++warm.chord_solves;
+    } else {
+      // Full Newton (with line search) from where the chord iterations stopped, without continuation.
+      std::string why;
+      double res = 0.0;
+      if (!newton(uv, pv, p1, lambda_z, s1, why, res)) {
+        ++warm.failures;
+        return false;
+      }
+      ++warm.newton_solves;
+    }
+    u = uv;
+    pe = pv;
+    pressure = p1;
+    lz_current = lambda_z;
+    state = s1;
+    secant.valid = false;
+    store_reactions(u);
+    w->u = u;
+    w->pe = pe;
+    if (refresh) factor_into(*w, u, pe, pressure, state);
+    return true;
+  }
+
+  void store_warm_start(WarmData& w) {
+    if (!solved) throw InputError("CrossSectionModel::store_warm_start: the model has not been solved yet");
+    w.owner = this;
+    w.u = u;
+    w.pe = pe;
+    factor_into(w, u, pe, pressure, state);
+  }
+
   void store_reactions(const Eigen::VectorXd& uv) {
     Eigen::VectorXd r(n_dofs);
     double pot = 0.0;
@@ -690,6 +835,16 @@ Eigen::MatrixXd CrossSectionModel::dense_tangent(const Eigen::VectorXd& u, doubl
   }
   return Kd;
 }
+
+bool CrossSectionModel::solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state,
+                                   WarmStart& guess) {
+  return impl_->solve_warm(lumen_pressure, element_state, guess.d_.get());
+}
+void CrossSectionModel::store_warm_start(WarmStart& w) {
+  if (!w.d_) w.d_ = std::make_unique<WarmStart::Data>();
+  impl_->store_warm_start(*w.d_);
+}
+const CrossSectionModel::WarmStats& CrossSectionModel::warm_stats() const { return impl_->warm; }
 
 const CrossSectionModel::Stats& CrossSectionModel::stats() const { return impl_->stats; }
 void CrossSectionModel::reset_stats() { impl_->stats = Stats{}; }

@@ -101,6 +101,43 @@ class CrossSectionModel {
   Snapshot snapshot() const;
   void restore(const Snapshot& s);
 
+  // Warm start for repeated solves of nearby problems (the full local model's sweeps: the same pressure
+  // at a slightly different inelastic field, one evaluation later). Holds a converged solution (u and the
+  // element pressures) and a factorization of the tangent there, reused as the chord (modified Newton)
+  // matrix. Opaque; empty until store_warm_start() fills it. Only solve_warm() reads it: solve() and
+  // everything the table builder calls are unaffected.
+  class WarmStart {
+   public:
+    WarmStart();
+    ~WarmStart();
+    WarmStart(WarmStart&&) noexcept;
+    WarmStart& operator=(WarmStart&&) noexcept;
+    bool valid() const;
+    void clear();
+    struct Data;
+
+   private:
+    friend class CrossSectionModel;
+    std::unique_ptr<Data> d_;
+  };
+  struct WarmStats {
+    int chord_solves = 0;       // converged with chord iterations only (stored factorization)
+    int newton_solves = 0;      // chord stalled, full Newton from the warm start converged
+    int failures = 0;           // neither converged (model unchanged; the caller falls back to solve())
+    int chord_iterations = 0;   // residual-only assemblies + back-substitutions
+    int refactorizations = 0;   // stored factorizations refreshed at a converged solution
+  };
+  // Equilibrium at (lumen_pressure, element_state) by Newton from `guess` instead of continuation from
+  // the last converged solution: chord iterations with guess's factorization, then full Newton from the
+  // guess if those stall. Converged means the same residual test as solve(). On success the model holds
+  // the solution as after solve() and `guess` is updated to it (its factorization refreshed when the
+  // chord iterations were slow); returns false with the model unchanged otherwise (and when `guess` is
+  // empty or the model has never been solved).
+  bool solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state, WarmStart& guess);
+  // Stores the last converged solution into `w`, with a fresh factorization of the tangent there.
+  void store_warm_start(WarmStart& w);
+  const WarmStats& warm_stats() const;
+
   // Global residual / tangent at a given dof vector (2 per node, x then y), constrained dofs included;
   // for tests (finite-difference checks) and diagnostics. Residual = internal - external.
   Eigen::VectorXd residual(const Eigen::VectorXd& u, double lumen_pressure,

@@ -1,8 +1,10 @@
 // The full FE LocalModel (offline/local/full_local_model.h).
 #include "offline/local/full_local_model.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "common/errors.h"
 #include "common/units.h"
@@ -17,6 +19,21 @@ namespace {
 class FullLocalModel final : public LocalModel {
  public:
   explicit FullLocalModel(const Parameters& p) : p_(p) {}
+  ~FullLocalModel() override {
+    if (!std::getenv("VASOTONE_PROFILE_FULL")) return;
+    for (const Slot& s : slots_) {
+      if (!s.model) continue;
+      const auto& st = s.model->stats();
+      std::fprintf(stderr, "PROF model: newton %d res_eval %d fact %d lu %d loadsteps %d cuts %d asm %.3f fact %.3f solve %.3f\n",
+                   st.newton_iterations, st.residual_evaluations, st.factorizations, st.lu_fallbacks, st.load_steps,
+                   st.step_cuts, st.assembly_seconds, st.factor_seconds, st.solve_seconds);
+      const auto& w = s.model->warm_stats();
+      std::fprintf(stderr, "PROF warm: chord %d newton %d fail %d chord_it %d refact %d | sweep warm %d cold %d fallback %d | mean warm %d cold %d fallback %d\n",
+                   w.chord_solves, w.newton_solves, w.failures, w.chord_iterations, w.refactorizations,
+                   s.sweep_warm.warm_points, s.sweep_warm.cold_points, s.sweep_warm.fallbacks, s.mean_warm_solves,
+                   s.mean_cold_solves, s.mean_fallbacks);
+    }
+  }
 
   LocalResponse steady(const LocalQuery& q) override {
     Slot& s = slot(q.pathology);
@@ -46,8 +63,17 @@ class FullLocalModel final : public LocalModel {
     s.chem->set_endothelium(linear_ramp(endothelium_for_no_ratio(start.no_ratio), endothelium_for_no_ratio(q.no_ratio),
                                         0.0, dt));
     try {
-      s.chem->update_mechanics();
+      auto t0 = std::chrono::steady_clock::now();
+      const int it0 = s.model->stats().newton_iterations;
+      solve_mean_pressure(s, q.mean_pressure);
+      s.chem->update_mechanics();  // the model is there already: only the chemistry's configuration
+      prof_.mech_it += s.model->stats().newton_iterations - it0;
+      auto t1 = std::chrono::steady_clock::now();
       s.chem->advance(dt);
+      auto t2 = std::chrono::steady_clock::now();
+      prof_.mech += std::chrono::duration<double>(t1 - t0).count();
+      prof_.chem += std::chrono::duration<double>(t2 - t1).count();
+      ++prof_.n;
     } catch (const SolverError& e) {
       throw SolverError(std::string("full local model, transient step to N = ") + std::to_string(q.no_ratio) + ": " +
                         e.what());
@@ -66,7 +92,25 @@ class FullLocalModel final : public LocalModel {
     Parameters p;
     std::unique_ptr<CrossSectionModel> model;
     std::unique_ptr<WallChemistry> chem;
+    // Warm starts from the previous evaluation of this slot: the sweep points and the mechanics at p_mean.
+    SweepWarmStarts sweep_warm;
+    CrossSectionModel::WarmStart mean_warm;
+    int mean_warm_solves = 0, mean_cold_solves = 0, mean_fallbacks = 0;
   };
+
+  // The mechanics at p_mean with the lambda_a field of the chemistry's current fields (what
+  // WallChemistry::update_mechanics solves), by Newton from the previous evaluation's solution there;
+  // continuation from the model's last solution when there is none or it fails.
+  void solve_mean_pressure(Slot& s, double p_mean) {
+    const std::vector<InelasticState> st = s.chem->element_state();
+    if (s.mean_warm.valid() && s.model->solve_warm(p_mean, st, s.mean_warm)) {
+      ++s.mean_warm_solves;
+      return;
+    }
+    ++(s.mean_warm.valid() ? s.mean_fallbacks : s.mean_cold_solves);
+    s.model->solve(p_mean, st);
+    s.model->store_warm_start(s.mean_warm);
+  }
 
   Slot& slot(Pathology pathology) {
     Slot& s = slots_[static_cast<int>(pathology)];
@@ -103,7 +147,13 @@ class FullLocalModel final : public LocalModel {
 
   LocalResponse respond(Slot& s) {
     const std::vector<InelasticState> state = s.chem->element_state();
-    SweepResult sw = pressure_sweep(*s.model, state, s.p.sweep);
+    auto t0 = std::chrono::steady_clock::now();
+    SweepResult sw = pressure_sweep(*s.model, state, s.p.sweep, s.sweep_warm);
+    prof_.sweep += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prof_.sweep_fe += sw.seconds;
+    prof_.fit += sw.fit_seconds;
+    prof_.sweep_it += sw.newton_iterations;
+    prof_.sweep_n++;
     LocalResponse r;
     r.surrogate = sw.fit.surrogate;
     const WallSummary sum = s.chem->summary();
@@ -133,6 +183,15 @@ class FullLocalModel final : public LocalModel {
     return st;
   }
 
+  struct Prof {
+    double mech = 0, chem = 0, sweep = 0, sweep_fe = 0, fit = 0;
+    long n = 0, sweep_n = 0, mech_it = 0, sweep_it = 0;
+    ~Prof() {
+      if (!std::getenv("VASOTONE_PROFILE_FULL")) return;
+      std::fprintf(stderr, "PROF advance n=%ld mech %.3f s (%ld it) chem %.3f s | sweeps n=%ld %.3f s (fe %.3f fit %.3f, %ld it)\n",
+                   n, mech, mech_it, chem, sweep_n, sweep, sweep_fe, fit, sweep_it);
+    }
+  } prof_;
   Parameters p_;
   Slot slots_[2];
   int mechanics_elements_ = 0;

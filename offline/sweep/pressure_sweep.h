@@ -40,4 +40,19 @@ using SweepObserver = std::function<void(int k, double pressure, const CrossSect
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            const SweepObserver& observer = {});
 
+// Per-sweep-point warm starts for repeated sweeps of one model at slowly changing fields (the full local
+// model, offline/local/full_local_model.cpp; the table builder does not use them). Kept by the caller
+// between calls; entry k is the converged solution at sweep pressure k of the previous call.
+struct SweepWarmStarts {
+  std::vector<CrossSectionModel::WarmStart> points;
+  int warm_points = 0;  // sweep points solved from their warm start (CrossSectionModel::solve_warm)
+  int cold_points = 0;  // solved by the continuation of the plain sweep: no warm start yet
+  int fallbacks = 0;    // the warm start failed: solved by the continuation (load steps from the previous point)
+};
+// The same sweep (same pressures, same convergence test, same result within the Newton tolerance), each
+// point solved by Newton from `warm.points[k]` when it holds one; when it does not, or that Newton fails,
+// by continuation from the previous point as pressure_sweep() does. Updates `warm` to this call's solutions.
+SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
+                           SweepWarmStarts& warm, const SweepObserver& observer = {});
+
 }  // namespace vasotone::offline

@@ -319,6 +319,7 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
         total += area[e];
       }
       for (double& w : F.weight) w /= total;
+      F.elem = elems;
       // Per-element lag weights: the row fits interpolated at the element's depth below the lumen. The
       // media is thicker at some angles (lobed intima and media, MODEL.md §2), so the elements of one
       // row are at different depths and the NO front reaches them at different times; a row fit is the
@@ -368,24 +369,31 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
   }
 }
 
-double TableInterpolator::lambda_mean_elements(const ElementField& F, const double* x) const {
+double TableInterpolator::element_lambda(const ElementField& F, std::size_t q, const double* x) const {
   const int nn = static_cast<int>(no_.size()), K = table::kTransientRates;
+  const double* w = F.elem_w.data() + q * K;
+  double N = 0;
+  for (int k = 0; k < K; ++k) N += w[k] * x[k];
+  const double* y = F.y.data() + q * nn;
+  if (nn == 1) return y[0];
+  N = std::clamp(N, no_.front(), no_.back());
+  const int j = bracket(no_, N);
+  return hermite(no_[j], no_[j + 1], y[j], y[j + 1], F.d[q * nn + j], F.d[q * nn + j + 1], N);
+}
+
+double TableInterpolator::lambda_mean_elements(const ElementField& F, const double* x) const {
   double mean = 0;
-  const std::size_t m = F.weight.size();
-  for (std::size_t q = 0; q < m; ++q) {
-    const double* w = F.elem_w.data() + q * K;
-    double N = 0;
-    for (int k = 0; k < K; ++k) N += w[k] * x[k];
-    const double* y = F.y.data() + q * nn;
-    double la = y[0];
-    if (nn > 1) {
-      N = std::clamp(N, no_.front(), no_.back());
-      const int j = bracket(no_, N);
-      la = hermite(no_[j], no_[j + 1], y[j], y[j + 1], F.d[q * nn + j], F.d[q * nn + j + 1], N);
-    }
-    mean += F.weight[q] * la;
-  }
+  for (std::size_t q = 0; q < F.weight.size(); ++q) mean += F.weight[q] * element_lambda(F, q, x);
   return mean;
+}
+
+std::vector<std::pair<int, double>> TableInterpolator::transient_lambda_field(int v, int jp, const double* x) const {
+  std::vector<std::pair<int, double>> out;
+  if (!has_lambda_fields(v)) return out;
+  const ElementField& F = fields_[v][jp];
+  if (F.elem_w.empty()) return out;
+  for (std::size_t q = 0; q < F.weight.size(); ++q) out.push_back({F.elem[q], element_lambda(F, q, x)});
+  return out;
 }
 
 double TableInterpolator::lambda_mean_at(const ElementField& F, const double* n_rows) const {

@@ -18,6 +18,7 @@
 // A query is a bracket search in each axis and a few dozen flops per quantity (bench/table_query_bench).
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/pchip.h"
@@ -66,6 +67,9 @@ class TableInterpolator {
   void load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a);
   bool has_lambda_fields(int v) const { return v < static_cast<int>(fields_.size()) && !fields_[v].empty(); }
   double transient_lambda_mean(int v, double p_mean, const double* x) const;
+  // The field itself on p_mean node jp: (element index, lambda_a) of every healthy media element, the values
+  // whose area-weighted mean transient_lambda_mean takes (for diagnostics and output; empty if not loaded).
+  std::vector<std::pair<int, double>> transient_lambda_field(int v, int jp, const double* x) const;
   // N whose steady state has the same mean as a transient lambda_a field (bisection on the same
   // element-wise mean, so a steady state maps onto itself); N_fallback if lambda_a does not vary with N.
   double no_ratio_for_lambda_mean(int v, double p_mean, double lambda_mean, double N_fallback) const;
@@ -94,6 +98,7 @@ class TableInterpolator {
   std::vector<std::vector<double>> weights_;
   std::vector<std::vector<Line>> lines_;  // [v][jp]
   struct ElementField {                   // one (variant, p_mean node) line of healthy media elements
+    std::vector<int> elem;                // mesh element index
     std::vector<int> row;                 // radial row of each element
     std::vector<double> weight;           // area / total area
     std::vector<double> y, d;             // lambda_a and its PCHIP slope in N: [element * n_N + jn]
@@ -105,6 +110,7 @@ class TableInterpolator {
   std::vector<std::vector<ElementField>> fields_;  // [v][jp], empty: not loaded / no row fits
   double lambda_mean_at(const ElementField& F, const double* n_rows) const;
   double lambda_mean_elements(const ElementField& F, const double* x) const;
+  double element_lambda(const ElementField& F, std::size_t q, const double* x) const;
 };
 
 // Exact update of one first-order lag x' = r (N(t) - x) over dt with N ramping linearly from n0 to n1.

@@ -327,6 +327,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
   if (t.complete()) {
     // Surrogate lines, dealt round-robin to the ranks; each writes its lines to <out>.lines.<rank>.
+    const auto t_lines = std::chrono::steady_clock::now();
     const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
     RefineReport R;
     std::vector<std::pair<int, table::SurrogateLine>> mine_lines;
@@ -350,8 +351,9 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
       }
       std::snprintf(line, sizeof line,
                     "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
-                    "error %.2g)",
-                    total.kinks, total.nodes_added, total.refits, total.max_midpoint_error);
+                    "error %.2g) in %.1f s",
+                    total.kinks, total.nodes_added, total.refits, total.max_midpoint_error,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t_lines).count());
       log(line);
     }
   }

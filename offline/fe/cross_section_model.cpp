@@ -47,15 +47,54 @@ std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh
   return element_state_from_active_stretch(p, mesh, std::vector<double>(mesh.num_elements(), lambda_a));
 }
 
-// A warm start: a converged solution and its own factorization objects (symbolic analysis once each).
+namespace {
+// One factorization of the Newton matrix, symbolic analysis once per object. The tangent is symmetric
+// (hyperelastic elements; the follower pressure is conservative on the closed intima loop,
+// tests/offline/fe). CHOLMOD's simplicial LDL^T is used whenever it proves the matrix positive definite
+// (all pivots D_kk > 0, i.e. a finite log-determinant); otherwise (an unstable iterate) UMFPACK's LU.
+struct TangentFactor {
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  bool analysed = false, lu_analysed = false;
+  bool use_lu = false;
+  // The tangent is structurally symmetric (and numerically symmetric): AMD on A + A^T with diagonal
+  // pivoting preference is several times faster than UMFPACK's default unsymmetric COLAMD strategy here.
+  TangentFactor() { lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
+  // False if the LU is singular; lu_fallback says the LDL^T was tried and found the matrix indefinite.
+  bool factorize(const Eigen::SparseMatrix<double>& K, bool cholesky, bool& lu_fallback) {
+    use_lu = !cholesky;
+    lu_fallback = false;
+    if (!use_lu) {
+      if (!analysed) {
+        ldlt.analyzePattern(K);
+        analysed = true;
+      }
+      ldlt.factorize(K);
+      use_lu = ldlt.info() != Eigen::Success || !std::isfinite(ldlt.logDeterminant());
+      lu_fallback = use_lu;
+    }
+    if (use_lu) {
+      if (!lu_analysed) {
+        lu.analyzePattern(K);
+        lu_analysed = true;
+      }
+      lu.factorize(K);
+      return lu.info() == Eigen::Success;
+    }
+    return true;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const {
+    return use_lu ? Eigen::VectorXd(lu.solve(rhs)) : Eigen::VectorXd(ldlt.solve(rhs));
+  }
+};
+}  // namespace
+
+// A warm start: a converged solution and its own factorization objects.
 struct CrossSectionModel::WarmStart::Data {
   const void* owner = nullptr;  // the Impl it was stored from (same mesh, same sparsity pattern)
   Eigen::VectorXd u, pe;
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
-  bool ldlt_analysed = false, lu_analysed = false;
-  bool use_lu = false, factored = false;
-  Data() { lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
+  TangentFactor factor;
+  bool factored = false;
 };
 
 CrossSectionModel::WarmStart::WarmStart() = default;
@@ -86,13 +125,8 @@ struct CrossSectionModel::Impl {
   std::vector<int> element_map;  // 64 per element, row-major (local row, local col)
   std::vector<int> edge_map;     // 16 per edge
   std::vector<int> fixed_diag;   // value index of the constrained diagonals
-  // Linear solvers, symbolic analysis once each. The tangent is symmetric (hyperelastic elements; the
-  // follower pressure is conservative on the closed intima loop, tests/offline/fe). CHOLMOD's simplicial
-  // LDL^T is used whenever it proves the matrix positive definite (all pivots D_kk > 0, i.e. a finite
-  // log-determinant); otherwise (an unstable iterate) that iteration falls back to UMFPACK's LU.
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
-  bool analysed = false, lu_analysed = false;
+  // Linear solver of solve() (see TangentFactor); solve_warm() uses the warm start's own.
+  TangentFactor factor;
 
   // Last converged solution: u, lumen pressure, lambda_z used, state.
   Eigen::VectorXd u;
@@ -109,6 +143,7 @@ struct CrossSectionModel::Impl {
     double pressure = 0.0;
   } secant;
   Eigen::Vector3d reactions = Eigen::Vector3d::Zero();
+  bool reactions_stale = false;  // after solve_warm(): store_reactions() on demand
 
   NewtonOptions options;
   Stats stats;
@@ -159,10 +194,6 @@ struct CrossSectionModel::Impl {
     merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
 
     build_pattern();
-    // The tangent is structurally symmetric (and numerically symmetric: hyperelastic elements plus a
-    // conservative pressure on a closed loop): AMD on A + A^T with diagonal pivoting preference is
-    // several times faster than UMFPACK's default unsymmetric COLAMD strategy here.
-    lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
     u = Eigen::VectorXd::Zero(n_dofs);
     pe = Eigen::VectorXd::Zero(ne);
     G.resize(ne);
@@ -320,9 +351,10 @@ struct CrossSectionModel::Impl {
 
   // Mixed Newton (u and the element pressures) with backtracking line search on the residual norm, for
   // the target (p, lz, s), starting from (uv, pv), updated in place. Returns true on convergence; `why`
-  // and `last_residual` describe a failure.
+  // and `last_residual` describe a failure. Factorizes into `tf` (default: the model's own solver).
   bool newton(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
-              std::string& why, double& last_residual) {
+              std::string& why, double& last_residual, TangentFactor* tf = nullptr) {
+    TangentFactor& f = tf ? *tf : factor;
     const int ne = mesh.num_elements();
     Eigen::VectorXd r(n_dofs), r_try(n_dofs), u_try(n_dofs), p_try(ne), du(n_dofs), dp(ne), rhs(n_dofs);
     std::vector<Vec8> G_keep(ne);
@@ -344,26 +376,12 @@ struct CrossSectionModel::Impl {
       if (it == options.max_iterations) break;
       ++stats.newton_iterations;
       auto t0 = Clock::now();
-      bool use_lu = !options.cholesky;
-      if (!use_lu) {
-        if (!analysed) {
-          ldlt.analyzePattern(K);
-          analysed = true;
-        }
-        ldlt.factorize(K);
-        use_lu = ldlt.info() != Eigen::Success || !std::isfinite(ldlt.logDeterminant());
-        if (use_lu) ++stats.lu_fallbacks;
-      }
-      if (use_lu) {
-        if (!lu_analysed) {
-          lu.analyzePattern(K);
-          lu_analysed = true;
-        }
-        lu.factorize(K);
-      }
+      bool lu_fallback = false;
+      const bool factored = f.factorize(K, options.cholesky, lu_fallback);
+      if (lu_fallback) ++stats.lu_fallbacks;
       ++stats.factorizations;
       stats.factor_seconds += seconds_since(t0);
-      if (use_lu && lu.info() != Eigen::Success) {
+      if (!factored) {
         why = "singular tangent (UMFPACK factorization failed)";
         return false;
       }
@@ -373,7 +391,7 @@ struct CrossSectionModel::Impl {
       for (int e = 0; e < ne; ++e)
         for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
       for (int d : fixed) rhs[d] = 0.0;
-      du = use_lu ? Eigen::VectorXd(lu.solve(rhs)) : Eigen::VectorXd(ldlt.solve(rhs));
+      du = f.solve(rhs);
       for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
       stats.solve_seconds += seconds_since(t0);
       if (!du.allFinite() || !dp.allFinite()) {
@@ -437,26 +455,12 @@ struct CrossSectionModel::Impl {
     ++stats.residual_evaluations;
     if (!assemble(uv, &pv, p, lambda_z, s, r, pot, true)) return false;
     const auto t0 = Clock::now();
-    w.use_lu = !options.cholesky;
-    if (!w.use_lu) {
-      if (!w.ldlt_analysed) {
-        w.ldlt.analyzePattern(K);
-        w.ldlt_analysed = true;
-      }
-      w.ldlt.factorize(K);
-      w.use_lu = w.ldlt.info() != Eigen::Success || !std::isfinite(w.ldlt.logDeterminant());
-    }
-    if (w.use_lu) {
-      if (!w.lu_analysed) {
-        w.lu.analyzePattern(K);
-        w.lu_analysed = true;
-      }
-      w.lu.factorize(K);
-    }
+    bool lu_fallback = false;
+    w.factored = w.factor.factorize(K, options.cholesky, lu_fallback);
+    if (lu_fallback) ++stats.lu_fallbacks;
     ++stats.factorizations;
     ++warm.refactorizations;
     stats.factor_seconds += seconds_since(t0);
-    w.factored = !w.use_lu || w.lu.info() == Eigen::Success;
     return w.factored;
   }
 
@@ -483,7 +487,7 @@ struct CrossSectionModel::Impl {
       for (int e = 0; e < ne; ++e)
         for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
       for (int d : fixed) rhs[d] = 0.0;
-      du = w.use_lu ? Eigen::VectorXd(w.lu.solve(rhs)) : Eigen::VectorXd(w.ldlt.solve(rhs));
+      du = w.factor.solve(rhs);
       for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
       stats.solve_seconds += seconds_since(t0);
       if (!du.allFinite() || !dp.allFinite()) return false;
@@ -520,7 +524,11 @@ struct CrossSectionModel::Impl {
       // Full Newton (with line search) from where the chord iterations stopped, without continuation.
       std::string why;
       double res = 0.0;
-      if (!newton(uv, pv, p1, lambda_z, s1, why, res)) {
+      // Its last factorization (one iterate before the solution) becomes the stored chord matrix.
+      const int factorizations = stats.factorizations;
+      const bool converged = newton(uv, pv, p1, lambda_z, s1, why, res, &w->factor);
+      w->factored = converged && stats.factorizations > factorizations;  // else w->factor may be a failed one
+      if (!converged) {
         ++warm.failures;
         return false;
       }
@@ -532,10 +540,10 @@ struct CrossSectionModel::Impl {
     lz_current = lambda_z;
     state = s1;
     secant.valid = false;
-    store_reactions(u);
+    reactions_stale = true;  // computed when asked for (reactions())
     w->u = u;
     w->pe = pe;
-    if (refresh) factor_into(*w, u, pe, pressure, state);
+    if ((ok && refresh) || !w->factored) factor_into(*w, u, pe, pressure, state);
     return true;
   }
 
@@ -548,6 +556,7 @@ struct CrossSectionModel::Impl {
   }
 
   void store_reactions(const Eigen::VectorXd& uv) {
+    reactions_stale = false;
     Eigen::VectorXd r(n_dofs);
     double pot = 0.0;
     ++stats.residual_evaluations;
@@ -725,7 +734,10 @@ Eigen::Matrix2d CrossSectionModel::deformation_gradient(int e, int q) const {
   return element_F2D(impl_->geo[e], q, impl_->gather(impl_->u, e));
 }
 
-Eigen::Vector3d CrossSectionModel::reactions() const { return impl_->reactions; }
+Eigen::Vector3d CrossSectionModel::reactions() const {
+  if (impl_->reactions_stale) impl_->store_reactions(impl_->u);
+  return impl_->reactions;
+}
 
 ElementFields CrossSectionModel::element_fields() const {
   const Impl& m = *impl_;

@@ -1,0 +1,144 @@
+// offline/sweep + offline/fe: the warm-started sweep of the full local model (pressure_sweep with
+// SweepWarmStarts, CrossSectionModel::solve_warm) against the plain continuation sweep, on the default
+// mesh and laws: same areas within the Newton tolerance, the warm path actually taken (and cheaper), and
+// the load-step continuation taken as fallback when the warm start cannot converge.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "common/units.h"
+#include "offline/sweep/pressure_sweep.h"
+
+using namespace vasotone;
+using namespace vasotone::offline;
+
+namespace {
+
+// A lambda_a field in the healthy media: `mean` plus a smooth non-uniform part (angle and depth), as the
+// chemistry produces it; element_state_from_active_stretch keeps the adventitia at (1, 1).
+std::vector<InelasticState> field(const Parameters& p, const Mesh& mesh, double mean, double wave) {
+  std::vector<double> la(mesh.num_elements());
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int a = 0; a < 4; ++a) c += 0.25 * mesh.nodes.col(mesh.elements(a, e));
+    const double theta = std::atan2(c.y(), c.x());
+    const double depth = (c.norm() - p.geometry.inner_radius) / p.geometry.intima_media_thickness;
+    la[e] = mean + wave * (std::cos(2.0 * theta) + 0.5 * depth);
+  }
+  return element_state_from_active_stretch(p, mesh, la);
+}
+
+// Largest relative difference of two area lists.
+double max_relative(const std::vector<double>& a, const std::vector<double>& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k] - b[k]) / std::abs(b[k]));
+  return d;
+}
+
+// Both paths stop at the same residual test (1e-9 of the load scale), which leaves the lumen area
+// within this of the exact equilibrium (measured: warm and cold agree to 1e-13); the field changes
+// below move the area by > 1e-3 (checked), so a warm start that returned its guess would fail.
+constexpr double area_tolerance = 1e-9;
+
+}  // namespace
+
+TEST_CASE("warm-started sweep equals a cold sweep within the Newton tolerance, with fewer Newton iterations",
+          "[sweep][warm]") {
+  const Parameters p;  // default mesh and laws: the full path's model
+  const SweepParams& sp = p.sweep;
+  CrossSectionModel warm_model(p);
+  const auto s1 = field(p, warm_model.mesh(), 0.80, 0.0);
+  // One evaluation later: the field moved as in a slow step of a heart-rate ramp (lambda_a mean
+  // 0.80 -> 0.82, non-uniform), and once more.
+  const std::vector<std::vector<InelasticState>> later = {field(p, warm_model.mesh(), 0.82, 0.004),
+                                                          field(p, warm_model.mesh(), 0.825, 0.006)};
+
+  SweepWarmStarts warm;
+  const SweepResult first = pressure_sweep(warm_model, s1, sp, warm);
+  CHECK(warm.cold_points == sp.steps + 1);  // nothing to start from yet: the plain continuation
+  CHECK(warm.warm_points == 0);
+  REQUIRE(warm.points.size() == static_cast<std::size_t>(sp.steps) + 1);
+  {
+    CrossSectionModel cold_model(p);
+    CHECK(max_relative(first.area, pressure_sweep(cold_model, s1, sp).area) < area_tolerance);
+  }
+
+  for (const auto& s : later) {
+    const int warm_before = warm.warm_points;
+    const SweepResult w = pressure_sweep(warm_model, s, sp, warm);
+    CrossSectionModel cold_model(p);
+    cold_model.solve(0.0, s1);  // the cold path starts from the previous evaluation's unloaded state, too
+    const SweepResult c = pressure_sweep(cold_model, s, sp);
+    CHECK(warm.warm_points - warm_before == sp.steps + 1);
+    CHECK(warm.fallbacks == 0);
+    CHECK(max_relative(w.area, c.area) < area_tolerance);
+    CHECK(max_relative(w.area, first.area) > 1e-3);  // the field change is not negligible
+    CHECK(w.fit.surrogate.area(100 * units::mmHg) ==
+          Approx(c.fit.surrogate.area(100 * units::mmHg)).epsilon(1e-6));
+    CHECK(w.newton_iterations < c.newton_iterations);  // the point of it: full Newton steps saved
+    // Left as the plain sweep leaves it: unloaded at this field.
+    CHECK(warm_model.pressure() == 0.0);
+    CHECK(warm_model.lumen_area() == Approx(w.area.front()).epsilon(1e-12));
+  }
+  const CrossSectionModel::WarmStats& st = warm_model.warm_stats();
+  CHECK(st.chord_solves + st.newton_solves == 2 * (sp.steps + 1));
+  CHECK(st.failures == 0);
+}
+
+TEST_CASE("warm-started sweep falls back to the load-step continuation when the warm start is far off",
+          "[sweep][warm]") {
+  const Parameters p;
+  const SweepParams& sp = p.sweep;
+  CrossSectionModel warm_model(p);
+  const auto s1 = field(p, warm_model.mesh(), 0.80, 0.0);
+  SweepWarmStarts warm;
+  pressure_sweep(warm_model, s1, sp, warm);
+  // Far off: every point's warm start is the solution at another pressure (the list reversed: p = 0
+  // starts from the 250 mmHg solution, ...), and Newton gets 3 iterations per solve. Those cannot
+  // converge from 100+ mmHg away; the continuation, which may cut its load steps, still does.
+  std::reverse(warm.points.begin(), warm.points.end());
+  warm_model.newton_options().max_iterations = 3;
+  const auto s2 = field(p, warm_model.mesh(), 0.82, 0.004);
+  const SweepResult w = pressure_sweep(warm_model, s2, sp, warm);
+  CHECK(warm.fallbacks >= 2);  // measured: 10 of 11 (the middle point's guess is its own solution)
+  CHECK(warm_model.warm_stats().failures == warm.fallbacks);
+  CHECK(warm.warm_points + warm.fallbacks == sp.steps + 1);
+
+  CrossSectionModel cold_model(p);
+  const SweepResult c = pressure_sweep(cold_model, s2, sp);
+  CHECK(max_relative(w.area, c.area) < area_tolerance);
+
+  // The fallback refilled the warm starts: the next sweep (default Newton options) is warm everywhere.
+  warm_model.newton_options().max_iterations = NewtonOptions{}.max_iterations;
+  const int fallbacks = warm.fallbacks, warm_before = warm.warm_points;
+  const SweepResult w3 = pressure_sweep(warm_model, s2, sp, warm);
+  CHECK(warm.fallbacks == fallbacks);
+  CHECK(warm.warm_points - warm_before == sp.steps + 1);
+  CHECK(max_relative(w3.area, c.area) < area_tolerance);
+}
+
+TEST_CASE("solve_warm refuses a warm start it cannot use and leaves the model unchanged", "[sweep][warm]") {
+  Parameters p;
+  p.geometry.mesh_circumferential = 48;
+  p.geometry.mesh_radial_media = 5;
+  p.geometry.mesh_radial_adventitia = 3;
+  CrossSectionModel a(p), b(p);
+  const auto s = uniform_active_state(p, a.mesh(), 0.8);
+  CrossSectionModel::WarmStart empty;
+  CHECK_FALSE(empty.valid());
+  CHECK_FALSE(a.solve_warm(0.0, s, empty));  // never solved, empty guess
+  a.solve(100 * units::mmHg, s);
+  CrossSectionModel::WarmStart w;
+  a.store_warm_start(w);
+  CHECK(w.valid());
+  b.solve(0.0, s);
+  const double area_b = b.lumen_area();
+  CHECK_FALSE(b.solve_warm(100 * units::mmHg, s, w));  // another model's warm start
+  CHECK(b.lumen_area() == area_b);
+  CHECK(b.pressure() == 0.0);
+  CHECK(a.solve_warm(100 * units::mmHg, s, w));        // its own: already converged, no iteration
+  CHECK(a.warm_stats().chord_iterations == 0);
+}

@@ -20,19 +20,7 @@ class FullLocalModel final : public LocalModel {
  public:
   explicit FullLocalModel(const Parameters& p) : p_(p) {}
   ~FullLocalModel() override {
-    if (!std::getenv("VASOTONE_PROFILE_FULL")) return;
-    for (const Slot& s : slots_) {
-      if (!s.model) continue;
-      const auto& st = s.model->stats();
-      std::fprintf(stderr, "PROF model: newton %d res_eval %d fact %d lu %d loadsteps %d cuts %d asm %.3f fact %.3f solve %.3f\n",
-                   st.newton_iterations, st.residual_evaluations, st.factorizations, st.lu_fallbacks, st.load_steps,
-                   st.step_cuts, st.assembly_seconds, st.factor_seconds, st.solve_seconds);
-      const auto& w = s.model->warm_stats();
-      std::fprintf(stderr, "PROF warm: chord %d newton %d fail %d chord_it %d refact %d | sweep warm %d cold %d fallback %d | mean warm %d cold %d fallback %d\n",
-                   w.chord_solves, w.newton_solves, w.failures, w.chord_iterations, w.refactorizations,
-                   s.sweep_warm.warm_points, s.sweep_warm.cold_points, s.sweep_warm.fallbacks, s.mean_warm_solves,
-                   s.mean_cold_solves, s.mean_fallbacks);
-    }
+    if (std::getenv("VASOTONE_FULL_STATS")) print_stats();
   }
 
   LocalResponse steady(const LocalQuery& q) override {
@@ -63,17 +51,14 @@ class FullLocalModel final : public LocalModel {
     s.chem->set_endothelium(linear_ramp(endothelium_for_no_ratio(start.no_ratio), endothelium_for_no_ratio(q.no_ratio),
                                         0.0, dt));
     try {
-      auto t0 = std::chrono::steady_clock::now();
-      const int it0 = s.model->stats().newton_iterations;
+      const auto t0 = Clock::now();
       solve_mean_pressure(s, q.mean_pressure);
       s.chem->update_mechanics();  // the model is there already: only the chemistry's configuration
-      prof_.mech_it += s.model->stats().newton_iterations - it0;
-      auto t1 = std::chrono::steady_clock::now();
+      const auto t1 = Clock::now();
       s.chem->advance(dt);
-      auto t2 = std::chrono::steady_clock::now();
-      prof_.mech += std::chrono::duration<double>(t1 - t0).count();
-      prof_.chem += std::chrono::duration<double>(t2 - t1).count();
-      ++prof_.n;
+      s.timing.mechanics += seconds(t0, t1);
+      s.timing.chemistry += seconds(t1, Clock::now());
+      ++s.timing.advances;
     } catch (const SolverError& e) {
       throw SolverError(std::string("full local model, transient step to N = ") + std::to_string(q.no_ratio) + ": " +
                         e.what());
@@ -96,7 +81,36 @@ class FullLocalModel final : public LocalModel {
     SweepWarmStarts sweep_warm;
     CrossSectionModel::WarmStart mean_warm;
     int mean_warm_solves = 0, mean_cold_solves = 0, mean_fallbacks = 0;
+    struct Timing {  // seconds of the evaluations' parts (print_stats)
+      long advances = 0, sweeps = 0;
+      double mechanics = 0, chemistry = 0, sweep_fe = 0, fit = 0;
+    } timing;
   };
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+  // VASOTONE_FULL_STATS set: one line per pathology on stderr when the model is destroyed (where the
+  // time goes, how often the warm starts worked and how often the continuation had to be used instead).
+  void print_stats() const {
+    for (int k = 0; k < 2; ++k) {
+      const Slot& s = slots_[k];
+      if (!s.model) continue;
+      const CrossSectionModel::Stats& st = s.model->stats();
+      const CrossSectionModel::WarmStats& w = s.model->warm_stats();
+      const Slot::Timing& t = s.timing;
+      std::fprintf(stderr,
+                   "full local model (%s): %ld transient steps (mechanics at p_mean %.2f s, chemistry %.2f s), %ld "
+                   "sweeps (FE %.2f s, Eq. 27 fit %.2f s); sweep points warm %d / continuation %d (fallbacks %d); "
+                   "p_mean solves warm %d / continuation %d (fallbacks %d); warm solves: chord %d (%d iterations), "
+                   "Newton %d, failed %d; Newton iterations %d, factorizations %d, residual assemblies %d "
+                   "(assembly %.2f s, factorization %.2f s)\n",
+                   k == 0 ? "healthy" : "calcified", t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
+                   s.sweep_warm.warm_points, s.sweep_warm.cold_points + s.sweep_warm.fallbacks, s.sweep_warm.fallbacks,
+                   s.mean_warm_solves, s.mean_cold_solves + s.mean_fallbacks, s.mean_fallbacks, w.chord_solves,
+                   w.chord_iterations, w.newton_solves, w.failures, st.newton_iterations, st.factorizations,
+                   st.residual_evaluations, st.assembly_seconds, st.factor_seconds);
+    }
+  }
 
   // The mechanics at p_mean with the lambda_a field of the chemistry's current fields (what
   // WallChemistry::update_mechanics solves), by Newton from the previous evaluation's solution there;
@@ -147,13 +161,10 @@ class FullLocalModel final : public LocalModel {
 
   LocalResponse respond(Slot& s) {
     const std::vector<InelasticState> state = s.chem->element_state();
-    auto t0 = std::chrono::steady_clock::now();
     SweepResult sw = pressure_sweep(*s.model, state, s.p.sweep, s.sweep_warm);
-    prof_.sweep += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    prof_.sweep_fe += sw.seconds;
-    prof_.fit += sw.fit_seconds;
-    prof_.sweep_it += sw.newton_iterations;
-    prof_.sweep_n++;
+    s.timing.sweep_fe += sw.seconds;
+    s.timing.fit += sw.fit_seconds;
+    ++s.timing.sweeps;
     LocalResponse r;
     r.surrogate = sw.fit.surrogate;
     const WallSummary sum = s.chem->summary();
@@ -183,15 +194,6 @@ class FullLocalModel final : public LocalModel {
     return st;
   }
 
-  struct Prof {
-    double mech = 0, chem = 0, sweep = 0, sweep_fe = 0, fit = 0;
-    long n = 0, sweep_n = 0, mech_it = 0, sweep_it = 0;
-    ~Prof() {
-      if (!std::getenv("VASOTONE_PROFILE_FULL")) return;
-      std::fprintf(stderr, "PROF advance n=%ld mech %.3f s (%ld it) chem %.3f s | sweeps n=%ld %.3f s (fe %.3f fit %.3f, %ld it)\n",
-                   n, mech, mech_it, chem, sweep_n, sweep, sweep_fe, fit, sweep_it);
-    }
-  } prof_;
   Parameters p_;
   Slot slots_[2];
   int mechanics_elements_ = 0;

@@ -10,6 +10,15 @@
 // q.no_ratio over dt, integrates the chemistry (BDF2, steps <= chemistry.time_step_s) and sweeps the
 // cross-section with the lambda_a field at the end of the step. State data = the chemistry-mesh fields
 // u = C_NO/C_NO^b - 1 then v = C_ROS/C_ROS^b - 1.
+//
+// Warm starts (issue 6, the --full speed): between two evaluations the lambda_a field changes little, so
+// each sweep point and the mechanics at p_mean are solved by Newton from the previous evaluation's
+// solution at the same pressure (CrossSectionModel::solve_warm: chord iterations on that solution's
+// factorization, then full Newton), not by continuation through the load steps; the continuation stays
+// as the fallback when that fails. Same residual test, so the same answers within the Newton tolerance.
+// The table builder calls pressure_sweep() without warm starts and is unaffected. With the environment
+// variable VASOTONE_FULL_STATS set, the model prints on stderr at the end where the time went and how
+// often the warm starts worked / fell back.
 #include <memory>
 
 #include "common/parameters.h"

@@ -508,7 +508,7 @@ struct CrossSectionModel::Impl {
     }
   }
 
-  bool solve_warm(double p1, const std::vector<InelasticState>& s1, WarmData* w) {
+  bool solve_warm(double p1, const std::vector<InelasticState>& s1, WarmData* w, bool newton_fallback) {
     if (static_cast<int>(s1.size()) != mesh.num_elements())
       throw InputError("CrossSectionModel::solve_warm: state has " + std::to_string(s1.size()) + " entries for " +
                        std::to_string(mesh.num_elements()) + " elements");
@@ -520,6 +520,9 @@ struct CrossSectionModel::Impl {
     const bool refresh = !ok || iterations > chord_refresh_iterations || rate > chord_refresh_rate;
     if (ok) {
       ++warm.chord_solves;
+    } else if (!newton_fallback) {
+      ++warm.failures;
+      return false;
     } else {
       // Full Newton (with line search) from where the chord iterations stopped, without continuation.
       std::string why;
@@ -849,8 +852,8 @@ Eigen::MatrixXd CrossSectionModel::dense_tangent(const Eigen::VectorXd& u, doubl
 }
 
 bool CrossSectionModel::solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state,
-                                   WarmStart& guess) {
-  return impl_->solve_warm(lumen_pressure, element_state, guess.d_.get());
+                                   WarmStart& guess, bool newton_fallback) {
+  return impl_->solve_warm(lumen_pressure, element_state, guess.d_.get(), newton_fallback);
 }
 void CrossSectionModel::store_warm_start(WarmStart& w) {
   if (!w.d_) w.d_ = std::make_unique<WarmStart::Data>();

@@ -132,8 +132,11 @@ class CrossSectionModel {
   // guess if those stall. Converged means the same residual test as solve(). On success the model holds
   // the solution as after solve() and `guess` is updated to it (its factorization refreshed when the
   // chord iterations were slow); returns false with the model unchanged otherwise (and when `guess` is
-  // empty or the model has never been solved).
-  bool solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state, WarmStart& guess);
+  // empty or the model has never been solved). newton_fallback = false: chord iterations only (a guess
+  // they cannot converge from counts as a failure), for problems with more than one equilibrium where a
+  // Newton from a far guess may land on another one than the caller's continuation would.
+  bool solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state, WarmStart& guess,
+                  bool newton_fallback = true);
   // Stores the last converged solution into `w`, with a fresh factorization of the tangent there.
   void store_warm_start(WarmStart& w);
   const WarmStats& warm_stats() const;

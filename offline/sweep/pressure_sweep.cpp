@@ -50,7 +50,12 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
     const double p = sweep.max_pressure * k / sweep.steps;
     CrossSectionModel::WarmStart& w = warm.points[static_cast<std::size_t>(k)];
     const auto t = Clock::now();
-    if (w.valid() && model.solve_warm(p, state, w)) {
+    // p = 0 (k = 0) can have more than one equilibrium (a contracted lobed wall folds in different
+    // ways, measured on tawss-ramp-up at 1 min: unloaded areas 0.835 and 0.846 cm^2 for one field); the
+    // plain sweep's is the one reached from the model's last solution (loaded, at p_mean). A full Newton
+    // from the previous evaluation's unloaded state can land on the other, so there only the chord
+    // iterations (a small change from that state) are accepted, and otherwise the continuation is used.
+    if (w.valid() && model.solve_warm(p, state, w, /*newton_fallback=*/k > 0)) {
       ++warm.warm_points;
     } else {
       ++(w.valid() ? warm.fallbacks : warm.cold_points);

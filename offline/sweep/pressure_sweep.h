@@ -51,7 +51,10 @@ struct SweepWarmStarts {
 };
 // The same sweep (same pressures, same convergence test, same result within the Newton tolerance), each
 // point solved by Newton from `warm.points[k]` when it holds one; when it does not, or that Newton fails,
-// by continuation from the previous point as pressure_sweep() does. Updates `warm` to this call's solutions.
+// by continuation from the previous point as pressure_sweep() does. At p = 0, where the unloaded wall can
+// have more than one equilibrium, only chord iterations from the warm start are accepted (else the
+// continuation from the model's last solution, as in pressure_sweep()). Updates `warm` to this call's
+// solutions.
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            SweepWarmStarts& warm, const SweepObserver& observer = {});
 

@@ -52,9 +52,10 @@ TEST_CASE("warm-started sweep equals a cold sweep within the Newton tolerance, w
   CrossSectionModel warm_model(p);
   const auto s1 = field(p, warm_model.mesh(), 0.80, 0.0);
   // One evaluation later: the field moved as in a slow step of a heart-rate ramp (lambda_a mean
-  // 0.80 -> 0.82, non-uniform), and once more.
+  // 0.80 -> 0.82, non-uniform), once more, and by 1e-5 (as between two evaluations near a fixed point).
   const std::vector<std::vector<InelasticState>> later = {field(p, warm_model.mesh(), 0.82, 0.004),
-                                                          field(p, warm_model.mesh(), 0.825, 0.006)};
+                                                          field(p, warm_model.mesh(), 0.825, 0.006),
+                                                          field(p, warm_model.mesh(), 0.82501, 0.006)};
 
   SweepWarmStarts warm;
   const SweepResult first = pressure_sweep(warm_model, s1, sp, warm);
@@ -66,16 +67,25 @@ TEST_CASE("warm-started sweep equals a cold sweep within the Newton tolerance, w
     CHECK(max_relative(first.area, pressure_sweep(cold_model, s1, sp).area) < area_tolerance);
   }
 
-  for (const auto& s : later) {
-    const int warm_before = warm.warm_points;
+  for (std::size_t j = 0; j < later.size(); ++j) {
+    const auto& s = later[j];
+    const int warm_before = warm.warm_points, fallbacks_before = warm.fallbacks;
     const SweepResult w = pressure_sweep(warm_model, s, sp, warm);
     CrossSectionModel cold_model(p);
     cold_model.solve(0.0, s1);  // the cold path starts from the previous evaluation's unloaded state, too
     const SweepResult c = pressure_sweep(cold_model, s, sp);
-    CHECK(warm.warm_points - warm_before == sp.steps + 1);
-    CHECK(warm.fallbacks == 0);
+    // p > 0: warm (chord or Newton). p = 0: warm only if the chord iterations converge (the p = 0
+    // equilibrium need not be unique, pressure_sweep.h), which they do for the small change; from a
+    // 0.02 change of lambda_a they do not (the unloaded wall is soft; measured), so the continuation.
+    if (j + 1 < later.size()) {
+      CHECK(warm.warm_points - warm_before == sp.steps);
+      CHECK(warm.fallbacks - fallbacks_before == 1);
+      CHECK(max_relative(w.area, first.area) > 1e-3);  // the field change is not negligible
+    } else {
+      CHECK(warm.warm_points - warm_before == sp.steps + 1);
+      CHECK(warm.fallbacks == fallbacks_before);
+    }
     CHECK(max_relative(w.area, c.area) < area_tolerance);
-    CHECK(max_relative(w.area, first.area) > 1e-3);  // the field change is not negligible
     CHECK(w.fit.surrogate.area(100 * units::mmHg) ==
           Approx(c.fit.surrogate.area(100 * units::mmHg)).epsilon(1e-6));
     CHECK(w.newton_iterations < c.newton_iterations);  // the point of it: full Newton steps saved
@@ -84,8 +94,8 @@ TEST_CASE("warm-started sweep equals a cold sweep within the Newton tolerance, w
     CHECK(warm_model.lumen_area() == Approx(w.area.front()).epsilon(1e-12));
   }
   const CrossSectionModel::WarmStats& st = warm_model.warm_stats();
-  CHECK(st.chord_solves + st.newton_solves == 2 * (sp.steps + 1));
-  CHECK(st.failures == 0);
+  CHECK(st.chord_solves + st.newton_solves == warm.warm_points);
+  CHECK(st.failures == warm.fallbacks);
 }
 
 TEST_CASE("warm-started sweep falls back to the load-step continuation when the warm start is far off",

@@ -102,13 +102,13 @@ class FullLocalModel final : public LocalModel {
                    "full local model (%s): %ld transient steps (mechanics at p_mean %.2f s, chemistry %.2f s), %ld "
                    "sweeps (FE %.2f s, Eq. 27 fit %.2f s); sweep points warm %d / continuation %d (fallbacks %d); "
                    "p_mean solves warm %d / continuation %d (fallbacks %d); warm solves: chord %d (%d iterations), "
-                   "Newton %d, failed %d; Newton iterations %d, factorizations %d, residual assemblies %d "
+                   "Newton %d, failed %d; Newton iterations %d, factorizations %d (LU %d), residual assemblies %d "
                    "(assembly %.2f s, factorization %.2f s)\n",
                    k == 0 ? "healthy" : "calcified", t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
                    s.sweep_warm.warm_points, s.sweep_warm.cold_points + s.sweep_warm.fallbacks, s.sweep_warm.fallbacks,
                    s.mean_warm_solves, s.mean_cold_solves + s.mean_fallbacks, s.mean_fallbacks, w.chord_solves,
                    w.chord_iterations, w.newton_solves, w.failures, st.newton_iterations, st.factorizations,
-                   st.residual_evaluations, st.assembly_seconds, st.factor_seconds);
+                   st.lu_fallbacks, st.residual_evaluations, st.assembly_seconds, st.factor_seconds);
     }
   }
 

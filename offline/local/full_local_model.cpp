@@ -87,7 +87,9 @@ class FullLocalModel final : public LocalModel {
     } timing;
   };
   using Clock = std::chrono::steady_clock;
-  static double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+  static double seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  }
 
   // VASOTONE_FULL_STATS set: one line per pathology on stderr when the model is destroyed (where the
   // time goes, how often the warm starts worked and how often the continuation had to be used instead).

@@ -65,7 +65,8 @@ bool q1p0_element(const ElementGeometry& g, const Material& law, const Inelastic
 
   // Pass 2: the law once per Gauss point.
   for (int q = 0; q < 4; ++q) {
-    const MaterialResponse m = law.evaluate(embed_F(F2[q], lambda_z), g.basis[q], state);
+    const Mat3 F3 = embed_F(F2[q], lambda_z);
+    const MaterialResponse m = with_tangent ? law.evaluate(F3, g.basis[q], state) : law.evaluate_stress(F3, g.basis[q], state);
     if (!std::isfinite(m.W)) return false;
     const Eigen::Matrix<double, 4, 8> B = gradient_operator(g.dNdX[q]);
     const Eigen::Matrix2d& F = F2[q];

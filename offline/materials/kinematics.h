@@ -48,11 +48,14 @@ struct Kinematics {
 //   d2Ibar1/dF_iJ dF_kL = J^{-2/3} [ 2 d_ik d_JL - 4/3 (F_iJ H_kL + H_iJ F_kL) + 4/9 I1 H_iJ H_kL
 //                                    + 2/3 I1 H_iL H_kJ ],   H = F^{-T},
 // using dJ/dF = J H and dH_iJ/dF_kL = -H_iL H_kJ.
+inline Mat3 isochoric_I1_gradient(const Kinematics& k) { return k.J_m23 * (2.0 * k.F - (2.0 / 3.0) * k.I1 * k.F_invT); }
+// The stress part of add_isochoric_I1 alone (the same arithmetic).
+inline void add_isochoric_I1_stress(const Kinematics& k, double psi1, Mat3& P) { P += psi1 * isochoric_I1_gradient(k); }
 inline void add_isochoric_I1(const Kinematics& k, double psi1, double psi11, Mat3& P, Tangent& A) {
   const Mat3& F = k.F;
   const Mat3& H = k.F_invT;
   const double s = k.J_m23;
-  const Mat3 D = s * (2.0 * F - (2.0 / 3.0) * k.I1 * H);
+  const Mat3 D = isochoric_I1_gradient(k);
   P += psi1 * D;
   const double c_FH = -psi1 * s * (4.0 / 3.0);
   const double c_HH = psi1 * s * (4.0 / 9.0) * k.I1;

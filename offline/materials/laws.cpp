@@ -186,7 +186,7 @@ TissueMaterial TissueMaterial::calcified(const CalcificationParams& p, const std
 }
 
 void TissueMaterial::accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
-                                MaterialResponse& out) const {
+                                MaterialResponse& out, bool with_tangent) const {
   // Same sum as calling each part's accumulate(), fused: one isochoric update for elastin + Yeoh and
   // one tangent update for all fibre directions (collagen families, SMC).
   InvariantTerms iso;
@@ -200,7 +200,10 @@ void TissueMaterial::accumulate(const Kinematics& k, const LocalBasis& basis, co
     }
   if (has_elastin_ || has_yeoh_) {
     out.W += iso.W;
-    add_isochoric_I1(k, iso.d1, iso.d2, out.P, out.A);
+    if (with_tangent)
+      add_isochoric_I1(k, iso.d1, iso.d2, out.P, out.A);
+    else
+      add_isochoric_I1_stress(k, iso.d1, out.P);
   }
   FibreSum fibres;
   if (has_collagen_) {
@@ -219,12 +222,19 @@ void TissueMaterial::accumulate(const Kinematics& k, const LocalBasis& basis, co
     out.W += t.W;
     fibres.add(k, e, t.d1, t.d2, out.P);
   }
-  fibres.add_tangent(out.A);
+  if (with_tangent) fibres.add_tangent(out.A);
 }
 
 MaterialResponse TissueMaterial::evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
   MaterialResponse r;
   accumulate(Kinematics(F), basis, state, r);
+  return r;
+}
+
+MaterialResponse TissueMaterial::evaluate_stress(const Mat3& F, const LocalBasis& basis,
+                                                 const InelasticState& state) const {
+  MaterialResponse r;
+  accumulate(Kinematics(F), basis, state, r, false);
   return r;
 }
 

@@ -97,9 +97,11 @@ class TissueMaterial final : public Material {
   static TissueMaterial layer(const LayerParams& p, const std::string& section);
   static TissueMaterial calcified(const CalcificationParams& p, const std::string& section = "calcification");
 
-  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state,
-                  MaterialResponse& out) const;
+  // with_tangent = false: W and P only (out.A untouched).
+  void accumulate(const Kinematics& k, const LocalBasis& basis, const InelasticState& state, MaterialResponse& out,
+                  bool with_tangent = true) const;
   MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
+  MaterialResponse evaluate_stress(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const override;
 
   bool has_elastin() const { return has_elastin_; }
   bool has_collagen() const { return has_collagen_; }

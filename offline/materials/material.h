@@ -36,6 +36,11 @@ class Material {
  public:
   virtual ~Material() = default;
   virtual MaterialResponse evaluate(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const = 0;
+  // W and P only (A left zero), bit for bit the W and P of evaluate(): for residual-only assemblies (line
+  // searches, chord iterations), which would otherwise pay for the tangent.
+  virtual MaterialResponse evaluate_stress(const Mat3& F, const LocalBasis& basis, const InelasticState& state) const {
+    return evaluate(F, basis, state);
+  }
 };
 
 }  // namespace vasotone::offline

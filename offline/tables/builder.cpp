@@ -331,9 +331,23 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
     RefineReport R;
     std::vector<std::pair<int, table::SurrogateLine>> mine_lines;
-    for (int l = comm.rank(); l < n_lines; l += comm.size())
-      mine_lines.push_back({l, refine_surrogate_line(t, l / static_cast<int>(g.mean_pressure.size()),
-                                                     l % static_cast<int>(g.mean_pressure.size()), RefineOptions{}, &R)});
+    // Dealt like the points: lines with tone regulation first (their kinks cost most of the refits), the
+    // next line to whichever rank is free. A line's result does not depend on the rank.
+    std::vector<int> line_order(n_lines);
+    for (int l = 0; l < n_lines; ++l) line_order[l] = l;
+    std::stable_sort(line_order.begin(), line_order.end(), [&](int a, int b) {
+      const int np = static_cast<int>(g.mean_pressure.size());
+      return g.variants[a / np].regulation > g.variants[b / np].regulation;
+    });
+    {
+      const std::unique_ptr<SharedCounter> line_counter = comm.shared_counter();  // collective
+      for (long k = line_counter->next(); k < n_lines; k = line_counter->next()) {
+        const int l = line_order[static_cast<std::size_t>(k)];
+        mine_lines.push_back({l, refine_surrogate_line(t, l / static_cast<int>(g.mean_pressure.size()),
+                                                       l % static_cast<int>(g.mean_pressure.size()), RefineOptions{},
+                                                       &R)});
+      }
+    }
     write_lines(o.out + ".lines." + std::to_string(comm.rank()), mine_lines, R);
     comm.barrier();
     if (root) {

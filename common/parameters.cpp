@@ -300,6 +300,11 @@ void CouplingParams::describe(KeyList& k) {
       .positive();
   k.integer("max_iterations", max_iterations, "fixed-point iterations allowed per slow step", "vasotone").range(1, 10000);
   k.real("slow_time_step_min", slow_time_step, units::minute, "slow-time step delta t_k", "MODEL.md §2").positive();
+  k.integer("full_model_threads", full_model_threads,
+            "threads of the full FE local model's pressure sweep (--full and the checks; 1: serial; same answers "
+            "within the Newton tolerance)",
+            "vasotone")
+      .range(1, 64);
 }
 
 void ScenarioParams::describe(KeyList& k) {

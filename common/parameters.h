@@ -186,6 +186,7 @@ struct CouplingParams {
   double tolerance = 1e-3;        // Eq. 33
   int max_iterations = 50;
   double slow_time_step = 60.0;   // delta t_k, s
+  int full_model_threads = 2;     // threads of the full local model's sweep (not physics: not in the table hash)
   void describe(KeyList& k);
 };
 

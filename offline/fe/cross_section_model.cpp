@@ -52,11 +52,16 @@ namespace {
 // (hyperelastic elements; the follower pressure is conservative on the closed intima loop,
 // tests/offline/fe). CHOLMOD's simplicial LDL^T is used whenever it proves the matrix positive definite
 // (all pivots D_kk > 0, i.e. a finite log-determinant); otherwise (an unstable iterate) UMFPACK's LU.
+// With accept_indefinite (the warm starts only, never solve()), an LDL^T with negative but nonzero pivots
+// is used as it is (CHOLMOD's LDL^T fails only on a zero pivot): the Newton step is the same, every
+// solution still has to pass the residual test, and a failed warm solve falls back to solve()'s path. An
+// UMFPACK LU costs about seven LDL^T factorizations here.
 struct TangentFactor {
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
   bool analysed = false, lu_analysed = false;
   bool use_lu = false;
+  bool accept_indefinite = false;
   // The tangent is structurally symmetric (and numerically symmetric): AMD on A + A^T with diagonal
   // pivoting preference is several times faster than UMFPACK's default unsymmetric COLAMD strategy here.
   TangentFactor() { lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
@@ -70,7 +75,7 @@ struct TangentFactor {
         analysed = true;
       }
       ldlt.factorize(K);
-      use_lu = ldlt.info() != Eigen::Success || !std::isfinite(ldlt.logDeterminant());
+      use_lu = ldlt.info() != Eigen::Success || (!accept_indefinite && !std::isfinite(ldlt.logDeterminant()));
       lu_fallback = use_lu;
     }
     if (use_lu) {
@@ -95,6 +100,7 @@ struct CrossSectionModel::WarmStart::Data {
   Eigen::VectorXd u, pe;
   TangentFactor factor;
   bool factored = false;
+  Data() { factor.accept_indefinite = true; }
 };
 
 CrossSectionModel::WarmStart::WarmStart() = default;

@@ -1,6 +1,7 @@
 // The full FE LocalModel (offline/local/full_local_model.h).
 #include "offline/local/full_local_model.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -77,8 +78,11 @@ class FullLocalModel final : public LocalModel {
     Parameters p;
     std::unique_ptr<CrossSectionModel> model;
     std::unique_ptr<WallChemistry> chem;
-    // Warm starts from the previous evaluation of this slot: the sweep points and the mechanics at p_mean.
-    SweepWarmStarts sweep_warm;
+    // Further models of the same cross-section for the sweep's other threads (coupling.full_model_threads).
+    std::vector<std::unique_ptr<CrossSectionModel>> sweep_helpers;
+    // Warm starts from the previous evaluation of this slot: the sweep points (one set per sweep model) and
+    // the mechanics at p_mean.
+    std::vector<SweepWarmStarts> sweep_warm;
     CrossSectionModel::WarmStart mean_warm;
     int mean_warm_solves = 0, mean_cold_solves = 0, mean_fallbacks = 0;
     struct Timing {  // seconds of the evaluations' parts (print_stats)
@@ -97,8 +101,26 @@ class FullLocalModel final : public LocalModel {
     for (int k = 0; k < 2; ++k) {
       const Slot& s = slots_[k];
       if (!s.model) continue;
-      const CrossSectionModel::Stats& st = s.model->stats();
-      const CrossSectionModel::WarmStats& w = s.model->warm_stats();
+      CrossSectionModel::Stats st = s.model->stats();
+      CrossSectionModel::WarmStats w = s.model->warm_stats();
+      for (const auto& h : s.sweep_helpers) {
+        st.newton_iterations += h->stats().newton_iterations;
+        st.factorizations += h->stats().factorizations;
+        st.lu_fallbacks += h->stats().lu_fallbacks;
+        st.residual_evaluations += h->stats().residual_evaluations;
+        st.assembly_seconds += h->stats().assembly_seconds;
+        st.factor_seconds += h->stats().factor_seconds;
+        w.chord_solves += h->warm_stats().chord_solves;
+        w.chord_iterations += h->warm_stats().chord_iterations;
+        w.newton_solves += h->warm_stats().newton_solves;
+        w.failures += h->warm_stats().failures;
+      }
+      SweepWarmStarts sw;
+      for (const auto& x : s.sweep_warm) {
+        sw.warm_points += x.warm_points;
+        sw.cold_points += x.cold_points;
+        sw.fallbacks += x.fallbacks;
+      }
       const Slot::Timing& t = s.timing;
       std::fprintf(stderr,
                    "full local model (%s): %ld transient steps (mechanics at p_mean %.2f s, chemistry %.2f s), %ld "
@@ -107,7 +129,7 @@ class FullLocalModel final : public LocalModel {
                    "Newton %d, failed %d; Newton iterations %d, factorizations %d (LU %d), residual assemblies %d "
                    "(assembly %.2f s, factorization %.2f s)\n",
                    k == 0 ? "healthy" : "calcified", t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
-                   s.sweep_warm.warm_points, s.sweep_warm.cold_points + s.sweep_warm.fallbacks, s.sweep_warm.fallbacks,
+                   sw.warm_points, sw.cold_points + sw.fallbacks, sw.fallbacks,
                    s.mean_warm_solves, s.mean_cold_solves + s.mean_fallbacks, s.mean_fallbacks, w.chord_solves,
                    w.chord_iterations, w.newton_solves, w.failures, st.newton_iterations, st.factorizations,
                    st.lu_fallbacks, st.residual_evaluations, st.assembly_seconds, st.factor_seconds);
@@ -137,6 +159,9 @@ class FullLocalModel final : public LocalModel {
       s.chem = std::make_unique<WallChemistry>(s.p, *s.model, 0.0);
       s.chem->reset_to_basal(0.0);
       mechanics_elements_ = s.model->mesh().num_elements();
+      for (int m = 1; m < std::max(1, p_.coupling.full_model_threads); ++m)
+        s.sweep_helpers.push_back(std::make_unique<CrossSectionModel>(s.p));
+      s.sweep_warm.resize(1 + s.sweep_helpers.size());
     }
     return s;
   }
@@ -163,7 +188,9 @@ class FullLocalModel final : public LocalModel {
 
   LocalResponse respond(Slot& s) {
     const std::vector<InelasticState> state = s.chem->element_state();
-    SweepResult sw = pressure_sweep(*s.model, state, s.p.sweep, s.sweep_warm);
+    std::vector<CrossSectionModel*> models{s.model.get()};
+    for (const auto& h : s.sweep_helpers) models.push_back(h.get());
+    SweepResult sw = pressure_sweep(models, state, s.p.sweep, s.sweep_warm);
     s.timing.sweep_fe += sw.seconds;
     s.timing.fit += sw.fit_seconds;
     ++s.timing.sweeps;

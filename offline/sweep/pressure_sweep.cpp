@@ -1,6 +1,10 @@
 #include "offline/sweep/pressure_sweep.h"
 
 #include <chrono>
+#include <exception>
+#include <thread>
+
+#include "common/errors.h"
 
 namespace vasotone::offline {
 
@@ -35,6 +39,26 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
   return out;
 }
 
+namespace {
+// One warm-started sweep point k on `model` (see pressure_sweep(..., SweepWarmStarts&) in the header).
+void warm_point(CrossSectionModel& model, const std::vector<InelasticState>& state, int k, double p,
+                SweepWarmStarts& warm) {
+  CrossSectionModel::WarmStart& w = warm.points[static_cast<std::size_t>(k)];
+  // p = 0 (k = 0) can have more than one equilibrium (a contracted lobed wall folds in different
+  // ways, measured on tawss-ramp-up at 1 min: unloaded areas 0.835 and 0.846 cm^2 for one field); the
+  // plain sweep's is the one reached from the model's last solution (loaded, at p_mean). A full Newton
+  // from the previous evaluation's unloaded state can land on the other, so there only the chord
+  // iterations (a small change from that state) are accepted, and otherwise the continuation is used.
+  if (w.valid() && model.solve_warm(p, state, w, /*newton_fallback=*/k > 0)) {
+    ++warm.warm_points;
+  } else {
+    ++(w.valid() ? warm.fallbacks : warm.cold_points);
+    model.solve(p, state);  // continuation from the model's last solution (the previous point it solved)
+    model.store_warm_start(w);
+  }
+}
+}  // namespace
+
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            SweepWarmStarts& warm, const SweepObserver& observer) {
   using Clock = std::chrono::steady_clock;
@@ -48,20 +72,8 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
   CrossSectionModel::Snapshot unloaded;
   for (int k = 0; k <= sweep.steps; ++k) {
     const double p = sweep.max_pressure * k / sweep.steps;
-    CrossSectionModel::WarmStart& w = warm.points[static_cast<std::size_t>(k)];
     const auto t = Clock::now();
-    // p = 0 (k = 0) can have more than one equilibrium (a contracted lobed wall folds in different
-    // ways, measured on tawss-ramp-up at 1 min: unloaded areas 0.835 and 0.846 cm^2 for one field); the
-    // plain sweep's is the one reached from the model's last solution (loaded, at p_mean). A full Newton
-    // from the previous evaluation's unloaded state can land on the other, so there only the chord
-    // iterations (a small change from that state) are accepted, and otherwise the continuation is used.
-    if (w.valid() && model.solve_warm(p, state, w, /*newton_fallback=*/k > 0)) {
-      ++warm.warm_points;
-    } else {
-      ++(w.valid() ? warm.fallbacks : warm.cold_points);
-      model.solve(p, state);  // continuation from the previous point (k = 0: from the model's last solution)
-      model.store_warm_start(w);
-    }
+    warm_point(model, state, k, p, warm);
     out.seconds += since(t);
     if (k == 0) unloaded = model.snapshot();
     out.pressure.push_back(p);
@@ -74,6 +86,63 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
   const auto t = Clock::now();
   out.fit = fit_surrogate(out.pressure, out.area);
   out.fit_seconds = since(t);
+  return out;
+}
+
+SweepResult pressure_sweep(const std::vector<CrossSectionModel*>& models, const std::vector<InelasticState>& state,
+                           const SweepParams& sweep, std::vector<SweepWarmStarts>& warm) {
+  if (models.empty() || warm.size() != models.size())
+    throw InputError("pressure_sweep: one SweepWarmStarts per model is needed");
+  if (models.size() == 1) return pressure_sweep(*models[0], state, sweep, warm[0]);
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int M = static_cast<int>(models.size());
+  std::vector<int> it0(M), f0(M);
+  for (int m = 0; m < M; ++m) {
+    it0[m] = models[m]->stats().newton_iterations;
+    f0[m] = models[m]->stats().factorizations;
+    if (static_cast<int>(warm[m].points.size()) != sweep.steps + 1) {
+      warm[m].points.clear();
+      warm[m].points.resize(static_cast<std::size_t>(sweep.steps) + 1);
+    }
+  }
+  SweepResult out;
+  out.pressure.resize(static_cast<std::size_t>(sweep.steps) + 1);
+  out.area.resize(out.pressure.size());
+  auto pressure_of = [&](int k) { return sweep.max_pressure * k / sweep.steps; };
+  // p = 0 first, on the first model, from its last solution (as the one-model sweep does).
+  warm_point(*models[0], state, 0, 0.0, warm[0]);
+  const CrossSectionModel::Snapshot unloaded = models[0]->snapshot();
+  out.pressure[0] = 0.0;
+  out.area[0] = models[0]->lumen_area();
+  // Points k >= 1 dealt round-robin, model m in its own thread (m = 0 in this one).
+  std::vector<std::exception_ptr> error(M);
+  auto run = [&](int m) {
+    try {
+      for (int k = 1 + m; k <= sweep.steps; k += M) {
+        warm_point(*models[m], state, k, pressure_of(k), warm[m]);
+        out.pressure[k] = pressure_of(k);
+        out.area[k] = models[m]->lumen_area();
+      }
+    } catch (...) {
+      error[m] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int m = 1; m < M; ++m) threads.emplace_back(run, m);
+  run(0);
+  for (auto& th : threads) th.join();
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
+  models[0]->restore(unloaded);
+  for (int m = 0; m < M; ++m) {
+    out.newton_iterations += models[m]->stats().newton_iterations - it0[m];
+    out.factorizations += models[m]->stats().factorizations - f0[m];
+  }
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t = Clock::now();
+  out.fit = fit_surrogate(out.pressure, out.area);
+  out.fit_seconds = std::chrono::duration<double>(Clock::now() - t).count();
   return out;
 }
 

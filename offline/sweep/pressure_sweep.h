@@ -57,5 +57,12 @@ struct SweepWarmStarts {
 // solutions.
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            SweepWarmStarts& warm, const SweepObserver& observer = {});
+// The same warm-started sweep on several models of the same parameters, one thread each: p = 0 first on
+// models[0] (from its last solution, as above), then the points k >= 1 dealt round-robin (k - 1) mod M, each
+// model solving its points in increasing order (warm start, else continuation from that model's previous
+// point). Every point passes the same residual test, so the result equals the one-model sweep within the
+// Newton tolerance. models[0] is left at p = 0; warm[m] belongs to models[m]. One model: the sweep above.
+SweepResult pressure_sweep(const std::vector<CrossSectionModel*>& models, const std::vector<InelasticState>& state,
+                           const SweepParams& sweep, std::vector<SweepWarmStarts>& warm);
 
 }  // namespace vasotone::offline

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/units.h"
 #include "offline/sweep/pressure_sweep.h"
 
@@ -151,4 +152,32 @@ TEST_CASE("solve_warm refuses a warm start it cannot use and leaves the model un
   CHECK(b.pressure() == 0.0);
   CHECK(a.solve_warm(100 * units::mmHg, s, w));        // its own: already converged, no iteration
   CHECK(a.warm_stats().chord_iterations == 0);
+}
+
+TEST_CASE("the warm-started sweep on two models in two threads equals the one-model sweep", "[sweep][warm][threads]") {
+  const Parameters p;
+  CrossSectionModel one(p), first(p), second(p);
+  const std::vector<std::vector<InelasticState>> fields = {field(p, one.mesh(), 0.80, 0.0),
+                                                           field(p, one.mesh(), 0.82, 0.004),
+                                                           field(p, one.mesh(), 0.825, 0.006)};
+  SweepWarmStarts serial_warm;
+  std::vector<SweepWarmStarts> parallel_warm(2);
+  const std::vector<CrossSectionModel*> models{&first, &second};
+  for (const auto& s : fields) {
+    const SweepResult a = pressure_sweep(one, s, p.sweep, serial_warm);
+    const SweepResult b = pressure_sweep(models, s, p.sweep, parallel_warm);
+    CHECK(b.pressure == a.pressure);
+    CHECK(max_relative(b.area, a.area) < area_tolerance);
+    CHECK(std::abs(b.fit.surrogate.a / a.fit.surrogate.a - 1) < 1e-6);
+    // The first model is left unloaded, as by the one-model sweep.
+    CHECK(std::abs(first.lumen_area() / b.area.front() - 1) < 1e-14);
+  }
+  // Both models solved points, from their own warm starts after the first evaluation.
+  CHECK(parallel_warm[0].warm_points > 0);
+  CHECK(parallel_warm[1].warm_points > 0);
+  CHECK(parallel_warm[0].warm_points + parallel_warm[0].cold_points + parallel_warm[0].fallbacks == 3 * 6);
+  CHECK(parallel_warm[1].warm_points + parallel_warm[1].cold_points + parallel_warm[1].fallbacks == 3 * 5);
+  // A wrong number of warm-start sets is an input error, not a crash.
+  std::vector<SweepWarmStarts> wrong(1);
+  CHECK_THROWS_AS(pressure_sweep(models, fields[0], p.sweep, wrong), InputError);
 }

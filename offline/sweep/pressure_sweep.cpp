@@ -8,6 +8,19 @@
 
 namespace vasotone::offline {
 
+namespace {
+// The end of a one-model sweep: back to the unloaded state, the solver counts since (it0, f0), the fit.
+void finish_sweep(CrossSectionModel& model, const CrossSectionModel::Snapshot& unloaded, int it0, int f0,
+                  SweepResult& out) {
+  model.restore(unloaded);
+  out.newton_iterations = model.stats().newton_iterations - it0;
+  out.factorizations = model.stats().factorizations - f0;
+  const auto t = std::chrono::steady_clock::now();
+  out.fit = fit_surrogate(out.pressure, out.area);
+  out.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            const SweepObserver& observer) {
   using Clock = std::chrono::steady_clock;
@@ -30,12 +43,7 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
     out.area.push_back(model.lumen_area());
     if (observer) observer(k, p, model);  // not FE time (e.g. writing files)
   }
-  model.restore(unloaded);
-  out.newton_iterations = model.stats().newton_iterations - it0;
-  out.factorizations = model.stats().factorizations - f0;
-  t = Clock::now();
-  out.fit = fit_surrogate(out.pressure, out.area);
-  out.fit_seconds = since(t);
+  finish_sweep(model, unloaded, it0, f0, out);
   return out;
 }
 
@@ -80,12 +88,7 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
     out.area.push_back(model.lumen_area());
     if (observer) observer(k, p, model);  // not FE time (e.g. writing files)
   }
-  model.restore(unloaded);
-  out.newton_iterations = model.stats().newton_iterations - it0;
-  out.factorizations = model.stats().factorizations - f0;
-  const auto t = Clock::now();
-  out.fit = fit_surrogate(out.pressure, out.area);
-  out.fit_seconds = since(t);
+  finish_sweep(model, unloaded, it0, f0, out);
   return out;
 }
 

@@ -149,7 +149,7 @@ struct CrossSectionModel::Impl {
     double pressure = 0.0;
   } secant;
   Eigen::Vector3d reactions = Eigen::Vector3d::Zero();
-  bool reactions_stale = false;  // after solve_warm(): store_reactions() on demand
+  bool reactions_stale = false;  // set by every solve: reactions() assembles them on demand
 
   NewtonOptions options;
   Stats stats;
@@ -355,6 +355,22 @@ struct CrossSectionModel::Impl {
     return pv;
   }
 
+  // The Newton increment (du, dp) for residual r with factorization f, from the scratch G, mismatch of the
+  // assembly at the current iterate: condensed right-hand side -(r_u + sum_e G_e m_e) (element.h), then
+  // the element pressures recovered from du.
+  void condensed_step(const TangentFactor& f, const Eigen::VectorXd& r, Eigen::VectorXd& rhs, Eigen::VectorXd& du,
+                      Eigen::VectorXd& dp) {
+    const auto t0 = Clock::now();
+    const int ne = mesh.num_elements();
+    rhs = -r;
+    for (int e = 0; e < ne; ++e)
+      for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
+    for (int d : fixed) rhs[d] = 0.0;
+    du = f.solve(rhs);
+    for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
+    stats.solve_seconds += seconds_since(t0);
+  }
+
   // Mixed Newton (u and the element pressures) with backtracking line search on the residual norm, for
   // the target (p, lz, s), starting from (uv, pv), updated in place. Returns true on convergence; `why`
   // and `last_residual` describe a failure. Factorizes into `tf` (default: the model's own solver).
@@ -391,15 +407,7 @@ struct CrossSectionModel::Impl {
         why = "singular tangent (UMFPACK factorization failed)";
         return false;
       }
-      // Condensed right-hand side -(r_u + sum_e G_e m_e) (element.h).
-      t0 = Clock::now();
-      rhs = -r;
-      for (int e = 0; e < ne; ++e)
-        for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
-      for (int d : fixed) rhs[d] = 0.0;
-      du = f.solve(rhs);
-      for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
-      stats.solve_seconds += seconds_since(t0);
+      condensed_step(f, r, rhs, du, dp);
       if (!du.allFinite() || !dp.allFinite()) {
         why = "non-finite Newton increment";
         return false;
@@ -488,14 +496,7 @@ struct CrossSectionModel::Impl {
     for (int it = 0;; ++it) {
       if (nr.u <= tol && nr.p <= tol) return true;
       if (it == chord_max_iterations) return false;
-      const auto t0 = Clock::now();
-      rhs = -r;
-      for (int e = 0; e < ne; ++e)
-        for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
-      for (int d : fixed) rhs[d] = 0.0;
-      du = w.factor.solve(rhs);
-      for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
-      stats.solve_seconds += seconds_since(t0);
+      condensed_step(w.factor, r, rhs, du, dp);
       if (!du.allFinite() || !dp.allFinite()) return false;
       u_try = uv + du;
       p_try = pv + dp;
@@ -549,7 +550,7 @@ struct CrossSectionModel::Impl {
     lz_current = lambda_z;
     state = s1;
     secant.valid = false;
-    reactions_stale = true;  // computed when asked for (reactions())
+    reactions_stale = true;
     w->u = u;
     w->pe = pe;
     if ((ok && refresh) || !w->factored) factor_into(*w, u, pe, pressure, state);
@@ -692,7 +693,7 @@ struct CrossSectionModel::Impl {
       solved = true;
     }
     homotopy(p1, s1);
-    store_reactions(u);
+    reactions_stale = true;
   }
 };
 
@@ -811,7 +812,7 @@ void CrossSectionModel::restore(const Snapshot& s) {
   impl_->pe = impl_->condensed_pressures(impl_->u, impl_->lambda_z);
   impl_->secant.valid = false;
   impl_->solved = true;
-  impl_->store_reactions(impl_->u);
+  impl_->reactions_stale = true;
 }
 
 Eigen::VectorXd CrossSectionModel::residual(const Eigen::VectorXd& u, double lumen_pressure,

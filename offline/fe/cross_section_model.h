@@ -126,6 +126,14 @@ class CrossSectionModel {
     int failures = 0;           // neither converged (model unchanged; the caller falls back to solve())
     int chord_iterations = 0;   // residual-only assemblies + back-substitutions
     int refactorizations = 0;   // stored factorizations refreshed at a converged solution
+    WarmStats& operator+=(const WarmStats& o) {
+      chord_solves += o.chord_solves;
+      newton_solves += o.newton_solves;
+      failures += o.failures;
+      chord_iterations += o.chord_iterations;
+      refactorizations += o.refactorizations;
+      return *this;
+    }
   };
   // Equilibrium at (lumen_pressure, element_state) by Newton from `guess` instead of continuation from
   // the last converged solution: chord iterations with guess's factorization, then full Newton from the
@@ -159,6 +167,19 @@ class CrossSectionModel {
     int step_cuts = 0;
     double assembly_seconds = 0, factor_seconds = 0, solve_seconds = 0;
     std::vector<double> last_residual_history;  // ||r|| per iteration of the last load step
+    // Sums the counts and times of another model's (e.g. the sweep's helper threads); keeps this history.
+    Stats& operator+=(const Stats& o) {
+      newton_iterations += o.newton_iterations;
+      residual_evaluations += o.residual_evaluations;
+      factorizations += o.factorizations;
+      lu_fallbacks += o.lu_fallbacks;
+      load_steps += o.load_steps;
+      step_cuts += o.step_cuts;
+      assembly_seconds += o.assembly_seconds;
+      factor_seconds += o.factor_seconds;
+      solve_seconds += o.solve_seconds;
+      return *this;
+    }
   };
   const Stats& stats() const;
   void reset_stats();

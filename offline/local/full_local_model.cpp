@@ -104,23 +104,11 @@ class FullLocalModel final : public LocalModel {
       CrossSectionModel::Stats st = s.model->stats();
       CrossSectionModel::WarmStats w = s.model->warm_stats();
       for (const auto& h : s.sweep_helpers) {
-        st.newton_iterations += h->stats().newton_iterations;
-        st.factorizations += h->stats().factorizations;
-        st.lu_fallbacks += h->stats().lu_fallbacks;
-        st.residual_evaluations += h->stats().residual_evaluations;
-        st.assembly_seconds += h->stats().assembly_seconds;
-        st.factor_seconds += h->stats().factor_seconds;
-        w.chord_solves += h->warm_stats().chord_solves;
-        w.chord_iterations += h->warm_stats().chord_iterations;
-        w.newton_solves += h->warm_stats().newton_solves;
-        w.failures += h->warm_stats().failures;
+        st += h->stats();
+        w += h->warm_stats();
       }
       SweepWarmStarts sw;
-      for (const auto& x : s.sweep_warm) {
-        sw.warm_points += x.warm_points;
-        sw.cold_points += x.cold_points;
-        sw.fallbacks += x.fallbacks;
-      }
+      for (const auto& x : s.sweep_warm) sw.add_counts(x);
       const Slot::Timing& t = s.timing;
       std::fprintf(stderr,
                    "full local model (%s): %ld transient steps (mechanics at p_mean %.2f s, chemistry %.2f s), %ld "

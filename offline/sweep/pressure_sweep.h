@@ -48,6 +48,11 @@ struct SweepWarmStarts {
   int warm_points = 0;  // sweep points solved from their warm start (CrossSectionModel::solve_warm)
   int cold_points = 0;  // solved by the continuation of the plain sweep: no warm start yet
   int fallbacks = 0;    // the warm start failed: solved by the continuation (load steps from the previous point)
+  void add_counts(const SweepWarmStarts& o) {
+    warm_points += o.warm_points;
+    cold_points += o.cold_points;
+    fallbacks += o.fallbacks;
+  }
 };
 // The same sweep (same pressures, same convergence test, same result within the Newton tolerance), each
 // point solved by Newton from `warm.points[k]` when it holds one; when it does not, or that Newton fails,

@@ -255,9 +255,11 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
 
   const std::string my_ckpt = o.out + ".ckpt." + std::to_string(comm.rank());
   std::string failure;
+  int computed_here = 0;  // points this rank took from the counter
   {
     const std::unique_ptr<SharedCounter> counter = comm.shared_counter();  // collective
     CheckpointWriter writer(my_ckpt, layout);
+    computed_here = 0;
     double last_report = -1e300;
     for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
       const int i = order[static_cast<std::size_t>(k)];
@@ -281,6 +283,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
       }
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
       writer.append(i, d, sec);
+      ++computed_here;
       if (root && o.log) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         int done_all = 0;
@@ -307,8 +310,9 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   comm.barrier();
   {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::snprintf(line, sizeof line, "tables: %d points computed in %s", static_cast<int>(todo.size()),
-                  duration_text(elapsed).c_str());
+    std::snprintf(line, sizeof line, "tables: %d points computed in %s%s", static_cast<int>(todo.size()),
+                  duration_text(elapsed).c_str(),
+                  comm.size() > 1 ? (" (rank 0 computed " + std::to_string(computed_here) + ")").c_str() : "");
     log(line);
   }
 
@@ -326,7 +330,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
       throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
   if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
   if (t.complete()) {
-    // Surrogate lines, dealt round-robin to the ranks; each writes its lines to <out>.lines.<rank>.
+    // Surrogate lines, dealt to the ranks as below; each writes its lines to <out>.lines.<rank>.
     const auto t_lines = std::chrono::steady_clock::now();
     const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
     RefineReport R;

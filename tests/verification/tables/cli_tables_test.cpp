@@ -71,6 +71,14 @@ TEST_CASE("tables build: serial and mpirun -np 2 give identical datasets") {
   std::stringstream ss;
   ss << log.rdbuf();
   CHECK(ss.str().find("MPI, 2 ranks") != std::string::npos);
+  // Both ranks took points from the shared counter (a counter that is not shared would let every rank
+  // compute every point, and the datasets would still agree).
+  const std::string text = ss.str(), key = "(rank 0 computed ";
+  const auto at = text.find(key);
+  REQUIRE(at != std::string::npos);
+  const int rank0 = std::stoi(text.substr(at + key.size()));
+  CHECK(rank0 > 0);
+  CHECK(rank0 < 8);  // the grid's 4 N x 1 p_mean x 2 variants
   const auto a = table::read_table(dir + "/serial.h5"), b = table::read_table(dir + "/mpi.h5");
   CHECK(a.complete());
   const std::string diff = testing::tables_differ(a, b);

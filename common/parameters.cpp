@@ -305,6 +305,12 @@ void CouplingParams::describe(KeyList& k) {
             "within the Newton tolerance)",
             "vasotone")
       .range(1, 64);
+  k.real("table_transient_tolerance", table_transient_tolerance, 1.0,
+         "table path: largest max-norm departure of the transient lambda_a field from the tabulated steady field "
+         "with the same media mean that the table answers; beyond it the slow steps run on the full FE model until "
+         "the state has settled to half of it (>= 1: never; the table's own lag model throughout)",
+         "vasotone (docs/tables.md section 7)")
+      .non_negative();
 }
 
 void ScenarioParams::describe(KeyList& k) {

@@ -187,6 +187,10 @@ struct CouplingParams {
   int max_iterations = 50;
   double slow_time_step = 60.0;   // delta t_k, s
   int full_model_threads = 2;     // threads of the full local model's sweep (not physics: not in the table hash)
+  // Largest departure of a transient lambda_a field from the tabulated steady field with the same mean that
+  // the table model answers; beyond it the step runs on the full FE model until the state has settled
+  // (runtime only: not in the table hash; docs/tables.md section 7).
+  double table_transient_tolerance = 0.005;
   void describe(KeyList& k);
 };
 

@@ -75,6 +75,8 @@ struct ChemistryState {
   double ros_media_mean = 1.0;
   LocalSource owner = LocalSource::Table;  // which implementation made it
   std::vector<double> data;         // implementation-defined
+  std::vector<double> lambda_a;     // full model: the SMC active stretch per mechanics element (1 without
+                                    // SMC), for the table model's test whether the state has settled
 };
 
 class LocalModel {

@@ -396,6 +396,47 @@ std::vector<std::pair<int, double>> TableInterpolator::transient_lambda_field(in
   return out;
 }
 
+std::vector<double> TableInterpolator::transient_lambda_elements(int v, double p_mean, const double* x,
+                                                                 int n_elements) const {
+  if (!has_lambda_fields(v)) return {};
+  std::vector<double> out(static_cast<std::size_t>(n_elements), 1.0);
+  // out = (1 - t) field(jp) + t field(jp + 1) on the healthy media elements (the same on both lines)
+  auto blend = [&](int jp, double t) {
+    const ElementField& F = fields_[v][jp];
+    const ElementField& G = fields_[v][t > 0 ? jp + 1 : jp];
+    for (std::size_t q = 0; q < F.weight.size(); ++q) {
+      const double a = element_lambda(F, q, x);
+      out[static_cast<std::size_t>(F.elem[q])] = t > 0 ? (1 - t) * a + t * element_lambda(G, q, x) : a;
+    }
+  };
+  if (pm_.size() == 1) {
+    blend(0, 0.0);
+    return out;
+  }
+  p_mean = std::clamp(p_mean, pm_.front(), pm_.back());
+  const int jp = bracket(pm_, p_mean);
+  blend(jp, (p_mean - pm_[jp]) / (pm_[jp + 1] - pm_[jp]));
+  return out;
+}
+
+double TableInterpolator::departure_from_steady(int v, double p_mean, const std::vector<double>& lambda_a,
+                                                double N_fallback, double* N_steady) const {
+  if (N_steady) *N_steady = N_fallback;
+  if (!has_lambda_fields(v) || fields_[v][0].elem_w.empty()) return 0.0;
+  const ElementField& F = fields_[v][0];  // the elements and their area weights are those of every line
+  double mean = 0;
+  for (std::size_t q = 0; q < F.weight.size(); ++q) mean += F.weight[q] * lambda_a.at(static_cast<std::size_t>(F.elem[q]));
+  const double N = no_ratio_for_lambda_mean(v, p_mean, mean, N_fallback);
+  if (N_steady) *N_steady = N;
+  std::array<double, table::kTransientRates> x;
+  x.fill(N);
+  const std::vector<double> steady =
+      transient_lambda_elements(v, p_mean, x.data(), static_cast<int>(lambda_a.size()));
+  double d = 0;
+  for (int e : F.elem) d = std::max(d, std::abs(lambda_a[static_cast<std::size_t>(e)] - steady[static_cast<std::size_t>(e)]));
+  return d;
+}
+
 double TableInterpolator::lambda_mean_at(const ElementField& F, const double* n_rows) const {
   const int nn = static_cast<int>(no_.size());
   // Hermite basis per row (all elements of a row share N_j)
@@ -584,6 +625,21 @@ class TableLocalModel final : public LocalModel {
       s.no_ratio = start.no_ratio;
       return full().advance(s, q, dt, end);
     }
+    load_fields();
+    const bool can_switch = switching_enabled(v);
+    // While the tone switches (a transient lambda_a field no tabulated steady state carries) the slow steps
+    // run on the full model; each start state is judged once, so all Aitken iterates of a slow step take
+    // the same model.
+    Decision& d = decision_for(start);
+    if (start.owner == LocalSource::Full && can_switch) {
+      if (!d.judged) {
+        d.judged = true;
+        d.full = !settled(start, v);
+        if (!d.full) say("settled", "the transient has settled: back on the table (said once)");
+        ++(d.full ? steps_full_ : steps_table_);
+      }
+      if (d.full) return full().advance(start, q, dt, end);
+    }
     std::array<double, table::kTransientRates> x{};
     if (start.owner == LocalSource::Table && start.data.size() == x.size()) {
       std::copy(start.data.begin(), start.data.end(), x.begin());
@@ -598,7 +654,33 @@ class TableLocalModel final : public LocalModel {
     double n_eff = 0;
     for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
     LocalResponse r = interp_->response(v, q.mean_pressure, n_eff);
-    load_fields();
+    if (start.owner == LocalSource::Table && can_switch) {
+      // Judged at every iterate until one departs too far: from then on the step (and the slow steps after
+      // it, until settled) is the full model's, so the accepted iterate is the full model's answer whenever
+      // any iterate of the step was out of tolerance.
+      if (!d.judged) {
+        d.judged = true;
+        ++steps_table_;
+      }
+      if (!d.full) {
+        const std::vector<double> field =
+            interp_->transient_lambda_elements(v, q.mean_pressure, x.data(), meta_->mesh.num_elements());
+        const double departure = interp_->departure_from_steady(v, q.mean_pressure, field, n_eff, nullptr);
+        if (departure > p_.coupling.table_transient_tolerance) {
+          d.full = true;
+          --steps_table_;
+          ++steps_full_;
+          say("switching", "the tone is switching (the transient lambda_a field departs " + num(departure) +
+                               " from the tabulated steady field with its mean, coupling.table_transient_tolerance = " +
+                               num(p_.coupling.table_transient_tolerance) +
+                               "): slow steps on the full FE model until the state settles (said once)");
+          // The start passed the test one step earlier: the tabulated steady state at its N_eff stands for it.
+          d.mapped = full().steady_state({effective_no(start, q), start.mean_pressure, start.pathology});
+          d.mapped.no_ratio = start.no_ratio;
+        }
+      }
+      if (d.full) return full().advance(d.mapped, q, dt, end);
+    }
     if (interp_->has_lambda_fields(v)) {
       // Mechanics from the tabulated state with the transient field's mean lambda_a; NO/ROS from N_eff.
       const double lambda_mean = interp_->transient_lambda_mean(v, q.mean_pressure, x.data());
@@ -689,6 +771,42 @@ class TableLocalModel final : public LocalModel {
     }
   }
 
+  // The switch to the full model while the tone switches needs the lambda_a fields and the full model.
+  bool switching_enabled(int v) const {
+    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_lambda_fields(v) && o_.full_factory;
+  }
+
+  // A state of the full model is settled when its lambda_a field departs from the tabulated steady field
+  // with its mean by at most half the tolerance (hysteresis against switching back and forth) and its
+  // media-mean ROS is that of the tabulated steady state with its media-mean NO within the same margin.
+  bool settled(const ChemistryState& s, int v) const {
+    if (s.lambda_a.size() != static_cast<std::size_t>(meta_->mesh.num_elements())) return true;
+    const double half = 0.5 * p_.coupling.table_transient_tolerance;
+    if (interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr) > half) return false;
+    const double n_m = interp_->no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
+    return std::abs(s.ros_media_mean - interp_->evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean)) <= half;
+  }
+
+  // The judgement of the latest start state (one slow step: the same start for every Aitken iterate).
+  struct Decision {
+    LocalSource owner = LocalSource::Table;
+    double no_ratio = 0, mean_pressure = 0;
+    std::vector<double> data;
+    bool judged = false, full = false;
+    ChemistryState mapped;  // a table start continued on the full model: its full-model stand-in
+  };
+  Decision& decision_for(const ChemistryState& s) {
+    Decision& d = decision_;
+    if (d.judged && d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
+      return d;
+    d = Decision{};
+    d.owner = s.owner;
+    d.no_ratio = s.no_ratio;
+    d.mean_pressure = s.mean_pressure;
+    d.data = s.data;
+    return d;
+  }
+
   double effective_no(const ChemistryState& s, const LocalQuery& q) const {
     if (!interp_ || s.data.size() != static_cast<std::size_t>(table::kTransientRates)) return s.no_ratio;
     const int v = interp_->variant(q.pathology, p_.tone.regulation);
@@ -713,6 +831,8 @@ class TableLocalModel final : public LocalModel {
   std::unique_ptr<TableInterpolator> interp_;
   std::unique_ptr<table::TableData> meta_;  // the table without fields (for the lazy field read)
   bool fields_loaded_ = false;
+  Decision decision_;
+  long steps_table_ = 0, steps_full_ = 0;  // judged transient steps (while switching is enabled)
   std::unique_ptr<LocalModel> full_;
   std::set<std::string> said_;
 };

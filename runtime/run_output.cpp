@@ -93,11 +93,13 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
     for (const auto& c : kColumns) js[c.key] = a.*(c.field) * c.scale;
     js["iterations"] = s.iterations;
     js["converged"] = s.converged;
+    js["local_model"] = local_source_name(a.local_source);
     if (s.segments.size() > 1) {
       Json segs = Json::object();
       for (const auto& seg : s.segments) {
         Json o = Json::object();
         for (const auto& c : kColumns) o[c.key] = seg.*(c.field) * c.scale;
+        o["local_model"] = local_source_name(seg.local_source);
         segs[seg.segment] = o;
       }
       js["segments"] = segs;

@@ -46,6 +46,7 @@ SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol,
   st.ros_media_mean_ratio = r.ros_media_mean;
   st.lambda_a_media_mean = r.lambda_a_media_mean;
   st.surrogate = r.surrogate;
+  st.local_source = r.source;
   return st;
 }
 
@@ -180,9 +181,9 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
     if (progress) {
       char buf[256];
       const SegmentStep& s0 = step.segments.front();
-      std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations)",
+      std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations, %s)",
                     k, n_steps, t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio,
-                    s0.lambda_a_media_mean, step.iterations);
+                    s0.lambda_a_media_mean, step.iterations, local_source_name(s0.local_source));
       progress(buf);
     }
     res.steps.push_back(std::move(step));

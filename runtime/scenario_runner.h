@@ -24,6 +24,8 @@ struct SegmentStep {
   double no_endothelial_ratio = 1, no_media_mean_ratio = 1, ros_media_mean_ratio = 1, lambda_a_media_mean = 0;
   double R_mean = 0, C_mean = 0;
   Surrogate surrogate;
+  LocalSource local_source = LocalSource::Table;  // which model answered the accepted iterate (the table
+                                                  // model hands a step to the full model when it falls back)
 };
 
 struct SlowStep {

@@ -208,6 +208,7 @@ class FullLocalModel final : public LocalModel {
     st.data.resize(static_cast<std::size_t>(f.u.size() + f.v.size()));
     Eigen::Map<Eigen::VectorXd>(st.data.data(), f.u.size()) = f.u;
     Eigen::Map<Eigen::VectorXd>(st.data.data() + f.u.size(), f.v.size()) = f.v;
+    st.lambda_a = s.chem->element_lambda_a();
     return st;
   }
 

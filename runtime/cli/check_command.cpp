@@ -108,6 +108,7 @@ struct ScenarioReport {
   std::size_t steps = 0;
   double seconds_table = 0, seconds_full = 0;
   int iterations_table = 0, iterations_full = 0;
+  int table_steps_on_full = 0;     // slow steps the table path handed to the full model (fallback)
   std::vector<std::string> notes;  // the table path's fallback notes
 };
 
@@ -230,7 +231,10 @@ void register_consistency(CLI::App* check) {
       const ScenarioResult rf = run_scenario(
           p, [&] { return full_factory(p); }, progress);
       rep.seconds_full = seconds_since(t0);
-      for (const auto& s : rt.steps) rep.iterations_table += s.iterations;
+      for (const auto& s : rt.steps) {
+        rep.iterations_table += s.iterations;
+        if (!s.segments.empty() && s.segments.front().local_source == LocalSource::Full) ++rep.table_steps_on_full;
+      }
       for (const auto& s : rf.steps) rep.iterations_full += s.iterations;
       rep.steps = rf.steps.size();
       rep.cmp = consistency::compare_runs(consistency::record_run(rt, net), consistency::record_run(rf, net));
@@ -313,13 +317,14 @@ void register_consistency(CLI::App* check) {
       << t.parameter_hash << "`, built " << t.build_time << " by vasotone " << t.vasotone_version << "\n\n";
     if (markdown && !reports.empty()) {
       h << "| scenario | slow steps | result | worst quantity (max rel. difference / threshold) | table path [s] | "
-           "full path [s] | coupling iterations table / full |\n|---|---|---|---|---|---|---|\n";
+           "full path [s] | coupling iterations table / full | table path: steps on the full model |\n"
+           "|---|---|---|---|---|---|---|---|\n";
       for (const auto& r : reports) {
         const auto* w = r.cmp.worst();
         h << "| " << r.cmp.scenario << " | " << r.steps << " | " << (r.cmp.pass ? "pass" : "**FAIL**") << " | "
           << (w ? w->key + " " + percent(w->max_rel) + " / " + percent(w->threshold) : r.cmp.failure) << " | "
           << fmt("%.1f", r.seconds_table) << " | " << fmt("%.1f", r.seconds_full) << " | " << r.iterations_table
-          << " / " << r.iterations_full << " |\n";
+          << " / " << r.iterations_full << " | " << r.table_steps_on_full << " |\n";
       }
       h << "\n";
     }
@@ -335,6 +340,7 @@ void register_consistency(CLI::App* check) {
       e["seconds_full"] = r.seconds_full;
       e["iterations_table"] = r.iterations_table;
       e["iterations_full"] = r.iterations_full;
+      e["table_steps_on_full"] = r.table_steps_on_full;
       Json notes = Json::array();
       for (const auto& n : r.notes) notes.push_back(n);
       e["table_notes"] = notes;
@@ -345,7 +351,8 @@ void register_consistency(CLI::App* check) {
       h << (markdown ? "### " : "scenario ") << "'" << r.cmp.scenario << "' (" << r.file << ", " << r.steps
         << " slow step(s)" << (r.cmp.steady ? ", steady equilibrium" : "")
         << "): " << (r.cmp.pass ? "pass" : (markdown ? "**FAIL**" : "FAIL")) << "; table path "
-        << fmt("%.1f", r.seconds_table) << " s, full path " << fmt("%.1f", r.seconds_full) << " s\n";
+        << fmt("%.1f", r.seconds_table) << " s (" << r.table_steps_on_full << " of " << r.steps
+        << " slow steps on the full model), full path " << fmt("%.1f", r.seconds_full) << " s\n";
       if (markdown) h << "\n";
       if (!r.cmp.failure.empty()) h << "  not compared: " << r.cmp.failure << "\n";
       for (const auto& n : r.notes) h << "  table path note: " << n << "\n";

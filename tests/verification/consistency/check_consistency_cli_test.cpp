@@ -10,11 +10,14 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/run_cli.h"
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace std::string_literals;
 namespace fs = std::filesystem;
@@ -121,7 +124,73 @@ TEST_CASE("check consistency: a table dense around the tone switch passes agains
       CHECK(has(r.out, "\"key\": \""s + k + "\""));
     }
     CHECK(has(r.out, "\"at_t_s\""));
-    CHECK(has(r.out, "\"table_notes\": []"));  // the table covered every query
+    // The ramp crosses the tone switch: the table path hands those steps to the full model and says so.
+    CHECK(has(r.out, "the tone is switching"));
+    CHECK(!has(r.out, "\"table_steps_on_full\": 0"));
+    // With the switch disabled the table's lag model answers every step.
+    const Run lag = run("check consistency --table " + fine + " --scenario " + f.ramp + " --json" + kCliSets +
+                        " --set coupling.table_transient_tolerance=1");
+    INFO(lag.err);
+    CHECK((lag.status == 0 || lag.status == 1));
+    CHECK(has(lag.out, "\"table_notes\": []"));  // the table covered every query
+    CHECK(has(lag.out, "\"table_steps_on_full\": 0"));
+  }
+}
+
+namespace {
+// The values of one JSON key in the order they appear (the run's steps).
+std::vector<std::string> values_of(const std::string& json, const std::string& key) {
+  std::vector<std::string> out;
+  const std::string tag = "\"" + key + "\": ";
+  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
+    const auto start = at + tag.size();
+    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("table path: while the tone switches the steps run on the full model, then back on the table") {
+  const Fixture& f = fixture();
+  const std::string fine = f.table("fine");
+  // TAWSS +5 % over 1 min (N ~ 1 -> 1.05, across the switch), then held: 2-min steps until the wall has settled.
+  const std::string sw = f.dir + "/switch.toml";
+  write(sw,
+        "[scenario]\nname = \"switch\"\nmode = \"local\"\nduration_min = 30\n"
+        "tawss_ratio_times_min = [0, 1]\ntawss_ratio = [1.0, 1.05]\n[coupling]\nslow_time_step_min = 2\n");
+  const Run def = run("run " + sw + " --table " + fine + " --json --out " + f.dir + "/def" + kCliSets);
+  const Run lag = run("run " + sw + " --table " + fine + " --json --out " + f.dir + "/lag" + kCliSets +
+                      " --set coupling.table_transient_tolerance=1");
+  const Run full = run("run " + sw + " --full --json --out " + f.dir + "/full" + kCliSets);
+  INFO(def.err);
+  REQUIRE(def.status == 0);
+  REQUIRE(lag.status == 0);
+  REQUIRE(full.status == 0);
+  const auto src = values_of(def.out, "local_model"), src_lag = values_of(lag.out, "local_model");
+  REQUIRE(src.size() == 16);
+  REQUIRE(src_lag.size() == 16);
+  for (const auto& s : src_lag) CHECK(s == "\"table\"");
+  CHECK(src[0] == "\"table\"");   // the steady start
+  CHECK(src[1] == "\"full\"");    // the first step crosses the switch
+  CHECK(src.back() == "\"table\"");  // settled: back on the table
+  // Until the hand-back the table path is the full model's run from the same (basal) state: equal answers.
+  std::size_t back = 1;
+  while (back < src.size() && src[back] == "\"full\"") ++back;
+  CHECK(back < src.size());
+  for (const char* key : {"r_unloaded_mm", "r_mean_mm", "lambda_a_media_mean", "no_media_mean_ratio"}) {
+    INFO(key);
+    const auto a = values_of(def.out, key), b = values_of(full.out, key), c = values_of(lag.out, key);
+    REQUIRE(a.size() == b.size());
+    double worst_def = 0, worst_lag = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const double x = std::stod(a[k]), y = std::stod(b[k]), z = std::stod(c[k]);
+      if (k < back) CHECK(std::abs(x / y - 1) < 1e-5);  // the same solves, up to their Newton tolerances
+      worst_def = std::max(worst_def, std::abs(x / y - 1));
+      worst_lag = std::max(worst_lag, std::abs(z / y - 1));
+    }
+    std::printf("%s: max rel. difference to --full: switching %.4f %%, lag model only %.4f %%\n", key,
+                100 * worst_def, 100 * worst_lag);
+    CHECK(worst_def < 0.005);  // issue 7's radius threshold, the strictest of these
   }
 }
 

@@ -771,9 +771,11 @@ class TableLocalModel final : public LocalModel {
     }
   }
 
-  // The switch to the full model while the tone switches needs the lambda_a fields and the full model.
+  // The switch to the full model while the tone switches needs the lambda_a fields and the full model; with
+  // --fallback=error the lag model answers every transient step instead.
   bool switching_enabled(int v) const {
-    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_lambda_fields(v) && o_.full_factory;
+    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_lambda_fields(v) && o_.full_factory &&
+           o_.fallback == Fallback::Full;
   }
 
   // A state of the full model is settled when its lambda_a field departs from the tabulated steady field

@@ -30,6 +30,10 @@ namespace {
 struct Split {
   double reconstruction = 0, mapping = 0;  // max relative A(0) errors while the tone switches
   double settled = 0;                      // max relative difference of (b), (c) from (a) for t >= 2.5 min
+  // The table path's switch test (TableInterpolator::departure_from_steady): of the table's reconstructed field
+  // (largest while switching, largest once settled) and of the full model's own field.
+  double departure_switching = 0, departure_settled = 0, full_departure_max = 0, full_departure_last = 0;
+  double mean_mismatch = 0;  // |lambda_a mean of the steady state picked by the departure - the field's mean|
 };
 
 Split ramp_split(const Parameters& p, const table::TableData& t, const TableInterpolator& I, double n_end) {
@@ -70,13 +74,27 @@ Split ramp_split(const Parameters& p, const table::TableData& t, const TableInte
     for (const auto& [e, la] : field) rebuilt[e] = la;
     const double mean = I.transient_lambda_mean(v, pm, x.data());
     const LocalResponse answer = I.response(v, pm, I.no_ratio_for_lambda_mean(v, pm, mean, N));
+    // The switch test on the reconstructed field (any p_mean: the element field is interpolated in p_mean as
+    // the mean is) and on the full model's field; the steady state it compares with has the field's mean.
+    const int ne = model.mesh().num_elements();
+    double n_steady = 0;
+    const double dep = I.departure_from_steady(v, pm, I.transient_lambda_elements(v, pm, x.data(), ne), N, &n_steady);
+    std::array<double, table::kTransientRates> xs;
+    xs.fill(n_steady);
+    s.mean_mismatch = std::max(s.mean_mismatch, std::abs(I.transient_lambda_mean(v, pm, xs.data()) - mean));
+    const double full_dep = I.departure_from_steady(v, pm, full, N, nullptr);
     const double a = unloaded_area(full), b = unloaded_area(rebuilt);
     const double c = units::pi * answer.unloaded_radius * answer.unloaded_radius;
     std::printf("             %4.1f         %.4f          %.4f           %.4f\n", time / 60, a / units::cm2,
                 b / units::cm2, c / units::cm2);
+    std::printf("             departure from the steady field: table %.4f, full %.4f\n", dep, full_dep);
+    s.full_departure_max = std::max(s.full_departure_max, full_dep);
+    s.full_departure_last = full_dep;
     if (time >= 150.0) {
       s.settled = std::max({s.settled, std::abs(b / a - 1), std::abs(c / a - 1)});
+      s.departure_settled = std::max(s.departure_settled, dep);
     } else {
+      s.departure_switching = std::max(s.departure_switching, dep);
       s.reconstruction = std::max(s.reconstruction, std::abs(b / a - 1));
       s.mapping = std::max(s.mapping, std::abs(c / b - 1));
     }
@@ -103,4 +121,38 @@ TEST_CASE("table transients on the shipped table: the A(0) error split into reco
   CHECK(up.mapping < 0.1);
   CHECK(down.reconstruction < 0.02);
   CHECK(down.mapping < 0.03);
+  // The table path's switch (coupling.table_transient_tolerance = 0.005, docs/tables.md section 7) sees both
+  // ramps while they switch the tone, on the table's field and on the full model's; the table's lags settle
+  // within 30 s of the ramp's end (too fast: the reconstruction error), the full model's field an order of
+  // magnitude within 1 min (the hand-back to the table waits for it, tested end to end in
+  // check_consistency_cli_test.cpp); the steady field compared with has the field's mean.
+  const double tol = Parameters{}.coupling.table_transient_tolerance;
+  for (const Split* r : {&up, &down}) {
+    CHECK(r->departure_switching > tol);
+    CHECK(r->departure_settled < 0.5 * tol);
+    CHECK(r->full_departure_max > tol);
+    CHECK(r->full_departure_last < 0.1 * r->full_departure_max);
+    CHECK(r->mean_mismatch < 1e-9);
+  }
+}
+
+TEST_CASE("table transients: a state at rest is its own tabulated steady field, at and between p_mean nodes") {
+  const std::string path = std::string(VASOTONE_SOURCE_DIR) + "/tables/default.h5";
+  const Parameters p;
+  const table::TableData t = table::read_table(path, false);
+  TableInterpolator I(t);
+  I.load_lambda_fields(t, table::read_point_field(path, "/points/lambda_a", t.grid.num_points(), t.mesh.num_elements()));
+  const int v = I.variant(Pathology::Healthy, true), ne = t.mesh.num_elements();
+  for (double pm_mmHg : {100.0, 107.5}) {
+    for (double N : {0.97, 1.0, 1.013, 1.03, 1.2}) {
+      INFO("p_mean " << pm_mmHg << " mmHg, N " << N);
+      const double pm = pm_mmHg * units::mmHg;
+      std::array<double, table::kTransientRates> x;
+      x.fill(N);
+      double n_steady = 0;
+      CHECK(I.departure_from_steady(v, pm, I.transient_lambda_elements(v, pm, x.data(), ne), N, &n_steady) < 1e-9);
+      // where lambda_a varies with N the steady state found is N itself
+      if (N > 0.99 && N < 1.05) CHECK(n_steady == Approx(N).epsilon(1e-7));
+    }
+  }
 }

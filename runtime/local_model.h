@@ -90,6 +90,13 @@ class LocalModel {
   virtual LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) = 0;
   // One line for logs: "table tables/default.h5 (hash ...)" or "full FE (1536 elements)".
   virtual std::string describe() const = 0;
+  // A cheap stand-in for the transient step from `start` when this model will answer it expensively (the
+  // table model while the tone switches: its own lag model), for the coupling's initial guess; nullptr (the
+  // default) when the model answers the step cheaply itself or has no stand-in. Owned by this model.
+  virtual LocalModel* predictor(const ChemistryState& start) {
+    (void)start;
+    return nullptr;
+  }
 };
 
 using LocalModelFactory = std::function<std::unique_ptr<LocalModel>(const Parameters&)>;

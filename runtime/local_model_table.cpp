@@ -396,9 +396,18 @@ std::vector<std::pair<int, double>> TableInterpolator::transient_lambda_field(in
   return out;
 }
 
+bool TableInterpolator::has_element_fields(int v) const {
+  if (!has_lambda_fields(v)) return false;
+  for (const ElementField& F : fields_[v])
+    if (F.elem_w.empty()) return false;
+  return true;
+}
+
 std::vector<double> TableInterpolator::transient_lambda_elements(int v, double p_mean, const double* x,
                                                                  int n_elements) const {
-  if (!has_lambda_fields(v)) return {};
+  if (!has_element_fields(v)) return {};
+  for (int e : fields_[v][0].elem)
+    if (e >= n_elements) throw InputError("lambda_a field of " + std::to_string(n_elements) + " elements: the table has element " + std::to_string(e));
   std::vector<double> out(static_cast<std::size_t>(n_elements), 1.0);
   // out = (1 - t) field(jp) + t field(jp + 1) on the healthy media elements (the same on both lines)
   auto blend = [&](int jp, double t) {
@@ -422,10 +431,16 @@ std::vector<double> TableInterpolator::transient_lambda_elements(int v, double p
 double TableInterpolator::departure_from_steady(int v, double p_mean, const std::vector<double>& lambda_a,
                                                 double N_fallback, double* N_steady) const {
   if (N_steady) *N_steady = N_fallback;
-  if (!has_lambda_fields(v) || fields_[v][0].elem_w.empty()) return 0.0;
+  if (!has_element_fields(v)) return 0.0;
   const ElementField& F = fields_[v][0];  // the elements and their area weights are those of every line
   double mean = 0;
-  for (std::size_t q = 0; q < F.weight.size(); ++q) mean += F.weight[q] * lambda_a.at(static_cast<std::size_t>(F.elem[q]));
+  for (std::size_t q = 0; q < F.weight.size(); ++q) {
+    const auto e = static_cast<std::size_t>(F.elem[q]);
+    if (e >= lambda_a.size())
+      throw InputError("lambda_a field of " + std::to_string(lambda_a.size()) + " elements: the table has element " +
+                       std::to_string(e));
+    mean += F.weight[q] * lambda_a[e];
+  }
   const double N = no_ratio_for_lambda_mean(v, p_mean, mean, N_fallback);
   if (N_steady) *N_steady = N;
   std::array<double, table::kTransientRates> x;
@@ -614,6 +629,75 @@ class TableLocalModel final : public LocalModel {
   }
 
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
+    return advance_impl(start, q, dt, end, true);
+  }
+
+  // While the tone switches and the step runs on the full model, the table's lag model as a cheap stand-in
+  // (the coupling's initial guess, runtime/scenario_runner.cpp); nullptr when this step is the table's anyway.
+  LocalModel* predictor(const ChemistryState& start) override {
+    if (start.owner != LocalSource::Full || !interp_ || !unusable_.empty() || !hash_reason_.empty()) return nullptr;
+    const int v = interp_->variant(start.pathology, p_.tone.regulation);
+    if (v < 0 || !interp_->has_transient(v)) return nullptr;
+    load_fields();
+    if (!switching_enabled(v)) return nullptr;
+    return stays_full(decision_for(start), start, v) ? &lag_model_ : nullptr;
+  }
+
+  std::string describe() const override {
+    if (!unusable_.empty()) return "full FE (table unusable: " + unusable_ + ")";
+    std::string s = "table " + path_ + " (hash " + hash_ + ", N " + num(interp_->no_axis().front()) + ".." +
+                    num(interp_->no_axis().back()) + ", p_mean " + mmHg_text(interp_->pressure_axis().front()) + ".." +
+                    mmHg_text(interp_->pressure_axis().back()) + " mmHg, sweep to " +
+                    mmHg_text(interp_->max_sweep_pressure()) + " mmHg, variants";
+    for (int v = 0; v < interp_->num_variants(); ++v) s += " " + interp_->variant_info(v).name();
+    s += ")";
+    if (!hash_reason_.empty()) s += " NOT USED: parameter hash differs";
+    return s;
+  }
+
+
+ private:
+  // The judgement of the latest start state (one slow step: the same start for every Aitken iterate).
+  struct Decision {
+    LocalSource owner = LocalSource::Table;
+    double no_ratio = 0, mean_pressure = 0;
+    std::vector<double> data;
+    bool judged = false, full = false;
+    ChemistryState mapped;  // a table start continued on the full model: its full-model stand-in
+  };
+
+  // The table's lag model alone (never the switch to the full model): TableLocalModel::predictor().
+  class LagModel final : public LocalModel {
+   public:
+    explicit LagModel(TableLocalModel& t) : t_(t) {}
+    LocalResponse steady(const LocalQuery& q) override { return t_.steady(q); }
+    ChemistryState steady_state(const LocalQuery& q) override { return t_.steady_state(q); }
+    LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
+      return t_.advance_impl(start, q, dt, end, false);
+    }
+    std::string describe() const override { return t_.describe() + " (lag model only)"; }
+
+   private:
+    TableLocalModel& t_;
+  };
+
+  // A full-model start is judged once: does the step stay on the full model (not yet settled)?
+  bool stays_full(Decision& d, const ChemistryState& start, int v) {
+    if (!d.judged) {
+      d.judged = true;
+      d.full = !settled(start, v);
+      if (d.full) {
+        d.mapped = start;
+      } else {
+        say("settled", "the transient has settled: back on the table (said once)");
+      }
+      last_full_lambda_ = start.lambda_a;
+    }
+    return d.full;
+  }
+
+  LocalResponse advance_impl(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end,
+                             bool allow_switch) {
     if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + num(dt) + " s");
     int v = -1;
     const bool table_ok = usable(q, v) && transient_ok(v);
@@ -626,20 +710,13 @@ class TableLocalModel final : public LocalModel {
       return full().advance(s, q, dt, end);
     }
     load_fields();
-    const bool can_switch = switching_enabled(v);
+    const bool can_switch = allow_switch && switching_enabled(v);
     // While the tone switches (a transient lambda_a field no tabulated steady state carries) the slow steps
     // run on the full model; each start state is judged once, so all Aitken iterates of a slow step take
     // the same model.
     Decision& d = decision_for(start);
-    if (start.owner == LocalSource::Full && can_switch) {
-      if (!d.judged) {
-        d.judged = true;
-        d.full = !settled(start, v);
-        if (!d.full) say("settled", "the transient has settled: back on the table (said once)");
-        ++(d.full ? steps_full_ : steps_table_);
-      }
-      if (d.full) return full().advance(start, q, dt, end);
-    }
+    if (can_switch && d.full) return full().advance(d.mapped, q, dt, end);
+    if (start.owner == LocalSource::Full && can_switch && stays_full(d, start, v)) return full().advance(start, q, dt, end);
     std::array<double, table::kTransientRates> x{};
     if (start.owner == LocalSource::Table && start.data.size() == x.size()) {
       std::copy(start.data.begin(), start.data.end(), x.begin());
@@ -654,32 +731,32 @@ class TableLocalModel final : public LocalModel {
     double n_eff = 0;
     for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
     LocalResponse r = interp_->response(v, q.mean_pressure, n_eff);
-    if (start.owner == LocalSource::Table && can_switch) {
-      // Judged at every iterate until one departs too far: from then on the step (and the slow steps after
-      // it, until settled) is the full model's, so the accepted iterate is the full model's answer whenever
-      // any iterate of the step was out of tolerance.
-      if (!d.judged) {
-        d.judged = true;
-        ++steps_table_;
-      }
-      if (!d.full) {
-        const std::vector<double> field =
-            interp_->transient_lambda_elements(v, q.mean_pressure, x.data(), meta_->mesh.num_elements());
-        const double departure = interp_->departure_from_steady(v, q.mean_pressure, field, n_eff, nullptr);
-        if (departure > p_.coupling.table_transient_tolerance) {
-          d.full = true;
-          --steps_table_;
-          ++steps_full_;
-          say("switching", "the tone is switching (the transient lambda_a field departs " + num(departure) +
-                               " from the tabulated steady field with its mean, coupling.table_transient_tolerance = " +
-                               num(p_.coupling.table_transient_tolerance) +
-                               "): slow steps on the full FE model until the state settles (said once)");
-          // The start passed the test one step earlier: the tabulated steady state at its N_eff stands for it.
+    if (can_switch) {
+      // Judged at every iterate until one departs too far (also the first step after a hand-back): from then
+      // on the step, and the slow steps after it until settled, is the full model's. The coupling solves the
+      // step again on the full model when the answer's model changed during its iteration
+      // (runtime/scenario_runner.cpp), so the accepted answer is a fixed point of one model.
+      d.judged = true;
+      const std::vector<double> field =
+          interp_->transient_lambda_elements(v, q.mean_pressure, x.data(), meta_->mesh.num_elements());
+      const double departure = interp_->departure_from_steady(v, q.mean_pressure, field, n_eff, nullptr);
+      if (departure > p_.coupling.table_transient_tolerance) {
+        say("switching", "the tone is switching (the transient lambda_a field departs " + num(departure) +
+                             " from the tabulated steady field with its mean, coupling.table_transient_tolerance = " +
+                             num(p_.coupling.table_transient_tolerance) +
+                             "): slow steps on the full FE model until the state settles (said once)");
+        // A table start passed the test one step earlier: the tabulated steady state at its N_eff stands for
+        // it. A full-model start (the step after a hand-back) is itself.
+        if (start.owner == LocalSource::Full) {
+          d.mapped = start;
+        } else {
           d.mapped = full().steady_state({effective_no(start, q), start.mean_pressure, start.pathology});
           d.mapped.no_ratio = start.no_ratio;
         }
+        d.full = true;
+        last_full_lambda_.clear();  // a new switching episode: no previous full field to compare with
+        return full().advance(d.mapped, q, dt, end);
       }
-      if (d.full) return full().advance(d.mapped, q, dt, end);
     }
     if (interp_->has_lambda_fields(v)) {
       // Mechanics from the tabulated state with the transient field's mean lambda_a; NO/ROS from N_eff.
@@ -703,19 +780,6 @@ class TableLocalModel final : public LocalModel {
     return r;
   }
 
-  std::string describe() const override {
-    if (!unusable_.empty()) return "full FE (table unusable: " + unusable_ + ")";
-    std::string s = "table " + path_ + " (hash " + hash_ + ", N " + num(interp_->no_axis().front()) + ".." +
-                    num(interp_->no_axis().back()) + ", p_mean " + mmHg_text(interp_->pressure_axis().front()) + ".." +
-                    mmHg_text(interp_->pressure_axis().back()) + " mmHg, sweep to " +
-                    mmHg_text(interp_->max_sweep_pressure()) + " mmHg, variants";
-    for (int v = 0; v < interp_->num_variants(); ++v) s += " " + interp_->variant_info(v).name();
-    s += ")";
-    if (!hash_reason_.empty()) s += " NOT USED: parameter hash differs";
-    return s;
-  }
-
- private:
   void say(const std::string& kind, const std::string& text) {
     if (!said_.insert(kind).second) return;
     if (o_.notify)
@@ -774,29 +838,32 @@ class TableLocalModel final : public LocalModel {
   // The switch to the full model while the tone switches needs the lambda_a fields and the full model; with
   // --fallback=error the lag model answers every transient step instead.
   bool switching_enabled(int v) const {
-    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_lambda_fields(v) && o_.full_factory &&
+    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_element_fields(v) && o_.full_factory &&
            o_.fallback == Fallback::Full;
   }
 
   // A state of the full model is settled when its lambda_a field departs from the tabulated steady field
   // with its mean by at most half the tolerance (hysteresis against switching back and forth) and its
   // media-mean ROS is that of the tabulated steady state with its media-mean NO within the same margin.
-  bool settled(const ChemistryState& s, int v) const {
-    if (s.lambda_a.size() != static_cast<std::size_t>(meta_->mesh.num_elements())) return true;
-    const double half = 0.5 * p_.coupling.table_transient_tolerance;
-    if (interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr) > half) return false;
+  // Or, since the comparison includes the table's own interpolation error, when the full model's field has
+  // stopped moving: it changed by at most a tenth of the tolerance over the last step (the table's steady
+  // states are then what the point checks of `check consistency` verify).
+  bool settled(const ChemistryState& s, int v) {
+    if (s.lambda_a.size() != static_cast<std::size_t>(meta_->mesh.num_elements())) {
+      say("no-field", "a state of the full model without its lambda_a field: mapped back onto the table at once");
+      return true;
+    }
+    const double tol = p_.coupling.table_transient_tolerance;
+    if (last_full_lambda_.size() == s.lambda_a.size()) {
+      double change = 0;
+      for (std::size_t e = 0; e < s.lambda_a.size(); ++e) change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
+      if (change <= 0.1 * tol) return true;
+    }
+    if (interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr) > 0.5 * tol) return false;
     const double n_m = interp_->no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
-    return std::abs(s.ros_media_mean - interp_->evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean)) <= half;
+    return std::abs(s.ros_media_mean - interp_->evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean)) <= 0.5 * tol;
   }
 
-  // The judgement of the latest start state (one slow step: the same start for every Aitken iterate).
-  struct Decision {
-    LocalSource owner = LocalSource::Table;
-    double no_ratio = 0, mean_pressure = 0;
-    std::vector<double> data;
-    bool judged = false, full = false;
-    ChemistryState mapped;  // a table start continued on the full model: its full-model stand-in
-  };
   Decision& decision_for(const ChemistryState& s) {
     Decision& d = decision_;
     if (d.judged && d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
@@ -834,7 +901,8 @@ class TableLocalModel final : public LocalModel {
   std::unique_ptr<table::TableData> meta_;  // the table without fields (for the lazy field read)
   bool fields_loaded_ = false;
   Decision decision_;
-  long steps_table_ = 0, steps_full_ = 0;  // judged transient steps (while switching is enabled)
+  std::vector<double> last_full_lambda_;  // lambda_a of the last full-model start judged (settled())
+  LagModel lag_model_{*this};
   std::unique_ptr<LocalModel> full_;
   std::set<std::string> said_;
 };

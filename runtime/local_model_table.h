@@ -70,14 +70,18 @@ class TableInterpolator {
   // The field itself on p_mean node jp: (element index, lambda_a) of every healthy media element, the values
   // whose area-weighted mean transient_lambda_mean takes (for diagnostics and output; empty if not loaded).
   std::vector<std::pair<int, double>> transient_lambda_field(int v, int jp, const double* x) const;
+  // Whether every p_mean line of v has the per-element lags (tables with intima nodes in /mesh): what the
+  // two functions below need.
+  bool has_element_fields(int v) const;
   // The same field at any p_mean (linear between the bracketing nodes, as transient_lambda_mean) as one
   // value per mechanics element (n_elements of them; 1 where the table has no lambda_a: no SMC). With
-  // every x_k = N it is the tabulated steady field at N. Empty if the fields are not loaded.
+  // every x_k = N it is the tabulated steady field at N. Empty without has_element_fields(v).
   std::vector<double> transient_lambda_elements(int v, double p_mean, const double* x, int n_elements) const;
   // Max-norm departure of a lambda_a field (one value per mechanics element, e.g. the above or the full
   // model's) from the tabulated steady field at p_mean with the same healthy-media mean (area-weighted, as
-  // transient_lambda_mean); that steady state's N in *N_steady. 0 (and N_fallback) if the fields are not
-  // loaded or lambda_a does not vary with N.
+  // transient_lambda_mean); that steady state's N in *N_steady (N_fallback where lambda_a does not vary with
+  // N: the departure is then from that constant field). 0 and N_fallback without has_element_fields(v).
+  // InputError if lambda_a has fewer values than the table's elements.
   double departure_from_steady(int v, double p_mean, const std::vector<double>& lambda_a, double N_fallback,
                                double* N_steady) const;
   // N whose steady state has the same mean as a transient lambda_a field (bisection on the same

@@ -124,6 +124,10 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
     step.heart_rate = 1.0 / inflow->period();
     std::vector<LocalResponse> resp(na);
     std::vector<ChemistryState> trial(na);
+    // Whether a model's answers changed source during this step's iteration (the table path hands a step to
+    // the full model at the iterate whose transient it cannot carry): the fixed point is then solved again.
+    std::vector<int> first_source(na, -1);
+    bool source_changed = false;
     try {
       // The local responses for a TAWSS vector (steady at k = 0, transient from the committed state after).
       auto local_at = [&](const std::vector<double>& tv) {
@@ -134,6 +138,12 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
             trial[i] = models[i]->steady_state(q);
           } else {
             resp[i] = models[i]->advance(state[i], q, dt, &trial[i]);
+          }
+          const int source = static_cast<int>(resp[i].source);
+          if (first_source[i] < 0) first_source[i] = source;
+          if (source != first_source[i]) {
+            source_changed = true;
+            first_source[i] = source;
           }
           net.set_surrogate(active[i], resp[i].surrogate);
         }
@@ -156,13 +166,51 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
           }
           return out;
         };
-        const VectorFixedPointResult fp = solve_tawss_fixed_point(g, no_ratio, tau, fpo);
-        step.iterations = fp.iterations;
-        step.evaluations = fp.evaluations;
-        step.converged = fp.converged;
-        if (!fp.converged) throw SolverError("slow step t = " + std::to_string(t / 60.0) + " min: " + fp.message);
-        tau = fp.tau;
-        g(tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
+        // A local model that answers this step expensively (the table path while the tone switches) may offer
+        // a cheap stand-in: the fixed point with it gives the initial guess (the previous step's TAWSS
+        // otherwise), and the expensive model's iteration starts there and needs fewer evaluations.
+        std::vector<double> tau_start = tau;
+        if (k > 0) {
+          std::vector<LocalModel*> stand_in(na);
+          bool any = false;
+          for (std::size_t i = 0; i < na; ++i) {
+            stand_in[i] = models[i]->predictor(state[i]);
+            any = any || stand_in[i] != nullptr;
+          }
+          if (any) {
+            auto g_stand_in = [&](const std::vector<double>& tv) {
+              std::vector<double> out(na);
+              for (std::size_t i = 0; i < na; ++i) {
+                LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
+                const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
+                net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
+              }
+              const PeriodicSolution s = solve_periodic(net, *inflow, p.integration, y_warm);
+              for (std::size_t i = 0; i < na; ++i) {
+                out[i] = s.segments[active[i]].tawss;
+                p_mean[i] = s.segments[active[i]].p_mean;
+              }
+              return out;
+            };
+            const VectorFixedPointResult guess = solve_tawss_fixed_point(g_stand_in, no_ratio, tau, fpo);
+            if (guess.converged) tau_start = guess.tau;
+            step.evaluations += guess.evaluations;
+          }
+        }
+        // Twice at most: a model whose answers changed source during the first solve (sticky for the rest of
+        // the step) answers the second one throughout, from the first one's result.
+        for (int solve = 0; solve < 2; ++solve) {
+          source_changed = false;
+          const VectorFixedPointResult fp = solve_tawss_fixed_point(g, no_ratio, tau_start, fpo);
+          step.iterations += fp.iterations;
+          step.evaluations += fp.evaluations;
+          step.converged = fp.converged;
+          if (!fp.converged) throw SolverError("slow step t = " + std::to_string(t / 60.0) + " min: " + fp.message);
+          tau = fp.tau;
+          g(tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
+          if (!source_changed) break;
+          tau_start = tau;
+        }
       }
       y_warm = sol.y_start;
       for (std::size_t i = 0; i < na; ++i) {
@@ -181,9 +229,11 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
     if (progress) {
       char buf[256];
       const SegmentStep& s0 = step.segments.front();
+      bool any_full = false;  // the model that answered: "full" if any active segment's did
+      for (const auto& seg : step.segments) any_full = any_full || seg.local_source == LocalSource::Full;
       std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations, %s)",
                     k, n_steps, t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio,
-                    s0.lambda_a_media_mean, step.iterations, local_source_name(s0.local_source));
+                    s0.lambda_a_media_mean, step.iterations, any_full ? "full" : "table");
       progress(buf);
     }
     res.steps.push_back(std::move(step));

@@ -108,7 +108,7 @@ struct ScenarioReport {
   std::size_t steps = 0;
   double seconds_table = 0, seconds_full = 0;
   int iterations_table = 0, iterations_full = 0;
-  int table_steps_on_full = 0;     // slow steps the table path handed to the full model (fallback)
+  int table_steps_on_full = 0;     // slow steps in which the table path handed a segment to the full model
   std::vector<std::string> notes;  // the table path's fallback notes
 };
 
@@ -233,7 +233,9 @@ void register_consistency(CLI::App* check) {
       rep.seconds_full = seconds_since(t0);
       for (const auto& s : rt.steps) {
         rep.iterations_table += s.iterations;
-        if (!s.segments.empty() && s.segments.front().local_source == LocalSource::Full) ++rep.table_steps_on_full;
+        bool on_full = false;  // any active segment's local model
+        for (const auto& seg : s.segments) on_full = on_full || seg.local_source == LocalSource::Full;
+        if (on_full) ++rep.table_steps_on_full;
       }
       for (const auto& s : rf.steps) rep.iterations_full += s.iterations;
       rep.steps = rf.steps.size();

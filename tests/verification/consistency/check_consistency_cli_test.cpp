@@ -34,6 +34,16 @@ using Run = vasotone_test::CliResult;
 Run run(const std::string& args) { return vasotone_test::run_vasotone(args); }
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+// The values of one JSON key in the order they appear (the run's steps).
+std::vector<std::string> values_of(const std::string& json, const std::string& key) {
+  std::vector<std::string> out;
+  const std::string tag = "\"" + key + "\": ";
+  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
+    const auto start = at + tag.size();
+    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
+  }
+  return out;
+}
 
 // The test files, written once per process; each table is built on first use (ctest runs every test case in its own
 // process: the dense table, ~10 s, only where it is needed).
@@ -126,7 +136,9 @@ TEST_CASE("check consistency: a table dense around the tone switch passes agains
     CHECK(has(r.out, "\"at_t_s\""));
     // The ramp crosses the tone switch: the table path hands those steps to the full model and says so.
     CHECK(has(r.out, "the tone is switching"));
-    CHECK(!has(r.out, "\"table_steps_on_full\": 0"));
+    const auto handed = values_of(r.out, "table_steps_on_full");
+    REQUIRE(handed.size() == 1);
+    CHECK(std::stoi(handed[0]) > 0);
     // With the switch disabled the table's lag model answers every step.
     const Run lag = run("check consistency --table " + fine + " --scenario " + f.ramp + " --json" + kCliSets +
                         " --set coupling.table_transient_tolerance=1");
@@ -137,18 +149,6 @@ TEST_CASE("check consistency: a table dense around the tone switch passes agains
   }
 }
 
-namespace {
-// The values of one JSON key in the order they appear (the run's steps).
-std::vector<std::string> values_of(const std::string& json, const std::string& key) {
-  std::vector<std::string> out;
-  const std::string tag = "\"" + key + "\": ";
-  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
-    const auto start = at + tag.size();
-    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
-  }
-  return out;
-}
-}  // namespace
 
 TEST_CASE("table path: while the tone switches the steps run on the full model, then back on the table") {
   const Fixture& f = fixture();
@@ -184,14 +184,40 @@ TEST_CASE("table path: while the tone switches the steps run on the full model, 
     double worst_def = 0, worst_lag = 0;
     for (std::size_t k = 0; k < a.size(); ++k) {
       const double x = std::stod(a[k]), y = std::stod(b[k]), z = std::stod(c[k]);
-      if (k < back) CHECK(std::abs(x / y - 1) < 1e-5);  // the same solves, up to their Newton tolerances
+      // steps 1 .. back - 1: the same solves as --full, up to their Newton tolerances (step 0 is the table's)
+      if (k >= 1 && k < back) CHECK(std::abs(x / y - 1) < 1e-5);
       worst_def = std::max(worst_def, std::abs(x / y - 1));
       worst_lag = std::max(worst_lag, std::abs(z / y - 1));
     }
     std::printf("%s: max rel. difference to --full: switching %.4f %%, lag model only %.4f %%\n", key,
                 100 * worst_def, 100 * worst_lag);
     CHECK(worst_def < 0.005);  // issue 7's radius threshold, the strictest of these
+    CHECK(worst_def < worst_lag);
   }
+}
+
+TEST_CASE("table path: a coupled study switching its tone passes against the full model and the error fallback never switches") {
+  const Fixture& f = fixture();
+  const std::string fine = f.table("fine");
+  // Heart rate 60 -> 66 bpm over 2 min (p_mean stays inside the table's 90-110 mmHg) (TAWSS and N rise across the switch with Aitken iterations), 1-min steps.
+  const std::string hr = f.dir + "/heart.toml";
+  write(hr,
+        "[scenario]\nname = \"heart\"\nmode = \"coupled\"\nduration_min = 6\n"
+        "heart_rate_times_min = [0, 1, 3]\nheart_rate_bpm = [60, 60, 66]\n[coupling]\nslow_time_step_min = 1\n");
+  const Run r = run("check consistency --table " + fine + " --scenario " + hr + " --json" + kCliSets);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(has(r.out, "\"pass\": true"));
+  const auto handed = values_of(r.out, "table_steps_on_full");
+  REQUIRE(handed.size() == 1);
+  CHECK(std::stoi(handed[0]) > 0);
+  // --fallback=error: the table's lag model answers every step, nothing is handed over.
+  const Run e = run("run " + hr + " --table " + fine + " --fallback error --json --out " + f.dir + "/heart-error" + kCliSets);
+  INFO(e.err);
+  REQUIRE(e.status == 0);
+  const auto src = values_of(e.out, "local_model");
+  REQUIRE(src.size() == 7);
+  for (const auto& s : src) CHECK(s == "\"table\"");
 }
 
 TEST_CASE("check consistency: the same wall with a coarsened grid fails, naming the quantities") {

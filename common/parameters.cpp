@@ -308,7 +308,9 @@ void CouplingParams::describe(KeyList& k) {
   k.real("table_transient_tolerance", table_transient_tolerance, 1.0,
          "table path: largest max-norm departure of the transient lambda_a field from the tabulated steady field "
          "with the same media mean that the table answers; beyond it the slow steps run on the full FE model until "
-         "the state has settled to half of it (>= 1: never; the table's own lag model throughout)",
+         "the state has settled (departure <= half of it and media-mean ROS within the same margin, or the field "
+         "changing by <= a tenth of it per step; >= 1: never, the table's own lag model throughout; 0: every "
+         "transient step of a regulated wall on the full model)",
          "vasotone (docs/tables.md section 7)")
       .non_negative();
 }

@@ -578,6 +578,8 @@ std::string differing_keys(const std::string& a, const std::string& b) {
 
 class TableLocalModel final : public LocalModel {
  public:
+  TableLocalModel(const TableLocalModel&) = delete;  // lag_model_ refers to this object
+  TableLocalModel& operator=(const TableLocalModel&) = delete;
   TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o) {
     path_ = o.table_path.empty() ? default_table_path() : o.table_path;
     try {
@@ -640,7 +642,7 @@ class TableLocalModel final : public LocalModel {
     if (v < 0 || !interp_->has_transient(v)) return nullptr;
     load_fields();
     if (!switching_enabled(v)) return nullptr;
-    return stays_full(decision_for(start), start, v) ? &lag_model_ : nullptr;
+    return stays_full(decision_for(start), start, v, p_.coupling.slow_time_step) ? &lag_model_ : nullptr;
   }
 
   std::string describe() const override {
@@ -682,16 +684,17 @@ class TableLocalModel final : public LocalModel {
   };
 
   // A full-model start is judged once: does the step stay on the full model (not yet settled)?
-  bool stays_full(Decision& d, const ChemistryState& start, int v) {
+  bool stays_full(Decision& d, const ChemistryState& start, int v, double dt) {
     if (!d.judged) {
       d.judged = true;
-      d.full = !settled(start, v);
+      d.full = !settled(start, v, dt);
       if (d.full) {
         d.mapped = start;
+        last_full_lambda_ = start.lambda_a;
       } else {
         say("settled", "the transient has settled: back on the table (said once)");
+        last_full_lambda_.clear();
       }
-      last_full_lambda_ = start.lambda_a;
     }
     return d.full;
   }
@@ -716,13 +719,15 @@ class TableLocalModel final : public LocalModel {
     // the same model.
     Decision& d = decision_for(start);
     if (can_switch && d.full) return full().advance(d.mapped, q, dt, end);
-    if (start.owner == LocalSource::Full && can_switch && stays_full(d, start, v)) return full().advance(start, q, dt, end);
+    if (start.owner == LocalSource::Full && can_switch && stays_full(d, start, v, dt))
+      return full().advance(start, q, dt, end);
     std::array<double, table::kTransientRates> x{};
     if (start.owner == LocalSource::Table && start.data.size() == x.size()) {
       std::copy(start.data.begin(), start.data.end(), x.begin());
     } else {
-      // A state of the full model: the tabulated steady state with the same media-mean NO.
-      say("convert-table", "transient state of the full model mapped onto the table by its media-mean NO");
+      // A state of the full model: the tabulated steady state with the same media-mean NO (not said for the
+      // lag model's stand-in answers: no state is handed over there).
+      if (allow_switch) say("convert-table", "transient state of the full model mapped onto the table by its media-mean NO");
       x.fill(interp_->no_ratio_for_media_mean(v, q.mean_pressure, start.no_media_mean));
     }
     const auto& rates = table::transient_rates();
@@ -846,20 +851,22 @@ class TableLocalModel final : public LocalModel {
   // with its mean by at most half the tolerance (hysteresis against switching back and forth) and its
   // media-mean ROS is that of the tabulated steady state with its media-mean NO within the same margin.
   // Or, since the comparison includes the table's own interpolation error, when the full model's field has
-  // stopped moving: it changed by at most a tenth of the tolerance over the last step (the table's steady
-  // states are then what the point checks of `check consistency` verify).
-  bool settled(const ChemistryState& s, int v) {
+  // stopped moving while within the tolerance: it changed by at most a tenth of the tolerance per minute over
+  // the last step (the table's steady states are then what the point checks of `check consistency` verify).
+  bool settled(const ChemistryState& s, int v, double dt) {
     if (s.lambda_a.size() != static_cast<std::size_t>(meta_->mesh.num_elements())) {
       say("no-field", "a state of the full model without its lambda_a field: mapped back onto the table at once");
       return true;
     }
     const double tol = p_.coupling.table_transient_tolerance;
-    if (last_full_lambda_.size() == s.lambda_a.size()) {
+    const double departure = interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr);
+    if (last_full_lambda_.size() == s.lambda_a.size() && departure <= tol) {
       double change = 0;
-      for (std::size_t e = 0; e < s.lambda_a.size(); ++e) change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
-      if (change <= 0.1 * tol) return true;
+      for (std::size_t e = 0; e < s.lambda_a.size(); ++e)
+        change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
+      if (change * units::minute / dt <= 0.1 * tol) return true;
     }
-    if (interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr) > 0.5 * tol) return false;
+    if (departure > 0.5 * tol) return false;
     const double n_m = interp_->no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
     return std::abs(s.ros_media_mean - interp_->evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean)) <= 0.5 * tol;
   }

@@ -124,10 +124,9 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
     step.heart_rate = 1.0 / inflow->period();
     std::vector<LocalResponse> resp(na);
     std::vector<ChemistryState> trial(na);
-    // Whether a model's answers changed source during this step's iteration (the table path hands a step to
-    // the full model at the iterate whose transient it cannot carry): the fixed point is then solved again.
-    std::vector<int> first_source(na, -1);
-    bool source_changed = false;
+    // Which model answered each evaluation (the table path hands a step to the full model at the iterate
+    // whose transient it cannot carry): a fixed point whose last Aitken update mixes models is solved again.
+    std::vector<std::vector<LocalSource>> sources(na);
     try {
       // The local responses for a TAWSS vector (steady at k = 0, transient from the committed state after).
       auto local_at = [&](const std::vector<double>& tv) {
@@ -139,12 +138,7 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
           } else {
             resp[i] = models[i]->advance(state[i], q, dt, &trial[i]);
           }
-          const int source = static_cast<int>(resp[i].source);
-          if (first_source[i] < 0) first_source[i] = source;
-          if (source != first_source[i]) {
-            source_changed = true;
-            first_source[i] = source;
-          }
+          sources[i].push_back(resp[i].source);
           net.set_surrogate(active[i], resp[i].surrogate);
         }
       };
@@ -170,37 +164,46 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
         // a cheap stand-in: the fixed point with it gives the initial guess (the previous step's TAWSS
         // otherwise), and the expensive model's iteration starts there and needs fewer evaluations.
         std::vector<double> tau_start = tau;
-        if (k > 0) {
-          std::vector<LocalModel*> stand_in(na);
-          bool any = false;
-          for (std::size_t i = 0; i < na; ++i) {
-            stand_in[i] = models[i]->predictor(state[i]);
-            any = any || stand_in[i] != nullptr;
-          }
-          if (any) {
-            auto g_stand_in = [&](const std::vector<double>& tv) {
-              std::vector<double> out(na);
-              for (std::size_t i = 0; i < na; ++i) {
-                LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
-                const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
-                net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
-              }
-              const PeriodicSolution s = solve_periodic(net, *inflow, p.integration, y_warm);
-              for (std::size_t i = 0; i < na; ++i) {
-                out[i] = s.segments[active[i]].tawss;
-                p_mean[i] = s.segments[active[i]].p_mean;
-              }
-              return out;
-            };
-            const VectorFixedPointResult guess = solve_tawss_fixed_point(g_stand_in, no_ratio, tau, fpo);
-            if (guess.converged) tau_start = guess.tau;
-            step.evaluations += guess.evaluations;
-          }
+        std::vector<LocalModel*> stand_in(na, nullptr);
+        bool any_stand_in = false;
+        for (std::size_t i = 0; k > 0 && i < na; ++i) {
+          stand_in[i] = models[i]->predictor(state[i]);
+          any_stand_in = any_stand_in || stand_in[i] != nullptr;
         }
-        // Twice at most: a model whose answers changed source during the first solve (sticky for the rest of
-        // the step) answers the second one throughout, from the first one's result.
-        for (int solve = 0; solve < 2; ++solve) {
-          source_changed = false;
+        if (any_stand_in) {
+          const std::vector<double> p_mean_before = p_mean;
+          auto g_stand_in = [&](const std::vector<double>& tv) {
+            for (std::size_t i = 0; i < na; ++i) {
+              LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
+              const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
+              net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
+            }
+            const PeriodicSolution s = solve_periodic(net, *inflow, p.integration, y_warm);
+            std::vector<double> out(na);
+            for (std::size_t i = 0; i < na; ++i) {
+              out[i] = s.segments[active[i]].tawss;
+              p_mean[i] = s.segments[active[i]].p_mean;
+            }
+            return out;
+          };
+          bool guessed = false;
+          try {
+            const VectorFixedPointResult guess = solve_tawss_fixed_point(g_stand_in, no_ratio, tau, fpo);
+            step.evaluations += guess.evaluations;
+            if (guess.converged) {
+              tau_start = guess.tau;
+              guessed = true;
+            }
+          } catch (const SolverError&) {
+            // only a guess: the previous step's TAWSS instead
+          }
+          if (!guessed) p_mean = p_mean_before;
+        }
+        // The accepted state must be a fixed point of one model per segment: solved again from the result while
+        // the last update (its two evaluations and the closing one) mixes models; decisions to switch stick for
+        // the rest of a step, so each segment changes at most once (the solve count bounds the rest).
+        for (std::size_t solve = 0; solve <= na; ++solve) {
+          for (auto& v : sources) v.clear();
           const VectorFixedPointResult fp = solve_tawss_fixed_point(g, no_ratio, tau_start, fpo);
           step.iterations += fp.iterations;
           step.evaluations += fp.evaluations;
@@ -208,7 +211,12 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
           if (!fp.converged) throw SolverError("slow step t = " + std::to_string(t / 60.0) + " min: " + fp.message);
           tau = fp.tau;
           g(tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
-          if (!source_changed) break;
+          bool mixed = false;
+          for (const auto& v : sources) {
+            const std::size_t n = v.size(), last = std::min<std::size_t>(n, 3);
+            for (std::size_t e = n - last; e < n; ++e) mixed = mixed || v[e] != v.back();
+          }
+          if (!mixed) break;
           tau_start = tau;
         }
       }

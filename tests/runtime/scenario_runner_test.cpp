@@ -248,3 +248,92 @@ TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lum
   H5Fclose(f);
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+// A local model that answers as `a` (source table) until its `switch_at`-th transient evaluation of the run and
+// as `b` (source full, a 5 % larger lumen) from then on, as the table path does when it hands a switching
+// wall to the full model; while on `b` it offers `a` as its stand-in (LocalModel::predictor).
+class SwitchingLocal final : public LocalModel {
+ public:
+  struct Counts {
+    int predictor_calls = 0, stand_in_evaluations = 0;
+  };
+  SwitchingLocal(const Parameters& p, int switch_at, Counts* counts)
+      : a_(stand_in(p, 2.0, 300.0)), b_(stand_in(p, 2.0, 300.0)), stand_in_(*this), switch_at_(switch_at), counts_(counts) {}
+  LocalResponse steady(const LocalQuery& q) override { return a_->steady(q); }
+  ChemistryState steady_state(const LocalQuery& q) override { return a_->steady_state(q); }
+  LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
+    if (++evaluations_ >= switch_at_) on_b_ = true;
+    if (!on_b_) return a_->advance(start, q, dt, end);
+    LocalResponse r = b_->advance(start, q, dt, end);
+    r.surrogate.a *= 1.05;
+    r.surrogate.d *= 1.05;
+    r.source = LocalSource::Full;
+    return r;
+  }
+  LocalModel* predictor(const ChemistryState&) override {
+    ++counts_->predictor_calls;
+    return on_b_ ? &stand_in_ : nullptr;
+  }
+  std::string describe() const override { return "switching stand-in"; }
+
+ private:
+  class StandIn final : public LocalModel {
+   public:
+    explicit StandIn(SwitchingLocal& m) : m_(m) {}
+    LocalResponse steady(const LocalQuery& q) override { return m_.a_->steady(q); }
+    ChemistryState steady_state(const LocalQuery& q) override { return m_.a_->steady_state(q); }
+    LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
+      ++m_.counts_->stand_in_evaluations;
+      return m_.a_->advance(start, q, dt, end);
+    }
+    std::string describe() const override { return "stand-in of the switching stand-in"; }
+
+   private:
+    SwitchingLocal& m_;
+  };
+  std::unique_ptr<LocalModel> a_, b_;
+  StandIn stand_in_;
+  int switch_at_, evaluations_ = 0;
+  bool on_b_ = false;
+  Counts* counts_;
+};
+}  // namespace
+
+TEST_CASE("scenario: a local model that changes source inside a step's fixed point is solved again on the new one",
+          "[scenario]") {
+  const Parameters p = heart_rate_study(0.0);
+  int switched_runs = 0;
+  // Wherever the switch falls (an early iterate, the last Aitken update, the closing evaluation), every committed
+  // step is a fixed point of the model that answered it: the network's TAWSS with the committed lumen law gives
+  // back the committed N.
+  for (int switch_at = 1; switch_at <= 12; ++switch_at) {
+    INFO("switch at transient evaluation " << switch_at);
+    SwitchingLocal::Counts counts;
+    const ScenarioResult r = run_scenario(p, [&] { return std::make_unique<SwitchingLocal>(p, switch_at, &counts); }, nullptr);
+    INFO(r.failure);
+    REQUIRE(r.complete);
+    bool switched = false;
+    for (const auto& s : r.steps) {
+      REQUIRE(s.converged);
+      const SegmentStep& seg = s.segments.front();
+      CHECK(seg.no_endothelial_ratio == Approx(endothelial_no_ratio(p, seg.tawss, r.tau_b, 0.0)).margin(2e-4));
+      switched = switched || seg.local_source == LocalSource::Full;
+    }
+    CHECK(r.steps.front().segments.front().local_source == LocalSource::Table);  // k = 0: steady, never switched
+    if (!switched) continue;
+    ++switched_runs;
+    CHECK(r.steps.back().segments.front().local_source == LocalSource::Full);
+    CHECK(counts.stand_in_evaluations > 0);  // the steps on the full model started from the stand-in's guess
+  }
+  CHECK(switched_runs >= 10);
+  // Local mode (TAWSS prescribed) has no fixed point: no stand-in is asked for.
+  Parameters local = p;
+  local.scenario.mode = "local";
+  local.scenario.tawss_ratio_times = {0, 300};
+  local.scenario.tawss_ratio_values = {1.0, 1.2};
+  SwitchingLocal::Counts counts;
+  const ScenarioResult r = run_scenario(local, [&] { return std::make_unique<SwitchingLocal>(local, 2, &counts); }, nullptr);
+  REQUIRE(r.complete);
+  CHECK(counts.predictor_calls == 0);
+}

@@ -2,9 +2,12 @@
 # Run every paper study (pipelines/scenarios/*.toml) with `vasotone run` on the shipped table, optionally
 # also on the full FE model, then draw the figures (pipelines/plot_results.py, docs/results.md).
 #
-# Usage: bash pipelines/run_studies.sh [--full] [--docs] [OUTDIR]
+# Usage: bash pipelines/run_studies.sh [--fast] [--full] [--docs] [OUTDIR]
 #   OUTDIR   where results go (default: out/studies, git-ignored): OUTDIR/table/<scenario>/results.h5,
 #            OUTDIR/table/figures/*.png, OUTDIR/table/summary.md, OUTDIR/table/timings.txt
+#   --fast   the table path with the table's own transient model throughout (seconds instead of about a minute;
+#            the steps in which the tone switches are then less accurate: docs/tables.md section 7), i.e.
+#            `--set coupling.table_transient_tolerance=1`
 #   --full   also run every study with `--full` (the FE model at every evaluation, up to ~4 min CPU each)
 #            into OUTDIR/full/ (same layout)
 #   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md; with
@@ -14,13 +17,15 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 full=0
 docs=0
+fast=()
 out=""
 for arg in "$@"; do
   case "$arg" in
     --full) full=1 ;;
+    --fast) fast=(--set coupling.table_transient_tolerance=1) ;;
     --docs) docs=1 ;;
     -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; exit 0 ;;
-    -*) echo "run_studies.sh: unknown option '$arg' (use --full, --docs, OUTDIR)" >&2; exit 2 ;;
+    -*) echo "run_studies.sh: unknown option '$arg' (use --fast, --full, --docs, OUTDIR)" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "run_studies.sh: more than one OUTDIR given" >&2; exit 2; }; out=$arg ;;
   esac
 done
@@ -58,8 +63,8 @@ run_all() {  # $1 = table|full, extra vasotone options after
   echo "$path path: figures in $dir/figures/"
 }
 
-echo "run_studies.sh: table path ($bin, shipped table)" >&2
-run_all table
+echo "run_studies.sh: table path ($bin, shipped table${fast[*]:+, transient model of the table only})" >&2
+run_all table "${fast[@]}"
 compare=()
 if [ "$full" = 1 ]; then
   echo "run_studies.sh: full FE path (--full)" >&2

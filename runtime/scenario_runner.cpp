@@ -149,9 +149,26 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
         local_at(tau);
         sol = solve_periodic(net, *inflow, p.integration, y_warm);
       } else {
-        // g(tau): local model at N(tau), then the global model's TAWSS.
-        auto g = [&](const std::vector<double>& tv) {
-          local_at(tv);
+        // A local model that answers this step expensively (the table path while the tone switches) may offer
+        // a cheap stand-in: the fixed point with it gives the initial guess (the previous step's TAWSS
+        // otherwise), and the expensive model's iteration starts there and needs fewer evaluations.
+        std::vector<LocalModel*> stand_in(na, nullptr);
+        bool any_stand_in = false;
+        for (std::size_t i = 0; k > 0 && i < na; ++i) {
+          stand_in[i] = models[i]->predictor(state[i]);
+          any_stand_in = any_stand_in || stand_in[i] != nullptr;
+        }
+        // The global model's TAWSS with the local models' (or the stand-ins') lumen laws at N(tv).
+        auto tawss_for = [&](const std::vector<double>& tv, bool stand_ins) {
+          if (stand_ins) {
+            for (std::size_t i = 0; i < na; ++i) {
+              LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
+              const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
+              net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
+            }
+          } else {
+            local_at(tv);
+          }
           sol = solve_periodic(net, *inflow, p.integration, y_warm);
           std::vector<double> out(na);
           for (std::size_t i = 0; i < na; ++i) {
@@ -160,32 +177,11 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
           }
           return out;
         };
-        // A local model that answers this step expensively (the table path while the tone switches) may offer
-        // a cheap stand-in: the fixed point with it gives the initial guess (the previous step's TAWSS
-        // otherwise), and the expensive model's iteration starts there and needs fewer evaluations.
+        auto g = [&](const std::vector<double>& tv) { return tawss_for(tv, false); };
         std::vector<double> tau_start = tau;
-        std::vector<LocalModel*> stand_in(na, nullptr);
-        bool any_stand_in = false;
-        for (std::size_t i = 0; k > 0 && i < na; ++i) {
-          stand_in[i] = models[i]->predictor(state[i]);
-          any_stand_in = any_stand_in || stand_in[i] != nullptr;
-        }
         if (any_stand_in) {
           const std::vector<double> p_mean_before = p_mean;
-          auto g_stand_in = [&](const std::vector<double>& tv) {
-            for (std::size_t i = 0; i < na; ++i) {
-              LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
-              const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
-              net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
-            }
-            const PeriodicSolution s = solve_periodic(net, *inflow, p.integration, y_warm);
-            std::vector<double> out(na);
-            for (std::size_t i = 0; i < na; ++i) {
-              out[i] = s.segments[active[i]].tawss;
-              p_mean[i] = s.segments[active[i]].p_mean;
-            }
-            return out;
-          };
+          auto g_stand_in = [&](const std::vector<double>& tv) { return tawss_for(tv, true); };
           bool guessed = false;
           try {
             const VectorFixedPointResult guess = solve_tawss_fixed_point(g_stand_in, no_ratio, tau, fpo);

@@ -237,32 +237,45 @@ void apply_override(Parameters& p, const std::string& assignment) {
   throw InputError(where + ": unknown section '" + parts[0] + "'");
 }
 
+namespace {
+void apply_config_file(Parameters& p, const std::string& config_path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(config_path, ec)) throw InputError("config file '" + config_path + "' does not exist");
+  if (!std::filesystem::is_regular_file(config_path, ec))
+    throw InputError("config file '" + config_path + "' is not a regular file");
+  std::ifstream in(config_path);
+  if (!in) throw InputError("cannot read config file '" + config_path + "'");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw InputError("cannot read config file '" + config_path + "'");
+  const std::string waveform_before = p.heart.waveform_csv;
+  apply_toml_text(p, buf.str(), config_path);
+  // A waveform path in a config file is relative to that file.
+  if (p.heart.waveform_csv != waveform_before && !p.heart.waveform_csv.empty() && p.heart.waveform_csv[0] != '/') {
+    const auto slash = config_path.find_last_of('/');
+    if (slash != std::string::npos) p.heart.waveform_csv = config_path.substr(0, slash + 1) + p.heart.waveform_csv;
+  }
+}
+}  // namespace
+
 Parameters load_parameters(const std::string& config_path, const std::vector<std::string>& overrides) {
+  return load_parameters(config_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{config_path},
+                         overrides);
+}
+
+Parameters load_parameters(const std::vector<std::string>& config_paths, const std::vector<std::string>& overrides) {
   Parameters p;
-  if (!config_path.empty()) {
-    std::error_code ec;
-    if (!std::filesystem::exists(config_path, ec))
-      throw InputError("config file '" + config_path + "' does not exist");
-    if (!std::filesystem::is_regular_file(config_path, ec))
-      throw InputError("config file '" + config_path + "' is not a regular file");
-    std::ifstream in(config_path);
-    if (!in) throw InputError("cannot read config file '" + config_path + "'");
-    std::stringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) throw InputError("cannot read config file '" + config_path + "'");
-    apply_toml_text(p, buf.str(), config_path);
-    // A waveform path in a config file is relative to that file.
-    if (!p.heart.waveform_csv.empty() && p.heart.waveform_csv[0] != '/') {
-      const auto slash = config_path.find_last_of('/');
-      if (slash != std::string::npos) p.heart.waveform_csv = config_path.substr(0, slash + 1) + p.heart.waveform_csv;
-    }
+  std::string origin;
+  for (const auto& path : config_paths) {
+    apply_config_file(p, path);
+    origin += (origin.empty() ? "" : " + ") + path;
   }
   for (const auto& o : overrides) apply_override(p, o);
   try {
     validate(p);
   } catch (const InputError& e) {  // a combination of keys is wrong: say where they came from
-    if (config_path.empty()) throw;
-    throw InputError(config_path + (overrides.empty() ? "" : " (with --set)") + ": " + e.what());
+    if (origin.empty()) throw;
+    throw InputError(origin + (overrides.empty() ? "" : " (with --set)") + ": " + e.what());
   }
   return p;
 }

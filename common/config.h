@@ -11,6 +11,8 @@
 namespace vasotone {
 
 Parameters load_parameters(const std::string& config_path, const std::vector<std::string>& overrides);
+// Several config files applied in order (a preset, then a scenario), then the overrides.
+Parameters load_parameters(const std::vector<std::string>& config_paths, const std::vector<std::string>& overrides);
 
 // Apply one TOML document's text (used for files and tests); `origin` names it in messages.
 void apply_toml_text(Parameters& p, const std::string& text, const std::string& origin);

@@ -225,6 +225,17 @@ LayerParams Parameters::adventitia_defaults() {
   return a;
 }
 
+void MechanicsParams::describe(KeyList& k) {
+  k.text("elastin_energy", elastin_energy, {"c10", "half"},
+         "elastin energy: 'c10' W = mu (Ibar1 - 3) (the C10 convention of the paper's own Yeoh solid; reproduces "
+         "Table 4) or 'half' W = mu/2 (Ibar1 - 3) (Eq. 11 as printed)",
+         "docs/model.md (Table 4 reading)");
+  k.text("lumen_load", lumen_load, {"unit_thickness", "current_thickness"},
+         "lumen pressure on the 2-D section: 'unit_thickness' p per unit current length (reproduces Table 4; "
+         "equivalent to every modulus x lambda_z) or 'current_thickness' p on a wall of current thickness lambda_z",
+         "docs/model.md (Table 4 reading)");
+}
+
 void ToneParams::describe(KeyList& k) {
   k.real("lambda_min", lambda_min, 1.0, "minimum SMC active stretch lambda^{a,-}", "Table 2 (label typo, MODEL.md §1)")
       .positive();
@@ -293,6 +304,30 @@ void SweepParams::describe(KeyList& k) {
   k.real("max_pressure_mmHg", max_pressure, units::mmHg, "p_max of the pressure sweep", "paper Sect. 2.4.1")
       .positive();
   k.integer("steps", steps, "n_p load steps of the sweep", "paper Sect. 2.4.1").range(2, 10000);
+  k.real("grading", grading, 1.0,
+         "last sweep interval / first (geometric intervals, densest at low pressure; 1: equal steps as in the paper)",
+         "vasotone (docs/model.md, pressure-area law)")
+      .range(1, 1000);
+}
+
+double SweepParams::pressure(int k) const {
+  if (grading == 1.0 || steps < 2) return max_pressure * k / steps;
+  // h_j = h_0 r^j, r^(steps-1) = grading: p_k = p_max (r^k - 1) / (r^steps - 1)
+  const double r = std::pow(grading, 1.0 / (steps - 1));
+  if (k >= steps) return max_pressure;
+  return max_pressure * (std::pow(r, k) - 1.0) / (std::pow(r, steps) - 1.0);
+}
+
+void SurrogateParams::describe(KeyList& k) {
+  k.text("law", law, {"pchip", "eq27"},
+         "runtime lumen law A(p): 'pchip' the monotone C^1 interpolant of the FE sweep points, 'eq27' the paper's "
+         "Eq. 27 fit (always fitted and reported)",
+         "vasotone (docs/model.md, pressure-area law)");
+  k.text("out_of_range", out_of_range, {"error", "note"},
+         "a segment's beat pressure outside its law's sweep range: 'error' stops the run naming segment, pressure "
+         "and range; 'note' goes on extrapolating and records it (progress line, run --json notes, results.h5); "
+         "--fallback error always stops",
+         "vasotone");
 }
 
 void CouplingParams::describe(KeyList& k) {
@@ -345,11 +380,13 @@ std::vector<std::pair<std::string, std::vector<KeySpec>>> describe_sections(Para
   add("geometry", p.geometry);
   add("media", p.media);
   add("adventitia", p.adventitia);
+  add("mechanics", p.mechanics);
   add("tone", p.tone);
   add("chemistry", p.chemistry);
   add("endothelium", p.endothelium);
   add("calcification", p.calcification);
   add("sweep", p.sweep);
+  add("surrogate", p.surrogate);
   add("coupling", p.coupling);
   add("scenario", p.scenario);
   return out;

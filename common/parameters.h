@@ -130,6 +130,17 @@ struct LayerParams {
   void describe(KeyList& k);
 };
 
+// How the wall laws are read (docs/model.md "Reading of the wall laws", MODEL.md §2b). The defaults reproduce
+// the paper's Table 4 and basal TAWSS; the literal reading of the printed text is the preset
+// pipelines/presets/literal.toml (elastin_energy = "half", lumen_load = "current_thickness").
+struct MechanicsParams {
+  std::string elastin_energy = "c10";         // "c10": W = mu (Ibar1 - 3) | "half": W = mu/2 (Ibar1 - 3) (Eq. 11 as printed)
+  std::string lumen_load = "unit_thickness";  // "unit_thickness": p per unit current length of the 2-D section |
+                                              // "current_thickness": p on a wall of current thickness lambda_z
+  double elastin_factor() const { return elastin_energy == "c10" ? 2.0 : 1.0; }  // multiplies mu/2 (Ibar1 - 3)
+  void describe(KeyList& k);
+};
+
 struct ToneParams {
   double lambda_min = 0.59;    // lambda^{a,-} (Table 2 label typo, MODEL.md §1)
   double lambda_basal = 0.75;  // lambda^{a,b}
@@ -176,9 +187,23 @@ struct CalcificationParams {
   void describe(KeyList& k);
 };
 
+// The pressure sweep p_0 = 0 < p_1 < ... < p_n = p_max (n = steps): geometric intervals growing by the factor
+// `grading` from the first to the last (1: the paper's equal steps), so the points are densest at low pressure
+// where A(p) bends most. Defaults chosen by measurement (docs/model.md "Pressure-area law").
 struct SweepParams {
-  double max_pressure = 250.0 * units::mmHg;  // p_max
-  int steps = 10;                              // n_p
+  double max_pressure = 400.0 * units::mmHg;  // p_max (the paper: 250 mmHg; 180 bpm reaches ~335 mmHg)
+  int steps = 20;                              // n_p (the paper: 10)
+  double grading = 8.0;                        // last interval / first interval (the paper: 1, equal steps)
+  double pressure(int k) const;                // p_k, Pa (k = 0..steps; exact p_max * k / steps at grading 1)
+  void describe(KeyList& k);
+};
+
+// The runtime pressure-area law of active segments (common/surrogate.h) and what happens when a segment's
+// pressure over a beat leaves the range the law was built on (runtime only: not in the table hash).
+struct SurrogateParams {
+  std::string law = "pchip";          // "pchip" (interpolant of the FE sweep points) | "eq27" (the paper's fit)
+  std::string out_of_range = "error"; // "error": the run stops naming segment, pressure, range | "note": it
+                                      // goes on with the extrapolated law and records a note per segment
   void describe(KeyList& k);
 };
 
@@ -223,11 +248,13 @@ struct Parameters {
   GeometryParams geometry;
   LayerParams media;
   LayerParams adventitia = adventitia_defaults();
+  MechanicsParams mechanics;
   ToneParams tone;
   ChemistryParams chemistry;
   EndotheliumParams endothelium;
   CalcificationParams calcification;
   SweepParams sweep;
+  SurrogateParams surrogate;
   CouplingParams coupling;
   ScenarioParams scenario;
 

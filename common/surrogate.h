@@ -1,37 +1,102 @@
 #pragma once
-// Eq. 27 surrogate A(p) and the segment laws that use it: Eq. 1 (R, C) and Eq. 3 (wall shear stress).
-// All SI: a, d in m^2, c in Pa, p in Pa.
+// The lumen law A(p) of an active segment, and the segment laws that use it: Eq. 1 (R, C) and Eq. 3 (wall
+// shear stress). All SI: a, d in m^2, c in Pa, p in Pa.
+//
+// Two laws (surrogate.law, docs/model.md "Pressure-area law"):
+//   "eq27":  the paper's sigmoid A(p) = a / (1 + exp(-b (p/c - 1))) + d, least-squares fitted to the FE sweep;
+//   "pchip": the monotone piecewise-cubic Hermite interpolant (Fritsch-Butland slopes, common/pchip.h) of the
+//            FE sweep points themselves: exact at the points, monotone, C^1, so C = l dA/dp is continuous.
+// The Eq. 27 coefficients are always present (a user-facing output); `pchip` is set when the runtime law is
+// the interpolant. [p_lo, p_hi] is the pressure range the law was built on (the sweep); outside it both laws
+// extrapolate (PCHIP linearly with its end slope), which the scenario runner refuses or reports
+// (surrogate.out_of_range), never silently.
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "common/units.h"
 
 namespace vasotone {
 
+// Monotone cubic Hermite A(p) through (p_k, A_k): p strictly increasing, A non-decreasing.
+class PchipArea {
+ public:
+  // InputError (naming `what`) unless p is strictly increasing with >= 2 finite points and A finite and
+  // non-decreasing.
+  static std::shared_ptr<const PchipArea> make(std::vector<double> p, std::vector<double> A, const char* what);
+  // A, dA/dp and d2A/dp2 at x (linear extrapolation with the end slope outside [p_0, p_n]).
+  void evaluate(double x, double& A, double& dA, double& d2A) const;
+  const std::vector<double>& pressures() const { return p_; }
+  const std::vector<double>& areas() const { return A_; }
+  const std::vector<double>& slopes() const { return d_; }
+
+ private:
+  PchipArea() = default;
+  std::vector<double> p_, A_, d_;
+};
+
 struct Surrogate {
   double a = 0, b = 0, c = 1, d = 0;  // Eq. 27
+  std::shared_ptr<const PchipArea> pchip;  // the runtime law when set ("pchip"), else Eq. 27
+  double p_lo = 0.0, p_hi = std::numeric_limits<double>::infinity();  // range the law was built on, Pa
+  const char* law_name() const { return pchip ? "pchip" : "eq27"; }
 
   // Table 4's row at lambda_a = 0.75 (a, d in cm^2, c in mmHg in the paper).
   static Surrogate table4_basal() { return from_paper_units(1.749, 1.669, 73.509, 0.273); }
   static Surrogate from_paper_units(double a_cm2, double b, double c_mmHg, double d_cm2) {
-    return {a_cm2 * units::cm2, b, c_mmHg * units::mmHg, d_cm2 * units::cm2};
+    return eq27(a_cm2 * units::cm2, b, c_mmHg * units::mmHg, d_cm2 * units::cm2);
   }
-  double area(double p) const { return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d; }
+  static Surrogate eq27(double a, double b, double c, double d) {  // SI
+    Surrogate s;
+    s.a = a;
+    s.b = b;
+    s.c = c;
+    s.d = d;
+    return s;
+  }
+  double area(double p) const {
+    if (pchip) return pchip_eval(p, 0);
+    return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d;
+  }
   double darea_dp(double p) const {
+    if (pchip) return pchip_eval(p, 1);
     const double e = std::exp(-b * (p / c - 1.0));
     return a * e * (b / c) / ((1.0 + e) * (1.0 + e));
   }
   // A(p) and dA/dp with one exponential (the network's inner loop).
   void area_and_slope(double p, double& A, double& dA) const {
+    if (pchip) {
+      double d2;
+      pchip->evaluate(p, A, dA, d2);
+      return;
+    }
     const double e = std::exp(-b * (p / c - 1.0));
     const double inv = 1.0 / (1.0 + e);
     A = a * inv + d;
     dA = a * e * (b / c) * inv * inv;
   }
   double d2area_dp2(double p) const {
+    if (pchip) return pchip_eval(p, 2);
     const double s = b / c, e = std::exp(-b * (p / c - 1.0));
     return a * s * s * e * (e - 1.0) / ((1.0 + e) * (1.0 + e) * (1.0 + e));
   }
+  // The Eq. 27 area alone (whatever the runtime law).
+  double eq27_area(double p) const { return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d; }
+
+ private:
+  double pchip_eval(double p, int order) const {
+    double A, dA, d2A;
+    pchip->evaluate(p, A, dA, d2A);
+    return order == 0 ? A : order == 1 ? dA : d2A;
+  }
 };
+
+// The runtime law of a sweep (p_k, A_k) whose Eq. 27 fit is `fit`: the fit, with the PCHIP interpolant of the
+// points when law == "pchip", and the range [p_0, p_n] either way. InputError naming `what` on bad points.
+Surrogate make_area_law(const Surrogate& fit, const std::vector<double>& p, const std::vector<double>& A,
+                        const std::string& law, const char* what);
 
 // Eq. 1 with rho_b K_R = 8 pi mu_b (MODEL.md §1): R = 8 pi mu l / A^2, C = l dA/dp.
 inline double segment_resistance(double mu, double length, double area) {

@@ -17,7 +17,7 @@ namespace vasotone::table {
 
 // ---- hashing --------------------------------------------------------------------------------------
 const std::vector<std::string>& hashed_sections() {
-  static const std::vector<std::string> s = {"geometry", "media",        "adventitia", "tone",
+  static const std::vector<std::string> s = {"geometry",  "media",         "adventitia", "mechanics", "tone",
                                              "chemistry", "calcification", "sweep"};
   return s;
 }

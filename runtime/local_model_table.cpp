@@ -64,6 +64,7 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
     }
     if (all_transient) weights_[v] = std::move(w);
   }
+  load_sweep_areas(t);
   // Surrogate lines: one-sided PCHIP pieces between kinks.
   if (t.lines.size() != variants_.size() * pm_.size())
     throw InputError("table: surrogate lines missing (" + std::to_string(t.lines.size()) + " for " +
@@ -96,6 +97,65 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
       }
     }
   }
+}
+
+void TableInterpolator::load_sweep_areas(const table::TableData& t) {
+  const table::Grid& G = t.grid;
+  const int nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size()), ns = t.n_sweep;
+  if (t.points.empty() || ns < 2) return;
+  sweep_p_ = t.points.front().sweep_pressure;
+  for (const table::PointData& P : t.points)
+    if (P.sweep_pressure != sweep_p_ || static_cast<int>(P.sweep_area.size()) != ns)
+      throw InputError("table: the sweep pressures differ between points (one sweep per table is required)");
+  area_.assign(variants_.size(), std::vector<double>(std::size_t(ns) * np * nn));
+  area_slope_ = area_;
+  for (std::size_t v = 0; v < variants_.size(); ++v)
+    for (int k = 0; k < ns; ++k)
+      for (int jp = 0; jp < np; ++jp) {
+        const std::size_t off = (std::size_t(k) * np + jp) * nn;
+        for (int jn = 0; jn < nn; ++jn)
+          area_[v][off + jn] = t.points[G.index(static_cast<int>(v), jp, jn)].sweep_area[k];
+        pchip_slopes(no_.data(), area_[v].data() + off, nn, area_slope_[v].data() + off);
+      }
+}
+
+void TableInterpolator::p_weights(double p_mean, int& jp0, double w[4]) const {
+  // The combination of combine_in_p applied to unit data: exact weights of nodes jp0 - 1 .. jp0 + 2.
+  const int np = static_cast<int>(pm_.size());
+  jp0 = np == 1 ? 0 : bracket(pm_, std::clamp(p_mean, pm_.front(), pm_.back()));
+  const int base = jp0 - 1;
+  combine_in_p<4>(p_mean,
+                  [&](int jp) {
+                    std::array<double, 4> e{0, 0, 0, 0};
+                    e[static_cast<std::size_t>(jp - base)] = 1.0;
+                    return e;
+                  },
+                  w);
+}
+
+std::vector<double> TableInterpolator::sweep_areas(int v, double p_mean, double N) const {
+  const int nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
+  const int ns = static_cast<int>(sweep_p_.size());
+  std::vector<double> out(static_cast<std::size_t>(ns), 0.0);
+  if (ns == 0) return out;
+  N = std::clamp(N, no_.front(), no_.back());
+  const int jn = bracket(no_, N);
+  int jp0 = 0;
+  double w[4];
+  p_weights(p_mean, jp0, w);
+  for (int i = 0; i < 4; ++i) {
+    const int jp = jp0 - 1 + i;
+    if (w[i] == 0.0 || jp < 0 || jp >= np) continue;
+    for (int k = 0; k < ns; ++k) {
+      const std::size_t off = (std::size_t(k) * np + jp) * nn;
+      const double* y = area_[v].data() + off;
+      const double* d = area_slope_[v].data() + off;
+      out[k] += w[i] * (nn == 1 ? y[0] : hermite(no_[jn], no_[jn + 1], y[jn], y[jn + 1], d[jn], d[jn + 1], N));
+    }
+  }
+  // Between N nodes the interpolated areas need not be ordered in p to round-off: keep them non-decreasing.
+  for (int k = 1; k < ns; ++k) out[k] = std::max(out[k], out[k - 1]);
+  return out;
 }
 
 std::array<double, 4> TableInterpolator::line_value(const Line& L, double N) const {
@@ -206,7 +266,10 @@ LocalResponse TableInterpolator::response(int v, double p_mean, double N) const 
   evaluate(v, p_mean, N, q);
   LocalResponse r;
   const double b = std::max(q[B], 1e-12), s = std::max(q[S], 1e-300);
-  r.surrogate = {q[A], b, b / s, q[D]};
+  r.surrogate = Surrogate::eq27(q[A], b, b / s, q[D]);
+  r.surrogate.p_lo = sweep_p_.empty() ? 0.0 : sweep_p_.front();
+  r.surrogate.p_hi = p_max_;
+  if (pchip_law_) r.surrogate.pchip = PchipArea::make(sweep_p_, sweep_areas(v, p_mean, N), "table sweep areas");
   r.no_media_mean = q[NoMean];
   r.ros_media_mean = q[RosMean];
   r.lambda_a_media_mean = q[LambdaMean];
@@ -594,6 +657,7 @@ class TableLocalModel final : public LocalModel {
         hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
                        "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
       interp_ = std::make_unique<TableInterpolator>(t);
+      interp_->set_law(p.surrogate.law);
       meta_ = std::make_unique<table::TableData>(t);
     } catch (const InputError& e) {
       unusable_ = e.what();

@@ -49,6 +49,14 @@ class TableInterpolator {
   double evaluate(int v, double p_mean, double N, Quantity q) const;
   // The LocalResponse at (v, p_mean, N).
   LocalResponse response(int v, double p_mean, double N) const;
+  // The runtime lumen law (surrogate.law): "pchip" attaches to every response the PCHIP in p of the sweep
+  // areas interpolated at (p_mean, N) (each sweep pressure's area PCHIP in N and three-point Hermite in p_mean,
+  // as the other quantities; exact at the FE points); "eq27" (the default here) the coefficients alone.
+  void set_law(const std::string& law) { pchip_law_ = law == "pchip"; }
+  bool pchip_law() const { return pchip_law_; }
+  const std::vector<double>& sweep_pressures() const { return sweep_p_; }
+  // The sweep areas at (v, p_mean, N), m^2, one per sweep pressure (made non-decreasing in p).
+  std::vector<double> sweep_areas(int v, double p_mean, double N) const;
   // N with media-mean NO ratio m (inverse of the monotone N -> m map, bisection on the interpolant),
   // clamped to the axis; used to map a state of another model onto the table.
   double no_ratio_for_media_mean(int v, double p_mean, double m) const;
@@ -106,6 +114,13 @@ class TableInterpolator {
   std::vector<table::Variant> variants_;
   std::vector<double> no_, pm_;
   double p_max_ = 0;
+  bool pchip_law_ = false;
+  std::vector<double> sweep_p_;  // the sweep pressures, Pa (the same at every point)
+  // area_[v][(k * n_p + jp) * n_N + jn]: sweep area k at the grid point, area_slope_ its PCHIP slope in N
+  std::vector<std::vector<double>> area_, area_slope_;
+  // Weights of the p_mean nodes jp0 - 1 .. jp0 + 2 in the three-point Hermite combination (linear in the data).
+  void p_weights(double p_mean, int& jp0, double w[4]) const;
+  void load_sweep_areas(const table::TableData& t);
   // values_[v][(q * n_p + jp) * n_N + jn], slopes_ the PCHIP slopes in N of the same
   std::vector<std::vector<double>> values_, slopes_;
   // weights_[v][jp * K + k] (empty: none)

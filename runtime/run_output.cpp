@@ -77,6 +77,8 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
   j["tau_b_Pa"] = r.tau_b;
   j["complete"] = r.complete;
   if (!r.complete) j["failure"] = r.failure;
+  j["notes"] = Json::array();
+  for (const auto& n : r.notes) j["notes"].push_back(Json(n));
   j["active_segments"] = Json::array();
   for (const auto& a : r.active) j["active_segments"].push_back(Json(a));
   if (r.active.size() > 1 && r.tau_b_segments.size() == r.active.size()) {
@@ -94,12 +96,15 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
     js["iterations"] = s.iterations;
     js["converged"] = s.converged;
     js["local_model"] = local_source_name(a.local_source);
+    js["law"] = a.surrogate.law_name();
+    js["out_of_range"] = a.out_of_range;
     if (s.segments.size() > 1) {
       Json segs = Json::object();
       for (const auto& seg : s.segments) {
         Json o = Json::object();
         for (const auto& c : kColumns) o[c.key] = seg.*(c.field) * c.scale;
         o["local_model"] = local_source_name(seg.local_source);
+        o["out_of_range"] = seg.out_of_range;
         segs[seg.segment] = o;
       }
       js["segments"] = segs;
@@ -155,6 +160,12 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
   set_string_attribute(file, "vasotone_version", VASOTONE_VERSION);
   set_double_attribute(file, "complete", r.complete ? 1.0 : 0.0);
   set_string_attribute(file, "failure", r.failure);
+  {
+    std::string notes;
+    for (const auto& n : r.notes) notes += (notes.empty() ? "" : "\n") + n;
+    set_string_attribute(file, "notes", notes);
+    set_string_attribute(file, "surrogate_law", p.surrogate.law);
+  }
   set_double_attribute(file, "tau_b_Pa", r.tau_b);
   set_string_attribute(file, "parameters", parameters_canonical(p, {}));
   set_string_attribute(file, "parameters_json", parameters_to_json(p).dump(0));
@@ -194,6 +205,10 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
         for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
         write_vector(g, c.key, v);
       }
+      // 1 where the segment's beat pressure left its law's range (the law extrapolated: surrogate.out_of_range).
+      std::vector<double> outside;
+      for (const auto& s : r.steps) outside.push_back(i < s.segments.size() && s.segments[i].out_of_range ? 1.0 : 0.0);
+      write_vector(g, "out_of_range", outside);
       H5Gclose(g);
     }
     H5Gclose(slow);

@@ -50,10 +50,48 @@ SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol,
   return st;
 }
 
+std::string fixed1(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", x);
+  return buf;
+}
+std::string mmHg(double pa) { return fixed1(pa / units::mmHg); }
+
+// The range check of every active segment's law on a committed global solution (RangePolicy). Returns, per
+// active segment, whether it left the range; throws SolverError when the policy stops the run; adds one note
+// per segment (the first time) otherwise.
+std::vector<bool> check_law_ranges(const Network& net, const std::vector<int>& active, const PeriodicSolution& sol,
+                                   double t, const RangePolicy& policy, std::vector<std::string>& notes,
+                                   std::vector<bool>& noted) {
+  std::vector<bool> out(active.size(), false);
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    const Surrogate& law = net.surrogate(active[i]);
+    const SegmentSummary& m = sol.segments[active[i]];
+    const double tol = 1e-9 * std::max(1.0, std::fabs(law.p_hi));
+    const bool above = m.p_max > law.p_hi + tol, below = m.p_min < law.p_lo - tol;
+    if (!above && !below) continue;
+    out[i] = true;
+    const std::string what = "segment '" + net.segment_names()[active[i]] + "': at t = " + fixed1(t / 60.0) +
+                             " min its pressure over the beat reaches " + mmHg(above ? m.p_max : m.p_min) +
+                             " mmHg, outside the range " + mmHg(law.p_lo) + " .. " + mmHg(law.p_hi) + " mmHg its " +
+                             law.law_name() + " lumen law was built on (the local model's pressure sweep)";
+    if (policy.stop || policy.strict)
+      throw SolverError(what + ": raise sweep.max_pressure_mmHg (and use a table built with it), or set "
+                               "surrogate.out_of_range = \"note\" to go on extrapolating" +
+                        std::string(policy.strict ? " (--fallback=error)" : ""));
+    if (!noted[i]) {
+      notes.push_back(what + "; the law is extrapolated there (surrogate.out_of_range = \"note\"; later steps "
+                             "are flagged out_of_range)");
+      noted[i] = true;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
-                            const std::function<void(const std::string&)>& progress) {
+                            const std::function<void(const std::string&)>& progress, bool strict_range) {
   ScenarioResult res;
   res.name = p.scenario.name;
   Network net(p);
@@ -93,6 +131,15 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
       }
       if (change < 1e-6) break;
     }
+  }
+  const RangePolicy range_policy{p.surrogate.out_of_range == "error", strict_range};
+  std::vector<bool> range_noted(na, false);
+  try {
+    check_law_ranges(net, active, basal, 0.0, range_policy, res.notes, range_noted);
+    for (std::size_t n = 0; progress && n < res.notes.size(); ++n) progress("note: " + res.notes[n]);
+  } catch (const SolverError& e) {
+    res.failure = std::string("basal state: ") + e.what();
+    return res;
   }
   res.tau_b = basal.segments[active.front()].tawss;
   std::vector<double> tau_b(na);
@@ -216,10 +263,14 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
           tau_start = tau;
         }
       }
+      const std::size_t notes_before = res.notes.size();
+      const std::vector<bool> outside = check_law_ranges(net, active, sol, t, range_policy, res.notes, range_noted);
+      for (std::size_t n = notes_before; progress && n < res.notes.size(); ++n) progress("note: " + res.notes[n]);
       y_warm = sol.y_start;
       for (std::size_t i = 0; i < na; ++i) {
         const double N = no_ratio(static_cast<int>(i), tau[i]);
         step.segments.push_back(segment_step(net, active[i], sol, resp[i], N));
+        step.segments.back().out_of_range = outside[i];
         if (local_mode) step.segments.back().tawss = tau[i];
         state[i] = trial[i];
       }
@@ -233,11 +284,15 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
     if (progress) {
       char buf[256];
       const SegmentStep& s0 = step.segments.front();
-      bool any_full = false;  // the model that answered: "full" if any active segment's did
-      for (const auto& seg : step.segments) any_full = any_full || seg.local_source == LocalSource::Full;
-      std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations, %s)",
+      bool any_full = false, any_outside = false;  // the model that answered: "full" if any active segment's did
+      for (const auto& seg : step.segments) {
+        any_full = any_full || seg.local_source == LocalSource::Full;
+        any_outside = any_outside || seg.out_of_range;
+      }
+      std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations, %s%s)",
                     k, n_steps, t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio,
-                    s0.lambda_a_media_mean, step.iterations, any_full ? "full" : "table");
+                    s0.lambda_a_media_mean, step.iterations, any_full ? "full" : "table",
+                    any_outside ? ", LAW EXTRAPOLATED: pressure outside the sweep" : "");
       progress(buf);
     }
     res.steps.push_back(std::move(step));

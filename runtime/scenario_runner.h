@@ -26,6 +26,7 @@ struct SegmentStep {
   Surrogate surrogate;
   LocalSource local_source = LocalSource::Table;  // which model answered the accepted iterate (the table
                                                   // model hands a step to the full model when it falls back)
+  bool out_of_range = false;  // the segment's pressure over the beat left its law's range (surrogate.out_of_range = "note")
 };
 
 struct SlowStep {
@@ -46,6 +47,15 @@ struct ScenarioResult {
   std::vector<SlowStep> steps;
   bool complete = false;            // false when a step failed: steps holds what was done
   std::string failure;
+  std::vector<std::string> notes;   // what the user must know about the answers (a law extrapolated, ...)
+};
+
+// What run_scenario does when a segment's pressure over a beat leaves the range [p_lo, p_hi] its lumen law was
+// built on (common/surrogate.h): stop (the step fails naming segment, pressure and range; always with
+// `strict`, i.e. --fallback=error), or record a note and go on with the extrapolated law.
+struct RangePolicy {
+  bool stop = true;    // surrogate.out_of_range == "error"
+  bool strict = false; // --fallback=error: stop whatever surrogate.out_of_range says
 };
 
 // Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
@@ -54,6 +64,6 @@ double schedule_value(const std::vector<double>& times, const std::vector<double
 // One local model per active segment (the factory is called once per segment); progress gets one line per
 // slow step. Never throws for a solver failure inside the run: the result is marked incomplete instead.
 ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
-                            const std::function<void(const std::string&)>& progress);
+                            const std::function<void(const std::string&)>& progress, bool strict_range = false);
 
 }  // namespace vasotone

@@ -155,8 +155,14 @@ struct CrossSectionModel::Impl {
   Stats stats;
   WarmStats warm;
 
+  // Thickness the lumen load acts on (mechanics.lumen_load): the current thickness lambda_z of a wall of unit
+  // reference thickness, or 1 (a 2-D load per unit current length of the section; docs/model.md).
+  bool load_on_current_thickness = true;
+  double load_thickness(double lz) const { return load_on_current_thickness ? lz : 1.0; }
+
   Impl(const Parameters& p, Mesh m, TissueLaws l) : params(p), mesh(std::move(m)), laws(std::move(l)) {
     lambda_z = p.geometry.axial_stretch;
+    load_on_current_thickness = p.mechanics.lumen_load == "current_thickness";
     const int ne = mesh.num_elements();
     n_dofs = 2 * mesh.num_nodes();
     geo.resize(ne);
@@ -192,7 +198,7 @@ struct CrossSectionModel::Impl {
     for (const auto& ed : edges) {
       Eigen::Vector4d fe;
       Eigen::Matrix4d Ke;
-      follower_edge(mesh.nodes.col(ed[0]), mesh.nodes.col(ed[1]), 1e3, lambda_z, fe, Ke);
+      follower_edge(mesh.nodes.col(ed[0]), mesh.nodes.col(ed[1]), 1e3, load_thickness(lambda_z), fe, Ke);
       f.segment<2>(2 * ed[0]) += fe.head<2>();
       f.segment<2>(2 * ed[1]) += fe.tail<2>();
     }
@@ -290,7 +296,9 @@ struct CrossSectionModel::Impl {
       }
     }
     if (ok) {
-      // Follower lumen pressure on the current intima; potential -lambda_z p (enclosed area).
+      // Follower lumen pressure on the current intima; potential -t p (enclosed area) with the load's
+      // thickness t (lambda_z or 1: mechanics.lumen_load).
+      const double t_load = load_thickness(lz);
       double area2 = 0.0;
       for (std::size_t k = 0; k < edges.size(); ++k) {
         const int a = edges[k][0], b = edges[k][1];
@@ -299,7 +307,7 @@ struct CrossSectionModel::Impl {
         area2 += xa.x() * xb.y() - xb.x() * xa.y();
         Eigen::Vector4d fe;
         Eigen::Matrix4d Ke;
-        follower_edge(xa, xb, p, lz, fe, Ke);
+        follower_edge(xa, xb, p, t_load, fe, Ke);
         r.segment<2>(2 * a) -= fe.head<2>();
         r.segment<2>(2 * b) -= fe.tail<2>();
         if (with_tangent) {
@@ -309,7 +317,7 @@ struct CrossSectionModel::Impl {
               if (map[4 * i + j] >= 0) val[map[4 * i + j]] += Ke(i, j);
         }
       }
-      potential -= lz * p * 0.5 * area2;
+      potential -= t_load * p * 0.5 * area2;
       if (with_tangent)
         for (int idx : fixed_diag) val[idx] = 1.0;
       ok = r.allFinite() && std::isfinite(potential);
@@ -851,7 +859,7 @@ Eigen::MatrixXd CrossSectionModel::dense_tangent(const Eigen::VectorXd& u, doubl
     const Eigen::Vector2d xb = m.mesh.nodes.col(ed[1]) + u.segment<2>(2 * ed[1]);
     Eigen::Vector4d fe;
     Eigen::Matrix4d Ke;
-    follower_edge(xa, xb, lumen_pressure, m.lambda_z, fe, Ke);
+    follower_edge(xa, xb, lumen_pressure, m.load_thickness(m.lambda_z), fe, Ke);
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) Kd(2 * ed[i / 2] + i % 2, 2 * ed[j / 2] + j % 2) += Ke(i, j);
   }

@@ -183,7 +183,7 @@ class FullLocalModel final : public LocalModel {
     s.timing.fit += sw.fit_seconds;
     ++s.timing.sweeps;
     LocalResponse r;
-    r.surrogate = sw.fit.surrogate;
+    r.surrogate = make_area_law(sw.fit.surrogate, sw.pressure, sw.area, s.p.surrogate.law, "full local model sweep");
     const WallSummary sum = s.chem->summary();
     r.no_media_mean = sum.media_mean_no_ratio;
     r.ros_media_mean = sum.media_mean_ros_ratio;

@@ -161,14 +161,14 @@ MaterialResponse Yeoh::evaluate(const Mat3& F, const LocalBasis& basis, const In
 }
 
 // ----------------------------------------------------------------------------------------------- TissueMaterial
-TissueMaterial TissueMaterial::layer(const LayerParams& p, const std::string& section) {
+TissueMaterial TissueMaterial::layer(const LayerParams& p, const MechanicsParams& m, const std::string& section) {
   try {
     Flags f;
     f.elastin = true;
     f.collagen = p.collagen_k1 > 0.0;
     f.smc = p.smc;
     f.collagen_straightening = p.smc;
-    return TissueMaterial(f, Elastin(p.elastin_shear_modulus), Collagen(p.collagen_k1, p.collagen_k2, p.collagen_angle),
+    return TissueMaterial(f, Elastin(p.elastin_shear_modulus * m.elastin_factor()), Collagen(p.collagen_k1, p.collagen_k2, p.collagen_angle),
                   SmoothMuscle(p.smc_stiffness, p.smc_max_stress), Yeoh(1.0, 0.0, 0.0));
   } catch (const InputError& e) {
     throw InputError(section + ": " + e.what());

@@ -94,7 +94,8 @@ struct Yeoh final : Material {
 class TissueMaterial final : public Material {
  public:
   // Factories. `section` names the config section in error messages ("media", "adventitia", ...).
-  static TissueMaterial layer(const LayerParams& p, const std::string& section);
+  // The layer's law; m.elastin_energy = "c10" takes W = mu (Ibar1 - 3), i.e. the printed mu/2 (Ibar1 - 3) with 2 mu.
+  static TissueMaterial layer(const LayerParams& p, const MechanicsParams& m, const std::string& section);
   static TissueMaterial calcified(const CalcificationParams& p, const std::string& section = "calcification");
 
   // with_tangent = false: W and P only (out.A untouched).

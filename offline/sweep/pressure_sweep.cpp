@@ -33,7 +33,7 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
   out.seconds += since(t);
   const CrossSectionModel::Snapshot unloaded = model.snapshot();
   for (int k = 0; k <= sweep.steps; ++k) {
-    const double p = sweep.max_pressure * k / sweep.steps;
+    const double p = sweep.pressure(k);
     if (k > 0) {
       t = Clock::now();
       model.solve(p, state);
@@ -79,7 +79,7 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
   }
   CrossSectionModel::Snapshot unloaded;
   for (int k = 0; k <= sweep.steps; ++k) {
-    const double p = sweep.max_pressure * k / sweep.steps;
+    const double p = sweep.pressure(k);
     const auto t = Clock::now();
     warm_point(model, state, k, p, warm);
     out.seconds += since(t);
@@ -112,7 +112,7 @@ SweepResult pressure_sweep(const std::vector<CrossSectionModel*>& models, const 
   SweepResult out;
   out.pressure.resize(static_cast<std::size_t>(sweep.steps) + 1);
   out.area.resize(out.pressure.size());
-  auto pressure_of = [&](int k) { return sweep.max_pressure * k / sweep.steps; };
+  auto pressure_of = [&](int k) { return sweep.pressure(k); };
   // p = 0 first, on the first model, from its last solution (as the one-model sweep does).
   warm_point(*models[0], state, 0, 0.0, warm[0]);
   const CrossSectionModel::Snapshot unloaded = models[0]->snapshot();

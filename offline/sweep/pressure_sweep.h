@@ -1,6 +1,6 @@
 #pragma once
 // The pressure sweep of the local model (paper Sect. 2.3, 2.4.1): from the unloaded state at the given
-// inelastic field, p = 0 .. p_max in n_p equal steps (n_p + 1 points including p = 0), the current lumen
+// inelastic field, p = 0 .. p_max in n_p steps (n_p + 1 points including p = 0; SweepParams::pressure: equal or graded), the current lumen
 // area at each point, and the constrained fit of the Eq. 27 surrogate to those pairs.
 #include <functional>
 #include <string>

@@ -20,7 +20,7 @@ void pchip(const std::vector<double>& x, const std::vector<double>& y, std::vect
 
 Surrogate from_coef(const std::array<double, 4>& c) {
   const double b = std::max(c[1], 1e-12), s = std::max(c[2], 1e-300);
-  return {c[0], b, b / s, c[3]};
+  return Surrogate::eq27(c[0], b, b / s, c[3]);
 }
 
 // One line: FE areas per sweep pressure as PCHIP interpolants in N.

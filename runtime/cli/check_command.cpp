@@ -257,7 +257,7 @@ void register_consistency(CLI::App* check) {
       const auto queries = consistency::draw_points(t.grid.no_ratio, t.grid.mean_pressure,
                                                     static_cast<int>(t.grid.variants.size()), points, seed);
       std::vector<double> pressures;
-      for (int k = 0; k <= p0.sweep.steps; ++k) pressures.push_back(p0.sweep.max_pressure * k / p0.sweep.steps);
+      for (int k = 0; k <= p0.sweep.steps; ++k) pressures.push_back(p0.sweep.pressure(k));
       std::map<bool, std::pair<std::unique_ptr<LocalModel>,
                                std::unique_ptr<LocalModel>>> models;  // by regulation
       std::map<bool, Parameters> pv;

@@ -186,6 +186,18 @@ void register_local_sweep(CLI::App* local) {
     }
     j["radius_mm"] = vector_json(radius, units::mm);
     j["fit_area_cm2"] = vector_json(fitted, units::cm2);
+    // The runtime lumen law (surrogate.law) at the sweep pressures: the points themselves for "pchip".
+    const Surrogate law = make_area_law(s, r.pressure, r.area, p.surrogate.law, "local sweep");
+    std::vector<double> law_area;
+    for (double pk : r.pressure) law_area.push_back(law.area(pk));
+    j["surrogate_area_cm2"] = vector_json(law_area, units::cm2);
+    Json sj = Json::object();
+    sj["law"] = law.law_name();
+    Json range = Json::array();
+    range.push_back(Json(law.p_lo / units::mmHg));
+    range.push_back(Json(law.p_hi / units::mmHg));
+    sj["range_mmHg"] = range;
+    j["surrogate"] = sj;
     Json fit = Json::object();
     fit["a_cm2"] = s.a / units::cm2;
     fit["b"] = s.b;

@@ -28,10 +28,11 @@ void register_run(CLI::App& app) {
       ->check(CLI::IsMember({"full", "error"}));
   sub->add_option("--out", out_dir, "output directory (default: out/<scenario name>)");
   sub->callback([] {
-    CommonOptions with_scenario = o;
-    if (!o.config.empty()) throw InputError("run: give the scenario file as the argument, not --config");
-    with_scenario.config = scenario;
-    const Parameters p = with_scenario.load();
+    // --config is a preset applied before the scenario file (e.g. pipelines/presets/literal.toml).
+    std::vector<std::string> configs;
+    if (!o.config.empty()) configs.push_back(o.config);
+    configs.push_back(scenario);
+    const Parameters p = load_parameters(configs, o.sets);
     Network net(p);  // topology errors before anything runs
 
     LocalModelOptions lo;
@@ -55,7 +56,8 @@ void register_run(CLI::App& app) {
     std::snprintf(what, sizeof what, " (%s, %g min), %s", p.scenario.mode.c_str(), p.scenario.duration / units::minute,
                   full ? "full FE" : "table");
     note(o, "run: scenario '" + p.scenario.name + "'" + what);
-    const ScenarioResult r = run_scenario(p, models, [](const std::string& line) { std::cerr << line << "\n"; });
+    const ScenarioResult r = run_scenario(p, models, [](const std::string& line) { std::cerr << line << "\n"; },
+                                          lo.fallback == Fallback::Error);
     const RunOutputPaths paths = write_run_outputs(dir, r, p, net);
     const Json j = scenario_json(r, p);
     std::string human = "scenario '" + r.name + "': tau_b " + std::to_string(r.tau_b) + " Pa, " +

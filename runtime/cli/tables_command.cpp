@@ -116,8 +116,12 @@ void register_query(CLI::App* tables) {
   static CommonOptions o;
   static std::string file, pathology = "healthy", fallback = "full";
   static double N = 1.0, p_mmHg = 100.0;
+  static std::vector<double> pressures_mmHg;
   add_common_options(sub, o);
   sub->add_option("FILE", file, "table (HDF5)")->required();
+  sub->add_option("--pressures-mmHg", pressures_mmHg,
+                  "pressures at which to evaluate the runtime lumen law (comma-separated; default: the sweep pressures)")
+      ->delimiter(',');
   sub->add_option("--no-ratio", N, "endothelial NO ratio N = C_NO,e / C_NO^b")->required();
   sub->add_option("--pathology", pathology, "healthy | calcified")->check(CLI::IsMember({"healthy", "calcified"}));
   sub->add_option("--mean-pressure-mmHg", p_mmHg, "cycle-mean segment pressure (default 100 mmHg)");
@@ -158,8 +162,26 @@ void register_query(CLI::App* tables) {
     h << "Eq. 27: a = " << fmt("%.6g", r.surrogate.a / units::cm2) << " cm^2, b = " << fmt("%.6g", r.surrogate.b)
       << ", c = " << fmt("%.6g", r.surrogate.c / units::mmHg) << " mmHg, d = " << fmt("%.6g", r.surrogate.d / units::cm2)
       << " cm^2\n  p [mmHg]   A [cm^2]\n";
-    for (int k = 0; k <= p.sweep.steps; ++k) {
-      const double pk = p.sweep.max_pressure * k / p.sweep.steps;
+    std::vector<double> at;
+    for (double x : pressures_mmHg) {
+      if (!std::isfinite(x) || x < 0) throw InputError("--pressures-mmHg: every pressure must be a finite number >= 0, got " + fmt("%g", x));
+      at.push_back(x * units::mmHg);
+    }
+    if (at.empty())
+      for (int k = 0; k <= p.sweep.steps; ++k) at.push_back(p.sweep.pressure(k));
+    Json law = Json::object();
+    law["law"] = r.surrogate.law_name();
+    Json range = Json::array();
+    range.push_back(Json(r.surrogate.p_lo / units::mmHg));
+    range.push_back(Json(r.surrogate.p_hi / units::mmHg));
+    law["range_mmHg"] = range;
+    j["surrogate"] = law;
+    for (double pk : at) {
+      if (pk > r.surrogate.p_hi * (1 + 1e-12)) {
+        notes.push_back(fmt("%g", pk / units::mmHg) + " mmHg is above the law's range (" +
+                        fmt("%g", r.surrogate.p_hi / units::mmHg) + " mmHg): extrapolated");
+        note(o, "vasotone: note: " + notes.back());
+      }
       pr.push_back(pk / units::mmHg);
       ar.push_back(r.surrogate.area(pk) / units::cm2);
       h << fmt("%10.2f", pk / units::mmHg) << fmt("%11.5f", r.surrogate.area(pk) / units::cm2) << "\n";

@@ -10,7 +10,7 @@
 using namespace vasotone;
 
 TEST_CASE("Eq. 27: first and second derivatives match central differences", "[surrogate]") {
-  for (const Surrogate s : {Surrogate::table4_basal(), Surrogate::from_paper_units(1.483, 2.696, 95.625, 0.306),
+  for (const Surrogate& s : {Surrogate::table4_basal(), Surrogate::from_paper_units(1.483, 2.696, 95.625, 0.306),
                             Surrogate::from_paper_units(3.463, 0.013, 0.748, -0.765)}) {
     for (double p_mmHg : {0.0, 40.0, 94.0, 180.0, 250.0}) {
       const double p = p_mmHg * units::mmHg, h = 1e-3 * units::mmHg;

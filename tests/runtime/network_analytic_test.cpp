@@ -150,3 +150,106 @@ TEST_CASE("network: analytic Jacobian matches central differences", "[network][j
     for (int r = 0; r < 3; ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(1e-6).margin(1e-9 * J.norm()));
   }
 }
+
+namespace {
+// The active segment's PCHIP law through Table 4's basal curve on 20 graded sweep points to 450 mmHg.
+Surrogate pchip_basal_law() {
+  const Surrogate fit = Surrogate::table4_basal();
+  SweepParams sw;
+  sw.max_pressure = 450 * units::mmHg;
+  sw.steps = 20;
+  sw.grading = 4;
+  std::vector<double> p, A;
+  for (int k = 0; k <= sw.steps; ++k) {
+    p.push_back(sw.pressure(k));
+    A.push_back(fit.area(p.back()));
+  }
+  return make_area_law(fit, p, A, "pchip", "test");
+}
+}  // namespace
+
+TEST_CASE("network: analytic Jacobian matches central differences with the PCHIP law", "[network][jacobian]") {
+  Parameters p;
+  Network net(p);
+  net.set_surrogate(net.segment_index("active"), pchip_basal_law());
+  const double q = 200 * units::mL_per_s;
+  // Inside sweep intervals (the law's second derivative jumps at its nodes).
+  for (double base : {83.0, 121.0, 233.0}) {
+    Eigen::VectorXd y(3);
+    y << (base + 25) * units::mmHg, (base + 1.3) * units::mmHg, base * units::mmHg;
+    Eigen::MatrixXd J;
+    net.jacobian(q, y, J);
+    for (int c = 0; c < 3; ++c) {
+      const double h = 1e-4 * units::mmHg;
+      Eigen::VectorXd yp = y, ym = y, fp, fm;
+      yp[c] += h;
+      ym[c] -= h;
+      net.rhs(q, yp, fp);
+      net.rhs(q, ym, fm);
+      const Eigen::VectorXd fd = (fp - fm) / (2 * h);
+      for (int r = 0; r < 3; ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(1e-5).margin(1e-8 * J.norm()));
+    }
+  }
+}
+
+TEST_CASE("network: Newton on the steady network with the PCHIP law converges quadratically", "[network][order]") {
+  // f(y) = 0 of the steady network under a constant inflow, Newton with the analytic Jacobian: the observed
+  // order q of e_{j+1} ~ C e_j^q (the law is C^2 inside its intervals, where the iterates end up).
+  Parameters p;
+  Network net(p);
+  net.set_surrogate(net.segment_index("active"), pchip_basal_law());
+  const double q = 93.33 * units::mL_per_s;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(3, 60 * units::mmHg), f;
+  Eigen::MatrixXd J;
+  std::vector<double> res;
+  for (int it = 0; it < 12; ++it) {
+    net.rhs(q, y, f);
+    res.push_back(f.norm());
+    if (f.norm() < 1e-300) break;
+    net.jacobian(q, y, J);
+    y -= J.partialPivLu().solve(f);
+  }
+  const Eigen::VectorXd y_net = net.steady_state(q);
+  CHECK((y - y_net).norm() < 1e-9 * y.norm());
+  // Best observed order over consecutive triples above round-off.
+  double best = 0;
+  for (std::size_t j = 2; j < res.size(); ++j)
+    if (res[j] > 1e-12 * res[0] && res[j - 1] < 1e-2 * res[0])
+      best = std::max(best, std::log(res[j] / res[j - 1]) / std::log(res[j - 1] / res[j - 2]));
+  INFO("residual norms: " << res[0] << " ... , best observed order " << best);
+  CHECK(best > 1.8);
+}
+
+TEST_CASE("network: the periodic solve with the PCHIP law through a sigmoid converges to the sigmoid's",
+          "[network][order]") {
+  // Nodes sampled from Table 4's basal Eq. 27 row; the periodic mean pressure and TAWSS of the active segment
+  // approach those of the Eq. 27 law itself as the nodes double (observed order > 2.5).
+  Parameters p;
+  p.integration.method = "sdirk3";
+  p.integration.sdirk_steps_per_beat = 400;
+  p.integration.periodic_tolerance = 1e-10;
+  const Surrogate fit = Surrogate::table4_basal();
+  CosinePulse inflow(2.0, 93.33 * units::mL);
+  auto tawss_with = [&](const Surrogate& law) {
+    Network net(p);
+    net.set_surrogate(net.segment_index("active"), law);
+    return solve_periodic(net, inflow, p.integration).segments[net.segment_index("active")].tawss;
+  };
+  const double ref = tawss_with(fit);
+  std::vector<double> err;
+  for (int n : {8, 16, 32}) {
+    SweepParams sw;
+    sw.max_pressure = 450 * units::mmHg;
+    sw.steps = n;
+    std::vector<double> pk, Ak;
+    for (int k = 0; k <= n; ++k) {
+      pk.push_back(sw.pressure(k));
+      Ak.push_back(fit.area(pk.back()));
+    }
+    err.push_back(std::fabs(tawss_with(make_area_law(fit, pk, Ak, "pchip", "test")) - ref) / ref);
+  }
+  INFO("relative TAWSS errors " << err[0] << " " << err[1] << " " << err[2]);
+  CHECK(err[2] < err[1]);
+  CHECK(std::log2(err[1] / err[2]) > 2.5);
+  CHECK(err[2] < 1e-4);
+}

@@ -175,8 +175,10 @@ TEST_CASE("the warm-started sweep on two models in two threads equals the one-mo
   // Both models solved points, from their own warm starts after the first evaluation.
   CHECK(parallel_warm[0].warm_points > 0);
   CHECK(parallel_warm[1].warm_points > 0);
-  CHECK(parallel_warm[0].warm_points + parallel_warm[0].cold_points + parallel_warm[0].fallbacks == 3 * 6);
-  CHECK(parallel_warm[1].warm_points + parallel_warm[1].cold_points + parallel_warm[1].fallbacks == 3 * 5);
+  // p = 0 and the odd points k = 1, 3, ... on the first model, the even points k >= 2 on the second.
+  const int n = p.sweep.steps, on_second = n / 2, on_first = n + 1 - on_second;
+  CHECK(parallel_warm[0].warm_points + parallel_warm[0].cold_points + parallel_warm[0].fallbacks == 3 * on_first);
+  CHECK(parallel_warm[1].warm_points + parallel_warm[1].cold_points + parallel_warm[1].fallbacks == 3 * on_second);
   // A wrong number of warm-start sets is an input error, not a crash.
   std::vector<SweepWarmStarts> wrong(1);
   CHECK_THROWS_AS(pressure_sweep(models, fields[0], p.sweep, wrong), InputError);

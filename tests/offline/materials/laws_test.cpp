@@ -18,6 +18,14 @@ using namespace vasotone::offline;
 using namespace vasotone::offline::testing;
 
 namespace {
+// The printed elastin energy mu/2 (Ibar1 - 3): these tests check the laws as printed (the C10 default is the
+// same law with 2 mu, tests/verification/mechanics/reading_test.cpp).
+MechanicsParams p_literal_mechanics() {
+  MechanicsParams m;
+  m.elastin_energy = "half";
+  m.lumen_load = "current_thickness";
+  return m;
+}
 
 constexpr double kFdTol = 1e-6;    // brief: relative error of stress / tangent vs central differences
 constexpr double kExactTol = 1e-12;  // identities that hold to round-off
@@ -146,8 +154,8 @@ TEST_CASE("materials: Yeoh P and A match central differences", "[materials][fd]"
 TEST_CASE("materials: media, adventitia and calcified tissues match central differences", "[materials][fd]") {
   std::mt19937 rng(15);
   const Parameters p;
-  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
-  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial media = TissueMaterial::layer(p.media, p_literal_mechanics(), "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, p_literal_mechanics(), "adventitia");
   const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   const Collagen fibres(p.media.collagen_k1, p.media.collagen_k2, p.media.collagen_angle);
   std::uniform_real_distribution<double> angle(0, 2 * units::pi);
@@ -182,11 +190,11 @@ TEST_CASE("materials: passive laws are stress free at F = I", "[materials]") {
   CHECK(Elastin(10e3).evaluate(I, b, {}).W == Approx(0.0).margin(1e-9));
   CHECK(Collagen(10e3, 2.5, units::pi / 4).evaluate(I, b, {1.0, 1.0}).P.norm() == 0.0);
   CHECK(Yeoh(302e3, -228e3, 261e3).evaluate(I, b, {}).P.norm() < 1e-12 * 302e3);
-  CHECK(TissueMaterial::layer(adventitia_params(), "adventitia").evaluate(I, b, {0.75, 0.9}).P.norm() < 1e-12 * 10e3);
+  CHECK(TissueMaterial::layer(adventitia_params(), p_literal_mechanics(), "adventitia").evaluate(I, b, {0.75, 0.9}).P.norm() < 1e-12 * 10e3);
   // With lambda_a = 1 (no activation, lambda_s = 1) the SMC is at lambda_e = 1, where Eq. 16 has zero slope.
-  CHECK(TissueMaterial::layer(media_params(), "media").evaluate(I, b, {1.0, 1.0}).P.norm() < 1e-12 * 100e3);
+  CHECK(TissueMaterial::layer(media_params(), p_literal_mechanics(), "media").evaluate(I, b, {1.0, 1.0}).P.norm() < 1e-12 * 100e3);
   // ...but an active, contracted SMC (lambda_a < 1) pulls: the reference state is not stress free.
-  const Mat3 P_active = TissueMaterial::layer(media_params(), "media").evaluate(I, b, state_for(0.75)).P;
+  const Mat3 P_active = TissueMaterial::layer(media_params(), p_literal_mechanics(), "media").evaluate(I, b, state_for(0.75)).P;
   CHECK(b.e_theta.dot(P_active * b.e_theta) > 0.0);
 }
 
@@ -299,8 +307,8 @@ TEST_CASE("materials: elastin and Yeoh stresses in closed form for diagonal F", 
 TEST_CASE("materials: objectivity, basis consistency and symmetries", "[materials]") {
   std::mt19937 rng(21);
   const Parameters p;
-  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
-  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial media = TissueMaterial::layer(p.media, p_literal_mechanics(), "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, p_literal_mechanics(), "adventitia");
   const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   std::uniform_real_distribution<double> angle(0, 2 * units::pi);
   double w_err = 0, p_err = 0, a_err = 0, basis_err = 0, major = 0, cauchy = 0;
@@ -354,8 +362,8 @@ TEST_CASE("materials: tissues are the sums of their parts; adventitia ignores th
           "[materials]") {
   std::mt19937 rng(31);
   const Parameters p;
-  const TissueMaterial media = TissueMaterial::layer(p.media, "media");
-  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, "adventitia");
+  const TissueMaterial media = TissueMaterial::layer(p.media, p_literal_mechanics(), "media");
+  const TissueMaterial adventitia = TissueMaterial::layer(p.adventitia, p_literal_mechanics(), "adventitia");
   const TissueMaterial calcified = TissueMaterial::calcified(p.calcification);
   CHECK(media.has_smc());
   CHECK(media.collagen_straightening());
@@ -402,7 +410,7 @@ TEST_CASE("materials: constructors reject bad constants and name the section", "
   CHECK_NOTHROW(Yeoh(302e3, -228e3, 261e3));           // the paper's calcification: 228^2 < 3 * 302 * 261
   LayerParams bad = Parameters{}.media;
   bad.collagen_k2 = 0.0;
-  CHECK_THROWS_WITH(TissueMaterial::layer(bad, "media"), Catch::Contains("media: collagen: k2"));
+  CHECK_THROWS_WITH(TissueMaterial::layer(bad, p_literal_mechanics(), "media"), Catch::Contains("media: collagen: k2"));
   CalcificationParams cbad;
   cbad.yeoh_c1 = -1.0;
   CHECK_THROWS_WITH(TissueMaterial::calcified(cbad), Catch::Contains("calcification: Yeoh: c1"));

@@ -137,7 +137,11 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
   const LocalResponse r = m->steady({1.05, pm, Pathology::Healthy});
   const auto S = offline::solve_local_steady(p, 1.05, pm);
   CHECK(r.source == LocalSource::Full);
-  for (double pk : S.sweep_pressure) CHECK(r.surrogate.area(pk) == Approx(S.fit.surrogate.area(pk)).epsilon(1e-5));
+  for (std::size_t k = 0; k < S.sweep_pressure.size(); ++k) {
+    const double pk = S.sweep_pressure[k];
+    CHECK(r.surrogate.eq27_area(pk) == Approx(S.fit.surrogate.area(pk)).epsilon(1e-5));
+    CHECK(r.surrogate.area(pk) == Approx(S.sweep_area[k]).epsilon(1e-5));  // the PCHIP law passes through the points
+  }
   CHECK(r.lambda_a_media_mean == Approx(S.lambda_a_media_mean).epsilon(1e-6));
   // From a steady state at N held constant, a transient stays there.
   ChemistryState s = m->steady_state({1.05, pm, Pathology::Healthy}), e;

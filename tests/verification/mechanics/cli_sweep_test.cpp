@@ -45,7 +45,16 @@ TEST_CASE("CLI: vasotone local sweep --json prints the sweep and its Eq. 27 fit"
   REQUIRE(p.size() == 11);
   REQUIRE(A.size() == 11);
   CHECK(p.front() == 0.0);
-  CHECK(p.back() == Approx(250.0));
+  CHECK(p.back() == Approx(400.0));  // sweep.max_pressure_mmHg default
+  // The runtime law at the sweep pressures: the PCHIP law passes through the FE points; its range is the sweep's.
+  const auto law = json_array(out, "surrogate_area_cm2");
+  REQUIRE(law.size() == A.size());
+  for (std::size_t k = 0; k < A.size(); ++k) CHECK(law[k] == Approx(A[k]).epsilon(1e-12));
+  CHECK(out.find("\"law\": \"pchip\"") != std::string::npos);
+  const auto range = json_array(out, "range_mmHg");
+  REQUIRE(range.size() == 2);
+  CHECK(range[0] == 0.0);
+  CHECK(range[1] == Approx(400.0));
   for (std::size_t k = 1; k < A.size(); ++k) CHECK(A[k] > A[k - 1]);
   CHECK(json_number(out, "elements") == 1536);
   CHECK(json_number(out, "newton_iterations") > 0);

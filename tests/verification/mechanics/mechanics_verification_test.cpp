@@ -50,7 +50,7 @@ double compare_with_tube(const Parameters& p, double lambda_a, std::string& tabl
 }  // namespace
 
 TEST_CASE("circular cross-section: FE pressure-area curve within 1 % of the thick-walled tube", "[verification][tube]") {
-  const Parameters p = load_parameters("", {"geometry.shape=circular"});
+  const Parameters p = load_parameters("", {"geometry.shape=circular", "mechanics.elastin_energy=half", "mechanics.lumen_load=current_thickness"});
   for (double la : {0.59, 0.75, 1.0, 1.3}) {
     std::string table;
     const double worst = compare_with_tube(p, la, table);
@@ -60,7 +60,7 @@ TEST_CASE("circular cross-section: FE pressure-area curve within 1 % of the thic
 }
 
 TEST_CASE("circular cross-section: hoop stretch profile and hoop-force equilibrium at 100 mmHg", "[verification][tube]") {
-  const Parameters p = load_parameters("", {"geometry.shape=circular"});
+  const Parameters p = load_parameters("", {"geometry.shape=circular", "mechanics.elastin_energy=half", "mechanics.lumen_load=current_thickness"});
   const double la = 0.75, pressure = 100 * units::mmHg;
   CrossSectionModel model(p);
   model.solve(pressure, uniform_active_state(p, model.mesh(), la));

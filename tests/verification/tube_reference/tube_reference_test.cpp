@@ -17,6 +17,14 @@ using namespace vasotone;
 using namespace vasotone::testref;
 
 namespace {
+// The printed elastin energy mu/2 (Ibar1 - 3): these tests check the laws as printed (the C10 default is the
+// same law with 2 mu, tests/verification/mechanics/reading_test.cpp).
+MechanicsParams p_literal_mechanics() {
+  MechanicsParams m;
+  m.elastin_energy = "half";
+  m.lumen_load = "current_thickness";
+  return m;
+}
 
 // Closed form for neo-Hookean layers W = mu/2 (I1 - 3) (derived for the header's integral):
 // with u = r^2, K = R_i^2 - lambda_z r_i^2 = R^2 - lambda_z r^2 (constant through the wall) and
@@ -129,8 +137,8 @@ TEST_CASE("tube reference: stress profiles satisfy the boundary conditions and g
 
 TEST_CASE("tube reference: its energies agree with offline/materials on J = 1", "[tube]") {
   const Parameters p;
-  const offline::TissueMaterial media = offline::TissueMaterial::layer(p.media, "media");
-  const offline::TissueMaterial adventitia = offline::TissueMaterial::layer(p.adventitia, "adventitia");
+  const offline::TissueMaterial media = offline::TissueMaterial::layer(p.media, p_literal_mechanics(), "media");
+  const offline::TissueMaterial adventitia = offline::TissueMaterial::layer(p.adventitia, p_literal_mechanics(), "adventitia");
   const offline::TissueMaterial calcified = offline::TissueMaterial::calcified(p.calcification);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.55, 1.8);

@@ -1,0 +1,62 @@
+#include "common/surrogate.h"
+
+#include <algorithm>
+#include <string>
+
+#include "common/errors.h"
+#include "common/pchip.h"
+
+namespace vasotone {
+
+std::shared_ptr<const PchipArea> PchipArea::make(std::vector<double> p, std::vector<double> A, const char* what) {
+  const std::string w = what;
+  if (p.size() != A.size() || p.size() < 2)
+    throw InputError(w + ": the pressure-area law needs >= 2 (p, A) points of equal count, got " +
+                     std::to_string(p.size()) + " pressures and " + std::to_string(A.size()) + " areas");
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!std::isfinite(p[k]) || !std::isfinite(A[k]))
+      throw InputError(w + ": non-finite sweep point " + std::to_string(k));
+    if (k > 0 && !(p[k] > p[k - 1]))
+      throw InputError(w + ": sweep pressures not strictly increasing at point " + std::to_string(k));
+    if (k > 0 && A[k] < A[k - 1])
+      throw InputError(w + ": lumen area decreases with pressure at sweep point " + std::to_string(k) +
+                       " (the pressure-area law must be monotone)");
+  }
+  std::shared_ptr<PchipArea> law(new PchipArea());
+  law->d_.resize(p.size());
+  pchip_slopes(p.data(), A.data(), static_cast<int>(p.size()), law->d_.data());
+  law->p_ = std::move(p);
+  law->A_ = std::move(A);
+  return law;
+}
+
+void PchipArea::evaluate(double x, double& A, double& dA, double& d2A) const {
+  const std::size_t n = p_.size();
+  if (x <= p_.front() || x >= p_.back()) {  // linear continuation: C^1 at the ends
+    const std::size_t k = x <= p_.front() ? 0 : n - 1;
+    A = A_[k] + d_[k] * (x - p_[k]);
+    dA = d_[k];
+    d2A = 0.0;
+    return;
+  }
+  const std::size_t j = static_cast<std::size_t>(std::upper_bound(p_.begin(), p_.end(), x) - p_.begin()) - 1;
+  const double h = p_[j + 1] - p_[j], t = (x - p_[j]) / h, t2 = t * t, t3 = t2 * t;
+  const double y0 = A_[j], y1 = A_[j + 1], m0 = h * d_[j], m1 = h * d_[j + 1];
+  A = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
+  dA = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) / h;
+  d2A = ((12 * t - 6) * y0 + (6 * t - 4) * m0 + (-12 * t + 6) * y1 + (6 * t - 2) * m1) / (h * h);
+}
+
+Surrogate make_area_law(const Surrogate& fit, const std::vector<double>& p, const std::vector<double>& A,
+                        const std::string& law, const char* what) {
+  Surrogate s = fit;
+  s.pchip.reset();
+  if (!p.empty()) {
+    s.p_lo = p.front();
+    s.p_hi = p.back();
+  }
+  if (law == "pchip") s.pchip = PchipArea::make(p, A, what);
+  return s;
+}
+
+}  // namespace vasotone

@@ -10,8 +10,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/table_checksum.h"
 
 namespace vasotone::table {
 
@@ -146,7 +149,7 @@ struct Writer {
   std::string path;
   hid_t file;
 
-  void fail(const std::string& what) const { throw InputError("table " + path + ": cannot write " + what); }
+  void fail(const std::string& what) const { throw IoError("table " + path + ": cannot write " + what + " (disk full?)"); }
 
   Id group(const std::string& name) {
     Id g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -275,6 +278,8 @@ struct Reader {
       fail("dataset " + name + " has shape " + (got.empty() ? "scalar" : got) + ", expected " + std::to_string(rows) +
            (cols ? " x " + std::to_string(cols) : ""));
     }
+    if (double(rows) * double(std::max<hsize_t>(cols, 1)) * sizeof(T) > double(kMaxDatasetBytes))
+      fail("dataset " + name + " is larger than " + std::to_string(kMaxDatasetBytes >> 20) + " MiB");
     std::vector<T> v(rows * std::max<hsize_t>(cols, 1));
     if (!v.empty() && H5Dread(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       fail("dataset " + name + " unreadable (truncated file?)");
@@ -344,10 +349,10 @@ void write_table(const std::string& path, const TableData& t) {
   QuietErrors quiet;
   const int np = t.grid.num_points();
   if (static_cast<int>(t.points.size()) != np || static_cast<int>(t.done.size()) != np)
-    throw std::logic_error("write_table: points/done sizes differ from the grid");
+    throw InternalError("write_table: points/done sizes differ from the grid");
   Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose);
-  if (!file.ok()) throw InputError("table " + path + ": cannot create the file (directory missing or not writable?)");
+  if (!file.ok()) throw IoError("table " + path + ": cannot create the file (directory missing or not writable?)");
   Writer w{path, file.get()};
 
   w.attr("schema_version", static_cast<long long>(t.schema_version));
@@ -422,7 +427,7 @@ void write_table(const std::string& path, const TableData& t) {
       const PointData& P = t.points[i];
       auto copy = [&](const std::vector<double>& src, std::vector<double>& dst, int n, const char* what) {
         if (static_cast<int>(src.size()) != n)
-          throw std::logic_error(std::string("write_table: point field ") + what + " has the wrong size");
+          throw InternalError(std::string("write_table: point field ") + what + " has the wrong size");
         std::copy(src.begin(), src.end(), dst.begin() + std::size_t(i) * n);
       };
       copy(P.c_no, c_no, nn, "c_no");
@@ -477,7 +482,7 @@ void write_table(const std::string& path, const TableData& t) {
   }
   if (!t.lines.empty()) {
     if (t.lines.size() != G.variants.size() * G.mean_pressure.size())
-      throw std::logic_error("write_table: one surrogate line per variant and p_mean node expected");
+      throw InternalError("write_table: one surrogate line per variant and p_mean node expected");
     auto g = w.group("/surrogate");
     std::vector<int> start = {0}, kstart = {0}, kinks;
     std::vector<double> no, coef;
@@ -509,42 +514,54 @@ void write_table(const std::string& path, const TableData& t) {
     w.doubles("/build/point_seconds", sec, np, 0, "s", "wall time per point (machine dependent, not reproducible)");
     w.doubles("/build/build_seconds", {t.build_seconds}, 1, 0, "s", "wall time of the build (not reproducible)");
   }
-  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw InputError("table " + path + ": flush failed (disk full?)");
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (disk full?)");
+  w.attr(kChecksumAttribute, data_checksum(file.get(), path));  // over the datasets as stored
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (disk full?)");
 }
 
 // ---- read -----------------------------------------------------------------------------------------
-std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns) {
-  QuietErrors quiet;
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError("table " + path + ": not an HDF5 file, or truncated");
-  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.ok()) throw InputError("table " + path + ": cannot open as HDF5");
-  Reader r{path, file.get()};
-  return r.doubles(name, static_cast<hsize_t>(n_points), static_cast<hsize_t>(columns));
-}
+namespace {
 
-TableData read_table(const std::string& path, bool with_fields) {
-  QuietErrors quiet;
-  if (!std::ifstream(path).good()) throw InputError("table " + path + ": no such file (build one with `vasotone tables build`)");
+constexpr long long kMaxPoints = 10'000'000;  // grid points a table may declare (crafted axes)
+
+Id open_table_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError("table " + path + ": no such file (build one with `vasotone tables build`)");
+  if (!S_ISREG(st.st_mode)) throw InputError("table " + path + ": not a regular file");
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InputError("table " + path + ": not an HDF5 file, or truncated (no valid superblock)");
   Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw InputError("table " + path + ": cannot open as HDF5 (truncated or damaged file?)");
-  Reader r{path, file.get()};
-  TableData t;
-  if (!r.has_attr("schema_version")) r.fail("attribute /schema_version missing: not a vasotone table");
-  t.schema_version = static_cast<int>(r.attr_int("schema_version"));
-  if (t.schema_version != kSchemaVersion)
-    r.fail("schema version " + std::to_string(t.schema_version) + ", this vasotone reads version " +
-           std::to_string(kSchemaVersion) + " (rebuild the table with this version)");
-  t.vasotone_version = r.attr_string("vasotone_version");
-  t.build_time = r.attr_string("build_time");
-  t.parameter_hash = r.attr_string("parameter_hash");
-  t.shard = r.attr_string("shard");
-  t.parameters_canonical = r.text("/parameters/canonical");
-  t.parameters_json = r.text("/parameters/json");
-  t.hashed_canonical = r.text("/parameters/hashed");
+  return file;
+}
 
-  Grid& G = t.grid;
+// The data checksum (when present: accept_table_without_checksum) and the parameter hash recomputed from the
+// stored parameter text, which must also agree with the full parameter text of the build.
+void verify_integrity(const Reader& r, const TableData& t) {
+  if (r.has_attr(kChecksumAttribute)) {
+    const std::string stored = r.attr_string(kChecksumAttribute), actual = data_checksum(r.file, r.path);
+    if (stored != actual)
+      r.fail("data checksum mismatch (stored " + stored + ", data " + actual + "): the file was damaged or edited");
+  } else if (!accept_table_without_checksum()) {
+    r.fail(std::string("attribute /") + kChecksumAttribute + " missing (rebuild the table with this vasotone)");
+  }
+  if (fnv1a_hex(t.hashed_canonical) != t.parameter_hash)
+    r.fail("attribute /parameter_hash " + t.parameter_hash + " is not the hash of /parameters/hashed (" +
+           fnv1a_hex(t.hashed_canonical) + "): forged or damaged");
+  // Every hashed line is a line of the build's full parameter text, except the two keys the variant axis sets.
+  std::istringstream hashed(t.hashed_canonical);
+  std::string line;
+  std::getline(hashed, line);  // "vasotone-local-model"
+  const std::string all = "\n" + t.parameters_canonical;
+  while (std::getline(hashed, line)) {
+    if (line.rfind("calcification.enabled=", 0) == 0 || line.rfind("tone.regulation=", 0) == 0) continue;
+    if (all.find("\n" + line + "\n") == std::string::npos)
+      r.fail("/parameters/hashed line '" + line + "' is not in /parameters/canonical: forged or damaged");
+  }
+}
+
+void read_grid(const Reader& r, Grid& G) {
   G.no_ratio = r.doubles("/grid/no_ratio", r.length("/grid/no_ratio"));
   G.mean_pressure = r.doubles("/grid/mean_pressure", r.length("/grid/mean_pressure"));
   const auto path_names = r.strings("/grid/variant_pathology");
@@ -556,9 +573,11 @@ TableData read_table(const std::string& path, bool with_fields) {
   } catch (const InputError& e) {
     r.fail(std::string("invalid axes: ") + e.what());
   }
-  const int np = G.num_points();
+  if (double(nv) * double(G.mean_pressure.size()) * double(G.no_ratio.size()) > double(kMaxPoints))
+    r.fail("the axes declare more than " + std::to_string(kMaxPoints) + " points");
+}
 
-  TableMesh& M = t.mesh;
+void read_mesh(const Reader& r, TableMesh& M, hsize_t nv) {
   const auto structure = r.ints("/mesh/structure", 3);
   M.n_circumferential = structure[0];
   M.n_radial = structure[1];
@@ -573,6 +592,7 @@ TableData read_table(const std::string& path, bool with_fields) {
       M.nodes(0, a) = nodes[2 * a];
       M.nodes(1, a) = nodes[2 * a + 1];
     }
+    if (!M.nodes.allFinite()) r.fail("dataset /mesh/nodes holds a non-finite coordinate");
   }
   {
     Id ds = r.open("/mesh/elements");
@@ -586,17 +606,40 @@ TableData read_table(const std::string& path, bool with_fields) {
         if (el[4 * e + k] < 0 || el[4 * e + k] >= M.num_nodes()) r.fail("dataset /mesh/elements: node index out of range");
       }
   }
-  const int nn = M.num_nodes(), ne = M.num_elements();
-  const auto tissue = r.ints("/mesh/tissue", nv, ne);
+  const int nc = M.n_circumferential, nr = M.n_radial;
+  const long long nn = M.num_nodes(), ne = M.num_elements();
+  // element e lies in radial row e / nc; nodes: a periodic ring (nc per row) or an open strip (nc + 1 per row)
+  if (nc < 1 || nr < 1 || M.n_radial_media < 1 || M.n_radial_media > nr || ne != (long long)nc * nr ||
+      (nn != (long long)nc * (nr + 1) && nn != (long long)(nc + 1) * (nr + 1)))
+    r.fail("dataset /mesh/structure (" + std::to_string(nc) + ", " + std::to_string(nr) + ", " +
+           std::to_string(M.n_radial_media) + ") does not describe the " + std::to_string(nn) + " nodes and " +
+           std::to_string(ne) + " elements of /mesh");
+  const auto tissue = r.ints("/mesh/tissue", nv, static_cast<hsize_t>(ne));
   M.tissue.assign(nv, std::vector<int>(ne));
-  for (hsize_t v = 0; v < nv; ++v) std::copy(tissue.begin() + v * ne, tissue.begin() + (v + 1) * ne, M.tissue[v].begin());
+  for (hsize_t v = 0; v < nv; ++v) {
+    std::copy(tissue.begin() + v * ne, tissue.begin() + (v + 1) * ne, M.tissue[v].begin());
+    int media = 0;
+    for (long long e = 0; e < ne; ++e) {
+      if (M.tissue[v][e] < 0 || M.tissue[v][e] > 2) r.fail("dataset /mesh/tissue: tag not 0, 1 or 2");
+      media += M.tissue[v][e] == 0 && e / nc < M.n_radial_media;
+    }
+    if (media == 0) r.fail("dataset /mesh/tissue: variant " + std::to_string(v) + " has no media element");
+  }
   M.intima_nodes = r.ints("/mesh/intima_nodes", r.length("/mesh/intima_nodes"));
+  for (int a : M.intima_nodes)
+    if (a < 0 || a >= nn) r.fail("dataset /mesh/intima_nodes: node index " + std::to_string(a) + " out of range");
+}
 
+void read_points(const Reader& r, TableData& t, bool with_fields) {
+  const int np = t.grid.num_points(), nn = t.mesh.num_nodes(), ne = t.mesh.num_elements();
   t.done = r.read<std::uint8_t>("/points/done", H5T_NATIVE_UINT8, np, 0);
+  for (auto d : t.done)
+    if (d > 1) r.fail("dataset /points/done holds a value other than 0 or 1");
   {
     Id ds = r.open("/points/sweep_pressure");
     const auto d = r.dims(ds.get());
-    if (d.size() != 2 || d[0] != static_cast<hsize_t>(np)) r.fail("dataset /points/sweep_pressure must be n_points x n_sweep");
+    if (d.size() != 2 || d[0] != static_cast<hsize_t>(np) || d[1] < 2 || d[1] > 100000)
+      r.fail("dataset /points/sweep_pressure must be n_points x n_sweep (2 <= n_sweep <= 100000)");
     t.n_sweep = static_cast<int>(d[1]);
   }
   const int ns = t.n_sweep;
@@ -634,55 +677,146 @@ TableData read_table(const std::string& path, bool with_fields) {
       P.lambda_s.assign(ls.begin() + std::size_t(i) * ne, ls.begin() + std::size_t(i + 1) * ne);
     }
   }
-  {
-    const auto rates = r.doubles("/transient/rates", r.length("/transient/rates"));
-    if (rates != transient_rates())
-      r.fail("dataset /transient/rates differs from this vasotone's lag rates (schema " + std::to_string(kSchemaVersion) + ")");
-    const auto has = r.read<std::uint8_t>("/transient/has_weights", H5T_NATIVE_UINT8, np, 0);
-    const auto tw = r.doubles("/transient/weights", np, kTransientRates);
-    const auto trms = r.doubles("/transient/rms", np);
-    const auto trows = r.ints("/transient/rows", np);
-    const auto trw = r.doubles("/transient/row_weights", np, kMaxTransientRows * kTransientRates);
-    for (int i = 0; i < np; ++i) {
-      PointData& P = t.points[i];
-      P.has_transient = has[i] != 0;
-      std::copy(tw.begin() + std::size_t(kTransientRates) * i, tw.begin() + std::size_t(kTransientRates) * (i + 1),
-                P.transient_weights);
-      P.transient_rms = trms[i];
-      P.transient_rows = trows[i];
-      std::copy(trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i,
-                trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * (i + 1), &P.transient_row_weights[0][0]);
-    }
+}
+
+void read_transient(const Reader& r, TableData& t) {
+  const int np = t.grid.num_points();
+  const auto rates = r.doubles("/transient/rates", r.length("/transient/rates"));
+  if (rates != transient_rates())
+    r.fail("dataset /transient/rates differs from this vasotone's lag rates (schema " + std::to_string(kSchemaVersion) + ")");
+  const auto has = r.read<std::uint8_t>("/transient/has_weights", H5T_NATIVE_UINT8, np, 0);
+  const auto tw = r.doubles("/transient/weights", np, kTransientRates);
+  const auto trms = r.doubles("/transient/rms", np);
+  const auto trows = r.ints("/transient/rows", np);
+  const auto trw = r.doubles("/transient/row_weights", np, kMaxTransientRows * kTransientRates);
+  for (int i = 0; i < np; ++i) {
+    PointData& P = t.points[i];
+    P.has_transient = has[i] != 0;
+    std::copy(tw.begin() + std::size_t(kTransientRates) * i, tw.begin() + std::size_t(kTransientRates) * (i + 1),
+              P.transient_weights);
+    P.transient_rms = trms[i];
+    if (trows[i] < 0 || trows[i] > kMaxTransientRows)
+      r.fail("dataset /transient/rows: " + std::to_string(trows[i]) + " at point " + std::to_string(i) +
+             " is outside 0.." + std::to_string(kMaxTransientRows));
+    P.transient_rows = trows[i];
+    std::copy(trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i,
+              trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * (i + 1), &P.transient_row_weights[0][0]);
   }
-  if (r.exists("/surrogate/line_start")) {
-    const hsize_t n_lines = nv * G.mean_pressure.size();
-    const auto start = r.ints("/surrogate/line_start", n_lines + 1);
-    const hsize_t total = static_cast<hsize_t>(start.back());
-    const auto no = r.doubles("/surrogate/no_ratio", total);
-    const auto coef = r.doubles("/surrogate/coefficients", total, 4);
-    const auto refit = r.read<std::uint8_t>("/surrogate/refit", H5T_NATIVE_UINT8, total, 0);
-    const auto kstart = r.ints("/surrogate/kink_start", n_lines + 1);
-    const auto kinks = r.ints("/surrogate/kinks", static_cast<hsize_t>(kstart.back()));
-    for (hsize_t l = 0; l < n_lines; ++l) {
-      SurrogateLine L;
-      if (start[l + 1] - start[l] < 1) r.fail("surrogate line " + std::to_string(l) + " is empty");
-      for (int k = start[l]; k < start[l + 1]; ++k) {
-        L.no_ratio.push_back(no[k]);
-        L.coef.push_back({coef[4 * k], coef[4 * k + 1], coef[4 * k + 2], coef[4 * k + 3]});
-        L.refit.push_back(refit[k]);
-        if (k > start[l] && !(no[k] > no[k - 1])) r.fail("surrogate line " + std::to_string(l) + ": N not increasing");
-      }
-      for (int k = kstart[l]; k < kstart[l + 1]; ++k) {
-        if (kinks[k] < 0 || kinks[k] >= start[l + 1] - start[l]) r.fail("surrogate kink index out of range");
-        L.kinks.push_back(kinks[k]);
-      }
-      t.lines.push_back(std::move(L));
+}
+
+// An index dataset of n_lines + 1 offsets: starts at 0, non-decreasing (checked before anything is indexed).
+std::vector<int> read_offsets(const Reader& r, const std::string& name, hsize_t n_lines) {
+  const auto start = r.ints(name, n_lines + 1);
+  if (start.front() != 0) r.fail("dataset " + name + " must start at 0");
+  for (std::size_t l = 1; l < start.size(); ++l)
+    if (start[l] < start[l - 1]) r.fail("dataset " + name + " must be non-decreasing (entry " + std::to_string(l) + ")");
+  return start;
+}
+
+void read_surrogate(const Reader& r, TableData& t) {
+  const hsize_t n_lines = t.grid.variants.size() * t.grid.mean_pressure.size();
+  const auto start = read_offsets(r, "/surrogate/line_start", n_lines);
+  const hsize_t total = static_cast<hsize_t>(start.back());
+  const auto no = r.doubles("/surrogate/no_ratio", total);
+  const auto coef = r.doubles("/surrogate/coefficients", total, 4);
+  const auto refit = r.read<std::uint8_t>("/surrogate/refit", H5T_NATIVE_UINT8, total, 0);
+  const auto kstart = read_offsets(r, "/surrogate/kink_start", n_lines);
+  const auto kinks = r.ints("/surrogate/kinks", static_cast<hsize_t>(kstart.back()));
+  for (hsize_t l = 0; l < n_lines; ++l) {
+    SurrogateLine L;
+    if (start[l + 1] - start[l] < 1) r.fail("surrogate line " + std::to_string(l) + " is empty");
+    for (int k = start[l]; k < start[l + 1]; ++k) {
+      L.no_ratio.push_back(no[k]);
+      L.coef.push_back({coef[4 * k], coef[4 * k + 1], coef[4 * k + 2], coef[4 * k + 3]});
+      L.refit.push_back(refit[k]);
+      if (k > start[l] && !(no[k] > no[k - 1])) r.fail("surrogate line " + std::to_string(l) + ": N not increasing");
     }
+    for (int k = kstart[l]; k < kstart[l + 1]; ++k) {
+      if (kinks[k] < 0 || kinks[k] >= start[l + 1] - start[l]) r.fail("surrogate kink index out of range");
+      L.kinks.push_back(kinks[k]);
+    }
+    t.lines.push_back(std::move(L));
+  }
+}
+
+// Every value a reader uses is finite; the ones it divides by or takes logs of are positive.
+void validate_values(const Reader& r, const TableData& t) {
+  auto finite = [&](const std::vector<double>& v, const std::string& name, int i) {
+    for (double x : v)
+      if (!std::isfinite(x)) r.fail("dataset " + name + ": non-finite value at point " + std::to_string(i));
+  };
+  for (int i = 0; i < t.grid.num_points(); ++i) {
+    const PointData& P = t.points[i];
+    const std::string at = " at point " + std::to_string(i);
+    finite(P.sweep_pressure, "/points/sweep_pressure", i);
+    finite(P.sweep_area, "/points/sweep_area", i);
+    finite(P.c_no, "/points/c_no", i);
+    finite(P.c_ros, "/points/c_ros", i);
+    finite(P.lambda_a, "/points/lambda_a", i);
+    finite(P.lambda_s, "/points/lambda_s", i);
+    finite({P.fit[0], P.fit[1], P.fit[2], P.fit[3]}, "/points/fit", i);
+    finite({P.fit_rms, P.unloaded_area}, "/points/fit_rms or /points/unloaded_area", i);
+    finite({P.no_media_mean, P.ros_media_mean, P.lambda_a_media_mean}, "/points/*_media_mean", i);
+    finite({P.transient_rms}, "/transient/rms", i);
+    finite(std::vector<double>(P.transient_weights, P.transient_weights + kTransientRates), "/transient/weights", i);
+    finite(std::vector<double>(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates),
+           "/transient/row_weights", i);
+    if (!t.done[i]) continue;
+    if (!(P.fit[2] > 0)) r.fail("dataset /points/fit: c <= 0" + at);
+    if (P.no_media_mean < 0 || P.ros_media_mean < 0 || !(P.lambda_a_media_mean > 0))
+      r.fail("dataset /points/*_media_mean: negative NO/ROS ratio or lambda_a <= 0" + at);
+    if (!(P.unloaded_area > 0)) r.fail("dataset /points/unloaded_area: not positive" + at);
+  }
+  for (std::size_t l = 0; l < t.lines.size(); ++l) {
+    finite(t.lines[l].no_ratio, "/surrogate/no_ratio (line " + std::to_string(l) + ")", -1);
+    for (const auto& c : t.lines[l].coef)
+      finite({c[0], c[1], c[2], c[3]}, "/surrogate/coefficients (line " + std::to_string(l) + ")", -1);
+  }
+}
+
+}  // namespace
+
+std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns) {
+  QuietErrors quiet;
+  Id file = open_table_file(path);
+  Reader r{path, file.get()};
+  auto v = r.doubles(name, static_cast<hsize_t>(n_points), static_cast<hsize_t>(columns));
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k])) r.fail("dataset " + name + ": non-finite value at point " + std::to_string(k / std::max(columns, 1)));
+  return v;
+}
+
+TableData read_table(const std::string& path, bool with_fields) {
+  QuietErrors quiet;
+  Id file = open_table_file(path);
+  Reader r{path, file.get()};
+  TableData t;
+  if (!r.has_attr("schema_version")) r.fail("attribute /schema_version missing: not a vasotone table");
+  t.schema_version = static_cast<int>(r.attr_int("schema_version"));
+  if (t.schema_version != kSchemaVersion)
+    r.fail("schema version " + std::to_string(t.schema_version) + ", this vasotone reads version " +
+           std::to_string(kSchemaVersion) + " (rebuild the table with this version)");
+  t.vasotone_version = r.attr_string("vasotone_version");
+  t.build_time = r.attr_string("build_time");
+  t.parameter_hash = r.attr_string("parameter_hash");
+  t.shard = r.attr_string("shard");
+  t.parameters_canonical = r.text("/parameters/canonical");
+  t.parameters_json = r.text("/parameters/json");
+  t.hashed_canonical = r.text("/parameters/hashed");
+  read_grid(r, t.grid);
+  read_mesh(r, t.mesh, t.grid.variants.size());
+  read_points(r, t, with_fields);
+  read_transient(r, t);
+  if (r.exists("/surrogate/line_start")) {
+    read_surrogate(r, t);
   } else if (t.complete()) {
     r.fail("dataset /surrogate/line_start missing (schema " + std::to_string(kSchemaVersion) + ", see docs/tables.md)");
   }
+  const int np = t.grid.num_points();
   if (r.exists("/build/point_seconds")) t.point_seconds = r.doubles("/build/point_seconds", np);
   if (r.exists("/build/build_seconds")) t.build_seconds = r.doubles("/build/build_seconds", 1)[0];
+  verify_integrity(r, t);  // after the structure (a missing dataset is named as such), before the values
+  validate_values(r, t);
   const long long complete = r.attr_int("complete");
   if ((complete != 0) != t.complete())
     r.fail("attribute /complete = " + std::to_string(complete) + " contradicts /points/done (" +

@@ -40,6 +40,16 @@ std::string parameter_hash(const Parameters& p);     // FNV-1a 64 of hashed_cano
 std::string fnv1a_hex(const std::string& text);
 std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 0xcbf29ce484222325ULL);
 
+// ---- integrity (common/table_checksum.cpp) ----------------------------------------------------------
+// Every table writer (write_table: the builder, its checkpoints and merge) stores data_checksum(file) as the
+// root string attribute /data_checksum; every read (read_table, read_point_field) and `tables info`
+// recompute it and refuse a mismatch. The stored /parameter_hash is recomputed from /parameters/hashed.
+inline constexpr const char* kChecksumAttribute = "data_checksum";
+inline constexpr unsigned long long kMaxDatasetBytes = 1ULL << 30;  // larger datasets are refused (crafted files)
+std::uint64_t xxh64(const void* data, std::size_t bytes, std::uint64_t seed = 0);
+// THE place where a table without /data_checksum is accepted (schema 1 predates it): true today.
+bool accept_table_without_checksum();
+
 // ---- grid -----------------------------------------------------------------------------------------
 struct Variant {
   std::string pathology = "healthy";  // "healthy" | "calcified"
@@ -170,7 +180,8 @@ TableData read_table(const std::string& path, bool with_fields = true);
 // One per-point field dataset ("/points/lambda_a", ...) as n_points x columns, row-major (InputError if
 // missing or of another shape).
 std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns);
-// write_table to path + ".partial", then rename to path: a file under the final name is always whole.
+// write_table to a fresh temporary beside path (common/atomic_file.h), then rename: a file under the final name
+// is always whole, and a planted PATH.partial* file or symlink is never written through.
 void write_table_atomic(const std::string& path, const TableData& t);
 
 // The lines with the FE nodes only (kinks where the stored fit's b changes branch, no refinement): what a

@@ -3,6 +3,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/table_io.h"
 
@@ -39,11 +40,9 @@ std::vector<SurrogateLine> coarse_surrogate_lines(const TableData& t, double b_b
 }
 
 void write_table_atomic(const std::string& path, const TableData& t) {
-  const std::string partial = path + ".partial";
-  write_table(partial, t);
-  std::error_code ec;
-  std::filesystem::rename(partial, path, ec);
-  if (ec) throw InputError("table " + path + ": cannot rename " + partial + " to it: " + ec.message());
+  AtomicFile file(path, "table " + path);
+  write_table(file.temp_path(), t);
+  file.commit();
 }
 
 TableData merge_tables(const std::string& out, const std::vector<std::string>& inputs,

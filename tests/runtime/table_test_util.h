@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include "common/config.h"
 #include "common/table_io.h"
 #include "common/units.h"
 
@@ -34,7 +35,7 @@ inline table::TableData synthetic_table(const std::vector<double>& no_ratio, con
   t.build_time = "2000-01-01T00:00:00Z";
   t.parameter_hash = table::parameter_hash(p);
   t.hashed_canonical = table::hashed_canonical(p);
-  t.parameters_canonical = "test";
+  t.parameters_canonical = parameters_canonical(p, {});  // the hashed text is a subset of it (read_table checks)
   t.parameters_json = "{}";
   t.grid.no_ratio = no_ratio;
   t.grid.mean_pressure = mean_pressure;

@@ -1,0 +1,193 @@
+// Data checksum of table files (common/table_io.h, docs/tables.md "Integrity"): XXH64 over every dataset of
+// the file, in the fixed order of their full paths, each as its stored bytes (little-endian file types) with
+// its path, type and shape. Variable-length strings are hashed by their characters.
+#include "common/table_checksum.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "common/errors.h"
+
+namespace vasotone::table {
+
+// ---- XXH64 (Yann Collet's xxHash, 64-bit variant; reference test values in tests/common/table_checksum_test.cpp)
+namespace {
+constexpr std::uint64_t kP1 = 11400714785074694791ULL, kP2 = 14029467366897019727ULL, kP3 = 1609587929392839161ULL,
+                        kP4 = 9650029242287828579ULL, kP5 = 2870177450012600261ULL;
+inline std::uint64_t rotl(std::uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
+inline std::uint64_t read64(const unsigned char* p) {  // little-endian load
+  std::uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+inline std::uint32_t read32(const unsigned char* p) {
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+}
+inline std::uint64_t lane_round(std::uint64_t acc, std::uint64_t input) { return rotl(acc + input * kP2, 31) * kP1; }
+inline std::uint64_t merge(std::uint64_t acc, std::uint64_t v) { return (acc ^ lane_round(0, v)) * kP1 + kP4; }
+}  // namespace
+
+std::uint64_t xxh64(const void* data, std::size_t len, std::uint64_t seed) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  const unsigned char* const end = p + len;
+  std::uint64_t h;
+  if (len >= 32) {
+    std::uint64_t v1 = seed + kP1 + kP2, v2 = seed + kP2, v3 = seed, v4 = seed - kP1;
+    for (; p + 32 <= end; p += 32) {
+      v1 = lane_round(v1, read64(p));
+      v2 = lane_round(v2, read64(p + 8));
+      v3 = lane_round(v3, read64(p + 16));
+      v4 = lane_round(v4, read64(p + 24));
+    }
+    h = rotl(v1, 1) + rotl(v2, 7) + rotl(v3, 12) + rotl(v4, 18);
+    h = merge(merge(merge(merge(h, v1), v2), v3), v4);
+  } else {
+    h = seed + kP5;
+  }
+  h += static_cast<std::uint64_t>(len);
+  for (; p + 8 <= end; p += 8) h = rotl(h ^ lane_round(0, read64(p)), 27) * kP1 + kP4;
+  if (p + 4 <= end) {
+    h = rotl(h ^ (std::uint64_t(read32(p)) * kP1), 23) * kP2 + kP3;
+    p += 4;
+  }
+  for (; p < end; ++p) h = rotl(h ^ (*p * kP5), 11) * kP1;
+  h ^= h >> 33;
+  h *= kP2;
+  h ^= h >> 29;
+  h *= kP3;
+  h ^= h >> 32;
+  return h;
+}
+
+namespace {
+
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
+}
+
+// Hash of a chunked dataset's stored chunks (compressed bytes as written, with each chunk's filter mask), in
+// the order of the chunk grid: no decompression, so a read of the table verifies it in milliseconds.
+bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
+  const hid_t dcpl = H5Dget_create_plist(ds);
+  std::vector<hsize_t> chunk(dims.size(), 0);
+  const bool chunked = H5Pget_layout(dcpl) == H5D_CHUNKED &&
+                       H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(dims.size());
+  H5Pclose(dcpl);
+  if (!chunked || dims.empty()) return false;
+  std::vector<hsize_t> count(dims.size()), offset(dims.size(), 0);
+  double n_chunks = 1;
+  for (std::size_t d = 0; d < dims.size(); ++d) {
+    if (chunk[d] == 0) return false;
+    count[d] = (dims[d] + chunk[d] - 1) / chunk[d];
+    n_chunks *= double(count[d]);
+  }
+  if (n_chunks > 1e7) throw InputError("more than 1e7 chunks");
+  std::string record;
+  std::vector<unsigned char> buf;
+  for (long long c = 0; c < static_cast<long long>(n_chunks); ++c) {
+    long long rest = c;
+    for (std::size_t d = dims.size(); d-- > 0;) {
+      offset[d] = static_cast<hsize_t>(rest % static_cast<long long>(count[d])) * chunk[d];
+      rest /= static_cast<long long>(count[d]);
+    }
+    hsize_t bytes = 0;
+    if (H5Dget_chunk_storage_size(ds, offset.data(), &bytes) < 0) bytes = 0;  // unallocated chunk
+    if (bytes > kMaxDatasetBytes) throw InputError("a chunk larger than " + std::to_string(kMaxDatasetBytes >> 20) + " MiB");
+    std::uint32_t filters = 0;
+    buf.resize(static_cast<std::size_t>(bytes));
+    if (bytes > 0 && H5Dread_chunk(ds, H5P_DEFAULT, offset.data(), &filters, buf.data()) < 0)
+      throw InputError("a chunk is unreadable (truncated file?)");
+    char line[48];
+    std::snprintf(line, sizeof line, "%llu:%u:%016llx,", static_cast<unsigned long long>(bytes), filters,
+                  static_cast<unsigned long long>(xxh64(buf.data(), buf.size())));
+    record += line;
+  }
+  h = xxh64(record.data(), record.size());
+  return true;
+}
+
+// Appends one dataset's line (path, type size, rank, content hash, dims) to `record`; false for a group.
+bool dataset_record(hid_t file, const std::string& name, const std::string& path, std::string& record) {
+  const hid_t obj = H5Oopen(file, name.c_str(), H5P_DEFAULT);
+  if (obj < 0) throw InputError("table " + path + ": cannot open " + name + " to checksum it (damaged file?)");
+  if (H5Iget_type(obj) != H5I_DATASET) {
+    H5Oclose(obj);
+    return false;
+  }
+  const hid_t type = H5Dget_type(obj), space = H5Dget_space(obj);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  const std::size_t size = H5Tget_size(type);
+  const bool vstr = H5Tis_variable_str(type) > 0;
+  std::uint64_t h = 0;
+  std::string fail;
+  bool chunked = false;
+  if (n < 0 || rank < 0 || size == 0) {
+    fail = "unreadable shape or type";
+  } else if (!vstr && static_cast<double>(n) * static_cast<double>(size) > double(kMaxDatasetBytes)) {
+    fail = "larger than " + std::to_string(kMaxDatasetBytes >> 20) + " MiB";
+  } else if (vstr) {
+    std::vector<char*> s(static_cast<std::size_t>(n), nullptr);
+    if (n > 0 && H5Dread(obj, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) fail = "unreadable (truncated file?)";
+    std::string all;
+    for (char* c : s) {
+      const std::string v = c ? c : "";
+      all += std::to_string(v.size()) + ":" + v;
+    }
+    if (fail.empty() && n > 0) H5Dvlen_reclaim(type, space, H5P_DEFAULT, s.data());
+    h = xxh64(all.data(), all.size());
+  } else if (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tdetect_class(type, H5T_REFERENCE) > 0) {
+    fail = "of a type vasotone does not write";
+  } else {
+    try {
+      chunked = hash_chunks(obj, dims, h);
+    } catch (const InputError& e) {
+      fail = e.what();
+    }
+    if (fail.empty() && !chunked) {  // contiguous or compact: the stored bytes as read in the file's own type
+      std::vector<unsigned char> bytes(static_cast<std::size_t>(n) * size);
+      if (n > 0 && H5Dread(obj, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
+        fail = "unreadable (truncated file?)";
+      h = xxh64(bytes.data(), bytes.size());
+    }
+  }
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Oclose(obj);
+  if (!fail.empty()) throw InputError("table " + path + ": dataset " + name + " " + fail);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "|%zu|%d|%s%016llx|", size, rank, chunked ? "chunks:" : "",
+                static_cast<unsigned long long>(h));
+  record += name + buf;
+  for (hsize_t d : dims) record += std::to_string(d) + ",";
+  record += "\n";
+  return true;
+}
+
+}  // namespace
+
+std::string data_checksum(hid_t file, const std::string& path) {
+  std::vector<std::string> names;
+  if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, collect_name, &names) < 0)
+    throw InputError("table " + path + ": cannot list its datasets (damaged file?)");
+  std::sort(names.begin(), names.end());
+  std::string record;
+  for (const auto& n : names) dataset_record(file, "/" + n, path, record);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "xxh64:%016llx",
+                static_cast<unsigned long long>(xxh64(record.data(), record.size())));
+  return buf;
+}
+
+bool accept_table_without_checksum() {
+  // Schema-1 tables (the shipped tables/default.h5 among them) predate the /data_checksum attribute: they are
+  // read without the data check. At the schema bump that makes the attribute required, return false here.
+  return true;
+}
+
+}  // namespace vasotone::table

@@ -27,6 +27,15 @@ std::string describe_bounds(const KeySpec& s) {
   return out;
 }
 
+// The SI value of a range-checked config value: it must stay finite (and non-zero if it was) after the unit
+// conversion, e.g. 1e308 min is inf s.
+double checked_si(double v, const KeySpec& s, const std::string& where) {
+  const double si = v * s.to_si;
+  if (!std::isfinite(si) || (si == 0 && v != 0))
+    throw InputError(where + ": " + fmt(v) + " is out of range once converted to SI units (x " + fmt(s.to_si) + ")");
+  return si;
+}
+
 // Set one key from a TOML node, with all checks. `where` is "origin: section.key".
 void set_value(const KeySpec& s, const toml::node& node, const std::string& where) {
   switch (s.kind) {
@@ -42,7 +51,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
       if (!std::isfinite(v)) throw InputError(where + ": must be finite, got " + fmt(v));
       const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
       if (low || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
-      *s.real = v * s.to_si;
+      *s.real = checked_si(v, s, where);
       break;
     }
     case KeySpec::Kind::Integer: {
@@ -50,6 +59,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
       if (!i) throw InputError(where + ": expected an integer");
       const double v = static_cast<double>(i->get());
       if (v < s.min || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
+      if (v < -2147483648.0 || v > 2147483647.0) throw InputError(where + ": " + fmt(v) + " does not fit an int");
       *s.integer = static_cast<int>(i->get());
       break;
     }
@@ -77,7 +87,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
         const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
         if (low || v > s.max)
           throw InputError(where + "[" + std::to_string(i) + "]: must be " + describe_bounds(s) + ", got " + fmt(v));
-        out.push_back(v * s.to_si);
+        out.push_back(checked_si(v, s, where + "[" + std::to_string(i) + "]"));
       }
       *s.list = out;
       break;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <cctype>
 #include <set>
 
 #include "common/errors.h"
@@ -380,6 +382,46 @@ DerivedParams Parameters::derived() const {
   return d;
 }
 
+namespace {
+
+constexpr double kMaxSlowSteps = 1e6;  // slow steps of one run (int counters, memory of the results)
+
+// Names that become file names, HDF5 group names and CSV column prefixes: letters, digits, '_', '-' (and
+// '.' inside, not first), at most 64 characters; segment names must not clash with the datasets beside them.
+void check_name(const std::string& name, const std::string& key, bool segment) {
+  const std::string shown = "\"" + name.substr(0, 64) + (name.size() > 64 ? "...\"" : "\"");
+  if (name.empty() || name.size() > 64)
+    throw InputError(key + ": " + shown + " must have 1 to 64 characters");
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || (c == '.' && !segment)))
+      throw InputError(key + ": " + shown + " may only hold letters, digits, '_' and '-'" +
+                       (segment ? "" : " and '.'") + " (it names files or HDF5 groups)");
+  if (name[0] == '.' || name[0] == '-') throw InputError(key + ": " + shown + " must not start with '.' or '-'");
+  if (segment)
+    for (const char* reserved : {"t_min", "heart_rate_bpm", "iterations", "evaluations", "t_s"})
+      if (name == reserved) throw InputError(key + ": " + shown + " is reserved (a dataset of the results file)");
+}
+
+// The slow-time grid: a whole number of steps (no trailing partial step), a bounded count; schedules that
+// the mode uses.
+void check_scenario(const Parameters& p) {
+  const auto& sc = p.scenario;
+  check_name(sc.name, "scenario.name", false);
+  const double steps = sc.duration / p.coupling.slow_time_step;
+  if (!std::isfinite(steps) || steps > kMaxSlowSteps)
+    throw InputError("scenario.duration_min / coupling.slow_time_step_min = " + format_number(steps) +
+                     " slow steps, more than " + format_number(kMaxSlowSteps) + ": shorten the run or lengthen the step");
+  if (std::fabs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
+    throw InputError("scenario.duration_min (" + format_number(sc.duration / 60) +
+                     ") is not a whole number of coupling.slow_time_step_min (" +
+                     format_number(p.coupling.slow_time_step / 60) + "): the last step would be partial");
+  if (sc.mode == "coupled" && !sc.tawss_ratio_times.empty())
+    throw InputError("scenario.tawss_ratio_times_min: a TAWSS schedule needs mode = \"local\" (a coupled run "
+                     "computes the TAWSS from the network)");
+}
+
+}  // namespace
+
 void validate(const Parameters& p) {
   if (!(p.tone.lambda_min < p.tone.lambda_basal && p.tone.lambda_basal < p.tone.lambda_max))
     throw InputError("tone: need lambda_min < lambda_basal < lambda_max, got " + std::to_string(p.tone.lambda_min) +
@@ -406,6 +448,7 @@ void validate(const Parameters& p) {
                      ") must not be below integration.relative_tolerance (" +
                      format_number(p.integration.relative_tolerance) +
                      ") with method \"cvode\": lower relative_tolerance too (10x below is the default ratio)");
+  check_scenario(p);
   if (p.calcification.radial_end <= p.calcification.radial_start)
     throw InputError("calcification: radial_end_fraction must be > radial_start_fraction");
 
@@ -416,6 +459,7 @@ void validate(const Parameters& p) {
   std::set<std::string> starts, ends;
   for (const auto& [name, s] : net.segments) {
     const std::string where = "network.segments." + name;
+    check_name(name, "network.segments.NAME", true);
     if (s.from.empty()) throw InputError(where + ".from: missing");
     if (s.to.empty()) throw InputError(where + ".to: missing");
     if (s.from == s.to) throw InputError(where + ": from and to are the same node '" + s.from + "'");

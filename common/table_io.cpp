@@ -14,6 +14,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/h5_image.h"
 #include "common/table_checksum.h"
 
 namespace vasotone::table {
@@ -351,7 +352,8 @@ void write_table(const std::string& path, const TableData& t) {
   if (static_cast<int>(t.points.size()) != np || static_cast<int>(t.done.size()) != np)
     throw InternalError("write_table: points/done sizes differ from the grid");
   Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
-  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose);
+  Id fapl(in_memory_fapl(), H5Pclose);  // assembled in memory, saved by save_h5_image (checked writes)
+  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
   if (!file.ok()) throw IoError("table " + path + ": cannot create the file (directory missing or not writable?)");
   Writer w{path, file.get()};
 
@@ -514,9 +516,9 @@ void write_table(const std::string& path, const TableData& t) {
     w.doubles("/build/point_seconds", sec, np, 0, "s", "wall time per point (machine dependent, not reproducible)");
     w.doubles("/build/build_seconds", {t.build_seconds}, 1, 0, "s", "wall time of the build (not reproducible)");
   }
-  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (disk full?)");
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (out of memory?)");
   w.attr(kChecksumAttribute, data_checksum(file.get(), path));  // over the datasets as stored
-  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (disk full?)");
+  save_h5_image(file.get(), path, "table " + path);
 }
 
 // ---- read -----------------------------------------------------------------------------------------

@@ -55,7 +55,8 @@ class Run:
             self.name = text(f.attrs["scenario"])
             self.complete = float(f.attrs["complete"]) == 1.0
             self.tau_b = float(f.attrs["tau_b_Pa"])
-            self.params = json.loads(text(f.attrs["parameters_json"]))
+            # /parameters/json (always written); the attribute of the same name only when it fits (64 KiB)
+            self.params = json.loads(text(f["parameters/json"][()] if "parameters" in f else f.attrs["parameters_json"]))
             slow = f["slow"]
             self.t = slow["t_min"][:]
             self.rate = slow["heart_rate_bpm"][:]

@@ -1,13 +1,23 @@
 #include "runtime/run_output.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
+#include "common/atomic_file.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/h5_image.h"
 #include "common/units.h"
 
 namespace vasotone {
@@ -41,33 +51,73 @@ std::string unit_of(const std::string& key) {
   return "1";
 }
 
-void set_string_attribute(hid_t obj, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.empty() ? "" : value.c_str());
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-void set_double_attribute(hid_t obj, const char* name, double value) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t attr = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
-  H5Aclose(attr);
-  H5Sclose(space);
-}
-void write_vector(hid_t group, const std::string& name, const std::vector<double>& v) {
-  const hsize_t n = v.size();
-  hid_t space = H5Screate_simple(1, &n, nullptr);
-  hid_t ds = H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw SolverError("HDF5: cannot create dataset " + name);
-  if (n) H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  set_string_attribute(ds, "units", unit_of(name));
-  H5Dclose(ds);
-  H5Sclose(space);
-}
+// HDF5 objects of one output file, every call checked: a failure (disk full, a name HDF5 refuses) is an
+// IoError naming the file; objects close in reverse order, also on the error path.
+struct H5Out {
+  std::string path;  // the final name (messages)
+  std::vector<std::pair<hid_t, herr_t (*)(hid_t)>> open;
+  ~H5Out() {
+    for (auto it = open.rbegin(); it != open.rend(); ++it) it->second(it->first);
+  }
+  hid_t keep(hid_t id, herr_t (*close)(hid_t), const std::string& what) {
+    if (id < 0) fail(what);
+    open.emplace_back(id, close);
+    return id;
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw IoError("--out: writing '" + path + "' failed at " + what + " (disk full or not writable?)");
+  }
+  hid_t group(hid_t parent, const std::string& name) {
+    return keep(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + name);
+  }
+  void string_attribute(hid_t obj, const char* name, const std::string& value) {
+    const hid_t type = keep(H5Tcopy(H5T_C_S1), H5Tclose, "a string type");
+    check(H5Tset_size(type, value.empty() ? 1 : value.size()), "a string type");
+    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
+    const hid_t attr = keep(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                            std::string("attribute ") + name);
+    check(H5Awrite(attr, type, value.empty() ? "" : value.c_str()), std::string("attribute ") + name);
+  }
+  void double_attribute(hid_t obj, const char* name, double value) {
+    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
+    const hid_t attr = keep(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                            std::string("attribute ") + name);
+    check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), std::string("attribute ") + name);
+  }
+  void text(hid_t group, const std::string& name, const std::string& value) {
+    const hid_t type = keep(H5Tcopy(H5T_C_S1), H5Tclose, "a string type");
+    check(H5Tset_size(type, value.empty() ? 1 : value.size()), "a string type");
+    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
+    const hid_t ds = keep(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          H5Dclose, "dataset " + name);
+    check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.empty() ? "" : value.c_str()), "dataset " + name);
+  }
+  void vector(hid_t group, const std::string& name, const std::vector<double>& v) {
+    const hsize_t n = v.size();
+    const hid_t space = keep(H5Screate_simple(1, &n, nullptr), H5Sclose, "a dataspace");
+    const hid_t ds = keep(H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          H5Dclose, "dataset " + name);
+    if (n) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset " + name);
+    string_attribute(ds, "units", unit_of(name));
+  }
+};
+
+// HDF5 prints its error stack by default; failures become one-line IoErrors instead.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
 
 }  // namespace
 
@@ -111,136 +161,196 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
   return j;
 }
 
+namespace {
+
+void write_csv(const std::string& tmp, const std::string& final_path, const ScenarioResult& r) {
+  std::ofstream f(tmp, std::ios::trunc);
+  if (!f) throw IoError("--out: cannot write '" + final_path + "'");
+  if (!r.complete) f << "# INCOMPLETE RUN: " << r.failure << "\n";
+  f << "t_min,heart_rate_bpm,iterations";
+  const bool prefix = r.active.size() > 1;
+  for (const auto& a : r.active)
+    for (const auto& c : kColumns) f << "," << (prefix ? a + "." : "") << c.key;
+  f << "\n";
+  f.precision(10);
+  for (const auto& s : r.steps) {
+    f << s.t / units::minute << "," << s.heart_rate / units::bpm << "," << s.iterations;
+    for (std::size_t i = 0; i < r.active.size(); ++i)
+      for (const auto& c : kColumns) {
+        f << ",";
+        if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
+      }
+    f << "\n";
+  }
+  f.close();
+  if (!f) throw IoError("--out: writing '" + final_path + "' failed (disk full?)");
+}
+
+void write_slow_group(H5Out& h, hid_t file, const ScenarioResult& r) {
+  const hid_t slow = h.group(file, "slow");
+  std::vector<double> t, hr, it, ev;
+  for (const auto& s : r.steps) {
+    t.push_back(s.t / units::minute);
+    hr.push_back(s.heart_rate / units::bpm);
+    it.push_back(s.iterations);
+    ev.push_back(s.evaluations);
+  }
+  h.vector(slow, "t_min", t);
+  h.vector(slow, "heart_rate_bpm", hr);
+  h.vector(slow, "iterations", it);
+  h.vector(slow, "evaluations", ev);
+  for (std::size_t i = 0; i < r.active.size(); ++i) {
+    const hid_t g = h.group(slow, r.active[i]);
+    if (i < r.tau_b_segments.size()) h.double_attribute(g, "tau_b_Pa", r.tau_b_segments[i]);
+    for (const auto& c : kColumns) {
+      std::vector<double> v;
+      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
+      h.vector(g, c.key, v);
+    }
+    // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
+    const struct {
+      const char* key;
+      double scale;
+      double Surrogate::*field;
+    } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
+                {"surrogate_b", 1.0, &Surrogate::b},
+                {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
+                {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
+    for (const auto& c : coef) {
+      std::vector<double> v;
+      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
+      h.vector(g, c.key, v);
+    }
+  }
+}
+
+void write_fast_group(H5Out& h, hid_t file, const ScenarioResult& r, const Network& net) {
+  const hid_t fast = h.group(file, "fast");
+  // The waveforms of a step need that step's lumen-area laws on the active segments.
+  Network step_net = net;
+  const std::vector<int> active = net.active_segments();
+  for (std::size_t k = 0; k < r.steps.size(); ++k) {
+    const PeriodicSolution& sol = r.steps[k].global;
+    if (sol.t.empty() || r.steps[k].segments.size() != active.size()) continue;
+    for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], r.steps[k].segments[i].surrogate);
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%04zu", k);
+    const std::size_t mark = h.open.size();
+    const hid_t g = h.group(fast, name);
+    h.double_attribute(g, "t_min", r.steps[k].t / units::minute);
+    h.vector(g, "t_s", sol.t);
+    for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
+      std::vector<double> pp, qq, rr, tt, RR, CC;
+      for (std::size_t n = 0; n < sol.t.size(); ++n) {
+        const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
+        pp.push_back(st.p / units::mmHg);
+        qq.push_back(st.q / units::mL_per_s);
+        rr.push_back(st.radius / units::mm);
+        tt.push_back(st.tau);
+        RR.push_back(st.resistance / units::mmHg_s_per_mL);
+        CC.push_back(st.compliance / units::mL_per_mmHg);
+      }
+      const hid_t sg = h.group(g, net.segment_names()[s]);
+      h.vector(sg, "p_mmHg", pp);
+      h.vector(sg, "q_mL_per_s", qq);
+      h.vector(sg, "r_mm", rr);
+      h.vector(sg, "tau_Pa", tt);
+      h.vector(sg, "R_mmHg_s_per_mL", RR);
+      h.vector(sg, "C_mL_per_mmHg", CC);
+    }
+    while (h.open.size() > mark) {  // close this step's objects now (long runs hold thousands)
+      h.open.back().second(h.open.back().first);
+      h.open.pop_back();
+    }
+  }
+}
+
+void write_h5(const std::string& tmp, const std::string& final_path, const ScenarioResult& r, const Parameters& p,
+              const Network& net) {
+  QuietHdf5 quiet;
+  H5Out h{final_path, {}};
+  const hid_t fcpl = h.keep(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "a property list");
+  const hid_t fapl = h.keep(in_memory_fapl(), H5Pclose, "a property list");
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  if (file < 0) throw IoError("--out: cannot create '" + final_path + "'");
+  const std::size_t file_at = h.open.size();
+  h.open.emplace_back(file, H5Fclose);
+  h.string_attribute(file, "scenario", r.name);
+  h.string_attribute(file, "vasotone_version", VASOTONE_VERSION);
+  h.double_attribute(file, "complete", r.complete ? 1.0 : 0.0);
+  h.string_attribute(file, "failure", r.failure);
+  h.double_attribute(file, "tau_b_Pa", r.tau_b);
+  // The parameter texts as datasets /parameters/canonical and /parameters/json, and as root attributes when
+  // they fit the 64 KiB of an attribute (a network of a few hundred segments does not).
+  const std::string canonical = parameters_canonical(p, {}), json = parameters_to_json(p).dump(0);
+  const hid_t params = h.group(file, "parameters");
+  h.text(params, "canonical", canonical);
+  h.text(params, "json", json);
+  constexpr std::size_t kAttributeMax = 60000;
+  h.string_attribute(file, "parameters", canonical.size() < kAttributeMax ? canonical : "(too long: /parameters/canonical)");
+  h.string_attribute(file, "parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}");
+  write_slow_group(h, file, r);
+  write_fast_group(h, file, r, net);
+  while (h.open.size() > file_at + 1) {  // close everything opened after the file before taking its image
+    h.open.back().second(h.open.back().first);
+    h.open.pop_back();
+  }
+  save_h5_image(file, tmp, final_path);  // built in memory: the disk write is ours, checked byte for byte
+  h.open.pop_back();
+  if (H5Fclose(file) < 0) h.fail("closing the file");
+}
+
+}  // namespace
+
 RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r, const Parameters& p,
                                  const Network& net) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("--out: cannot create directory '" + dir + "': " + ec.message());
+  require_writable_directory(dir, "--out");
   const std::string tag = r.complete ? "" : "-incomplete";
   RunOutputPaths out{dir + "/results" + tag + ".h5", dir + "/slow" + tag + ".csv"};
-
-  // CSV of the slow-time series.
-  {
-    const std::string tmp = out.csv + ".partial";
-    std::ofstream f(tmp);
-    if (!f) throw InputError("--out: cannot write '" + out.csv + "'");
-    if (!r.complete) f << "# INCOMPLETE RUN: " << r.failure << "\n";
-    f << "t_min,heart_rate_bpm,iterations";
-    const bool prefix = r.active.size() > 1;
-    for (const auto& a : r.active)
-      for (const auto& c : kColumns) f << "," << (prefix ? a + "." : "") << c.key;
-    f << "\n";
-    f.precision(10);
-    for (const auto& s : r.steps) {
-      f << s.t / units::minute << "," << s.heart_rate / units::bpm << "," << s.iterations;
-      for (std::size_t i = 0; i < r.active.size(); ++i)
-        for (const auto& c : kColumns) {
-          f << ",";
-          if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
-        }
-      f << "\n";
-    }
-    f.close();
-    if (!f || std::rename(tmp.c_str(), out.csv.c_str()) != 0) {
-      std::remove(tmp.c_str());
-      throw InputError("--out: writing '" + out.csv + "' failed");
-    }
+  // Both files are written whole under temporary names first: either both final names appear or neither.
+  AtomicFile h5(out.h5, "--out"), csv(out.csv, "--out");
+  write_h5(h5.temp_path(), out.h5, r, p, net);
+  write_csv(csv.temp_path(), out.csv, r);
+  h5.commit();
+  try {
+    csv.commit();
+  } catch (const IoError&) {
+    std::remove(out.h5.c_str());
+    throw;
   }
-
-  // HDF5: attributes, /slow series per active segment, /fast waveforms per slow step.
-  const std::string tmp = out.h5 + ".partial";
-  hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw InputError("--out: cannot create '" + out.h5 + "'");
-  set_string_attribute(file, "scenario", r.name);
-  set_string_attribute(file, "vasotone_version", VASOTONE_VERSION);
-  set_double_attribute(file, "complete", r.complete ? 1.0 : 0.0);
-  set_string_attribute(file, "failure", r.failure);
-  set_double_attribute(file, "tau_b_Pa", r.tau_b);
-  set_string_attribute(file, "parameters", parameters_canonical(p, {}));
-  set_string_attribute(file, "parameters_json", parameters_to_json(p).dump(0));
-  {
-    hid_t slow = H5Gcreate2(file, "slow", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    std::vector<double> t, hr, it;
-    for (const auto& s : r.steps) {
-      t.push_back(s.t / units::minute);
-      hr.push_back(s.heart_rate / units::bpm);
-      it.push_back(s.iterations);
-    }
-    write_vector(slow, "t_min", t);
-    write_vector(slow, "heart_rate_bpm", hr);
-    write_vector(slow, "iterations", it);
-    std::vector<double> ev;
-    for (const auto& s : r.steps) ev.push_back(s.evaluations);
-    write_vector(slow, "evaluations", ev);
-    for (std::size_t i = 0; i < r.active.size(); ++i) {
-      hid_t g = H5Gcreate2(slow, r.active[i].c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      if (i < r.tau_b_segments.size()) set_double_attribute(g, "tau_b_Pa", r.tau_b_segments[i]);
-      for (const auto& c : kColumns) {
-        std::vector<double> v;
-        for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
-        write_vector(g, c.key, v);
-      }
-      // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
-      const struct {
-        const char* key;
-        double scale;
-        double Surrogate::*field;
-      } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
-                  {"surrogate_b", 1.0, &Surrogate::b},
-                  {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
-                  {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
-      for (const auto& c : coef) {
-        std::vector<double> v;
-        for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
-        write_vector(g, c.key, v);
-      }
-      H5Gclose(g);
-    }
-    H5Gclose(slow);
-  }
-  {
-    hid_t fast = H5Gcreate2(file, "fast", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    // The waveforms of a step need that step's lumen-area laws on the active segments.
-    Network step_net = net;
-    const std::vector<int> active = net.active_segments();
-    for (std::size_t k = 0; k < r.steps.size(); ++k) {
-      const PeriodicSolution& sol = r.steps[k].global;
-      if (sol.t.empty() || r.steps[k].segments.size() != active.size()) continue;
-      for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], r.steps[k].segments[i].surrogate);
-      char name[32];
-      std::snprintf(name, sizeof name, "step_%04zu", k);
-      hid_t g = H5Gcreate2(fast, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      set_double_attribute(g, "t_min", r.steps[k].t / units::minute);
-      write_vector(g, "t_s", sol.t);
-      for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
-        std::vector<double> pp, qq, rr, tt, RR, CC;
-        for (std::size_t n = 0; n < sol.t.size(); ++n) {
-          const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
-          pp.push_back(st.p / units::mmHg);
-          qq.push_back(st.q / units::mL_per_s);
-          rr.push_back(st.radius / units::mm);
-          tt.push_back(st.tau);
-          RR.push_back(st.resistance / units::mmHg_s_per_mL);
-          CC.push_back(st.compliance / units::mL_per_mmHg);
-        }
-        hid_t sg = H5Gcreate2(g, net.segment_names()[s].c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        write_vector(sg, "p_mmHg", pp);
-        write_vector(sg, "q_mL_per_s", qq);
-        write_vector(sg, "r_mm", rr);
-        write_vector(sg, "tau_Pa", tt);
-        write_vector(sg, "R_mmHg_s_per_mL", RR);
-        write_vector(sg, "C_mL_per_mmHg", CC);
-        H5Gclose(sg);
-      }
-      H5Gclose(g);
-    }
-    H5Gclose(fast);
-  }
-  if (H5Fclose(file) < 0 || std::rename(tmp.c_str(), out.h5.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("--out: writing '" + out.h5 + "' failed");
-  }
+  const std::string other = r.complete ? "-incomplete" : "";
+  for (const std::string& f : {dir + "/results" + other + ".h5", dir + "/slow" + other + ".csv"}) std::remove(f.c_str());
   return out;
+}
+
+RunDirectory::RunDirectory(const std::string& dir) : dir_(dir) {
+  require_writable_directory(dir, "--out");
+  const std::string lock = dir + "/.vasotone-run.lock";
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError("--out: cannot create the lock file '" + lock + "': " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError("--out: '" + dir + "' is in use by another vasotone run" +
+                     (n > 0 ? " (pid " + std::string(pid, static_cast<std::size_t>(n)) + ")" : std::string()) +
+                     ": wait for it or give another --out");
+  }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
+    // the pid is only informative
+  }
+  for (const char* f : {"results.h5", "slow.csv", "results-incomplete.h5", "slow-incomplete.csv"}) {
+    const std::string path = dir + "/" + f;
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0 && !S_ISDIR(st.st_mode) && std::remove(path.c_str()) != 0)
+      throw IoError("--out: cannot remove the earlier run's '" + path + "': " + std::strerror(errno));
+  }
+}
+
+RunDirectory::~RunDirectory() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock; the file stays (removing it would race another run)
 }
 
 }  // namespace vasotone

@@ -53,7 +53,8 @@ SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol,
 }  // namespace
 
 ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
-                            const std::function<void(const std::string&)>& progress) {
+                            const std::function<void(const std::string&)>& progress,
+                            const std::function<bool(const ScenarioResult&)>& after_step) {
   ScenarioResult res;
   res.name = p.scenario.name;
   Network net(p);
@@ -64,7 +65,10 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
   const auto& sc = p.scenario;
   const bool local_mode = sc.mode == "local";
   const double dt = p.coupling.slow_time_step;
-  const int n_steps = static_cast<int>(std::floor(sc.duration / dt + 1e-9));
+  // validate() bounds the count (<= 1e6) and makes the duration a whole number of steps
+  const double steps_real = sc.duration / dt;
+  VASOTONE_EXPECT(std::isfinite(steps_real) && steps_real >= 0 && steps_real <= 1e6);
+  const int n_steps = static_cast<int>(std::floor(steps_real + 1e-9));
 
   std::vector<std::unique_ptr<LocalModel>> models;
   std::vector<Pathology> pathology;
@@ -229,6 +233,12 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
       step.converged = false;
       res.steps.push_back(std::move(step));
       return res;
+    } catch (const InputError& e) {  // e.g. --fallback error at a query of this step: keep what was done
+      res.failure = e.what();
+      res.failure_is_input = true;
+      step.converged = false;
+      res.steps.push_back(std::move(step));
+      return res;
     }
     if (progress) {
       char buf[256];
@@ -241,6 +251,11 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
       progress(buf);
     }
     res.steps.push_back(std::move(step));
+    if (after_step && !after_step(res) && k < n_steps) {
+      res.failure = "interrupted after slow step " + std::to_string(k) + " of " + std::to_string(n_steps);
+      res.interrupted = true;
+      return res;
+    }
   }
   res.complete = true;
   return res;

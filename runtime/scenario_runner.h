@@ -46,14 +46,19 @@ struct ScenarioResult {
   std::vector<SlowStep> steps;
   bool complete = false;            // false when a step failed: steps holds what was done
   std::string failure;
+  bool failure_is_input = false;    // the failure was bad input met mid-run (InputError, e.g. --fallback error)
+  bool interrupted = false;         // after_step asked to stop
 };
 
 // Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
 double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback);
 
 // One local model per active segment (the factory is called once per segment); progress gets one line per
-// slow step. Never throws for a solver failure inside the run: the result is marked incomplete instead.
+// slow step. Never throws for a solver failure or an input error met inside the slow-step loop: the result is
+// marked incomplete instead. after_step (optional) sees the result after every accepted step (checkpoints);
+// returning false stops the run there (interrupted, incomplete).
 ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
-                            const std::function<void(const std::string&)>& progress);
+                            const std::function<void(const std::string&)>& progress,
+                            const std::function<bool(const ScenarioResult&)>& after_step = {});
 
 }  // namespace vasotone

@@ -3,16 +3,17 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/units.h"
 
 namespace vasotone {
 
 void write_waveform_csv(const std::string& path, const Network& net, const PeriodicSolution& sol) {
-  const std::string tmp = path + ".partial";
+  AtomicFile file(path, "--waveform");  // fresh temporary (never a planted path), renamed when whole
   {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("--waveform: cannot write '" + path + "'");
+    std::ofstream out(file.temp_path(), std::ios::trunc);
+    if (!out) throw IoError("--waveform: cannot write '" + path + "'");
     out << "t_s";
     for (const auto& name : net.segment_names())
       out << "," << name << ".P_up_mmHg," << name << ".P_down_mmHg," << name << ".Q_up_mL_per_s," << name
@@ -34,16 +35,10 @@ void write_waveform_csv(const std::string& path, const Network& net, const Perio
       }
       out << "\n";
     }
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw InputError("--waveform: write to '" + path + "' failed");
-    }
+    out.close();
+    if (!out) throw IoError("--waveform: write to '" + path + "' failed (disk full?)");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("--waveform: cannot create '" + path + "'");
-  }
+  file.commit();
 }
 
 }  // namespace vasotone

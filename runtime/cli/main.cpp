@@ -1,6 +1,7 @@
 // vasotone: one executable, CLI11 subcommands. Parse, build, run, report; every failure is one line.
 #include <cstdio>
 #include <iostream>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
@@ -37,6 +38,15 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const vasotone::SolverError& e) {
     std::cerr << "vasotone: solver failed: " << e.what() << "\n";
+    return 1;
+  } catch (const vasotone::IoError& e) {
+    std::cerr << "vasotone: I/O error: " << e.what() << "\n";
+    return 1;
+  } catch (const vasotone::InternalError& e) {
+    std::cerr << "vasotone: internal error: " << e.what() << " (a bug: please report it)\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "vasotone: out of memory (std::bad_alloc): the problem is too large for this machine\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "vasotone: error: " << e.what() << "\n";

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 
 namespace vasotone {
 
@@ -187,6 +188,7 @@ std::string trim(const std::string& s) {
 
 void apply_toml_text(Parameters& p, const std::string& text, const std::string& origin) {
   toml::table root;
+  check_toml_depth(text, origin);  // before toml++, which recurses per level
   try {
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
@@ -213,6 +215,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
   // Parse the value as TOML; a bare word is taken as a string.
   toml::table parsed;
   try {
+    check_toml_depth("v = " + value, where);
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
     const bool bare = value.find_first_of("\"'[]{}=") == std::string::npos;
@@ -250,17 +253,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
 Parameters load_parameters(const std::string& config_path, const std::vector<std::string>& overrides) {
   Parameters p;
   if (!config_path.empty()) {
-    std::error_code ec;
-    if (!std::filesystem::exists(config_path, ec))
-      throw InputError("config file '" + config_path + "' does not exist");
-    if (!std::filesystem::is_regular_file(config_path, ec))
-      throw InputError("config file '" + config_path + "' is not a regular file");
-    std::ifstream in(config_path);
-    if (!in) throw InputError("cannot read config file '" + config_path + "'");
-    std::stringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) throw InputError("cannot read config file '" + config_path + "'");
-    apply_toml_text(p, buf.str(), config_path);
+    apply_toml_text(p, read_bounded_file(config_path, "config file", kMaxTomlBytes), config_path);
     // A waveform path in a config file is relative to that file.
     if (!p.heart.waveform_csv.empty() && p.heart.waveform_csv[0] != '/') {
       const auto slash = config_path.find_last_of('/');

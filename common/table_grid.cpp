@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "common/table_io.h"
 #include "common/units.h"
 
@@ -33,6 +34,7 @@ std::vector<double> real_list(const toml::table& root, const std::string& key, c
 GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
   toml::table root;
   try {
+    check_toml_depth(text, origin);
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
@@ -112,11 +114,7 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
 }
 
 GridFile read_grid_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("grid file " + path + ": cannot read it");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_grid_toml(ss.str(), path);
+  return parse_grid_toml(read_bounded_file(path, "grid file", kMaxTomlBytes), path);
 }
 
 }  // namespace vasotone::table

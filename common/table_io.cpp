@@ -67,6 +67,11 @@ void Grid::validate() const {
   if (no_ratio.front() < 0) throw InputError("grid: no_ratio must be >= 0 (it is C_NO,e / C_NO^b)");
   if (!(mean_pressure.front() > 0)) throw InputError("grid: mean_pressure_mmHg must be > 0");
   if (variants.empty()) throw InputError("grid: no variant (pathology x regulation) to tabulate");
+  const double points = double(variants.size()) * double(mean_pressure.size()) * double(no_ratio.size());
+  if (points > 1e6)
+    throw InputError("grid: " + std::to_string(static_cast<long long>(points)) +
+                     " points (variants x mean_pressure x no_ratio), more than 1e6: at ~3 s of FE work each that is "
+                     "over 800 CPU hours, and the table would not fit in memory");
   for (std::size_t i = 0; i < variants.size(); ++i) {
     if (variants[i].pathology != "healthy" && variants[i].pathology != "calcified")
       throw InputError("grid: pathology must be \"healthy\" or \"calcified\", got \"" + variants[i].pathology + "\"");

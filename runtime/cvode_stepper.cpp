@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "common/errors.h"
@@ -34,11 +35,17 @@ class CvodeStepper : public TimeStepper {
     if (ctx_) SUNContext_Free(&ctx_);
   }
 
+  // CVODE's own messages (it prints them to stderr by default) become part of vasotone's SolverError.
+  static void error_cb(int, const char*, const char* function, char* msg, void* self) {
+    static_cast<CvodeStepper*>(self)->last_error_ = std::string(function ? function : "CVODE") + ": " + (msg ? msg : "");
+  }
+
   void start(double t0, const Eigen::VectorXd& y0) override {
     for (int i = 0; i < n_; ++i) NV_Ith_S(nv_, i) = y0[i];
     if (!initialised_) {
       check(CVodeInit(mem_, &CvodeStepper::rhs_cb, t0, nv_), "CVodeInit");
       check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+      check(CVodeSetErrHandlerFn(mem_, &CvodeStepper::error_cb, this), "CVodeSetErrHandlerFn");
       check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
       check(CVodeSetJacFn(mem_, &CvodeStepper::jac_cb), "CVodeSetJacFn");
       check(CVodeSetMaxNumSteps(mem_, 1000000), "CVodeSetMaxNumSteps");
@@ -63,8 +70,13 @@ class CvodeStepper : public TimeStepper {
       check(CVodeSetStopTime(mem_, target), "CVodeSetStopTime");
       double t_reached = t_;
       const int flag = CVode(mem_, target, nv_, &t_reached, CV_NORMAL);
-      if (flag < 0)
-        throw SolverError("CVODE failed (flag " + std::to_string(flag) + ") before t = " + std::to_string(target) + " s");
+      if (flag < 0) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "CVODE failed (flag %d) before t = %g s of a %g s beat", flag, target,
+                      inflow_.period());
+        throw SolverError(buf + (last_error_.empty() ? std::string() : ": " + last_error_) +
+                          " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
+      }
       t_ = target;
     }
     y.resize(n_);
@@ -100,6 +112,7 @@ class CvodeStepper : public TimeStepper {
   const Network& net_;
   const Inflow& inflow_;
   double rtol_, atol_;
+  std::string last_error_;  // the last message of CVODE's error handler
   int n_;
   Eigen::VectorXd y_, f_;
   Eigen::MatrixXd J_;

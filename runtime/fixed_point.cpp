@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -84,9 +85,10 @@ VectorFixedPointResult solve_tawss_fixed_point(
   }
   r.tau = tau;
   r.iterations = options.max_iterations;
-  r.message = "TAWSS fixed point not converged after " + std::to_string(options.max_iterations) +
-              " Aitken-Steffensen iterations (last err " + std::to_string(previous_error) + " > coupling.tolerance " +
-              std::to_string(options.tolerance) + ")";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " Aitken-Steffensen iterations (last err %g > coupling.tolerance %g)", previous_error,
+                options.tolerance);
+  r.message = "TAWSS fixed point not converged after " + std::to_string(options.max_iterations) + buf;
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "common/units.h"
 
 namespace vasotone {
@@ -45,8 +46,7 @@ double TabulatedInflow::flow(double t) const {
 }
 
 TabulatedInflow TabulatedInflow::from_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("heart.waveform_csv: cannot read '" + path + "'");
+  std::istringstream in(read_bounded_file(path, "heart.waveform_csv", kMaxCsvBytes));
   std::vector<double> t, q;
   std::string line;
   int lineno = 0;
@@ -78,6 +78,11 @@ TabulatedInflow TabulatedInflow::from_csv(const std::string& path) {
     q.push_back(qv * units::mL_per_s);
   }
   if (t.size() < 2) throw InputError(path + ": need at least two data rows (t_s, Q_mL_per_s)");
+  double volume = 0;  // trapezoid over the period
+  for (std::size_t k = 1; k < t.size(); ++k) volume += 0.5 * (q[k] + q[k - 1]) * (t[k] - t[k - 1]);
+  if (!(volume > 0))
+    throw InputError(path + ": the flow's cycle mean is " + std::to_string(volume / (t.back() - t.front()) / units::mL_per_s) +
+                     " mL/s: the heart must pump forward (backflow in part of the cycle is fine)");
   return TabulatedInflow(std::move(t), std::move(q));
 }
 

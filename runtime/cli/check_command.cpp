@@ -148,6 +148,8 @@ std::string scenario_table(const ScenarioReport& s, bool markdown) {
   return h.str();
 }
 
+constexpr int kMaxPointChecks = 2000;  // full FE solves (~2 s each) of one run without --allow-long
+
 void register_consistency(CLI::App* check) {
   auto* sub = check->add_subcommand(
       "consistency", "run scenarios on the table and on the full FE model and compare (docs/consistency.md)");
@@ -165,6 +167,8 @@ void register_consistency(CLI::App* check) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", seed, "seed of the point checks (default 1)");
   sub->add_flag("--points-only", points_only, "run the point checks only (no scenarios)");
+  static bool allow_long = false;
+  sub->add_flag("--allow-long", allow_long, "run more than 2000 point checks (over an hour) anyway");
   sub->add_option("--fallback", fallback,
                   "table path: full (solve uncovered queries with the FE model, noted) or error")
       ->check(CLI::IsMember({"full", "error"}));
@@ -173,6 +177,12 @@ void register_consistency(CLI::App* check) {
     if (!o.config.empty()) throw InputError("check consistency: give scenarios with --scenario, not --config");
     const LocalModelFactory full_factory = full_model_factory();
     if (!full_factory) throw InputError("check consistency: this vasotone was built without the FE model");
+    if (points_only && points == 0)
+      throw InputError("check consistency: --points-only with --points 0 would check nothing (give --points N)");
+    if (points > kMaxPointChecks && !allow_long)
+      throw InputError("check consistency: --points " + std::to_string(points) + " means as many full FE solves, about " +
+                       std::to_string(points / 1800) + " CPU hours at ~2 s each (more than " +
+                       std::to_string(kMaxPointChecks) + " points): give --allow-long to run it anyway");
     const std::string path = table_file.empty() ? default_table_path() : table_file;
     const table::TableData t = table::read_table(path, false);  // InputError naming the file if unusable
     if (!t.complete())

@@ -100,6 +100,8 @@ void register_local_chem(CLI::App* local) {
   sub->add_option("--ramp-min", co.ramp_min, "linear ramp from basal to the target, min (default 2, paper Sect. 3.1)");
   sub->add_option("--duration-min", co.duration_min, "end time of the transient, min (default 30)");
   sub->add_flag("--steady", co.steady, "solve the steady state at the target directly");
+  static bool allow_long = false;
+  sub->add_flag("--allow-long", allow_long, "run a transient estimated to take over an hour anyway");
   sub->add_option("--tau-basal-Pa", co.tau_basal_Pa, "basal TAWSS tau_b of Eq. 24b, Pa (default 1.74, paper Table 2)");
   sub->add_option("--mean-pressure-mmHg", co.mean_pressure_mmHg,
                   "cycle-mean lumen pressure of the wall state the diffusion uses (default 94, the paper's basal "
@@ -116,6 +118,15 @@ void register_local_chem(CLI::App* local) {
     const Parameters p = o.load();
     if (!(co.ramp_min >= 0) || !std::isfinite(co.ramp_min)) throw InputError("--ramp-min must be >= 0");
     if (!(co.duration_min > 0) || !std::isfinite(co.duration_min)) throw InputError("--duration-min must be > 0");
+    // Measured: 30 min of transient in ~2.6 s on one core (0.09 s per simulated minute at the default steps).
+    const double estimate_s = co.steady ? 0 : 0.09 * co.duration_min * (10.0 / p.chemistry.time_step);
+    if (estimate_s > 3600 && !allow_long) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "--duration-min %g: estimated %.3g CPU hours (%.3g chemistry steps); give "
+                    "--allow-long to run it anyway", co.duration_min, estimate_s / 3600,
+                    co.duration_min * 60 / p.chemistry.time_step);
+      throw InputError(buf);
+    }
     if (!(co.tau_basal_Pa > 0)) throw InputError("--tau-basal-Pa must be > 0");
     if (!(co.mean_pressure_mmHg >= 0)) throw InputError("--mean-pressure-mmHg must be >= 0");
     if (!std::isnan(co.tawss_ratio) && !(co.tawss_ratio >= 0)) throw InputError("--tawss-ratio must be >= 0");

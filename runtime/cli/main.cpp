@@ -1,5 +1,8 @@
 // vasotone: one executable, CLI11 subcommands. Parse, build, run, report; every failure is one line.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <iostream>
 #include <new>
 
@@ -14,7 +17,29 @@ void register_check(CLI::App& app);  // runtime/cli/check_command.cpp (needs the
 }
 #endif
 
+namespace {
+// A command-line number that is not finite ("nan", "inf", "1e999", also as --opt=nan): several options use NaN
+// internally for "not given", so such a value would silently mean the default. Refused up front, for every
+// option (a file literally named "nan" must be given as ./nan).
+std::string non_finite_argument(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    const auto eq = a.find('=');
+    if (a.rfind("--", 0) == 0 && eq != std::string::npos) a = a.substr(eq + 1);
+    if (a.rfind("--set", 0) == 0 || a.empty()) continue;
+    char* end = nullptr;
+    const double v = std::strtod(a.c_str(), &end);
+    if (end && *end == '\0' && end != a.c_str() && !std::isfinite(v)) return argv[i];
+  }
+  return "";
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (const std::string bad = non_finite_argument(argc, argv); !bad.empty()) {
+    std::cerr << "vasotone: error: '" << bad << "' is not a finite number (every numeric option needs one)\n";
+    return 2;
+  }
   CLI::App app{"vasotone: multiscale simulator of vascular tone regulation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vasotone ") + VASOTONE_VERSION);

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 
 namespace vasotone {
 
@@ -27,6 +28,15 @@ std::string describe_bounds(const KeySpec& s) {
   return out;
 }
 
+// The SI value of a range-checked config value: it must stay finite (and non-zero if it was) after the unit
+// conversion, e.g. 1e308 min is inf s.
+double checked_si(double v, const KeySpec& s, const std::string& where) {
+  const double si = v * s.to_si;
+  if (!std::isfinite(si) || (si == 0 && v != 0))
+    throw InputError(where + ": " + fmt(v) + " is out of range once converted to SI units (x " + fmt(s.to_si) + ")");
+  return si;
+}
+
 // Set one key from a TOML node, with all checks. `where` is "origin: section.key".
 void set_value(const KeySpec& s, const toml::node& node, const std::string& where) {
   switch (s.kind) {
@@ -42,7 +52,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
       if (!std::isfinite(v)) throw InputError(where + ": must be finite, got " + fmt(v));
       const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
       if (low || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
-      *s.real = v * s.to_si;
+      *s.real = checked_si(v, s, where);
       break;
     }
     case KeySpec::Kind::Integer: {
@@ -50,6 +60,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
       if (!i) throw InputError(where + ": expected an integer");
       const double v = static_cast<double>(i->get());
       if (v < s.min || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
+      if (v < -2147483648.0 || v > 2147483647.0) throw InputError(where + ": " + fmt(v) + " does not fit an int");
       *s.integer = static_cast<int>(i->get());
       break;
     }
@@ -77,7 +88,7 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
         const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
         if (low || v > s.max)
           throw InputError(where + "[" + std::to_string(i) + "]: must be " + describe_bounds(s) + ", got " + fmt(v));
-        out.push_back(v * s.to_si);
+        out.push_back(checked_si(v, s, where + "[" + std::to_string(i) + "]"));
       }
       *s.list = out;
       break;
@@ -177,6 +188,7 @@ std::string trim(const std::string& s) {
 
 void apply_toml_text(Parameters& p, const std::string& text, const std::string& origin) {
   toml::table root;
+  check_toml_depth(text, origin);  // before toml++, which recurses per level
   try {
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
@@ -203,6 +215,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
   // Parse the value as TOML; a bare word is taken as a string.
   toml::table parsed;
   try {
+    check_toml_depth("v = " + value, where);
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
     const bool bare = value.find_first_of("\"'[]{}=") == std::string::npos;
@@ -239,17 +252,8 @@ void apply_override(Parameters& p, const std::string& assignment) {
 
 namespace {
 void apply_config_file(Parameters& p, const std::string& config_path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(config_path, ec)) throw InputError("config file '" + config_path + "' does not exist");
-  if (!std::filesystem::is_regular_file(config_path, ec))
-    throw InputError("config file '" + config_path + "' is not a regular file");
-  std::ifstream in(config_path);
-  if (!in) throw InputError("cannot read config file '" + config_path + "'");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read config file '" + config_path + "'");
   const std::string waveform_before = p.heart.waveform_csv;
-  apply_toml_text(p, buf.str(), config_path);
+  apply_toml_text(p, read_bounded_file(config_path, "config file", kMaxTomlBytes), config_path);
   // A waveform path in a config file is relative to that file.
   if (p.heart.waveform_csv != waveform_before && !p.heart.waveform_csv.empty() && p.heart.waveform_csv[0] != '/') {
     const auto slash = config_path.find_last_of('/');

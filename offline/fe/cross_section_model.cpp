@@ -143,6 +143,7 @@ struct CrossSectionModel::Impl {
   double lz_current = 1.0;
   std::vector<InelasticState> state;
   bool solved = false;
+  bool stale = false;  // set_parameters() since the last converged solve: u, pe are a guess
   struct Secant {  // start of the last solve() when it changed only the pressure
     bool valid = false;
     Eigen::VectorXd u, pe;
@@ -188,6 +189,19 @@ struct CrossSectionModel::Impl {
     double r_mean = 0.0;
     for (int n : ring) r_mean += mesh.nodes.col(n).norm();
     length_scale = r_mean / n_ring;
+    compute_force_scale();
+    merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
+
+    build_pattern();
+    u = Eigen::VectorXd::Zero(n_dofs);
+    pe = Eigen::VectorXd::Zero(ne);
+    G.resize(ne);
+    mismatch = Eigen::VectorXd::Zero(ne);
+    state.assign(ne, InelasticState{});
+  }
+
+  // ||f_ext|| of 1 kPa on the reference intima at lambda_z (the scale of the residual test).
+  void compute_force_scale() {
     Eigen::VectorXd f = Eigen::VectorXd::Zero(n_dofs);
     for (const auto& ed : edges) {
       Eigen::Vector4d fe;
@@ -197,14 +211,6 @@ struct CrossSectionModel::Impl {
       f.segment<2>(2 * ed[1]) += fe.tail<2>();
     }
     force_scale = f.norm();
-    merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
-
-    build_pattern();
-    u = Eigen::VectorXd::Zero(n_dofs);
-    pe = Eigen::VectorXd::Zero(ne);
-    G.resize(ne);
-    mismatch = Eigen::VectorXd::Zero(ne);
-    state.assign(ne, InelasticState{});
   }
 
   void build_pattern() {
@@ -549,6 +555,7 @@ struct CrossSectionModel::Impl {
     pressure = p1;
     lz_current = lambda_z;
     state = s1;
+    stale = false;
     secant.valid = false;
     reactions_stale = true;
     w->u = u;
@@ -596,7 +603,23 @@ struct CrossSectionModel::Impl {
     const bool same_state = std::equal(s0.begin(), s0.end(), s1.begin(), [](const InelasticState& a, const InelasticState& b) {
       return a.lambda_a == b.lambda_a && a.lambda_s == b.lambda_s;
     });
-    if (same_state && lz0 == lambda_z && p1 == p0) return;  // already there
+    if (!stale && same_state && lz0 == lambda_z && p1 == p0) return;  // already there
+    if (stale && same_state && lz0 == lambda_z && p1 == p0) {
+      // Same problem at new parameters (set_parameters): one Newton from the old solution, no homotopy
+      // (every load step would be the same problem).
+      std::string why;
+      double res = 0.0;
+      Eigen::VectorXd u_try = u, p_try = pe;
+      if (!newton(u_try, p_try, p1, lambda_z, s1, why, res))
+        throw SolverError("CrossSectionModel: Newton from the solution at the previous parameters failed (" + why +
+                          ") at lumen pressure " + fmt("%.4g", p1 / units::mmHg) + " mmHg, residual " +
+                          fmt("%.3e", res) + " N/m");
+      u = u_try;
+      pe = p_try;
+      stale = false;
+      ++stats.load_steps;
+      return;
+    }
     if (same_state && secant.valid && lz0 == lambda_z && p1 != p0) {
       const double ratio = (p0 - secant.pressure) / (p1 - p0);  // previous increment in this call's t units
       if (ratio > 0.2 && ratio < 5.0) {
@@ -651,7 +674,8 @@ struct CrossSectionModel::Impl {
       }
       dt *= 0.5;
     }
-    secant.valid = same_state && lz0 == lambda_z;
+    secant.valid = same_state && lz0 == lambda_z && !stale;
+    stale = false;
     secant.u = u_start;
     secant.pe = p_start;
     secant.pressure = p0;
@@ -707,6 +731,29 @@ CrossSectionModel::~CrossSectionModel() = default;
 
 const Mesh& CrossSectionModel::mesh() const { return impl_->mesh; }
 const Parameters& CrossSectionModel::parameters() const { return impl_->params; }
+
+void CrossSectionModel::set_parameters(const Parameters& p) {
+  Impl& m = *impl_;
+  const Mesh other = build_mesh(p.geometry, p.calcification);
+  if (other.num_nodes() != m.mesh.num_nodes() || other.num_elements() != m.mesh.num_elements() ||
+      other.tissue != m.mesh.tissue || other.elements != m.mesh.elements || !other.nodes.isApprox(m.mesh.nodes, 1e-14))
+    throw InputError("CrossSectionModel::set_parameters: the new parameters build another mesh (geometry or "
+                     "calcification changed): build a new model");
+  TissueLaws laws = tissue_laws(p);
+  for (int e = 0; e < m.mesh.num_elements(); ++e) {
+    const Tissue t = m.mesh.tissue[e];
+    m.law[e] = laws.law[static_cast<int>(t)].get();
+    m.kappa[e] = t == Tissue::Adventitia ? p.adventitia.bulk_modulus : p.media.bulk_modulus;
+  }
+  m.laws = std::move(laws);
+  m.params = p;
+  m.lambda_z = p.geometry.axial_stretch;
+  m.compute_force_scale();
+  m.merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
+  m.stale = true;
+  m.secant.valid = false;
+  m.reactions_stale = true;
+}
 NewtonOptions& CrossSectionModel::newton_options() { return impl_->options; }
 
 void CrossSectionModel::solve(double lumen_pressure, const std::vector<InelasticState>& element_state) {

@@ -67,6 +67,13 @@ class CrossSectionModel {
 
   const Mesh& mesh() const;
   const Parameters& parameters() const;
+  // Replaces the constitutive laws, bulk moduli and lambda_z by those of `p`, keeping the mesh (p must
+  // build the same mesh: InputError otherwise), the last converged solution and the warm starts stored
+  // from this model. Those are then starting guesses at the previous parameters, no longer equilibria:
+  // the next solve() starts with a Newton from the last solution even at the same (pressure, state), and
+  // solve_warm() uses a warm start's factorization (of the previous laws) as its chord matrix. For
+  // repeated solves at slowly changing material parameters (offline/calibration).
+  void set_parameters(const Parameters& p);
   NewtonOptions& newton_options();
 
   // Equilibrium at lumen pressure (Pa) for the per-element state; warm-starts from the last converged

@@ -40,6 +40,7 @@ void register_all(CLI::App& app) {
   register_tables(app);
 #ifdef VASOTONE_WITH_FE
   register_local(app);
+  register_calibrate(app);
 #endif
 }
 

@@ -34,6 +34,7 @@ void register_tables(CLI::App& app);
 LocalModelFactory full_model_factory();
 #ifdef VASOTONE_WITH_FE
 void register_local(CLI::App& app);
+void register_calibrate(CLI::App& app);
 #endif
 
 // Exit code set by a command that ran (0 unless a check failed).

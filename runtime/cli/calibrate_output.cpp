@@ -1,0 +1,94 @@
+// The files of `vasotone calibrate --out DIR` (calibrate_command.cpp): the JSON report, the --config
+// fragment, residuals.csv, model_curves.csv and the data-vs-model plot (matplotlib via /usr/bin/python3,
+// or $PYTHON; a missing matplotlib is a note on stderr, not an error).
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "common/errors.h"
+#include "common/units.h"
+#include "offline/calibration/calibration.h"
+#include "runtime/cli/commands.h"
+
+namespace vasotone::cli {
+
+namespace {
+
+const char* plot_script = R"PY(# Data against model of `vasotone calibrate` (written by it; run: python3 plot_calibration.py DIR).
+import csv, json, os, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+rep = json.load(open(os.path.join(d, "calibration.json")))
+col = rep["value_column"]
+pcol = "pressure_mmHg"
+fig, (ax, axr) = plt.subplots(2, 1, figsize=(7, 7), sharex=False, gridspec_kw={"height_ratios": [3, 1.3]})
+for i, c in enumerate(rep["curves"]):
+    colour = "C%d" % (i % 10)
+    pts = [p for p in rep["points"] if p["curve"] == c["id"]]
+    ax.plot(c["sweep_pressure_mmHg"], c["sweep_" + col], "-", color=colour,
+            label="model, %s (lambda_a %.3g)" % (c["id"], c["lambda_a"]))
+    ax.plot([p[pcol] for p in pts], [p["data"] for p in pts], "o", color=colour, mfc="none")
+    scale = 100.0 if rep["residual"] == "relative" else 1.0
+    axr.plot([p[pcol] for p in pts], [scale * p["residual"] for p in pts], "o-", color=colour, ms=4)
+ax.set_xlabel("pressure [mmHg]")
+ax.set_ylabel(col.replace("_", " [") + "]")
+rms = rep.get("rms_percent")
+ax.set_title("calibrate: RMS %s" % ("%.2f %%" % rms if rms is not None else "%.3g" % rep["rms"]))
+ax.legend(fontsize=8)
+ax.grid(alpha=0.3)
+axr.axhline(0, color="k", lw=0.8)
+axr.set_xlabel("pressure [mmHg]")
+axr.set_ylabel("residual [%]" if rep["residual"] == "relative" else "residual")
+axr.grid(alpha=0.3)
+fig.tight_layout()
+fig.savefig(os.path.join(d, "calibration.png"), dpi=120)
+)PY";
+
+std::ofstream open_out(const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw InputError("--out: cannot write '" + path.string() + "'");
+  f.precision(10);
+  return f;
+}
+
+}  // namespace
+
+void write_calibration_files(const std::string& dir, const offline::CalibrationProblem& pb,
+                             const offline::CalibrationResult& r, const Json& j, const std::string& fragment) {
+  const std::filesystem::path out(dir);
+  open_out(out / "calibration.json") << j.dump(2) << "\n";
+  open_out(out / "fit.toml") << fragment;
+  const auto& d = pb.data();
+  {
+    auto f = open_out(out / "residuals.csv");
+    f << "curve,line," << d.pressure_column << ",data_" << d.value_column << ",model_" << d.value_column
+      << ",residual,weight\n";
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < d.curves.size(); ++c)
+      for (std::size_t q = 0; q < d.curves[c].points.size(); ++q, ++k) {
+        const auto& pt = d.curves[c].points[q];
+        f << d.curves[c].id << "," << pt.line << "," << pt.pressure / d.pressure_unit << "," << pt.value / d.value_unit
+          << "," << r.at_best.model[c][q] / d.value_unit << "," << r.at_best.residual[k] << "," << pt.weight << "\n";
+      }
+  }
+  {
+    auto f = open_out(out / "model_curves.csv");
+    f << "curve,pressure_mmHg," << d.value_column << "\n";
+    for (std::size_t c = 0; c < d.curves.size(); ++c)
+      for (std::size_t q = 0; q < r.at_best.grid_pressure[c].size(); ++q)
+        f << d.curves[c].id << "," << r.at_best.grid_pressure[c][q] / units::mmHg << ","
+          << r.at_best.grid_value[c][q] / d.value_unit << "\n";
+  }
+  open_out(out / "plot_calibration.py") << plot_script;
+  const char* py = std::getenv("PYTHON");
+  const std::string cmd = std::string(py ? py : "/usr/bin/python3") + " '" + (out / "plot_calibration.py").string() +
+                          "' '" + dir + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "calibrate: the plot was not drawn (" << cmd << " failed: is python3-matplotlib installed?)\n";
+}
+
+}  // namespace vasotone::cli

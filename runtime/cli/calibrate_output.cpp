@@ -30,8 +30,8 @@ for i, c in enumerate(rep["curves"]):
     colour = "C%d" % (i % 10)
     pts = [p for p in rep["points"] if p["curve"] == c["id"]]
     ax.plot(c["sweep_pressure_mmHg"], c["sweep_" + col], "-", color=colour,
-            label="model, %s (lambda_a %.3g)" % (c["id"], c["lambda_a"]))
-    ax.plot([p[pcol] for p in pts], [p["data"] for p in pts], "o", color=colour, mfc="none")
+            label="curve %s (lambda_a %.3g): model" % (c["id"], c["lambda_a"]))
+    ax.plot([p[pcol] for p in pts], [p["data"] for p in pts], "o", color=colour, mfc="none", label="data")
     scale = 100.0 if rep["residual"] == "relative" else 1.0
     axr.plot([p[pcol] for p in pts], [scale * p["residual"] for p in pts], "o-", color=colour, ms=4)
 ax.set_xlabel("pressure [mmHg]")

@@ -169,6 +169,49 @@ Identifiability identifiability_at(CalibrationProblem& problem, const std::vecto
   return id;
 }
 
+// The global stage (on the spec's global_set parameters when given); updates the best point so far.
+void run_global(CalibrationProblem& problem, const ProgressCallback& progress, ProgressInfo& info,
+                Clock::time_point t0, double& eval_seconds, int& done, int global_budget, std::vector<double>& best_x,
+                double& best, Evaluation& best_eval, CalibrationResult& res) {
+  const OptimizerSpec& o = problem.spec().optimizer;
+  const int n = problem.dimension();
+  const auto tg = Clock::now();
+  nlopt::srand(o.seed);  // CRS2 / ISRES draw random points: fixed seed, deterministic result
+  nlopt::opt opt(global_algorithm(o.global), static_cast<unsigned>(n));
+  opt.set_maxeval(global_budget);
+  // The global stage on its own parameters when the spec has global_set (e.g. a coarser mesh).
+  std::unique_ptr<CalibrationProblem> coarse;
+  if (!o.global_set.empty()) {
+    Parameters pg = problem.base();
+    for (const auto& a : o.global_set) apply_override(pg, a);
+    coarse = std::make_unique<CalibrationProblem>(pg, problem.spec(), problem.data());
+  }
+  CalibrationProblem& gp = coarse ? *coarse : problem;
+  Stage g{gp, progress, info, t0, &eval_seconds, &done, {}, std::numeric_limits<double>::infinity(), {}, {}};
+  g.info.stage = "global";
+  g.info.stage_evaluation = 0;
+  g.info.stage_budget = global_budget;
+  std::vector<double> xg = best_x;
+  res.global_status = g.run(opt, xg);
+  res.global_evaluations = g.info.stage_evaluation;
+  res.global_seconds = since(tg);
+  info = g.info;
+  if (coarse) {  // its optimum, evaluated on the spec's own parameters
+    res.global_coarse_objective = g.best;
+    const Evaluation e = problem.evaluate(value_of(problem, g.best_x));
+    ++done;
+    if (e.objective < best) {
+      best = e.objective;
+      best_x = g.best_x;
+      best_eval = e;
+    }
+  } else if (g.best < best) {
+    best = g.best;
+    best_x = g.best_x;
+    best_eval = g.best_eval;
+  }
+}
+
 CalibrationResult calibrate(CalibrationProblem& problem, const ProgressCallback& progress) {
   const auto t0 = Clock::now();
   const int n = problem.dimension();
@@ -195,43 +238,7 @@ CalibrationResult calibrate(CalibrationProblem& problem, const ProgressCallback&
   std::vector<double> best_x = x;
   double best = res.start_objective;
   Evaluation best_eval = start.best_eval;
-  if (global) {
-    const auto tg = Clock::now();
-    nlopt::srand(o.seed);  // CRS2 / ISRES draw random points: fixed seed, deterministic result
-    nlopt::opt opt(global_algorithm(o.global), static_cast<unsigned>(n));
-    opt.set_maxeval(global_budget);
-    // The global stage on its own parameters when the spec has global_set (e.g. a coarser mesh).
-    std::unique_ptr<CalibrationProblem> coarse;
-    if (!o.global_set.empty()) {
-      Parameters pg = problem.base();
-      for (const auto& a : o.global_set) apply_override(pg, a);
-      coarse = std::make_unique<CalibrationProblem>(pg, problem.spec(), problem.data());
-    }
-    CalibrationProblem& gp = coarse ? *coarse : problem;
-    Stage g{gp, progress, info, t0, &eval_seconds, &done, {}, std::numeric_limits<double>::infinity(), {}, {}};
-    g.info.stage = "global";
-    g.info.stage_evaluation = 0;
-    g.info.stage_budget = global_budget;
-    std::vector<double> xg = x;
-    res.global_status = g.run(opt, xg);
-    res.global_evaluations = g.info.stage_evaluation;
-    res.global_seconds = since(tg);
-    info = g.info;
-    if (coarse) {  // its optimum, evaluated on the spec's own parameters
-      res.global_coarse_objective = g.best;
-      const Evaluation e = problem.evaluate(value_of(problem, g.best_x));
-      ++done;
-      if (e.objective < best) {
-        best = e.objective;
-        best_x = g.best_x;
-        best_eval = e;
-      }
-    } else if (g.best < best) {
-      best = g.best;
-      best_x = g.best_x;
-      best_eval = g.best_eval;
-    }
-  }
+  if (global) run_global(problem, progress, info, t0, eval_seconds, done, global_budget, best_x, best, best_eval, res);
   res.global_best = value_of(problem, best_x);
   res.global_objective = best;
   {

@@ -1,4 +1,5 @@
-// Cost of one interpolated steady query of the table LocalModel (issue 5 target: < 1 us).
+// Cost of one interpolated steady query of the table LocalModel (issue 5 target: < 1 us), for both lumen
+// laws (surrogate.law = eq27: coefficients; pchip: the sweep areas interpolated and the PCHIP law built).
 //
 //   table_query_bench [TABLE.h5]     (default: the shipped table)
 //
@@ -40,6 +41,8 @@ int main(int argc, char** argv) {
         }
       }
     }
+    for (const char* law : {"eq27", "pchip"}) {
+    p.surrogate.law = law;
     auto model = make_table_local_model(p, o);
     const double n0 = t.grid.no_ratio.front(), n1 = t.grid.no_ratio.back();
     const double p0 = t.grid.mean_pressure.front(), p1 = t.grid.mean_pressure.back();
@@ -79,6 +82,8 @@ int main(int argc, char** argv) {
     std::printf("one steady query (LocalModel::steady, random N and p_mean): %.1f ns (best of 5 x %d)   [checksum %.3g]\n",
                 best, n, sink);
     std::printf("one transient step (LocalModel::advance, 60 s, random N and p_mean): %.1f us (best of 3 x %d)\n", best_t, m);
+    std::printf("  (surrogate.law = %s)\n", law);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "table_query_bench: %s\n", e.what());
     return 1;

@@ -756,6 +756,7 @@ void CrossSectionModel::set_parameters(const Parameters& p) {
   m.laws = std::move(laws);
   m.params = p;
   m.lambda_z = p.geometry.axial_stretch;
+  m.load_on_current_thickness = p.mechanics.lumen_load == "current_thickness";
   m.compute_force_scale();
   m.merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
   m.stale = true;

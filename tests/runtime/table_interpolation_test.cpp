@@ -151,3 +151,40 @@ TEST_CASE("Exact lag update equals a fine RK4 integration of x' = r (N(t) - x) w
   }
   CHECK(lag_update(1.3, 0.1, 1.3, 1.3, 600.0) == Approx(1.3).epsilon(1e-15));  // rest stays at rest
 }
+
+TEST_CASE("Table PCHIP lumen law: the sweep areas, exact at grid points, third order in N, one table for both laws") {
+  Parameters p;
+  const testing::SyntheticTruth T;
+  const std::vector<double> pm = {60 * units::mmHg, 90 * units::mmHg, 120 * units::mmHg, 160 * units::mmHg};
+  const std::vector<table::Variant> vars = {{"healthy", true}};
+  const auto t = testing::synthetic_table(graded(21, 0, 5), pm, vars, p);
+  TableInterpolator I(t);
+  // eq27 (the default of the interpolator): the coefficients only; pchip: the law through the sweep areas.
+  CHECK(!I.response(0, pm[1], 1.0).surrogate.pchip);
+  I.set_law("pchip");
+  const std::vector<double> sweep = {0.0, 125 * units::mmHg, 250 * units::mmHg};
+  for (int jp = 0; jp < 4; ++jp)
+    for (double N : graded(21, 0, 5)) {
+      const LocalResponse r = I.response(0, pm[jp], N);
+      REQUIRE(r.surrogate.pchip);
+      CHECK(r.surrogate.p_hi == sweep.back());
+      for (int k = 0; k < 3; ++k) CHECK(r.surrogate.area(sweep[k]) == Approx(T.sweep_area(N, pm[jp], k)).epsilon(1e-13));
+      // The Eq. 27 coefficients are the same whichever law runs.
+      CHECK(r.surrogate.a == Approx(T.a(N, pm[jp])).epsilon(1e-13));
+    }
+  // Between N nodes: third order (the same PCHIP in N as every tabulated quantity).
+  std::vector<double> e;
+  for (int n : {11, 21, 41}) {
+    TableInterpolator J(testing::synthetic_table(graded(n, 0, 5), pm, vars, p));
+    J.set_law("pchip");
+    double worst = 0;
+    for (int i = 0; i <= 1000; ++i) {
+      const double N = 5.0 * i / 1000;
+      const std::vector<double> A = J.sweep_areas(0, pm[2], N);
+      for (int k = 1; k < 3; ++k) worst = std::max(worst, std::abs(A[k] - T.sweep_area(N, pm[2], k)) / T.sweep_area(N, pm[2], k));
+    }
+    e.push_back(worst);
+  }
+  INFO("worst relative sweep-area errors " << e[0] << " " << e[1] << " " << e[2]);
+  for (std::size_t k = 1; k < e.size(); ++k) CHECK(std::log2(e[k - 1] / e[k]) > 2.6);
+}

@@ -22,6 +22,11 @@ struct SyntheticTruth {
   double ros_mean(double N, double) const { return 1.0 - 0.2 * std::tanh(N - 1.0); }
   double lambda_mean(double N, double) const { return 0.75 + 0.2 * std::tanh(2.0 * (N - 1.0)); }
   double unloaded_area(double N, double) const { return 0.8e-4 * (1.0 + 0.1 * std::tanh(N - 1.0)); }
+  // The FE sweep area at sweep pressure k of {0, 125, 250} mmHg: increasing in the sweep pressure, smooth in N, p_mean.
+  double sweep_area(double N, double pm, int k) const {
+    if (k == 0) return unloaded_area(N, pm);
+    return unloaded_area(N, pm) + k * (0.6e-4 + 0.2e-4 * std::tanh(1.3 * (N - 1.0))) * (1.0 + 1e-6 * pm);
+  }
 };
 
 // A complete table over no_ratio x mean_pressure for the given variants, with a one-element mesh and
@@ -68,7 +73,7 @@ inline table::TableData synthetic_table(const std::vector<double>& no_ratio, con
     P.fit[1] = b;
     P.fit[2] = b / T.s(N, pm);
     P.fit[3] = T.d(N, pm);
-    P.sweep_area = {T.unloaded_area(N, pm), 1e-4, 2e-4};
+    P.sweep_area = {T.sweep_area(N, pm, 0), T.sweep_area(N, pm, 1), T.sweep_area(N, pm, 2)};
     P.no_media_mean = T.no_mean(N, pm);
     P.ros_media_mean = T.ros_mean(N, pm);
     P.lambda_a_media_mean = T.lambda_mean(N, pm);

@@ -76,17 +76,23 @@ TEST_CASE("cli run: bad scenario files are refused with the key named", "[cli][r
   require_refused("table-missing", scenario(""), "/nonexistent/table.h5", "--table /nonexistent/table.h5 --fallback error");
 }
 
-TEST_CASE("cli run: a missing scenario file or --config instead of the argument", "[cli][run][errors]") {
+TEST_CASE("cli run: a missing scenario file, and --config as a preset before the scenario", "[cli][run][errors]") {
   const Run missing = run("run /nonexistent/scenario.toml");
   INFO(missing.out);
   REQUIRE(missing.status == 2);
   REQUIRE(missing.out.find("/nonexistent/scenario.toml") != std::string::npos);
   REQUIRE(std::count(missing.out.begin(), missing.out.end(), '\n') == 1);
   const std::string ok = scenario_file("ok", scenario(""));
-  const Run both = run("run " + ok + " --config " + ok);
-  INFO(both.out);
-  REQUIRE(both.status == 2);
-  REQUIRE(both.out.find("--config") != std::string::npos);
+  // A missing preset is refused naming it; an existing one is applied before the scenario.
+  const Run missing_preset = run("run " + ok + " --config /nonexistent/preset.toml");
+  INFO(missing_preset.out);
+  REQUIRE(missing_preset.status == 2);
+  REQUIRE(missing_preset.out.find("/nonexistent/preset.toml") != std::string::npos);
+  const std::string preset = scenario_file("preset", "[coupling]\nslow_time_step_min = 0\n");
+  const Run bad_preset = run("run " + ok + " --config " + preset);
+  INFO(bad_preset.out);
+  REQUIRE(bad_preset.status == 2);
+  REQUIRE(bad_preset.out.find("slow_time_step_min") != std::string::npos);
 }
 
 namespace {

@@ -231,8 +231,9 @@ TEST_CASE("consistency: the compared slow quantities are exactly the run's JSON 
   for (auto it = std::sregex_iterator(step.begin(), step.end(), key); it != std::sregex_iterator(); ++it)
     run_keys.insert((*it)[1]);
   // Not compared: the step's time and rate (the same on both paths), the solver's counts and the model that
-  // answered (local_model: "table" | "full").
-  for (const char* k : {"steps", "t_min", "heart_rate_bpm", "iterations", "converged", "local_model"}) run_keys.erase(k);
+  // answered (local_model: "table" | "full"), the lumen law's name and range flag (law, out_of_range).
+  for (const char* k : {"steps", "t_min", "heart_rate_bpm", "iterations", "converged", "local_model", "law", "out_of_range"})
+    run_keys.erase(k);
   std::set<std::string> ours;
   for (const auto& q : cs::slow_quantities()) ours.insert(q.key);
   ours.erase("tau_b_Pa");

@@ -136,7 +136,7 @@ TEST_CASE("lobed cross-section: mesh convergence, default vs mesh_refinement = 2
   }
 }
 
-TEST_CASE("calcified cross-section runs to 250 mmHg and is stiffer than the healthy one", "[verification][calcified]") {
+TEST_CASE("calcified cross-section runs to the sweep maximum and is stiffer than the healthy one", "[verification][calcified]") {
   const Parameters healthy = load_parameters("", {});
   const Parameters calcified = load_parameters("", {"calcification.enabled=true"});
   const Run h = run_sweep(healthy, healthy.tone.lambda_basal);
@@ -144,7 +144,7 @@ TEST_CASE("calcified cross-section runs to 250 mmHg and is stiffer than the heal
   int n_calc = 0;
   for (Tissue t : c.mesh.tissue) n_calc += t == Tissue::Calcified;
   REQUIRE(n_calc > 0);
-  REQUIRE(c.sweep.pressure.back() == Approx(250 * units::mmHg));
+  REQUIRE(c.sweep.pressure.back() == Approx(calcified.sweep.max_pressure));
   // Stiffer: a smaller area change from the unloaded state at every pressure of the sweep, and a
   // smaller mean compliance over the whole range.
   for (std::size_t k = 1; k < c.sweep.area.size(); ++k)

@@ -78,8 +78,10 @@ TEST_CASE("shipped table: the basal state (N = 1) is exact at any p_mean") {
     CHECK(r.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-12));
     CHECK(r.no_media_mean == Approx(1.0).epsilon(1e-12));
     CHECK(r.ros_media_mean == Approx(1.0).epsilon(1e-12));
-    for (std::size_t k = 0; k < sw.pressure.size(); ++k)
-      CHECK(r.surrogate.area(sw.pressure[k]) == Approx(sw.fit.surrogate.area(sw.pressure[k])).epsilon(1e-6));
+    for (std::size_t k = 0; k < sw.pressure.size(); ++k) {
+      CHECK(r.surrogate.eq27_area(sw.pressure[k]) == Approx(sw.fit.surrogate.area(sw.pressure[k])).epsilon(1e-6));
+      CHECK(r.surrogate.area(sw.pressure[k]) == Approx(sw.area[k]).epsilon(1e-6));  // the PCHIP law: the FE points
+    }
     CHECK(r.unloaded_radius == Approx(std::sqrt(sw.area.front() / units::pi)).epsilon(1e-8));
   }
 }

@@ -13,6 +13,12 @@ option(VASOTONE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(VASOTONE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(VASOTONE_WITH_FE "Link the offline finite-element model into the vasotone executable (local commands, full-FE fallback)" ON)
 option(VASOTONE_WITH_MPI "Distributed table builds with MPI (if found)" ON)
+option(VASOTONE_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer, assertions on (the CI's build-asan tree)" OFF)
+if(VASOTONE_SANITIZE)
+  # Every target, Debug or not: a sanitizer finding aborts the test (no recovery), asserts stay on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)

@@ -655,6 +655,14 @@ void read_points(const Reader& r, TableData& t, bool with_fields) {
              nom = r.doubles("/points/no_media_mean", np), rosm = r.doubles("/points/ros_media_mean", np),
              lam = r.doubles("/points/lambda_a_media_mean", np), ua = r.doubles("/points/unloaded_area", np);
   const auto stats = r.ints("/points/iterations", np, kStatsColumns);
+  {  // the per-point copies of the axes must be the grid's (they are what h5py users read)
+    const auto no = r.doubles("/points/no_ratio", np), pm = r.doubles("/points/mean_pressure", np);
+    const auto var = r.ints("/points/variant", np);
+    const Grid& G = t.grid;
+    for (int i = 0; i < np; ++i)
+      if (!(no[i] == G.no_ratio[G.no_of(i)]) || !(pm[i] == G.mean_pressure[G.pressure_of(i)]) || var[i] != G.variant_of(i))
+        r.fail("datasets /points/no_ratio, mean_pressure, variant disagree with /grid at point " + std::to_string(i));
+  }
   std::vector<double> c_no, c_ros, la, ls;
   if (with_fields) {
     c_no = r.doubles("/points/c_no", np, nn);
@@ -735,6 +743,7 @@ void read_surrogate(const Reader& r, TableData& t) {
     for (int k = start[l]; k < start[l + 1]; ++k) {
       L.no_ratio.push_back(no[k]);
       L.coef.push_back({coef[4 * k], coef[4 * k + 1], coef[4 * k + 2], coef[4 * k + 3]});
+      if (refit[k] > 1) r.fail("dataset /surrogate/refit holds a value other than 0 or 1");
       L.refit.push_back(refit[k]);
       if (k > start[l] && !(no[k] > no[k - 1])) r.fail("surrogate line " + std::to_string(l) + ": N not increasing");
     }
@@ -750,7 +759,8 @@ void read_surrogate(const Reader& r, TableData& t) {
 void validate_values(const Reader& r, const TableData& t) {
   auto finite = [&](const std::vector<double>& v, const std::string& name, int i) {
     for (double x : v)
-      if (!std::isfinite(x)) r.fail("dataset " + name + ": non-finite value at point " + std::to_string(i));
+      if (!std::isfinite(x))
+        r.fail("dataset " + name + ": non-finite value" + (i >= 0 ? " at point " + std::to_string(i) : std::string()));
   };
   for (int i = 0; i < t.grid.num_points(); ++i) {
     const PointData& P = t.points[i];
@@ -774,6 +784,8 @@ void validate_values(const Reader& r, const TableData& t) {
       r.fail("dataset /points/*_media_mean: negative NO/ROS ratio or lambda_a <= 0" + at);
     if (!(P.unloaded_area > 0)) r.fail("dataset /points/unloaded_area: not positive" + at);
   }
+  finite(t.point_seconds, "/build/point_seconds", -1);
+  finite({t.build_seconds}, "/build/build_seconds", -1);
   for (std::size_t l = 0; l < t.lines.size(); ++l) {
     finite(t.lines[l].no_ratio, "/surrogate/no_ratio (line " + std::to_string(l) + ")", -1);
     for (const auto& c : t.lines[l].coef)

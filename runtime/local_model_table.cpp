@@ -835,7 +835,8 @@ class TableLocalModel final : public LocalModel {
     try {
       const auto la = table::read_point_field(path_, "/points/lambda_a", meta_->grid.num_points(), meta_->mesh.num_elements());
       interp_->load_lambda_fields(*meta_, la);
-    } catch (const InputError& e) {
+    } catch (const InputError& e) {  // a damaged table: an error where the user asked for one
+      if (o_.fallback == Fallback::Error) throw InputError(std::string(e.what()) + " (--fallback=error)");
       say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
     }
   }

@@ -34,3 +34,40 @@ if(VASOTONE_WITH_FE)
     endforeach()
   endforeach()
 endif()
+
+# Robustness corpus (tests/robustness/README.md): inputs generated at test time from the shipped table, every
+# case of cases.txt run through the executable (exit code + message, never a signal); label "robustness".
+add_executable(vasotone_make_corpus robustness/make_corpus.cpp)
+target_link_libraries(vasotone_make_corpus PRIVATE vasotone::common vasotone_warnings)
+set(VASOTONE_CORPUS_DIR ${CMAKE_CURRENT_BINARY_DIR}/robustness-corpus)
+add_test(NAME robustness:generate-corpus
+         COMMAND vasotone_make_corpus ${PROJECT_SOURCE_DIR}/tables/default.h5 ${VASOTONE_CORPUS_DIR})
+set_tests_properties(robustness:generate-corpus PROPERTIES FIXTURES_SETUP robustness_corpus LABELS robustness)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/robustness/cases.txt robustness_lines)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robustness/cases.txt)
+foreach(line IN LISTS robustness_lines)
+  if(line MATCHES "^#" OR line STREQUAL "")
+    continue()
+  endif()
+  string(REPLACE "|" ";" fields "${line}")
+  list(GET fields 0 case_name)
+  list(GET fields 1 case_exit)
+  list(GET fields 2 case_needle)
+  list(GET fields 3 case_args)
+  string(STRIP "${case_name}" case_name)
+  string(STRIP "${case_exit}" case_exit)
+  string(STRIP "${case_needle}" case_needle)
+  string(STRIP "${case_args}" case_args)
+  set(case_labels robustness)
+  if(case_args MATCHES "^(tables build|local |check )")  # commands of the FE model
+    if(NOT VASOTONE_WITH_FE)
+      continue()
+    endif()
+    list(APPEND case_labels needs_fe)
+  endif()
+  add_test(NAME robustness:${case_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robustness/check_case.sh $<TARGET_FILE:vasotone> ${case_exit}
+                   "${case_needle}" ${VASOTONE_CORPUS_DIR} ${PROJECT_SOURCE_DIR} "${case_args}")
+  set_tests_properties(robustness:${case_name} PROPERTIES FIXTURES_REQUIRED robustness_corpus LABELS "${case_labels}"
+                       TIMEOUT 400)
+endforeach()

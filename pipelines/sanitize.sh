@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The sanitizer stage of CI (docs/robustness.md): a Debug tree build-asan with -fsanitize=address,undefined and
+# assertions on, without the FE model (the FE sources are the bulk of the compile time: see the doc), running
+# the fast unit tests (tests/common, tests/runtime) and every robustness-corpus case that needs no FE command.
+# A sanitizer finding aborts the process (a signal), which fails its test.
+# Usage: bash pipelines/sanitize.sh [BUILD_DIR]      (default: build-asan)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$here/build-asan}
+launcher=()
+command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DVASOTONE_SANITIZE=ON -DVASOTONE_WITH_FE=OFF \
+  -DVASOTONE_WITH_MPI=OFF -DVASOTONE_BUILD_BENCH=OFF "${launcher[@]}" >&2
+cmake --build "$build" -j2 --target vasotone tests_common tests_runtime vasotone_make_corpus >&2
+export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
+start=$(date +%s)
+ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime): |^robustness:'
+echo "sanitize: build-asan tests passed in $(( $(date +%s) - start )) s" >&2

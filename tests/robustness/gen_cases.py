@@ -1,0 +1,125 @@
+# Writes tests/robustness/cases.txt (run: python3 tests/robustness/gen_cases.py; commit both).
+lines = ["# Robustness corpus (tests/robustness/README.md): NAME | EXIT | NEEDLE | ARGS of `vasotone`.",
+         "# @C@ = the generated corpus (vasotone_make_corpus), @S@ = the source tree. Every case is a ctest test.",
+         "# Tables: every case through `tables info` (which verifies checksum, hash, shapes, indices and values);",
+         "# a subset also through `tables query`, `run --fallback error` and `tables merge` (the field reader)."]
+def case(name, code, needle, args):
+    assert '|' not in needle and ';' not in args and ';' not in needle
+    lines.append(f"{name} | {code} | {needle} | {args}")
+def ds(d): return d.replace('/', '_')
+nan_sets = ["/grid/no_ratio", "/grid/mean_pressure", "/mesh/nodes", "/points/sweep_pressure",
+            "/points/sweep_area", "/points/fit", "/points/fit_rms", "/points/no_media_mean",
+            "/points/ros_media_mean", "/points/lambda_a_media_mean", "/points/unloaded_area",
+            "/points/no_ratio", "/points/mean_pressure", "/points/c_no", "/points/c_ros",
+            "/points/lambda_a", "/points/lambda_s", "/transient/rates", "/transient/weights",
+            "/transient/rms", "/transient/row_weights", "/surrogate/no_ratio", "/surrogate/coefficients",
+            "/build/point_seconds", "/build/build_seconds"]
+fields = {"/points/c_no", "/points/c_ros", "/points/lambda_a", "/points/lambda_s"}
+case("table-good-info", 0, "(complete)", "tables info @C@/good.h5")
+case("table-good-query", 0, "lambda_a", "tables query @C@/good.h5 --no-ratio 1 --fallback error")
+for kind in ("flip_coefficient", "flip_field", "flip_fit"):
+    case(f"table-{kind}-info", 2, "data checksum mismatch", f"tables info @C@/{kind}.h5")
+case("table-flip_coefficient-run", 2, "data checksum mismatch",
+     "run @S@/pipelines/scenarios/basal.toml --table @C@/flip_coefficient.h5 --fallback error --out out/x")
+case("table-flip_coefficient-query", 2, "data checksum mismatch", "tables query @C@/flip_coefficient.h5 --no-ratio 1 --fallback error")
+for t in ("truncated_half", "truncated_99", "truncated_1k", "empty", "not_hdf5"):
+    case(f"table-{t}", 2, f"{t}.h5", f"tables info @C@/{t}.h5")
+case("table-truncated_half-run", 2, "truncated_half.h5",
+     "run @S@/pipelines/scenarios/basal.toml --table @C@/truncated_half.h5 --fallback error --out out/x")
+for d in nan_sets:
+    for kind in ("nan", "inf"):
+        f = kind + ds(d)
+        if d in fields:
+            case(f"table-{f}-merge", 2, "non-finite", f"tables merge out.h5 @C@/{f}.h5")
+        else:
+            needle = "non-finite" if d not in ("/surrogate/no_ratio", "/grid/no_ratio", "/grid/mean_pressure", "/points/no_ratio",
+                                                "/points/mean_pressure", "/transient/rates") else f"{f}.h5"
+            case(f"table-{f}-info", 2, needle, f"tables info @C@/{f}.h5")
+case("table-nan_points_fit-query", 2, "non-finite", "tables query @C@/nan_points_fit.h5 --no-ratio 1 --fallback error")
+case("table-nan_points_lambda_a-run", 2, "non-finite",
+     "run @S@/pipelines/scenarios/heart-rate-severe.toml --table @C@/nan_points_lambda_a.h5 --fallback error --out out/x")
+case("table-nan_points_no_media_mean-run", 2, "non-finite",
+     "run @S@/pipelines/scenarios/basal.toml --table @C@/nan_points_no_media_mean.h5 --fallback error --out out/x")
+case("table-legacy_nan_fit", 2, "/points/fit: non-finite", "tables info @C@/legacy_nan_fit.h5")
+ints = {"kink_start_negative": "/surrogate/kink_start", "kink_start_huge": "/surrogate/",
+        "line_start_negative": "/surrogate/line_start", "line_start_huge": "/surrogate/",
+        "kink_out_of_line": "kink index out of range", "intima_out_of_range": "/mesh/intima_nodes",
+        "intima_negative": "/mesh/intima_nodes", "element_node_negative": "/mesh/elements",
+        "element_node_huge": "/mesh/elements", "transient_rows_huge": "/transient/rows",
+        "transient_rows_negative": "/transient/rows", "structure_circumferential": "/mesh/structure",
+        "structure_radial_zero": "/mesh/structure", "structure_media_beyond": "/mesh/structure",
+        "tissue_tag": "/mesh/tissue", "tissue_negative": "/mesh/tissue", "variant_index": "/points/",
+        "iterations_only": "(complete)",
+        "done_flag": "/points/done", "refit_flag": "/surrogate/refit", "fit_c_negative": "c <= 0",
+        "unloaded_area_zero": "/points/unloaded_area", "no_ratio_unsorted": "strictly increasing",
+        "tissue_no_media": "no media element", "shape_fit": "/points/fit has shape",
+        "shape_no_ratio_2d": "/grid/no_ratio", "shape_nodes": "/mesh/nodes", "shape_row_weights": "/transient/row_weights",
+        "shape_structure": "/mesh/structure", "shape_huge_dataspace": "larger than",
+        "forged_hash": "is not the hash of /parameters/hashed", "stale_checksum": "data checksum mismatch"}
+for name, needle in ints.items():
+    case(f"table-{name}", 0 if name == "iterations_only" else 2, needle, f"tables info @C@/{name}.h5")
+for name in ("kink_start_negative", "intima_out_of_range", "transient_rows_huge", "tissue_no_media", "forged_hash"):
+    case(f"table-{name}-run", 2, "--fallback=error",
+         f"run @S@/pipelines/scenarios/heart-rate-severe.toml --table @C@/{name}.h5 --fallback error --out out/x")
+    case(f"table-{name}-query", 2, f"{name}.h5", f"tables query @C@/{name}.h5 --no-ratio 1 --fallback error")
+case("table-kink_start_negative-merge", 2, "/surrogate/kink_start", "tables merge out.h5 @C@/kink_start_negative.h5")
+missing = ["/grid/no_ratio", "/grid/mean_pressure", "/grid/variant_pathology", "/grid/variant_regulation",
+           "/mesh/nodes", "/mesh/elements", "/mesh/tissue", "/mesh/intima_nodes", "/mesh/structure",
+           "/parameters/canonical", "/parameters/json", "/parameters/hashed", "/points/done",
+           "/points/sweep_pressure", "/points/sweep_area", "/points/fit", "/points/fit_rms",
+           "/points/no_media_mean", "/points/ros_media_mean", "/points/lambda_a_media_mean",
+           "/points/unloaded_area", "/points/iterations", "/points/no_ratio", "/points/c_no",
+           "/points/lambda_a", "/transient/rates", "/transient/has_weights", "/transient/weights",
+           "/transient/rms", "/transient/rows", "/transient/row_weights", "/surrogate/line_start",
+           "/surrogate/no_ratio", "/surrogate/coefficients", "/surrogate/refit", "/surrogate/kink_start",
+           "/surrogate/kinks", "/mesh", "/points"]
+for d in missing:
+    case(f"table-missing{ds(d)}", 2, "missing", f"tables info @C@/missing{ds(d)}.h5")
+for a in ("schema_version", "parameter_hash", "complete", "vasotone_version", "build_time", "shard"):
+    case(f"table-missing_attr_{a}", 2, f"/{a} missing", f"tables info @C@/missing_attr_{a}.h5")
+case("table-fifo", 2, "not a regular file", "tables info @C@/fifo")
+case("table-fifo-run", 2, "not a regular file",
+     "run @S@/pipelines/scenarios/basal.toml --table @C@/fifo --fallback error --out out/x")
+# TOML
+toml = {"deep_header": "nested deeper than", "deep_array": "nested deeper than", "deep_inline": "nested deeper than",
+        "huge_string": "scenario.name", "too_big": "more than the 4 MiB", "binary": "binary.toml",
+        "duplicate_key": "duplicate_key.toml", "duplicate_table": "duplicate_table.toml",
+        "bad_utf8": "bad_utf8.toml", "nul_bytes": "nul_bytes.toml", "unknown_key": "rate_bpn",
+        "wrong_type": "heart.rate_bpm", "huge_number": "huge_number.toml", "si_overflow": "slow_time_step_min",
+        "segment_dot": "network.segments.NAME", "segment_comma": "network.segments.NAME",
+        "segment_empty": "network.segments.NAME", "scenario_traversal": "scenario.name",
+        "scenario_overflow": "slow steps, more than", "scenario_partial_step": "not a whole number",
+        "scenario_coupled_tawss": "needs mode"}
+for name, needle in toml.items():
+    case(f"toml-{name}", 2, needle, f"params --config @C@/{name}.toml")
+for name in ("deep_header", "segment_dot", "scenario_traversal", "scenario_overflow"):
+    case(f"toml-{name}-run", 2, toml[name], f"run @C@/{name}.toml --out out/x")
+case("toml-fifo", 2, "not a regular file", "params --config @C@/fifo")
+case("toml-missing", 2, "does not exist", "params --config @C@/no-such-file.toml")
+case("toml-directory", 2, "not a regular file", "params --config @C@")
+case("set-deep", 2, "nested deeper than", "params --set 'heart.rate_bpm=" + "[" * 200 + "]" * 200 + "'")
+case("set-nan-option", 2, "not a finite number", "tables query @C@/good.h5 --no-ratio nan")
+case("set-inf-option", 2, "not a finite number", "local sweep --lambda-a=inf")
+# grids
+grids = {"grid_unsorted": "strictly increasing", "grid_negative": ">= 0", "grid_empty": "at least one",
+         "grid_nan": "grid_nan.toml", "grid_unknown": "sweep", "grid_pathology": "stenosed",
+         "grid_deep": "nested deeper than", "grid_too_many_points": "more than 1e6"}
+for name, needle in grids.items():
+    case(f"grid-{name}", 2, needle, f"tables build @C@/{name}.toml --out out/t.h5")
+case("grid-fifo", 2, "not a regular file", "tables build @C@/fifo --out out/t.h5")
+# CSV
+csvs = {"csv_negative": "must pump forward", "csv_nan": "csv_nan.csv", "csv_unsorted": "increase strictly",
+        "csv_one_row": "at least two", "csv_text": "not a number", "csv_binary": "csv_binary.csv",
+        "csv_one_column": "two comma-separated", "csv_huge": "more than the 64 MiB", "fifo": "not a regular file"}
+for name, needle in csvs.items():
+    f = name + (".csv" if name != "fifo" else "")
+    case(f"csv-{name}", 2, needle, f"global --set heart.waveform_csv=@C@/{f}")
+case("csv-dev_zero", 2, "not a regular file", "global --set heart.waveform_csv=/dev/zero")
+# resource guards and counts
+case("guard-chem-duration", 2, "--allow-long", "local chem --duration-min 1e12")
+case("guard-points", 2, "--allow-long", "check consistency --points 2000000000")
+case("guard-points-only", 2, "would check nothing", "check consistency --points-only")
+case("guard-slow-steps", 2, "slow steps, more than", "run @S@/pipelines/scenarios/heart-rate-severe.toml --set coupling.slow_time_step_min=1e-9 --out out/x")
+case("guard-slow-step-inf", 2, "out of range once converted", "run @S@/pipelines/scenarios/basal.toml --set coupling.slow_time_step_min=1e308 --out out/x")
+open(__import__("os").path.join(__import__("os").path.dirname(__file__), "cases.txt"), "w").write("\n".join(lines) + "\n")
+print(len(lines) - 4, "cases")

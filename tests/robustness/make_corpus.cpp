@@ -1,0 +1,335 @@
+// Generates the robustness corpus (tests/robustness/README.md) at test time: malformed tables made from the
+// shipped table, and malformed TOML, grid and CSV inputs. Usage: vasotone_make_corpus SHIPPED_TABLE OUTDIR
+//
+// good.h5 is the shipped table rewritten by this vasotone (so it carries /data_checksum). Every other table is
+// good.h5 edited one way; "sealed" edits recompute the checksum afterwards (a consistently crafted file, so
+// the reader's value checks are what must refuse it), the others leave it stale (damage, caught by it).
+#include <fcntl.h>
+#include <hdf5.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "common/table_checksum.h"
+#include "common/table_io.h"
+
+namespace fs = std::filesystem;
+using namespace vasotone;
+
+namespace {
+
+std::string out_dir;
+int made = 0;
+
+void write_file(const std::string& name, const std::string& text) {
+  std::ofstream(out_dir + "/" + name, std::ios::binary) << text;
+  ++made;
+}
+
+void set_checksum(hid_t f, const std::string& value) {
+  if (H5Aexists(f, table::kChecksumAttribute) > 0) H5Adelete(f, table::kChecksumAttribute);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(f, table::kChecksumAttribute, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.data());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+// A copy of good.h5 edited by `edit`; the checksum recomputed when `sealed`.
+void table_case(const std::string& name, const std::function<void(hid_t)>& edit, bool sealed = true) {
+  const std::string path = out_dir + "/" + name + ".h5";
+  fs::copy_file(out_dir + "/good.h5", path, fs::copy_options::overwrite_existing);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + path);
+  edit(f);
+  if (sealed) set_checksum(f, table::data_checksum(f, path));
+  H5Fclose(f);
+  ++made;
+}
+
+// Overwrite element k (flat index) of a dataset with `value` (converted from the native type `mem`).
+template <class T>
+void poke(hid_t f, const std::string& name, hsize_t k, T value, hid_t mem) {
+  const hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (ds < 0) throw std::runtime_error("no dataset " + name);
+  const hid_t fs_ = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(fs_);
+  hsize_t dims[2] = {1, 1};
+  H5Sget_simple_extent_dims(fs_, dims, nullptr);
+  hsize_t start[2] = {rank == 2 ? k / dims[1] : k, rank == 2 ? k % dims[1] : 0}, one[2] = {1, 1};
+  H5Sselect_hyperslab(fs_, H5S_SELECT_SET, start, nullptr, one, nullptr);
+  const hid_t ms = H5Screate_simple(1, one, nullptr);
+  if (H5Dwrite(ds, mem, ms, fs_, H5P_DEFAULT, &value) < 0) throw std::runtime_error("cannot write " + name);
+  H5Sclose(ms);
+  H5Sclose(fs_);
+  H5Dclose(ds);
+}
+
+// Replace a dataset by one of another shape (zeros).
+void reshape(hid_t f, const std::string& name, std::vector<hsize_t> dims) {
+  H5Ldelete(f, name.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t ds = H5Dcreate2(f, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hsize_t n = 1;
+  for (auto d : dims) n *= d;
+  std::vector<double> zeros(n, 0.0);
+  H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data());
+  H5Dclose(ds);
+  H5Sclose(space);
+}
+
+std::string file_name(const std::string& prefix, const std::string& dataset) {
+  std::string s = prefix;
+  for (char c : dataset) s += c == '/' ? '_' : c;
+  return s;
+}
+
+// Flip one bit of the byte `byte` bytes into a dataset's storage (its first chunk if chunked), in the raw file.
+void flip_raw(const std::string& name, const std::string& dataset, hsize_t byte) {
+  const std::string path = out_dir + "/" + name + ".h5";
+  fs::copy_file(out_dir + "/good.h5", path, fs::copy_options::overwrite_existing);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t ds = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  haddr_t at = H5Dget_offset(ds);
+  if (at == HADDR_UNDEF) {  // chunked: the first chunk
+    const hsize_t origin[2] = {0, 0};
+    haddr_t addr = 0;
+    hsize_t size = 0;
+    unsigned mask = 0;
+    H5Dget_chunk_info_by_coord(ds, origin, &mask, &addr, &size);
+    at = addr;
+  }
+  H5Dclose(ds);
+  H5Fclose(f);
+  std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(static_cast<std::streamoff>(at + byte));
+  char c = 0;
+  io.read(&c, 1);
+  c ^= 0x10;
+  io.seekp(static_cast<std::streamoff>(at + byte));
+  io.write(&c, 1);
+  ++made;
+}
+
+void truncated(const std::string& name, double fraction) {
+  std::ifstream in(out_dir + "/good.h5", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  write_file(name + ".h5", bytes.substr(0, static_cast<std::size_t>(fraction * bytes.size())));
+}
+
+void make_tables(const std::string& shipped) {
+  table::write_table_atomic(out_dir + "/good.h5", table::read_table(shipped, true));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  // Damage that only the data checksum sees: one bit of a surrogate coefficient (issue 16, defect 1), of a
+  // compressed field chunk, of a fit.
+  flip_raw("flip_coefficient", "/surrogate/coefficients", 8 * 4 * 3 + 6);
+  flip_raw("flip_field", "/points/lambda_a", 100);
+  flip_raw("flip_fit", "/points/fit", 8 * 9 + 2);
+  truncated("truncated_half", 0.5);
+  truncated("truncated_99", 0.99);
+  truncated("truncated_1k", 1024.0 / fs::file_size(out_dir + "/good.h5"));
+  write_file("empty.h5", "");
+  write_file("not_hdf5.h5", std::string(4096, 'x'));
+  // NaN and inf in every numeric dataset the reader uses (sealed: the value checks refuse them).
+  for (const char* d : {"/grid/no_ratio", "/grid/mean_pressure", "/mesh/nodes", "/points/sweep_pressure",
+                        "/points/sweep_area", "/points/fit", "/points/fit_rms", "/points/no_media_mean",
+                        "/points/ros_media_mean", "/points/lambda_a_media_mean", "/points/unloaded_area",
+                        "/points/no_ratio", "/points/mean_pressure", "/points/c_no", "/points/c_ros",
+                        "/points/lambda_a", "/points/lambda_s", "/transient/rates", "/transient/weights",
+                        "/transient/rms", "/transient/row_weights", "/surrogate/no_ratio", "/surrogate/coefficients",
+                        "/build/point_seconds", "/build/build_seconds"}) {
+    table_case(file_name("nan", d), [&](hid_t f) { poke(f, d, 0, nan, H5T_NATIVE_DOUBLE); });
+    table_case(file_name("inf", d), [&](hid_t f) { poke(f, d, 0, -inf, H5T_NATIVE_DOUBLE); });
+  }
+  // NaN without a checksum (a table that predates it): the value checks alone.
+  table_case("legacy_nan_fit", [&](hid_t f) {
+    poke(f, "/points/fit", 5, nan, H5T_NATIVE_DOUBLE);
+    H5Adelete(f, table::kChecksumAttribute);
+  }, false);
+  // Out-of-range indices and counts.
+  const struct {
+    const char* name;
+    const char* dataset;
+    hsize_t at;
+    int value;
+  } ints[] = {{"kink_start_negative", "/surrogate/kink_start", 1, -1000000},
+              {"kink_start_huge", "/surrogate/kink_start", 24, 2000000000},
+              {"line_start_negative", "/surrogate/line_start", 3, -5},
+              {"line_start_huge", "/surrogate/line_start", 24, 2000000000},
+              {"kink_out_of_line", "/surrogate/kinks", 0, 5000},
+              {"intima_out_of_range", "/mesh/intima_nodes", 3, 1000000},
+              {"intima_negative", "/mesh/intima_nodes", 0, -1},
+              {"element_node_negative", "/mesh/elements", 7, -3},
+              {"element_node_huge", "/mesh/elements", 7, 99999},
+              {"transient_rows_huge", "/transient/rows", 10, 1 << 30},
+              {"transient_rows_negative", "/transient/rows", 10, -2},
+              {"structure_circumferential", "/mesh/structure", 0, 95},
+              {"structure_radial_zero", "/mesh/structure", 1, 0},
+              {"structure_media_beyond", "/mesh/structure", 2, 1000},
+              {"tissue_tag", "/mesh/tissue", 5, 9},
+              {"tissue_negative", "/mesh/tissue", 5, -1},
+              {"variant_index", "/points/variant", 3, 7},
+              {"iterations_only", "/points/iterations", 0, -1}};
+  for (const auto& c : ints) table_case(c.name, [&](hid_t f) { poke(f, c.dataset, c.at, c.value, H5T_NATIVE_INT); });
+  table_case("done_flag", [](hid_t f) { poke(f, "/points/done", 2, std::uint8_t(3), H5T_NATIVE_UINT8); });
+  table_case("refit_flag", [](hid_t f) { poke(f, "/surrogate/refit", 2, std::uint8_t(9), H5T_NATIVE_UINT8); });
+  table_case("fit_c_negative", [](hid_t f) { poke(f, "/points/fit", 2, -40.0, H5T_NATIVE_DOUBLE); });
+  table_case("unloaded_area_zero", [](hid_t f) { poke(f, "/points/unloaded_area", 2, 0.0, H5T_NATIVE_DOUBLE); });
+  table_case("no_ratio_unsorted", [](hid_t f) { poke(f, "/grid/no_ratio", 1, 99.0, H5T_NATIVE_DOUBLE); });
+  table_case("tissue_no_media", [](hid_t f) {
+    const hid_t ds = H5Dopen2(f, "/mesh/tissue", H5P_DEFAULT);
+    std::vector<int> t(4 * 1536, 1);  // every element adventitia
+    H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data());
+    H5Dclose(ds);
+  });
+  // Wrong shapes.
+  table_case("shape_fit", [](hid_t f) { reshape(f, "/points/fit", {720, 3}); });
+  table_case("shape_no_ratio_2d", [](hid_t f) { reshape(f, "/grid/no_ratio", {30, 2}); });
+  table_case("shape_nodes", [](hid_t f) { reshape(f, "/mesh/nodes", {1632, 3}); });
+  table_case("shape_row_weights", [](hid_t f) { reshape(f, "/transient/row_weights", {720, 10}); });
+  table_case("shape_structure", [](hid_t f) { reshape(f, "/mesh/structure", {2}); });
+  table_case("shape_huge_dataspace", [](hid_t f) {  // declared 2^34 doubles, never allocated
+    H5Ldelete(f, "/grid/no_ratio", H5P_DEFAULT);
+    const hsize_t dims[1] = {hsize_t(1) << 34}, chunk[1] = {1024};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, chunk);
+    const hid_t ds = H5Dcreate2(f, "/grid/no_ratio", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Dclose(ds);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+  }, false);  // not sealed: the checksum itself refuses a dataset that large
+  // Missing datasets (every one the reader needs) and attributes.
+  for (const char* d : {"/grid/no_ratio", "/grid/mean_pressure", "/grid/variant_pathology", "/grid/variant_regulation",
+                        "/mesh/nodes", "/mesh/elements", "/mesh/tissue", "/mesh/intima_nodes", "/mesh/structure",
+                        "/parameters/canonical", "/parameters/json", "/parameters/hashed", "/points/done",
+                        "/points/sweep_pressure", "/points/sweep_area", "/points/fit", "/points/fit_rms",
+                        "/points/no_media_mean", "/points/ros_media_mean", "/points/lambda_a_media_mean",
+                        "/points/unloaded_area", "/points/iterations", "/points/no_ratio", "/points/c_no",
+                        "/points/lambda_a", "/transient/rates", "/transient/has_weights", "/transient/weights",
+                        "/transient/rms", "/transient/rows", "/transient/row_weights", "/surrogate/line_start",
+                        "/surrogate/no_ratio", "/surrogate/coefficients", "/surrogate/refit", "/surrogate/kink_start",
+                        "/surrogate/kinks", "/mesh", "/points"})
+    table_case(file_name("missing", d), [&](hid_t f) { H5Ldelete(f, d, H5P_DEFAULT); });
+  for (const char* a : {"schema_version", "parameter_hash", "complete", "vasotone_version", "build_time", "shard"})
+    table_case(std::string("missing_attr_") + a, [&](hid_t f) { H5Adelete(f, a); });
+  // A forged parameter hash (issue 16, defect 2): another build's hash copied in.
+  table_case("forged_hash", [](hid_t f) {
+    H5Adelete(f, "parameter_hash");
+    const std::string other = "0123456789abcdef";
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, other.size());
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "parameter_hash", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, type, other.data());
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Tclose(type);
+  });
+  table_case("stale_checksum", [](hid_t f) { set_checksum(f, "xxh64:0000000000000000"); }, false);
+}
+
+void make_text_inputs() {
+  // TOML (config / scenario files for `params --config` and `run`).
+  std::string deep = "[";
+  for (int i = 0; i < 50000; ++i) deep += "a.";
+  write_file("deep_header.toml", deep + "b]\nx = 1\n");
+  write_file("deep_array.toml", "x = " + std::string(5000, '[') + std::string(5000, ']') + "\n");
+  write_file("deep_inline.toml", "x = " + [] {
+    std::string s;
+    for (int i = 0; i < 3000; ++i) s += "{a = ";
+    s += "1";
+    for (int i = 0; i < 3000; ++i) s += "}";
+    return s;
+  }() + "\n");
+  write_file("huge_string.toml", "[scenario]\nname = \"" + std::string(3u << 20, 'x') + "\"\n");
+  write_file("too_big.toml", "# " + std::string(5u << 20, 'x') + "\n");
+  std::string binary;
+  for (int i = 0; i < 4096; ++i) binary += static_cast<char>((i * 131 + 7) % 256);
+  write_file("binary.toml", binary);
+  write_file("duplicate_key.toml", "[heart]\nrate_bpm = 60\nrate_bpm = 70\n");
+  write_file("duplicate_table.toml", "[heart]\nrate_bpm = 60\n[heart]\nstroke_volume_mL = 70\n");
+  write_file("bad_utf8.toml", "[scenario]\nname = \"\xff\xfe\"\n");
+  write_file("nul_bytes.toml", std::string("[heart]\nrate_bpm = 6") + '\0' + "0\n");
+  write_file("unknown_key.toml", "[heart]\nrate_bpn = 60\n");
+  write_file("wrong_type.toml", "[heart]\nrate_bpm = \"fast\"\n");
+  write_file("huge_number.toml", "[heart]\nrate_bpm = 1e400\n");
+  write_file("si_overflow.toml", "[coupling]\nslow_time_step_min = 1e307\n");
+  write_file("segment_dot.toml", "[network.segments.\"a.b\"]\nfrom = \"heart\"\nto = \"venous\"\nresistance_mmHg_s_per_mL = 1\n"
+                                 "compliance_mL_per_mmHg = 0.001\n");
+  write_file("segment_comma.toml", "[network.segments.\"a,b\"]\nfrom = \"heart\"\nto = \"venous\"\n"
+                                   "resistance_mmHg_s_per_mL = 1\ncompliance_mL_per_mmHg = 0.001\n");
+  write_file("segment_empty.toml", "[network.segments.\"\"]\nfrom = \"heart\"\nto = \"venous\"\n"
+                                   "resistance_mmHg_s_per_mL = 1\ncompliance_mL_per_mmHg = 0.001\n");
+  write_file("scenario_traversal.toml", "[scenario]\nname = \"../../escape\"\n");
+  write_file("scenario_overflow.toml", "[scenario]\nmode = \"coupled\"\nduration_min = 3e9\n");
+  write_file("scenario_partial_step.toml", "[scenario]\nmode = \"coupled\"\nduration_min = 2.5\n");
+  write_file("scenario_coupled_tawss.toml", "[scenario]\nmode = \"coupled\"\nduration_min = 2\n"
+                                            "tawss_ratio_times_min = [0]\ntawss_ratio = [1.5]\n");
+  // Grid files (`tables build GRID`).
+  write_file("grid_unsorted.toml", "no_ratio = [0.5, 0.2]\nmean_pressure_mmHg = [100]\n");
+  write_file("grid_negative.toml", "no_ratio = [-1, 1]\nmean_pressure_mmHg = [100]\n");
+  write_file("grid_empty.toml", "no_ratio = []\nmean_pressure_mmHg = [100]\n");
+  write_file("grid_nan.toml", "no_ratio = [nan, 1]\nmean_pressure_mmHg = [100]\n");
+  write_file("grid_unknown.toml", "no_ratio = [1]\nmean_pressure_mmHg = [100]\nsweep = 3\n");
+  write_file("grid_pathology.toml", "no_ratio = [1]\nmean_pressure_mmHg = [100]\npathology = [\"stenosed\"]\n");
+  write_file("grid_deep.toml", "no_ratio = " + std::string(2000, '[') + std::string(2000, ']') + "\n");
+  {
+    std::string n = "no_ratio = [", p = "mean_pressure_mmHg = [";
+    for (int i = 0; i < 2000; ++i) n += std::to_string(i * 0.001) + ",";
+    for (int i = 0; i < 1000; ++i) p += std::to_string(10 + i * 0.1) + ",";
+    write_file("grid_too_many_points.toml", n + "]\n" + p + "]\n");
+  }
+  // Inflow CSV files (heart.waveform_csv).
+  write_file("csv_negative.csv", "t_s,Q_mL_per_s\n0,-100\n0.4,-300\n0.8,-50\n1.0,-100\n");
+  write_file("csv_nan.csv", "t_s,Q_mL_per_s\n0,100\n0.5,nan\n1,100\n");
+  write_file("csv_unsorted.csv", "t_s,Q_mL_per_s\n0,100\n0.5,200\n0.4,100\n");
+  write_file("csv_one_row.csv", "t_s,Q_mL_per_s\n0,100\n");
+  write_file("csv_text.csv", "t_s,Q_mL_per_s\n0,100\nzero,one\n");
+  write_file("csv_binary.csv", binary);
+  write_file("csv_one_column.csv", "t_s\n0\n1\n");
+  {  // a sparse 100 MB file: refused by its size before anything is read
+    const std::string path = out_dir + "/csv_huge.csv";
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || ::ftruncate(fd, 100 << 20) != 0) throw std::runtime_error("cannot make " + path);
+    ::close(fd);
+    ++made;
+  }
+  const std::string fifo = out_dir + "/fifo";
+  std::remove(fifo.c_str());
+  if (::mkfifo(fifo.c_str(), 0644) != 0) throw std::runtime_error("cannot make " + fifo);
+  ++made;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s SHIPPED_TABLE OUTDIR\n", argv[0]);
+    return 2;
+  }
+  out_dir = argv[2];
+  try {
+    fs::remove_all(out_dir);
+    fs::create_directories(out_dir);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    make_tables(argv[1]);
+    make_text_inputs();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "make_corpus: %s\n", e.what());
+    return 1;
+  }
+  std::printf("robustness corpus: %d inputs in %s\n", made, out_dir.c_str());
+  return 0;
+}

@@ -6,18 +6,30 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$here/build}
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev libhdf5-dev
   hdf5-tools libsundials-dev libcli11-dev catch2 libtomlplusplus-dev libopenmpi-dev openmpi-bin
-  python3-matplotlib python3-h5py python3-numpy)
+  python3-matplotlib python3-h5py python3-numpy python3-dev python3-pybind11)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+sudo_cmd=""
+[ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
-  sudo_cmd=""
-  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" -j2 >&2
 echo "setup: built $build/vasotone" >&2
+# The Python module (build/python/vasotone*.so, docs/python.md): a .pth file in the first site-packages folder
+# of Debian's /usr/bin/python3 (/usr/local/lib/python3.X/dist-packages) puts that folder on its path, so
+# `import vasotone` works without PYTHONPATH (the last setup.sh run decides which build is imported).
+if compgen -G "$build/python/vasotone*.so" > /dev/null; then
+  pydir=$(cd "$build/python" && pwd)
+  pth=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')/vasotone.pth
+  if ${sudo_cmd:-} mkdir -p "$(dirname "$pth")" 2> /dev/null && echo "$pydir" | ${sudo_cmd:-} tee "$pth" > /dev/null 2>&1; then
+    echo "setup: python module: $pydir (via $pth)" >&2
+  else
+    echo "setup: could not write $pth: use PYTHONPATH=$pydir for 'import vasotone'" >&2
+  fi
+fi

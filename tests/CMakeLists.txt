@@ -34,3 +34,15 @@ if(VASOTONE_WITH_FE)
     endforeach()
   endforeach()
 endif()
+
+# Python tests (tests/python/*_test.py, run by /usr/bin/python3 from the source root with assertions): the
+# sensitivity command end to end and the Python module (only when the module is built).
+foreach(script sensitivity_cli_test module_test)
+  if(script STREQUAL "module_test" AND NOT TARGET vasotone_python)
+    continue()
+  endif()
+  add_test(NAME "python/${script}" COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties("python/${script}" PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;VASOTONE_BINARY=$<TARGET_FILE:vasotone>;VASOTONE_TABLE=")
+endforeach()

@@ -38,6 +38,7 @@ void register_all(CLI::App& app) {
   register_global(app);
   register_run(app);
   register_tables(app);
+  register_sensitivity(app);
 #ifdef VASOTONE_WITH_FE
   register_local(app);
 #endif

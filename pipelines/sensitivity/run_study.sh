@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The sensitivity study of docs/sensitivity.md: what drives the heart-rate TAWSS rise and the calcification
+# response. Runs `vasotone sensitivity` on pipelines/sensitivity/{calcification,heart-rate}.toml on the table
+# path, then draws the bar charts, and prints the indices as the markdown tables of docs/sensitivity.md.
+# Re-run it after tables/default.h5 is rebuilt: nothing here depends on the table's numbers.
+#
+# Usage: bash pipelines/sensitivity/run_study.sh [--heart-rate-default] [--base-samples N] [OUTDIR]
+#   OUTDIR                 default out/sensitivity-study (git-ignored): OUTDIR/<spec>/results.h5, indices.png,
+#                          results.json, checkpoint.txt (a killed study resumes when started again)
+#   --base-samples N       N of both analyses (default: the specs' 1024, i.e. 10240 runs each)
+#   --heart-rate-default   the heart-rate analysis on the default table path (the minutes in which the tone
+#                          switches on the full FE model: ~15 s a run, issue 14) instead of the fast variant
+#                          --set coupling.table_transient_tolerance=1 (the table's own transient model, docs/tables.md §7)
+# Environment: VASOTONE (default build/vasotone), THREADS (default: all cores).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+bin=${VASOTONE:-$here/build/vasotone}
+out=""
+n=()
+hr_fast=(--set coupling.table_transient_tolerance=1)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --heart-rate-default) hr_fast=() ;;
+    --base-samples) n=(--set "sensitivity.base_samples=$2"); shift ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -*) echo "run_study.sh: unknown option '$1'" >&2; exit 2 ;;
+    *) out=$1 ;;
+  esac
+  shift
+done
+out=${out:-$here/out/sensitivity-study}
+[ -x "$bin" ] || { echo "run_study.sh: no vasotone at '$bin' (bash pipelines/setup.sh, or set VASOTONE)" >&2; exit 2; }
+threads=()
+[ -z "${THREADS:-}" ] || threads=(--threads "$THREADS")
+mkdir -p "$out"
+run() {  # $1 = spec name, then extra options
+  local spec=$1
+  shift
+  local t0=$SECONDS
+  nice -n 10 "$bin" sensitivity "$here/pipelines/sensitivity/$spec.toml" --out "$out/$spec" "${threads[@]}" "${n[@]}" "$@" \
+    > "$out/$spec.txt"
+  echo "run_study.sh: $spec: $((SECONDS - t0)) s wall (this invocation), $out/$spec" >&2
+}
+mkdir -p "$out/calcification" "$out/heart-rate"
+run calcification
+run heart-rate "${hr_fast[@]}"
+/usr/bin/python3 "$here/pipelines/sensitivity/summarize.py" "$out/calcification" "$out/heart-rate"

@@ -1,0 +1,324 @@
+// The Python module `vasotone` (pybind11; docs/python.md): runs, global solves and table queries in-process,
+// results as numpy arrays in the units their names carry (the `vasotone run` / `global` / `tables query`
+// output names). Bad input raises vasotone.InputError (a ValueError), a solver failure vasotone.SolverError
+// (a RuntimeError), with the CLI's messages.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "common/units.h"
+#include "runtime/inflow.h"
+#include "runtime/local_model.h"
+#include "runtime/network.h"
+#include "runtime/periodic.h"
+#include "runtime/scenario_runner.h"
+#ifdef VASOTONE_WITH_FE
+#include "offline/local/full_local_model.h"
+#endif
+
+namespace py = pybind11;
+using namespace vasotone;
+
+namespace {
+
+using Arrays = std::map<std::string, py::array_t<double>>;
+
+py::array_t<double> array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
+
+// --set as a dict {"section.key": value}; values as Python would print them (True -> true).
+std::vector<std::string> overrides(const py::dict& set) {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : set) {
+    std::string value;
+    if (py::isinstance<py::bool_>(v)) value = v.cast<bool>() ? "true" : "false";
+    else if (py::isinstance<py::str>(v)) value = "\"" + v.cast<std::string>() + "\"";
+    else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+      value = "[";
+      for (const auto& e : v) value += (value.size() > 1 ? ", " : "") + py::str(e).cast<std::string>();
+      value += "]";
+    } else value = py::str(v).cast<std::string>();
+    out.push_back(py::str(k).cast<std::string>() + "=" + value);
+  }
+  return out;
+}
+
+// The shipped table: $VASOTONE_TABLE, else this source tree's tables/default.h5 (the module is not next to
+// a build/vasotone, so default_table_path() would look at the working directory only).
+std::string module_table_path(const std::string& given) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("VASOTONE_TABLE"); env && *env) return env;
+  const std::string src = std::string(VASOTONE_SOURCE_DIR) + "/tables/default.h5";
+  return std::filesystem::exists(src) ? src : default_table_path();
+}
+
+LocalModelOptions local_options(const std::string& table, const std::string& fallback) {
+  if (fallback != "full" && fallback != "error") throw InputError("fallback: must be full or error, got '" + fallback + "'");
+  LocalModelOptions lo;
+  lo.table_path = module_table_path(table);
+  lo.fallback = fallback == "error" ? Fallback::Error : Fallback::Full;
+#ifdef VASOTONE_WITH_FE
+  lo.full_factory = [](const Parameters& p) { return offline::make_full_local_model(p); };
+#endif
+  lo.notify = [](const std::string& line) { std::cerr << "vasotone: " << line << "\n"; };
+  return lo;
+}
+
+struct SegmentColumn {
+  const char* key;
+  double scale;
+  double SegmentStep::*field;
+};
+const SegmentColumn kColumns[] = {
+    {"p_mean_mmHg", 1 / units::mmHg, &SegmentStep::p_mean},
+    {"pulse_pressure_mmHg", 1 / units::mmHg, &SegmentStep::pulse_pressure},
+    {"tawss_Pa", 1.0, &SegmentStep::tawss},
+    {"r_mean_mm", 1 / units::mm, &SegmentStep::r_mean},
+    {"r_unloaded_mm", 1 / units::mm, &SegmentStep::r_unloaded},
+    {"no_endothelial_ratio", 1.0, &SegmentStep::no_endothelial_ratio},
+    {"no_media_mean_ratio", 1.0, &SegmentStep::no_media_mean_ratio},
+    {"ros_media_mean_ratio", 1.0, &SegmentStep::ros_media_mean_ratio},
+    {"lambda_a_media_mean", 1.0, &SegmentStep::lambda_a_media_mean},
+    {"R_mmHg_s_per_mL", 1 / units::mmHg_s_per_mL, &SegmentStep::R_mean},
+    {"C_mL_per_mmHg", 1 / units::mL_per_mmHg, &SegmentStep::C_mean},
+};
+
+// The fast-time waveforms of one periodic solution: t_s and per segment p, q, r, tau, R, C.
+py::dict waveforms(const Network& net_in, const PeriodicSolution& sol, const std::vector<int>& active,
+                   const std::vector<Surrogate>& laws) {
+  Network net = net_in;
+  for (std::size_t i = 0; i < active.size() && i < laws.size(); ++i) net.set_surrogate(active[i], laws[i]);
+  py::dict w;
+  w["t_s"] = array(sol.t);
+  for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
+    std::vector<double> pp, qq, rr, tt, RR, CC;
+    for (std::size_t n = 0; n < sol.t.size(); ++n) {
+      const SegmentState st = net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
+      pp.push_back(st.p / units::mmHg);
+      qq.push_back(st.q / units::mL_per_s);
+      rr.push_back(st.radius / units::mm);
+      tt.push_back(st.tau);
+      RR.push_back(st.resistance / units::mmHg_s_per_mL);
+      CC.push_back(st.compliance / units::mL_per_mmHg);
+    }
+    py::dict g;
+    g["p_mmHg"] = array(pp);
+    g["q_mL_per_s"] = array(qq);
+    g["r_mm"] = array(rr);
+    g["tau_Pa"] = array(tt);
+    g["R_mmHg_s_per_mL"] = array(RR);
+    g["C_mL_per_mmHg"] = array(CC);
+    w[py::str(net.segment_names()[s])] = g;
+  }
+  return w;
+}
+
+struct RunResult {
+  std::string scenario;
+  double tau_b_Pa = 0;
+  bool complete = true;
+  std::string failure;
+  std::vector<std::string> active_segments;
+  py::dict slow;        // t_min, heart_rate_bpm, iterations + the first active segment's columns
+  py::dict segments;    // per active segment: its columns
+  py::list waveforms;   // per slow step: {t_s, <segment>: {p_mmHg, ...}}
+  py::dict parameters;  // effective parameters (config units), as `vasotone params --json`
+};
+
+py::object json_to_python(const Json& j) {
+  return py::module_::import("json").attr("loads")(j.dump(0));
+}
+
+RunResult run(const std::string& scenario, const py::dict& set, bool full, const std::string& table,
+              const std::string& fallback, bool quiet) {
+  const Parameters p = load_parameters(scenario, overrides(set));
+  Network net(p);
+  const LocalModelOptions lo = local_options(table, fallback);
+  if (full && !lo.full_factory) throw InputError("--full: this vasotone was built without the FE model (VASOTONE_WITH_FE=OFF)");
+  std::function<std::unique_ptr<LocalModel>()> make_local = [&]() -> std::unique_ptr<LocalModel> {
+    return full ? lo.full_factory(p) : make_table_local_model(p, lo);
+  };
+  ScenarioResult r;
+  {
+    py::gil_scoped_release release;
+    std::unique_ptr<LocalModel> first = make_local();
+    auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
+    r = run_scenario(p, models, [quiet](const std::string& line) {
+      if (!quiet) std::cerr << line << "\n";
+    });
+  }
+  RunResult out;
+  out.scenario = r.name;
+  out.tau_b_Pa = r.tau_b;
+  out.complete = r.complete;
+  out.failure = r.failure;
+  out.active_segments = r.active;
+  std::vector<double> t, hr, it;
+  for (const auto& s : r.steps) {
+    t.push_back(s.t / units::minute);
+    hr.push_back(s.heart_rate / units::bpm);
+    it.push_back(s.iterations);
+  }
+  out.slow["t_min"] = array(t);
+  out.slow["heart_rate_bpm"] = array(hr);
+  out.slow["iterations"] = array(it);
+  for (std::size_t i = 0; i < r.active.size(); ++i) {
+    py::dict seg;
+    for (const auto& c : kColumns) {
+      std::vector<double> v;
+      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
+      seg[c.key] = array(v);
+      if (i == 0) out.slow[c.key] = array(v);
+    }
+    out.segments[py::str(r.active[i])] = seg;
+  }
+  const std::vector<int> active = net.active_segments();
+  for (const auto& s : r.steps) {
+    std::vector<Surrogate> laws;
+    for (const auto& seg : s.segments) laws.push_back(seg.surrogate);
+    py::dict w = s.global.t.empty() ? py::dict() : waveforms(net, s.global, active, laws);
+    w["t_min"] = s.t / units::minute;
+    out.waveforms.append(w);
+  }
+  out.parameters = json_to_python(parameters_to_json(p));
+  if (!r.complete) throw SolverError("run incomplete: " + r.failure);
+  return out;
+}
+
+py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate) {
+  const Parameters p = load_parameters(config, overrides(set));
+  Network net(p);
+  Surrogate law = Surrogate::table4_basal();
+  if (!surrogate.empty()) {
+    if (surrogate.size() != 4) throw InputError("surrogate: expected four numbers a,b,c,d (cm^2, -, mmHg, cm^2)");
+    if (!(surrogate[2] > 0)) throw InputError("surrogate: c must be > 0 mmHg");
+    law = Surrogate::from_paper_units(surrogate[0], surrogate[1], surrogate[2], surrogate[3]);
+  }
+  const auto active = net.active_segments();
+  for (int s : active) net.set_surrogate(s, law);
+  const auto inflow = make_inflow(p);
+  PeriodicSolution sol;
+  {
+    py::gil_scoped_release release;
+    sol = solve_periodic(net, *inflow, p.integration);
+  }
+  py::dict j;
+  j["heart_rate_bpm"] = 60.0 / sol.period;
+  j["beats_to_periodic"] = sol.beats_to_periodic;
+  j["periodic_change"] = sol.periodic_change;
+  py::dict segs;
+  for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
+    const SegmentSummary& m = sol.segments[s];
+    py::dict g;
+    g["tawss_Pa"] = m.tawss;
+    g["p_mean_mmHg"] = m.p_mean / units::mmHg;
+    g["p_min_mmHg"] = m.p_min / units::mmHg;
+    g["p_max_mmHg"] = m.p_max / units::mmHg;
+    g["pulse_pressure_mmHg"] = (m.p_max - m.p_min) / units::mmHg;
+    g["q_mean_mL_per_s"] = m.q_mean / units::mL_per_s;
+    g["r_mean_mm"] = m.r_mean / units::mm;
+    g["R_mean_mmHg_s_per_mL"] = m.R_mean / units::mmHg_s_per_mL;
+    g["C_mean_mL_per_mmHg"] = m.C_mean / units::mL_per_mmHg;
+    segs[py::str(net.segment_names()[s])] = g;
+  }
+  j["segments"] = segs;
+  if (!active.empty()) {
+    j["segment"] = net.segment_names()[static_cast<std::size_t>(active.front())];
+    j["tawss_Pa"] = sol.segments[static_cast<std::size_t>(active.front())].tawss;
+  }
+  j["waveforms"] = waveforms(net, sol, {}, {});
+  return j;
+}
+
+class Table {
+ public:
+  Table(const std::string& path, const std::string& config, const py::dict& set, const std::string& fallback)
+      : p_(load_parameters(config, overrides(set))) {
+    lo_ = local_options(path, fallback);
+    model_ = make_table_local_model(p_, lo_);
+    path_ = lo_.table_path;
+  }
+  py::dict query(double no_ratio, double mean_pressure_mmHg, const std::string& pathology) {
+    if (!(no_ratio >= 0) || !std::isfinite(no_ratio)) throw InputError("--no-ratio must be a finite number >= 0");
+    if (!(mean_pressure_mmHg >= 0) || !std::isfinite(mean_pressure_mmHg)) throw InputError("--mean-pressure-mmHg must be >= 0");
+    const LocalQuery q{no_ratio, mean_pressure_mmHg * units::mmHg, parse_pathology(pathology)};
+    const LocalResponse r = model_->steady(q);
+    py::dict j;
+    j["source"] = local_source_name(r.source);
+    j["a_cm2"] = r.surrogate.a / units::cm2;
+    j["b"] = r.surrogate.b;
+    j["c_mmHg"] = r.surrogate.c / units::mmHg;
+    j["d_cm2"] = r.surrogate.d / units::cm2;
+    j["no_media_mean_ratio"] = r.no_media_mean;
+    j["ros_media_mean_ratio"] = r.ros_media_mean;
+    j["lambda_a_media_mean"] = r.lambda_a_media_mean;
+    j["unloaded_radius_mm"] = r.unloaded_radius / units::mm;
+    std::vector<double> pr, ar;
+    for (int k = 0; k <= p_.sweep.steps; ++k) {
+      const double pk = p_.sweep.max_pressure * k / p_.sweep.steps;
+      pr.push_back(pk / units::mmHg);
+      ar.push_back(r.surrogate.area(pk) / units::cm2);
+    }
+    j["pressure_mmHg"] = array(pr);
+    j["area_cm2"] = array(ar);
+    return j;
+  }
+  std::string describe() const { return model_->describe(); }
+  const std::string& path() const { return path_; }
+
+ private:
+  Parameters p_;
+  LocalModelOptions lo_;
+  std::unique_ptr<LocalModel> model_;
+  std::string path_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(vasotone, m) {
+  m.doc() = "vasotone: multiscale simulator of vascular tone regulation (docs/python.md)";
+  m.attr("__version__") = VASOTONE_VERSION;
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const SolverError& e) {
+      solver_error(e.what());
+    }
+  });
+  py::class_<RunResult>(m, "RunResult", "the result of vasotone.run (the `vasotone run --json` quantities as numpy arrays)")
+      .def_readonly("scenario", &RunResult::scenario)
+      .def_readonly("tau_b_Pa", &RunResult::tau_b_Pa)
+      .def_readonly("complete", &RunResult::complete)
+      .def_readonly("active_segments", &RunResult::active_segments)
+      .def_readonly("slow", &RunResult::slow, "slow steps: t_min, heart_rate_bpm, iterations, tawss_Pa, ... (numpy)")
+      .def_readonly("segments", &RunResult::segments, "per active segment: the slow-step columns (numpy)")
+      .def_readonly("waveforms", &RunResult::waveforms, "per slow step: t_min, t_s and per segment p_mmHg, q_mL_per_s, r_mm, tau_Pa, R, C")
+      .def_readonly("parameters", &RunResult::parameters, "the effective parameters (config units)")
+      .def("__repr__", [](const RunResult& r) {
+        return "<vasotone.RunResult '" + r.scenario + "': tau_b " + std::to_string(r.tau_b_Pa) + " Pa, " +
+               std::to_string(py::len(r.waveforms)) + " slow steps>";
+      });
+  m.def("run", &run, py::arg("scenario"), py::arg("set") = py::dict(), py::arg("full") = false, py::arg("table") = "",
+        py::arg("fallback") = "full", py::arg("quiet") = true,
+        "Run a study (scenario TOML) as `vasotone run` does; set = {'section.key': value} as --set.");
+  m.def("global_solve", &global_solve, py::arg("config") = "", py::arg("set") = py::dict(),
+        py::arg("surrogate") = std::vector<double>{},
+        "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2).");
+  py::class_<Table>(m, "Table", "a local-model table (HDF5), as `vasotone tables query`")
+      .def(py::init<const std::string&, const std::string&, const py::dict&, const std::string&>(), py::arg("path") = "",
+           py::arg("config") = "", py::arg("set") = py::dict(), py::arg("fallback") = "full")
+      .def("query", &Table::query, py::arg("no_ratio"), py::arg("mean_pressure_mmHg") = 100.0,
+           py::arg("pathology") = "healthy")
+      .def_property_readonly("path", &Table::path)
+      .def("describe", &Table::describe);
+}

@@ -1,0 +1,68 @@
+"""The Python module `vasotone` (docs/python.md): run, global_solve, Table.query and the exceptions, each against
+the `vasotone` executable's --json output for the same input."""
+import math
+
+import numpy as np
+
+import vasotone
+from common import check, done, run_cli, vasotone_json
+
+
+def same(a, b):
+    """Equal up to the 12 significant digits of the CLI's JSON."""
+    return abs(a - b) <= 1e-11 * max(abs(a), abs(b), 1e-300)
+
+
+cli = vasotone_json("run", "pipelines/scenarios/basal.toml", "--out", "/tmp/vasotone_module_test_basal")
+r = vasotone.run("pipelines/scenarios/basal.toml")
+check(same(r.tau_b_Pa, cli["tau_b_Pa"]), f"run: tau_b {r.tau_b_Pa} Pa = the CLI's {cli['tau_b_Pa']}")
+check(isinstance(r.slow["tawss_Pa"], np.ndarray) and r.slow["tawss_Pa"].shape == (len(cli["steps"]),),
+      "run: slow steps as numpy arrays")
+check(same(r.slow["tawss_Pa"][0], cli["steps"][0]["tawss_Pa"]), "run: TAWSS of step 0 = the CLI's")
+check(same(r.slow["r_mean_mm"][0], cli["steps"][0]["r_mean_mm"]), "run: r_mean of step 0 = the CLI's")
+w = r.waveforms[0]
+check(isinstance(w["t_s"], np.ndarray) and w["t_s"].size > 10 and w["active"]["p_mmHg"].shape == w["t_s"].shape,
+      "run: waveforms of the step (t_s, active p_mmHg) as numpy arrays")
+check(abs(np.mean(w["active"]["r_mm"]) - r.slow["r_mean_mm"][0]) < 0.01, "run: the waveform radius averages to r_mean")
+
+s = vasotone.run("pipelines/scenarios/basal.toml", set={"heart.rate_bpm": 72})
+cli72 = vasotone_json("run", "pipelines/scenarios/basal.toml", "--set", "heart.rate_bpm=72", "--out",
+                      "/tmp/vasotone_module_test_basal72")
+check(same(s.tau_b_Pa, cli72["tau_b_Pa"]) and s.tau_b_Pa != r.tau_b_Pa, "run: set={...} acts as --set")
+
+try:
+    vasotone.run("pipelines/scenarios/basal.toml", set={"heart.bogus": 1})
+    check(False, "run: unknown key raises")
+except vasotone.InputError as e:
+    _, _, err = run_cli("run", "pipelines/scenarios/basal.toml", "--set", "heart.bogus=1", check=False)
+    check(str(e) in err and isinstance(e, ValueError), f"run: InputError (a ValueError) with the CLI's message: {e}")
+try:
+    vasotone.run("no/such/file.toml")
+    check(False, "run: missing file raises")
+except vasotone.InputError as e:
+    check("no/such/file.toml" in str(e), f"run: missing file: {e}")
+
+g = vasotone.global_solve(set={"heart.rate_bpm": 120})
+gc = vasotone_json("global", "--set", "heart.rate_bpm=120")
+check(same(g["tawss_Pa"], gc["tawss_Pa"]), f"global_solve: TAWSS {g['tawss_Pa']} = the CLI's {gc['tawss_Pa']}")
+check(abs(g["heart_rate_bpm"] - 120) < 1e-9, "global_solve: heart rate")
+check(g["waveforms"]["active"]["q_mL_per_s"].shape == g["waveforms"]["t_s"].shape, "global_solve: waveforms")
+
+t = vasotone.Table("tables/default.h5")
+q = t.query(1.05, mean_pressure_mmHg=95)
+qc = vasotone_json("tables", "query", "tables/default.h5", "--no-ratio", "1.05", "--mean-pressure-mmHg", "95")
+check(q["source"] == qc["source"] == "table", "Table.query: answered by the table")
+check(same(q["a_cm2"], qc["fit"]["a_cm2"]) and same(q["c_mmHg"], qc["fit"]["c_mmHg"]), "Table.query: Eq. 27 fit = the CLI's")
+check(same(q["lambda_a_media_mean"], qc["lambda_a_media_mean"]), "Table.query: lambda_a mean = the CLI's")
+check(np.all(np.diff(q["area_cm2"]) > 0), "Table.query: A(p) increasing")
+try:
+    t.query(-1)
+    check(False, "Table.query: N < 0 raises")
+except vasotone.InputError as e:
+    check("--no-ratio" in str(e), f"Table.query: InputError: {e}")
+try:
+    vasotone.Table("/no/such/table.h5", fallback="error")
+    check(False, "Table: missing file raises")
+except vasotone.InputError as e:
+    check("/no/such/table.h5" in str(e), f"Table: missing file: {e}")
+done()

@@ -1,6 +1,8 @@
 // The table-interpolating LocalModel (runtime/local_model.h, runtime/local_model_table.h).
 #include "runtime/local_model_table.h"
 
+#include "runtime/table_cache.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -583,7 +585,8 @@ class TableLocalModel final : public LocalModel {
   TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o) {
     path_ = o.table_path.empty() ? default_table_path() : o.table_path;
     try {
-      const table::TableData t = table::read_table(path_, false);
+      const CachedTable cached = cached_table(path_);  // read once per process (runtime/table_cache.h)
+      const table::TableData& t = *cached.meta;
       if (!t.complete())
         throw InputError("table " + path_ + ": incomplete, " + std::to_string(t.points_done()) + " of " +
                          std::to_string(t.grid.num_points()) + " points" +
@@ -593,8 +596,8 @@ class TableLocalModel final : public LocalModel {
       if (run_hash != hash_)
         hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
                        "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
-      interp_ = std::make_unique<TableInterpolator>(t);
-      meta_ = std::make_unique<table::TableData>(t);
+      interp_ = cached.steady;
+      meta_ = cached.meta;
     } catch (const InputError& e) {
       unusable_ = e.what();
       if (o_.fallback == Fallback::Error || !o_.full_factory)
@@ -833,8 +836,7 @@ class TableLocalModel final : public LocalModel {
     if (fields_loaded_) return;
     fields_loaded_ = true;
     try {
-      const auto la = table::read_point_field(path_, "/points/lambda_a", meta_->grid.num_points(), meta_->mesh.num_elements());
-      interp_->load_lambda_fields(*meta_, la);
+      interp_ = cached_table_with_fields(path_);
     } catch (const InputError& e) {
       say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
     }
@@ -904,8 +906,8 @@ class TableLocalModel final : public LocalModel {
   Parameters p_;
   LocalModelOptions o_;
   std::string path_, hash_, unusable_, hash_reason_;
-  std::unique_ptr<TableInterpolator> interp_;
-  std::unique_ptr<table::TableData> meta_;  // the table without fields (for the lazy field read)
+  std::shared_ptr<const TableInterpolator> interp_;  // shared by the models of one table file (table_cache.h)
+  std::shared_ptr<const table::TableData> meta_;     // the table without fields
   bool fields_loaded_ = false;
   Decision decision_;
   std::vector<double> last_full_lambda_;  // lambda_a of the last full-model start judged (settled())

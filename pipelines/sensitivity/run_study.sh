@@ -42,6 +42,6 @@ run() {  # $1 = spec name, then extra options
   echo "run_study.sh: $spec: $((SECONDS - t0)) s wall (this invocation), $out/$spec" >&2
 }
 mkdir -p "$out/calcification" "$out/heart-rate"
-run calcification
-run heart-rate "${hr_fast[@]}"
+run calcification --fallback error
+run heart-rate --fallback error "${hr_fast[@]}"
 /usr/bin/python3 "$here/pipelines/sensitivity/summarize.py" "$out/calcification" "$out/heart-rate"

@@ -1,0 +1,54 @@
+#include "runtime/table_cache.h"
+
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+namespace vasotone {
+
+namespace {
+
+struct Entry {
+  CachedTable table;
+  std::shared_ptr<const TableInterpolator> fields;
+};
+
+std::mutex g_mutex;
+std::map<std::string, Entry> g_entries;  // key: path, size, mtime
+
+std::string cache_key(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto mtime = std::filesystem::last_write_time(path, ec);
+  return path + "\n" + std::to_string(ec ? 0 : size) + "\n" +
+         std::to_string(ec ? 0 : static_cast<long long>(mtime.time_since_epoch().count()));
+}
+
+}  // namespace
+
+CachedTable cached_table(const std::string& path) {
+  const std::string key = cache_key(path);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  auto it = g_entries.find(key);
+  if (it != g_entries.end()) return it->second.table;
+  auto meta = std::make_shared<const table::TableData>(table::read_table(path, false));
+  Entry e;
+  e.table.meta = meta;
+  e.table.steady = std::make_shared<const TableInterpolator>(*meta);
+  return g_entries.emplace(key, std::move(e)).first->second.table;
+}
+
+std::shared_ptr<const TableInterpolator> cached_table_with_fields(const std::string& path) {
+  const CachedTable t = cached_table(path);
+  const std::string key = cache_key(path);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  Entry& e = g_entries[key];
+  if (e.fields) return e.fields;
+  const auto la = table::read_point_field(path, "/points/lambda_a", t.meta->grid.num_points(), t.meta->mesh.num_elements());
+  auto interp = std::make_shared<TableInterpolator>(*t.steady);
+  interp->load_lambda_fields(*t.meta, la);
+  e.fields = interp;
+  return e.fields;
+}
+
+}  // namespace vasotone

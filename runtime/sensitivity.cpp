@@ -151,7 +151,7 @@ void point_estimates(int d, const std::vector<double>& y, const std::vector<int>
     double a1 = 0, at = 0;
     for (int j : rows) {
       const double* r = &y[static_cast<std::size_t>(j) * m];
-      a1 += r[1] * (r[2 + i] - r[0]);
+      a1 += (r[1] - mu) * (r[2 + i] - r[0]);  // f_B centred: same expectation, no variance from the mean
       at += (r[0] - r[2 + i]) * (r[0] - r[2 + i]);
     }
     s1[i] = a1 / n / V;

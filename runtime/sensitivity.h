@@ -4,12 +4,15 @@
 //     the corner 0, which an inverse normal CDF would send to -inf), gives the base matrices A (first d
 //     columns) and B (last d), and A_B^i = A with column i from B; model runs f(A), f(B), f(A_B^i):
 //     N (d + 2) runs, with the run index layout of SaltelliDesign::run_index;
-//   - first-order index (Saltelli et al. 2010, Table 2 (b)):  S_i  = mean_j f(B)_j (f(A_B^i)_j - f(A)_j) / V
+//   - first-order index (Saltelli et al. 2010, Table 2 (b)):  S_i  = mean_j f(B)_j (f(A_B^i)_j - f(A)_j) / V,
+//     with f(B) centred on the mean f0 of the 2N values f(A), f(B) (Sobol' 2001): the expectation is the same
+//     (mean_j (f(A_B^i)_j - f(A)_j) -> 0), but an output whose mean is large against its spread (e.g. a ratio
+//     near 1.3 varying by 0.05) no longer carries f0^2 Var(f(A_B^i) - f(A)) / N of noise;
 //   - total index (Jansen 1999; Saltelli et al. 2010, Table 2 (f)): ST_i = mean_j (f(A)_j - f(A_B^i)_j)^2 / (2 V)
 //     with V the variance of the 2N values f(A), f(B) (divisor 2N);
 //   - confidence intervals: percentile bootstrap over the base rows j (resampled with replacement, the same
 //     rows for every index), from a fixed-seed generator (SplitMix64), so the intervals are reproducible.
-// Saltelli A., Annoni P., Azzini I., Campolongo F., Ratto M., Tarantola S. (2010), Comput. Phys. Commun.
+// Sobol' I.M. (2001), Math. Comput. Simul. 55:271-280; Saltelli A., Annoni P., Azzini I., Campolongo F., Ratto M., Tarantola S. (2010), Comput. Phys. Commun.
 // 181:259-270; Jansen M.J.W. (1999), Comput. Phys. Commun. 117:35-43.
 #include <cstdint>
 #include <string>

@@ -128,6 +128,22 @@ TEST_CASE("sensitivity: linear model with uniform, normal and log-uniform inputs
   }
 }
 
+TEST_CASE("sensitivity: indices do not change when a constant is added to the output") {
+  // V(y + c) = V(y) and the indices are ratios of variances; the S1 estimator centres f(B) on the mean of
+  // f(A), f(B), so a large c (an output like TAWSS / tau_b ~ 1.3 varying by 0.05) adds no noise. Without the
+  // centring, c = 1000 changes S1 of Ishigami at N = 1024 by ~ c / sqrt(N) ~ 10.
+  const sa::Spec s = ishigami_spec(1024);
+  const sa::SampleModel f = sa::analytic_model(s);
+  const sa::SampleModel shifted = [&f](const std::vector<double>& x) { return std::vector<double>{f(x)[0] + 1000.0}; };
+  const sa::Analysis a = sa::run_analysis(s, f, {});
+  const sa::Analysis b = sa::run_analysis(s, shifted, {});
+  for (int i = 0; i < 3; ++i) {
+    CHECK(b.indices[0].S1[i] == Approx(a.indices[0].S1[i]).margin(1e-9));
+    CHECK(b.indices[0].ST[i] == Approx(a.indices[0].ST[i]).margin(1e-9));
+    CHECK(b.indices[0].S1_high[i] - b.indices[0].S1_low[i] == Approx(a.indices[0].S1_high[i] - a.indices[0].S1_low[i]).margin(1e-9));
+  }
+}
+
 TEST_CASE("sensitivity: bootstrap intervals are reproducible with the seed and change with it") {
   sa::Spec s = ishigami_spec(256);
   const sa::Analysis a = sa::run_analysis(s, sa::analytic_model(s), {});

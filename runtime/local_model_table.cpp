@@ -1,6 +1,8 @@
 // The table-interpolating LocalModel (runtime/local_model.h, runtime/local_model_table.h).
 #include "runtime/local_model_table.h"
 
+#include "runtime/table_cache.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -262,6 +264,10 @@ double TableInterpolator::evaluate(int v, double p_mean, double N, Quantity q) c
 }
 
 LocalResponse TableInterpolator::response(int v, double p_mean, double N) const {
+  return response(v, p_mean, N, pchip_law_);
+}
+
+LocalResponse TableInterpolator::response(int v, double p_mean, double N, bool pchip_law) const {
   double q[kQuantities];
   evaluate(v, p_mean, N, q);
   LocalResponse r;
@@ -269,7 +275,7 @@ LocalResponse TableInterpolator::response(int v, double p_mean, double N) const 
   r.surrogate = Surrogate::eq27(q[A], b, b / s, q[D]);
   r.surrogate.p_lo = sweep_p_.empty() ? 0.0 : sweep_p_.front();
   r.surrogate.p_hi = p_max_;
-  if (pchip_law_) r.surrogate.pchip = PchipArea::make(sweep_p_, sweep_areas(v, p_mean, N), "table sweep areas");
+  if (pchip_law) r.surrogate.pchip = PchipArea::make(sweep_p_, sweep_areas(v, p_mean, N), "table sweep areas");
   r.no_media_mean = q[NoMean];
   r.ros_media_mean = q[RosMean];
   r.lambda_a_media_mean = q[LambdaMean];
@@ -643,10 +649,11 @@ class TableLocalModel final : public LocalModel {
  public:
   TableLocalModel(const TableLocalModel&) = delete;  // lag_model_ refers to this object
   TableLocalModel& operator=(const TableLocalModel&) = delete;
-  TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o) {
+  TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o), pchip_law_(p.surrogate.law == "pchip") {
     path_ = o.table_path.empty() ? default_table_path() : o.table_path;
     try {
-      const table::TableData t = table::read_table(path_, false);
+      const CachedTable cached = cached_table(path_);  // read once per process (runtime/table_cache.h)
+      const table::TableData& t = *cached.meta;
       if (!t.complete())
         throw InputError("table " + path_ + ": incomplete, " + std::to_string(t.points_done()) + " of " +
                          std::to_string(t.grid.num_points()) + " points" +
@@ -656,9 +663,8 @@ class TableLocalModel final : public LocalModel {
       if (run_hash != hash_)
         hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
                        "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
-      interp_ = std::make_unique<TableInterpolator>(t);
-      interp_->set_law(p.surrogate.law);
-      meta_ = std::make_unique<table::TableData>(t);
+      interp_ = cached.steady;
+      meta_ = cached.meta;
     } catch (const InputError& e) {
       unusable_ = e.what();
       if (o_.fallback == Fallback::Error || !o_.full_factory)
@@ -674,7 +680,7 @@ class TableLocalModel final : public LocalModel {
 
   LocalResponse steady(const LocalQuery& q) override {
     int v = -1;
-    if (usable(q, v)) return interp_->response(v, q.mean_pressure, q.no_ratio);
+    if (usable(q, v)) return interp_->response(v, q.mean_pressure, q.no_ratio, pchip_law_);
     return full().steady(q);
   }
 
@@ -799,7 +805,7 @@ class TableLocalModel final : public LocalModel {
     const auto w = interp_->transient_weights(v, q.mean_pressure);
     double n_eff = 0;
     for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
-    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff);
+    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff, pchip_law_);
     if (can_switch) {
       // Judged at every iterate until one departs too far (also the first step after a hand-back): from then
       // on the step, and the slow steps after it until settled, is the full model's. The coupling solves the
@@ -831,7 +837,7 @@ class TableLocalModel final : public LocalModel {
       // Mechanics from the tabulated state with the transient field's mean lambda_a; NO/ROS from N_eff.
       const double lambda_mean = interp_->transient_lambda_mean(v, q.mean_pressure, x.data());
       const double n_lambda = interp_->no_ratio_for_lambda_mean(v, q.mean_pressure, lambda_mean, n_eff);
-      const LocalResponse m = interp_->response(v, q.mean_pressure, n_lambda);
+      const LocalResponse m = interp_->response(v, q.mean_pressure, n_lambda, pchip_law_);
       r.surrogate = m.surrogate;
       r.unloaded_radius = m.unloaded_radius;
       r.fit_rms = m.fit_rms;
@@ -897,8 +903,7 @@ class TableLocalModel final : public LocalModel {
     if (fields_loaded_) return;
     fields_loaded_ = true;
     try {
-      const auto la = table::read_point_field(path_, "/points/lambda_a", meta_->grid.num_points(), meta_->mesh.num_elements());
-      interp_->load_lambda_fields(*meta_, la);
+      interp_ = cached_table_with_fields(path_);
     } catch (const InputError& e) {  // a damaged table: an error where the user asked for one
       if (o_.fallback == Fallback::Error) throw InputError(std::string(e.what()) + " (--fallback=error)");
       say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
@@ -969,8 +974,9 @@ class TableLocalModel final : public LocalModel {
   Parameters p_;
   LocalModelOptions o_;
   std::string path_, hash_, unusable_, hash_reason_;
-  std::unique_ptr<TableInterpolator> interp_;
-  std::unique_ptr<table::TableData> meta_;  // the table without fields (for the lazy field read)
+  std::shared_ptr<const TableInterpolator> interp_;  // shared by the models of one table file (table_cache.h)
+  bool pchip_law_ = false;                           // surrogate.law == "pchip": this model's lumen law
+  std::shared_ptr<const table::TableData> meta_;     // the table without fields
   bool fields_loaded_ = false;
   Decision decision_;
   std::vector<double> last_full_lambda_;  // lambda_a of the last full-model start judged (settled())

@@ -47,8 +47,9 @@ class TableInterpolator {
   // All quantities at (v, p_mean, N), N and p_mean inside the axes (clamped otherwise).
   void evaluate(int v, double p_mean, double N, double out[kQuantities]) const;
   double evaluate(int v, double p_mean, double N, Quantity q) const;
-  // The LocalResponse at (v, p_mean, N).
+  // The LocalResponse at (v, p_mean, N), with the lumen law of set_law() or the one given.
   LocalResponse response(int v, double p_mean, double N) const;
+  LocalResponse response(int v, double p_mean, double N, bool pchip_law) const;
   // The runtime lumen law (surrogate.law): "pchip" attaches to every response the PCHIP in p of the sweep
   // areas interpolated at (p_mean, N) (each sweep pressure's area PCHIP in N and three-point Hermite in p_mean,
   // as the other quantities; exact at the FE points); "eq27" (the default here) the coefficients alone.

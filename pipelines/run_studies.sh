@@ -12,15 +12,20 @@
 #            into OUTDIR/full/ (same layout)
 #   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md; with
 #            --full also results-table-vs-full.png)
+#   --set K=V  passed to every `vasotone run` (repeatable), e.g. --set surrogate.law=eq27
 # Environment: VASOTONE (default build/vasotone), PYTHON (default /usr/bin/python3, Debian's matplotlib).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 full=0
 docs=0
 fast=()
+sets=()
 out=""
+want_set=0
 for arg in "$@"; do
+  if [ "$want_set" = 1 ]; then sets+=(--set "$arg"); want_set=0; continue; fi
   case "$arg" in
+    --set) want_set=1 ;;
     --full) full=1 ;;
     --fast) fast=(--set coupling.table_transient_tolerance=1) ;;
     --docs) docs=1 ;;
@@ -64,11 +69,12 @@ run_all() {  # $1 = table|full, extra vasotone options after
 }
 
 echo "run_studies.sh: table path ($bin, shipped table${fast[*]:+, transient model of the table only})" >&2
-run_all table "${fast[@]}"
+[ "$want_set" = 0 ] || { echo "run_studies.sh: --set needs KEY=VALUE" >&2; exit 2; }
+run_all table "${fast[@]}" "${sets[@]}"
 compare=()
 if [ "$full" = 1 ]; then
   echo "run_studies.sh: full FE path (--full)" >&2
-  run_all full --full
+  run_all full --full "${sets[@]}"
   compare=(--compare "$out/full")
   "$python" "$here/pipelines/plot_results.py" "$out/table" "$out/compare" "${compare[@]}" > /dev/null 2> "$out/compare.log"
   echo "table vs full: $out/compare/results-table-vs-full.png"

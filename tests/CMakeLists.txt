@@ -70,6 +70,8 @@ foreach(line IN LISTS robustness_lines)
                    "${case_needle}" ${VASOTONE_CORPUS_DIR} ${PROJECT_SOURCE_DIR} "${case_args}")
   set_tests_properties(robustness:${case_name} PROPERTIES FIXTURES_REQUIRED robustness_corpus LABELS "${case_labels}"
                        TIMEOUT 400)
+endforeach()
+
 # Python tests (tests/python/*_test.py, run by /usr/bin/python3 from the source root with assertions): the
 # sensitivity command end to end and the Python module (only when the module is built).
 foreach(script sensitivity_cli_test module_test)

@@ -83,3 +83,14 @@ foreach(script sensitivity_cli_test module_test)
   set_tests_properties("python/${script}" PROPERTIES TIMEOUT 900 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;VASOTONE_BINARY=$<TARGET_FILE:vasotone>;VASOTONE_TABLE=")
 endforeach()
+
+# The shipped table's lumen law against refined FE sweeps between the sweep points and off the N grid
+# (docs/model.md section 5: within 1 % at every refined pressure; Eq. 27's error printed beside it).
+if(VASOTONE_WITH_FE)
+  add_test(NAME "pressure-area: shipped table law within 1 % of 40-step FE sweeps at N = 1.137, 0.613"
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/pipelines/check_pressure_area.py
+                   --vasotone $<TARGET_FILE:vasotone> --table ${PROJECT_SOURCE_DIR}/tables/default.h5
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties("pressure-area: shipped table law within 1 % of 40-step FE sweeps at N = 1.137, 0.613"
+                       PROPERTIES TIMEOUT 300)
+endif()

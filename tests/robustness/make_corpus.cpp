@@ -152,7 +152,7 @@ void make_tables(const std::string& shipped) {
     table_case(file_name("nan", d), [&](hid_t f) { poke(f, d, 0, nan, H5T_NATIVE_DOUBLE); });
     table_case(file_name("inf", d), [&](hid_t f) { poke(f, d, 0, -inf, H5T_NATIVE_DOUBLE); });
   }
-  // NaN without a checksum (a table that predates it): the value checks alone.
+  // NaN without a checksum (schema 2 requires it: refused for the missing checksum before any value is read).
   table_case("legacy_nan_fit", [&](hid_t f) {
     poke(f, "/points/fit", 5, nan, H5T_NATIVE_DOUBLE);
     H5Adelete(f, table::kChecksumAttribute);

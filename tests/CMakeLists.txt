@@ -87,10 +87,10 @@ endforeach()
 # The shipped table's lumen law against refined FE sweeps between the sweep points and off the N grid
 # (docs/model.md section 5: within 1 % at every refined pressure; Eq. 27's error printed beside it).
 if(VASOTONE_WITH_FE)
-  add_test(NAME "pressure-area: shipped table law within 1 % of 40-step FE sweeps at N = 1.137, 0.613"
+  add_test(NAME pressure-area:shipped-table-law-vs-refined-fe-sweeps
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/pipelines/check_pressure_area.py
                    --vasotone $<TARGET_FILE:vasotone> --table ${PROJECT_SOURCE_DIR}/tables/default.h5
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties("pressure-area: shipped table law within 1 % of 40-step FE sweeps at N = 1.137, 0.613"
+  set_tests_properties(pressure-area:shipped-table-law-vs-refined-fe-sweeps
                        PROPERTIES TIMEOUT 300)
 endif()

@@ -8,7 +8,8 @@
 
 namespace vasotone {
 
-std::shared_ptr<const PchipArea> PchipArea::make(std::vector<double> p, std::vector<double> A, const char* what) {
+std::shared_ptr<const PchipArea> PchipArea::make(const std::vector<double>& p, const std::vector<double>& A,
+                                                 const char* what) {
   const std::string w = what;
   if (p.size() != A.size() || p.size() < 2)
     throw InputError(w + ": the pressure-area law needs >= 2 (p, A) points of equal count, got " +
@@ -22,26 +23,28 @@ std::shared_ptr<const PchipArea> PchipArea::make(std::vector<double> p, std::vec
       throw InputError(w + ": lumen area decreases with pressure at sweep point " + std::to_string(k) +
                        " (the pressure-area law must be monotone)");
   }
-  std::shared_ptr<PchipArea> law(new PchipArea());
-  law->d_.resize(p.size());
-  pchip_slopes(p.data(), A.data(), static_cast<int>(p.size()), law->d_.data());
-  law->p_ = std::move(p);
-  law->A_ = std::move(A);
+  auto law = std::make_shared<PchipArea>(Token{});
+  const int n = static_cast<int>(p.size());
+  law->n_ = n;
+  law->v_.resize(3 * p.size());
+  std::copy(p.begin(), p.end(), law->v_.begin());
+  std::copy(A.begin(), A.end(), law->v_.begin() + n);
+  pchip_slopes(law->v_.data(), law->v_.data() + n, n, law->v_.data() + 2 * n);
   return law;
 }
 
 void PchipArea::evaluate(double x, double& A, double& dA, double& d2A) const {
-  const std::size_t n = p_.size();
-  if (x <= p_.front() || x >= p_.back()) {  // linear continuation: C^1 at the ends
-    const std::size_t k = x <= p_.front() ? 0 : n - 1;
-    A = A_[k] + d_[k] * (x - p_[k]);
-    dA = d_[k];
+  const double *P = v_.data(), *Y = P + n_, *D = Y + n_;
+  if (x <= P[0] || x >= P[n_ - 1]) {  // linear continuation: C^1 at the ends
+    const int k = x <= P[0] ? 0 : n_ - 1;
+    A = Y[k] + D[k] * (x - P[k]);
+    dA = D[k];
     d2A = 0.0;
     return;
   }
-  const std::size_t j = static_cast<std::size_t>(std::upper_bound(p_.begin(), p_.end(), x) - p_.begin()) - 1;
-  const double h = p_[j + 1] - p_[j], t = (x - p_[j]) / h, t2 = t * t, t3 = t2 * t;
-  const double y0 = A_[j], y1 = A_[j + 1], m0 = h * d_[j], m1 = h * d_[j + 1];
+  const int j = static_cast<int>(std::upper_bound(P, P + n_, x) - P) - 1;
+  const double h = P[j + 1] - P[j], t = (x - P[j]) / h, t2 = t * t, t3 = t2 * t;
+  const double y0 = Y[j], y1 = Y[j + 1], m0 = h * D[j], m1 = h * D[j + 1];
   A = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
   dA = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) / h;
   d2A = ((12 * t - 6) * y0 + (6 * t - 4) * m0 + (-12 * t + 6) * y1 + (6 * t - 2) * m1) / (h * h);

@@ -20,21 +20,27 @@
 
 namespace vasotone {
 
-// Monotone cubic Hermite A(p) through (p_k, A_k): p strictly increasing, A non-decreasing.
+// Monotone cubic Hermite A(p) through (p_k, A_k): p strictly increasing, A non-decreasing. Nodes, values and
+// slopes live in one array (one allocation: the table path builds a law per query).
 class PchipArea {
+  struct Token {};
+
  public:
   // InputError (naming `what`) unless p is strictly increasing with >= 2 finite points and A finite and
   // non-decreasing.
-  static std::shared_ptr<const PchipArea> make(std::vector<double> p, std::vector<double> A, const char* what);
+  static std::shared_ptr<const PchipArea> make(const std::vector<double>& p, const std::vector<double>& A,
+                                               const char* what);
+  explicit PchipArea(Token) {}
   // A, dA/dp and d2A/dp2 at x (linear extrapolation with the end slope outside [p_0, p_n]).
   void evaluate(double x, double& A, double& dA, double& d2A) const;
-  const std::vector<double>& pressures() const { return p_; }
-  const std::vector<double>& areas() const { return A_; }
-  const std::vector<double>& slopes() const { return d_; }
+  int size() const { return n_; }
+  std::vector<double> pressures() const { return {v_.begin(), v_.begin() + n_}; }
+  std::vector<double> areas() const { return {v_.begin() + n_, v_.begin() + 2 * n_}; }
+  std::vector<double> slopes() const { return {v_.begin() + 2 * n_, v_.end()}; }
 
  private:
-  PchipArea() = default;
-  std::vector<double> p_, A_, d_;
+  int n_ = 0;
+  std::vector<double> v_;  // p (n_), A (n_), dA/dp (n_)
 };
 
 struct Surrogate {

@@ -141,7 +141,17 @@ std::vector<double> TableInterpolator::sweep_areas(int v, double p_mean, double 
   std::vector<double> out(static_cast<std::size_t>(ns), 0.0);
   if (ns == 0) return out;
   N = std::clamp(N, no_.front(), no_.back());
-  const int jn = bracket(no_, N);
+  const int jn = nn == 1 ? 0 : bracket(no_, N);
+  // The cubic Hermite basis in N is the same for every sweep pressure (hermite() of common/pchip.h, expanded).
+  double b00 = 1, b10 = 0, b01 = 0, b11 = 0, h = 0;
+  if (nn > 1) {
+    h = no_[jn + 1] - no_[jn];
+    const double t = (N - no_[jn]) / h, t2 = t * t, t3 = t2 * t;
+    b00 = 2 * t3 - 3 * t2 + 1;
+    b10 = (t3 - 2 * t2 + t) * h;
+    b01 = -2 * t3 + 3 * t2;
+    b11 = (t3 - t2) * h;
+  }
   int jp0 = 0;
   double w[4];
   p_weights(p_mean, jp0, w);
@@ -152,7 +162,7 @@ std::vector<double> TableInterpolator::sweep_areas(int v, double p_mean, double 
       const std::size_t off = (std::size_t(k) * np + jp) * nn;
       const double* y = area_[v].data() + off;
       const double* d = area_slope_[v].data() + off;
-      out[k] += w[i] * (nn == 1 ? y[0] : hermite(no_[jn], no_[jn + 1], y[jn], y[jn + 1], d[jn], d[jn + 1], N));
+      out[k] += w[i] * (nn == 1 ? y[0] : b00 * y[jn] + b10 * d[jn] + b01 * y[jn + 1] + b11 * d[jn + 1]);
     }
   }
   // Between N nodes the interpolated areas need not be ordered in p to round-off: keep them non-decreasing.

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       if (!I.covers_no(N) || !I.covers_pressure(pm)) continue;
       const table::PointData& P = R.points[i];
       const LocalResponse r = I.response(v, pm, N);
-      const Surrogate ref{P.fit[0], P.fit[1], P.fit[2], P.fit[3]};
+      const Surrogate ref = Surrogate::eq27(P.fit[0], P.fit[1], P.fit[2], P.fit[3]);
       char where[96];
       std::snprintf(where, sizeof where, "N = %.5g, p_mean = %.4g mmHg", N, pm / units::mmHg);
       double ef = 0, efe = 0, eref = 0;
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
           pchip_slopes(x.data(), y.data(), static_cast<int>(x.size()), d.data());
           coef[c] = hermite(x[j - lo], x[j + 1 - lo], y[j - lo], y[j + 1 - lo], d[j - lo], d[j + 1 - lo], N);
         }
-        const Surrogate direct{coef[0], coef[1], std::max(coef[2], 1e-300), coef[3]};
+        const Surrogate direct = Surrogate::eq27(coef[0], coef[1], std::max(coef[2], 1e-300), coef[3]);
         double e = 0;
         for (double p : P.sweep_pressure) e = std::max(e, std::abs(direct.area(p) / ref.area(p) - 1));
         abcd_err[key].add(e, where);

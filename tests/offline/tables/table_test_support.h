@@ -36,8 +36,8 @@ inline table::PointData stand_in_point(const Parameters& vp, const offline::Poin
     d.lambda_s.push_back(1 + 0.15 * (d.lambda_a.back() - 1));
   }
   // Sweep areas exactly on an Eq. 27 curve whose coefficients vary smoothly with N (no kink).
-  const Surrogate S{(1.5 + 0.3 * std::tanh(N - 1)) * 1e-4 * (1 + 1e-7 * P), 1.0 + 0.5 * std::tanh(N - 1),
-                    60 * units::mmHg, 0.3e-4 * cal};
+  const Surrogate S = Surrogate::eq27((1.5 + 0.3 * std::tanh(N - 1)) * 1e-4 * (1 + 1e-7 * P),
+                                      1.0 + 0.5 * std::tanh(N - 1), 60 * units::mmHg, 0.3e-4 * cal);
   for (int k = 0; k <= vp.sweep.steps; ++k) {
     const double p = vp.sweep.max_pressure * k / vp.sweep.steps;
     d.sweep_pressure.push_back(p);

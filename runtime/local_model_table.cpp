@@ -273,10 +273,6 @@ double TableInterpolator::evaluate(int v, double p_mean, double N, Quantity q) c
   return out[q];
 }
 
-LocalResponse TableInterpolator::response(int v, double p_mean, double N) const {
-  return response(v, p_mean, N, pchip_law_);
-}
-
 LocalResponse TableInterpolator::response(int v, double p_mean, double N, bool pchip_law) const {
   double q[kQuantities];
   evaluate(v, p_mean, N, q);
@@ -815,7 +811,8 @@ class TableLocalModel final : public LocalModel {
     const auto w = interp_->transient_weights(v, q.mean_pressure);
     double n_eff = 0;
     for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
-    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff, pchip_law_);
+    // With the lambda_a fields the mechanics (and so the lumen law) come from n_lambda below: build it once.
+    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff, pchip_law_ && !interp_->has_lambda_fields(v));
     if (can_switch) {
       // Judged at every iterate until one departs too far (also the first step after a hand-back): from then
       // on the step, and the slow steps after it until settled, is the full model's. The coupling solves the

@@ -47,14 +47,10 @@ class TableInterpolator {
   // All quantities at (v, p_mean, N), N and p_mean inside the axes (clamped otherwise).
   void evaluate(int v, double p_mean, double N, double out[kQuantities]) const;
   double evaluate(int v, double p_mean, double N, Quantity q) const;
-  // The LocalResponse at (v, p_mean, N), with the lumen law of set_law() or the one given.
-  LocalResponse response(int v, double p_mean, double N) const;
-  LocalResponse response(int v, double p_mean, double N, bool pchip_law) const;
-  // The runtime lumen law (surrogate.law): "pchip" attaches to every response the PCHIP in p of the sweep
-  // areas interpolated at (p_mean, N) (each sweep pressure's area PCHIP in N and three-point Hermite in p_mean,
-  // as the other quantities; exact at the FE points); "eq27" (the default here) the coefficients alone.
-  void set_law(const std::string& law) { pchip_law_ = law == "pchip"; }
-  bool pchip_law() const { return pchip_law_; }
+  // The LocalResponse at (v, p_mean, N). pchip_law (surrogate.law = "pchip"): the response's lumen law is the PCHIP
+  // in p of the sweep areas interpolated at (p_mean, N) (each sweep pressure's area PCHIP in N and three-point
+  // Hermite in p_mean, as the other quantities; exact at the FE points); otherwise the Eq. 27 coefficients alone.
+  LocalResponse response(int v, double p_mean, double N, bool pchip_law = false) const;
   const std::vector<double>& sweep_pressures() const { return sweep_p_; }
   // The sweep areas at (v, p_mean, N), m^2, one per sweep pressure (made non-decreasing in p).
   std::vector<double> sweep_areas(int v, double p_mean, double N) const;
@@ -115,7 +111,6 @@ class TableInterpolator {
   std::vector<table::Variant> variants_;
   std::vector<double> no_, pm_;
   double p_max_ = 0;
-  bool pchip_law_ = false;
   std::vector<double> sweep_p_;  // the sweep pressures, Pa (the same at every point)
   // area_[v][(k * n_p + jp) * n_N + jn]: sweep area k at the grid point, area_slope_ its PCHIP slope in N
   std::vector<std::vector<double>> area_, area_slope_;

@@ -41,6 +41,22 @@ Parameters chain(double R1, double C1, double R2, double C2) {
   p.network.outlet_pressure = 5 * units::mmHg;
   return p;
 }
+// The analytic Jacobian of the network's rhs against central differences with step h (relative tolerance eps,
+// absolute margin rel_margin ||J||).
+void require_jacobian_matches_fd(const Network& net, double q, const Eigen::VectorXd& y, double h, double eps,
+                                 double rel_margin) {
+  Eigen::MatrixXd J;
+  net.jacobian(q, y, J);
+  for (int c = 0; c < y.size(); ++c) {
+    Eigen::VectorXd yp = y, ym = y, fp, fm;
+    yp[c] += h;
+    ym[c] -= h;
+    net.rhs(q, yp, fp);
+    net.rhs(q, ym, fm);
+    const Eigen::VectorXd fd = (fp - fm) / (2 * h);
+    for (int r = 0; r < y.size(); ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(eps).margin(rel_margin * J.norm()));
+  }
+}
 }  // namespace
 
 TEST_CASE("network: steady inflow through a passive chain gives P = P_out + Q sum(R)", "[network][analytic]") {
@@ -136,19 +152,7 @@ TEST_CASE("network: analytic Jacobian matches central differences", "[network][j
   net.set_surrogate(net.segment_index("active"), Surrogate::table4_basal());
   Eigen::VectorXd y(3);
   y << 120 * units::mmHg, 95 * units::mmHg, 93 * units::mmHg;
-  const double q = 200 * units::mL_per_s;
-  Eigen::MatrixXd J;
-  net.jacobian(q, y, J);
-  for (int c = 0; c < 3; ++c) {
-    const double h = 1e-3 * units::mmHg;
-    Eigen::VectorXd yp = y, ym = y, fp, fm;
-    yp[c] += h;
-    ym[c] -= h;
-    net.rhs(q, yp, fp);
-    net.rhs(q, ym, fm);
-    const Eigen::VectorXd fd = (fp - fm) / (2 * h);
-    for (int r = 0; r < 3; ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(1e-6).margin(1e-9 * J.norm()));
-  }
+  require_jacobian_matches_fd(net, 200 * units::mL_per_s, y, 1e-3 * units::mmHg, 1e-6, 1e-9);
 }
 
 namespace {
@@ -177,18 +181,7 @@ TEST_CASE("network: analytic Jacobian matches central differences with the PCHIP
   for (double base : {83.0, 121.0, 233.0}) {
     Eigen::VectorXd y(3);
     y << (base + 25) * units::mmHg, (base + 1.3) * units::mmHg, base * units::mmHg;
-    Eigen::MatrixXd J;
-    net.jacobian(q, y, J);
-    for (int c = 0; c < 3; ++c) {
-      const double h = 1e-4 * units::mmHg;
-      Eigen::VectorXd yp = y, ym = y, fp, fm;
-      yp[c] += h;
-      ym[c] -= h;
-      net.rhs(q, yp, fp);
-      net.rhs(q, ym, fm);
-      const Eigen::VectorXd fd = (fp - fm) / (2 * h);
-      for (int r = 0; r < 3; ++r) REQUIRE(J(r, c) == Approx(fd[r]).epsilon(1e-5).margin(1e-8 * J.norm()));
-    }
+    require_jacobian_matches_fd(net, q, y, 1e-4 * units::mmHg, 1e-5, 1e-8);
   }
 }
 

@@ -158,14 +158,13 @@ TEST_CASE("Table PCHIP lumen law: the sweep areas, exact at grid points, third o
   const std::vector<double> pm = {60 * units::mmHg, 90 * units::mmHg, 120 * units::mmHg, 160 * units::mmHg};
   const std::vector<table::Variant> vars = {{"healthy", true}};
   const auto t = testing::synthetic_table(graded(21, 0, 5), pm, vars, p);
-  TableInterpolator I(t);
-  // eq27 (the default of the interpolator): the coefficients only; pchip: the law through the sweep areas.
-  CHECK(!I.response(0, pm[1], 1.0).surrogate.pchip);
-  I.set_law("pchip");
+  const TableInterpolator I(t);
+  // eq27: the coefficients only; pchip: the law through the sweep areas.
+  CHECK(!I.response(0, pm[1], 1.0, false).surrogate.pchip);
   const std::vector<double> sweep = {0.0, 125 * units::mmHg, 250 * units::mmHg};
   for (int jp = 0; jp < 4; ++jp)
     for (double N : graded(21, 0, 5)) {
-      const LocalResponse r = I.response(0, pm[jp], N);
+      const LocalResponse r = I.response(0, pm[jp], N, true);
       REQUIRE(r.surrogate.pchip);
       CHECK(r.surrogate.p_hi == sweep.back());
       for (int k = 0; k < 3; ++k) CHECK(r.surrogate.area(sweep[k]) == Approx(T.sweep_area(N, pm[jp], k)).epsilon(1e-13));
@@ -175,8 +174,7 @@ TEST_CASE("Table PCHIP lumen law: the sweep areas, exact at grid points, third o
   // Between N nodes: third order (the same PCHIP in N as every tabulated quantity).
   std::vector<double> e;
   for (int n : {11, 21, 41}) {
-    TableInterpolator J(testing::synthetic_table(graded(n, 0, 5), pm, vars, p));
-    J.set_law("pchip");
+    const TableInterpolator J(testing::synthetic_table(graded(n, 0, 5), pm, vars, p));
     double worst = 0;
     for (int i = 0; i <= 1000; ++i) {
       const double N = 5.0 * i / 1000;

@@ -23,7 +23,7 @@ vasotone_offline_module(fe vasotone::offline_mesh vasotone::offline_materials Su
 vasotone_offline_module(chemistry vasotone::offline_mesh vasotone::offline_fe SuiteSparse::UMFPACK SuiteSparse::CHOLMOD)
 find_package(Threads REQUIRED)
 vasotone_offline_module(sweep vasotone::offline_fe vasotone::offline_chemistry NLopt::nlopt Threads::Threads)
-vasotone_offline_module(local vasotone::offline_sweep vasotone::offline_chemistry)
+vasotone_offline_module(local vasotone::offline_sweep vasotone::offline_chemistry vasotone::runtime)
 vasotone_offline_module(tables vasotone::offline_local HDF5::HDF5 vasotone_mpi)
 vasotone_offline_module(calibration vasotone::offline_sweep NLopt::nlopt Threads::Threads tomlplusplus::tomlplusplus)
 

@@ -536,6 +536,9 @@ void WallReactionDiffusion::set_dirichlet(DirichletFn f) { impl_->dirichlet_fn =
 void WallReactionDiffusion::set_forcing(ChemForcing f) { impl_->forcing = std::move(f); }
 const Eigen::VectorXd& WallReactionDiffusion::lumped_mass() const { return impl_->m; }
 bool WallReactionDiffusion::is_dirichlet(int node) const { return impl_->dirichlet.at(node) != 0; }
+const Eigen::SparseMatrix<double>& WallReactionDiffusion::diffusion_stiffness() const { return impl_->S; }
+const Eigen::VectorXd& WallReactionDiffusion::basal_imbalance_no() const { return impl_->b_no; }
+const Eigen::VectorXd& WallReactionDiffusion::basal_imbalance_ros() const { return impl_->b_ros; }
 const WallReactionDiffusion::Stats& WallReactionDiffusion::stats() const { return impl_->stats; }
 void WallReactionDiffusion::reset_stats() { impl_->stats = Stats{}; }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 
 #include "common/parameters.h"
 #include "offline/mesh/mesh.h"
@@ -155,6 +156,13 @@ class WallReactionDiffusion {
   // Lumped reference mass per node (int N_a dV0, m^2 per unit length).
   const Eigen::VectorXd& lumped_mass() const;
   bool is_dirichlet(int node) const;
+  // The operators of the residual, for reduced models (offline/reduced): the diffusion stiffness of the
+  // current configuration, int Grad N_a . (eps K) Grad N_b dV0 (without D_NO, D_ROS; all nodes), and the
+  // nodal basal imbalances b_u, b_v (zero in healthy tissue), so that on the free nodes
+  //   m u' = -D_NO S u - m (eta u + K r w) - b_u,   m v' = -D_ROS S v - m K n w - b_v,   w = u + v + u v.
+  const Eigen::SparseMatrix<double>& diffusion_stiffness() const;
+  const Eigen::VectorXd& basal_imbalance_no() const;
+  const Eigen::VectorXd& basal_imbalance_ros() const;
 
   struct Stats {
     int factorizations = 0;

@@ -1,0 +1,162 @@
+#include "runtime/reduced_chemistry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/errors.h"
+
+namespace vasotone {
+
+ReducedDiffusion ReducedDiffusion::combine(const std::vector<const ReducedDiffusion*>& parts, const std::vector<double>& w) {
+  if (parts.empty() || parts.size() != w.size()) throw InputError("reduced chemistry: bad diffusion combination");
+  ReducedDiffusion out{parts[0]->S_u * w[0], parts[0]->S_v * w[0], parts[0]->s_g * w[0]};
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    out.S_u += w[k] * parts[k]->S_u;
+    out.S_v += w[k] * parts[k]->S_v;
+    out.s_g += w[k] * parts[k]->s_g;
+  }
+  return out;
+}
+
+void ReducedChemistryBasis::check() const {
+  const int ru = r_u(), rv = r_v();
+  const auto n_el = element_no.rows();
+  const bool ok = ru > 0 && rv > 0 && T_u.size() == static_cast<std::size_t>(ru * ru * rv) &&
+                  T_v.size() == static_cast<std::size_t>(rv * ru * rv) && beta_u.size() == ru && beta_v.size() == rv &&
+                  element_no.cols() == ru && element_no_lift.size() == n_el && media_no.size() == ru &&
+                  media_ros.size() == rv;
+  if (!ok) throw InputError("reduced chemistry: inconsistent basis sizes (r_u = " + std::to_string(ru) + ", r_v = " +
+                            std::to_string(rv) + ")");
+}
+
+ReducedChemistry::ReducedChemistry(const ReducedChemistryBasis& basis) : B_(basis) { B_.check(); }
+
+void ReducedChemistry::residual(const Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
+                                const ReducedDiffusion& d, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
+  const int ru = B_.r_u(), rv = B_.r_v();
+  const auto a = y.head(ru), b = y.tail(rv);
+  // Bilinear terms T_u(a, b), T_v(a, b) and their Jacobians.
+  Eigen::VectorXd tu = Eigen::VectorXd::Zero(ru), tv = Eigen::VectorXd::Zero(rv);
+  Eigen::MatrixXd tu_a, tu_b, tv_a, tv_b;
+  if (J) {
+    tu_a.setZero(ru, ru);
+    tu_b.setZero(ru, rv);
+    tv_a.setZero(rv, ru);
+    tv_b.setZero(rv, rv);
+  }
+  for (int i = 0; i < ru; ++i)
+    for (int j = 0; j < ru; ++j) {
+      const double* t = &B_.T_u[static_cast<std::size_t>((i * ru + j) * rv)];
+      double s = 0;
+      for (int k = 0; k < rv; ++k) s += t[k] * b[k];
+      tu[i] += s * a[j];
+      if (J) {
+        tu_a(i, j) += s;
+        for (int k = 0; k < rv; ++k) tu_b(i, k) += t[k] * a[j];
+      }
+    }
+  for (int i = 0; i < rv; ++i)
+    for (int j = 0; j < ru; ++j) {
+      const double* t = &B_.T_v[static_cast<std::size_t>((i * ru + j) * rv)];
+      double s = 0;
+      for (int k = 0; k < rv; ++k) s += t[k] * b[k];
+      tv[i] += s * a[j];
+      if (J) {
+        tv_a(i, j) += s;
+        for (int k = 0; k < rv; ++k) tv_b(i, k) += t[k] * a[j];
+      }
+    }
+  F.resize(ru + rv);
+  F.head(ru) = ct * a + hist.head(ru) + B_.D_no * (d.S_u * a + (N - 1.0) * d.s_g) + B_.eta * a +
+               B_.K_r * (a + B_.C * b + tu) + B_.beta_u;
+  F.tail(rv) = ct * b + hist.tail(rv) + B_.D_ros * (d.S_v * b) + B_.K_n * (B_.C.transpose() * a + b + tv) + B_.beta_v;
+  if (!J) return;
+  J->resize(ru + rv, ru + rv);
+  J->topLeftCorner(ru, ru) = B_.D_no * d.S_u + B_.K_r * tu_a;
+  J->topLeftCorner(ru, ru).diagonal().array() += ct + B_.eta + B_.K_r;
+  J->topRightCorner(ru, rv) = B_.K_r * (B_.C + tu_b);
+  J->bottomLeftCorner(rv, ru) = B_.K_n * (B_.C.transpose() + tv_a);
+  J->bottomRightCorner(rv, rv) = B_.D_ros * d.S_v + B_.K_n * tv_b;
+  J->bottomRightCorner(rv, rv).diagonal().array() += ct + B_.K_n;
+}
+
+bool ReducedChemistry::newton(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
+                              const ReducedDiffusion& d, ReducedStepReport& rep) const {
+  Eigen::VectorXd F;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < 30; ++it) {
+    residual(y, N, ct, hist, d, F, &J);
+    const Eigen::VectorXd dy = J.partialPivLu().solve(F);
+    y -= dy;
+    ++rep.newton_iterations;
+    if (!y.allFinite()) return false;
+    // Increments in coefficient units (the modes are M-normalised: |a| ~ the field's rms in ratio units
+    // times sqrt(wall area)); converged at round-off relative to the state.
+    if (dy.lpNorm<Eigen::Infinity>() <= 1e-11 * std::max(1e-6, y.lpNorm<Eigen::Infinity>())) {
+      residual(y, N, ct, hist, d, F, nullptr);
+      rep.residual = F.lpNorm<Eigen::Infinity>();
+      return true;
+    }
+  }
+  return false;
+}
+
+ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_end, double dt, double h_max,
+                                            const ReducedDiffusion& d) const {
+  if (!(dt > 0) || !(h_max > 0)) throw InputError("reduced chemistry: dt and h_max must be > 0");
+  const int ru = B_.r_u(), rv = B_.r_v();
+  if (s.a.size() != ru || s.b.size() != rv) throw InputError("reduced chemistry: state does not fit the basis");
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-9)));
+  const double h = dt / n, n0 = s.no_ratio;
+  Eigen::VectorXd y(ru + rv), y_prev;
+  y << s.a, s.b;
+  ReducedStepReport rep;
+  for (int k = 0; k < n; ++k) {
+    const double N = n0 + (n_end - n0) * (k + 1.0) / n;
+    double a0 = 1.0, a1 = -1.0, a2 = 0.0;
+    if (k > 0) {  // BDF2 with equal steps (omega = 1) after the backward-Euler start, as the full model
+      a0 = 1.5;
+      a1 = -2.0;
+      a2 = 0.5;
+    }
+    Eigen::VectorXd hist = (a1 * y + (k > 0 ? (a2 * y_prev).eval() : Eigen::VectorXd::Zero(ru + rv))) / h;
+    Eigen::VectorXd y_new = k > 0 ? (2.0 * y - y_prev).eval() : y;
+    if (!newton(y_new, N, a0 / h, hist, d, rep))
+      throw SolverError("reduced chemistry: Newton failed in a step of " + std::to_string(h) + " s");
+    y_prev = y;
+    y = y_new;
+    ++rep.steps;
+  }
+  s.a = y.head(ru);
+  s.b = y.tail(rv);
+  s.no_ratio = n_end;
+  return rep;
+}
+
+ReducedStepReport ReducedChemistry::solve_steady(ReducedChemistryState& s, double N, const ReducedDiffusion& d) const {
+  const int ru = B_.r_u(), rv = B_.r_v();
+  if (s.a.size() != ru || s.b.size() != rv) {
+    s.a = Eigen::VectorXd::Zero(ru);
+    s.b = Eigen::VectorXd::Zero(rv);
+  }
+  Eigen::VectorXd y(ru + rv);
+  y << s.a, s.b;
+  ReducedStepReport rep;
+  if (!newton(y, N, 0.0, Eigen::VectorXd::Zero(ru + rv), d, rep))
+    throw SolverError("reduced chemistry: steady Newton failed at N = " + std::to_string(N));
+  s.a = y.head(ru);
+  s.b = y.tail(rv);
+  s.no_ratio = N;
+  return rep;
+}
+
+Eigen::VectorXd ReducedChemistry::element_no_ratio(const ReducedChemistryState& s) const {
+  return (B_.element_no * s.a + (s.no_ratio - 1.0) * B_.element_no_lift).array() + 1.0;
+}
+double ReducedChemistry::media_no_ratio(const ReducedChemistryState& s) const {
+  return 1.0 + B_.media_no.dot(s.a) + (s.no_ratio - 1.0) * B_.media_no_lift;
+}
+double ReducedChemistry::media_ros_ratio(const ReducedChemistryState& s) const { return 1.0 + B_.media_ros.dot(s.b); }
+
+}  // namespace vasotone

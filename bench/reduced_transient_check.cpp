@@ -1,0 +1,157 @@
+// Development check (issue 14): the reduced transient model's two parts chained, on the DEFAULT mesh, against
+// the full model on N schedules it was not trained on (healthy wall, p_mean = 100 mmHg, slow steps of 30 s):
+//   chemistry: POD-Galerkin (runtime/reduced_chemistry.h), configuration interpolated between steady states
+//              with the same lambda_a mean;
+//   mechanics: lambda_a field -> sweep areas (runtime/reduced_mechanics.h).
+// Prints the errors in A(p) over the sweep, A(0), the lambda_a mean and the media means, per schedule.
+//   reduced_transient_check [NO_MODES] [MAP_MODES]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "common/config.h"
+#include "common/tone_maps.h"
+#include "common/units.h"
+#include "offline/chemistry/wall_chemistry.h"
+#include "offline/fe/cross_section_model.h"
+#include "offline/local/chemistry_rom.h"
+#include "offline/local/full_local_model.h"
+#include "runtime/local_model.h"
+#include "runtime/reduced_mechanics.h"
+
+using namespace vasotone;
+using namespace vasotone::offline;
+using Points = std::vector<std::pair<double, double>>;
+
+namespace {
+double at(const Points& s, double t) {
+  t /= 60.0;
+  if (t <= s.front().first) return s.front().second;
+  for (std::size_t k = 1; k < s.size(); ++k)
+    if (t <= s[k].first) return s[k - 1].second + (t - s[k - 1].first) / (s[k].first - s[k - 1].first) * (s[k].second - s[k - 1].second);
+  return s.back().second;
+}
+Eigen::VectorXd areas_of(const Parameters& p, const LocalResponse& r) {
+  Eigen::VectorXd a(p.sweep.steps + 1);
+  for (int k = 0; k <= p.sweep.steps; ++k) a[k] = r.surrogate.area(p.sweep.pressure(k));
+  return a;
+}
+ChemFields fields_of(const ChemistryState& s) {
+  const auto n = static_cast<Eigen::Index>(s.data.size() / 2);
+  return {Eigen::Map<const Eigen::VectorXd>(s.data.data(), n), Eigen::Map<const Eigen::VectorXd>(s.data.data() + n, n)};
+}
+std::vector<double> lambda_field(const Parameters& p, const Mesh& m, const Eigen::VectorXd& no) {
+  std::vector<double> la(m.num_elements(), 1.0);
+  for (int e = 0; e < m.num_elements(); ++e)
+    if (m.tissue[e] == Tissue::Media) la[e] = active_stretch(p, no[e] * p.chemistry.no_basal_concentration);
+  return la;
+}
+double media_mean(const Mesh& m, const std::vector<double>& f) {
+  double s = 0, a = 0;
+  for (int e = 0; e < m.num_elements(); ++e)
+    if (m.tissue[e] == Tissue::Media) {
+      s += m.element_area(e) * f[e];
+      a += m.element_area(e);
+    }
+  return s / a;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int no_modes = argc > 1 ? std::atoi(argv[1]) : 15, map_modes = argc > 2 ? std::atoi(argv[2]) : 4;
+  const Parameters p = load_parameters("", {"coupling.full_model_threads=1"});
+  const double pm = 100 * units::mmHg, dt = 30.0;
+  auto full = make_full_local_model(p);
+  CrossSectionModel model(p);
+  WallChemistry chem(p, model, pm);
+  const Mesh& mesh = chem.mesh();
+  std::vector<int> media;
+  for (int e = 0; e < mesh.num_elements(); ++e)
+    if (mesh.tissue[e] == Tissue::Media) media.push_back(e);
+  const std::vector<Points> training = {
+      {{0, 1}, {2, 1.75}, {6, 1.75}},           {{0, 1}, {2, 0.25}, {6, 0.25}},
+      {{0, 1}, {6, 1.3}, {8, 1.3}},             {{0, 1}, {1, 1.1}, {3, 1.1}, {4, 0.95}, {7, 0.95}},
+      {{0, 1}, {3, 1.05}, {5, 1.05}, {6, 1.2}, {8, 1.2}}, {{0, 1.2}, {2, 0.9}, {6, 0.9}},
+      {{0, 0.8}, {4, 1.6}, {7, 1.6}},           {{0, 1}, {6, 2.5}, {8, 2.5}},
+      {{0, 1.1}, {1, 1.0}, {2, 1.03}, {3, 1.0}, {5, 1.08}, {7, 1.08}}, {{0, 1.5}, {3, 1.0}, {5, 1.0}, {6, 1.3}, {8, 1.3}}};
+  const std::vector<Points> unseen = {{{0, 1}, {1, 1.15}, {2.5, 0.9}, {4, 1.05}, {7, 1.05}},
+                                      {{0, 1}, {4, 1.5}, {5, 1.5}, {7, 1.0}, {9, 1.0}},
+                                      {{0, 1}, {0.5, 1.4}, {1.5, 0.7}, {3, 1.2}, {6, 1.2}},
+                                      {{0, 1}, {2, 1.55}, {6, 1.55}}, {{0, 1}, {2, 0.45}, {6, 0.45}}};
+  ChemistrySnapshots snaps;
+  std::vector<std::vector<double>> fields;
+  std::vector<Eigen::VectorXd> outputs;
+  for (const Points& s : training) {
+    ChemistryState st = full->steady_state({s.front().second, pm, Pathology::Healthy});
+    snaps.add(fields_of(st), s.front().second);
+    for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
+      ChemistryState e;
+      const LocalResponse r = full->advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
+      snaps.add(fields_of(e), at(s, t));
+      fields.push_back(e.lambda_a);
+      outputs.push_back(areas_of(p, r));
+      st = e;
+    }
+    std::fprintf(stderr, "trained on a schedule: %zu pairs\n", fields.size());
+  }
+  PodOptions po;
+  po.max_modes = no_modes;
+  po.relative_singular_value = 0;
+  const ChemistryRom rom = build_chemistry_rom(chem, snaps, po);
+  const ReducedChemistry red(rom.basis);
+  LambdaAreaFitOptions mo;
+  mo.modes = map_modes;
+  const LambdaAreaMap map = fit_lambda_area_map(media, fields, outputs, mo);
+  std::vector<double> grid_la;
+  std::vector<ReducedDiffusion> grid_D;
+  for (double N : {0.0, 0.5, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05,
+                   1.0625, 1.075, 1.0875, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0, 5.0}) {
+    chem.reset_to_basal(0.0);
+    chem.set_endothelium(endothelium_for_no_ratio(N));
+    chem.solve_steady();
+    const double la = chem.summary().media_mean_lambda_a;
+    if (!grid_la.empty() && la <= grid_la.back() + 1e-9) continue;
+    grid_la.push_back(la);
+    grid_D.push_back(rom.diffusion(chem.solver()));
+  }
+  auto interpolated_D = [&](double m) {
+    std::size_t k = 0;
+    while (k + 2 < grid_la.size() && grid_la[k + 1] < m) ++k;
+    const double w = std::clamp((m - grid_la[k]) / (grid_la[k + 1] - grid_la[k]), 0.0, 1.0);
+    return ReducedDiffusion::combine({&grid_D[k], &grid_D[k + 1]}, {1 - w, w});
+  };
+  std::printf("default mesh, %zu training pairs, chemistry modes %d + %d, map modes %d\n", fields.size(),
+              rom.basis.r_u(), rom.basis.r_v(), map.num_modes());
+  for (const Points& s : unseen) {
+    ChemistryState st = full->steady_state({s.front().second, pm, Pathology::Healthy});
+    ReducedChemistryState rs = rom.project(fields_of(st), s.front().second);
+    double e_area = 0, e_a0 = 0, e_la = 0, e_no = 0, e_ros = 0, e_la_only_map = 0;
+    int outside = 0, n = 0;
+    for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
+      const double N = at(s, t);
+      ChemistryState e;
+      const LocalResponse r = full->advance(st, {N, pm, Pathology::Healthy}, dt, &e);
+      st = e;
+      const double la_start = media_mean(mesh, lambda_field(p, mesh, red.element_no_ratio(rs)));
+      red.advance(rs, N, dt, p.chemistry.time_step, interpolated_D(la_start));
+      const std::vector<double> la = lambda_field(p, mesh, red.element_no_ratio(rs));
+      const LambdaAreaMap::Answer a = map.evaluate(la);
+      const Eigen::VectorXd ref = areas_of(p, r);
+      e_area = std::max(e_area, (a.values.array() / ref.array() - 1).abs().maxCoeff());
+      e_a0 = std::max(e_a0, std::abs(a.values[0] / ref[0] - 1));
+      e_la_only_map = std::max(e_la_only_map, (map.evaluate(e.lambda_a).values.array() / ref.array() - 1).abs().maxCoeff());
+      e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.lambda_a_media_mean));
+      e_no = std::max(e_no, std::abs(red.media_no_ratio(rs) / r.no_media_mean - 1));
+      e_ros = std::max(e_ros, std::abs(red.media_ros_ratio(rs) / r.ros_media_mean - 1));
+      outside += a.inside ? 0 : 1;
+      ++n;
+    }
+    std::printf("schedule");
+    for (const auto& [tm, N] : s) std::printf(" %g:%g", tm, N);
+    std::printf("\n  A(p) max %.2f %% (map on the full field %.2f %%), A(0) %.2f %%, lambda_a mean %.4f, media NO %.3f %%, "
+                "ROS %.3f %%, outside the envelope %d of %d steps\n",
+                100 * e_area, 100 * e_la_only_map, 100 * e_a0, e_la, 100 * e_no, 100 * e_ros, outside, n);
+  }
+  return 0;
+}

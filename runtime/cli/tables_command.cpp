@@ -3,6 +3,7 @@
 //   info FILE [--json]
 //   query FILE --no-ratio N [--pathology P] [--mean-pressure-mmHg P] [--fallback full|error]
 //   merge OUT.h5 IN1.h5 IN2.h5 ...
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -19,6 +20,8 @@
 #include "offline/tables/builder.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/point_solver.h"
+#include "offline/tables/reduced_training.h"
+#include "runtime/reduced_transient_data.h"
 #include "offline/tables/surrogate_grid.h"
 #endif
 
@@ -282,6 +285,57 @@ void register_build(CLI::App* tables) {
              std::to_string(comm->size()) + " rank(s)\n");
   });
 }
+
+// `tables train GRID --table FILE`: the reduced transient model of a complete table (docs/tables.md section 7.1).
+void register_train(CLI::App* tables) {
+  auto* sub = tables->add_subcommand(
+      "train", "train the reduced transient model of a complete table on full-model transients and add it (/reduced)");
+  static CommonOptions o;
+  static std::string grid_file, table_path;
+  static int threads = 2;
+  add_common_options(sub, o);
+  sub->add_option("GRID", grid_file, "the grid file the table was built from (its `set` overrides apply)")->required();
+  sub->add_option("--table", table_path, "the complete table to add the model to (replaced atomically)")->required();
+  sub->add_option("--threads", threads, "training threads (default 2)")->check(CLI::Range(1, 64));
+  sub->callback([] {
+    const table::GridFile g = table::read_grid_file(grid_file);
+    CommonOptions with_grid = o;
+    with_grid.sets = g.overrides;
+    with_grid.sets.insert(with_grid.sets.end(), o.sets.begin(), o.sets.end());
+    const Parameters p = with_grid.load();
+    const table::TableData t = table::read_table(table_path, false);
+    if (!t.complete()) throw InputError("tables train: table " + table_path + " is incomplete (build or merge it first)");
+    if (t.parameter_hash != table::parameter_hash(p))
+      throw InputError("tables train: table " + table_path + " was built with other parameters (hash " + t.parameter_hash +
+                       ", these " + table::parameter_hash(p) + "): give the grid file and --set of its build");
+    if (!(t.grid.canonical() == g.grid.canonical()))
+      throw InputError("tables train: table " + table_path + " has other axes than grid file " + grid_file);
+    offline::ReducedTrainingOptions to;
+    to.threads = threads;
+    to.log = [](const std::string& line) { std::cerr << line << std::endl; };
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ReducedVariant> r = offline::train_reduced(p, table_path, t, to);
+    write_reduced(table_path, r);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Json j = Json::object();
+    j["file"] = table_path;
+    j["seconds"] = sec;
+    Json vs = Json::array();
+    std::string human = table_path + ": reduced transient model added in " + fmt("%.1f", sec) + " s:";
+    for (const ReducedVariant& v : r) {
+      Json x = Json::object();
+      x["variant"] = t.grid.variants[static_cast<std::size_t>(v.variant)].name();
+      x["chemistry_modes"] = v.basis.r_u() + v.basis.r_v();
+      x["map_modes"] = v.map.num_modes();
+      x["map_fields"] = static_cast<int>(v.map.centers.rows());
+      x["training_steps"] = v.training_steps;
+      vs.push_back(x);
+      human += " " + t.grid.variants[static_cast<std::size_t>(v.variant)].name();
+    }
+    j["variants"] = vs;
+    emit(o, j, human + "\n");
+  });
+}
 #endif
 
 }  // namespace
@@ -291,6 +345,7 @@ void register_tables(CLI::App& app) {
   tables->require_subcommand(1);
 #ifdef VASOTONE_WITH_FE
   register_build(tables);
+  register_train(tables);
 #endif
   register_info(tables);
   register_query(tables);

@@ -1,0 +1,272 @@
+#include "offline/tables/reduced_training.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "common/errors.h"
+#include "common/units.h"
+#include "offline/chemistry/wall_chemistry.h"
+#include "offline/fe/cross_section_model.h"
+#include "offline/local/chemistry_rom.h"
+#include "offline/local/full_local_model.h"
+#include "offline/mesh/mesh.h"
+#include "offline/tables/builder.h"
+#include "runtime/local_model.h"
+
+namespace vasotone::offline {
+
+double TrainingSchedule::at(double t) const {
+  if (t <= points.front().first) return points.front().second;
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (t <= points[k].first) {
+      const double f = (t - points[k - 1].first) / (points[k].first - points[k - 1].first);
+      return points[k - 1].second + f * (points[k].second - points[k - 1].second);
+    }
+  return points.back().second;
+}
+
+std::vector<TrainingSchedule> default_training_schedules() {
+  const double m = 60.0;  // the schedules below in (min, N)
+  const std::vector<std::vector<std::pair<double, double>>> in = {
+      {{0, 1}, {2, 1.75}, {6, 1.75}},       {{0, 1}, {2, 0.25}, {6, 0.25}},
+      {{0, 1}, {6, 1.3}, {8, 1.3}},         {{0, 1}, {1, 1.1}, {3, 1.1}, {4, 0.95}, {7, 0.95}},
+      {{0, 1}, {3, 1.05}, {5, 1.05}, {6, 1.2}, {8, 1.2}}, {{0, 1.2}, {2, 0.9}, {6, 0.9}},
+      {{0, 0.8}, {4, 1.6}, {7, 1.6}},       {{0, 1}, {6, 2.5}, {8, 2.5}},
+      {{0, 1.1}, {1, 1.0}, {2, 1.03}, {3, 1.0}, {5, 1.08}, {7, 1.08}}, {{0, 1.5}, {3, 1.0}, {5, 1.0}, {6, 1.3}, {8, 1.3}},
+      {{0, 1}, {0.5, 0.6}, {1.5, 1.3}, {3, 1.0}, {5, 1.0}},  // fast reversals within the switching time
+      {{0, 1}, {1, 1.6}, {1.5, 0.9}, {4, 0.9}}};
+  std::vector<TrainingSchedule> out;
+  for (const auto& s : in) {
+    TrainingSchedule t;
+    for (const auto& [tm, N] : s) t.points.emplace_back(tm * m, N);
+    out.push_back(t);
+  }
+  return out;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+struct ChemJob {  // one (variant, p_mean node)
+  ChemistrySnapshots snaps;
+  std::vector<Eigen::Matrix2Xd> config;  // per N node: the chemistry mesh's configuration at p_mean
+  std::vector<ChemFields> steady;        // per N node
+};
+struct MechJob {  // one (variant, p_mean, schedule)
+  std::vector<std::vector<double>> fields;
+  std::vector<Eigen::VectorXd> areas;
+};
+
+void steady_at(WallChemistry& chem, double N) {
+  chem.set_endothelium(endothelium_for_no_ratio(N));
+  try {
+    chem.solve_steady();  // warm: from the last state
+  } catch (const SolverError&) {
+    chem.reset_to_basal(0.0);
+    chem.solve_steady();
+  }
+}
+
+ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>& no_nodes,
+                      const std::vector<TrainingSchedule>& S, double dt) {
+  CrossSectionModel model(vp);
+  WallChemistry chem(vp, model, pm);
+  ChemJob J;
+  for (const TrainingSchedule& s : S) {
+    chem.reset_to_basal(0.0);
+    steady_at(chem, s.at(0));
+    J.snaps.add(chem.fields(), s.at(0));
+    for (double t = 0; t < s.duration() - 1e-9; t += dt) {
+      const ChemFields f = chem.fields();
+      chem.set_fields(f, 0.0);
+      chem.set_endothelium(linear_ramp(endothelium_for_no_ratio(s.at(t)), endothelium_for_no_ratio(s.at(t + dt)), 0.0, dt));
+      chem.update_mechanics();
+      chem.advance(dt, [&](const WallChemistry& c) { J.snaps.add(c.fields(), s.at(t + c.time())); });
+    }
+  }
+  chem.reset_to_basal(0.0);
+  for (double N : no_nodes) {
+    steady_at(chem, N);
+    J.config.push_back(chem.chemistry_mesh().interpolate(model.current_nodes()));
+    J.steady.push_back(chem.fields());
+    J.snaps.add(chem.fields(), N);
+  }
+  return J;
+}
+
+MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const TrainingSchedule& s, double dt) {
+  Parameters q = vp;
+  q.coupling.full_model_threads = 1;
+  q.surrogate.law = "pchip";  // the law through the sweep points: the areas themselves
+  auto full = make_full_local_model(q);
+  MechJob J;
+  ChemistryState st = full->steady_state({s.at(0), pm, path});
+  for (double t = dt; t <= s.duration() + 1e-9; t += dt) {
+    ChemistryState e;
+    const LocalResponse r = full->advance(st, {s.at(t), pm, path}, dt, &e);
+    Eigen::VectorXd a(q.sweep.steps + 1);
+    for (int k = 0; k <= q.sweep.steps; ++k) a[k] = r.surrogate.area(q.sweep.pressure(k));
+    J.fields.push_back(e.lambda_a);
+    J.areas.push_back(a);
+    st = e;
+  }
+  return J;
+}
+
+// Runs jobs on `threads` threads; rethrows the first failure after all have stopped.
+void run_jobs(std::vector<std::function<void()>>& jobs, int threads, const std::function<void(const std::string&)>& log) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex m;
+  std::exception_ptr error;
+  const auto t0 = Clock::now();
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < jobs.size();) {
+      try {
+        jobs[k]();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        next = jobs.size();
+      }
+      const std::size_t d = ++done;
+      if (log) {
+        const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "tables train: %zu/%zu training jobs, %.0f s, ETA %.0f s", d, jobs.size(), el,
+                      el / static_cast<double>(d) * static_cast<double>(jobs.size() - d));
+        std::lock_guard<std::mutex> lock(m);
+        log(buf);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < std::max(1, threads); ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+int nearest_node(const std::vector<double>& axis, double x) {
+  int best = 0;
+  for (std::size_t k = 1; k < axis.size(); ++k)
+    if (std::abs(axis[k] - x) < std::abs(axis[best] - x)) best = static_cast<int>(k);
+  return best;
+}
+}  // namespace
+
+std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string& table_path, const table::TableData& t,
+                                          const ReducedTrainingOptions& o) {
+  const table::Grid& g = t.grid;
+  const int nN = static_cast<int>(g.no_ratio.size()), nP = static_cast<int>(g.mean_pressure.size());
+  std::vector<int> regulated;
+  for (std::size_t v = 0; v < g.variants.size(); ++v)
+    if (g.variants[v].regulation && p.media.smc) regulated.push_back(static_cast<int>(v));
+  std::vector<int> mech_nodes;
+  for (double pm : o.mechanics_pressures_mmHg) {
+    const int jp = nearest_node(g.mean_pressure, pm * units::mmHg);
+    if (std::find(mech_nodes.begin(), mech_nodes.end(), jp) == mech_nodes.end()) mech_nodes.push_back(jp);
+  }
+  // Jobs: mechanics first (the longest), then chemistry.
+  std::vector<ChemJob> chem(regulated.size() * static_cast<std::size_t>(nP));
+  std::vector<MechJob> mech(regulated.size() * mech_nodes.size() * o.schedules.size());
+  std::vector<std::function<void()>> jobs;
+  for (std::size_t r = 0; r < regulated.size(); ++r) {
+    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(regulated[r])]);
+    const Pathology path = parse_pathology(g.variants[static_cast<std::size_t>(regulated[r])].pathology);
+    for (std::size_t m = 0; m < mech_nodes.size(); ++m)
+      for (std::size_t s = 0; s < o.schedules.size(); ++s) {
+        const std::size_t k = (r * mech_nodes.size() + m) * o.schedules.size() + s;
+        const double pm = g.mean_pressure[static_cast<std::size_t>(mech_nodes[m])];
+        jobs.push_back([&, vp, path, pm, k, s] { mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step); });
+      }
+    for (int jp = 0; jp < nP; ++jp) {
+      const std::size_t k = r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp);
+      const double pm = g.mean_pressure[static_cast<std::size_t>(jp)];
+      jobs.push_back([&, vp, pm, k] { chem[k] = chemistry_job(vp, pm, g.no_ratio, o.schedules, o.chemistry_step); });
+    }
+  }
+  const auto t0 = Clock::now();
+  run_jobs(jobs, o.threads, o.log);
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const int n_el = t.mesh.num_elements(), n_pts = g.num_points();
+  const std::vector<double> la = table::read_point_field(table_path, "/points/lambda_a", n_pts, n_el);
+  const std::vector<double> sa = table::read_point_field(table_path, "/points/sweep_area", n_pts, p.sweep.steps + 1);
+  std::vector<ReducedVariant> out;
+  for (std::size_t r = 0; r < regulated.size(); ++r) {
+    const int v = regulated[r];
+    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(v)]);
+    CrossSectionModel model(vp);
+    WallChemistry wc(vp, model, g.mean_pressure.front());
+    ChemistrySnapshots pooled;
+    for (int jp = 0; jp < nP; ++jp) {
+      const ChemistrySnapshots& s = chem[r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp)].snaps;
+      for (std::size_t k = 0; k < s.size(); ++k) pooled.add({s.u[k], s.v[k]}, s.no_ratio[k]);
+    }
+    PodOptions po;
+    po.relative_singular_value = 0;
+    po.max_modes = o.chemistry_modes;
+    const ChemistryRom rom = build_chemistry_rom(wc, pooled, po);
+    ReducedVariant rv;
+    rv.variant = v;
+    rv.basis = rom.basis;
+    rv.Phi = rom.Phi;
+    rv.Psi = rom.Psi;
+    rv.mass = rom.mass;
+    rv.lift = rom.g;
+    const ReducedChemistry red(rv.basis);
+    for (int jp = 0; jp < nP; ++jp) {
+      const ChemJob& J = chem[r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp)];
+      for (int jn = 0; jn < nN; ++jn) {
+        wc.solver().use_current_configuration(J.config[static_cast<std::size_t>(jn)]);
+        rv.diffusion.push_back(rom.diffusion(wc.solver()));
+        ReducedChemistryState s = rom.project(J.steady[static_cast<std::size_t>(jn)], g.no_ratio[static_cast<std::size_t>(jn)]);
+        red.solve_steady(s, g.no_ratio[static_cast<std::size_t>(jn)], rv.diffusion.back());
+        Eigen::VectorXd ab(s.a.size() + s.b.size());
+        ab << s.a, s.b;
+        rv.steady.push_back(ab);
+      }
+    }
+    // The map: training pairs plus the table's own steady points of this variant.
+    std::vector<std::vector<double>> fields;
+    std::vector<Eigen::VectorXd> areas;
+    for (std::size_t m = 0; m < mech_nodes.size(); ++m)
+      for (std::size_t s = 0; s < o.schedules.size(); ++s) {
+        const MechJob& J = mech[(r * mech_nodes.size() + m) * o.schedules.size() + s];
+        fields.insert(fields.end(), J.fields.begin(), J.fields.end());
+        areas.insert(areas.end(), J.areas.begin(), J.areas.end());
+        rv.training_steps += static_cast<int>(J.fields.size());
+      }
+    for (int jp = 0; jp < nP; ++jp)
+      for (int jn = 0; jn < nN; ++jn) {
+        const auto i = static_cast<std::size_t>(g.index(v, jp, jn));
+        fields.emplace_back(la.begin() + static_cast<std::ptrdiff_t>(i * n_el), la.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_el));
+        areas.push_back(Eigen::Map<const Eigen::VectorXd>(sa.data() + i * (p.sweep.steps + 1), p.sweep.steps + 1));
+      }
+    std::vector<int> media;
+    rv.media_weight = Eigen::VectorXd::Zero(n_el);
+    for (int e = 0; e < n_el; ++e)
+      if (wc.mesh().tissue[e] == Tissue::Media) {
+        media.push_back(e);
+        rv.media_weight[e] = wc.mesh().element_area(e);
+      }
+    rv.media_weight /= rv.media_weight.sum();
+    LambdaAreaFitOptions mo;
+    mo.modes = o.map_modes;
+    rv.map = fit_lambda_area_map(media, fields, areas, mo);
+    rv.training_seconds = seconds;
+    if (o.log)
+      o.log("tables train: " + g.variants[static_cast<std::size_t>(v)].name() + ": chemistry modes " +
+            std::to_string(rv.basis.r_u()) + " + " + std::to_string(rv.basis.r_v()) + " from " +
+            std::to_string(pooled.size()) + " snapshots, map " + std::to_string(rv.map.num_modes()) + " modes on " +
+            std::to_string(rv.map.centers.rows()) + " distinct fields");
+    out.push_back(std::move(rv));
+  }
+  return out;
+}
+
+}  // namespace vasotone::offline

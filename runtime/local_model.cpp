@@ -1,5 +1,5 @@
 // Pathology names and the default table's location (runtime/local_model.h). The table-interpolating
-// LocalModel itself lives in runtime/table_local_model.cpp.
+// LocalModel itself is composed in runtime/composite_local_model.cpp.
 #include "runtime/local_model.h"
 
 #include <cstdlib>

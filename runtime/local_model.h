@@ -5,8 +5,11 @@
 // Eq. 27 surrogate A(p) of the cross-section plus the media means the outputs report.
 //
 // Two implementations behind one interface:
-//   - table interpolation (runtime/local_model.cpp, reads an HDF5 table, common/table_io.h): no FE code,
-//     a steady query costs well under a microsecond;
+//   - the composed table model (runtime/composite_local_model.h, make_table_local_model below): the table's
+//     steady interpolation (runtime/local_model_table.h, reads an HDF5 table, common/table_io.h; no FE code, a
+//     steady query costs well under a microsecond), a transient model (runtime/transient_model.h, today the
+//     table's lag model), the full model for what the table does not cover, and a hand-over policy
+//     (runtime/hand_over_policy.h) that runs the slow steps in which the tone switches on the full model;
 //   - the full FE model (offline/local/full_local_model.h): chemistry + tone iteration + pressure sweep +
 //     Eq. 27 fit at every call. The runtime library never links it; the `vasotone` executable passes its
 //     factory in LocalModelOptions::full_factory when built with VASOTONE_WITH_FE.
@@ -33,6 +36,7 @@
 // All values SI (Pa, m, m^2) unless a name says otherwise.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,12 +94,16 @@ class LocalModel {
   virtual LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) = 0;
   // One line for logs: "table tables/default.h5 (hash ...)" or "full FE (1536 elements)".
   virtual std::string describe() const = 0;
-  // A cheap stand-in for the transient step from `start` when this model will answer it expensively (the
-  // table model while the tone switches: its own lag model), for the coupling's initial guess; nullptr (the
-  // default) when the model answers the step cheaply itself or has no stand-in. Owned by this model.
-  virtual LocalModel* predictor(const ChemistryState& start) {
+  // A cheap estimate of advance(start, q, dt) for the coupling's initial guess (runtime/slow_step.h): offered
+  // when this model will answer the step from `start` expensively (the composed table model while a step runs
+  // on the full FE model: its transient model's answer, runtime/composite_local_model.h); std::nullopt (the
+  // default) when advance() is cheap itself or there is no estimate. It never changes what advance() answers
+  // and writes no end state.
+  virtual std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) {
     (void)start;
-    return nullptr;
+    (void)q;
+    (void)dt;
+    return std::nullopt;
   }
 };
 
@@ -111,7 +119,8 @@ struct LocalModelOptions {
   std::function<void(const std::string&)> notify;  // one line per distinct fallback reason (default: stderr)
 };
 
-// Table model over the HDF5 table at o.table_path. Throws InputError if the file cannot be used at all
+// The composed table model (CompositeLocalModel, runtime/composite_local_model.h) over the HDF5 table at
+// o.table_path. Throws InputError if the file cannot be used at all
 // (missing, truncated, wrong schema version, missing dataset) and o.fallback == Error or there is no
 // full_factory; otherwise notes the reason and answers every query with the full model.
 std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o);

@@ -1,13 +1,10 @@
-// The table-interpolating LocalModel (runtime/local_model.h, runtime/local_model_table.h).
+// Table interpolation and the table's steady states (runtime/local_model_table.h).
 #include "runtime/local_model_table.h"
 
 #include "runtime/table_cache.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <iostream>
-#include <set>
 #include <sstream>
 
 #include "common/errors.h"
@@ -613,19 +610,10 @@ double TableInterpolator::no_ratio_for_lambda_mean(int v, double p_mean, double 
   return 0.5 * (a + b);
 }
 
-// ---- the LocalModel -------------------------------------------------------------------------------
+// ---- the table's steady states (TableSteadyModel) --------------------------------------------------
 namespace {
 
-std::string mmHg_text(double pa) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", pa / units::mmHg);
-  return buf;
-}
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string mmHg_text(double pa) { return note_number(pa / units::mmHg); }
 
 // The keys whose values differ between two canonical texts ("section.key=value" lines).
 std::string differing_keys(const std::string& a, const std::string& b) {
@@ -651,351 +639,109 @@ std::string differing_keys(const std::string& a, const std::string& b) {
   return out;
 }
 
-class TableLocalModel final : public LocalModel {
- public:
-  TableLocalModel(const TableLocalModel&) = delete;  // lag_model_ refers to this object
-  TableLocalModel& operator=(const TableLocalModel&) = delete;
-  TableLocalModel(const Parameters& p, const LocalModelOptions& o) : p_(p), o_(o), pchip_law_(p.surrogate.law == "pchip") {
-    path_ = o.table_path.empty() ? default_table_path() : o.table_path;
-    try {
-      const CachedTable cached = cached_table(path_);  // read once per process (runtime/table_cache.h)
-      const table::TableData& t = *cached.meta;
-      if (!t.complete())
-        throw InputError("table " + path_ + ": incomplete, " + std::to_string(t.points_done()) + " of " +
-                         std::to_string(t.grid.num_points()) + " points" +
-                         (t.shard.empty() ? "" : " (shard " + t.shard + ": `vasotone tables merge` the shards first)"));
-      hash_ = t.parameter_hash;
-      const std::string run_hash = table::parameter_hash(p);
-      if (run_hash != hash_)
-        hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
-                       "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
-      interp_ = cached.steady;
-      meta_ = cached.meta;
-    } catch (const InputError& e) {
-      unusable_ = e.what();
-      if (o_.fallback == Fallback::Error || !o_.full_factory)
-        throw InputError(unusable_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
-    }
-    if (!unusable_.empty()) say("unusable", unusable_ + ": using the full FE model for every query");
-    if (!hash_reason_.empty()) {
-      if (o_.fallback == Fallback::Error || !o_.full_factory)
-        throw InputError(hash_reason_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
-      say("hash", hash_reason_ + ": using the full FE model for every query");
-    }
-  }
-
-  LocalResponse steady(const LocalQuery& q) override {
-    int v = -1;
-    if (usable(q, v)) return interp_->response(v, q.mean_pressure, q.no_ratio, pchip_law_);
-    return full().steady(q);
-  }
-
-  ChemistryState steady_state(const LocalQuery& q) override {
-    int v = -1;
-    if (!usable(q, v)) return full().steady_state(q);
-    ChemistryState s;
-    s.no_ratio = q.no_ratio;
-    s.mean_pressure = q.mean_pressure;
-    s.pathology = q.pathology;
-    double out[TableInterpolator::kQuantities];
-    interp_->evaluate(v, q.mean_pressure, q.no_ratio, out);
-    s.no_media_mean = out[TableInterpolator::NoMean];
-    s.ros_media_mean = out[TableInterpolator::RosMean];
-    s.owner = LocalSource::Table;
-    s.data.assign(table::kTransientRates, q.no_ratio);  // every lag at rest at N
-    return s;
-  }
-
-  LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-    return advance_impl(start, q, dt, end, true);
-  }
-
-  // While the tone switches and the step runs on the full model, the table's lag model as a cheap stand-in
-  // (the coupling's initial guess, runtime/scenario_runner.cpp); nullptr when this step is the table's anyway.
-  LocalModel* predictor(const ChemistryState& start) override {
-    if (start.owner != LocalSource::Full || !interp_ || !unusable_.empty() || !hash_reason_.empty()) return nullptr;
-    const int v = interp_->variant(start.pathology, p_.tone.regulation);
-    if (v < 0 || !interp_->has_transient(v)) return nullptr;
-    load_fields();
-    if (!switching_enabled(v)) return nullptr;
-    return stays_full(decision_for(start), start, v, p_.coupling.slow_time_step) ? &lag_model_ : nullptr;
-  }
-
-  std::string describe() const override {
-    if (!unusable_.empty()) return "full FE (table unusable: " + unusable_ + ")";
-    std::string s = "table " + path_ + " (hash " + hash_ + ", N " + num(interp_->no_axis().front()) + ".." +
-                    num(interp_->no_axis().back()) + ", p_mean " + mmHg_text(interp_->pressure_axis().front()) + ".." +
-                    mmHg_text(interp_->pressure_axis().back()) + " mmHg, sweep to " +
-                    mmHg_text(interp_->max_sweep_pressure()) + " mmHg, variants";
-    for (int v = 0; v < interp_->num_variants(); ++v) s += " " + interp_->variant_info(v).name();
-    s += ")";
-    if (!hash_reason_.empty()) s += " NOT USED: parameter hash differs";
-    return s;
-  }
-
-
- private:
-  // The judgement of the latest start state (one slow step: the same start for every Aitken iterate).
-  struct Decision {
-    LocalSource owner = LocalSource::Table;
-    double no_ratio = 0, mean_pressure = 0;
-    std::vector<double> data;
-    bool judged = false, full = false;
-    ChemistryState mapped;  // a table start continued on the full model: its full-model stand-in
-  };
-
-  // The table's lag model alone (never the switch to the full model): TableLocalModel::predictor().
-  class LagModel final : public LocalModel {
-   public:
-    explicit LagModel(TableLocalModel& t) : t_(t) {}
-    LocalResponse steady(const LocalQuery& q) override { return t_.steady(q); }
-    ChemistryState steady_state(const LocalQuery& q) override { return t_.steady_state(q); }
-    LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-      return t_.advance_impl(start, q, dt, end, false);
-    }
-    std::string describe() const override { return t_.describe() + " (lag model only)"; }
-
-   private:
-    TableLocalModel& t_;
-  };
-
-  // A full-model start is judged once: does the step stay on the full model (not yet settled)?
-  bool stays_full(Decision& d, const ChemistryState& start, int v, double dt) {
-    if (!d.judged) {
-      d.judged = true;
-      d.full = !settled(start, v, dt);
-      if (d.full) {
-        d.mapped = start;
-        last_full_lambda_ = start.lambda_a;
-      } else {
-        say("settled", "the transient has settled: back on the table (said once)");
-        last_full_lambda_.clear();
-      }
-    }
-    return d.full;
-  }
-
-  LocalResponse advance_impl(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end,
-                             bool allow_switch) {
-    if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + num(dt) + " s");
-    int v = -1;
-    const bool table_ok = usable(q, v) && transient_ok(v);
-    if (!table_ok) {
-      if (start.owner == LocalSource::Full) return full().advance(start, q, dt, end);
-      // Continue on the full model from the tabulated steady state that stands for the table state.
-      say("convert-full", "transient continued on the full FE model from the tabulated steady state at N_eff");
-      ChemistryState s = full().steady_state({effective_no(start, q), start.mean_pressure, start.pathology});
-      s.no_ratio = start.no_ratio;
-      return full().advance(s, q, dt, end);
-    }
-    load_fields();
-    const bool can_switch = allow_switch && switching_enabled(v);
-    // While the tone switches (a transient lambda_a field no tabulated steady state carries) the slow steps
-    // run on the full model; each start state is judged once, so all Aitken iterates of a slow step take
-    // the same model.
-    Decision& d = decision_for(start);
-    if (can_switch && d.full) return full().advance(d.mapped, q, dt, end);
-    if (start.owner == LocalSource::Full && can_switch && stays_full(d, start, v, dt))
-      return full().advance(start, q, dt, end);
-    std::array<double, table::kTransientRates> x{};
-    if (start.owner == LocalSource::Table && start.data.size() == x.size()) {
-      std::copy(start.data.begin(), start.data.end(), x.begin());
-    } else {
-      // A state of the full model: the tabulated steady state with the same media-mean NO (not said for the
-      // lag model's stand-in answers: no state is handed over there).
-      if (allow_switch) say("convert-table", "transient state of the full model mapped onto the table by its media-mean NO");
-      x.fill(interp_->no_ratio_for_media_mean(v, q.mean_pressure, start.no_media_mean));
-    }
-    const auto& rates = table::transient_rates();
-    for (int k = 0; k < table::kTransientRates; ++k) x[k] = lag_update(x[k], rates[k], start.no_ratio, q.no_ratio, dt);
-    const auto w = interp_->transient_weights(v, q.mean_pressure);
-    double n_eff = 0;
-    for (int k = 0; k < table::kTransientRates; ++k) n_eff += w[k] * x[k];
-    // With the lambda_a fields the mechanics (and so the lumen law) come from n_lambda below: build it once.
-    LocalResponse r = interp_->response(v, q.mean_pressure, n_eff, pchip_law_ && !interp_->has_lambda_fields(v));
-    if (can_switch) {
-      // Judged at every iterate until one departs too far (also the first step after a hand-back): from then
-      // on the step, and the slow steps after it until settled, is the full model's. The coupling solves the
-      // step again on the full model when the answer's model changed during its iteration
-      // (runtime/scenario_runner.cpp), so the accepted answer is a fixed point of one model.
-      d.judged = true;
-      const std::vector<double> field =
-          interp_->transient_lambda_elements(v, q.mean_pressure, x.data(), meta_->mesh.num_elements());
-      const double departure = interp_->departure_from_steady(v, q.mean_pressure, field, n_eff, nullptr);
-      if (departure > p_.coupling.table_transient_tolerance) {
-        say("switching", "the tone is switching (the transient lambda_a field departs " + num(departure) +
-                             " from the tabulated steady field with its mean, coupling.table_transient_tolerance = " +
-                             num(p_.coupling.table_transient_tolerance) +
-                             "): slow steps on the full FE model until the state settles (said once)");
-        // A table start passed the test one step earlier: the tabulated steady state at its N_eff stands for
-        // it. A full-model start (the step after a hand-back) is itself.
-        if (start.owner == LocalSource::Full) {
-          d.mapped = start;
-        } else {
-          d.mapped = full().steady_state({effective_no(start, q), start.mean_pressure, start.pathology});
-          d.mapped.no_ratio = start.no_ratio;
-        }
-        d.full = true;
-        last_full_lambda_.clear();  // a new switching episode: no previous full field to compare with
-        return full().advance(d.mapped, q, dt, end);
-      }
-    }
-    if (interp_->has_lambda_fields(v)) {
-      // Mechanics from the tabulated state with the transient field's mean lambda_a; NO/ROS from N_eff.
-      const double lambda_mean = interp_->transient_lambda_mean(v, q.mean_pressure, x.data());
-      const double n_lambda = interp_->no_ratio_for_lambda_mean(v, q.mean_pressure, lambda_mean, n_eff);
-      const LocalResponse m = interp_->response(v, q.mean_pressure, n_lambda, pchip_law_);
-      r.surrogate = m.surrogate;
-      r.unloaded_radius = m.unloaded_radius;
-      r.fit_rms = m.fit_rms;
-      r.lambda_a_media_mean = lambda_mean;
-    }
-    if (end) {
-      end->no_ratio = q.no_ratio;
-      end->mean_pressure = q.mean_pressure;
-      end->pathology = q.pathology;
-      end->no_media_mean = r.no_media_mean;
-      end->ros_media_mean = r.ros_media_mean;
-      end->owner = LocalSource::Table;
-      end->data.assign(x.begin(), x.end());
-    }
-    return r;
-  }
-
-  void say(const std::string& kind, const std::string& text) {
-    if (!said_.insert(kind).second) return;
-    if (o_.notify)
-      o_.notify(text);
-    else
-      std::cerr << "vasotone: note: " << text << "\n";
-  }
-
-  // Whether the table answers q; if not, notes the reason once (per kind) or throws with Fallback::Error.
-  bool usable(const LocalQuery& q, int& v) {
-    if (!unusable_.empty() || !hash_reason_.empty()) return false;
-    std::string kind, reason;
-    v = interp_->variant(q.pathology, p_.tone.regulation);
-    if (v < 0) {
-      kind = "variant";
-      reason = std::string("variant ") + pathology_name(q.pathology) + (p_.tone.regulation ? "" : "/no-regulation") +
-               " is not in table " + path_;
-    } else if (!(q.no_ratio >= 0) || !interp_->covers_no(q.no_ratio)) {
-      kind = "no";
-      reason = "N = " + num(q.no_ratio) + " outside the table's no_ratio axis [" + num(interp_->no_axis().front()) + ", " +
-               num(interp_->no_axis().back()) + "]";
-    } else if (!interp_->covers_pressure(q.mean_pressure)) {
-      kind = "pressure";
-      reason = "p_mean = " + mmHg_text(q.mean_pressure) + " mmHg outside the table's mean_pressure axis [" +
-               mmHg_text(interp_->pressure_axis().front()) + ", " + mmHg_text(interp_->pressure_axis().back()) + "] mmHg";
-    } else {
-      return true;
-    }
-    if (o_.fallback == Fallback::Error) throw InputError(reason + " (--fallback=error)");
-    if (!o_.full_factory) throw InputError(reason + " (and this vasotone has no FE fallback)");
-    say(kind, reason + ": falling back to the full FE model (said once)");
-    return false;
-  }
-
-  bool transient_ok(int v) {
-    if (interp_->has_transient(v)) return true;
-    const std::string reason = "table " + path_ + " has no transient (step-response) fit for " + interp_->variant_info(v).name();
-    if (o_.fallback == Fallback::Error) throw InputError(reason + " (--fallback=error)");
-    if (!o_.full_factory) throw InputError(reason + " (and this vasotone has no FE fallback)");
-    say("transient", reason + ": transients on the full FE model");
-    return false;
-  }
-
-  // The element lambda_a fields, read on the first transient step only (steady queries never need them).
-  void load_fields() {
-    if (fields_loaded_) return;
-    fields_loaded_ = true;
-    try {
-      interp_ = cached_table_with_fields(path_);
-    } catch (const InputError& e) {  // a damaged table: an error where the user asked for one
-      if (o_.fallback == Fallback::Error) throw InputError(std::string(e.what()) + " (--fallback=error)");
-      say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
-    }
-  }
-
-  // The switch to the full model while the tone switches needs the lambda_a fields and the full model; with
-  // --fallback=error the lag model answers every transient step instead.
-  bool switching_enabled(int v) const {
-    return p_.coupling.table_transient_tolerance < 1.0 && interp_->has_element_fields(v) && o_.full_factory &&
-           o_.fallback == Fallback::Full;
-  }
-
-  // A state of the full model is settled when its lambda_a field departs from the tabulated steady field
-  // with its mean by at most half the tolerance (hysteresis against switching back and forth) and its
-  // media-mean ROS is that of the tabulated steady state with its media-mean NO within the same margin.
-  // Or, since the comparison includes the table's own interpolation error, when the full model's field has
-  // stopped moving while within the tolerance: it changed by at most a tenth of the tolerance per minute over
-  // the last step (the table's steady states are then what the point checks of `check consistency` verify).
-  bool settled(const ChemistryState& s, int v, double dt) {
-    if (s.lambda_a.size() != static_cast<std::size_t>(meta_->mesh.num_elements())) {
-      say("no-field", "a state of the full model without its lambda_a field: mapped back onto the table at once");
-      return true;
-    }
-    const double tol = p_.coupling.table_transient_tolerance;
-    const double departure = interp_->departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr);
-    if (last_full_lambda_.size() == s.lambda_a.size() && departure <= tol) {
-      double change = 0;
-      for (std::size_t e = 0; e < s.lambda_a.size(); ++e)
-        change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
-      if (change * units::minute / dt <= 0.1 * tol) return true;
-    }
-    if (departure > 0.5 * tol) return false;
-    const double n_m = interp_->no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
-    return std::abs(s.ros_media_mean - interp_->evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean)) <= 0.5 * tol;
-  }
-
-  Decision& decision_for(const ChemistryState& s) {
-    Decision& d = decision_;
-    if (d.judged && d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
-      return d;
-    d = Decision{};
-    d.owner = s.owner;
-    d.no_ratio = s.no_ratio;
-    d.mean_pressure = s.mean_pressure;
-    d.data = s.data;
-    return d;
-  }
-
-  double effective_no(const ChemistryState& s, const LocalQuery& q) const {
-    if (!interp_ || s.data.size() != static_cast<std::size_t>(table::kTransientRates)) return s.no_ratio;
-    const int v = interp_->variant(q.pathology, p_.tone.regulation);
-    if (v < 0 || !interp_->has_transient(v)) return s.no_ratio;
-    const auto w = interp_->transient_weights(v, s.mean_pressure);
-    double n = 0;
-    for (int k = 0; k < table::kTransientRates; ++k) n += w[k] * s.data[k];
-    return n;
-  }
-
-  LocalModel& full() {
-    if (!full_) {
-      if (!o_.full_factory) throw InputError("table " + path_ + ": a query needs the full FE model, which this vasotone lacks");
-      full_ = o_.full_factory(p_);
-    }
-    return *full_;
-  }
-
-  Parameters p_;
-  LocalModelOptions o_;
-  std::string path_, hash_, unusable_, hash_reason_;
-  std::shared_ptr<const TableInterpolator> interp_;  // shared by the models of one table file (table_cache.h)
-  bool pchip_law_ = false;                           // surrogate.law == "pchip": this model's lumen law
-  std::shared_ptr<const table::TableData> meta_;     // the table without fields
-  bool fields_loaded_ = false;
-  Decision decision_;
-  std::vector<double> last_full_lambda_;  // lambda_a of the last full-model start judged (settled())
-  LagModel lag_model_{*this};
-  std::unique_ptr<LocalModel> full_;
-  std::set<std::string> said_;
-};
-
 }  // namespace
 
-std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o) {
-  return std::make_unique<TableLocalModel>(p, o);
+TableSteadyModel::TableSteadyModel(const Parameters& p, const LocalModelOptions& o, ModelNotes& notes)
+    : p_(p), o_(o), notes_(notes), pchip_law_(p.surrogate.law == "pchip") {
+  path_ = o.table_path.empty() ? default_table_path() : o.table_path;
+  try {
+    const CachedTable cached = cached_table(path_);  // read once per process (runtime/table_cache.h)
+    const table::TableData& t = *cached.meta;
+    if (!t.complete())
+      throw InputError("table " + path_ + ": incomplete, " + std::to_string(t.points_done()) + " of " +
+                       std::to_string(t.grid.num_points()) + " points" +
+                       (t.shard.empty() ? "" : " (shard " + t.shard + ": `vasotone tables merge` the shards first)"));
+    hash_ = t.parameter_hash;
+    const std::string run_hash = table::parameter_hash(p);
+    if (run_hash != hash_)
+      hash_reason_ = "table " + path_ + " was built with other parameters (hash " + hash_ + ", this run " + run_hash +
+                     "; " + differing_keys(t.hashed_canonical, table::hashed_canonical(p)) + ")";
+    interp_ = cached.steady;
+    meta_ = cached.meta;
+  } catch (const InputError& e) {
+    unusable_ = e.what();
+    if (o_.fallback == Fallback::Error || !o_.full_factory)
+      throw InputError(unusable_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
+  }
+  if (!unusable_.empty()) notes_.say("unusable", unusable_ + ": using the full FE model for every query");
+  if (!hash_reason_.empty()) {
+    if (o_.fallback == Fallback::Error || !o_.full_factory)
+      throw InputError(hash_reason_ + (o_.fallback == Fallback::Error ? " (--fallback=error)" : " (and no FE fallback in this build)"));
+    notes_.say("hash", hash_reason_ + ": using the full FE model for every query");
+  }
+}
+
+bool TableSteadyModel::usable(const LocalQuery& q, int& v) {
+  if (!in_use()) return false;
+  std::string kind, reason;
+  v = interp_->variant(q.pathology, p_.tone.regulation);
+  if (v < 0) {
+    kind = "variant";
+    reason = std::string("variant ") + pathology_name(q.pathology) + (p_.tone.regulation ? "" : "/no-regulation") +
+             " is not in table " + path_;
+  } else if (!(q.no_ratio >= 0) || !interp_->covers_no(q.no_ratio)) {
+    kind = "no";
+    reason = "N = " + note_number(q.no_ratio) + " outside the table's no_ratio axis [" +
+             note_number(interp_->no_axis().front()) + ", " + note_number(interp_->no_axis().back()) + "]";
+  } else if (!interp_->covers_pressure(q.mean_pressure)) {
+    kind = "pressure";
+    reason = "p_mean = " + mmHg_text(q.mean_pressure) + " mmHg outside the table's mean_pressure axis [" +
+             mmHg_text(interp_->pressure_axis().front()) + ", " + mmHg_text(interp_->pressure_axis().back()) + "] mmHg";
+  } else {
+    return true;
+  }
+  fall_back(kind, reason, ": falling back to the full FE model (said once)");
+  return false;
+}
+
+void TableSteadyModel::fall_back(const std::string& kind, const std::string& reason, const std::string& consequence) {
+  if (o_.fallback == Fallback::Error) throw InputError(reason + " (--fallback=error)");
+  if (!o_.full_factory) throw InputError(reason + " (and this vasotone has no FE fallback)");
+  notes_.say(kind, reason + consequence);
+}
+
+int TableSteadyModel::variant(Pathology pathology) const {
+  return in_use() ? interp_->variant(pathology, p_.tone.regulation) : -1;
+}
+
+LocalResponse TableSteadyModel::steady(int v, const LocalQuery& q) const {
+  return interp_->response(v, q.mean_pressure, q.no_ratio, pchip_law_);
+}
+
+ChemistryState TableSteadyModel::steady_state(int v, const LocalQuery& q) const {
+  ChemistryState s;
+  s.no_ratio = q.no_ratio;
+  s.mean_pressure = q.mean_pressure;
+  s.pathology = q.pathology;
+  double out[TableInterpolator::kQuantities];
+  interp_->evaluate(v, q.mean_pressure, q.no_ratio, out);
+  s.no_media_mean = out[TableInterpolator::NoMean];
+  s.ros_media_mean = out[TableInterpolator::RosMean];
+  s.owner = LocalSource::Table;
+  return s;
+}
+
+void TableSteadyModel::load_fields() {
+  if (fields_loaded_) return;
+  fields_loaded_ = true;
+  try {
+    interp_ = cached_table_with_fields(path_);
+  } catch (const InputError& e) {  // a damaged table: an error where the user asked for one
+    if (o_.fallback == Fallback::Error) throw InputError(std::string(e.what()) + " (--fallback=error)");
+    notes_.say("fields", std::string(e.what()) + ": transient lambda_a from the media-mean NO only");
+  }
+}
+
+std::string TableSteadyModel::describe() const {
+  if (!unusable_.empty()) return "full FE (table unusable: " + unusable_ + ")";
+  std::string s = "table " + path_ + " (hash " + hash_ + ", N " + note_number(interp_->no_axis().front()) + ".." +
+                  note_number(interp_->no_axis().back()) + ", p_mean " + mmHg_text(interp_->pressure_axis().front()) +
+                  ".." + mmHg_text(interp_->pressure_axis().back()) + " mmHg, sweep to " +
+                  mmHg_text(interp_->max_sweep_pressure()) + " mmHg, variants";
+  for (int v = 0; v < interp_->num_variants(); ++v) s += " " + interp_->variant_info(v).name();
+  s += ")";
+  if (!hash_reason_.empty()) s += " NOT USED: parameter hash differs";
+  return s;
 }
 
 }  // namespace vasotone

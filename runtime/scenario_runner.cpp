@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "common/errors.h"
 #include "common/tone_maps.h"
@@ -201,21 +202,21 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
         sol = solve_periodic(net, *inflow, p.integration, y_warm);
       } else {
         // A local model that answers this step expensively (the table path while the tone switches) may offer
-        // a cheap stand-in: the fixed point with it gives the initial guess (the previous step's TAWSS
-        // otherwise), and the expensive model's iteration starts there and needs fewer evaluations.
-        std::vector<LocalModel*> stand_in(na, nullptr);
-        bool any_stand_in = false;
+        // a cheap estimate (LocalModel::advance_estimate): the fixed point with it gives the initial guess (the
+        // previous step's TAWSS otherwise), and the expensive model's iteration starts there.
+        bool any_estimate = false;
         for (std::size_t i = 0; k > 0 && i < na; ++i) {
-          stand_in[i] = models[i]->predictor(state[i]);
-          any_stand_in = any_stand_in || stand_in[i] != nullptr;
+          const LocalQuery q{no_ratio(static_cast<int>(i), tau[i]), p_mean[i], pathology[i]};
+          any_estimate = models[i]->advance_estimate(state[i], q, dt).has_value() || any_estimate;
         }
-        // The global model's TAWSS with the local models' (or the stand-ins') lumen laws at N(tv).
-        auto tawss_for = [&](const std::vector<double>& tv, bool stand_ins) {
-          if (stand_ins) {
+        // The global model's TAWSS with the local models' (or their estimates') lumen laws at N(tv).
+        auto tawss_for = [&](const std::vector<double>& tv, bool estimates) {
+          if (estimates) {
             for (std::size_t i = 0; i < na; ++i) {
-              LocalModel& m = stand_in[i] ? *stand_in[i] : *models[i];
               const LocalQuery q{no_ratio(static_cast<int>(i), tv[i]), p_mean[i], pathology[i]};
-              net.set_surrogate(active[i], m.advance(state[i], q, dt, nullptr).surrogate);
+              std::optional<LocalResponse> r = models[i]->advance_estimate(state[i], q, dt);
+              if (!r) r = models[i]->advance(state[i], q, dt, nullptr);
+              net.set_surrogate(active[i], r->surrogate);
             }
           } else {
             local_at(tv);
@@ -230,7 +231,7 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
         };
         auto g = [&](const std::vector<double>& tv) { return tawss_for(tv, false); };
         std::vector<double> tau_start = tau;
-        if (any_stand_in) {
+        if (any_estimate) {
           const std::vector<double> p_mean_before = p_mean;
           auto g_stand_in = [&](const std::vector<double>& tv) { return tawss_for(tv, true); };
           bool guessed = false;

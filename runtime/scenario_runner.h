@@ -33,7 +33,7 @@ struct SlowStep {
   double t = 0;           // s
   double heart_rate = 0;  // Hz
   int iterations = 0;     // Aitken-Steffensen updates (0 in local mode)
-  int evaluations = 0;    // global solves of the fixed point (including those of a stand-in's, LocalModel::predictor)
+  int evaluations = 0;    // global solves of the fixed point (including the initial guess's, LocalModel::advance_estimate)
   bool converged = true;
   std::vector<SegmentStep> segments;  // active segments, network order
   PeriodicSolution global;            // the converged global solution (fast-time waveforms)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "common/tone_maps.h"
 #include "common/units.h"
@@ -252,14 +253,14 @@ TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lum
 namespace {
 // A local model that answers as `a` (source table) until its `switch_at`-th transient evaluation of the run and
 // as `b` (source full, a 5 % larger lumen) from then on, as the table path does when it hands a switching
-// wall to the full model; while on `b` it offers `a` as its stand-in (LocalModel::predictor).
+// wall to the full model; while on `b` it offers `a`'s answer as its estimate (LocalModel::advance_estimate).
 class SwitchingLocal final : public LocalModel {
  public:
   struct Counts {
-    int predictor_calls = 0, stand_in_evaluations = 0;
+    int estimate_calls = 0, estimates = 0;  // advance_estimate calls, and those that gave an estimate
   };
   SwitchingLocal(const Parameters& p, int switch_at, Counts* counts)
-      : a_(stand_in(p, 2.0, 300.0)), b_(stand_in(p, 2.0, 300.0)), stand_in_(*this), switch_at_(switch_at), counts_(counts) {}
+      : a_(stand_in(p, 2.0, 300.0)), b_(stand_in(p, 2.0, 300.0)), switch_at_(switch_at), counts_(counts) {}
   LocalResponse steady(const LocalQuery& q) override { return a_->steady(q); }
   ChemistryState steady_state(const LocalQuery& q) override { return a_->steady_state(q); }
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
@@ -271,29 +272,16 @@ class SwitchingLocal final : public LocalModel {
     r.source = LocalSource::Full;
     return r;
   }
-  LocalModel* predictor(const ChemistryState&) override {
-    ++counts_->predictor_calls;
-    return on_b_ ? &stand_in_ : nullptr;
+  std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) override {
+    ++counts_->estimate_calls;
+    if (!on_b_) return std::nullopt;
+    ++counts_->estimates;
+    return a_->advance(start, q, dt, nullptr);
   }
   std::string describe() const override { return "switching stand-in"; }
 
  private:
-  class StandIn final : public LocalModel {
-   public:
-    explicit StandIn(SwitchingLocal& m) : m_(m) {}
-    LocalResponse steady(const LocalQuery& q) override { return m_.a_->steady(q); }
-    ChemistryState steady_state(const LocalQuery& q) override { return m_.a_->steady_state(q); }
-    LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-      ++m_.counts_->stand_in_evaluations;
-      return m_.a_->advance(start, q, dt, end);
-    }
-    std::string describe() const override { return "stand-in of the switching stand-in"; }
-
-   private:
-    SwitchingLocal& m_;
-  };
   std::unique_ptr<LocalModel> a_, b_;
-  StandIn stand_in_;
   int switch_at_, evaluations_ = 0;
   bool on_b_ = false;
   Counts* counts_;
@@ -324,10 +312,10 @@ TEST_CASE("scenario: a local model that changes source inside a step's fixed poi
     if (!switched) continue;
     ++switched_runs;
     CHECK(r.steps.back().segments.front().local_source == LocalSource::Full);
-    CHECK(counts.stand_in_evaluations > 0);  // the steps on the full model started from the stand-in's guess
+    CHECK(counts.estimates > 0);  // the steps on the full model started from the estimates' fixed point
   }
   CHECK(switched_runs >= 10);
-  // Local mode (TAWSS prescribed) has no fixed point: no stand-in is asked for.
+  // Local mode (TAWSS prescribed) has no fixed point: no estimate is asked for.
   Parameters local = p;
   local.scenario.mode = "local";
   local.scenario.tawss_ratio_times = {0, 300};
@@ -335,5 +323,5 @@ TEST_CASE("scenario: a local model that changes source inside a step's fixed poi
   SwitchingLocal::Counts counts;
   const ScenarioResult r = run_scenario(local, [&] { return std::make_unique<SwitchingLocal>(local, 2, &counts); }, nullptr);
   REQUIRE(r.complete);
-  CHECK(counts.predictor_calls == 0);
+  CHECK(counts.estimate_calls == 0);
 }

@@ -7,6 +7,23 @@
 //
 // tau_b (Eq. 24b) is computed first: the TAWSS of the basal state (healthy cross-sections, N = 1, i.e.
 // uniform lambda_a = lambda_b) from the global model at the schedule's t = 0 heart rate (Sect. 2.4.2).
+//
+// Reading guide: one coupled slow step, from the driver to the element kernel.
+//   run_scenario (scenario_runner.cpp): basal_equilibrium -> tau_b; then per step k: SlowStepSolver::solve,
+//     the law-range check, SlowStepSolver::commit (runtime/slow_step.h: what is carried, iterated, committed).
+//   SlowStepSolver::solve (slow_step.cpp): initial_guess (the fixed point on LocalModel::advance_estimate where a
+//     local model offers one) -> solve_fixed_point -> solve_tawss_fixed_point (runtime/fixed_point.h,
+//     Aitken-Steffensen, Eq. 32-33) calling transfer(tau) = evaluate(tau): per active segment
+//     LocalModel::advance at N(tau) (Eq. 24a, 29), its Eq. 27 law into the Network, then solve_periodic
+//     (runtime/periodic.h: the global 0D network over beats, runtime/network.h) -> the TAWSS g(tau).
+//   LocalModel::advance on the table path is CompositeLocalModel::advance (runtime/composite_local_model.h):
+//     TableSteadyModel::usable (runtime/local_model_table.h), HandOverPolicy (runtime/hand_over_policy.h), then
+//     LagTransientModel::advance (runtime/lag_transient_model.h: lags, TableInterpolator) or the full model.
+//   The full model (offline/local/full_local_model.cpp, FullLocalModel::advance): WallChemistry::advance
+//     (offline/chemistry/wall_chemistry.cpp: NO/ROS reaction-diffusion Eq. 22-23 with the tone maps Eq. 25-26,
+//     offline/chemistry/reaction_diffusion.cpp), then respond(): pressure_sweep (offline/sweep/pressure_sweep.cpp)
+//     of CrossSectionModel solves (offline/fe/cross_section_model.cpp: Newton, assembly) whose element kernel is
+//     q1p0_element (offline/fe/element.h), and the Eq. 27 fit.
 #include <functional>
 #include <string>
 #include <vector>

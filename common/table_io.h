@@ -1,7 +1,7 @@
 #pragma once
 // The local-model table: its grid, its per-point results and its HDF5 file format (schema in
 // docs/tables.md). Shared by the offline builder (offline/tables) and the runtime interpolation
-// (runtime/table_local_model.cpp); plain HDF5 C API, readable with h5dump or h5py without vasotone.
+// (runtime/local_model_table.h); plain HDF5 C API, readable with h5dump or h5py without vasotone.
 //
 // A table is a tensor grid over
 //   variant v  = (pathology, tone regulation on/off)             (categorical)

@@ -5,6 +5,7 @@
 //   mechanics: lambda_a field -> sweep areas (runtime/reduced_mechanics.h).
 // Prints the errors in A(p) over the sweep, A(0), the lambda_a mean and the media means, per schedule.
 //   reduced_transient_check [NO_MODES] [MAP_MODES]
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -152,6 +153,27 @@ int main(int argc, char** argv) {
     std::printf("\n  A(p) max %.2f %% (map on the full field %.2f %%), A(0) %.2f %%, lambda_a mean %.4f, media NO %.3f %%, "
                 "ROS %.3f %%, outside the envelope %d of %d steps\n",
                 100 * e_area, 100 * e_la_only_map, 100 * e_a0, e_la, 100 * e_no, 100 * e_ros, outside, n);
+  }
+  // Cost of one reduced slow step (60 s: chemistry in 10-s steps, lambda_a field, map), side by side with one
+  // full-model step of the same kind.
+  {
+    ReducedChemistryState rs = rom.project(fields_of(full->steady_state({1.0, pm, Pathology::Healthy})), 1.0);
+    const ReducedDiffusion D = interpolated_D(p.tone.lambda_basal);
+    const int reps = 200;
+    const auto t0 = std::chrono::steady_clock::now();
+    double sink = 0;
+    for (int k = 0; k < reps; ++k) {
+      ReducedChemistryState s = rs;
+      red.advance(s, 1.1, 60.0, p.chemistry.time_step, D);
+      sink += map.evaluate(lambda_field(p, mesh, red.element_no_ratio(s))).values[0];
+    }
+    const double reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+    ChemistryState st = full->steady_state({1.0, pm, Pathology::Healthy});
+    const auto t1 = std::chrono::steady_clock::now();
+    full->advance(st, {1.1, pm, Pathology::Healthy}, 60.0, nullptr);
+    const double fe = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    std::printf("one 60-s slow step N 1 -> 1.1: reduced %.3f ms, full %.3f s, ratio %.0f (checksum %.3g)\n", 1e3 * reduced, fe,
+                fe / reduced, sink);
   }
   return 0;
 }

@@ -350,6 +350,11 @@ void CouplingParams::describe(KeyList& k) {
          "transient step of a regulated wall on the full model)",
          "vasotone (docs/tables.md section 7)")
       .non_negative();
+  k.integer("reduced_chemistry_modes", reduced_chemistry_modes,
+            "table path: POD modes per species of the reduced transient chemistry (the leading ones of the table's "
+            "/reduced; 0: all of them)",
+            "vasotone (docs/tables.md section 7.1)")
+      .range(0, 1000);
 }
 
 void ScenarioParams::describe(KeyList& k) {

@@ -216,6 +216,9 @@ struct CouplingParams {
   // the table model answers; beyond it the step runs on the full FE model until the state has settled
   // (runtime only: not in the table hash; docs/tables.md section 7).
   double table_transient_tolerance = 0.005;
+  // Table path: POD modes per species of the reduced chemistry a run uses (the leading ones of the table's;
+  // 0: all). Runtime only: not in the table hash (docs/tables.md section 7.1).
+  int reduced_chemistry_modes = 0;
   void describe(KeyList& k);
 };
 

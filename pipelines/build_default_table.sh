@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the shipped local-model table tables/default.h5 from pipelines/grids/default.toml (docs/tables.md).
+# Builds the shipped local-model table tables/default.h5 from pipelines/grids/default.toml (docs/tables.md):
+# the steady points (`tables build`), then the reduced transient model (`tables train`, section 7.1).
 # Resumable: if it is interrupted, run it again (the builder continues from its checkpoints).
 #
 #   pipelines/build_default_table.sh [RANKS]      RANKS defaults to the number of cores
@@ -29,5 +30,9 @@ fi
 
 start=$(date +%s)
 "${launcher[@]}" "$exe" tables build "$grid" --out "$out"
-echo "build_default_table: $out in $(( $(date +%s) - start )) s ($mode, $(nproc) cores)" >&2
+built=$(date +%s)
+echo "build_default_table: steady points of $out in $(( built - start )) s ($mode, $(nproc) cores)" >&2
+# The reduced transient model (docs/tables.md section 7.1): threads instead of ranks, one per core given.
+"$exe" tables train "$grid" --table "$out" --threads "$ranks"
+echo "build_default_table: $out in $(( $(date +%s) - start )) s in all (training $(( $(date +%s) - built )) s)" >&2
 "$exe" tables info "$out"

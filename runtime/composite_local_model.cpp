@@ -5,6 +5,8 @@
 
 #include "common/errors.h"
 #include "runtime/lag_transient_model.h"
+#include "runtime/reduced_transient_model.h"
+#include "runtime/table_cache.h"
 
 namespace vasotone {
 
@@ -27,7 +29,7 @@ ChemistryState CompositeLocalModel::steady_state(const LocalQuery& q) {
   int v = -1;
   if (!table_.usable(q, v)) return full().steady_state(q);
   ChemistryState s = table_.steady_state(v, q);
-  s.data = transient_->rest_state(v, q.no_ratio);
+  s.data = transient_->rest_state(v, q);
   return s;
 }
 
@@ -144,8 +146,16 @@ LocalModel& CompositeLocalModel::full() {
   return *full_;
 }
 
+// The transient part: the table's reduced transient model where it has one (/reduced, docs/tables.md section 7.1),
+// the lag model otherwise.
 std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o) {
-  return std::make_unique<CompositeLocalModel>(p, o);
+  return std::make_unique<CompositeLocalModel>(p, o, [&p](const TableSteadyModel& t) -> std::unique_ptr<TransientModel> {
+    if (t.in_use()) {
+      auto reduced = cached_reduced(t.path());
+      if (!reduced->empty()) return std::make_unique<ReducedTransientModel>(t, p, reduced);
+    }
+    return std::make_unique<LagTransientModel>(t);
+  });
 }
 
 }  // namespace vasotone

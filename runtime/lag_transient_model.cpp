@@ -18,13 +18,15 @@ bool LagTransientModel::owns(const ChemistryState& s) const {
   return s.owner == LocalSource::Table && s.data.size() == static_cast<std::size_t>(table::kTransientRates);
 }
 
-std::vector<double> LagTransientModel::rest_state(int v, double N) const {
+std::vector<double> LagTransientModel::rest_state(int v, const LocalQuery& q) const {
   (void)v;
-  return std::vector<double>(table::kTransientRates, N);
+  return std::vector<double>(table::kTransientRates, q.no_ratio);
 }
 
 std::vector<double> LagTransientModel::state_for(const ChemistryState& other, int v, const LocalQuery& q) const {
-  return rest_state(v, table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean));
+  LocalQuery at = q;
+  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean);
+  return rest_state(v, at);
 }
 
 double LagTransientModel::steady_no_ratio(const ChemistryState& s, int v) const {

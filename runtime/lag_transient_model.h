@@ -22,7 +22,7 @@ class LagTransientModel final : public TransientModel {
   std::string coverage_gap(int v) const override;
   bool has_indicator(int v) const override;
   bool owns(const ChemistryState& s) const override;
-  std::vector<double> rest_state(int v, double N) const override;  // every lag at N
+  std::vector<double> rest_state(int v, const LocalQuery& q) const override;  // every lag at q.no_ratio
   // Every lag at the N whose tabulated steady media-mean NO is other's (at q.mean_pressure).
   std::vector<double> state_for(const ChemistryState& other, int v, const LocalQuery& q) const override;
   double steady_no_ratio(const ChemistryState& s, int v) const override;  // N_eff of the lags

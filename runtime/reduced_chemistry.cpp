@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "common/errors.h"
@@ -85,19 +86,29 @@ bool ReducedChemistry::newton(Eigen::VectorXd& y, double N, double ct, const Eig
                               const ReducedDiffusion& d, ReducedStepReport& rep) const {
   Eigen::VectorXd F;
   Eigen::MatrixXd J;
-  for (int it = 0; it < 30; ++it) {
-    residual(y, N, ct, hist, d, F, &J);
-    const Eigen::VectorXd dy = J.partialPivLu().solve(F);
+  double last = std::numeric_limits<double>::infinity();
+  // Chord iterations on the Jacobian of the first iterate, refreshed when they contract slowly.
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool fresh = true;
+  for (int it = 0; it < 40; ++it) {
+    residual(y, N, ct, hist, d, F, fresh ? &J : nullptr);
+    if (fresh) lu.compute(J);
+    const Eigen::VectorXd dy = lu.solve(F);
+    fresh = false;
     y -= dy;
     ++rep.newton_iterations;
     if (!y.allFinite()) return false;
-    // Increments in coefficient units (the modes are M-normalised: |a| ~ the field's rms in ratio units
-    // times sqrt(wall area)); converged at round-off relative to the state.
-    if (dy.lpNorm<Eigen::Infinity>() <= 1e-11 * std::max(1e-6, y.lpNorm<Eigen::Infinity>())) {
+    // Increments in coefficient units (the modes are M-normalised: |a| ~ the field's rms in ratio units times
+    // sqrt(wall area)). Converged at 1e-10 of the state, or where the increments stop falling at round-off (the
+    // reduced system mixes rates from ~1e-4/s to ~1e3/s: its condition number can keep them above 1e-10).
+    const double inc = dy.lpNorm<Eigen::Infinity>(), scale = std::max(1e-8, y.lpNorm<Eigen::Infinity>());
+    if (inc <= 1e-10 * scale || (it >= 2 && inc <= 1e-7 * scale && inc > 0.5 * last)) {
       residual(y, N, ct, hist, d, F, nullptr);
       rep.residual = F.lpNorm<Eigen::Infinity>();
       return true;
     }
+    if (it > 0 && inc > 0.3 * last) fresh = true;  // slow contraction: a new Jacobian
+    last = inc;
   }
   return false;
 }

@@ -38,6 +38,9 @@ struct ReducedVariant {
 // Writes `variants` as /reduced of the complete table at `path` (replacing an earlier /reduced), recomputes the
 // data checksum and replaces the file atomically. IoError / InputError naming the file.
 void write_reduced(const std::string& path, const std::vector<ReducedVariant>& variants);
+// The same model with the leading r_u, r_v chemistry modes only (a Galerkin model of the smaller basis: POD modes
+// are nested, so every reduced operator is the leading block of the larger one). r >= the stored count: unchanged.
+ReducedVariant truncate_chemistry(const ReducedVariant& r, int r_u, int r_v);
 // Reads /reduced (empty when absent). InputError naming the file and dataset when it is damaged.
 std::vector<ReducedVariant> read_reduced(const std::string& path);
 

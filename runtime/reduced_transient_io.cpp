@@ -1,6 +1,7 @@
 // HDF5 reading and writing of the reduced transient model (runtime/reduced_transient_data.h).
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -253,6 +254,42 @@ std::vector<ReducedVariant> read_reduced(const std::string& path) {
     if (out.back().variant != v) in.fail("group " + name + " holds variant " + std::to_string(out.back().variant));
   }
   return out;
+}
+
+ReducedVariant truncate_chemistry(const ReducedVariant& in, int r_u, int r_v) {
+  const int ru0 = in.basis.r_u(), rv0 = in.basis.r_v();
+  const int ru = std::clamp(r_u, 1, ru0), rv = std::clamp(r_v, 1, rv0);
+  if (ru == ru0 && rv == rv0) return in;
+  ReducedVariant r = in;
+  ReducedChemistryBasis& B = r.basis;
+  B.C = in.basis.C.topLeftCorner(ru, rv);
+  B.T_u.assign(static_cast<std::size_t>(ru * ru * rv), 0.0);
+  B.T_v.assign(static_cast<std::size_t>(rv * ru * rv), 0.0);
+  for (int i = 0; i < ru; ++i)
+    for (int j = 0; j < ru; ++j)
+      for (int k = 0; k < rv; ++k)
+        B.T_u[static_cast<std::size_t>((i * ru + j) * rv + k)] = in.basis.T_u[static_cast<std::size_t>((i * ru0 + j) * rv0 + k)];
+  for (int i = 0; i < rv; ++i)
+    for (int j = 0; j < ru; ++j)
+      for (int k = 0; k < rv; ++k)
+        B.T_v[static_cast<std::size_t>((i * ru + j) * rv + k)] = in.basis.T_v[static_cast<std::size_t>((i * ru0 + j) * rv0 + k)];
+  B.beta_u = in.basis.beta_u.head(ru);
+  B.beta_v = in.basis.beta_v.head(rv);
+  B.element_no = in.basis.element_no.leftCols(ru);
+  B.media_no = in.basis.media_no.head(ru);
+  B.media_ros = in.basis.media_ros.head(rv);
+  r.Phi = in.Phi.leftCols(ru);
+  r.Psi = in.Psi.leftCols(rv);
+  for (std::size_t k = 0; k < r.diffusion.size(); ++k) {
+    r.diffusion[k].S_u = in.diffusion[k].S_u.topLeftCorner(ru, ru);
+    r.diffusion[k].S_v = in.diffusion[k].S_v.topLeftCorner(rv, rv);
+    r.diffusion[k].s_g = in.diffusion[k].s_g.head(ru);
+    Eigen::VectorXd ab(ru + rv);
+    ab << in.steady[k].head(ru), in.steady[k].segment(ru0, rv);
+    r.steady[k] = ab;
+  }
+  B.check();
+  return r;
 }
 
 }  // namespace vasotone

@@ -11,6 +11,7 @@ namespace {
 struct Entry {
   CachedTable table;
   std::shared_ptr<const TableInterpolator> fields;
+  std::shared_ptr<const std::vector<ReducedVariant>> reduced;
 };
 
 std::mutex g_mutex;
@@ -49,6 +50,15 @@ std::shared_ptr<const TableInterpolator> cached_table_with_fields(const std::str
   interp->load_lambda_fields(*t.meta, la);
   e.fields = interp;
   return e.fields;
+}
+
+std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::string& path) {
+  const CachedTable t = cached_table(path);  // verifies the file (checksum over every dataset, /reduced included)
+  const std::string key = cache_key(path);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  Entry& e = g_entries[key];
+  if (!e.reduced) e.reduced = std::make_shared<const std::vector<ReducedVariant>>(read_reduced(path));
+  return e.reduced;
 }
 
 }  // namespace vasotone

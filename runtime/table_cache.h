@@ -10,6 +10,7 @@
 
 #include "common/table_io.h"
 #include "runtime/local_model_table.h"
+#include "runtime/reduced_transient_data.h"
 
 namespace vasotone {
 
@@ -22,5 +23,8 @@ CachedTable cached_table(const std::string& path);
 // The interpolator of `path` with the element lambda_a fields loaded (TableInterpolator::load_lambda_fields
 // on /points/lambda_a), made once.
 std::shared_ptr<const TableInterpolator> cached_table_with_fields(const std::string& path);
+
+// The table's reduced transient model (/reduced, read_reduced; empty when the table has none), read once.
+std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::string& path);
 
 }  // namespace vasotone

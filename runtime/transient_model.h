@@ -33,8 +33,8 @@ class TransientModel {
   virtual bool has_indicator(int v) const = 0;
   // Whether s is a state of this model (else it is mapped onto one with state_for()).
   virtual bool owns(const ChemistryState& s) const = 0;
-  // The state at rest in the tabulated steady state at N.
-  virtual std::vector<double> rest_state(int v, double N) const = 0;
+  // The state at rest in the tabulated steady state at q (N = q.no_ratio, at q.mean_pressure).
+  virtual std::vector<double> rest_state(int v, const LocalQuery& q) const = 0;
   // A state of this model standing for a state of another model (the full model's), for a step at q.
   virtual std::vector<double> state_for(const ChemistryState& other, int v, const LocalQuery& q) const = 0;
   // N of the tabulated steady state that stands for s (a state this model made), the full model's start when a

@@ -1,6 +1,8 @@
 #include "offline/local/chemistry_rom.h"
 
 #include <algorithm>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
 
@@ -13,13 +15,29 @@ namespace {
 Eigen::MatrixXd pod(const Eigen::MatrixXd& X, const Eigen::VectorXd& m, const PodOptions& o, std::vector<double>& sv) {
   const Eigen::VectorXd sq = m.array().sqrt();
   const Eigen::MatrixXd W = sq.asDiagonal() * X;
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeThinU);
-  const Eigen::VectorXd s = svd.singularValues();
+  Eigen::VectorXd s;
+  Eigen::MatrixXd Uall;
+  if (W.cols() > W.rows()) {
+    // More snapshots than nodes: the eigenvectors of W W' (nodes x nodes) are the left singular vectors; fine
+    // for the leading modes (sigma_k / sigma_0 >> 1e-8).
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(W * W.transpose());
+    const Eigen::Index n = W.rows();
+    s.resize(n);
+    Uall.resize(n, n);
+    for (Eigen::Index k = 0; k < n; ++k) {  // descending
+      s[k] = std::sqrt(std::max(0.0, eig.eigenvalues()[n - 1 - k]));
+      Uall.col(k) = eig.eigenvectors().col(n - 1 - k);
+    }
+  } else {
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeThinU);
+    s = svd.singularValues();
+    Uall = svd.matrixU();
+  }
   sv.assign(s.data(), s.data() + s.size());
   int r = 0;
   while (r < s.size() && r < o.max_modes && s[r] > 0 && s[r] >= o.relative_singular_value * s[0]) ++r;
   if (r == 0) r = 1;  // a trivial history (all basal): one mode, which the dynamics leave at zero
-  Eigen::MatrixXd U = svd.matrixU().leftCols(r);
+  Eigen::MatrixXd U = Uall.leftCols(r);
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(m.size());
   for (int a = 0; a < m.size(); ++a)
     if (m[a] > 0) inv[a] = 1.0 / sq[a];

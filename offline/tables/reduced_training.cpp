@@ -31,6 +31,12 @@ double TrainingSchedule::at(double t) const {
   return points.back().second;
 }
 
+double TrainingSchedule::last_change() const {
+  for (std::size_t k = points.size() - 1; k > 0; --k)
+    if (points[k].second != points[k - 1].second) return points[k].first;
+  return 0.0;
+}
+
 std::vector<TrainingSchedule> default_training_schedules() {
   const double m = 60.0;  // the schedules below in (min, N)
   const std::vector<std::vector<std::pair<double, double>>> in = {
@@ -74,7 +80,7 @@ void steady_at(WallChemistry& chem, double N) {
 }
 
 ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>& no_nodes,
-                      const std::vector<TrainingSchedule>& S, double dt) {
+                      const std::vector<TrainingSchedule>& S, double dt, double hold) {
   CrossSectionModel model(vp);
   WallChemistry chem(vp, model, pm);
   ChemJob J;
@@ -82,7 +88,8 @@ ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>
     chem.reset_to_basal(0.0);
     steady_at(chem, s.at(0));
     J.snaps.add(chem.fields(), s.at(0));
-    for (double t = 0; t < s.duration() - 1e-9; t += dt) {
+    const double end = std::max(s.duration(), s.last_change() + hold);
+    for (double t = 0; t < end - 1e-9; t += dt) {
       const ChemFields f = chem.fields();
       chem.set_fields(f, 0.0);
       chem.set_endothelium(linear_ramp(endothelium_for_no_ratio(s.at(t)), endothelium_for_no_ratio(s.at(t + dt)), 0.0, dt));
@@ -100,14 +107,15 @@ ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>
   return J;
 }
 
-MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const TrainingSchedule& s, double dt) {
+MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const TrainingSchedule& s, double dt, double hold) {
   Parameters q = vp;
   q.coupling.full_model_threads = 1;
   q.surrogate.law = "pchip";  // the law through the sweep points: the areas themselves
   auto full = make_full_local_model(q);
   MechJob J;
   ChemistryState st = full->steady_state({s.at(0), pm, path});
-  for (double t = dt; t <= s.duration() + 1e-9; t += dt) {
+  const double end = std::min(s.duration(), s.last_change() + hold);
+  for (double t = dt; t <= end + 1e-9; t += dt) {
     ChemistryState e;
     const LocalResponse r = full->advance(st, {s.at(t), pm, path}, dt, &e);
     Eigen::VectorXd a(q.sweep.steps + 1);
@@ -171,10 +179,18 @@ std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string
     const int jp = nearest_node(g.mean_pressure, pm * units::mmHg);
     if (std::find(mech_nodes.begin(), mech_nodes.end(), jp) == mech_nodes.end()) mech_nodes.push_back(jp);
   }
-  // Jobs: mechanics first (the longest), then chemistry.
   std::vector<ChemJob> chem(regulated.size() * static_cast<std::size_t>(nP));
   std::vector<MechJob> mech(regulated.size() * mech_nodes.size() * o.schedules.size());
   std::vector<std::function<void()>> jobs;
+  // The chemistry jobs (the longest) first, then the mechanics: the last jobs to finish are short ones.
+  for (std::size_t r = 0; r < regulated.size(); ++r) {
+    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(regulated[r])]);
+    for (int jp = 0; jp < nP; ++jp) {
+      const std::size_t k = r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp);
+      const double pm = g.mean_pressure[static_cast<std::size_t>(jp)];
+      jobs.push_back([&, vp, pm, k] { chem[k] = chemistry_job(vp, pm, g.no_ratio, o.schedules, o.chemistry_step, o.chemistry_hold); });
+    }
+  }
   for (std::size_t r = 0; r < regulated.size(); ++r) {
     const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(regulated[r])]);
     const Pathology path = parse_pathology(g.variants[static_cast<std::size_t>(regulated[r])].pathology);
@@ -182,13 +198,8 @@ std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string
       for (std::size_t s = 0; s < o.schedules.size(); ++s) {
         const std::size_t k = (r * mech_nodes.size() + m) * o.schedules.size() + s;
         const double pm = g.mean_pressure[static_cast<std::size_t>(mech_nodes[m])];
-        jobs.push_back([&, vp, path, pm, k, s] { mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step); });
+        jobs.push_back([&, vp, path, pm, k, s] { mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step, o.mechanics_hold); });
       }
-    for (int jp = 0; jp < nP; ++jp) {
-      const std::size_t k = r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp);
-      const double pm = g.mean_pressure[static_cast<std::size_t>(jp)];
-      jobs.push_back([&, vp, pm, k] { chem[k] = chemistry_job(vp, pm, g.no_ratio, o.schedules, o.chemistry_step); });
-    }
   }
   const auto t0 = Clock::now();
   run_jobs(jobs, o.threads, o.log);
@@ -219,13 +230,20 @@ std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string
     rv.mass = rom.mass;
     rv.lift = rom.g;
     const ReducedChemistry red(rv.basis);
+    int unpolished = 0;
     for (int jp = 0; jp < nP; ++jp) {
       const ChemJob& J = chem[r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp)];
       for (int jn = 0; jn < nN; ++jn) {
         wc.solver().use_current_configuration(J.config[static_cast<std::size_t>(jn)]);
         rv.diffusion.push_back(rom.diffusion(wc.solver()));
         ReducedChemistryState s = rom.project(J.steady[static_cast<std::size_t>(jn)], g.no_ratio[static_cast<std::size_t>(jn)]);
-        red.solve_steady(s, g.no_ratio[static_cast<std::size_t>(jn)], rv.diffusion.back());
+        ReducedChemistryState polished = s;
+        try {  // the reduced model's own rest state next to the projection (the runtime polishes the same way)
+          red.solve_steady(polished, g.no_ratio[static_cast<std::size_t>(jn)], rv.diffusion.back());
+          s = polished;
+        } catch (const SolverError&) {
+          ++unpolished;
+        }
         Eigen::VectorXd ab(s.a.size() + s.b.size());
         ab << s.a, s.b;
         rv.steady.push_back(ab);
@@ -263,7 +281,8 @@ std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string
       o.log("tables train: " + g.variants[static_cast<std::size_t>(v)].name() + ": chemistry modes " +
             std::to_string(rv.basis.r_u()) + " + " + std::to_string(rv.basis.r_v()) + " from " +
             std::to_string(pooled.size()) + " snapshots, map " + std::to_string(rv.map.num_modes()) + " modes on " +
-            std::to_string(rv.map.centers.rows()) + " distinct fields");
+            std::to_string(rv.map.centers.rows()) + " distinct fields" +
+            (unpolished ? "; " + std::to_string(unpolished) + " steady states kept as projected (Newton failed)" : ""));
     out.push_back(std::move(rv));
   }
   return out;

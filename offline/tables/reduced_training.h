@@ -28,16 +28,21 @@ struct TrainingSchedule {
   std::vector<std::pair<double, double>> points;
   double at(double t) const;
   double duration() const { return points.back().first; }
+  double last_change() const;  // time of the last point where N changes, s
 };
 // Ramps up and down across the tone switch, slow and fast, reversals within the switching time, starts away from
 // basal (docs/tables.md section 7.1).
 std::vector<TrainingSchedule> default_training_schedules();
 
 struct ReducedTrainingOptions {
-  int chemistry_modes = 15;              // per species
+  int chemistry_modes = 30;              // per species (a run may use the leading ones only)
   int map_modes = 4;
   double mechanics_step = 30.0;          // s, slow steps of the mechanics training
   double chemistry_step = 60.0;          // s, slow steps of the chemistry training (snapshots every chemistry step)
+  double mechanics_hold = 150.0;         // s after a schedule's last change: the mechanics runs end there (the
+                                         // table's steady points stand for the settled fields)
+  double chemistry_hold = 480.0;         // s after the last change: the chemistry runs at least this long (its
+                                         // slow relaxation; the steady states stand for its end)
   std::vector<double> mechanics_pressures_mmHg = {100.0, 200.0};  // nearest p_mean nodes are used
   int threads = 2;
   std::vector<TrainingSchedule> schedules = default_training_schedules();

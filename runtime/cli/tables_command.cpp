@@ -292,9 +292,11 @@ void register_train(CLI::App* tables) {
       "train", "train the reduced transient model of a complete table on full-model transients and add it (/reduced)");
   static CommonOptions o;
   static std::string grid_file, table_path;
-  static int threads = 2;
+  static int threads = 2, chemistry_modes = 30;
   add_common_options(sub, o);
   sub->add_option("GRID", grid_file, "the grid file the table was built from (its `set` overrides apply)")->required();
+  sub->add_option("--chemistry-modes", chemistry_modes, "POD modes per species (default 30; runs may use fewer: "
+                  "coupling.reduced_chemistry_modes)")->check(CLI::Range(1, 100));
   sub->add_option("--table", table_path, "the complete table to add the model to (replaced atomically)")->required();
   sub->add_option("--threads", threads, "training threads (default 2)")->check(CLI::Range(1, 64));
   sub->callback([] {
@@ -312,6 +314,7 @@ void register_train(CLI::App* tables) {
       throw InputError("tables train: table " + table_path + " has other axes than grid file " + grid_file);
     offline::ReducedTrainingOptions to;
     to.threads = threads;
+    to.chemistry_modes = chemistry_modes;
     to.log = [](const std::string& line) { std::cerr << line << std::endl; };
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ReducedVariant> r = offline::train_reduced(p, table_path, t, to);

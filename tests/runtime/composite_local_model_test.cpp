@@ -37,7 +37,7 @@ struct NoIndicator final : TransientModel {
   std::string coverage_gap(int) const override { return {}; }
   bool has_indicator(int) const override { return false; }
   bool owns(const ChemistryState&) const override { return true; }
-  std::vector<double> rest_state(int, double N) const override { return {N}; }
+  std::vector<double> rest_state(int, const LocalQuery& q) const override { return {q.no_ratio}; }
   std::vector<double> state_for(const ChemistryState& o, int, const LocalQuery&) const override { return {o.no_ratio}; }
   double steady_no_ratio(const ChemistryState& s, int) const override { return s.no_ratio; }
   TransientStep advance(const std::vector<double>&, double, int, const LocalQuery&, double, bool) const override {
@@ -136,7 +136,7 @@ struct SetIndicator final : TransientModel {
   std::string coverage_gap(int) const override { return {}; }
   bool has_indicator(int) const override { return true; }
   bool owns(const ChemistryState& s) const override { return s.owner == LocalSource::Table && s.data.size() == 1; }
-  std::vector<double> rest_state(int, double N) const override { return {N}; }
+  std::vector<double> rest_state(int, const LocalQuery& q) const override { return {q.no_ratio}; }
   std::vector<double> state_for(const ChemistryState& o, int, const LocalQuery&) const override {
     return {o.no_media_mean};
   }

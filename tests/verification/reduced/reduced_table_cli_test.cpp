@@ -1,0 +1,116 @@
+// The reduced transient model end to end (issue 14, docs/tables.md section 7.1): a coarse-mesh table built and
+// trained in the test (`tables build`, `tables train`), then `vasotone check consistency` on the scenarios beyond
+// the shipped ones (pipelines/scenarios/beyond: TAWSS up and down within the switching time, a fast reversal, a
+// fast heart-rate schedule with alpha_dys = 0.5, a calcified wall's transient, two active segments): every one must
+// pass at the shipped thresholds with no slow step handed to the full model, and the table path must be faster.
+// The same scenarios on the table without /reduced (the lag model) hand steps over: what the reduced model removes.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/config.h"
+#include "common/units.h"
+#include "offline/chemistry/chemistry_mesh.h"
+#include "offline/local/full_local_model.h"
+#include "offline/mesh/mesh.h"
+#include "runtime/local_model.h"
+#include "tests/support/run_cli.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+const char* kCliSets =
+    " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4 --set geometry.mesh_radial_adventitia=2";
+std::vector<std::string> values_of(const std::string& json, const std::string& key) {
+  std::vector<std::string> out;
+  const std::string tag = "\"" + key + "\": ";
+  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
+    const auto start = at + tag.size();
+    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("reduced transient model: scenarios beyond the shipped ones pass with zero hand-over (coarse table)") {
+  const std::string dir = "/tmp/vasotone_reduced_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/grid.toml")
+      << "no_ratio = [0.0, 0.5, 0.8, 0.9, 0.95, 0.975, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.075, 1.1, 1.2, 1.5, 2.0, 5.0]\n"
+         "mean_pressure_mmHg = [60, 80, 100, 150, 200, 300]\n"
+         "variants = [\"healthy\", \"calcified\", \"healthy/no-regulation\"]\n"
+         "set = [\"geometry.mesh_circumferential=32\", \"geometry.mesh_radial_media=4\", "
+         "\"geometry.mesh_radial_adventitia=2\"]\n";
+  const std::string table = dir + "/coarse.h5", lag_table = dir + "/lag.h5";
+  auto b = vasotone_test::run_vasotone("tables build " + dir + "/grid.toml --out " + table);
+  REQUIRE(b.status == 0);
+  fs::copy_file(table, lag_table);
+  auto t = vasotone_test::run_vasotone("tables train " + dir + "/grid.toml --table " + table + " --json");
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  CHECK(t.out.find("\"chemistry_modes\": 30") != std::string::npos);
+  const std::string root = VASOTONE_SOURCE_DIR;
+  std::string scenarios;
+  for (const char* s : {"tawss-up-down", "tawss-fast-reversal", "heart-rate-fast", "heart-rate-calcified", "two-active-segments"})
+    scenarios += " --scenario " + root + "/pipelines/scenarios/beyond/" + s + ".toml";
+  const auto c = vasotone_test::run_vasotone("check consistency --table " + table + scenarios + kCliSets + " --json");
+  INFO(c.err);
+  CHECK(c.status == 0);
+  const auto on_full = values_of(c.out, "table_steps_on_full");
+  REQUIRE(on_full.size() == 5);
+  for (const auto& n : on_full) CHECK(n == "0");
+  const auto passes = values_of(c.out, "pass");
+  for (const auto& p : passes) CHECK(p == "true");
+  const auto st = values_of(c.out, "seconds_table"), sf = values_of(c.out, "seconds_full");
+  REQUIRE(st.size() == sf.size());
+  for (std::size_t k = 0; k < st.size(); ++k) CHECK(std::stod(st[k]) < std::stod(sf[k]));
+  // The indicator, through the composed model: quiet on a ramp from rest (the step stays on the table), triggered
+  // by a state no schedule makes (NO below basal at the intima side of the media, above it outside: lambda_a
+  // contracted inside, relaxed outside), which the composed model then hands to the full model.
+  {
+    using namespace vasotone;
+    const Parameters p = load_parameters("", {"geometry.mesh_circumferential=32", "geometry.mesh_radial_media=4",
+                                              "geometry.mesh_radial_adventitia=2"});
+    LocalModelOptions o;
+    o.table_path = table;
+    o.full_factory = [](const Parameters& q) { return offline::make_full_local_model(q); };
+    std::vector<std::string> notes;
+    o.notify = [&](const std::string& n) { notes.push_back(n); };
+    auto model = make_table_local_model(p, o);
+    const double pm = 100 * units::mmHg;
+    const ChemistryState rest = model->steady_state({1.0, pm, Pathology::Healthy});
+    ChemistryState end;
+    const LocalResponse quiet = model->advance(rest, {1.05, pm, Pathology::Healthy}, 30.0, &end);
+    CHECK(quiet.source == LocalSource::Table);
+    const offline::Mesh mesh = offline::build_mesh(p.geometry, p.calcification);
+    const offline::ChemistryMesh cm = offline::refine_intima(mesh, p.chemistry.intima_sublayers, p.chemistry.intima_sublayer_ratio);
+    const int n = cm.mesh.num_nodes(), media_layers = cm.mesh.n_radial_media;
+    ChemistryState odd;
+    odd.no_ratio = 1.0;
+    odd.mean_pressure = pm;
+    odd.owner = LocalSource::Full;
+    odd.data.assign(static_cast<std::size_t>(2 * n), 0.0);
+    for (int a = 0; a < n; ++a) {
+      const int j = a / cm.mesh.n_circumferential;  // structured numbering: radial layer of node a
+      if (j > 0 && j <= media_layers) odd.data[static_cast<std::size_t>(a)] = j <= media_layers / 2 ? -0.6 : 0.6;
+    }
+    const LocalResponse triggered = model->advance(odd, {1.0, pm, Pathology::Healthy}, 30.0, &end);
+    CHECK(triggered.source == LocalSource::Full);
+    bool said = false;
+    for (const auto& m : notes) said = said || m.find("training envelope") != std::string::npos;
+    CHECK(said);
+  }
+  // Without /reduced the lag model answers and hands the switching steps to the full model.
+  const auto l = vasotone_test::run_vasotone("check consistency --table " + lag_table + " --scenario " + root +
+                                             "/pipelines/scenarios/beyond/tawss-up-down.toml" + kCliSets + " --json");
+  const auto lag_on_full = values_of(l.out, "table_steps_on_full");
+  REQUIRE(lag_on_full.size() == 1);
+  CHECK(std::stoi(lag_on_full[0]) > 0);
+  fs::remove_all(dir);
+}

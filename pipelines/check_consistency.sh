@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The full table-versus-full-model consistency report (issue 7): every shipped scenario
-# (pipelines/scenarios/*.toml) on the table path and on the full FE path, plus random off-grid point checks,
+# (pipelines/scenarios/*.toml) and the scenarios beyond them (pipelines/scenarios/beyond/*.toml) on the table path and on the full FE path, plus random off-grid point checks,
 # on tables/default.h5; writes docs/consistency.md (command, table hash, date, machine, the report tables).
 #
 #   pipelines/check_consistency.sh [POINTS [SEED [JOBS]]]   # default 24 points, seed 1, JOBS = nproc processes
@@ -34,10 +34,10 @@ declare -a chunk_args chunk_load
 if [[ " ${extra[*]} " == *" --scenario "* ]] || [ "$jobs" -lt 2 ]; then
   jobs=1
   chunk_args[0]="--points $points --seed $seed"
-  [[ " ${extra[*]} " == *" --scenario "* ]] || for f in "$root"/pipelines/scenarios/*.toml; do chunk_args[0]+=" --scenario ${f#"$root/"}"; done
+  [[ " ${extra[*]} " == *" --scenario "* ]] || for f in "$root"/pipelines/scenarios/*.toml "$root"/pipelines/scenarios/beyond/*.toml; do chunk_args[0]+=" --scenario ${f#"$root/"}"; done
 else
   costed=()
-  for f in "$root"/pipelines/scenarios/*.toml; do
+  for f in "$root"/pipelines/scenarios/*.toml "$root"/pipelines/scenarios/beyond/*.toml; do
     d=$(sed -n 's/^duration_min *= *\([0-9.]*\).*/\1/p' "$f" | head -1)
     m=$(sed -n 's/^mode *= *"\([a-z]*\)".*/\1/p' "$f" | head -1)
     costed+=("$(awk -v d="${d:-0}" -v m="$m" 'BEGIN { printf "%d", 10 + d * (m == "local" ? 1.5 : 3) }') ${f#"$root/"}")

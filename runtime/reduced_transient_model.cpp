@@ -118,6 +118,27 @@ double ReducedTransientModel::no_for_lambda_mean(int v, double p_mean, double m)
   return 0.5 * (lo + hi);
 }
 
+// The configuration the chemistry diffuses in during a step is the wall at p_mean with the start field. Of the
+// tabulated steady configurations, the one with the same lumen area at p_mean (the map's answer for the start
+// field) stands for it: the diffusion distances across the wall follow the lumen's stretch (incompressible wall),
+// which the lambda_a mean alone does not fix for a non-uniform field (docs/tables.md section 7.1).
+double ReducedTransientModel::configuration_no_ratio(const Part& P, int v, double p_mean, const ReducedChemistryState& s) const {
+  const TableInterpolator& T = table_.interpolator();
+  const LambdaAreaMap::Answer a = P.data_ptr->map.evaluate(lambda_field(P, s));
+  std::vector<double> A(a.values.data(), a.values.data() + a.values.size());
+  for (std::size_t k = 1; k < A.size(); ++k) A[k] = std::max(A[k], A[k - 1]);
+  const double target = make_area_law(Surrogate::eq27(1, 1, 1, 0), T.sweep_pressures(), A, "pchip", "reduced transient model").area(p_mean);
+  auto steady_area = [&](double N) { return T.response(v, p_mean, N, true).surrogate.area(p_mean); };
+  double lo = T.no_axis().front(), hi = T.no_axis().back();
+  if (target <= steady_area(lo)) return lo;
+  if (target >= steady_area(hi)) return hi;
+  for (int it = 0; it < 40 && hi - lo > 1e-9; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (steady_area(mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 std::vector<double> ReducedTransientModel::rest_state(int v, const LocalQuery& q) const {
   const Part* P = part(v);
   if (!P) return lag_.rest_state(v, q);
@@ -168,8 +189,7 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   const Part* P = part(v);
   if (!P) return lag_.advance(state, n_start, v, q, dt, with_indicator);
   ReducedChemistryState s = unpack(*P, state, n_start);
-  const double m_start = media_mean(*P, lambda_field(*P, s));
-  const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, no_for_lambda_mean(v, q.mean_pressure, m_start));
+  const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, configuration_no_ratio(*P, v, q.mean_pressure, s));
   P->chem->advance(s, q.no_ratio, dt, p_.chemistry.time_step, D);
   const std::vector<double> field = lambda_field(*P, s);
   const double m_end = media_mean(*P, field);

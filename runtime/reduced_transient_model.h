@@ -6,16 +6,17 @@
 // State: the reduced chemistry coefficients (a, b) of runtime/reduced_chemistry.h followed by the tag
 // kReducedStateTag (a lag state has kTransientRates entries >= 0, so the two never mix).
 // A slow step from state (a, b) at N_start to q:
-//   1. the start's lambda_a field (Eq. 25 of the element NO averages) and its healthy-media mean m;
+//   1. the start's lambda_a field (Eq. 25 of the element NO averages);
 //   2. the configuration the chemistry diffuses in: the reduced diffusion interpolated (linearly in p_mean and
-//      in N) at q.mean_pressure and at the N whose tabulated steady lambda_a mean is m (as the full model takes
-//      the deformation of the start field);
+//      in N) at q.mean_pressure and at the N whose tabulated steady lumen area at p_mean is the map's area for the
+//      start field (the full model takes the deformation of the start field);
 //   3. the reduced chemistry over dt with N ramping linearly (backward Euler, then BDF2, steps of
 //      chemistry.time_step);
 //   4. the end field -> the sweep areas by the lambda_a -> area map; the lumen law is their PCHIP (surrogate.law
 //      = "pchip"; with "eq27" the tabulated Eq. 27 law of the steady state with the end field's mean).
 // Indicator: 0 inside the map's training envelope, +inf outside (runtime/reduced_mechanics.h): the policy then
-// hands the step to the full model.
+// hands the step to the full model. (A leave-one-out error estimate of the map at the nearest training field was
+// tried as a graded indicator and dropped: docs/tables.md section 7.1.)
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +58,7 @@ class ReducedTransientModel final : public TransientModel {
   std::vector<double> lambda_field(const Part& P, const ReducedChemistryState& s) const;
   double media_mean(const Part& P, const std::vector<double>& field) const;
   double no_for_lambda_mean(int v, double p_mean, double m) const;  // tabulated steady lambda_a mean m
+  double configuration_no_ratio(const Part& P, int v, double p_mean, const ReducedChemistryState& s) const;
 
   const TableSteadyModel& table_;
   Parameters p_;

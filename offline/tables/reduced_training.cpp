@@ -94,7 +94,10 @@ ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>
       chem.set_fields(f, 0.0);
       chem.set_endothelium(linear_ramp(endothelium_for_no_ratio(s.at(t)), endothelium_for_no_ratio(s.at(t + dt)), 0.0, dt));
       chem.update_mechanics();
-      chem.advance(dt, [&](const WallChemistry& c) { J.snaps.add(c.fields(), s.at(t + c.time())); });
+      int step = 0;  // every second chemistry step (20 s with the default 10-s steps): enough for the POD
+      chem.advance(dt, [&](const WallChemistry& c) {
+        if (++step % 2 == 0) J.snaps.add(c.fields(), s.at(t + c.time()));
+      });
     }
   }
   chem.reset_to_basal(0.0);
@@ -167,124 +170,143 @@ int nearest_node(const std::vector<double>& axis, double x) {
 }
 }  // namespace
 
+namespace {
+// What the jobs of one regulated variant produced.
+struct VariantJobs {
+  int variant = -1;
+  std::vector<ChemJob> chem;  // per p_mean node
+  std::vector<MechJob> mech;  // per (mechanics node, schedule)
+};
+
+// The reduced chemistry, its per-point diffusion and steady states, and the map of one variant.
+ReducedVariant finish_variant(const Parameters& p, const table::Grid& g, const VariantJobs& J, const std::vector<double>& la,
+                              const std::vector<double>& sa, int n_el, const ReducedTrainingOptions& o) {
+  const int v = J.variant, nN = static_cast<int>(g.no_ratio.size()), nP = static_cast<int>(g.mean_pressure.size());
+  const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(v)]);
+  CrossSectionModel model(vp);
+  WallChemistry wc(vp, model, g.mean_pressure.front());
+  ChemistrySnapshots pooled;
+  for (const ChemJob& c : J.chem)
+    for (std::size_t k = 0; k < c.snaps.size(); ++k) pooled.add({c.snaps.u[k], c.snaps.v[k]}, c.snaps.no_ratio[k]);
+  PodOptions po;
+  po.relative_singular_value = 0;
+  po.max_modes = o.chemistry_modes;
+  const ChemistryRom rom = build_chemistry_rom(wc, pooled, po);
+  ReducedVariant rv;
+  rv.variant = v;
+  rv.basis = rom.basis;
+  rv.Phi = rom.Phi;
+  rv.Psi = rom.Psi;
+  rv.mass = rom.mass;
+  rv.lift = rom.g;
+  const ReducedChemistry red(rv.basis);
+  int unpolished = 0;
+  for (int jp = 0; jp < nP; ++jp)
+    for (int jn = 0; jn < nN; ++jn) {
+      const double N = g.no_ratio[static_cast<std::size_t>(jn)];
+      wc.solver().use_current_configuration(J.chem[static_cast<std::size_t>(jp)].config[static_cast<std::size_t>(jn)]);
+      rv.diffusion.push_back(rom.diffusion(wc.solver()));
+      ReducedChemistryState s = rom.project(J.chem[static_cast<std::size_t>(jp)].steady[static_cast<std::size_t>(jn)], N);
+      ReducedChemistryState polished = s;
+      try {  // the reduced model's own rest state next to the projection (the runtime polishes the same way)
+        red.solve_steady(polished, N, rv.diffusion.back());
+        s = polished;
+      } catch (const SolverError&) {
+        ++unpolished;
+      }
+      Eigen::VectorXd ab(s.a.size() + s.b.size());
+      ab << s.a, s.b;
+      rv.steady.push_back(ab);
+    }
+  // The map: training pairs plus the table's own steady points of this variant.
+  std::vector<std::vector<double>> fields;
+  std::vector<Eigen::VectorXd> areas;
+  for (const MechJob& m : J.mech) {
+    fields.insert(fields.end(), m.fields.begin(), m.fields.end());
+    areas.insert(areas.end(), m.areas.begin(), m.areas.end());
+    rv.training_steps += static_cast<int>(m.fields.size());
+  }
+  const int n_sweep = p.sweep.steps + 1;
+  for (int jp = 0; jp < nP; ++jp)
+    for (int jn = 0; jn < nN; ++jn) {
+      const auto i = static_cast<std::size_t>(g.index(v, jp, jn));
+      fields.emplace_back(la.begin() + static_cast<std::ptrdiff_t>(i * n_el), la.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_el));
+      areas.push_back(Eigen::Map<const Eigen::VectorXd>(sa.data() + i * static_cast<std::size_t>(n_sweep), n_sweep));
+    }
+  std::vector<int> media;
+  rv.media_weight = Eigen::VectorXd::Zero(n_el);
+  for (int e = 0; e < n_el; ++e)
+    if (wc.mesh().tissue[e] == Tissue::Media) {
+      media.push_back(e);
+      rv.media_weight[e] = wc.mesh().element_area(e);
+    }
+  rv.media_weight /= rv.media_weight.sum();
+  LambdaAreaFitOptions mo;
+  mo.modes = o.map_modes;
+  rv.map = fit_lambda_area_map(media, fields, areas, mo);
+  if (o.log)
+    o.log("tables train: " + g.variants[static_cast<std::size_t>(v)].name() + ": chemistry modes " +
+          std::to_string(rv.basis.r_u()) + " + " + std::to_string(rv.basis.r_v()) + " from " + std::to_string(pooled.size()) +
+          " snapshots, map " + std::to_string(rv.map.num_modes()) + " modes on " + std::to_string(rv.map.centers.rows()) +
+          " distinct fields" +
+          (unpolished ? "; " + std::to_string(unpolished) + " steady states kept as projected (Newton failed)" : ""));
+  return rv;
+}
+
+// The training jobs of every regulated variant: the chemistry jobs (the longest) first, then the mechanics, so that
+// the last jobs to finish are short ones.
+std::vector<std::function<void()>> training_jobs(const Parameters& p, const table::Grid& g, const std::vector<int>& mech_nodes,
+                                                 const ReducedTrainingOptions& o, std::vector<VariantJobs>& out) {
+  std::vector<std::function<void()>> jobs;
+  for (VariantJobs& J : out) {
+    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
+    J.chem.resize(g.mean_pressure.size());
+    for (std::size_t jp = 0; jp < g.mean_pressure.size(); ++jp)
+      jobs.push_back([&g, &o, &J, vp, jp] {
+        J.chem[jp] = chemistry_job(vp, g.mean_pressure[jp], g.no_ratio, o.schedules, o.chemistry_step, o.chemistry_hold);
+      });
+  }
+  for (VariantJobs& J : out) {
+    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
+    const Pathology path = parse_pathology(g.variants[static_cast<std::size_t>(J.variant)].pathology);
+    J.mech.resize(mech_nodes.size() * o.schedules.size());
+    for (std::size_t m = 0; m < mech_nodes.size(); ++m)
+      for (std::size_t s = 0; s < o.schedules.size(); ++s) {
+        const double pm = g.mean_pressure[static_cast<std::size_t>(mech_nodes[m])];
+        const std::size_t k = m * o.schedules.size() + s;
+        jobs.push_back([&o, &J, vp, path, pm, k, s] {
+          J.mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step, o.mechanics_hold);
+        });
+      }
+  }
+  return jobs;
+}
+}  // namespace
+
 std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string& table_path, const table::TableData& t,
                                           const ReducedTrainingOptions& o) {
   const table::Grid& g = t.grid;
-  const int nN = static_cast<int>(g.no_ratio.size()), nP = static_cast<int>(g.mean_pressure.size());
-  std::vector<int> regulated;
+  std::vector<VariantJobs> variants;
   for (std::size_t v = 0; v < g.variants.size(); ++v)
-    if (g.variants[v].regulation && p.media.smc) regulated.push_back(static_cast<int>(v));
+    if (g.variants[v].regulation && p.media.smc) variants.push_back({static_cast<int>(v), {}, {}});
   std::vector<int> mech_nodes;
   for (double pm : o.mechanics_pressures_mmHg) {
     const int jp = nearest_node(g.mean_pressure, pm * units::mmHg);
     if (std::find(mech_nodes.begin(), mech_nodes.end(), jp) == mech_nodes.end()) mech_nodes.push_back(jp);
   }
-  std::vector<ChemJob> chem(regulated.size() * static_cast<std::size_t>(nP));
-  std::vector<MechJob> mech(regulated.size() * mech_nodes.size() * o.schedules.size());
-  std::vector<std::function<void()>> jobs;
-  // The chemistry jobs (the longest) first, then the mechanics: the last jobs to finish are short ones.
-  for (std::size_t r = 0; r < regulated.size(); ++r) {
-    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(regulated[r])]);
-    for (int jp = 0; jp < nP; ++jp) {
-      const std::size_t k = r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp);
-      const double pm = g.mean_pressure[static_cast<std::size_t>(jp)];
-      jobs.push_back([&, vp, pm, k] { chem[k] = chemistry_job(vp, pm, g.no_ratio, o.schedules, o.chemistry_step, o.chemistry_hold); });
-    }
-  }
-  for (std::size_t r = 0; r < regulated.size(); ++r) {
-    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(regulated[r])]);
-    const Pathology path = parse_pathology(g.variants[static_cast<std::size_t>(regulated[r])].pathology);
-    for (std::size_t m = 0; m < mech_nodes.size(); ++m)
-      for (std::size_t s = 0; s < o.schedules.size(); ++s) {
-        const std::size_t k = (r * mech_nodes.size() + m) * o.schedules.size() + s;
-        const double pm = g.mean_pressure[static_cast<std::size_t>(mech_nodes[m])];
-        jobs.push_back([&, vp, path, pm, k, s] { mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step, o.mechanics_hold); });
-      }
-  }
+  std::vector<std::function<void()>> jobs = training_jobs(p, g, mech_nodes, o, variants);
   const auto t0 = Clock::now();
   run_jobs(jobs, o.threads, o.log);
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const int n_el = t.mesh.num_elements(), n_pts = g.num_points();
   const std::vector<double> la = table::read_point_field(table_path, "/points/lambda_a", n_pts, n_el);
   const std::vector<double> sa = table::read_point_field(table_path, "/points/sweep_area", n_pts, p.sweep.steps + 1);
-  std::vector<ReducedVariant> out;
-  for (std::size_t r = 0; r < regulated.size(); ++r) {
-    const int v = regulated[r];
-    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(v)]);
-    CrossSectionModel model(vp);
-    WallChemistry wc(vp, model, g.mean_pressure.front());
-    ChemistrySnapshots pooled;
-    for (int jp = 0; jp < nP; ++jp) {
-      const ChemistrySnapshots& s = chem[r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp)].snaps;
-      for (std::size_t k = 0; k < s.size(); ++k) pooled.add({s.u[k], s.v[k]}, s.no_ratio[k]);
-    }
-    PodOptions po;
-    po.relative_singular_value = 0;
-    po.max_modes = o.chemistry_modes;
-    const ChemistryRom rom = build_chemistry_rom(wc, pooled, po);
-    ReducedVariant rv;
-    rv.variant = v;
-    rv.basis = rom.basis;
-    rv.Phi = rom.Phi;
-    rv.Psi = rom.Psi;
-    rv.mass = rom.mass;
-    rv.lift = rom.g;
-    const ReducedChemistry red(rv.basis);
-    int unpolished = 0;
-    for (int jp = 0; jp < nP; ++jp) {
-      const ChemJob& J = chem[r * static_cast<std::size_t>(nP) + static_cast<std::size_t>(jp)];
-      for (int jn = 0; jn < nN; ++jn) {
-        wc.solver().use_current_configuration(J.config[static_cast<std::size_t>(jn)]);
-        rv.diffusion.push_back(rom.diffusion(wc.solver()));
-        ReducedChemistryState s = rom.project(J.steady[static_cast<std::size_t>(jn)], g.no_ratio[static_cast<std::size_t>(jn)]);
-        ReducedChemistryState polished = s;
-        try {  // the reduced model's own rest state next to the projection (the runtime polishes the same way)
-          red.solve_steady(polished, g.no_ratio[static_cast<std::size_t>(jn)], rv.diffusion.back());
-          s = polished;
-        } catch (const SolverError&) {
-          ++unpolished;
-        }
-        Eigen::VectorXd ab(s.a.size() + s.b.size());
-        ab << s.a, s.b;
-        rv.steady.push_back(ab);
-      }
-    }
-    // The map: training pairs plus the table's own steady points of this variant.
-    std::vector<std::vector<double>> fields;
-    std::vector<Eigen::VectorXd> areas;
-    for (std::size_t m = 0; m < mech_nodes.size(); ++m)
-      for (std::size_t s = 0; s < o.schedules.size(); ++s) {
-        const MechJob& J = mech[(r * mech_nodes.size() + m) * o.schedules.size() + s];
-        fields.insert(fields.end(), J.fields.begin(), J.fields.end());
-        areas.insert(areas.end(), J.areas.begin(), J.areas.end());
-        rv.training_steps += static_cast<int>(J.fields.size());
-      }
-    for (int jp = 0; jp < nP; ++jp)
-      for (int jn = 0; jn < nN; ++jn) {
-        const auto i = static_cast<std::size_t>(g.index(v, jp, jn));
-        fields.emplace_back(la.begin() + static_cast<std::ptrdiff_t>(i * n_el), la.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_el));
-        areas.push_back(Eigen::Map<const Eigen::VectorXd>(sa.data() + i * (p.sweep.steps + 1), p.sweep.steps + 1));
-      }
-    std::vector<int> media;
-    rv.media_weight = Eigen::VectorXd::Zero(n_el);
-    for (int e = 0; e < n_el; ++e)
-      if (wc.mesh().tissue[e] == Tissue::Media) {
-        media.push_back(e);
-        rv.media_weight[e] = wc.mesh().element_area(e);
-      }
-    rv.media_weight /= rv.media_weight.sum();
-    LambdaAreaFitOptions mo;
-    mo.modes = o.map_modes;
-    rv.map = fit_lambda_area_map(media, fields, areas, mo);
-    rv.training_seconds = seconds;
-    if (o.log)
-      o.log("tables train: " + g.variants[static_cast<std::size_t>(v)].name() + ": chemistry modes " +
-            std::to_string(rv.basis.r_u()) + " + " + std::to_string(rv.basis.r_v()) + " from " +
-            std::to_string(pooled.size()) + " snapshots, map " + std::to_string(rv.map.num_modes()) + " modes on " +
-            std::to_string(rv.map.centers.rows()) + " distinct fields" +
-            (unpolished ? "; " + std::to_string(unpolished) + " steady states kept as projected (Newton failed)" : ""));
-    out.push_back(std::move(rv));
-  }
+  std::vector<ReducedVariant> out(variants.size());
+  std::vector<std::function<void()>> finish;  // one per variant, on the same threads
+  for (std::size_t r = 0; r < variants.size(); ++r)
+    finish.push_back([&, r] { out[r] = finish_variant(p, g, variants[r], la, sa, n_el, o); });
+  run_jobs(finish, o.threads, {});
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (ReducedVariant& r : out) r.training_seconds = seconds;
   return out;
 }
 

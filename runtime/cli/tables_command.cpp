@@ -89,6 +89,23 @@ void register_info(CLI::App* tables) {
     for (std::size_t i = 0; i < t.points.size(); ++i) transient += t.done[i] && t.points[i].has_transient;
     j["transient_fits"] = transient;
     j["build_seconds"] = t.build_seconds;
+    // The reduced transient model (docs/tables.md section 7.1), when the table has one.
+    const std::vector<ReducedVariant> reduced = read_reduced(file);
+    Json red = Json::array();
+    std::string reduced_text = reduced.empty() ? "none (transients of regulated walls: lag model, section 7)" : "";
+    for (const ReducedVariant& r : reduced) {
+      Json x = Json::object();
+      x["variant"] = t.grid.variants[static_cast<std::size_t>(r.variant)].name();
+      x["chemistry_modes"] = r.basis.r_u() + r.basis.r_v();
+      x["map_modes"] = r.map.num_modes();
+      x["map_fields"] = static_cast<int>(r.map.centers.rows());
+      x["training_steps"] = r.training_steps;
+      red.push_back(x);
+      reduced_text += (reduced_text.empty() ? "" : "; ") + t.grid.variants[static_cast<std::size_t>(r.variant)].name() +
+                      " (" + std::to_string(r.basis.r_u()) + " + " + std::to_string(r.basis.r_v()) + " chemistry modes, map " +
+                      std::to_string(r.map.num_modes()) + " modes on " + std::to_string(r.map.centers.rows()) + " fields)";
+    }
+    j["reduced"] = red;
 
     std::ostringstream h;
     h << file << ": vasotone table, schema " << t.schema_version << ", built " << t.build_time << " by vasotone "
@@ -106,6 +123,7 @@ void register_info(CLI::App* tables) {
     h << "  sweep      " << t.n_sweep << " points, 0.." << p_max / units::mmHg << " mmHg; max fit rms "
       << fmt("%.3g", rms_max / units::cm2) << " cm^2\n";
     h << "  transient  " << transient << " step-response fits\n";
+    h << "  reduced    " << reduced_text << "\n";
     h << "  hash       " << t.parameter_hash
       << (run_hash == t.parameter_hash ? " (matches the current parameters)"
                                        : " (DIFFERS from the current parameters: " + run_hash + ")")

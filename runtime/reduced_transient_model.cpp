@@ -190,7 +190,18 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   if (!P) return lag_.advance(state, n_start, v, q, dt, with_indicator);
   ReducedChemistryState s = unpack(*P, state, n_start);
   const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, configuration_no_ratio(*P, v, q.mean_pressure, s));
-  P->chem->advance(s, q.no_ratio, dt, p_.chemistry.time_step, D);
+  try {
+    P->chem->advance(s, q.no_ratio, dt, p_.chemistry.time_step, D);
+  } catch (const SolverError&) {
+    // A state the reduced chemistry cannot step (far outside what it was trained on): outside the envelope, the
+    // policy hands the step to the full model. Without the indicator (no hand-over possible) it is an error.
+    if (!with_indicator) throw;
+    TransientStep out;
+    out.response = table_.interpolator().response(v, q.mean_pressure, q.no_ratio, table_.pchip_law());
+    out.state = state;
+    out.indicator = std::numeric_limits<double>::infinity();
+    return out;
+  }
   const std::vector<double> field = lambda_field(*P, s);
   const double m_end = media_mean(*P, field);
   const LambdaAreaMap::Answer a = P->data_ptr->map.evaluate(field);

@@ -68,9 +68,10 @@ TEST_CASE("cli run: a second run into the same --out is refused while the first 
   const auto out = fresh_dir("lock");
   const pid_t first = ::fork();
   REQUIRE(first >= 0);
-  if (first == 0) {  // the first run, without the fast transient model (several seconds)
-    quiet_child();
-    ::execl(VASOTONE_BINARY, VASOTONE_BINARY, "run", kSevere.c_str(), "--out", out.c_str(), nullptr);
+  if (first == 0) {  // the first run: 3000 slow steps on the table path (tens of seconds; the 60-min study
+    quiet_child();   // itself ends in well under a second since issue 14)
+    ::execl(VASOTONE_BINARY, VASOTONE_BINARY, "run", kSevere.c_str(), "--set", "scenario.duration_min=3000", "--out",
+            out.c_str(), nullptr);
     ::_exit(127);
   }
   for (int i = 0; i < 100 && !fs::exists(out / ".vasotone-run.lock"); ++i)
@@ -117,7 +118,9 @@ TEST_CASE("cli run: SIGINT stops after the current slow step and leaves results-
   REQUIRE(child >= 0);
   if (child == 0) {
     quiet_child();
-    ::execl(VASOTONE_BINARY, VASOTONE_BINARY, "run", kSevere.c_str(), "--out", out.c_str(), nullptr);
+    // 3000 slow steps: the table path of the 60-min study now ends in well under the 2.5 s below (issue 14).
+    ::execl(VASOTONE_BINARY, VASOTONE_BINARY, "run", kSevere.c_str(), "--set", "scenario.duration_min=3000", "--out",
+            out.c_str(), nullptr);
     ::_exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));

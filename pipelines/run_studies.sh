@@ -5,9 +5,9 @@
 # Usage: bash pipelines/run_studies.sh [--fast] [--full] [--docs] [OUTDIR]
 #   OUTDIR   where results go (default: out/studies, git-ignored): OUTDIR/table/<scenario>/results.h5,
 #            OUTDIR/table/figures/*.png, OUTDIR/table/summary.md, OUTDIR/table/timings.txt
-#   --fast   the table path with the table's own transient model throughout (seconds instead of about a minute;
-#            the steps in which the tone switches are then less accurate: docs/tables.md section 7), i.e.
-#            `--set coupling.table_transient_tolerance=1`
+#   --fast   the table path with the table's own transient model throughout, never the full model (with the
+#            reduced transient model of the shipped table the same answers unless a state leaves its training
+#            envelope: docs/tables.md section 7.1), i.e. `--set coupling.table_transient_tolerance=1`
 #   --full   also run every study with `--full` (the FE model at every evaluation, up to ~4 min CPU each)
 #            into OUTDIR/full/ (same layout)
 #   --docs   also write the table-path figures into docs/figures/ (the figures of docs/results.md; with

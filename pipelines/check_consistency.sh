@@ -134,7 +134,7 @@ the table in [tables.md](tables.md).
 
 ## Method
 
-Each shipped scenario (\`pipelines/scenarios/*.toml\`) is run twice in-process through the scenario runner,
+Each shipped scenario (\`pipelines/scenarios/*.toml\`) and each scenario beyond them (\`pipelines/scenarios/beyond/*.toml\`, issue 14) is run twice in-process through the scenario runner,
 exactly as \`vasotone run\` does: on the table path (the table \`LocalModel\`, falling back to the full model
 only for queries the table does not cover, each such reason listed below as a note) and on the full FE path
 (\`vasotone run --full\`). Compared, per active segment:

@@ -15,13 +15,13 @@
 #include "common/units.h"
 #include "runtime/cli/commands.h"
 #include "runtime/local_model.h"
+#include "runtime/reduced_transient_data.h"
 
 #ifdef VASOTONE_WITH_FE
 #include "offline/tables/builder.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/reduced_training.h"
-#include "runtime/reduced_transient_data.h"
 #include "offline/tables/surrogate_grid.h"
 #endif
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/units.h"
 #include "runtime/lag_transient_model.h"
 #include "runtime/reduced_transient_model.h"
 #include "runtime/table_cache.h"
@@ -48,7 +49,14 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
     if (!d.judged) policy_.judge_full_start(d, start, compare_with_table(start, v), dt);
     if (d.full) return full().advance(start, q, dt, end);
   }
-  TransientStep step = transient_step(start, v, q, dt, hand_over, true);
+  TransientStep step;
+  try {
+    step = transient_step(start, v, q, dt, hand_over, true);
+  } catch (const SolverError& e) {
+    if (hand_over || o_.fallback != Fallback::Error) throw;
+    throw SolverError(std::string(e.what()) + "; --fallback=error forbids the full model (--fallback=full hands such steps to it)");
+  }
+  if (!hand_over && step.outside_envelope) outside_envelope_without_hand_over(q);
   if (hand_over && policy_.switch_in(d, step.indicator, *transient_)) {
     // A transient start passed the test one step earlier: the tabulated steady state at its steady N stands
     // for it. A full-model start (the step after a hand-back) is itself.
@@ -122,6 +130,18 @@ HandOverPolicy::SteadyComparison CompositeLocalModel::compare_with_table(const C
   const double n_m = T.no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
   c.ros_mismatch = std::abs(s.ros_media_mean - T.evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean));
   return c;
+}
+
+// A transient step outside the transient model's training envelope where no hand-over is possible: an error under
+// --fallback=error (no answer the table cannot vouch for), a note otherwise (the hand-over switched off by
+// coupling.table_transient_tolerance >= 1).
+void CompositeLocalModel::outside_envelope_without_hand_over(const LocalQuery& q) {
+  if (o_.fallback == Fallback::Error)
+    throw SolverError("table " + table_.path() + ": the lambda_a field left the reduced transient model's training envelope (N = " +
+                      note_number(q.no_ratio) + ", p_mean = " + note_number(q.mean_pressure / units::mmHg) +
+                      " mmHg) and --fallback=error forbids the full model (--fallback=full hands such steps to it)");
+  notes_.say("outside-envelope", "slow steps answered by the reduced transient model outside its training envelope "
+                                 "(the hand-over to the full model is off: coupling.table_transient_tolerance >= 1)");
 }
 
 // The hand-over needs the transient model's indicator and the full model; with --fallback=error the transient

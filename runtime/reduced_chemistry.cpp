@@ -33,41 +33,34 @@ void ReducedChemistryBasis::check() const {
 
 ReducedChemistry::ReducedChemistry(const ReducedChemistryBasis& basis) : B_(basis) { B_.check(); }
 
+// The tensor is read in place as r_out * r_u columns of length r_v (k fastest): every sum is a dense
+// matrix-vector product (vectorised by Eigen), the triple loop's arithmetic in another order.
+void reduced_bilinear_term(const std::vector<double>& T, int r_out, const Eigen::Ref<const Eigen::VectorXd>& a,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::VectorXd& t, Eigen::MatrixXd* t_a,
+                   Eigen::MatrixXd* t_b) {
+  const auto ru = a.size(), rv = b.size();
+  const Eigen::Map<const Eigen::MatrixXd> columns(T.data(), rv, r_out * ru);
+  const Eigen::VectorXd s = columns.transpose() * b;  // s[i r_u + j] = T_a(i, j)
+  const Eigen::Map<const Eigen::MatrixXd> s_ji(s.data(), ru, r_out);
+  t.noalias() = s_ji.transpose() * a;
+  if (!t_a) return;
+  *t_a = s_ji.transpose();
+  t_b->resize(r_out, rv);
+  for (int i = 0; i < r_out; ++i) {
+    const Eigen::Map<const Eigen::MatrixXd> block(T.data() + static_cast<std::size_t>(i) * ru * rv, rv, ru);
+    t_b->row(i).noalias() = (block * a).transpose();
+  }
+}
+
 void ReducedChemistry::residual(const Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
                                 const ReducedDiffusion& d, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
   const int ru = B_.r_u(), rv = B_.r_v();
   const auto a = y.head(ru), b = y.tail(rv);
   // Bilinear terms T_u(a, b), T_v(a, b) and their Jacobians.
-  Eigen::VectorXd tu = Eigen::VectorXd::Zero(ru), tv = Eigen::VectorXd::Zero(rv);
+  Eigen::VectorXd tu, tv;
   Eigen::MatrixXd tu_a, tu_b, tv_a, tv_b;
-  if (J) {
-    tu_a.setZero(ru, ru);
-    tu_b.setZero(ru, rv);
-    tv_a.setZero(rv, ru);
-    tv_b.setZero(rv, rv);
-  }
-  for (int i = 0; i < ru; ++i)
-    for (int j = 0; j < ru; ++j) {
-      const double* t = &B_.T_u[static_cast<std::size_t>((i * ru + j) * rv)];
-      double s = 0;
-      for (int k = 0; k < rv; ++k) s += t[k] * b[k];
-      tu[i] += s * a[j];
-      if (J) {
-        tu_a(i, j) += s;
-        for (int k = 0; k < rv; ++k) tu_b(i, k) += t[k] * a[j];
-      }
-    }
-  for (int i = 0; i < rv; ++i)
-    for (int j = 0; j < ru; ++j) {
-      const double* t = &B_.T_v[static_cast<std::size_t>((i * ru + j) * rv)];
-      double s = 0;
-      for (int k = 0; k < rv; ++k) s += t[k] * b[k];
-      tv[i] += s * a[j];
-      if (J) {
-        tv_a(i, j) += s;
-        for (int k = 0; k < rv; ++k) tv_b(i, k) += t[k] * a[j];
-      }
-    }
+  reduced_bilinear_term(B_.T_u, ru, a, b, tu, J ? &tu_a : nullptr, J ? &tu_b : nullptr);
+  reduced_bilinear_term(B_.T_v, rv, a, b, tv, J ? &tv_a : nullptr, J ? &tv_b : nullptr);
   F.resize(ru + rv);
   F.head(ru) = ct * a + hist.head(ru) + B_.D_no * (d.S_u * a + (N - 1.0) * d.s_g) + B_.eta * a +
                B_.K_r * (a + B_.C * b + tu) + B_.beta_u;
@@ -83,17 +76,31 @@ void ReducedChemistry::residual(const Eigen::VectorXd& y, double N, double ct, c
 }
 
 bool ReducedChemistry::newton(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
-                              const ReducedDiffusion& d, ReducedStepReport& rep) const {
+                              const ReducedDiffusion& d, ReducedStepReport& rep, ChordJacobian& jac) const {
+  const Eigen::VectorXd y0 = y;
+  const bool reused = jac.valid;
+  if (chord(y, N, ct, hist, d, rep, jac)) return true;
+  if (!reused) return false;
+  y = y0;  // the factorization carried from an earlier step did not do: once more with a fresh one
+  jac.valid = false;
+  return chord(y, N, ct, hist, d, rep, jac);
+}
+
+bool ReducedChemistry::chord(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
+                             const ReducedDiffusion& d, ReducedStepReport& rep, ChordJacobian& jac) const {
   Eigen::VectorXd F;
   Eigen::MatrixXd J;
   double last = std::numeric_limits<double>::infinity();
-  // Chord iterations on the Jacobian of the first iterate, refreshed when they contract slowly.
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  bool fresh = true;
+  // Chord iterations on the factorization in `jac` (of an earlier iterate), refreshed when they contract slowly.
+  bool fresh = !jac.valid;
   for (int it = 0; it < 40; ++it) {
     residual(y, N, ct, hist, d, F, fresh ? &J : nullptr);
-    if (fresh) lu.compute(J);
-    const Eigen::VectorXd dy = lu.solve(F);
+    if (fresh) {
+      jac.lu.compute(J);
+      jac.valid = true;
+      ++rep.factorizations;
+    }
+    const Eigen::VectorXd dy = jac.lu.solve(F);
     fresh = false;
     y -= dy;
     ++rep.newton_iterations;
@@ -123,6 +130,7 @@ ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_e
   Eigen::VectorXd y(ru + rv), y_prev;
   y << s.a, s.b;
   ReducedStepReport rep;
+  ChordJacobian jac;  // one factorization for the substeps while the chord iterations contract fast
   for (int k = 0; k < n; ++k) {
     const double N = n0 + (n_end - n0) * (k + 1.0) / n;
     double a0 = 1.0, a1 = -1.0, a2 = 0.0;
@@ -133,7 +141,7 @@ ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_e
     }
     Eigen::VectorXd hist = (a1 * y + (k > 0 ? (a2 * y_prev).eval() : Eigen::VectorXd::Zero(ru + rv))) / h;
     Eigen::VectorXd y_new = k > 0 ? (2.0 * y - y_prev).eval() : y;
-    if (!newton(y_new, N, a0 / h, hist, d, rep))
+    if (!newton(y_new, N, a0 / h, hist, d, rep, jac))
       throw SolverError("reduced chemistry: Newton failed in a step of " + std::to_string(h) + " s");
     y_prev = y;
     y = y_new;
@@ -154,7 +162,8 @@ ReducedStepReport ReducedChemistry::solve_steady(ReducedChemistryState& s, doubl
   Eigen::VectorXd y(ru + rv);
   y << s.a, s.b;
   ReducedStepReport rep;
-  if (!newton(y, N, 0.0, Eigen::VectorXd::Zero(ru + rv), d, rep))
+  ChordJacobian jac;
+  if (!newton(y, N, 0.0, Eigen::VectorXd::Zero(ru + rv), d, rep, jac))
     throw SolverError("reduced chemistry: steady Newton failed at N = " + std::to_string(N));
   s.a = y.head(ru);
   s.b = y.tail(rv);

@@ -14,7 +14,8 @@
 // with C = Phi' M Psi, T_u(a, b)_i = sum_jk (sum_free m Phi_i Phi_j Psi_k) a_j b_k, T_v likewise with Psi_i,
 // beta = projections of b_u, b_v; S_u = Phi' S Phi, s_g = Phi' S g, S_v = Psi' S Psi (the geometry part,
 // ReducedDiffusion). Time: the full model's scheme (backward Euler first, then variable-step BDF2, steps
-// <= h_max, N ramping linearly over the slow step), Newton on the 2r unknowns with a dense LU.
+// <= h_max, N ramping linearly over the slow step), chord Newton on the 2r unknowns with a dense LU
+// kept across the substeps of a slow step (refreshed when the iterations contract slowly).
 //
 // Outputs are linear in (a, b): mechanics-element averages of C_NO / C_NO^b (what Eq. 25 maps to lambda_a)
 // and the healthy-media means of C_NO and C_ROS ratios.
@@ -56,9 +57,16 @@ struct ReducedChemistryState {
 };
 
 struct ReducedStepReport {
-  int steps = 0, newton_iterations = 0;
+  int steps = 0, newton_iterations = 0, factorizations = 0;
   double residual = 0;  // last Newton residual (max abs, 1/s)
 };
+
+// The bilinear term t_i = sum_jk T[(i r_u + j) r_v + k] a_j b_k of one reduced tensor (r_out x r_u x r_v, the
+// layout of ReducedChemistryBasis::T_u / T_v) and, where t_a and t_b are given, its derivatives
+// t_a(i, j) = sum_k T[i, j, k] b_k and t_b(i, k) = sum_j T[i, j, k] a_j.
+void reduced_bilinear_term(const std::vector<double>& T, int r_out, const Eigen::Ref<const Eigen::VectorXd>& a,
+                           const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::VectorXd& t, Eigen::MatrixXd* t_a,
+                           Eigen::MatrixXd* t_b);
 
 class ReducedChemistry {
  public:
@@ -80,8 +88,17 @@ class ReducedChemistry {
   // Residual F(y) = y' + ... rearranged as ct y + hist - f(y, N) = 0 (ct = 0, hist = 0: steady), and its Jacobian.
   void residual(const Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
                 Eigen::VectorXd& F, Eigen::MatrixXd* J) const;
+  // The LU factorization a chord iteration runs on, carried across the substeps of one advance().
+  struct ChordJacobian {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    bool valid = false;
+  };
+  // Chord Newton from y on jac's factorization (computed first if not valid, refreshed on slow contraction);
+  // if a carried factorization fails, once more from y with a fresh one. False if that fails too.
   bool newton(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
-              ReducedStepReport& rep) const;
+              ReducedStepReport& rep, ChordJacobian& jac) const;
+  bool chord(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
+             ReducedStepReport& rep, ChordJacobian& jac) const;
   const ReducedChemistryBasis& B_;
 };
 

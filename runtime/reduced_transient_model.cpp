@@ -29,6 +29,13 @@ ReducedTransientModel::ReducedTransientModel(const TableSteadyModel& table, cons
       P.data_ptr = P.truncated.get();
     }
     P.chem = std::make_unique<ReducedChemistry>(P.data_ptr->basis);
+    const std::vector<int>& el = P.data_ptr->map.elements;
+    P.map_no.resize(static_cast<Eigen::Index>(el.size()), P.data_ptr->basis.r_u());
+    P.map_no_lift.resize(static_cast<Eigen::Index>(el.size()));
+    for (std::size_t k = 0; k < el.size(); ++k) {
+      P.map_no.row(static_cast<Eigen::Index>(k)) = P.data_ptr->basis.element_no.row(el[k]);
+      P.map_no_lift[static_cast<Eigen::Index>(k)] = P.data_ptr->basis.element_no_lift[el[k]];
+    }
   }
 }
 
@@ -92,11 +99,14 @@ ReducedDiffusion ReducedTransientModel::diffusion_at(const Part& P, int v, doubl
 }
 
 std::vector<double> ReducedTransientModel::lambda_field(const Part& P, const ReducedChemistryState& s) const {
-  const Eigen::VectorXd no = P.chem->element_no_ratio(s);
-  std::vector<double> la(static_cast<std::size_t>(no.size()), 1.0);
-  for (int e : P.data_ptr->map.elements)
-    la[static_cast<std::size_t>(e)] = p_.tone.regulation ? active_stretch(p_, no[e] * p_.chemistry.no_basal_concentration)
-                                                         : p_.tone.lambda_basal;
+  // C_NO / C_NO^b averaged over each of the map's elements (ReducedChemistry::element_no_ratio, those rows only)
+  const Eigen::VectorXd no = (P.map_no * s.a + (s.no_ratio - 1.0) * P.map_no_lift).array() + 1.0;
+  std::vector<double> la(static_cast<std::size_t>(P.data_ptr->basis.element_no.rows()), 1.0);
+  const std::vector<int>& el = P.data_ptr->map.elements;
+  for (std::size_t k = 0; k < el.size(); ++k)
+    la[static_cast<std::size_t>(el[k])] = p_.tone.regulation
+                                              ? active_stretch(p_, no[static_cast<Eigen::Index>(k)] * p_.chemistry.no_basal_concentration)
+                                              : p_.tone.lambda_basal;
   return la;
 }
 
@@ -118,23 +128,62 @@ double ReducedTransientModel::no_for_lambda_mean(int v, double p_mean, double m)
   return 0.5 * (lo + hi);
 }
 
-// The configuration the chemistry diffuses in during a step is the wall at p_mean with the start field. Of the
-// tabulated steady configurations, the one with the same lumen area at p_mean (the map's answer for the start
-// field) stands for it: the diffusion distances across the wall follow the lumen's stretch (incompressible wall),
-// which the lambda_a mean alone does not fix for a non-uniform field (docs/tables.md section 7.1).
-double ReducedTransientModel::configuration_no_ratio(const Part& P, int v, double p_mean, const ReducedChemistryState& s) const {
-  const TableInterpolator& T = table_.interpolator();
-  const LambdaAreaMap::Answer a = P.data_ptr->map.evaluate(lambda_field(P, s));
+// The map's sweep areas for a lambda_a field, made non-decreasing in pressure as the table's.
+static std::vector<double> monotone_sweep_areas(const LambdaAreaMap::Answer& a) {
   std::vector<double> A(a.values.data(), a.values.data() + a.values.size());
   for (std::size_t k = 1; k < A.size(); ++k) A[k] = std::max(A[k], A[k - 1]);
-  const double target = make_area_law(Surrogate::eq27(1, 1, 1, 0), T.sweep_pressures(), A, "pchip", "reduced transient model").area(p_mean);
-  auto steady_area = [&](double N) { return T.response(v, p_mean, N, true).surrogate.area(p_mean); };
+  return A;
+}
+
+std::optional<std::vector<double>> ReducedTransientModel::remembered_areas(int v, const std::vector<double>& state,
+                                                                   double no_ratio) const {
+  std::lock_guard<std::mutex> lock(memo_mutex_);
+  for (const AreaMemo& m : memo_)
+    if (m.v == v && m.no_ratio == no_ratio && m.state == state) return m.areas;
+  return std::nullopt;
+}
+
+void ReducedTransientModel::remember_areas(int v, const std::vector<double>& state, double no_ratio,
+                                           const std::vector<double>& areas) const {
+  constexpr std::size_t kMemo = 8;  // > the iterates of one slow step's fixed point, for every active segment
+  std::lock_guard<std::mutex> lock(memo_mutex_);
+  if (memo_.size() == kMemo) memo_.erase(memo_.begin());
+  memo_.push_back({v, state, no_ratio, areas});
+}
+
+// The configuration the chemistry diffuses in during a step is the wall at p_mean with the start field. Of the
+// tabulated steady configurations, the one with the same lumen area at p_mean (the map's answer for the start
+// field, `areas`) stands for it: the diffusion distances across the wall follow the lumen's stretch
+// (incompressible wall), which the lambda_a mean alone does not fix for a non-uniform field (docs/tables.md
+// section 7.1). The steady area rises with N: Illinois (regula falsi) on the N axis, to round-off in the area.
+double ReducedTransientModel::configuration_no_ratio(const Part& P, int v, double p_mean,
+                                                     const std::vector<double>& areas) const {
+  (void)P;
+  const TableInterpolator& T = table_.interpolator();
+  const double target = make_area_law(Surrogate::eq27(1, 1, 1, 0), T.sweep_pressures(), areas, "pchip", "reduced transient model").area(p_mean);
+  auto f = [&](double N) { return T.response(v, p_mean, N, true).surrogate.area(p_mean) - target; };
   double lo = T.no_axis().front(), hi = T.no_axis().back();
-  if (target <= steady_area(lo)) return lo;
-  if (target >= steady_area(hi)) return hi;
-  for (int it = 0; it < 40 && hi - lo > 1e-9; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (steady_area(mid) < target ? lo : hi) = mid;
+  double f_lo = f(lo), f_hi = f(hi);
+  if (f_lo >= 0) return lo;
+  if (f_hi <= 0) return hi;
+  const double tol = 1e-13 * target;
+  int side = 0;
+  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+    double c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
+    const double f_c = f(c);
+    if (std::abs(f_c) <= tol) return c;
+    if (f_c > 0) {
+      hi = c;
+      f_hi = f_c;
+      if (side == -1) f_lo *= 0.5;  // the same end kept twice: halve its value (Illinois)
+      side = -1;
+    } else {
+      lo = c;
+      f_lo = f_c;
+      if (side == +1) f_hi *= 0.5;
+      side = +1;
+    }
   }
   return 0.5 * (lo + hi);
 }
@@ -189,17 +238,21 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   const Part* P = part(v);
   if (!P) return lag_.advance(state, n_start, v, q, dt, with_indicator);
   ReducedChemistryState s = unpack(*P, state, n_start);
-  const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, configuration_no_ratio(*P, v, q.mean_pressure, s));
+  std::optional<std::vector<double>> start_areas = remembered_areas(v, state, n_start);
+  if (!start_areas) start_areas = monotone_sweep_areas(P->data_ptr->map.evaluate(lambda_field(*P, s)));
+  const double n_config = configuration_no_ratio(*P, v, q.mean_pressure, *start_areas);
+  const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, n_config);
   try {
     P->chem->advance(s, q.no_ratio, dt, p_.chemistry.time_step, D);
-  } catch (const SolverError&) {
+  } catch (const SolverError& e) {
     // A state the reduced chemistry cannot step (far outside what it was trained on): outside the envelope, the
     // policy hands the step to the full model. Without the indicator (no hand-over possible) it is an error.
-    if (!with_indicator) throw;
+    if (!with_indicator) throw SolverError(std::string(e.what()) + ": the state is far outside the reduced transient model's training envelope");
     TransientStep out;
     out.response = table_.interpolator().response(v, q.mean_pressure, q.no_ratio, table_.pchip_law());
     out.state = state;
     out.indicator = std::numeric_limits<double>::infinity();
+    out.outside_envelope = true;
     return out;
   }
   const std::vector<double> field = lambda_field(*P, s);
@@ -208,18 +261,17 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   const TableInterpolator& T = table_.interpolator();
   TransientStep out;
   out.response = T.response(v, q.mean_pressure, no_for_lambda_mean(v, q.mean_pressure, m_end), false);
-  if (table_.pchip_law()) {
-    std::vector<double> A(a.values.data(), a.values.data() + a.values.size());
-    for (std::size_t k = 1; k < A.size(); ++k) A[k] = std::max(A[k], A[k - 1]);  // non-decreasing, as the table's
-    out.response.surrogate = make_area_law(out.response.surrogate, T.sweep_pressures(), A, "pchip", "reduced transient model");
-  }
+  const std::vector<double> A = monotone_sweep_areas(a);
+  if (table_.pchip_law()) out.response.surrogate = make_area_law(out.response.surrogate, T.sweep_pressures(), A, "pchip", "reduced transient model");
   out.response.unloaded_radius = std::sqrt(std::max(0.0, a.values[0]) / units::pi);
   out.response.no_media_mean = P->chem->media_no_ratio(s);
   out.response.ros_media_mean = P->chem->media_ros_ratio(s);
   out.response.lambda_a_media_mean = m_end;
   out.response.source = LocalSource::Table;
+  out.outside_envelope = !a.inside;
   if (with_indicator) out.indicator = a.inside ? 0.0 : std::numeric_limits<double>::infinity();
   out.state = pack(s);
+  remember_areas(v, out.state, q.no_ratio, A);
   return out;
 }
 

@@ -18,6 +18,8 @@
 // hands the step to the full model. (A leave-one-out error estimate of the map at the nearest training field was
 // tried as a graded indicator and dropped: docs/tables.md section 7.1.)
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,16 @@ class ReducedTransientModel final : public TransientModel {
     const ReducedVariant* data_ptr = nullptr;
     std::shared_ptr<const ReducedVariant> truncated;  // coupling.reduced_chemistry_modes < the table's
     std::unique_ptr<ReducedChemistry> chem;
+    Eigen::MatrixXd map_no;     // the rows of basis.element_no of the map's elements (what Eq. 25 needs)
+    Eigen::VectorXd map_no_lift;
+  };
+  // The map's sweep areas (made non-decreasing) of a state, remembered for the states a step ends in: the
+  // accepted end of one slow step is the start of the next, and every iterate of a step starts from it.
+  struct AreaMemo {
+    int v = -1;
+    std::vector<double> state;
+    double no_ratio = 0;
+    std::vector<double> areas;
   };
   const Part* part(int v) const;
   ReducedChemistryState unpack(const Part& P, const std::vector<double>& s, double N) const;
@@ -58,13 +70,17 @@ class ReducedTransientModel final : public TransientModel {
   std::vector<double> lambda_field(const Part& P, const ReducedChemistryState& s) const;
   double media_mean(const Part& P, const std::vector<double>& field) const;
   double no_for_lambda_mean(int v, double p_mean, double m) const;  // tabulated steady lambda_a mean m
-  double configuration_no_ratio(const Part& P, int v, double p_mean, const ReducedChemistryState& s) const;
+  double configuration_no_ratio(const Part& P, int v, double p_mean, const std::vector<double>& areas) const;
+  std::optional<std::vector<double>> remembered_areas(int v, const std::vector<double>& state, double no_ratio) const;
+  void remember_areas(int v, const std::vector<double>& state, double no_ratio, const std::vector<double>& areas) const;
 
   const TableSteadyModel& table_;
   Parameters p_;
   LagTransientModel lag_;
   std::shared_ptr<const std::vector<ReducedVariant>> reduced_;
   std::vector<Part> parts_;  // by variant index (no chem: none)
+  mutable std::mutex memo_mutex_;
+  mutable std::vector<AreaMemo> memo_;  // the last few, newest last
 };
 
 }  // namespace vasotone

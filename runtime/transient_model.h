@@ -21,6 +21,7 @@ struct TransientStep {
   LocalResponse response;      // at the end of the step (source Table)
   std::vector<double> state;   // this model's state at the end of the step (ChemistryState::data)
   double indicator = 0;        // only when asked for (0 otherwise): in the units of coupling.table_transient_tolerance
+  bool outside_envelope = false;  // always reported: the state left what the model was trained on (reduced model)
 };
 
 class TransientModel {

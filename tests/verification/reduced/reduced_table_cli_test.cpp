@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/errors.h"
 #include "common/units.h"
 #include "offline/chemistry/chemistry_mesh.h"
 #include "offline/local/full_local_model.h"
@@ -100,6 +101,32 @@ TEST_CASE("reduced transient model: scenarios beyond the shipped ones pass with 
     bool said = false;
     for (const auto& m : notes) said = said || m.find("training envelope") != std::string::npos;
     CHECK(said);
+    // Where no hand-over is possible: --fallback=error refuses the step (exit 1 through the CLI), the hand-over
+    // switched off answers it and says so.
+    LocalModelOptions strict = o;
+    strict.fallback = Fallback::Error;
+    auto strict_model = make_table_local_model(p, strict);
+    CHECK(strict_model->advance(rest, {1.05, pm, Pathology::Healthy}, 30.0, &end).source == LocalSource::Table);
+    CHECK_THROWS_WITH(strict_model->advance(odd, {1.0, pm, Pathology::Healthy}, 30.0, &end),
+                      Catch::Contains("training envelope") && Catch::Contains("--fallback=error"));
+    notes.clear();
+    const Parameters p_off = load_parameters("", {"geometry.mesh_circumferential=32", "geometry.mesh_radial_media=4",
+                                                  "geometry.mesh_radial_adventitia=2", "coupling.table_transient_tolerance=1"});
+    auto off_model = make_table_local_model(p_off, o);
+    // This state is so far out that the reduced chemistry may not step it at all: then an error naming the envelope,
+    // otherwise the reduced model's answer and a note saying it is outside the envelope. Never a silent answer.
+    bool noted = false, refused = false;
+    std::string refusal;
+    try {
+      const LocalResponse r = off_model->advance(odd, {1.0, pm, Pathology::Healthy}, 30.0, &end);
+      for (const auto& m : notes) noted = noted || m.find("outside its training envelope") != std::string::npos;
+      noted = noted && r.source == LocalSource::Table;
+    } catch (const SolverError& e) {
+      refusal = e.what();
+      refused = refusal.find("training envelope") != std::string::npos;
+    }
+    INFO("refused with: " << refusal);
+    CHECK((noted || refused));
   }
   // tawss-up-down on this coarse table (measured 2026-12-17): no hand-over, every quantity within its threshold but
   // r_unloaded (1.1 % against 0.5 %; on the default table it passes, docs/consistency.md). Bounded here so that a

@@ -42,7 +42,11 @@ void PchipArea::evaluate(double x, double& A, double& dA, double& d2A) const {
     d2A = 0.0;
     return;
   }
-  const int j = static_cast<int>(std::upper_bound(P, P + n_, x) - P) - 1;
+  int j = hint_.load(std::memory_order_relaxed);
+  if (!(j >= 0 && j + 1 < n_ && P[j] <= x && x < P[j + 1])) {
+    j = static_cast<int>(std::upper_bound(P, P + n_, x) - P) - 1;  // the last P[j] <= x (x < P[n_ - 1] here)
+    hint_.store(j, std::memory_order_relaxed);
+  }
   const double h = P[j + 1] - P[j], t = (x - P[j]) / h, t2 = t * t, t3 = t2 * t;
   const double y0 = Y[j], y1 = Y[j + 1], m0 = h * D[j], m1 = h * D[j + 1];
   A = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;

@@ -10,6 +10,7 @@
 // the interpolant. [p_lo, p_hi] is the pressure range the law was built on (the sweep); outside it both laws
 // extrapolate (PCHIP linearly with its end slope), which the scenario runner refuses or reports
 // (surrogate.out_of_range), never silently.
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -41,6 +42,9 @@ class PchipArea {
  private:
   int n_ = 0;
   std::vector<double> v_;  // p (n_), A (n_), dA/dp (n_)
+  // The interval of the last evaluation: successive calls of a time integration fall in the same one. A hint
+  // only (relaxed atomic: a law may be shared between threads); the interval found is the same either way.
+  mutable std::atomic<int> hint_{0};
 };
 
 struct Surrogate {

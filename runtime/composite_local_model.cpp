@@ -171,7 +171,7 @@ LocalModel& CompositeLocalModel::full() {
 std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o) {
   return std::make_unique<CompositeLocalModel>(p, o, [&p](const TableSteadyModel& t) -> std::unique_ptr<TransientModel> {
     if (t.in_use()) {
-      auto reduced = cached_reduced(t.path());
+      auto reduced = cached_reduced(t.path(), p.coupling.reduced_chemistry_modes);
       if (!reduced->empty()) return std::make_unique<ReducedTransientModel>(t, p, reduced);
     }
     return std::make_unique<LagTransientModel>(t);

@@ -40,7 +40,8 @@ void reduced_bilinear_term(const std::vector<double>& T, int r_out, const Eigen:
                    Eigen::MatrixXd* t_b) {
   const auto ru = a.size(), rv = b.size();
   const Eigen::Map<const Eigen::MatrixXd> columns(T.data(), rv, r_out * ru);
-  const Eigen::VectorXd s = columns.transpose() * b;  // s[i r_u + j] = T_a(i, j)
+  thread_local Eigen::VectorXd s;  // scratch, s[i r_u + j] = T_a(i, j): no allocation per call
+  s.noalias() = columns.transpose() * b;
   const Eigen::Map<const Eigen::MatrixXd> s_ji(s.data(), ru, r_out);
   t.noalias() = s_ji.transpose() * a;
   if (!t_a) return;
@@ -57,14 +58,18 @@ void ReducedChemistry::residual(const Eigen::VectorXd& y, double N, double ct, c
   const int ru = B_.r_u(), rv = B_.r_v();
   const auto a = y.head(ru), b = y.tail(rv);
   // Bilinear terms T_u(a, b), T_v(a, b) and their Jacobians.
-  Eigen::VectorXd tu, tv;
-  Eigen::MatrixXd tu_a, tu_b, tv_a, tv_b;
+  // Scratch per thread (this runs ~10^4 times a study run): no allocation per call.
+  thread_local Eigen::VectorXd tu, tv, Sa, Sb, Cb, Ca;
+  thread_local Eigen::MatrixXd tu_a, tu_b, tv_a, tv_b;
   reduced_bilinear_term(B_.T_u, ru, a, b, tu, J ? &tu_a : nullptr, J ? &tu_b : nullptr);
   reduced_bilinear_term(B_.T_v, rv, a, b, tv, J ? &tv_a : nullptr, J ? &tv_b : nullptr);
+  Sa.noalias() = d.S_u * a;
+  Sb.noalias() = d.S_v * b;
+  Cb.noalias() = B_.C * b;
+  Ca.noalias() = B_.C.transpose() * a;
   F.resize(ru + rv);
-  F.head(ru) = ct * a + hist.head(ru) + B_.D_no * (d.S_u * a + (N - 1.0) * d.s_g) + B_.eta * a +
-               B_.K_r * (a + B_.C * b + tu) + B_.beta_u;
-  F.tail(rv) = ct * b + hist.tail(rv) + B_.D_ros * (d.S_v * b) + B_.K_n * (B_.C.transpose() * a + b + tv) + B_.beta_v;
+  F.head(ru) = ct * a + hist.head(ru) + B_.D_no * (Sa + (N - 1.0) * d.s_g) + B_.eta * a + B_.K_r * (a + Cb + tu) + B_.beta_u;
+  F.tail(rv) = ct * b + hist.tail(rv) + B_.D_ros * Sb + B_.K_n * (Ca + b + tv) + B_.beta_v;
   if (!J) return;
   J->resize(ru + rv, ru + rv);
   J->topLeftCorner(ru, ru) = B_.D_no * d.S_u + B_.K_r * tu_a;
@@ -88,8 +93,8 @@ bool ReducedChemistry::newton(Eigen::VectorXd& y, double N, double ct, const Eig
 
 bool ReducedChemistry::chord(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
                              const ReducedDiffusion& d, ReducedStepReport& rep, ChordJacobian& jac) const {
-  Eigen::VectorXd F;
-  Eigen::MatrixXd J;
+  thread_local Eigen::VectorXd F, dy;
+  thread_local Eigen::MatrixXd J;
   double last = std::numeric_limits<double>::infinity();
   // Chord iterations on the factorization in `jac` (of an earlier iterate), refreshed when they contract slowly.
   bool fresh = !jac.valid;
@@ -100,7 +105,7 @@ bool ReducedChemistry::chord(Eigen::VectorXd& y, double N, double ct, const Eige
       jac.valid = true;
       ++rep.factorizations;
     }
-    const Eigen::VectorXd dy = jac.lu.solve(F);
+    dy = jac.lu.solve(F);
     fresh = false;
     y -= dy;
     ++rep.newton_iterations;

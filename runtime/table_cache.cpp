@@ -1,5 +1,6 @@
 #include "runtime/table_cache.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -12,6 +13,7 @@ struct Entry {
   CachedTable table;
   std::shared_ptr<const TableInterpolator> fields;
   std::shared_ptr<const std::vector<ReducedVariant>> reduced;
+  std::map<int, std::shared_ptr<const std::vector<ReducedVariant>>> truncated;  // by chemistry modes
 };
 
 std::mutex g_mutex;
@@ -59,6 +61,23 @@ std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::str
   Entry& e = g_entries[key];
   if (!e.reduced) e.reduced = std::make_shared<const std::vector<ReducedVariant>>(read_reduced(path));
   return e.reduced;
+}
+
+std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::string& path, int modes) {
+  const auto full = cached_reduced(path);
+  bool cut = false;
+  for (const ReducedVariant& r : *full) cut = cut || (modes > 0 && (modes < r.basis.r_u() || modes < r.basis.r_v()));
+  if (!cut) return full;
+  const std::string key = cache_key(path);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  auto& t = g_entries[key].truncated[modes];
+  if (!t) {
+    std::vector<ReducedVariant> v;
+    for (const ReducedVariant& r : *full)
+      v.push_back(truncate_chemistry(r, std::min(modes, r.basis.r_u()), std::min(modes, r.basis.r_v())));
+    t = std::make_shared<const std::vector<ReducedVariant>>(std::move(v));
+  }
+  return t;
 }
 
 }  // namespace vasotone

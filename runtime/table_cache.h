@@ -26,5 +26,8 @@ std::shared_ptr<const TableInterpolator> cached_table_with_fields(const std::str
 
 // The table's reduced transient model (/reduced, read_reduced; empty when the table has none), read once.
 std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::string& path);
+// The same with its chemistry truncated to `modes` + `modes` (coupling.reduced_chemistry_modes; 0 or more than the
+// table has: the table's), truncated once per process.
+std::shared_ptr<const std::vector<ReducedVariant>> cached_reduced(const std::string& path, int modes);
 
 }  // namespace vasotone

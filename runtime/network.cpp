@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <optional>
 
 #include "common/errors.h"
 
@@ -76,18 +78,11 @@ void Network::require_laws() const {
       throw InputError("segment '" + names_[s] + "' is active but has no A(p) law");
 }
 
-void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const {
+void Network::balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const {
   const int n = num_states();
-  f.setZero(n);
-  double cap[64];
-  std::vector<double> cap_big;
-  double* c = cap;
-  if (n > 64) {
-    cap_big.assign(static_cast<std::size_t>(n), 0.0);
-    c = cap_big.data();
-  }
-  std::fill(c, c + n, 0.0);
-  f[inlet_] += inflow;
+  std::fill(N, N + n, 0.0);
+  std::fill(cap, cap + n, 0.0);
+  N[inlet_] += inflow;
   for (const auto& g : seg_) {
     const double pa = pressure(y, g.from), pb = pressure(y, g.to);
     double R = g.R, C = g.C;
@@ -98,11 +93,30 @@ void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) c
       C = segment_compliance(g.length, dA);
     }
     const double q = (pa - pb) / R;
-    f[g.from] -= q;
-    if (g.to >= 0) f[g.to] += q;
-    c[g.from] += C;
+    N[g.from] -= q;
+    if (g.to >= 0) N[g.to] += q;
+    cap[g.from] += C;
   }
+}
+
+void Network::rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const {
+  const int n = num_states();
+  f.setZero(n);
+  double cap[64];
+  std::vector<double> cap_big;
+  double* c = cap;
+  if (n > 64) {
+    cap_big.assign(static_cast<std::size_t>(n), 0.0);
+    c = cap_big.data();
+  }
+  balance(inflow, y, f.data(), c);
   for (int k = 0; k < n; ++k) f[k] /= c[k];
+}
+
+void Network::flow_balance(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& N) const {
+  N.setZero(num_states());
+  std::vector<double> cap(static_cast<std::size_t>(num_states()));
+  balance(inflow, y, N.data(), cap.data());
 }
 
 void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const {
@@ -187,17 +201,16 @@ SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen
   return st;
 }
 
-Eigen::VectorXd Network::steady_state(double inflow) const {
-  require_laws();
-  // dy/dt = 0 <=> N(y) = 0 (the capacitances drop out). Newton on N via J * cap.
+// Plain Newton on f from P_out (full steps; a step that leaves the domain where the laws are finite is halved):
+// the steady state if it converges within max_iterations, else std::nullopt.
+std::optional<Eigen::VectorXd> Network::plain_newton(double inflow, int max_iterations) const {
   Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_), f;
   Eigen::MatrixXd J;
-  for (int it = 0; it < 100; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     rhs(inflow, y, f);
     jacobian(inflow, y, J);
     const Eigen::VectorXd dy = J.partialPivLu().solve(-f);
-    // Plain Newton converges from P_out for physiological networks; halve only a step that leaves the
-    // domain where the laws are finite.
+    if (!dy.allFinite()) return std::nullopt;
     double step = 1.0;
     Eigen::VectorXd trial = y + dy;
     for (int ls = 0; ls < 30; ++ls) {
@@ -209,7 +222,68 @@ Eigen::VectorXd Network::steady_state(double inflow) const {
     y = trial;
     if (step * dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, y.lpNorm<Eigen::Infinity>())) return y;
   }
-  throw SolverError("network steady state: Newton did not converge in 100 iterations");
+  return std::nullopt;
+}
+
+// Newton on f from P_out with a backtracking (Armijo) line search on the residual norm ||N||_2: a step s dy is
+// accepted when ||N(y + s dy)|| <= (1 - c s) ||N(y)|| (c = 1e-4), else s is halved, down to kMinStep. The merit
+// is the flow balance, not f: f divides by the node capacitances, which differ by orders of magnitude (0.5 and
+// 0.001 mL/mmHg in the default network), and a search on ||f|| crawls there in steps of 1/256 (measured). For
+// constant capacitances the Newton direction of f is a descent direction of ||N||. A step that leaves the
+// domain where the laws are finite counts as not decreasing.
+Eigen::VectorXd Network::line_search_newton(double inflow) const {
+  constexpr int kMaxIterations = 100;
+  constexpr double kArmijo = 1e-4, kMinStep = 1.0 / 1024.0;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_), f, N, N_trial, trial;
+  Eigen::MatrixXd J;
+  flow_balance(inflow, y, N);
+  for (int it = 0; it < kMaxIterations; ++it) {
+    rhs(inflow, y, f);
+    jacobian(inflow, y, J);
+    const Eigen::VectorXd dy = J.partialPivLu().solve(-f);
+    if (!dy.allFinite())
+      throw SolverError("network steady state: the Newton step is not finite at iteration " + std::to_string(it) +
+                        " (singular Jacobian or non-finite residual)");
+    const double norm = N.norm();
+    double step = 1.0;
+    for (;;) {
+      trial = y + step * dy;
+      flow_balance(inflow, trial, N_trial);
+      // A full step below the convergence test ends the iteration (the residual is at round-off there and need
+      // not decrease).
+      const bool converging =
+          step == 1.0 && dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, trial.lpNorm<Eigen::Infinity>());
+      if (N_trial.allFinite() && (converging || N_trial.norm() <= (1.0 - kArmijo * step) * norm)) break;
+      step *= 0.5;
+      if (step < kMinStep) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "network steady state: the Newton line search stalled at iteration %d (flow-balance residual "
+                      "%.3e m^3/s not reduced by any step down to %g of the Newton step; largest node pressure "
+                      "%.4g mmHg)",
+                      it, norm, kMinStep, y.lpNorm<Eigen::Infinity>() / units::mmHg);
+        throw SolverError(buf);
+      }
+    }
+    y = trial;
+    N = N_trial;
+    if (step * dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, y.lpNorm<Eigen::Infinity>())) return y;
+  }
+  throw SolverError("network steady state: Newton with line search did not converge in " +
+                    std::to_string(kMaxIterations) + " iterations");
+}
+
+Eigen::VectorXd Network::steady_state(double inflow) const {
+  require_laws();
+  // dy/dt = 0 <=> N(y) = 0 (the node flow balances; f = N / cap has the same roots). Plain Newton from P_out
+  // converges on physiological networks in about 7 iterations although its first step raises the residual
+  // (default network: ||N|| x7, ||f|| x2600), so any monotone line search would change their path (and, through
+  // CVODE's adaptive steps, the studies' answers at the 1e-5 level: measured). It runs first, as before; where it
+  // does not converge in kPlainIterations (a very stiff lumen law, a sigmoid that opens over a few mmHg, makes
+  // it cycle between the closed and the open branch), the line-search Newton starts again from P_out.
+  constexpr int kPlainIterations = 25;
+  if (std::optional<Eigen::VectorXd> y = plain_newton(inflow, kPlainIterations)) return *y;
+  return line_search_newton(inflow);
 }
 
 }  // namespace vasotone

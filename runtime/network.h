@@ -13,6 +13,7 @@
 //   [network.segments.active]     from = "active_inlet" to = "active_outlet" active = true  length_cm = 30
 //   [network.segments.downstream] from = "active_outlet" to = "venous"       resistance_mmHg_s_per_mL = 1
 //                                 compliance_mL_per_mmHg = 0.001
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,9 +53,13 @@ class Network {
   // dy/dt = f(y; Q_h) and its Jacobian df/dy (analytic), y = free-node pressures (Pa).
   void rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const;
   void jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const;
+  // The node flow balances N(y) (m^3/s): f = N / cap, node by node (the steady state's residual).
+  void flow_balance(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& N) const;
   // Segment quantities at a state (f = rhs at that state, needed for Q^+).
   SegmentState segment_state(int segment, const Eigen::VectorXd& y, const Eigen::VectorXd& f) const;
-  // The steady state under a constant inflow (dy/dt = 0), by Newton from P_out.
+  // The steady state under a constant inflow (dy/dt = 0): plain Newton from P_out, and where it does not converge
+  // in 25 iterations, Newton with a backtracking line search on the flow-balance residual norm; SolverError when
+  // the search stalls (no decrease down to 1/1024 of the Newton step) or after 100 iterations.
   Eigen::VectorXd steady_state(double inflow) const;
 
  private:
@@ -67,6 +72,10 @@ class Network {
   };
   double pressure(const Eigen::VectorXd& y, int node) const { return node < 0 ? p_out_ : y[node]; }
   void require_laws() const;
+  // N and the node capacitances cap at y (arrays of num_states()); rhs is N / cap.
+  void balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const;
+  std::optional<Eigen::VectorXd> plain_newton(double inflow, int max_iterations) const;
+  Eigen::VectorXd line_search_newton(double inflow) const;
   std::vector<std::string> free_nodes_, names_;
   std::vector<Seg> seg_;
   int inlet_ = 0;

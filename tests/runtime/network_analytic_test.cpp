@@ -246,3 +246,68 @@ TEST_CASE("network: the periodic solve with the PCHIP law through a sigmoid conv
   CHECK(std::log2(err[1] / err[2]) > 2.5);
   CHECK(err[2] < 1e-4);
 }
+
+namespace {
+// One free node (the inlet) drained to the outlet by an active segment whose lumen law opens over a few mmHg
+// (Eq. 27 with b = 10 around c = 75 mmHg: the closed lumen has 1 % of the open one's area) and by a passive
+// reservoir segment (large resistance, the node's compliance). Under a steady inflow of 50 mL/s the plain
+// Newton from P_out = 0 cycles between the closed branch (0.38 mmHg) and the open branch (2388 mmHg).
+struct StiffLawNetwork {
+  Parameters p;
+  Surrogate law = Surrogate::from_paper_units(1.7, 10.0, 75.0, 0.02);
+  StiffLawNetwork() {
+    p.network.segments.clear();
+    SegmentParams a, r;
+    a.name = "stiff";
+    a.from = "heart";
+    a.to = "venous";
+    a.active = true;
+    a.length = 0.3;
+    r.name = "reservoir";
+    r.from = "heart";
+    r.to = "venous";
+    r.resistance = 1000 * units::mmHg_s_per_mL;
+    r.compliance = 0.5 * units::mL_per_mmHg;
+    p.network.segments["stiff"] = a;
+    p.network.segments["reservoir"] = r;
+    p.network.outlet_pressure = 0.0;
+  }
+  // The node balance N(P) = Q - q_stiff(P) - q_reservoir(P) written out independently of the network code.
+  double balance(double Q, double P) const {
+    const double A = law.area(0.5 * P);
+    return Q - P * A * A / (8 * units::pi * p.blood.viscosity * 0.3) - P / (1000 * units::mmHg_s_per_mL);
+  }
+};
+}  // namespace
+
+TEST_CASE("network: the steady-state line search converges where plain Newton cycles (stiff lumen law)",
+          "[network][newton]") {
+  StiffLawNetwork s;
+  Network net(s.p);
+  net.set_surrogate(net.segment_index("stiff"), s.law);
+  const double Q = 50 * units::mL_per_s;
+  // Plain Newton (full steps) from P_out, as the cold start was before the line search: a 2-cycle.
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 0.0), f;
+  Eigen::MatrixXd J;
+  std::vector<double> iterates;
+  for (int it = 0; it < 100; ++it) {
+    net.rhs(Q, y, f);
+    net.jacobian(Q, y, J);
+    y -= J.partialPivLu().solve(f);
+    iterates.push_back(y[0]);
+  }
+  const std::size_t n = iterates.size();
+  INFO("plain Newton's last iterates " << iterates[n - 2] / units::mmHg << ", " << iterates[n - 1] / units::mmHg
+                                       << " mmHg");
+  CHECK(std::fabs(iterates[n - 1] - iterates[n - 3]) < 1e-9 * std::fabs(iterates[n - 1]));  // period 2 ...
+  CHECK(std::fabs(iterates[n - 1] - iterates[n - 2]) > 100 * units::mmHg);                   // ... far apart
+  // The root by bisection of the monotone node balance.
+  double lo = 0, hi = 1000 * units::mmHg;
+  REQUIRE(s.balance(Q, lo) > 0);
+  REQUIRE(s.balance(Q, hi) < 0);
+  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) (s.balance(Q, 0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  const Eigen::VectorXd ys = net.steady_state(Q);
+  INFO("line-search Newton " << ys[0] / units::mmHg << " mmHg, bisection " << lo / units::mmHg << " mmHg");
+  REQUIRE(ys[0] == Approx(0.5 * (lo + hi)).epsilon(1e-9));
+  CHECK(ys[0] / units::mmHg == Approx(105.536).epsilon(1e-4));  // the Python model of the same balance
+}

@@ -42,24 +42,25 @@ def run(vasotone, args, path, rerun):
 def cases(vasotone, out, rerun):
     os.makedirs(out, exist_ok=True)
     times = "1,2,3,5,10,20"
+    tau_b = ["--tau-basal-Pa", "1.74"]  # the paper's Table 2 value (the commands' default is the global model's)
     r = {}
     for name, ratio in (("up", "1.5"), ("down", "0.5")):
-        r[name] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--ramp-min", "2", "--duration-min", "30",
+        r[name] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--ramp-min", "2", "--duration-min", "30"] + tau_b + [
                                  "--profile-times-min", times, "--element-fields"], f"{out}/ramp_{name}.json", rerun)
-        r[name + "_1min"] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--ramp-min", "2",
+        r[name + "_1min"] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--ramp-min", "2"] + tau_b + [
                                            "--duration-min", "1", "--element-fields"], f"{out}/ramp_{name}_1min.json", rerun)
-        r[name + "_steady"] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--steady"],
+        r[name + "_steady"] = run(vasotone, ["local", "chem", "--tawss-ratio", ratio, "--steady"] + tau_b,
                                   f"{out}/steady_{name}.json", rerun)
-        r[name + "_sweep"] = run(vasotone, ["local", "sweep", "--tawss-ratio", ratio], f"{out}/sweep_{name}.json", rerun)
+        r[name + "_sweep"] = run(vasotone, ["local", "sweep", "--tawss-ratio", ratio] + tau_b, f"{out}/sweep_{name}.json", rerun)
     r["basal_sweep"] = run(vasotone, ["local", "sweep"], f"{out}/sweep_basal.json", rerun)
     for la in ("0.59", "1.3"):
         r["sweep_" + la] = run(vasotone, ["local", "sweep", "--lambda-a", la], f"{out}/sweep_lambda_{la}.json", rerun)
     calc = ["--set", "calcification.enabled=true"]
-    r["calc"] = run(vasotone, ["local", "chem", "--steady", "--element-fields"] + calc, f"{out}/calcified_basal.json", rerun)
-    r["calc_up"] = run(vasotone, ["local", "chem", "--steady", "--tawss-ratio", "1.28", "--element-fields"] + calc,
+    r["calc"] = run(vasotone, ["local", "chem", "--steady", "--element-fields"] + tau_b + calc, f"{out}/calcified_basal.json", rerun)
+    r["calc_up"] = run(vasotone, ["local", "chem", "--steady", "--tawss-ratio", "1.28", "--element-fields"] + tau_b + calc,
                        f"{out}/calcified_tawss128.json", rerun)
     r["calc_noreg"] = run(vasotone, ["local", "chem", "--steady", "--element-fields", "--set", "tone.regulation=false"]
-                          + calc, f"{out}/calcified_noreg.json", rerun)
+                          + tau_b + calc, f"{out}/calcified_noreg.json", rerun)
     return r
 
 

@@ -106,6 +106,26 @@ std::string progress_line(const SlowStep& step, int k, int n) {
 
 }  // namespace
 
+BasalTawss basal_tawss(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local) {
+  Network net(p);
+  const std::vector<int> active = net.active_segments();
+  if (active.empty()) throw InputError("tau_b: the network has no active segment (network.segments.*.active)");
+  std::vector<std::unique_ptr<LocalModel>> models;
+  for (std::size_t i = 0; i < active.size(); ++i) models.push_back(make_local());
+  const auto& sc = p.scenario;
+  const double rate0 = schedule_value(sc.heart_rate_times, sc.heart_rate_values, 0.0, p.heart.rate);
+  const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, rate0));
+  BasalTawss b;
+  for (int s : active) {
+    b.active.push_back(net.segment_names()[s]);
+    b.tau_b_segments.push_back(basal.segments[s].tawss);
+  }
+  b.tau_b = b.tau_b_segments.front();
+  b.segment = b.active.front();
+  b.local_model = models.front()->describe();
+  return b;
+}
+
 ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local,
                             const std::function<void(const std::string&)>& progress,
                             const std::function<bool(const ScenarioResult&)>& after_step, bool strict_range) {

@@ -80,6 +80,18 @@ struct RangePolicy {
 // Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
 double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback);
 
+// tau_b as run_scenario computes it, without the slow steps (the default tau_b of `local chem` / `local sweep`):
+// the basal equilibrium of the global model (healthy cross-sections at N = 1, the t = 0 heart rate of the
+// scenario schedule), one local model per active segment from make_local. Throws SolverError / InputError.
+struct BasalTawss {
+  double tau_b = 0;                    // Pa, of the first active segment
+  std::string segment;                 // its name
+  std::vector<std::string> active;     // active segment names
+  std::vector<double> tau_b_segments;  // Pa, per active segment (same order)
+  std::string local_model;             // LocalModel::describe() of the first segment's model
+};
+BasalTawss basal_tawss(const Parameters& p, const std::function<std::unique_ptr<LocalModel>()>& make_local);
+
 // One local model per active segment (the factory is called once per segment); progress gets one line per
 // slow step. Never throws for a solver failure or an input error met inside the slow-step loop: the result is
 // marked incomplete instead. after_step (optional) sees the result after every accepted step (checkpoints);

@@ -2,15 +2,16 @@
 // Sect. 2.2.3-2.2.4, 3.1, Fig. 7).
 //
 //   vasotone local chem [--tawss-ratio R | --no-ratio N] [--ramp-min T] [--duration-min T] [--steady]
-//                       [--tau-basal-Pa T] [--mean-pressure-mmHg P] [--profile-times-min t1,t2,...]
+//                       [--tau-basal-Pa T] [--table F] [--mean-pressure-mmHg P] [--profile-times-min t1,t2,...]
 //                       [--profile-theta-deg TH] [--element-fields] [--vtu DIR] [--config F] [--set k=v] [--json]
 //
 // From the basal state (C = C^b, lambda_a = lambda_b), the endothelial TAWSS goes to R tau_b (Eq. 24, 29) or
 // the endothelial NO ratio to N (ROS at basal, Eq. 24a) linearly over --ramp-min, then is held until
 // --duration-min; --steady solves the steady state at the target directly. The wall deformation the
 // diffusion uses is the FE state at --mean-pressure-mmHg (MODEL.md §2, default 94 mmHg, the paper's basal
-// segment mean). tau_b is normally the global model's basal TAWSS; this command takes --tau-basal-Pa
-// (default 1.74 Pa, the paper's Table 2 value) and says so in its output.
+// segment mean). tau_b is the global model's basal TAWSS by default (the basal periodic solve as `run` does it,
+// on the table path: local_tau_basal.h; --table picks the table), --tau-basal-Pa T overrides it; the output
+// says which.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,6 +28,7 @@
 #include "offline/mesh/mesh.h"
 #include "offline/sweep/vtu.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/local_tau_basal.h"
 
 namespace vasotone::cli {
 
@@ -38,7 +40,7 @@ struct ChemOptions {
   double ramp_min = 2.0;
   double duration_min = 30.0;
   bool steady = false;
-  double tau_basal_Pa = 1.74;
+  TauBasalOptions tau_basal;
   double mean_pressure_mmHg = 94.0;
   std::vector<double> profile_times_min;
   double profile_theta_deg = 0.0;
@@ -102,7 +104,10 @@ void register_local_chem(CLI::App* local) {
   sub->add_flag("--steady", co.steady, "solve the steady state at the target directly");
   static bool allow_long = false;
   sub->add_flag("--allow-long", allow_long, "run a transient estimated to take over an hour anyway");
-  sub->add_option("--tau-basal-Pa", co.tau_basal_Pa, "basal TAWSS tau_b of Eq. 24b, Pa (default 1.74, paper Table 2)");
+  sub->add_option("--tau-basal-Pa", co.tau_basal.given_Pa,
+                  "basal TAWSS tau_b of Eq. 24b, Pa (default: the global model's basal TAWSS; the paper's is 1.74)");
+  sub->add_option("--table", co.tau_basal.table,
+                  "local-model table of the basal periodic solve that gives tau_b (default: the shipped table)");
   sub->add_option("--mean-pressure-mmHg", co.mean_pressure_mmHg,
                   "cycle-mean lumen pressure of the wall state the diffusion uses (default 94, the paper's basal "
                   "segment mean; MODEL.md §2)");
@@ -127,27 +132,26 @@ void register_local_chem(CLI::App* local) {
                     co.duration_min * 60 / p.chemistry.time_step);
       throw InputError(buf);
     }
-    if (!(co.tau_basal_Pa > 0)) throw InputError("--tau-basal-Pa must be > 0");
     if (!(co.mean_pressure_mmHg >= 0)) throw InputError("--mean-pressure-mmHg must be >= 0");
     if (!std::isnan(co.tawss_ratio) && !(co.tawss_ratio >= 0)) throw InputError("--tawss-ratio must be >= 0");
-    const double tau_b = co.tau_basal_Pa;
     const double p_mean = co.mean_pressure_mmHg * units::mmHg;
     const bool current = p.chemistry.diffusion_configuration == "current";
 
     // Endothelial target.
     offline::EndothelialState target;
     Json jt = Json::object();
+    TauBasal tau_b_from;  // only with a TAWSS target
     if (!std::isnan(co.no_ratio)) {
       target = offline::endothelium_for_no_ratio(co.no_ratio);
       jt["no_ratio"] = co.no_ratio;
     } else {
       const double R = std::isnan(co.tawss_ratio) ? 1.0 : co.tawss_ratio;
+      tau_b_from = tau_basal(o, p, co.tau_basal);
+      const double tau_b = tau_b_from.value;
       target = offline::endothelium_for_tawss(p, R * tau_b, tau_b);
       jt["tawss_ratio"] = R;
       jt["tau_basal_Pa"] = tau_b;
-      jt["tau_basal_source"] =
-          "--tau-basal-Pa (default: the paper's Table 2 value 1.74 Pa; the global model's basal TAWSS is not "
-          "wired into this command)";
+      jt["tau_basal_source"] = tau_b_from.source;
     }
     jt["endothelial_no_ratio"] = target.no_ratio;
     jt["endothelial_ros_ratio"] = target.ros_ratio;
@@ -170,7 +174,7 @@ void register_local_chem(CLI::App* local) {
          << (current ? " at " + fmt(co.mean_pressure_mmHg) + " mmHg" : "") << "; endothelial NO ratio -> "
          << target.no_ratio;
       if (std::isnan(co.no_ratio))
-        os << " (tau_b = " << tau_b << " Pa from --tau-basal-Pa; default is the paper's value, not the global model's)";
+        os << " (tau_b = " << tau_b_from.value << " Pa from " << tau_b_from.source << ")";
       note(o, os.str());
     }
 
@@ -331,10 +335,13 @@ void register_local_chem(CLI::App* local) {
 
     std::string human;
     char buf[320];
-    std::snprintf(buf, sizeof buf, "local chem (%s): endothelial NO ratio %.4f, ROS ratio %.4f%s\n",
-                  co.steady ? "steady" : "transient", target.no_ratio, target.ros_ratio,
-                  std::isnan(co.no_ratio) ? " (tau_b from --tau-basal-Pa, default the paper's 1.74 Pa)" : "");
+    std::snprintf(buf, sizeof buf, "local chem (%s): endothelial NO ratio %.4f, ROS ratio %.4f\n",
+                  co.steady ? "steady" : "transient", target.no_ratio, target.ros_ratio);
     human += buf;
+    if (std::isnan(co.no_ratio)) {
+      std::snprintf(buf, sizeof buf, "tau_b %.4f Pa from ", tau_b_from.value);
+      human += buf + tau_b_from.source + "\n";
+    }
     if (!co.steady && !ts.empty()) {
       human += "  t [min]   media NO/NO_b   media ROS/ROS_b   media lambda_a\n";
       const double every = std::max(1.0, co.duration_min / 15.0);

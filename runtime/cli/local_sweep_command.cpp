@@ -1,7 +1,7 @@
 // `vasotone local sweep` — pressure sweep of the FE cross-section and its Eq. 27 fit (issue 3; paper
 // Sect. 2.3, 2.4.1, Fig. 4 / Table 4 runs).
 //
-//   vasotone local sweep [--lambda-a X | --tawss-ratio R | --no-ratio N] [--tau-basal-Pa T]
+//   vasotone local sweep [--lambda-a X | --tawss-ratio R | --no-ratio N] [--tau-basal-Pa T] [--table F]
 //                        [--mean-pressure-mmHg P] [--vtu DIR] [--config F] [--set k=v ...] [--json]
 //
 // --lambda-a imposes a uniform SMC active stretch in the healthy media with lambda_s from Eq. 26
@@ -9,8 +9,9 @@
 // other state sources (e.g. the chemistry's NO field) plug in there.
 // --tawss-ratio / --no-ratio (chemistry, issue 4): the lambda_a field is the steady chemistry's (Eq. 22-26,
 // offline/chemistry/wall_chemistry.h) for that endothelial level, with the diffusion in the wall state at
-// --mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean) and tau_b = --tau-basal-Pa
-// (default 1.74 Pa, the paper's value; the global model's basal TAWSS is not wired in here).
+// --mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean); tau_b is the global model's basal
+// TAWSS (the basal periodic solve as `run` does it, local_tau_basal.h; --table picks the table) unless
+// --tau-basal-Pa T is given.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@
 #include "offline/sweep/pressure_sweep.h"
 #include "offline/sweep/vtu.h"
 #include "runtime/cli/commands.h"
+#include "runtime/cli/local_tau_basal.h"
 
 namespace vasotone::cli {
 
@@ -38,7 +40,7 @@ struct SweepOptions {
   // Chemistry-determined lambda_a field (issue 4): NaN = not used.
   double tawss_ratio = std::numeric_limits<double>::quiet_NaN();
   double no_ratio = std::numeric_limits<double>::quiet_NaN();
-  double tau_basal_Pa = 1.74;
+  TauBasalOptions tau_basal;
   double mean_pressure_mmHg = 94.0;
 };
 
@@ -51,14 +53,15 @@ struct SweepState {
 
 // --- chemistry state source (issue 4, owned by the chemistry) ---
 // Steady chemistry <-> mechanics fixed point at the mean pressure; the sweep then runs on its lambda_a field.
-SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionModel& model, const SweepOptions& o) {
-  if (!(o.tau_basal_Pa > 0)) throw InputError("--tau-basal-Pa must be > 0");
+SweepState chemistry_element_state(const CommonOptions& co, const Parameters& p, offline::CrossSectionModel& model,
+                                   const SweepOptions& o) {
   if (!(o.mean_pressure_mmHg >= 0)) throw InputError("--mean-pressure-mmHg must be >= 0");
   if (!std::isnan(o.tawss_ratio) && !(o.tawss_ratio >= 0)) throw InputError("--tawss-ratio must be >= 0");
   const bool by_no = !std::isnan(o.no_ratio);
-  const offline::EndothelialState e =
-      by_no ? offline::endothelium_for_no_ratio(o.no_ratio)
-            : offline::endothelium_for_tawss(p, o.tawss_ratio * o.tau_basal_Pa, o.tau_basal_Pa);
+  TauBasal tau_b;
+  if (!by_no) tau_b = tau_basal(co, p, o.tau_basal);
+  const offline::EndothelialState e = by_no ? offline::endothelium_for_no_ratio(o.no_ratio)
+                                            : offline::endothelium_for_tawss(p, o.tawss_ratio * tau_b.value, tau_b.value);
   offline::WallChemistry wc(p, model, o.mean_pressure_mmHg * units::mmHg);
   wc.set_endothelium(e);
   const offline::ChemCouplingReport r = wc.solve_steady();
@@ -70,8 +73,8 @@ SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionMod
     s.description["no_ratio"] = o.no_ratio;
   } else {
     s.description["tawss_ratio"] = o.tawss_ratio;
-    s.description["tau_basal_Pa"] = o.tau_basal_Pa;
-    s.description["tau_basal_source"] = "--tau-basal-Pa (default: the paper's Table 2 value 1.74 Pa)";
+    s.description["tau_basal_Pa"] = tau_b.value;
+    s.description["tau_basal_source"] = tau_b.source;
   }
   s.description["endothelial_no_ratio"] = e.no_ratio;
   s.description["endothelial_ros_ratio"] = e.ros_ratio;
@@ -92,12 +95,17 @@ SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionMod
                 e.no_ratio, o.mean_pressure_mmHg, sm.media_mean_lambda_a, sm.media_min_lambda_a, sm.media_max_lambda_a,
                 sm.media_mean_no_ratio);
   s.summary = buf;
+  if (!by_no) {
+    std::snprintf(buf, sizeof buf, "; tau_b %.4f Pa from ", tau_b.value);
+    s.summary += buf + tau_b.source;
+  }
   return s;
 }
 // --- end chemistry state source ---
 
-SweepState sweep_element_state(const Parameters& p, offline::CrossSectionModel& model, const SweepOptions& o) {
-  if (!std::isnan(o.tawss_ratio) || !std::isnan(o.no_ratio)) return chemistry_element_state(p, model, o);
+SweepState sweep_element_state(const CommonOptions& co, const Parameters& p, offline::CrossSectionModel& model,
+                               const SweepOptions& o) {
+  if (!std::isnan(o.tawss_ratio) || !std::isnan(o.no_ratio)) return chemistry_element_state(co, p, model, o);
   const double la = std::isnan(o.lambda_a) ? p.tone.lambda_basal : o.lambda_a;
   if (!(la > 0.0) || !std::isfinite(la)) throw InputError("--lambda-a must be a positive number");
   SweepState s;
@@ -137,7 +145,10 @@ void register_local_sweep(CLI::App* local) {
   tr->excludes(nr);
   tr->excludes(la_opt);
   nr->excludes(la_opt);
-  sub->add_option("--tau-basal-Pa", so.tau_basal_Pa, "tau_b of Eq. 24b for --tawss-ratio, Pa (default 1.74, paper Table 2)");
+  sub->add_option("--tau-basal-Pa", so.tau_basal.given_Pa,
+                  "tau_b of Eq. 24b for --tawss-ratio, Pa (default: the global model's basal TAWSS; the paper's is 1.74)");
+  sub->add_option("--table", so.tau_basal.table,
+                  "local-model table of the basal periodic solve that gives tau_b (default: the shipped table)");
   sub->add_option("--mean-pressure-mmHg", so.mean_pressure_mmHg,
                   "cycle-mean pressure of the wall state the chemistry diffuses in (default 94, the paper's basal mean)");
   sub->callback([] {
@@ -145,7 +156,7 @@ void register_local_sweep(CLI::App* local) {
     const auto t_start = Clock::now();
     const Parameters p = o.load();
     offline::CrossSectionModel model(p);
-    const SweepState st = sweep_element_state(p, model, so);
+    const SweepState st = sweep_element_state(o, p, model, so);
     note(o, "local sweep: " + std::to_string(model.mesh().num_elements()) + " elements, " + st.summary);
 
     offline::SweepObserver observer;
@@ -228,9 +239,9 @@ void register_local_sweep(CLI::App* local) {
 
     std::string human;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "local sweep: %s geometry%s, %d elements, %s\n", p.geometry.shape.c_str(),
-                  p.calcification.enabled ? " with calcification" : "", model.mesh().num_elements(), st.summary.c_str());
-    human += buf;
+    std::snprintf(buf, sizeof buf, "local sweep: %s geometry%s, %d elements, ", p.geometry.shape.c_str(),
+                  p.calcification.enabled ? " with calcification" : "", model.mesh().num_elements());
+    human += buf + st.summary + "\n";
     human += "  p [mmHg]   A [cm^2]   r [mm]   Eq.27 A [cm^2]\n";
     for (std::size_t k = 0; k < r.area.size(); ++k) {
       std::snprintf(buf, sizeof buf, "  %8.2f   %8.5f   %6.4f   %8.5f\n", r.pressure[k] / units::mmHg, r.area[k] / units::cm2,

@@ -6,8 +6,10 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,7 @@ std::vector<double> array(const std::string& json, const std::string& key, std::
 
 TEST_CASE("local chem --steady --json equals the library result (circular, reference configuration)", "[chemistry][cli]") {
   const std::string sets = " --set geometry.shape=circular --set chemistry.diffusion_configuration=reference";
-  const Run r = run("local chem --steady --tawss-ratio 1.5 --json" + sets, false);
+  const Run r = run("local chem --steady --tawss-ratio 1.5 --tau-basal-Pa 1.74 --json" + sets, false);
   INFO(r.out.substr(0, 2000));
   REQUIRE(r.status == 0);
   Parameters p;
@@ -71,7 +73,7 @@ TEST_CASE("local chem --steady --json equals the library result (circular, refer
   CHECK(number(r.out, "media_mean_lambda_a") == Approx(s.media_mean_lambda_a).epsilon(1e-9));
   CHECK(number(r.out, "endothelial_no_ratio") == Approx(endothelium_for_tawss(p, 1.5 * 1.74, 1.74).no_ratio).epsilon(1e-12));
   CHECK(number(r.out, "tau_basal_Pa") == 1.74);
-  CHECK(r.out.find("\"tau_basal_source\"") != std::string::npos);
+  CHECK(r.out.find("\"tau_basal_source\": \"--tau-basal-Pa (given)\"") != std::string::npos);
   const std::vector<double> depth = array(r.out, "depth_mm"), no = array(r.out, "no_ratio");
   const RadialProfile pr = wc.profile(0.0);
   REQUIRE(depth.size() == pr.depth_mm.size());
@@ -132,4 +134,30 @@ TEST_CASE("local sweep --no-ratio 1: the chemistry's basal lambda_a field gives 
   const std::vector<double> a2 = array(up.out, "area_cm2");
   REQUIRE(a2.size() == a0.size());
   for (std::size_t k = 1; k < a2.size(); ++k) CHECK(a2[k] > a0[k]);
+}
+
+TEST_CASE("local chem and local sweep take tau_b from the global model's basal solve by default", "[chemistry][cli]") {
+  // The same tau_b as `run pipelines/scenarios/basal.toml` (the table path, default parameters), printed with
+  // its source; --tau-basal-Pa overrides it. The endothelial target follows: Eq. 24b at 1.5 tau_b.
+  const Run basal = run("run " + std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/basal.toml --json --out " +
+                            (std::filesystem::temp_directory_path() / "vasotone_tau_b_basal").string(),
+                        false);
+  REQUIRE(basal.status == 0);
+  const double tau_run = number(basal.out, "tau_b_Pa");
+  const Run chem = run("local chem --steady --tawss-ratio 1.5 --json --set chemistry.diffusion_configuration=reference"
+                       " --set geometry.shape=circular --tau-basal-Pa 9", false);
+  REQUIRE(chem.status == 0);
+  CHECK(number(chem.out, "tau_basal_Pa") == 9.0);
+  const Run sweep = run("local sweep --tawss-ratio 1.5", true);
+  INFO(sweep.out);
+  REQUIRE(sweep.status == 0);
+  char line[96];
+  std::snprintf(line, sizeof line, "tau_b %.4f Pa from the global model (basal periodic solve", tau_run);
+  CHECK(sweep.out.find(line) != std::string::npos);
+  const Run sj = run("local sweep --tawss-ratio 1.5 --json", false);
+  REQUIRE(sj.status == 0);
+  CHECK(number(sj.out, "tau_basal_Pa") == tau_run);
+  Parameters p;
+  CHECK(number(sj.out, "endothelial_no_ratio") == Approx(endothelium_for_tawss(p, 1.5 * tau_run, tau_run).no_ratio).epsilon(1e-12));
+  CHECK(std::fabs(tau_run - 1.74) > 0.05);  // not the paper's value (1.6616 Pa with the defaults)
 }

@@ -27,12 +27,26 @@ class FullLocalModel final : public LocalModel {
   LocalResponse steady(const LocalQuery& q) override {
     Slot& s = slot(q.pathology);
     solve_steady(s, q);
+    s.steady_of = q;
+    s.steady_valid = true;
     return respond(s);
   }
 
+  // The slow step asks steady(q), then steady_state(q) with the same query (runtime/slow_step.cpp, step 0):
+  // the chemistry that steady() solved is that state (the sweep after it does not touch the fields). Solving
+  // again would run the mechanics back from the sweep's last point (sweep.max_pressure_mmHg) to p_mean and
+  // the chemistry Newton from its own solution, for the same answer within the chemistry's tolerances.
   ChemistryState steady_state(const LocalQuery& q) override {
     Slot& s = slot(q.pathology);
-    solve_steady(s, q);
+    const bool same = s.steady_valid && s.steady_of.no_ratio == q.no_ratio &&
+                      s.steady_of.mean_pressure == q.mean_pressure && s.steady_of.pathology == q.pathology;
+    if (same) {
+      ++s.timing.steady_reused;
+    } else {
+      solve_steady(s, q);
+      s.steady_of = q;
+      s.steady_valid = true;
+    }
     return state_of(s, q);
   }
 
@@ -41,6 +55,7 @@ class FullLocalModel final : public LocalModel {
     if (start.owner != LocalSource::Full)
       throw InputError("full local model: the start state was made by the table model (map it first)");
     Slot& s = slot(q.pathology);
+    s.steady_valid = false;  // the fields become the transient's
     const int n = static_cast<int>(start.data.size()) / 2;
     if (n != s.chem->chemistry_mesh().mesh.num_nodes())
       throw InputError("full local model: the start state has " + std::to_string(n) + " nodes, the mesh " +
@@ -85,8 +100,10 @@ class FullLocalModel final : public LocalModel {
     std::vector<SweepWarmStarts> sweep_warm;
     CrossSectionModel::WarmStart mean_warm;
     int mean_warm_solves = 0, mean_cold_solves = 0, mean_fallbacks = 0;
+    LocalQuery steady_of;       // the query of the last steady solve, while the fields are its solution
+    bool steady_valid = false;
     struct Timing {  // seconds of the evaluations' parts (print_stats)
-      long advances = 0, sweeps = 0;
+      long advances = 0, sweeps = 0, steady_reused = 0;
       double mechanics = 0, chemistry = 0, sweep_fe = 0, fit = 0;
     } timing;
   };
@@ -112,11 +129,12 @@ class FullLocalModel final : public LocalModel {
       const Slot::Timing& t = s.timing;
       std::fprintf(stderr,
                    "full local model (%s): %ld transient steps (mechanics at p_mean %.2f s, chemistry %.2f s), %ld "
-                   "sweeps (FE %.2f s, Eq. 27 fit %.2f s); sweep points warm %d / continuation %d (fallbacks %d); "
+                   "sweeps (FE %.2f s, Eq. 27 fit %.2f s), steady states reused %ld; sweep points warm %d / continuation %d (fallbacks %d); "
                    "p_mean solves warm %d / continuation %d (fallbacks %d); warm solves: chord %d (%d iterations), "
                    "Newton %d, failed %d; Newton iterations %d, factorizations %d (LU %d), residual assemblies %d "
                    "(assembly %.2f s, factorization %.2f s)\n",
                    k == 0 ? "healthy" : "calcified", t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
+                   t.steady_reused,
                    sw.warm_points, sw.cold_points + sw.fallbacks, sw.fallbacks,
                    s.mean_warm_solves, s.mean_cold_solves + s.mean_fallbacks, s.mean_fallbacks, w.chord_solves,
                    w.chord_iterations, w.newton_solves, w.failures, st.newton_iterations, st.factorizations,

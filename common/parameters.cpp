@@ -169,9 +169,11 @@ void IntegrationParams::describe(KeyList& k) {
   k.real("relative_tolerance", relative_tolerance, 1.0, "CVODE relative tolerance", "vasotone").range(1e-14, 1e-2);
   k.real("absolute_tolerance_mmHg", absolute_tolerance, units::mmHg, "CVODE absolute tolerance on pressures",
          "vasotone").positive();
+  // Lower bound: the round-off of the beat map (measured 4e-16 backward Euler, 1.1e-15 SDIRK3 on the default
+  // network), with a margin for long beats of many steps; CVODE has its tolerance floors in validate().
   k.real("periodic_tolerance", periodic_tolerance, 1.0,
-         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg); with cvode not below relative_tolerance",
-         "MODEL.md §2").range(1e-14, 1e-1);
+         "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg); >= 1e-12 (round-off of the beat map); with cvode not below relative_tolerance nor 1e-2 absolute_tolerance_mmHg",
+         "MODEL.md §2").range(1e-12, 1e-1);
   k.text("periodic_acceleration", periodic_acceleration, {"anderson", "none"},
          "start of each preliminary beat: Anderson mixing of earlier beats, or the previous beat's end (paper)",
          "vasotone");
@@ -490,6 +492,17 @@ void validate(const Parameters& p) {
                      ") must not be below integration.relative_tolerance (" +
                      format_number(p.integration.relative_tolerance) +
                      ") with method \"cvode\": lower relative_tolerance too (10x below is the default ratio)");
+  // CVODE's absolute tolerance sets a second floor: the beat map's noise is about 1e-2 absolute_tolerance_mmHg
+  // relative to 1 mmHg (measured on the default network, docs/robustness.md: with 1e-6 mmHg the change
+  // reaches 1e-8 and stalls above 1e-9 whatever relative_tolerance; with 1e-8 mmHg it reaches 1e-10).
+  const double atol_floor = 1e-2 * p.integration.absolute_tolerance / units::mmHg;
+  if (p.integration.method == "cvode" && p.integration.periodic_tolerance < atol_floor * (1 - 1e-9))  // unit round-off
+    throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
+                     ") cannot be reached by \"cvode\" with integration.absolute_tolerance_mmHg " +
+                     format_number(p.integration.absolute_tolerance / units::mmHg) + ": the reachable range is " +
+                     format_number(std::max(atol_floor, p.integration.relative_tolerance)) +
+                     " .. 0.1 (>= relative_tolerance and >= 1e-2 absolute_tolerance_mmHg); lower "
+                     "absolute_tolerance_mmHg too");
   check_scenario(p);
   if (p.calcification.radial_end <= p.calcification.radial_start)
     throw InputError("calcification: radial_end_fraction must be > radial_start_fraction");

@@ -80,3 +80,21 @@ TEST_CASE("cli: global --json prints the documented keys", "[cli]") {
                           "r_min_mm", "r_max_mm", "beats_to_periodic"})
     REQUIRE(r.out.find(std::string("\"") + key + "\"") != std::string::npos);
 }
+TEST_CASE("cli: an integration.periodic_tolerance the integrator cannot reach is refused up front", "[cli][errors]") {
+  // Below the beat map's round-off (measured 4e-16 .. 1.4e-14 with backward Euler, 1e3 .. 1e6 steps per beat).
+  require_one_line_error(run("global --set integration.method=backward-euler --set integration.periodic_tolerance=1e-13"),
+                         "integration.periodic_tolerance");
+  require_one_line_error(run("global --set integration.method=sdirk3 --set integration.periodic_tolerance=1e-13"),
+                         ">= 1e-12");
+  // CVODE at the default absolute tolerance (1e-6 mmHg): 1e-9 with relative_tolerance 1e-10 used to run 200
+  // beats and fail (exit 1, cycle-to-cycle change stalled at 1.2e-7); now exit 2 naming the reachable range.
+  const Run atol = run("global --set integration.periodic_tolerance=1e-9 --set integration.relative_tolerance=1e-10");
+  require_one_line_error(atol, "integration.periodic_tolerance (1e-09)");
+  CHECK(atol.out.find("absolute_tolerance_mmHg") != std::string::npos);
+  CHECK(atol.out.find("1e-08 .. 0.1") != std::string::npos);
+  // The edges of the reachable ranges run and reach them.
+  CHECK(run("global --set integration.periodic_tolerance=1e-8 --set integration.relative_tolerance=1e-10").status == 0);
+  CHECK(run("global --set integration.method=sdirk3 --set integration.periodic_tolerance=1e-12").status == 0);
+  CHECK(run("global --set integration.periodic_tolerance=1e-12 --set integration.relative_tolerance=1e-12 "
+            "--set integration.absolute_tolerance_mmHg=1e-10").status == 0);
+}

@@ -59,6 +59,7 @@ endif()
 if(VASOTONE_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev: the tests parse the JSON they check
   add_subdirectory(tests)
 endif()
 if(VASOTONE_BUILD_BENCH)

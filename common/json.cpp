@@ -1,5 +1,6 @@
 #include "common/json.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -69,9 +70,11 @@ void Json::write(std::string& out, int indent, int level) const {
         std::snprintf(buf, sizeof buf, "%.0f", num_);
         out += buf;
       } else {
+        // The shortest text that reads back to the same double (std::to_chars without a precision): every
+        // number printed by --json round-trips bit for bit.
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%.12g", num_);
-        out += buf;
+        const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, num_);
+        out.append(buf, r.ptr);
       }
       break;
     }

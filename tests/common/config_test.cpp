@@ -1,6 +1,8 @@
 // Config loading: every class of mistake is an InputError naming the key; good input lands in SI.
 #include <catch2/catch.hpp>
 
+#include <charconv>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -100,7 +102,8 @@ TEST_CASE("params: derived values and the effective set round-trip through JSON"
   Parameters p;
   const std::string j = parameters_to_json(p).dump(0);
   REQUIRE_THAT(j, Catch::Contains("\"ros_basal_concentration_nM\":1.9975"));
-  char expected[64];
-  std::snprintf(expected, sizeof expected, "\"endothelial_slope_nM_per_s_per_Pa\":%.12g", 75.0 * 90.0 / (5.5 + 90.0));
-  REQUIRE_THAT(j, Catch::Contains(expected));
+  // Doubles are printed as their shortest round-trip text (common/json.cpp).
+  char number[32];
+  const auto end = std::to_chars(number, number + sizeof number, 75.0 * 90.0 / (5.5 + 90.0)).ptr;
+  REQUIRE_THAT(j, Catch::Contains("\"endothelial_slope_nM_per_s_per_Pa\":" + std::string(number, end)));
 }

@@ -57,6 +57,127 @@ double media_mean(const Mesh& m, const std::vector<double>& f) {
     }
   return s / a;
 }
+
+// The full model's slow steps on the training schedules: chemistry snapshots, lambda_a fields and sweep areas.
+struct TrainingData {
+  ChemistrySnapshots snaps;
+  std::vector<std::vector<double>> fields;
+  std::vector<Eigen::VectorXd> outputs;
+};
+TrainingData collect_training(LocalModel& full, const Parameters& p, double pm, double dt,
+                              const std::vector<Points>& training) {
+  TrainingData d;
+  for (const Points& s : training) {
+    ChemistryState st = full.steady_state({s.front().second, pm, Pathology::Healthy});
+    d.snaps.add(fields_of(st), s.front().second);
+    for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
+      ChemistryState e;
+      const LocalResponse r = full.advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
+      d.snaps.add(fields_of(e), at(s, t));
+      d.fields.push_back(e.lambda_a);
+      d.outputs.push_back(areas_of(p, r));
+      st = e;
+    }
+    std::fprintf(stderr, "trained on a schedule: %zu pairs\n", d.fields.size());
+  }
+  return d;
+}
+
+// Reduced diffusion operators of the steady states on an N grid, by their lambda_a media mean (increasing).
+struct DiffusionGrid {
+  std::vector<double> la;
+  std::vector<ReducedDiffusion> D;
+  ReducedDiffusion at(double m) const {
+    std::size_t k = 0;
+    while (k + 2 < la.size() && la[k + 1] < m) ++k;
+    const double w = std::clamp((m - la[k]) / (la[k + 1] - la[k]), 0.0, 1.0);
+    return ReducedDiffusion::combine({&D[k], &D[k + 1]}, {1 - w, w});
+  }
+};
+DiffusionGrid diffusion_grid(WallChemistry& chem, const ChemistryRom& rom) {
+  DiffusionGrid g;
+  for (double N : {0.0, 0.5, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05,
+                   1.0625, 1.075, 1.0875, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0, 5.0}) {
+    chem.reset_to_basal(0.0);
+    chem.set_endothelium(endothelium_for_no_ratio(N));
+    chem.solve_steady();
+    const double la = chem.summary().media_mean_lambda_a;
+    if (!g.la.empty() && la <= g.la.back() + 1e-9) continue;
+    g.la.push_back(la);
+    g.D.push_back(rom.diffusion(chem.solver()));
+  }
+  return g;
+}
+
+// What the checks share: the full model, the mesh and the reduced parts.
+struct Reduced {
+  const Parameters& p;
+  LocalModel& full;
+  const Mesh& mesh;
+  const ChemistryRom& rom;
+  const ReducedChemistry& red;
+  const LambdaAreaMap& map;
+  const DiffusionGrid& grid;
+  double pm, dt;
+};
+
+// One unseen schedule, reduced against full: prints the largest errors over its slow steps.
+void check_schedule(const Reduced& R, const Points& s) {
+  const Parameters& p = R.p;
+  const Mesh& mesh = R.mesh;
+  ChemistryState st = R.full.steady_state({s.front().second, R.pm, Pathology::Healthy});
+  ReducedChemistryState rs = R.rom.project(fields_of(st), s.front().second);
+  double e_area = 0, e_a0 = 0, e_la = 0, e_no = 0, e_ros = 0, e_la_only_map = 0;
+  int outside = 0, n = 0;
+  for (double t = R.dt; t <= s.back().first * 60 + 1e-9; t += R.dt) {
+    const double N = at(s, t);
+    ChemistryState e;
+    const LocalResponse r = R.full.advance(st, {N, R.pm, Pathology::Healthy}, R.dt, &e);
+    st = e;
+    const double la_start = media_mean(mesh, lambda_field(p, mesh, R.red.element_no_ratio(rs)));
+    R.red.advance(rs, N, R.dt, p.chemistry.time_step, R.grid.at(la_start));
+    const std::vector<double> la = lambda_field(p, mesh, R.red.element_no_ratio(rs));
+    const LambdaAreaMap::Answer a = R.map.evaluate(la);
+    const Eigen::VectorXd ref = areas_of(p, r);
+    e_area = std::max(e_area, (a.values.array() / ref.array() - 1).abs().maxCoeff());
+    e_a0 = std::max(e_a0, std::abs(a.values[0] / ref[0] - 1));
+    e_la_only_map = std::max(e_la_only_map, (R.map.evaluate(e.lambda_a).values.array() / ref.array() - 1).abs().maxCoeff());
+    e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.lambda_a_media_mean));
+    e_no = std::max(e_no, std::abs(R.red.media_no_ratio(rs) / r.no_media_mean - 1));
+    e_ros = std::max(e_ros, std::abs(R.red.media_ros_ratio(rs) / r.ros_media_mean - 1));
+    outside += a.inside ? 0 : 1;
+    ++n;
+  }
+  std::printf("schedule");
+  for (const auto& [tm, N] : s) std::printf(" %g:%g", tm, N);
+  std::printf("\n  A(p) max %.2f %% (map on the full field %.2f %%), A(0) %.2f %%, lambda_a mean %.4f, media NO %.3f %%, "
+              "ROS %.3f %%, outside the envelope %d of %d steps\n",
+              100 * e_area, 100 * e_la_only_map, 100 * e_a0, e_la, 100 * e_no, 100 * e_ros, outside, n);
+}
+
+// Cost of one reduced slow step (60 s: chemistry in 10-s steps, lambda_a field, map), side by side with one
+// full-model step of the same kind.
+void time_one_step(const Reduced& R) {
+  const Parameters& p = R.p;
+  ReducedChemistryState rs = R.rom.project(fields_of(R.full.steady_state({1.0, R.pm, Pathology::Healthy})), 1.0);
+  const ReducedDiffusion D = R.grid.at(p.tone.lambda_basal);
+  const int reps = 200;
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0;
+  for (int k = 0; k < reps; ++k) {
+    ReducedChemistryState s = rs;
+    R.red.advance(s, 1.1, 60.0, p.chemistry.time_step, D);
+    sink += R.map.evaluate(lambda_field(p, R.mesh, R.red.element_no_ratio(s))).values[0];
+  }
+  const double reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+  ChemistryState st = R.full.steady_state({1.0, R.pm, Pathology::Healthy});
+  const auto t1 = std::chrono::steady_clock::now();
+  R.full.advance(st, {1.1, R.pm, Pathology::Healthy}, 60.0, nullptr);
+  const double fe = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("one 60-s slow step N 1 -> 1.1: reduced %.3f ms, full %.3f s, ratio %.0f (checksum %.3g)\n", 1e3 * reduced, fe,
+              fe / reduced, sink);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,100 +201,20 @@ int main(int argc, char** argv) {
                                       {{0, 1}, {4, 1.5}, {5, 1.5}, {7, 1.0}, {9, 1.0}},
                                       {{0, 1}, {0.5, 1.4}, {1.5, 0.7}, {3, 1.2}, {6, 1.2}},
                                       {{0, 1}, {2, 1.55}, {6, 1.55}}, {{0, 1}, {2, 0.45}, {6, 0.45}}};
-  ChemistrySnapshots snaps;
-  std::vector<std::vector<double>> fields;
-  std::vector<Eigen::VectorXd> outputs;
-  for (const Points& s : training) {
-    ChemistryState st = full->steady_state({s.front().second, pm, Pathology::Healthy});
-    snaps.add(fields_of(st), s.front().second);
-    for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
-      ChemistryState e;
-      const LocalResponse r = full->advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
-      snaps.add(fields_of(e), at(s, t));
-      fields.push_back(e.lambda_a);
-      outputs.push_back(areas_of(p, r));
-      st = e;
-    }
-    std::fprintf(stderr, "trained on a schedule: %zu pairs\n", fields.size());
-  }
+  const TrainingData d = collect_training(*full, p, pm, dt, training);
   PodOptions po;
   po.max_modes = no_modes;
   po.relative_singular_value = 0;
-  const ChemistryRom rom = build_chemistry_rom(chem, snaps, po);
+  const ChemistryRom rom = build_chemistry_rom(chem, d.snaps, po);
   const ReducedChemistry red(rom.basis);
   LambdaAreaFitOptions mo;
   mo.modes = map_modes;
-  const LambdaAreaMap map = fit_lambda_area_map(media, fields, outputs, mo);
-  std::vector<double> grid_la;
-  std::vector<ReducedDiffusion> grid_D;
-  for (double N : {0.0, 0.5, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.9625, 0.975, 0.9875, 1.0, 1.0125, 1.025, 1.0375, 1.05,
-                   1.0625, 1.075, 1.0875, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0, 5.0}) {
-    chem.reset_to_basal(0.0);
-    chem.set_endothelium(endothelium_for_no_ratio(N));
-    chem.solve_steady();
-    const double la = chem.summary().media_mean_lambda_a;
-    if (!grid_la.empty() && la <= grid_la.back() + 1e-9) continue;
-    grid_la.push_back(la);
-    grid_D.push_back(rom.diffusion(chem.solver()));
-  }
-  auto interpolated_D = [&](double m) {
-    std::size_t k = 0;
-    while (k + 2 < grid_la.size() && grid_la[k + 1] < m) ++k;
-    const double w = std::clamp((m - grid_la[k]) / (grid_la[k + 1] - grid_la[k]), 0.0, 1.0);
-    return ReducedDiffusion::combine({&grid_D[k], &grid_D[k + 1]}, {1 - w, w});
-  };
-  std::printf("default mesh, %zu training pairs, chemistry modes %d + %d, map modes %d\n", fields.size(),
+  const LambdaAreaMap map = fit_lambda_area_map(media, d.fields, d.outputs, mo);
+  const DiffusionGrid grid = diffusion_grid(chem, rom);
+  std::printf("default mesh, %zu training pairs, chemistry modes %d + %d, map modes %d\n", d.fields.size(),
               rom.basis.r_u(), rom.basis.r_v(), map.num_modes());
-  for (const Points& s : unseen) {
-    ChemistryState st = full->steady_state({s.front().second, pm, Pathology::Healthy});
-    ReducedChemistryState rs = rom.project(fields_of(st), s.front().second);
-    double e_area = 0, e_a0 = 0, e_la = 0, e_no = 0, e_ros = 0, e_la_only_map = 0;
-    int outside = 0, n = 0;
-    for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
-      const double N = at(s, t);
-      ChemistryState e;
-      const LocalResponse r = full->advance(st, {N, pm, Pathology::Healthy}, dt, &e);
-      st = e;
-      const double la_start = media_mean(mesh, lambda_field(p, mesh, red.element_no_ratio(rs)));
-      red.advance(rs, N, dt, p.chemistry.time_step, interpolated_D(la_start));
-      const std::vector<double> la = lambda_field(p, mesh, red.element_no_ratio(rs));
-      const LambdaAreaMap::Answer a = map.evaluate(la);
-      const Eigen::VectorXd ref = areas_of(p, r);
-      e_area = std::max(e_area, (a.values.array() / ref.array() - 1).abs().maxCoeff());
-      e_a0 = std::max(e_a0, std::abs(a.values[0] / ref[0] - 1));
-      e_la_only_map = std::max(e_la_only_map, (map.evaluate(e.lambda_a).values.array() / ref.array() - 1).abs().maxCoeff());
-      e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.lambda_a_media_mean));
-      e_no = std::max(e_no, std::abs(red.media_no_ratio(rs) / r.no_media_mean - 1));
-      e_ros = std::max(e_ros, std::abs(red.media_ros_ratio(rs) / r.ros_media_mean - 1));
-      outside += a.inside ? 0 : 1;
-      ++n;
-    }
-    std::printf("schedule");
-    for (const auto& [tm, N] : s) std::printf(" %g:%g", tm, N);
-    std::printf("\n  A(p) max %.2f %% (map on the full field %.2f %%), A(0) %.2f %%, lambda_a mean %.4f, media NO %.3f %%, "
-                "ROS %.3f %%, outside the envelope %d of %d steps\n",
-                100 * e_area, 100 * e_la_only_map, 100 * e_a0, e_la, 100 * e_no, 100 * e_ros, outside, n);
-  }
-  // Cost of one reduced slow step (60 s: chemistry in 10-s steps, lambda_a field, map), side by side with one
-  // full-model step of the same kind.
-  {
-    ReducedChemistryState rs = rom.project(fields_of(full->steady_state({1.0, pm, Pathology::Healthy})), 1.0);
-    const ReducedDiffusion D = interpolated_D(p.tone.lambda_basal);
-    const int reps = 200;
-    const auto t0 = std::chrono::steady_clock::now();
-    double sink = 0;
-    for (int k = 0; k < reps; ++k) {
-      ReducedChemistryState s = rs;
-      red.advance(s, 1.1, 60.0, p.chemistry.time_step, D);
-      sink += map.evaluate(lambda_field(p, mesh, red.element_no_ratio(s))).values[0];
-    }
-    const double reduced = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-    ChemistryState st = full->steady_state({1.0, pm, Pathology::Healthy});
-    const auto t1 = std::chrono::steady_clock::now();
-    full->advance(st, {1.1, pm, Pathology::Healthy}, 60.0, nullptr);
-    const double fe = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    std::printf("one 60-s slow step N 1 -> 1.1: reduced %.3f ms, full %.3f s, ratio %.0f (checksum %.3g)\n", 1e3 * reduced, fe,
-                fe / reduced, sink);
-  }
+  const Reduced R{p, *full, mesh, rom, red, map, grid, pm, dt};
+  for (const Points& s : unseen) check_schedule(R, s);
+  time_one_step(R);
   return 0;
 }

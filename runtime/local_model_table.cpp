@@ -321,58 +321,114 @@ std::array<double, table::kTransientRates> TableInterpolator::transient_weights(
   return w;  // convex combination of weight vectors that sum to 1: sums to 1
 }
 
-void TableInterpolator::load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a) {
-  const table::Grid& G = t.grid;
-  const int ne = t.mesh.num_elements(), nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
-  fields_.assign(variants_.size(), {});
-  // reference element areas (bilinear quadrilateral: shoelace formula is exact)
+namespace {
+
+// Reference element areas (bilinear quadrilateral: the shoelace formula is exact).
+std::vector<double> element_areas(const table::TableMesh& m) {
+  const int ne = m.num_elements();
   std::vector<double> area(ne);
   for (int e = 0; e < ne; ++e) {
     double a = 0;
     for (int k = 0; k < 4; ++k) {
-      const int i = t.mesh.elements(k, e), j = t.mesh.elements((k + 1) % 4, e);
-      a += t.mesh.nodes(0, i) * t.mesh.nodes(1, j) - t.mesh.nodes(0, j) * t.mesh.nodes(1, i);
+      const int i = m.elements(k, e), j = m.elements((k + 1) % 4, e);
+      a += m.nodes(0, i) * m.nodes(1, j) - m.nodes(0, j) * m.nodes(1, i);
     }
     area[e] = 0.5 * std::abs(a);
   }
-  // depth of each element's centroid below the lumen: distance to the intima polygon (reference mesh)
+  return area;
+}
+
+// Depth of each element's centroid below the lumen: distance to the intima polygon (reference mesh).
+std::vector<double> element_depths(const table::TableMesh& m) {
+  const int ne = m.num_elements();
   std::vector<double> depth(ne, 0.0);
-  {
-    const auto& I = t.mesh.intima_nodes;
-    const int ni = static_cast<int>(I.size());
-    for (int e = 0; e < ne; ++e) {
-      double cx = 0, cy = 0;
-      for (int k = 0; k < 4; ++k) {
-        cx += 0.25 * t.mesh.nodes(0, t.mesh.elements(k, e));
-        cy += 0.25 * t.mesh.nodes(1, t.mesh.elements(k, e));
-      }
-      double best = ni > 0 ? 1e300 : 0.0;
-      for (int k = 0; k < ni; ++k) {
-        const double ax = t.mesh.nodes(0, I[k]), ay = t.mesh.nodes(1, I[k]);
-        const double bx = t.mesh.nodes(0, I[(k + 1) % ni]), by = t.mesh.nodes(1, I[(k + 1) % ni]);
-        const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
-        const double u = l2 > 0 ? std::clamp(((cx - ax) * ex + (cy - ay) * ey) / l2, 0.0, 1.0) : 0.0;
-        const double dx = cx - ax - u * ex, dy = cy - ay - u * ey;
-        best = std::min(best, dx * dx + dy * dy);
-      }
-      depth[e] = std::sqrt(best);
+  const auto& I = m.intima_nodes;
+  const int ni = static_cast<int>(I.size());
+  for (int e = 0; e < ne; ++e) {
+    double cx = 0, cy = 0;
+    for (int k = 0; k < 4; ++k) {
+      cx += 0.25 * m.nodes(0, m.elements(k, e));
+      cy += 0.25 * m.nodes(1, m.elements(k, e));
+    }
+    double best = ni > 0 ? 1e300 : 0.0;
+    for (int k = 0; k < ni; ++k) {
+      const double ax = m.nodes(0, I[k]), ay = m.nodes(1, I[k]);
+      const double bx = m.nodes(0, I[(k + 1) % ni]), by = m.nodes(1, I[(k + 1) % ni]);
+      const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+      const double u = l2 > 0 ? std::clamp(((cx - ax) * ex + (cy - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+      const double dx = cx - ax - u * ex, dy = cy - ay - u * ey;
+      best = std::min(best, dx * dx + dy * dy);
+    }
+    depth[e] = std::sqrt(best);
+  }
+  return depth;
+}
+
+// The step-response point of line (v, jp) closest to N = 1 (where the tone switches; docs/tables.md section 7),
+// nullptr if the line has none.
+const table::PointData* step_response_point(const table::TableData& t, int v, int jp, const std::vector<double>& no) {
+  const table::PointData* T = nullptr;
+  double dist = 1e300;
+  for (int jn = 0; jn < static_cast<int>(no.size()); ++jn) {
+    const table::PointData& P = t.points[t.grid.index(v, jp, jn)];
+    if (P.has_transient && std::abs(no[jn] - 1.0) < dist) {
+      T = &P;
+      dist = std::abs(no[jn] - 1.0);
     }
   }
+  return T;
+}
+
+// Per-element lag weights [q * K + k]: the row fits row_w interpolated at the element's depth below the lumen.
+// The media is thicker at some angles (lobed intima and media, docs/model.md §2), so the elements of one row are
+// at different depths and the NO front reaches them at different times; a row fit is the mean over its depths.
+// Element e at depth d_e gets the fractional row rho_e with dbar(rho_e) = d_e (dbar_j: area-mean depth of row
+// j, linear between rows, clamped) and the weights interpolated linearly between the rows around rho_e (convex:
+// they still sum to 1). elem_depth[q], row[q], weight[q]: element q's depth, radial row and area weight.
+std::vector<double> depth_lag_weights(const std::vector<double>& elem_depth, const std::vector<int>& row,
+                                      const std::vector<double>& weight, const double* row_w, int rows) {
+  constexpr int K = table::kTransientRates;
+  const std::size_t n = elem_depth.size();
+  std::vector<double> dbar(rows, 0.0), abar(rows, 0.0);
+  for (std::size_t q = 0; q < n; ++q) {
+    dbar[row[q]] += weight[q] * elem_depth[q];
+    abar[row[q]] += weight[q];
+  }
+  for (int j = 0; j < rows; ++j) dbar[j] = abar[j] > 0 ? dbar[j] / abar[j] : (j > 0 ? dbar[j - 1] : 0.0);
+  std::vector<double> elem_w(n * K);
+  for (std::size_t q = 0; q < n; ++q) {
+    const double d = elem_depth[q];
+    int j0 = 0;
+    double f = 0;
+    if (rows > 1 && d > dbar[0]) {
+      if (d >= dbar[rows - 1]) {
+        j0 = rows - 2;
+        f = 1;
+      } else {
+        while (j0 + 2 < rows && dbar[j0 + 1] < d) ++j0;
+        f = dbar[j0 + 1] > dbar[j0] ? (d - dbar[j0]) / (dbar[j0 + 1] - dbar[j0]) : 0.0;
+      }
+    }
+    const int j1 = std::min(j0 + 1, rows - 1);
+    for (int k = 0; k < K; ++k) elem_w[q * K + k] = (1 - f) * row_w[j0 * K + k] + f * row_w[j1 * K + k];
+  }
+  return elem_w;
+}
+
+}  // namespace
+
+void TableInterpolator::load_lambda_fields(const table::TableData& t, const std::vector<double>& lambda_a) {
+  const table::Grid& G = t.grid;
+  const int ne = t.mesh.num_elements(), nn = static_cast<int>(no_.size()), np = static_cast<int>(pm_.size());
+  fields_.assign(variants_.size(), {});
+  const std::vector<double> area = element_areas(t.mesh);
+  const std::vector<double> depth = element_depths(t.mesh);
   for (std::size_t v = 0; v < variants_.size(); ++v) {
     std::vector<ElementField> lines(np);
     bool ok = true;
     for (int jp = 0; jp < np && ok; ++jp) {
       ElementField& F = lines[jp];
-      // the line's step-response point closest to N = 1 (where the tone switches; docs/tables.md section 7)
-      const table::PointData* T = nullptr;
-      double dist = 1e300;
-      for (int jn = 0; jn < nn; ++jn) {
-        const table::PointData& P = t.points[G.index(static_cast<int>(v), jp, jn)];
-        if (P.has_transient && std::abs(no_[jn] - 1.0) < dist) {
-          T = &P;
-          dist = std::abs(no_[jn] - 1.0);
-        }
-      }
+      const table::PointData* T = step_response_point(t, static_cast<int>(v), jp, no_);
       if (!T || T->transient_rows < 1) {
         ok = false;
         break;
@@ -392,40 +448,10 @@ void TableInterpolator::load_lambda_fields(const table::TableData& t, const std:
       }
       for (double& w : F.weight) w /= total;
       F.elem = elems;
-      // Per-element lag weights: the row fits interpolated at the element's depth below the lumen. The
-      // media is thicker at some angles (lobed intima and media, MODEL.md §2), so the elements of one
-      // row are at different depths and the NO front reaches them at different times; a row fit is the
-      // mean over its depths. Element e at depth d_e gets the fractional row rho_e with
-      // dbar(rho_e) = d_e (dbar_j: area-mean depth of row j, linear between rows, clamped) and the
-      // weights interpolated linearly between the rows around rho_e (convex: they still sum to 1).
       // Without the lumen nodes in the file: the row fits as they are.
       if (!t.mesh.intima_nodes.empty()) {
-        std::vector<double> dbar(F.rows, 0.0), abar(F.rows, 0.0);
-        for (std::size_t q = 0; q < elems.size(); ++q) {
-          F.depth.push_back(depth[elems[q]]);
-          dbar[F.row[q]] += F.weight[q] * depth[elems[q]];
-          abar[F.row[q]] += F.weight[q];
-        }
-        for (int j = 0; j < F.rows; ++j) dbar[j] = abar[j] > 0 ? dbar[j] / abar[j] : (j > 0 ? dbar[j - 1] : 0.0);
-        F.elem_w.resize(elems.size() * table::kTransientRates);
-        for (std::size_t q = 0; q < elems.size(); ++q) {
-          const double d = depth[elems[q]];
-          int j0 = 0;
-          double f = 0;
-          if (F.rows > 1 && d > dbar[0]) {
-            if (d >= dbar[F.rows - 1]) {
-              j0 = F.rows - 2;
-              f = 1;
-            } else {
-              while (j0 + 2 < F.rows && dbar[j0 + 1] < d) ++j0;
-              f = dbar[j0 + 1] > dbar[j0] ? (d - dbar[j0]) / (dbar[j0 + 1] - dbar[j0]) : 0.0;
-            }
-          }
-          const int j1 = std::min(j0 + 1, F.rows - 1);
-          for (int k = 0; k < table::kTransientRates; ++k)
-            F.elem_w[q * table::kTransientRates + k] = (1 - f) * row_w[j0 * table::kTransientRates + k] +
-                                                       f * row_w[j1 * table::kTransientRates + k];
-        }
+        for (int e : elems) F.depth.push_back(depth[e]);
+        F.elem_w = depth_lag_weights(F.depth, F.row, F.weight, row_w, F.rows);
       }
       F.y.resize(elems.size() * nn);
       F.d.resize(elems.size() * nn);

@@ -11,27 +11,58 @@
 
 namespace vasotone {
 
-PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const IntegrationParams& ip,
-                                const Eigen::VectorXd& y0) {
-  PeriodicSolution sol;
-  const double T = inflow.period();
-  sol.period = T;
-  Eigen::VectorXd y = y0.size() == net.num_states() ? y0 : net.steady_state(inflow.mean_flow());
-  auto stepper = make_time_stepper(net, inflow, ip);
+namespace {
 
-  // Preliminary beats until periodic: each beat maps its start state x to its end state Phi(x); we stop when
-  // |Phi(x) - x| is below tolerance. With acceleration, the start of the next beat is chosen by Anderson
-  // mixing of the previous beats (for a linear network the beat map is affine and this converges in about
-  // as many beats as there are slow modes); without it, x_{k+1} = Phi(x_k) as in the paper.
+// Anderson mixing of the preliminary beats: the history of beat starts x and residuals g = Phi(x) - x (at most
+// m_max + 1 of each) gives the start of the next beat.
+class AndersonMixer {
+ public:
+  explicit AndersonMixer(int m_max) : m_max_(m_max) {}
+
+  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& phi, const Eigen::VectorXd& g) {
+    X_.push_back(x);
+    G_.push_back(g);
+    if (static_cast<int>(X_.size()) > m_max_ + 1) {
+      X_.erase(X_.begin());
+      G_.erase(G_.begin());
+    }
+    const int m = static_cast<int>(X_.size()) - 1;
+    if (m == 0) return phi;
+    Eigen::MatrixXd dG(x.size(), m), dX(x.size(), m);
+    for (int j = 0; j < m; ++j) {
+      dG.col(j) = G_[j + 1] - G_[j];
+      dX.col(j) = X_[j + 1] - X_[j];
+    }
+    const Eigen::VectorXd gamma = dG.colPivHouseholderQr().solve(g);
+    Eigen::VectorXd next = x + g - (dX + dG) * gamma;
+    if (!next.allFinite()) {  // degenerate history: restart from plain iteration
+      X_.clear();
+      G_.clear();
+      next = phi;
+    }
+    return next;
+  }
+
+ private:
+  int m_max_;
+  std::vector<Eigen::VectorXd> X_, G_;  // history of beat starts and residuals g = Phi(x) - x
+};
+
+// Preliminary beats until periodic: each beat maps its start state x to its end state Phi(x); we stop when
+// |Phi(x) - x| is below tolerance. With acceleration, the start of the next beat is chosen by Anderson
+// mixing of the previous beats (for a linear network the beat map is affine and this converges in about
+// as many beats as there are slow modes); without it, x_{k+1} = Phi(x_k) as in the paper. Returns the
+// periodic state; fills sol.steps, sol.periodic_change and sol.beats_to_periodic.
+Eigen::VectorXd run_preliminary_beats(const Network& net, TimeStepper& stepper, double T, const IntegrationParams& ip,
+                                      const Eigen::VectorXd& y, PeriodicSolution& sol) {
   const bool anderson = ip.periodic_acceleration == "anderson";
-  const int m_max = std::max(1, std::min(net.num_states(), 6));
-  std::vector<Eigen::VectorXd> X, G;  // history of beat starts and residuals g = Phi(x) - x
+  AndersonMixer mixer(std::max(1, std::min(net.num_states(), 6)));
   Eigen::VectorXd x = y, phi;
   int beats = 0;
   for (;;) {
-    stepper->start(0.0, x);
-    stepper->advance(T, phi);
-    sol.steps += stepper->steps();
+    stepper.start(0.0, x);
+    stepper.advance(T, phi);
+    sol.steps += stepper.steps();
     ++beats;
     const Eigen::VectorXd g = phi - x;
     const double scale = std::max(phi.lpNorm<Eigen::Infinity>(), units::mmHg);
@@ -44,41 +75,16 @@ PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const 
                     sol.periodic_change, ip.periodic_tolerance);
       throw SolverError("periodic steady state not reached after " + std::to_string(beats) + detail);
     }
-    if (!anderson) {
-      x = phi;
-      continue;
-    }
-    X.push_back(x);
-    G.push_back(g);
-    if (static_cast<int>(X.size()) > m_max + 1) {
-      X.erase(X.begin());
-      G.erase(G.begin());
-    }
-    const int m = static_cast<int>(X.size()) - 1;
-    if (m == 0) {
-      x = phi;
-      continue;
-    }
-    Eigen::MatrixXd dG(x.size(), m), dX(x.size(), m);
-    for (int j = 0; j < m; ++j) {
-      dG.col(j) = G[j + 1] - G[j];
-      dX.col(j) = X[j + 1] - X[j];
-    }
-    const Eigen::VectorXd gamma = dG.colPivHouseholderQr().solve(g);
-    Eigen::VectorXd next = x + g - (dX + dG) * gamma;
-    if (!next.allFinite()) {  // degenerate history: restart from plain iteration
-      X.clear();
-      G.clear();
-      next = phi;
-    }
-    x = next;
+    x = anderson ? mixer.next(x, phi, g) : phi;
   }
-  y = phi;
   sol.beats_to_periodic = beats;
-  sol.y_start = y;
+  return phi;
+}
 
-  // Physical beats, sampled (time restarts at 0: the inflow is T-periodic).
-  stepper->start(0.0, y);
+// Physical beats, sampled (time restarts at 0: the inflow is T-periodic).
+void sample_physical_beats(const Network& net, const Inflow& inflow, TimeStepper& stepper, double T,
+                           const IntegrationParams& ip, Eigen::VectorXd y, PeriodicSolution& sol) {
+  stepper.start(0.0, y);
   const double t0 = 0.0;
   const int n = ip.physical_beats * ip.samples_per_beat;
   sol.t.resize(n + 1);
@@ -86,43 +92,60 @@ PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const 
   sol.f.resize(n + 1);
   for (int k = 0; k <= n; ++k) {
     const double tk = t0 + T * k / ip.samples_per_beat;
-    if (k > 0) stepper->advance(tk, y);
+    if (k > 0) stepper.advance(tk, y);
     sol.t[k] = tk - t0;
     sol.y[k] = y;
     net.rhs(inflow.flow(tk), y, sol.f[k]);
   }
-  sol.steps += stepper->steps();
+  sol.steps += stepper.steps();
+}
 
-  // Time averages by the trapezoidal rule (periodic integrands: spectrally accurate where smooth).
+// Time averages of segment s over the samples by the trapezoidal rule (periodic integrands: spectrally accurate
+// where smooth).
+SegmentSummary segment_summary(const Network& net, int s, const PeriodicSolution& sol) {
+  SegmentSummary m;
+  const int n = static_cast<int>(sol.y.size()) - 1;
+  m.p_min = m.r_min = std::numeric_limits<double>::infinity();
+  m.p_max = m.r_max = -std::numeric_limits<double>::infinity();
+  double wsum = 0;
+  for (int k = 0; k <= n; ++k) {
+    const SegmentState st = net.segment_state(s, sol.y[k], sol.f[k]);
+    const double w = (k == 0 || k == n) ? 0.5 : 1.0;
+    wsum += w;
+    m.tawss += w * st.tau;
+    m.p_mean += w * st.p;
+    m.q_mean += w * st.q;
+    m.r_mean += w * st.radius;
+    m.R_mean += w * st.resistance;
+    m.C_mean += w * st.compliance;
+    m.p_min = std::min(m.p_min, st.p);
+    m.p_max = std::max(m.p_max, st.p);
+    m.r_min = std::min(m.r_min, st.radius);
+    m.r_max = std::max(m.r_max, st.radius);
+  }
+  m.tawss /= wsum;
+  m.p_mean /= wsum;
+  m.q_mean /= wsum;
+  m.r_mean /= wsum;
+  m.R_mean /= wsum;
+  m.C_mean /= wsum;
+  return m;
+}
+
+}  // namespace
+
+PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const IntegrationParams& ip,
+                                const Eigen::VectorXd& y0) {
+  PeriodicSolution sol;
+  const double T = inflow.period();
+  sol.period = T;
+  const Eigen::VectorXd y = y0.size() == net.num_states() ? y0 : net.steady_state(inflow.mean_flow());
+  auto stepper = make_time_stepper(net, inflow, ip);
+  sol.y_start = run_preliminary_beats(net, *stepper, T, ip, y, sol);
+  sample_physical_beats(net, inflow, *stepper, T, ip, sol.y_start, sol);
   const int ns = static_cast<int>(net.segment_names().size());
   sol.segments.resize(ns);
-  for (int s = 0; s < ns; ++s) {
-    SegmentSummary& m = sol.segments[s];
-    m.p_min = m.r_min = std::numeric_limits<double>::infinity();
-    m.p_max = m.r_max = -std::numeric_limits<double>::infinity();
-    double wsum = 0;
-    for (int k = 0; k <= n; ++k) {
-      const SegmentState st = net.segment_state(s, sol.y[k], sol.f[k]);
-      const double w = (k == 0 || k == n) ? 0.5 : 1.0;
-      wsum += w;
-      m.tawss += w * st.tau;
-      m.p_mean += w * st.p;
-      m.q_mean += w * st.q;
-      m.r_mean += w * st.radius;
-      m.R_mean += w * st.resistance;
-      m.C_mean += w * st.compliance;
-      m.p_min = std::min(m.p_min, st.p);
-      m.p_max = std::max(m.p_max, st.p);
-      m.r_min = std::min(m.r_min, st.radius);
-      m.r_max = std::max(m.r_max, st.radius);
-    }
-    m.tawss /= wsum;
-    m.p_mean /= wsum;
-    m.q_mean /= wsum;
-    m.r_mean /= wsum;
-    m.R_mean /= wsum;
-    m.C_mean /= wsum;
-  }
+  for (int s = 0; s < ns; ++s) sol.segments[s] = segment_summary(net, s, sol);
   return sol;
 }
 

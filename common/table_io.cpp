@@ -351,6 +351,197 @@ struct Reader {
 }  // namespace
 
 // ---- write ----------------------------------------------------------------------------------------
+namespace {
+
+void write_root_attributes(Writer& w, const TableData& t) {
+  w.attr("schema_version", static_cast<long long>(t.schema_version));
+  w.attr("vasotone_version", t.vasotone_version);
+  w.attr("build_time", t.build_time);
+  w.attr("parameter_hash", t.parameter_hash);
+  w.attr("complete", static_cast<long long>(t.complete() ? 1 : 0));
+  w.attr("points_done", static_cast<long long>(t.points_done()));
+  w.attr("points_total", static_cast<long long>(t.grid.num_points()));
+  w.attr("shard", t.shard);
+  w.attr("point_index", std::string("i = (variant * n_mean_pressure + j_pressure) * n_no_ratio + j_no"));
+}
+
+void write_parameters_group(Writer& w, const TableData& t) {
+  auto g = w.group("/parameters");
+  w.strings("/parameters/canonical", {t.parameters_canonical}, "all parameters, config units (key names carry them)", true);
+  w.strings("/parameters/json", {t.parameters_json}, "the same as JSON, with derived values", true);
+  w.strings("/parameters/hashed", {t.hashed_canonical}, "the text whose FNV-1a 64 is /parameter_hash", true);
+}
+
+void write_grid_group(Writer& w, const Grid& G) {
+  auto g = w.group("/grid");
+  w.doubles("/grid/no_ratio", G.no_ratio, G.no_ratio.size(), 0, "1", "endothelial NO ratio N = C_NO,e / C_NO^b (Eq. 24a)");
+  w.doubles("/grid/mean_pressure", G.mean_pressure, G.mean_pressure.size(), 0, "Pa",
+            "cycle-mean segment pressure at which the chemistry's configuration is taken");
+  std::vector<std::string> path_names, names;
+  std::vector<std::uint8_t> reg;
+  for (const auto& v : G.variants) {
+    path_names.push_back(v.pathology);
+    reg.push_back(v.regulation ? 1 : 0);
+    names.push_back(v.name());
+  }
+  w.strings("/grid/variant_pathology", path_names, "pathology of each variant");
+  w.bytes("/grid/variant_regulation", reg, "tone.regulation of each variant (1 = on)");
+  w.strings("/grid/variant_name", names, "");
+}
+
+void write_mesh_group(Writer& w, const TableMesh& M) {
+  auto g = w.group("/mesh");
+  std::vector<double> nodes(2 * M.num_nodes());
+  for (int a = 0; a < M.num_nodes(); ++a) {
+    nodes[2 * a] = M.nodes(0, a);
+    nodes[2 * a + 1] = M.nodes(1, a);
+  }
+  w.doubles("/mesh/nodes", nodes, M.num_nodes(), 2, "m", "reference (unloaded) node coordinates x, y");
+  std::vector<int> el(4 * M.num_elements());
+  for (int e = 0; e < M.num_elements(); ++e)
+    for (int k = 0; k < 4; ++k) el[4 * e + k] = M.elements(k, e);
+  w.ints("/mesh/elements", el, M.num_elements(), 4, "bilinear quadrilaterals, node indices, counter-clockwise");
+  std::vector<int> tissue;
+  for (const auto& tv : M.tissue) tissue.insert(tissue.end(), tv.begin(), tv.end());
+  w.ints("/mesh/tissue", tissue, M.tissue.size(), M.num_elements(), "per variant and element: 0 media, 1 adventitia, 2 calcified");
+  w.ints("/mesh/intima_nodes", M.intima_nodes, M.intima_nodes.size(), 0, "lumen boundary nodes, counter-clockwise");
+  w.ints("/mesh/structure", {M.n_circumferential, M.n_radial, M.n_radial_media}, 3, 0,
+         "n_circumferential, n_radial, n_radial_media (node (i,j) = j * n_circumferential + i)");
+}
+
+// The per-point fields of a table as the columns of /points and /transient (rows of points not done are zero).
+struct PointColumns {
+  std::vector<double> no, pm, c_no, c_ros, la, ls, sp, sa, fit, rms, nom, rosm, lam, ua;
+  std::vector<int> var, stats;
+  std::vector<double> tw, trms, trw;
+  std::vector<int> trows;
+  std::vector<std::uint8_t> has_tr;
+
+  PointColumns(int np, int nn, int ne, int ns)
+      : no(np), pm(np), c_no(std::size_t(np) * nn, 0.0), c_ros(c_no.size(), 0.0), la(std::size_t(np) * ne, 0.0),
+        ls(la.size(), 0.0), sp(std::size_t(np) * ns, 0.0), sa(sp.size(), 0.0), fit(std::size_t(np) * 4, 0.0),
+        rms(np, 0.0), nom(np, 0.0), rosm(np, 0.0), lam(np, 0.0), ua(np, 0.0), var(np),
+        stats(std::size_t(np) * kStatsColumns, 0), tw(std::size_t(np) * kTransientRates, 0.0), trms(np, 0.0),
+        trw(std::size_t(np) * kMaxTransientRows * kTransientRates, 0.0), trows(np, 0), has_tr(np, 0) {}
+
+  // Row i from point P (nn nodes, ne elements, ns sweep points).
+  void set(int i, const PointData& P, int nn, int ne, int ns) {
+    auto copy = [&](const std::vector<double>& src, std::vector<double>& dst, int n, const char* what) {
+      if (static_cast<int>(src.size()) != n)
+        throw InternalError(std::string("write_table: point field ") + what + " has the wrong size");
+      std::copy(src.begin(), src.end(), dst.begin() + std::size_t(i) * n);
+    };
+    copy(P.c_no, c_no, nn, "c_no");
+    copy(P.c_ros, c_ros, nn, "c_ros");
+    copy(P.lambda_a, la, ne, "lambda_a");
+    copy(P.lambda_s, ls, ne, "lambda_s");
+    copy(P.sweep_pressure, sp, ns, "sweep_pressure");
+    copy(P.sweep_area, sa, ns, "sweep_area");
+    std::copy(P.fit, P.fit + 4, fit.begin() + 4 * i);
+    rms[i] = P.fit_rms;
+    nom[i] = P.no_media_mean;
+    rosm[i] = P.ros_media_mean;
+    lam[i] = P.lambda_a_media_mean;
+    ua[i] = P.unloaded_area;
+    const int s[kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
+                                  P.stats.fit_evaluations};
+    std::copy(s, s + kStatsColumns, stats.begin() + kStatsColumns * i);
+    has_tr[i] = P.has_transient ? 1 : 0;
+    std::copy(P.transient_weights, P.transient_weights + kTransientRates, tw.begin() + std::size_t(kTransientRates) * i);
+    trms[i] = P.transient_rms;
+    trows[i] = P.transient_rows;
+    std::copy(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates,
+              trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i);
+  }
+};
+
+PointColumns point_columns(const TableData& t) {
+  const Grid& G = t.grid;
+  const int np = G.num_points(), nn = t.mesh.num_nodes(), ne = t.mesh.num_elements(), ns = t.n_sweep;
+  PointColumns c(np, nn, ne, ns);
+  for (int i = 0; i < np; ++i) {
+    c.no[i] = G.no_ratio[G.no_of(i)];
+    c.pm[i] = G.mean_pressure[G.pressure_of(i)];
+    c.var[i] = G.variant_of(i);
+    if (t.done[i]) c.set(i, t.points[i], nn, ne, ns);
+  }
+  return c;
+}
+
+// /points and, while /points is open, /transient.
+void write_points_groups(Writer& w, const TableData& t) {
+  auto g = w.group("/points");
+  const int np = t.grid.num_points(), nn = t.mesh.num_nodes(), ne = t.mesh.num_elements(), ns = t.n_sweep;
+  const PointColumns c = point_columns(t);
+  w.bytes("/points/done", t.done, "1 = the point was computed (rows of points not done are zero)");
+  w.doubles("/points/no_ratio", c.no, np, 0, "1", "N of each point");
+  w.doubles("/points/mean_pressure", c.pm, np, 0, "Pa", "p_mean of each point");
+  w.ints("/points/variant", c.var, np, 0, "variant index of each point (into /grid/variant_*)");
+  w.doubles("/points/c_no", c.c_no, np, nn, "mol/m^3", "steady NO concentration C_NO at the nodes (material, Eq. 22a)", true);
+  w.doubles("/points/c_ros", c.c_ros, np, nn, "mol/m^3", "steady ROS concentration C_ROS at the nodes (Eq. 22b)", true);
+  w.doubles("/points/lambda_a", c.la, np, ne, "1", "SMC active stretch per element (Eq. 25; 1 without SMC)", true);
+  w.doubles("/points/lambda_s", c.ls, np, ne, "1", "collagen inelastic stretch per element (Eq. 26)", true);
+  w.doubles("/points/sweep_pressure", c.sp, np, ns, "Pa", "sweep pressures p_k = k p_max / n_p");
+  w.doubles("/points/sweep_area", c.sa, np, ns, "m^2", "FE lumen area at p_k");
+  w.doubles("/points/fit", c.fit, np, 4, "m^2, 1, Pa, m^2", "Eq. 27 coefficients a, b, c, d (columns)");
+  w.doubles("/points/fit_rms", c.rms, np, 0, "m^2", "rms of A_fit(p_k) - A_k");
+  w.doubles("/points/no_media_mean", c.nom, np, 0, "1", "area mean of C_NO / C_NO^b over the healthy media");
+  w.doubles("/points/ros_media_mean", c.rosm, np, 0, "1", "area mean of C_ROS / C_ROS^b over the healthy media");
+  w.doubles("/points/lambda_a_media_mean", c.lam, np, 0, "1", "area mean of lambda_a over the healthy media");
+  w.doubles("/points/unloaded_area", c.ua, np, 0, "m^2", "FE lumen area at p = 0");
+  w.ints("/points/iterations", c.stats, np, kStatsColumns,
+         "tone fixed-point iterations, chemistry Newton iterations, FE Newton iterations, fit evaluations");
+  auto gt = w.group("/transient");
+  w.doubles("/transient/rates", transient_rates(), kTransientRates, 0, "1/s", "rates r_k of the first-order lags");
+  w.bytes("/transient/has_weights", c.has_tr, "1 = the point holds a step-response fit (one per variant and p_mean)");
+  w.doubles("/transient/weights", c.tw, np, kTransientRates, "1",
+            "weights w_k (sum 1) of the normalised media-mean NO step response sum_k w_k (1 - exp(-r_k t))");
+  w.doubles("/transient/rms", c.trms, np, 0, "1", "rms misfit of that fit (normalised response)");
+  w.ints("/transient/rows", c.trows, np, 0, "radial media element rows with their own lag weights");
+  w.doubles("/transient/row_weights", c.trw, np, kMaxTransientRows * kTransientRates, "1",
+            "per row j (intima j = 0) the weights w_jk of its mean element NO step response, j-major");
+}
+
+void write_surrogate_group(Writer& w, const TableData& t) {
+  const Grid& G = t.grid;
+  if (t.lines.size() != G.variants.size() * G.mean_pressure.size())
+    throw InternalError("write_table: one surrogate line per variant and p_mean node expected");
+  auto g = w.group("/surrogate");
+  std::vector<int> start = {0}, kstart = {0}, kinks;
+  std::vector<double> no, coef;
+  std::vector<std::uint8_t> refit;
+  for (const auto& L : t.lines) {
+    for (std::size_t k = 0; k < L.no_ratio.size(); ++k) {
+      no.push_back(L.no_ratio[k]);
+      coef.insert(coef.end(), L.coef[k].begin(), L.coef[k].end());
+      refit.push_back(L.refit[k]);
+    }
+    start.push_back(static_cast<int>(no.size()));
+    kinks.insert(kinks.end(), L.kinks.begin(), L.kinks.end());
+    kstart.push_back(static_cast<int>(kinks.size()));
+  }
+  w.ints("/surrogate/line_start", start, start.size(), 0,
+         "line l = variant * n_mean_pressure + j_pressure holds nodes line_start[l] .. line_start[l+1]-1");
+  w.doubles("/surrogate/no_ratio", no, no.size(), 0, "1", "N of each node of the lines");
+  w.doubles("/surrogate/coefficients", coef, no.size(), 4, "m^2, 1, 1/Pa, m^2",
+            "constrained Eq. 27 fit as a, b, s = b/c, d (A = a / (1 + exp(b - s p)) + d)");
+  w.bytes("/surrogate/refit", refit, "0 = FE node (the full model's fit), 1 = fit of PCHIP-interpolated FE sweep areas");
+  w.ints("/surrogate/kink_start", kstart, kstart.size(), 0, "kinks of line l: kinks[kink_start[l] .. kink_start[l+1]-1]");
+  w.ints("/surrogate/kinks", kinks, kinks.size(), 0,
+         "node index within its line where b reaches its bound (c > 0 constraint active on one side)");
+}
+
+void write_build_group(Writer& w, const TableData& t) {
+  const int np = t.grid.num_points();
+  auto g = w.group("/build");
+  std::vector<double> sec = t.point_seconds;
+  sec.resize(np, 0.0);
+  w.doubles("/build/point_seconds", sec, np, 0, "s", "wall time per point (machine dependent, not reproducible)");
+  w.doubles("/build/build_seconds", {t.build_seconds}, 1, 0, "s", "wall time of the build (not reproducible)");
+}
+
+}  // namespace
+
 void write_table(const std::string& path, const TableData& t) {
   QuietErrors quiet;
   const int np = t.grid.num_points();
@@ -361,166 +552,13 @@ void write_table(const std::string& path, const TableData& t) {
   Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
   if (!file.ok()) throw IoError("table " + path + ": cannot create the file (directory missing or not writable?)");
   Writer w{path, file.get()};
-
-  w.attr("schema_version", static_cast<long long>(t.schema_version));
-  w.attr("vasotone_version", t.vasotone_version);
-  w.attr("build_time", t.build_time);
-  w.attr("parameter_hash", t.parameter_hash);
-  w.attr("complete", static_cast<long long>(t.complete() ? 1 : 0));
-  w.attr("points_done", static_cast<long long>(t.points_done()));
-  w.attr("points_total", static_cast<long long>(np));
-  w.attr("shard", t.shard);
-  w.attr("point_index", std::string("i = (variant * n_mean_pressure + j_pressure) * n_no_ratio + j_no"));
-
-  {
-    auto g = w.group("/parameters");
-    w.strings("/parameters/canonical", {t.parameters_canonical}, "all parameters, config units (key names carry them)", true);
-    w.strings("/parameters/json", {t.parameters_json}, "the same as JSON, with derived values", true);
-    w.strings("/parameters/hashed", {t.hashed_canonical}, "the text whose FNV-1a 64 is /parameter_hash", true);
-  }
-  const Grid& G = t.grid;
-  {
-    auto g = w.group("/grid");
-    w.doubles("/grid/no_ratio", G.no_ratio, G.no_ratio.size(), 0, "1", "endothelial NO ratio N = C_NO,e / C_NO^b (Eq. 24a)");
-    w.doubles("/grid/mean_pressure", G.mean_pressure, G.mean_pressure.size(), 0, "Pa",
-              "cycle-mean segment pressure at which the chemistry's configuration is taken");
-    std::vector<std::string> path_names, names;
-    std::vector<std::uint8_t> reg;
-    for (const auto& v : G.variants) {
-      path_names.push_back(v.pathology);
-      reg.push_back(v.regulation ? 1 : 0);
-      names.push_back(v.name());
-    }
-    w.strings("/grid/variant_pathology", path_names, "pathology of each variant");
-    w.bytes("/grid/variant_regulation", reg, "tone.regulation of each variant (1 = on)");
-    w.strings("/grid/variant_name", names, "");
-  }
-  const TableMesh& M = t.mesh;
-  {
-    auto g = w.group("/mesh");
-    std::vector<double> nodes(2 * M.num_nodes());
-    for (int a = 0; a < M.num_nodes(); ++a) {
-      nodes[2 * a] = M.nodes(0, a);
-      nodes[2 * a + 1] = M.nodes(1, a);
-    }
-    w.doubles("/mesh/nodes", nodes, M.num_nodes(), 2, "m", "reference (unloaded) node coordinates x, y");
-    std::vector<int> el(4 * M.num_elements());
-    for (int e = 0; e < M.num_elements(); ++e)
-      for (int k = 0; k < 4; ++k) el[4 * e + k] = M.elements(k, e);
-    w.ints("/mesh/elements", el, M.num_elements(), 4, "bilinear quadrilaterals, node indices, counter-clockwise");
-    std::vector<int> tissue;
-    for (const auto& tv : M.tissue) tissue.insert(tissue.end(), tv.begin(), tv.end());
-    w.ints("/mesh/tissue", tissue, M.tissue.size(), M.num_elements(), "per variant and element: 0 media, 1 adventitia, 2 calcified");
-    w.ints("/mesh/intima_nodes", M.intima_nodes, M.intima_nodes.size(), 0, "lumen boundary nodes, counter-clockwise");
-    w.ints("/mesh/structure", {M.n_circumferential, M.n_radial, M.n_radial_media}, 3, 0,
-           "n_circumferential, n_radial, n_radial_media (node (i,j) = j * n_circumferential + i)");
-  }
-  {
-    auto g = w.group("/points");
-    const int nn = M.num_nodes(), ne = M.num_elements(), ns = t.n_sweep;
-    std::vector<double> no(np), pm(np), c_no(std::size_t(np) * nn, 0.0), c_ros(c_no.size(), 0.0),
-        la(std::size_t(np) * ne, 0.0), ls(la.size(), 0.0), sp(std::size_t(np) * ns, 0.0), sa(sp.size(), 0.0),
-        fit(std::size_t(np) * 4, 0.0), rms(np, 0.0), nom(np, 0.0), rosm(np, 0.0), lam(np, 0.0), ua(np, 0.0);
-    std::vector<int> var(np), stats(std::size_t(np) * kStatsColumns, 0);
-    std::vector<double> tw(std::size_t(np) * kTransientRates, 0.0), trms(np, 0.0),
-        trw(std::size_t(np) * kMaxTransientRows * kTransientRates, 0.0);
-    std::vector<int> trows(np, 0);
-    std::vector<std::uint8_t> has_tr(np, 0);
-    for (int i = 0; i < np; ++i) {
-      no[i] = G.no_ratio[G.no_of(i)];
-      pm[i] = G.mean_pressure[G.pressure_of(i)];
-      var[i] = G.variant_of(i);
-      if (!t.done[i]) continue;
-      const PointData& P = t.points[i];
-      auto copy = [&](const std::vector<double>& src, std::vector<double>& dst, int n, const char* what) {
-        if (static_cast<int>(src.size()) != n)
-          throw InternalError(std::string("write_table: point field ") + what + " has the wrong size");
-        std::copy(src.begin(), src.end(), dst.begin() + std::size_t(i) * n);
-      };
-      copy(P.c_no, c_no, nn, "c_no");
-      copy(P.c_ros, c_ros, nn, "c_ros");
-      copy(P.lambda_a, la, ne, "lambda_a");
-      copy(P.lambda_s, ls, ne, "lambda_s");
-      copy(P.sweep_pressure, sp, ns, "sweep_pressure");
-      copy(P.sweep_area, sa, ns, "sweep_area");
-      std::copy(P.fit, P.fit + 4, fit.begin() + 4 * i);
-      rms[i] = P.fit_rms;
-      nom[i] = P.no_media_mean;
-      rosm[i] = P.ros_media_mean;
-      lam[i] = P.lambda_a_media_mean;
-      ua[i] = P.unloaded_area;
-      const int s[kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
-                                    P.stats.fit_evaluations};
-      std::copy(s, s + kStatsColumns, stats.begin() + kStatsColumns * i);
-      has_tr[i] = P.has_transient ? 1 : 0;
-      std::copy(P.transient_weights, P.transient_weights + kTransientRates, tw.begin() + std::size_t(kTransientRates) * i);
-      trms[i] = P.transient_rms;
-      trows[i] = P.transient_rows;
-      std::copy(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates,
-                trw.begin() + std::size_t(kMaxTransientRows * kTransientRates) * i);
-    }
-    w.bytes("/points/done", t.done, "1 = the point was computed (rows of points not done are zero)");
-    w.doubles("/points/no_ratio", no, np, 0, "1", "N of each point");
-    w.doubles("/points/mean_pressure", pm, np, 0, "Pa", "p_mean of each point");
-    w.ints("/points/variant", var, np, 0, "variant index of each point (into /grid/variant_*)");
-    w.doubles("/points/c_no", c_no, np, nn, "mol/m^3", "steady NO concentration C_NO at the nodes (material, Eq. 22a)", true);
-    w.doubles("/points/c_ros", c_ros, np, nn, "mol/m^3", "steady ROS concentration C_ROS at the nodes (Eq. 22b)", true);
-    w.doubles("/points/lambda_a", la, np, ne, "1", "SMC active stretch per element (Eq. 25; 1 without SMC)", true);
-    w.doubles("/points/lambda_s", ls, np, ne, "1", "collagen inelastic stretch per element (Eq. 26)", true);
-    w.doubles("/points/sweep_pressure", sp, np, ns, "Pa", "sweep pressures p_k = k p_max / n_p");
-    w.doubles("/points/sweep_area", sa, np, ns, "m^2", "FE lumen area at p_k");
-    w.doubles("/points/fit", fit, np, 4, "m^2, 1, Pa, m^2", "Eq. 27 coefficients a, b, c, d (columns)");
-    w.doubles("/points/fit_rms", rms, np, 0, "m^2", "rms of A_fit(p_k) - A_k");
-    w.doubles("/points/no_media_mean", nom, np, 0, "1", "area mean of C_NO / C_NO^b over the healthy media");
-    w.doubles("/points/ros_media_mean", rosm, np, 0, "1", "area mean of C_ROS / C_ROS^b over the healthy media");
-    w.doubles("/points/lambda_a_media_mean", lam, np, 0, "1", "area mean of lambda_a over the healthy media");
-    w.doubles("/points/unloaded_area", ua, np, 0, "m^2", "FE lumen area at p = 0");
-    w.ints("/points/iterations", stats, np, kStatsColumns,
-           "tone fixed-point iterations, chemistry Newton iterations, FE Newton iterations, fit evaluations");
-    auto gt = w.group("/transient");
-    w.doubles("/transient/rates", transient_rates(), kTransientRates, 0, "1/s", "rates r_k of the first-order lags");
-    w.bytes("/transient/has_weights", has_tr, "1 = the point holds a step-response fit (one per variant and p_mean)");
-    w.doubles("/transient/weights", tw, np, kTransientRates, "1",
-              "weights w_k (sum 1) of the normalised media-mean NO step response sum_k w_k (1 - exp(-r_k t))");
-    w.doubles("/transient/rms", trms, np, 0, "1", "rms misfit of that fit (normalised response)");
-    w.ints("/transient/rows", trows, np, 0, "radial media element rows with their own lag weights");
-    w.doubles("/transient/row_weights", trw, np, kMaxTransientRows * kTransientRates, "1",
-              "per row j (intima j = 0) the weights w_jk of its mean element NO step response, j-major");
-  }
-  if (!t.lines.empty()) {
-    if (t.lines.size() != G.variants.size() * G.mean_pressure.size())
-      throw InternalError("write_table: one surrogate line per variant and p_mean node expected");
-    auto g = w.group("/surrogate");
-    std::vector<int> start = {0}, kstart = {0}, kinks;
-    std::vector<double> no, coef;
-    std::vector<std::uint8_t> refit;
-    for (const auto& L : t.lines) {
-      for (std::size_t k = 0; k < L.no_ratio.size(); ++k) {
-        no.push_back(L.no_ratio[k]);
-        coef.insert(coef.end(), L.coef[k].begin(), L.coef[k].end());
-        refit.push_back(L.refit[k]);
-      }
-      start.push_back(static_cast<int>(no.size()));
-      kinks.insert(kinks.end(), L.kinks.begin(), L.kinks.end());
-      kstart.push_back(static_cast<int>(kinks.size()));
-    }
-    w.ints("/surrogate/line_start", start, start.size(), 0,
-           "line l = variant * n_mean_pressure + j_pressure holds nodes line_start[l] .. line_start[l+1]-1");
-    w.doubles("/surrogate/no_ratio", no, no.size(), 0, "1", "N of each node of the lines");
-    w.doubles("/surrogate/coefficients", coef, no.size(), 4, "m^2, 1, 1/Pa, m^2",
-              "constrained Eq. 27 fit as a, b, s = b/c, d (A = a / (1 + exp(b - s p)) + d)");
-    w.bytes("/surrogate/refit", refit, "0 = FE node (the full model's fit), 1 = fit of PCHIP-interpolated FE sweep areas");
-    w.ints("/surrogate/kink_start", kstart, kstart.size(), 0, "kinks of line l: kinks[kink_start[l] .. kink_start[l+1]-1]");
-    w.ints("/surrogate/kinks", kinks, kinks.size(), 0,
-           "node index within its line where b reaches its bound (c > 0 constraint active on one side)");
-  }
-  {
-    auto g = w.group("/build");
-    std::vector<double> sec = t.point_seconds;
-    sec.resize(np, 0.0);
-    w.doubles("/build/point_seconds", sec, np, 0, "s", "wall time per point (machine dependent, not reproducible)");
-    w.doubles("/build/build_seconds", {t.build_seconds}, 1, 0, "s", "wall time of the build (not reproducible)");
-  }
+  write_root_attributes(w, t);
+  write_parameters_group(w, t);
+  write_grid_group(w, t.grid);
+  write_mesh_group(w, t.mesh);
+  write_points_groups(w, t);
+  if (!t.lines.empty()) write_surrogate_group(w, t);
+  write_build_group(w, t);
   if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (out of memory?)");
   w.attr(kChecksumAttribute, data_checksum(file.get(), path));  // over the datasets as stored
   save_h5_image(file.get(), path, "table " + path);

@@ -94,6 +94,11 @@ struct WallReactionDiffusion::Impl {
   Stats stats;
 
   Impl(const Mesh& mesh_in, const ChemistryConstants& c_in);
+  // Set-up steps of the constructor, in this order.
+  void init_reference_geometry();  // qp, eps, m, b_no, b_ros
+  void init_stiffness_pattern();   // S, el_pos
+  void init_free_dofs();           // dirichlet, free_node(s), Jm and its position maps
+  void init_outer_edges();         // outer_edges
   void assemble_diffusion(const Eigen::Matrix2Xd* x);
   void apply_dirichlet(ChemFields& y, double t) const;
   // Residual (per node, 2 x n, Dirichlet nodes zero) of m (ct y + hist) + D S y + reactions - forcing.
@@ -102,6 +107,11 @@ struct WallReactionDiffusion::Impl {
   void jacobian(const ChemFields& y, double ct);
   // Newton on the implicit equations; false if not converged (y then holds the last iterate).
   bool newton(ChemFields& y, double ct, const ChemFields* hist, double t, ChemSolveReport& rep);
+  // Parts of newton: the correction out = -J^-1 res on the free dofs with the current factorisation (rhs:
+  // scratch), returning max |out|; the trial point y + alpha delta; the largest admissible step length.
+  double solve_correction(const Eigen::Matrix2Xd& res, Eigen::VectorXd& rhs, Eigen::VectorXd& out);
+  void set_trial(const ChemFields& y, const Eigen::VectorXd& delta, double alpha, ChemFields& trial) const;
+  double max_admissible_step(const ChemFields& y, const Eigen::VectorXd& delta) const;
   bool factorize_at(const ChemFields& y, double ct);  // Newton matrix at y, numeric LU
   // One BDF2 (or BE) step; false if Newton failed (s unchanged).
   bool try_step(ChemTransient& s, double h, ChemSolveReport& rep);
@@ -115,15 +125,24 @@ WallReactionDiffusion::Impl::Impl(const Mesh& mesh_in, const ChemistryConstants&
   if (static_cast<int>(mesh.tissue.size()) != ne) throw InputError("chemistry: mesh.tissue must have one tag per element");
   if (mesh.intima_nodes.empty()) throw InputError("chemistry: mesh has no intima nodes (Dirichlet boundary of Eq. 23a)");
   rho = c.eta + c.K * (c.c_no_b + c.c_ros_b);
+  init_reference_geometry();
+  init_stiffness_pattern();
+  init_free_dofs();
+  init_outer_edges();
+  dirichlet_fn = [](int, double) { return Eigen::Vector2d::Zero(); };
+  assemble_diffusion(nullptr);
+}
 
-  // Reference geometry at the Gauss points.
+// Reference geometry at the Gauss points.
+void WallReactionDiffusion::Impl::init_reference_geometry() {
+  const int ne = mesh.num_elements();
   qp.resize(ne);
   eps.resize(ne);
   m = Eigen::VectorXd::Zero(n);
   b_no = Eigen::VectorXd::Zero(n);
   b_ros = Eigen::VectorXd::Zero(n);
   // Basal imbalance per unit mass of Eq. 22 (after division by C^b): healthy tissue has the basal
-  // production, calcified none (MODEL.md §2). Computed once so that the healthy value is the round-off
+  // production, calcified none (docs/model.md §2). Computed once so that the healthy value is the round-off
   // of Eq. 28 and nothing else.
   const double imb_no_healthy = c.eta + c.K * c.c_ros_b - c.p_no_b / c.c_no_b;
   const double imb_ros_healthy = c.K * c.c_no_b - c.p_ros_b / c.c_ros_b;
@@ -165,24 +184,27 @@ WallReactionDiffusion::Impl::Impl(const Mesh& mesh_in, const ChemistryConstants&
       }
     }
   }
+}
 
-  // Pattern of S and the element scatter map (analysed once).
-  {
-    std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(16 * ne);
-    for (int e = 0; e < ne; ++e)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) t.emplace_back(mesh.elements(a, e), mesh.elements(b, e), 0.0);
-    S.resize(n, n);
-    S.setFromTriplets(t.begin(), t.end());
-    S.makeCompressed();
-    el_pos.resize(ne);
-    for (int e = 0; e < ne; ++e)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) el_pos[e][4 * a + b] = find_entry(S, mesh.elements(a, e), mesh.elements(b, e));
-  }
+// Pattern of S and the element scatter map (analysed once).
+void WallReactionDiffusion::Impl::init_stiffness_pattern() {
+  const int ne = mesh.num_elements();
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(16 * ne);
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) t.emplace_back(mesh.elements(a, e), mesh.elements(b, e), 0.0);
+  S.resize(n, n);
+  S.setFromTriplets(t.begin(), t.end());
+  S.makeCompressed();
+  el_pos.resize(ne);
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) el_pos[e][4 * a + b] = find_entry(S, mesh.elements(a, e), mesh.elements(b, e));
+}
 
-  // Dirichlet nodes (Eq. 23a) and the free-dof Jacobian pattern.
+// Dirichlet nodes (Eq. 23a) and the free-dof Jacobian pattern.
+void WallReactionDiffusion::Impl::init_free_dofs() {
   dirichlet.assign(n, 0);
   for (int a : mesh.intima_nodes) {
     if (a < 0 || a >= n) throw InputError("chemistry: intima node index out of range");
@@ -233,8 +255,10 @@ WallReactionDiffusion::Impl::Impl(const Mesh& mesh_in, const ChemistryConstants&
       pos_vu[k] = find_entry(Jm, 2 * k + 1, 2 * k);
     }
   }
+}
 
-  // Outer boundary edges (zero flux, Eq. 23b; the verification flux hook integrates over them).
+// Outer boundary edges (zero flux, Eq. 23b; the verification flux hook integrates over them).
+void WallReactionDiffusion::Impl::init_outer_edges() {
   const auto& ob = mesh.outer_nodes;
   if (ob.size() >= 3) {
     double area2 = 0;  // twice the signed area of the outer polygon
@@ -248,9 +272,6 @@ WallReactionDiffusion::Impl::Impl(const Mesh& mesh_in, const ChemistryConstants&
       outer_edges.push_back(area2 > 0 ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
     }
   }
-
-  dirichlet_fn = [](int, double) { return Eigen::Vector2d::Zero(); };
-  assemble_diffusion(nullptr);
 }
 
 void WallReactionDiffusion::Impl::assemble_diffusion(const Eigen::Matrix2Xd* x) {
@@ -402,6 +423,44 @@ bool WallReactionDiffusion::Impl::factorize_at(const ChemFields& y, double ct) {
   return factor_valid;
 }
 
+double WallReactionDiffusion::Impl::solve_correction(const Eigen::Matrix2Xd& res, Eigen::VectorXd& rhs,
+                                                     Eigen::VectorXd& out) {
+  const int nf = static_cast<int>(free_nodes.size());
+  for (int k = 0; k < nf; ++k) {
+    rhs[2 * k] = -res(0, free_nodes[k]);
+    rhs[2 * k + 1] = -res(1, free_nodes[k]);
+  }
+  const auto t0 = Clock::now();
+  out = solver_kind == ChemLinearSolver::SparseLU ? Eigen::VectorXd(slu.solve(rhs)) : Eigen::VectorXd(umf.solve(rhs));
+  stats.solve_seconds += seconds_since(t0);
+  return out.cwiseAbs().maxCoeff();
+}
+
+void WallReactionDiffusion::Impl::set_trial(const ChemFields& y, const Eigen::VectorXd& delta, double alpha,
+                                            ChemFields& trial) const {
+  for (int k = 0; k < static_cast<int>(free_nodes.size()); ++k) {
+    const int a = free_nodes[k];
+    trial.u[a] = y.u[a] + alpha * delta[2 * k];
+    trial.v[a] = y.v[a] + alpha * delta[2 * k + 1];
+  }
+}
+
+// Keep concentrations admissible: a step may not take a node that is above the floor
+// -1 - admissible_undershoot (C >= -undershoot C^b) below it. The bilinear reaction has spurious
+// roots with negative concentrations (e.g. ROS < 0 where NO ~ 0 in a calcification); this keeps
+// the iteration in the physical region without touching the quadratic convergence near the root.
+double WallReactionDiffusion::Impl::max_admissible_step(const ChemFields& y, const Eigen::VectorXd& delta) const {
+  double am = 1.0;
+  const double floor = -1.0 - options.admissible_undershoot;
+  for (int k = 0; k < static_cast<int>(free_nodes.size()); ++k) {
+    const int a = free_nodes[k];
+    const double yu = y.u[a], yv = y.v[a], du = delta[2 * k], dv = delta[2 * k + 1];
+    if (yu > floor && yu + du < floor) am = std::min(am, 0.9 * (yu - floor) / -du);
+    if (yv > floor && yv + dv < floor) am = std::min(am, 0.9 * (yv - floor) / -dv);
+  }
+  return am;
+}
+
 bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFields* hist, double t,
                                          ChemSolveReport& rep) {
   // Error-oriented damped Newton (Deuflhard's natural monotonicity test): a step y + alpha delta is
@@ -423,23 +482,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
   const int nf = static_cast<int>(free_nodes.size());
   Eigen::VectorXd rhs(2 * nf), delta(2 * nf), delta_bar(2 * nf);
   ChemFields trial = y;
-  auto solve = [&](const Eigen::Matrix2Xd& res, Eigen::VectorXd& out) {
-    for (int k = 0; k < nf; ++k) {
-      rhs[2 * k] = -res(0, free_nodes[k]);
-      rhs[2 * k + 1] = -res(1, free_nodes[k]);
-    }
-    const auto t0 = Clock::now();
-    out = solver_kind == ChemLinearSolver::SparseLU ? Eigen::VectorXd(slu.solve(rhs)) : Eigen::VectorXd(umf.solve(rhs));
-    stats.solve_seconds += seconds_since(t0);
-    return out.cwiseAbs().maxCoeff();
-  };
-  auto set_trial = [&](double alpha) {
-    for (int k = 0; k < nf; ++k) {
-      const int a = free_nodes[k];
-      trial.u[a] = y.u[a] + alpha * delta[2 * k];
-      trial.v[a] = y.v[a] + alpha * delta[2 * k + 1];
-    }
-  };
+  auto solve = [&](const Eigen::Matrix2Xd& res, Eigen::VectorXd& out) { return solve_correction(res, rhs, out); };
   bool fresh = false;
   if (!options.reuse_factorization || !factor_valid || factor_ct != ct) {
     if (!factorize_at(y, ct)) return false;
@@ -459,7 +502,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
     // Error estimate after taking delta: theta / (1 - theta) |delta| with the last observed contraction.
     const double est = (theta_last < 0.5 ? theta_last / (1 - theta_last) : 1.0) * inc;
     if (est <= options.increment_tolerance || inc <= options.increment_tolerance) {
-      set_trial(1.0);
+      set_trial(y, delta, 1.0, trial);
       std::swap(y.u, trial.u);
       std::swap(y.v, trial.v);
       residual(y, ct, hist, t, r);
@@ -467,24 +510,9 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
       rep.increment = inc;
       return std::isfinite(rep.residual);
     }
-    // Keep concentrations admissible: a step may not take a node that is above the floor
-    // -1 - admissible_undershoot (C >= -undershoot C^b) below it. The bilinear reaction has spurious
-    // roots with negative concentrations (e.g. ROS < 0 where NO ~ 0 in a calcification); this keeps
-    // the iteration in the physical region without touching the quadratic convergence near the root.
-    auto max_admissible_step = [&]() {
-      double am = 1.0;
-      const double floor = -1.0 - options.admissible_undershoot;
-      for (int k = 0; k < nf; ++k) {
-        const int a = free_nodes[k];
-        const double yu = y.u[a], yv = y.v[a], du = delta[2 * k], dv = delta[2 * k + 1];
-        if (yu > floor && yu + du < floor) am = std::min(am, 0.9 * (yu - floor) / -du);
-        if (yv > floor && yv + dv < floor) am = std::min(am, 0.9 * (yv - floor) / -dv);
-      }
-      return am;
-    };
-    double alpha = max_admissible_step(), theta = 0.0, inc_bar = 0.0;
+    double alpha = max_admissible_step(y, delta), theta = 0.0, inc_bar = 0.0;
     while (true) {
-      set_trial(alpha);
+      set_trial(y, delta, alpha, trial);
       residual(trial, ct, hist, t, r_trial);
       inc_bar = solve(r_trial, delta_bar);
       theta = inc_bar / inc;
@@ -494,7 +522,7 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
         fresh = true;
         inc = solve(r, delta);
         if (!std::isfinite(inc)) return false;
-        alpha = max_admissible_step();
+        alpha = max_admissible_step(y, delta);
         continue;
       }
       alpha *= 0.5;

@@ -178,6 +178,158 @@ std::vector<std::pair<int, table::SurrogateLine>> read_lines(const std::string& 
   return out;
 }
 
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Which points are done already: every rank reads every checkpoint (from any earlier rank count).
+void resume_from_checkpoints(table::TableData& t, const table::Grid& g, const BuildOptions& o,
+                             const CheckpointLayout& layout, Communicator& comm) {
+  std::string read_error;
+  for (const auto& f : checkpoint_files(o.out)) {
+    try {
+      for (auto& rec : read_checkpoint(f, layout)) {
+        if (rec.index < 0 || rec.index >= g.num_points()) continue;
+        t.points[rec.index] = std::move(rec.data);
+        t.point_seconds[rec.index] = rec.seconds;
+        t.done[rec.index] = 1;
+      }
+    } catch (const InputError& e) {
+      read_error = e.what();
+    }
+  }
+  if (!comm.all(read_error.empty())) throw InputError(read_error.empty() ? "another rank could not read a checkpoint" : read_error);
+}
+
+// Dynamic schedule: the points in order of decreasing estimated cost (longest first), each rank takes the
+// next one from a counter shared by all ranks when it is free. Which rank computes a point does not change
+// its result, so the table does not depend on the rank count or the timing. Costs relative to a regulated
+// point, measured on the default table (/build/point_seconds, 2026-12-14): points without tone regulation
+// reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
+std::vector<int> schedule_order(const table::Grid& g, const std::vector<int>& todo) {
+  std::vector<int> order = todo;
+  auto cost = [&](int i) {
+    double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.35;
+    if (transient_node(g, g.no_of(i))) c *= 2.5;
+    return c;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
+  return order;
+}
+
+PointSpec point_spec(const table::Grid& g, int i) {
+  PointSpec spec;
+  spec.index = i;
+  spec.variant_index = g.variant_of(i);
+  spec.variant = g.variants[spec.variant_index];
+  spec.no_ratio = g.no_ratio[g.no_of(i)];
+  spec.mean_pressure = g.mean_pressure[g.pressure_of(i)];
+  spec.transient = transient_node(g, g.no_of(i));
+  return spec;
+}
+
+// The points of `order` this rank takes from the shared counter, each checkpointed as it is done (rank 0 logs
+// the progress every o.progress_interval s). Returns the first failure ("" if none); counts this rank's points.
+std::string compute_points(const Parameters& p, const table::Grid& g, const PointSolver& solve, const BuildOptions& o,
+                           Communicator& comm, const std::vector<int>& order, const CheckpointLayout& layout,
+                           const BuildSummary& S, Clock::time_point t0, int& computed_here) {
+  const bool root = comm.rank() == 0;
+  const std::unique_ptr<SharedCounter> counter = comm.shared_counter();  // collective
+  CheckpointWriter writer(o.out + ".ckpt." + std::to_string(comm.rank()), layout);
+  computed_here = 0;
+  double last_report = -1e300;
+  char line[256];
+  for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
+    const int i = order[static_cast<std::size_t>(k)];
+    const PointSpec spec = point_spec(g, i);
+    const auto ts = Clock::now();
+    table::PointData d;
+    try {
+      d = solve(variant_parameters(p, spec.variant), spec);
+    } catch (const std::exception& e) {
+      char where[160];
+      std::snprintf(where, sizeof where, "point %d (%s, p_mean = %.6g mmHg, N = %.6g): ", i, spec.variant.name().c_str(),
+                    spec.mean_pressure / units::mmHg, spec.no_ratio);
+      return where + std::string(e.what());
+    }
+    writer.append(i, d, seconds_since(ts));
+    ++computed_here;
+    if (root && o.log) {
+      const double elapsed = seconds_since(t0);
+      int done_all = 0;
+      for (const auto& f : checkpoint_files(o.out)) done_all += checkpoint_record_count(f, layout);
+      done_all = std::min(done_all, S.shard_points);
+      if (elapsed - last_report >= o.progress_interval || done_all == S.shard_points) {
+        last_report = elapsed;
+        const int now = done_all - S.resumed;
+        const double per = now > 0 ? elapsed / now : NAN;
+        const double eta = per * (S.shard_points - done_all);
+        std::snprintf(line, sizeof line, "tables: %d/%d points (%.0f %%), %.2f s/point over %d rank%s, ETA %s",
+                      done_all, S.shard_points, 100.0 * done_all / std::max(1, S.shard_points),
+                      per * comm.size(), comm.size(), comm.size() > 1 ? "s" : "", duration_text(eta).c_str());
+        o.log(line);
+      }
+    }
+  }
+  return "";
+}
+
+// Every rank assembles the table from all checkpoints (the other ranks' points too).
+void gather_points(table::TableData& t, const BuildOptions& o, const CheckpointLayout& layout, int total) {
+  for (const auto& f : checkpoint_files(o.out))
+    for (auto& rec : read_checkpoint(f, layout)) {
+      if (rec.index < 0 || rec.index >= total || rec.index % o.shards != o.shard) continue;
+      t.points[rec.index] = std::move(rec.data);
+      t.point_seconds[rec.index] = rec.seconds;
+      t.done[rec.index] = 1;
+    }
+  for (int i = 0; i < total; ++i)
+    if (i % o.shards == o.shard && !t.done[i])
+      throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
+}
+
+// Surrogate lines of a complete table, dealt to the ranks like the points: lines with tone regulation first
+// (their kinks cost most of the refits), the next line to whichever rank is free; each rank writes its lines to
+// <out>.lines.<rank> and rank 0 collects them into t.lines. A line's result does not depend on the rank.
+void refine_lines(table::TableData& t, const table::Grid& g, const BuildOptions& o, Communicator& comm) {
+  const auto t_lines = Clock::now();
+  const int np = static_cast<int>(g.mean_pressure.size());
+  const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
+  RefineReport R;
+  std::vector<std::pair<int, table::SurrogateLine>> mine_lines;
+  std::vector<int> line_order(n_lines);
+  for (int l = 0; l < n_lines; ++l) line_order[l] = l;
+  std::stable_sort(line_order.begin(), line_order.end(),
+                   [&](int a, int b) { return g.variants[a / np].regulation > g.variants[b / np].regulation; });
+  {
+    const std::unique_ptr<SharedCounter> line_counter = comm.shared_counter();  // collective
+    for (long k = line_counter->next(); k < n_lines; k = line_counter->next()) {
+      const int l = line_order[static_cast<std::size_t>(k)];
+      mine_lines.push_back({l, refine_surrogate_line(t, l / np, l % np, RefineOptions{}, &R)});
+    }
+  }
+  write_lines(o.out + ".lines." + std::to_string(comm.rank()), mine_lines, R);
+  comm.barrier();
+  if (comm.rank() != 0) return;
+  t.lines.assign(n_lines, {});
+  RefineReport total;
+  for (int r = 0; r < comm.size(); ++r) {
+    const std::string f = o.out + ".lines." + std::to_string(r);
+    RefineReport rr;
+    for (auto& [l, line] : read_lines(f, &rr)) t.lines[l] = std::move(line);
+    total.refits += rr.refits;
+    total.kinks += rr.kinks;
+    total.nodes_added += rr.nodes_added;
+    total.max_midpoint_error = std::max(total.max_midpoint_error, rr.max_midpoint_error);
+    fs::remove(f);
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
+                "error %.2g) in %.1f s",
+                total.kinks, total.nodes_added, total.refits, total.max_midpoint_error, seconds_since(t_lines));
+  if (o.log) o.log(line);
+}
+
 }  // namespace
 
 BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointSolver& solve, const BuildOptions& o,
@@ -185,7 +337,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   g.validate();
   if (o.out.empty()) throw InputError("tables build: --out FILE.h5 is required");
   if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards) throw InputError("tables build: invalid shard");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   const bool root = comm.rank() == 0;
   auto log = [&](const std::string& s) {
     if (root && o.log) o.log(s);
@@ -203,22 +355,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
       for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
     comm.barrier();
   }
-  // Which points are done already: every rank reads every checkpoint (from any earlier rank count).
-  std::vector<std::string> error_files;
-  std::string read_error;
-  for (const auto& f : checkpoint_files(o.out)) {
-    try {
-      for (auto& rec : read_checkpoint(f, layout)) {
-        if (rec.index < 0 || rec.index >= g.num_points()) continue;
-        t.points[rec.index] = std::move(rec.data);
-        t.point_seconds[rec.index] = rec.seconds;
-        t.done[rec.index] = 1;
-      }
-    } catch (const InputError& e) {
-      read_error = e.what();
-    }
-  }
-  if (!comm.all(read_error.empty())) throw InputError(read_error.empty() ? "another rank could not read a checkpoint" : read_error);
+  resume_from_checkpoints(t, g, o, layout, comm);
 
   BuildSummary S;
   S.total = g.num_points();
@@ -231,20 +368,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     else
       todo.push_back(i);
   }
-  // Dynamic schedule: the points in order of decreasing estimated cost (longest first), each rank takes the
-  // next one from a counter shared by all ranks when it is free. Which rank computes a point does not change
-  // its result, so the table does not depend on the rank count or the timing. Costs relative to a regulated
-  // point, measured on the default table (/build/point_seconds, 2026-12-14): points without tone regulation
-  // reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
-  std::vector<int> order = todo;
-  {
-    auto cost = [&](int i) {
-      double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.35;
-      if (transient_node(g, g.no_of(i))) c *= 2.5;
-      return c;
-    };
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
-  }
+  const std::vector<int> order = schedule_order(g, todo);
 
   char line[256];
   std::snprintf(line, sizeof line, "tables: %d grid points%s, %d to compute (%d from checkpoints), %s", S.shard_points,
@@ -253,130 +377,24 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   log(line);
   comm.barrier();  // everybody has read the checkpoints before anybody truncates its own
 
-  const std::string my_ckpt = o.out + ".ckpt." + std::to_string(comm.rank());
-  std::string failure;
   int computed_here = 0;  // points this rank took from the counter
-  {
-    const std::unique_ptr<SharedCounter> counter = comm.shared_counter();  // collective
-    CheckpointWriter writer(my_ckpt, layout);
-    computed_here = 0;
-    double last_report = -1e300;
-    for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
-      const int i = order[static_cast<std::size_t>(k)];
-      PointSpec spec;
-      spec.index = i;
-      spec.variant_index = g.variant_of(i);
-      spec.variant = g.variants[spec.variant_index];
-      spec.no_ratio = g.no_ratio[g.no_of(i)];
-      spec.mean_pressure = g.mean_pressure[g.pressure_of(i)];
-      spec.transient = transient_node(g, g.no_of(i));
-      const auto ts = std::chrono::steady_clock::now();
-      table::PointData d;
-      try {
-        d = solve(variant_parameters(p, spec.variant), spec);
-      } catch (const std::exception& e) {
-        char where[160];
-        std::snprintf(where, sizeof where, "point %d (%s, p_mean = %.6g mmHg, N = %.6g): ", i, spec.variant.name().c_str(),
-                      spec.mean_pressure / units::mmHg, spec.no_ratio);
-        failure = where + std::string(e.what());
-        break;
-      }
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
-      writer.append(i, d, sec);
-      ++computed_here;
-      if (root && o.log) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        int done_all = 0;
-        for (const auto& f : checkpoint_files(o.out)) done_all += checkpoint_record_count(f, layout);
-        done_all = std::min(done_all, S.shard_points);
-        if (elapsed - last_report >= o.progress_interval || done_all == S.shard_points) {
-          last_report = elapsed;
-          const int now = done_all - S.resumed;
-          const double per = now > 0 ? elapsed / now : NAN;
-          const double eta = per * (S.shard_points - done_all);
-          std::snprintf(line, sizeof line, "tables: %d/%d points (%.0f %%), %.2f s/point over %d rank%s, ETA %s",
-                        done_all, S.shard_points, 100.0 * done_all / std::max(1, S.shard_points),
-                        per * comm.size(), comm.size(), comm.size() > 1 ? "s" : "", duration_text(eta).c_str());
-          log(line);
-        }
-      }
-    }
-  }
-  const bool ok = comm.all(failure.empty());
-  if (!ok) {
+  const std::string failure = compute_points(p, g, solve, o, comm, order, layout, S, t0, computed_here);
+  if (!comm.all(failure.empty())) {
     if (!failure.empty()) throw SolverError("tables build: " + failure + " (finished points are checkpointed)");
     throw SolverError("tables build: a point failed on another rank (finished points are checkpointed)");
   }
   comm.barrier();
-  {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::snprintf(line, sizeof line, "tables: %d points computed in %s%s", static_cast<int>(todo.size()),
-                  duration_text(elapsed).c_str(),
-                  comm.size() > 1 ? (" (rank 0 computed " + std::to_string(computed_here) + ")").c_str() : "");
-    log(line);
-  }
+  std::snprintf(line, sizeof line, "tables: %d points computed in %s%s", static_cast<int>(todo.size()),
+                duration_text(seconds_since(t0)).c_str(),
+                comm.size() > 1 ? (" (rank 0 computed " + std::to_string(computed_here) + ")").c_str() : "");
+  log(line);
 
   S.computed = static_cast<int>(todo.size());
-  // Every rank assembles the table from all checkpoints (the other ranks' points too).
-  for (const auto& f : checkpoint_files(o.out))
-    for (auto& rec : read_checkpoint(f, layout)) {
-      if (rec.index < 0 || rec.index >= S.total || rec.index % o.shards != o.shard) continue;
-      t.points[rec.index] = std::move(rec.data);
-      t.point_seconds[rec.index] = rec.seconds;
-      t.done[rec.index] = 1;
-    }
-  for (int i = 0; i < S.total; ++i)
-    if (i % o.shards == o.shard && !t.done[i])
-      throw SolverError("tables build: point " + std::to_string(i) + " missing after the build (checkpoint lost?)");
+  gather_points(t, o, layout, S.total);
   if (o.shards > 1) t.shard = std::to_string(o.shard) + "/" + std::to_string(o.shards);
-  if (t.complete()) {
-    // Surrogate lines, dealt to the ranks as below; each writes its lines to <out>.lines.<rank>.
-    const auto t_lines = std::chrono::steady_clock::now();
-    const int n_lines = static_cast<int>(g.variants.size() * g.mean_pressure.size());
-    RefineReport R;
-    std::vector<std::pair<int, table::SurrogateLine>> mine_lines;
-    // Dealt like the points: lines with tone regulation first (their kinks cost most of the refits), the
-    // next line to whichever rank is free. A line's result does not depend on the rank.
-    std::vector<int> line_order(n_lines);
-    for (int l = 0; l < n_lines; ++l) line_order[l] = l;
-    std::stable_sort(line_order.begin(), line_order.end(), [&](int a, int b) {
-      const int np = static_cast<int>(g.mean_pressure.size());
-      return g.variants[a / np].regulation > g.variants[b / np].regulation;
-    });
-    {
-      const std::unique_ptr<SharedCounter> line_counter = comm.shared_counter();  // collective
-      for (long k = line_counter->next(); k < n_lines; k = line_counter->next()) {
-        const int l = line_order[static_cast<std::size_t>(k)];
-        mine_lines.push_back({l, refine_surrogate_line(t, l / static_cast<int>(g.mean_pressure.size()),
-                                                       l % static_cast<int>(g.mean_pressure.size()), RefineOptions{},
-                                                       &R)});
-      }
-    }
-    write_lines(o.out + ".lines." + std::to_string(comm.rank()), mine_lines, R);
-    comm.barrier();
-    if (root) {
-      t.lines.assign(n_lines, {});
-      RefineReport total;
-      for (int r = 0; r < comm.size(); ++r) {
-        const std::string f = o.out + ".lines." + std::to_string(r);
-        RefineReport rr;
-        for (auto& [l, line] : read_lines(f, &rr)) t.lines[l] = std::move(line);
-        total.refits += rr.refits;
-        total.kinks += rr.kinks;
-        total.nodes_added += rr.nodes_added;
-        total.max_midpoint_error = std::max(total.max_midpoint_error, rr.max_midpoint_error);
-        fs::remove(f);
-      }
-      std::snprintf(line, sizeof line,
-                    "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
-                    "error %.2g) in %.1f s",
-                    total.kinks, total.nodes_added, total.refits, total.max_midpoint_error,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t_lines).count());
-      log(line);
-    }
-  }
+  if (t.complete()) refine_lines(t, g, o, comm);
   comm.barrier();  // every rank has read the checkpoints before rank 0 removes them
-  S.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  S.seconds = seconds_since(t0);
   if (root) {
     double total = 0;
     for (double s : t.point_seconds) total += s;

@@ -82,113 +82,135 @@ RefineReport refine_surrogate_lines(table::TableData& t, const RefineOptions& o)
   return rep;
 }
 
-table::SurrogateLine refine_surrogate_line(const table::TableData& t, int v_, int jp_, const RefineOptions& o,
-                                           RefineReport* report) {
+namespace {
+
+// Line (v, jp) of the table: its FE sweep areas with their PCHIP slopes in N (D) and its FE nodes' fits (L).
+void line_from_table(const table::TableData& t, int v, int jp, LineData& D, table::SurrogateLine& L) {
   const table::Grid& G = t.grid;
-  RefineReport& rep = *report;
-  const std::size_t v = static_cast<std::size_t>(v_), jp = static_cast<std::size_t>(jp_);
-  {
-    {
-      LineData D;
-      D.N = G.no_ratio;
-      const int nn = static_cast<int>(D.N.size());
-      const auto& first = t.points[G.index(static_cast<int>(v), static_cast<int>(jp), 0)];
-      D.p = first.sweep_pressure;
-      D.A.assign(D.p.size(), std::vector<double>(nn));
-      D.dA.resize(D.p.size());
-      table::SurrogateLine L;
-      for (int jn = 0; jn < nn; ++jn) {
-        const auto& P = t.points[G.index(static_cast<int>(v), static_cast<int>(jp), jn)];
-        for (std::size_t k = 0; k < D.p.size(); ++k) D.A[k][jn] = P.sweep_area[k];
-        L.no_ratio.push_back(D.N[jn]);
-        L.coef.push_back({P.fit[0], P.fit[1], P.fit[1] / P.fit[2], P.fit[3]});
-        L.refit.push_back(0);
-      }
-      for (std::size_t k = 0; k < D.p.size(); ++k) pchip(D.N, D.A[k], D.dA[k]);
-      auto refit = [&](double n) {
-        ++rep.refits;
-        const SurrogateFit f = fit_surrogate(D.p, D.area_at(n));
-        return std::array<double, 4>{f.surrogate.a, f.surrogate.b, f.surrogate.b / f.surrogate.c, f.surrogate.d};
-      };
-      auto on_bound = [&](const std::array<double, 4>& c) { return c[1] <= o.b_bound; };
-
-      // 1. kinks between FE nodes on different branches
-      std::vector<std::pair<double, std::array<double, 4>>> kink_nodes;
-      for (int jn = 0; jn + 1 < nn; ++jn) {
-        if (on_bound(L.coef[jn]) == on_bound(L.coef[jn + 1])) continue;
-        double lo = D.N[jn], hi = D.N[jn + 1];
-        const bool lo_bound = on_bound(L.coef[jn]);
-        std::array<double, 4> c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
-        double n_bound = lo_bound ? lo : hi;
-        for (int it = 0; it < o.kink_bisections; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          const auto c = refit(mid);
-          if (on_bound(c) == lo_bound) {
-            lo = mid;
-          } else {
-            hi = mid;
-          }
-          if (on_bound(c)) {
-            n_bound = mid;
-            c_bound = c;
-          }
-        }
-        // The node on the bound side closest to the switch: there both branches (nearly) coincide.
-        if (n_bound > D.N[jn] && n_bound < D.N[jn + 1]) kink_nodes.push_back({n_bound, c_bound});
-        else kink_nodes.push_back({lo_bound ? D.N[jn] : D.N[jn + 1], c_bound});
-      }
-      for (const auto& [n, c] : kink_nodes) {
-        const auto it = std::find(L.no_ratio.begin(), L.no_ratio.end(), n);
-        if (it == L.no_ratio.end()) {
-          insert_node(L, n, c);
-          ++rep.nodes_added;
-        }
-        L.kinks.push_back(static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin()));
-        ++rep.kinks;
-      }
-      std::sort(L.kinks.begin(), L.kinks.end());
-
-      // 2. refinement at midpoints. Only intervals next to new nodes can change their prediction (PCHIP
-      // slopes are local), so later rounds test those; a final pass over all intervals confirms.
-      double last_max = 0;
-      std::vector<double> dirty;  // left ends of intervals to test (empty: all)
-      bool full_pass = true;
-      for (int round = 0; round < 4 * o.max_rounds; ++round) {
-        std::vector<std::pair<double, std::array<double, 4>>> add;
-        double round_max = 0;
-        for (std::size_t j = 0; j + 1 < L.no_ratio.size(); ++j) {
-          if (!full_pass && !std::binary_search(dirty.begin(), dirty.end(), L.no_ratio[j])) continue;
-          const double mid = 0.5 * (L.no_ratio[j] + L.no_ratio[j + 1]);
-          const auto c = refit(mid);
-          const Surrogate S = from_coef(c), P = from_coef(predict(L, mid));
-          double e = 0;
-          for (double p : D.p) e = std::max(e, std::abs(P.area(p) / S.area(p) - 1));
-          round_max = std::max(round_max, e);
-          if (e > o.tolerance) add.push_back({mid, c});
-        }
-        if (full_pass) last_max = round_max;
-        if (add.empty()) {
-          if (full_pass) break;
-          full_pass = true;  // confirm everything once more
-          continue;
-        }
-        if (round >= 2 * o.max_rounds) break;  // give up refining: last_max reports what is left
-        for (const auto& [n, c] : add) insert_node(L, n, c);
-        rep.nodes_added += static_cast<int>(add.size());
-        // intervals within two of a new node
-        dirty.clear();
-        for (const auto& [n, c] : add) {
-          const int k = static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin());
-          for (int q = std::max(0, k - 2); q <= std::min(static_cast<int>(L.no_ratio.size()) - 2, k + 1); ++q)
-            dirty.push_back(L.no_ratio[q]);
-        }
-        std::sort(dirty.begin(), dirty.end());
-        full_pass = false;
-      }
-      rep.max_midpoint_error = std::max(rep.max_midpoint_error, last_max);
-      return L;
-    }
+  D.N = G.no_ratio;
+  const int nn = static_cast<int>(D.N.size());
+  const auto& first = t.points[G.index(v, jp, 0)];
+  D.p = first.sweep_pressure;
+  D.A.assign(D.p.size(), std::vector<double>(nn));
+  D.dA.resize(D.p.size());
+  for (int jn = 0; jn < nn; ++jn) {
+    const auto& P = t.points[G.index(v, jp, jn)];
+    for (std::size_t k = 0; k < D.p.size(); ++k) D.A[k][jn] = P.sweep_area[k];
+    L.no_ratio.push_back(D.N[jn]);
+    L.coef.push_back({P.fit[0], P.fit[1], P.fit[1] / P.fit[2], P.fit[3]});
+    L.refit.push_back(0);
   }
+  for (std::size_t k = 0; k < D.p.size(); ++k) pchip(D.N, D.A[k], D.dA[k]);
+}
+
+// The Eq. 27 fit (a, b, s = b/c, d) of the PCHIP-interpolated FE areas at N = n, counted in the report.
+struct Refit {
+  const LineData& D;
+  RefineReport& rep;
+  std::array<double, 4> operator()(double n) const {
+    ++rep.refits;
+    const SurrogateFit f = fit_surrogate(D.p, D.area_at(n));
+    return std::array<double, 4>{f.surrogate.a, f.surrogate.b, f.surrogate.b / f.surrogate.c, f.surrogate.d};
+  }
+};
+
+// 1. Kinks between FE nodes on different branches (b on its bound on one side only), found by bisection.
+void add_kinks(table::SurrogateLine& L, const LineData& D, const RefineOptions& o, const Refit& refit,
+               RefineReport& rep) {
+  auto on_bound = [&](const std::array<double, 4>& c) { return c[1] <= o.b_bound; };
+  const int nn = static_cast<int>(D.N.size());
+  std::vector<std::pair<double, std::array<double, 4>>> kink_nodes;
+  for (int jn = 0; jn + 1 < nn; ++jn) {
+    if (on_bound(L.coef[jn]) == on_bound(L.coef[jn + 1])) continue;
+    double lo = D.N[jn], hi = D.N[jn + 1];
+    const bool lo_bound = on_bound(L.coef[jn]);
+    std::array<double, 4> c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
+    double n_bound = lo_bound ? lo : hi;
+    for (int it = 0; it < o.kink_bisections; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const auto c = refit(mid);
+      if (on_bound(c) == lo_bound) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+      if (on_bound(c)) {
+        n_bound = mid;
+        c_bound = c;
+      }
+    }
+    // The node on the bound side closest to the switch: there both branches (nearly) coincide.
+    if (n_bound > D.N[jn] && n_bound < D.N[jn + 1]) kink_nodes.push_back({n_bound, c_bound});
+    else kink_nodes.push_back({lo_bound ? D.N[jn] : D.N[jn + 1], c_bound});
+  }
+  for (const auto& [n, c] : kink_nodes) {
+    const auto it = std::find(L.no_ratio.begin(), L.no_ratio.end(), n);
+    if (it == L.no_ratio.end()) {
+      insert_node(L, n, c);
+      ++rep.nodes_added;
+    }
+    L.kinks.push_back(static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin()));
+    ++rep.kinks;
+  }
+  std::sort(L.kinks.begin(), L.kinks.end());
+}
+
+// 2. Refinement at midpoints. Only intervals next to new nodes can change their prediction (PCHIP slopes are
+// local), so later rounds test those; a final pass over all intervals confirms. Returns the largest midpoint
+// error of the last full pass.
+double refine_midpoints(table::SurrogateLine& L, const LineData& D, const RefineOptions& o, const Refit& refit,
+                        RefineReport& rep) {
+  double last_max = 0;
+  std::vector<double> dirty;  // left ends of intervals to test (empty: all)
+  bool full_pass = true;
+  for (int round = 0; round < 4 * o.max_rounds; ++round) {
+    std::vector<std::pair<double, std::array<double, 4>>> add;
+    double round_max = 0;
+    for (std::size_t j = 0; j + 1 < L.no_ratio.size(); ++j) {
+      if (!full_pass && !std::binary_search(dirty.begin(), dirty.end(), L.no_ratio[j])) continue;
+      const double mid = 0.5 * (L.no_ratio[j] + L.no_ratio[j + 1]);
+      const auto c = refit(mid);
+      const Surrogate S = from_coef(c), P = from_coef(predict(L, mid));
+      double e = 0;
+      for (double p : D.p) e = std::max(e, std::abs(P.area(p) / S.area(p) - 1));
+      round_max = std::max(round_max, e);
+      if (e > o.tolerance) add.push_back({mid, c});
+    }
+    if (full_pass) last_max = round_max;
+    if (add.empty()) {
+      if (full_pass) break;
+      full_pass = true;  // confirm everything once more
+      continue;
+    }
+    if (round >= 2 * o.max_rounds) break;  // give up refining: last_max reports what is left
+    for (const auto& [n, c] : add) insert_node(L, n, c);
+    rep.nodes_added += static_cast<int>(add.size());
+    // intervals within two of a new node
+    dirty.clear();
+    for (const auto& [n, c] : add) {
+      const int k = static_cast<int>(std::find(L.no_ratio.begin(), L.no_ratio.end(), n) - L.no_ratio.begin());
+      for (int q = std::max(0, k - 2); q <= std::min(static_cast<int>(L.no_ratio.size()) - 2, k + 1); ++q)
+        dirty.push_back(L.no_ratio[q]);
+    }
+    std::sort(dirty.begin(), dirty.end());
+    full_pass = false;
+  }
+  return last_max;
+}
+
+}  // namespace
+
+table::SurrogateLine refine_surrogate_line(const table::TableData& t, int v, int jp, const RefineOptions& o,
+                                           RefineReport* report) {
+  RefineReport& rep = *report;
+  LineData D;
+  table::SurrogateLine L;
+  line_from_table(t, v, jp, D, L);
+  const Refit refit{D, rep};
+  add_kinks(L, D, o, refit, rep);
+  const double last_max = refine_midpoints(L, D, o, refit, rep);
+  rep.max_midpoint_error = std::max(rep.max_midpoint_error, last_max);
+  return L;
 }
 
 }  // namespace vasotone::offline

@@ -118,6 +118,142 @@ Json vector_json(const std::vector<double>& v, double scale) {
   return a;
 }
 
+// ParaView collection of the sweep's VTU files: "time" = lumen pressure in mmHg.
+void write_sweep_pvd(const std::string& vtu_dir, const std::vector<std::pair<double, std::string>>& vtu_files) {
+  const std::string pvd = (std::filesystem::path(vtu_dir) / "sweep.pvd").string();
+  std::ofstream f(pvd);
+  if (!f) throw InputError("--vtu: cannot write '" + pvd + "'");
+  f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [pm, name] : vtu_files)
+    f << "    <DataSet timestep=\"" << pm << "\" part=\"0\" file=\"" << name << "\"/>\n";
+  f << "  </Collection>\n</VTKFile>\n";
+}
+
+// What a sweep reports, apart from its formatting.
+struct SweepReport {
+  const Parameters& p;
+  const SweepOptions& so;
+  const offline::CrossSectionModel& model;
+  const SweepState& st;
+  const offline::SweepResult& r;
+  std::vector<double> radius, fitted;  // at the sweep pressures: FE radius, Eq. 27 area
+  double seconds = 0;
+};
+
+Json sweep_json(const SweepReport& R) {
+  const Parameters& p = R.p;
+  const offline::SweepResult& r = R.r;
+  const Surrogate& s = r.fit.surrogate;
+  const auto& stats = R.model.stats();
+  Json j = Json::object();
+  j["pressure_mmHg"] = vector_json(r.pressure, units::mmHg);
+  j["area_cm2"] = vector_json(r.area, units::cm2);
+  j["radius_mm"] = vector_json(R.radius, units::mm);
+  j["fit_area_cm2"] = vector_json(R.fitted, units::cm2);
+  // The runtime lumen law (surrogate.law) at the sweep pressures: the points themselves for "pchip".
+  const Surrogate law = make_area_law(s, r.pressure, r.area, p.surrogate.law, "local sweep");
+  std::vector<double> law_area;
+  for (double pk : r.pressure) law_area.push_back(law.area(pk));
+  j["surrogate_area_cm2"] = vector_json(law_area, units::cm2);
+  Json sj = Json::object();
+  sj["law"] = law.law_name();
+  Json range = Json::array();
+  range.push_back(Json(law.p_lo / units::mmHg));
+  range.push_back(Json(law.p_hi / units::mmHg));
+  sj["range_mmHg"] = range;
+  j["surrogate"] = sj;
+  Json fit = Json::object();
+  fit["a_cm2"] = s.a / units::cm2;
+  fit["b"] = s.b;
+  fit["c_mmHg"] = s.c / units::mmHg;
+  fit["d_cm2"] = s.d / units::cm2;
+  fit["rms_cm2"] = r.fit.rms / units::cm2;
+  // The slope b/c stays finite when the c > 0 bound is active (b, c -> 0 together, sigmoid centre at p <= 0).
+  fit["slope_per_mmHg"] = s.b / (s.c / units::mmHg);
+  fit["starts"] = r.fit.starts;
+  j["fit"] = fit;
+  j["state"] = R.st.description;
+  j["shape"] = p.geometry.shape;
+  j["calcified"] = p.calcification.enabled;
+  j["elements"] = R.model.mesh().num_elements();
+  j["newton_iterations"] = r.newton_iterations;
+  j["factorizations"] = r.factorizations;
+  j["lu_fallbacks"] = stats.lu_fallbacks;
+  j["load_steps"] = stats.load_steps;
+  j["step_cuts"] = stats.step_cuts;
+  j["assembly_seconds"] = stats.assembly_seconds;
+  j["factor_seconds"] = stats.factor_seconds;
+  j["solve_seconds"] = stats.solve_seconds;
+  j["fe_seconds"] = r.seconds;
+  j["fit_seconds"] = r.fit_seconds;
+  j["seconds"] = R.seconds;
+  if (!R.so.vtu_dir.empty()) j["vtu_dir"] = R.so.vtu_dir;
+  j["parameters"] = parameters_to_json(p);
+  return j;
+}
+
+std::string sweep_text(const SweepReport& R) {
+  const Parameters& p = R.p;
+  const offline::SweepResult& r = R.r;
+  const Surrogate& s = r.fit.surrogate;
+  const auto& stats = R.model.stats();
+  std::string human;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "local sweep: %s geometry%s, %d elements, %s\n", p.geometry.shape.c_str(),
+                p.calcification.enabled ? " with calcification" : "", R.model.mesh().num_elements(),
+                R.st.summary.c_str());
+  human += buf;
+  human += "  p [mmHg]   A [cm^2]   r [mm]   Eq.27 A [cm^2]\n";
+  for (std::size_t k = 0; k < r.area.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "  %8.2f   %8.5f   %6.4f   %8.5f\n", r.pressure[k] / units::mmHg, r.area[k] / units::cm2,
+                  R.radius[k] / units::mm, R.fitted[k] / units::cm2);
+    human += buf;
+  }
+  std::snprintf(buf, sizeof buf, "Eq. 27 fit: a = %.4f cm^2, b = %.4f, c = %.4f mmHg, d = %.4f cm^2 (rms %.2e cm^2)\n",
+                s.a / units::cm2, s.b, s.c / units::mmHg, s.d / units::cm2, r.fit.rms / units::cm2);
+  human += buf;
+  std::snprintf(buf, sizeof buf,
+                "%d Newton iterations, %d factorizations; FE %.3f s (assembly %.3f, factorization %.3f), total %.3f s\n",
+                r.newton_iterations, r.factorizations, r.seconds, stats.assembly_seconds, stats.factor_seconds,
+                R.seconds);
+  human += buf;
+  if (!R.so.vtu_dir.empty()) human += "VTU files and sweep.pvd in " + R.so.vtu_dir + "\n";
+  return human;
+}
+
+void run_local_sweep(const CommonOptions& o, const SweepOptions& so) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  const Parameters p = o.load();
+  offline::CrossSectionModel model(p);
+  const SweepState st = sweep_element_state(p, model, so);
+  note(o, "local sweep: " + std::to_string(model.mesh().num_elements()) + " elements, " + st.summary);
+
+  offline::SweepObserver observer;
+  std::vector<std::pair<double, std::string>> vtu_files;
+  if (!so.vtu_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(so.vtu_dir, ec);
+    if (ec) throw InputError("--vtu: cannot create directory '" + so.vtu_dir + "': " + ec.message());
+    observer = [&](int k, double pressure, const offline::CrossSectionModel& m) {
+      char name[64];
+      std::snprintf(name, sizeof name, "sweep_%03d.vtu", k);
+      offline::write_vtu((std::filesystem::path(so.vtu_dir) / name).string(), m);
+      vtu_files.emplace_back(pressure / units::mmHg, name);
+    };
+  }
+  const offline::SweepResult r = offline::pressure_sweep(model, st.state, p.sweep, observer);
+  if (!vtu_files.empty()) write_sweep_pvd(so.vtu_dir, vtu_files);
+  SweepReport R{p, so, model, st, r, {}, {}, 0.0};
+  R.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  for (std::size_t k = 0; k < r.area.size(); ++k) {
+    R.radius.push_back(std::sqrt(r.area[k] / units::pi));  // Sect. 2.2.1: r = (A / pi)^(1/2)
+    R.fitted.push_back(r.fit.surrogate.area(r.pressure[k]));
+  }
+  const Json j = sweep_json(R);
+  emit(o, j, sweep_text(R));
+}
+
 }  // namespace
 
 void register_local_sweep(CLI::App* local) {
@@ -140,113 +276,7 @@ void register_local_sweep(CLI::App* local) {
   sub->add_option("--tau-basal-Pa", so.tau_basal_Pa, "tau_b of Eq. 24b for --tawss-ratio, Pa (default 1.74, paper Table 2)");
   sub->add_option("--mean-pressure-mmHg", so.mean_pressure_mmHg,
                   "cycle-mean pressure of the wall state the chemistry diffuses in (default 94, the paper's basal mean)");
-  sub->callback([] {
-    using Clock = std::chrono::steady_clock;
-    const auto t_start = Clock::now();
-    const Parameters p = o.load();
-    offline::CrossSectionModel model(p);
-    const SweepState st = sweep_element_state(p, model, so);
-    note(o, "local sweep: " + std::to_string(model.mesh().num_elements()) + " elements, " + st.summary);
-
-    offline::SweepObserver observer;
-    std::vector<std::pair<double, std::string>> vtu_files;
-    if (!so.vtu_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(so.vtu_dir, ec);
-      if (ec) throw InputError("--vtu: cannot create directory '" + so.vtu_dir + "': " + ec.message());
-      observer = [&](int k, double pressure, const offline::CrossSectionModel& m) {
-        char name[64];
-        std::snprintf(name, sizeof name, "sweep_%03d.vtu", k);
-        offline::write_vtu((std::filesystem::path(so.vtu_dir) / name).string(), m);
-        vtu_files.emplace_back(pressure / units::mmHg, name);
-      };
-    }
-    const offline::SweepResult r = offline::pressure_sweep(model, st.state, p.sweep, observer);
-    if (!vtu_files.empty()) {
-      // ParaView collection: "time" = lumen pressure in mmHg.
-      const std::string pvd = (std::filesystem::path(so.vtu_dir) / "sweep.pvd").string();
-      std::ofstream f(pvd);
-      if (!f) throw InputError("--vtu: cannot write '" + pvd + "'");
-      f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-      for (const auto& [pm, name] : vtu_files)
-        f << "    <DataSet timestep=\"" << pm << "\" part=\"0\" file=\"" << name << "\"/>\n";
-      f << "  </Collection>\n</VTKFile>\n";
-    }
-    const double seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-    const Surrogate& s = r.fit.surrogate;
-    const auto& stats = model.stats();
-
-    Json j = Json::object();
-    j["pressure_mmHg"] = vector_json(r.pressure, units::mmHg);
-    j["area_cm2"] = vector_json(r.area, units::cm2);
-    std::vector<double> radius, fitted;
-    for (std::size_t k = 0; k < r.area.size(); ++k) {
-      radius.push_back(std::sqrt(r.area[k] / units::pi));  // Sect. 2.2.1: r = (A / pi)^(1/2)
-      fitted.push_back(s.area(r.pressure[k]));
-    }
-    j["radius_mm"] = vector_json(radius, units::mm);
-    j["fit_area_cm2"] = vector_json(fitted, units::cm2);
-    // The runtime lumen law (surrogate.law) at the sweep pressures: the points themselves for "pchip".
-    const Surrogate law = make_area_law(s, r.pressure, r.area, p.surrogate.law, "local sweep");
-    std::vector<double> law_area;
-    for (double pk : r.pressure) law_area.push_back(law.area(pk));
-    j["surrogate_area_cm2"] = vector_json(law_area, units::cm2);
-    Json sj = Json::object();
-    sj["law"] = law.law_name();
-    Json range = Json::array();
-    range.push_back(Json(law.p_lo / units::mmHg));
-    range.push_back(Json(law.p_hi / units::mmHg));
-    sj["range_mmHg"] = range;
-    j["surrogate"] = sj;
-    Json fit = Json::object();
-    fit["a_cm2"] = s.a / units::cm2;
-    fit["b"] = s.b;
-    fit["c_mmHg"] = s.c / units::mmHg;
-    fit["d_cm2"] = s.d / units::cm2;
-    fit["rms_cm2"] = r.fit.rms / units::cm2;
-    // The slope b/c stays finite when the c > 0 bound is active (b, c -> 0 together, sigmoid centre at p <= 0).
-    fit["slope_per_mmHg"] = s.b / (s.c / units::mmHg);
-    fit["starts"] = r.fit.starts;
-    j["fit"] = fit;
-    j["state"] = st.description;
-    j["shape"] = p.geometry.shape;
-    j["calcified"] = p.calcification.enabled;
-    j["elements"] = model.mesh().num_elements();
-    j["newton_iterations"] = r.newton_iterations;
-    j["factorizations"] = r.factorizations;
-    j["lu_fallbacks"] = stats.lu_fallbacks;
-    j["load_steps"] = stats.load_steps;
-    j["step_cuts"] = stats.step_cuts;
-    j["assembly_seconds"] = stats.assembly_seconds;
-    j["factor_seconds"] = stats.factor_seconds;
-    j["solve_seconds"] = stats.solve_seconds;
-    j["fe_seconds"] = r.seconds;
-    j["fit_seconds"] = r.fit_seconds;
-    j["seconds"] = seconds;
-    if (!so.vtu_dir.empty()) j["vtu_dir"] = so.vtu_dir;
-    j["parameters"] = parameters_to_json(p);
-
-    std::string human;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "local sweep: %s geometry%s, %d elements, %s\n", p.geometry.shape.c_str(),
-                  p.calcification.enabled ? " with calcification" : "", model.mesh().num_elements(), st.summary.c_str());
-    human += buf;
-    human += "  p [mmHg]   A [cm^2]   r [mm]   Eq.27 A [cm^2]\n";
-    for (std::size_t k = 0; k < r.area.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "  %8.2f   %8.5f   %6.4f   %8.5f\n", r.pressure[k] / units::mmHg, r.area[k] / units::cm2,
-                    radius[k] / units::mm, fitted[k] / units::cm2);
-      human += buf;
-    }
-    std::snprintf(buf, sizeof buf, "Eq. 27 fit: a = %.4f cm^2, b = %.4f, c = %.4f mmHg, d = %.4f cm^2 (rms %.2e cm^2)\n",
-                  s.a / units::cm2, s.b, s.c / units::mmHg, s.d / units::cm2, r.fit.rms / units::cm2);
-    human += buf;
-    std::snprintf(buf, sizeof buf,
-                  "%d Newton iterations, %d factorizations; FE %.3f s (assembly %.3f, factorization %.3f), total %.3f s\n",
-                  r.newton_iterations, r.factorizations, r.seconds, stats.assembly_seconds, stats.factor_seconds, seconds);
-    human += buf;
-    if (!so.vtu_dir.empty()) human += "VTU files and sweep.pvd in " + so.vtu_dir + "\n";
-    emit(o, j, human);
-  });
+  sub->callback([] { run_local_sweep(o, so); });
 }
 
 }  // namespace vasotone::cli

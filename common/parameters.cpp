@@ -416,7 +416,7 @@ DerivedParams Parameters::derived() const {
     d.ros_basal_production = c.rns_rate * d.ros_basal_concentration * c.no_basal_concentration;
   }
   const double lm = tone.lambda_min, lb = tone.lambda_basal, lp = tone.lambda_max;
-  d.a_lambda = (lb * (lp - 3 * lm) + lm * (lp + lm)) / (2 * (lp - lb));  // MODEL.md §1 correction
+  d.a_lambda = (lb * (lp - 3 * lm) + lm * (lp + lm)) / (2 * (lp - lb));  // docs/model.md §1 correction
   d.b_lambda = (lp - lm) * (lb - lm) / (2 * (lp - lb));
   d.c_lambda = (lb - lm) / (lp - lb);
   const auto& e = endothelium;

@@ -1,6 +1,6 @@
 #pragma once
 // The model's parameters: one struct per config section, SI values inside, defaults from the paper
-// (Tables 2-3) with the corrections of shared/MODEL.md. Each struct lists its config keys in
+// (Tables 2-3) with the corrections of docs/model.md. Each struct lists its config keys in
 // describe(): the key name carries the unit the config uses, and the registry converts to SI once.
 // docs/parameters.md is generated from these descriptions (`vasotone params --markdown`).
 #include <limits>
@@ -52,14 +52,14 @@ class KeyList {
 };
 
 struct BloodParams {
-  double viscosity = 4.0 * units::mPa_s;  // mu_b, dynamic (MODEL.md §1, §2)
+  double viscosity = 4.0 * units::mPa_s;  // mu_b, dynamic (docs/model.md §1, §2)
   double density = 1060.0;                // rho_b; enters only via rho_b K_R = 8 pi mu_b
   void describe(KeyList& k);
 };
 
 struct HeartParams {
   double rate = 60.0 * units::bpm;                       // f_h (Table 3)
-  double stroke_volume = 5.6 * units::L / 60.0;          // V_h = 5.6 L/min at 60 bpm (MODEL.md §1)
+  double stroke_volume = 5.6 * units::L / 60.0;          // V_h = 5.6 L/min at 60 bpm (docs/model.md §1)
   std::string waveform_csv;                              // optional periodic inflow Q(t) from a CSV file
   void describe(KeyList& k);
 };
@@ -80,7 +80,7 @@ struct SegmentParams {
 struct NetworkParams {
   std::string inlet_node = "heart";
   std::string outlet_node = "venous";
-  double outlet_pressure = 0.0;  // P_out (MODEL.md §2)
+  double outlet_pressure = 0.0;  // P_out (docs/model.md §2)
   std::map<std::string, SegmentParams> segments = default_segments();
   static std::map<std::string, SegmentParams> default_segments();  // Table 3 / Sect. 2.4.2
   void describe(KeyList& k);   // scalar keys only; segments are [network.segments.NAME] tables
@@ -130,7 +130,7 @@ struct LayerParams {
   void describe(KeyList& k);
 };
 
-// How the wall laws are read (docs/model.md "Reading of the wall laws", MODEL.md §2b). The defaults reproduce
+// How the wall laws are read (docs/model.md "Reading of the wall laws", docs/model.md §4). The defaults reproduce
 // the paper's Table 4 and basal TAWSS; the literal reading of the printed text is the preset
 // pipelines/presets/literal.toml (elastin_energy = "half", lumen_load = "current_thickness").
 struct MechanicsParams {
@@ -142,7 +142,7 @@ struct MechanicsParams {
 };
 
 struct ToneParams {
-  double lambda_min = 0.59;    // lambda^{a,-} (Table 2 label typo, MODEL.md §1)
+  double lambda_min = 0.59;    // lambda^{a,-} (Table 2 label typo, docs/model.md §1)
   double lambda_basal = 0.75;  // lambda^{a,b}
   double lambda_max = 1.3;     // lambda^{a,+}
   double k_lambda = 100.0;     // NO-stretch sensitivity
@@ -154,7 +154,7 @@ struct ToneParams {
 struct ChemistryParams {
   double no_diffusivity = 848.0 * units::um2_per_s;     // D_NO
   double ros_diffusivity = 848.0 * units::um2_per_s;    // D_ROS
-  double no_decay_rate = 0.01;                          // eta_NO, 1/s (MODEL.md §1)
+  double no_decay_rate = 0.01;                          // eta_NO, 1/s (docs/model.md §1)
   double no_basal_production = 80.0 * units::nM_per_s;  // P_NO^b
   double no_basal_concentration = 10.0 * units::nM;     // C_NO^b
   double rns_rate = 4.0 * units::per_nM_per_s;          // K_RNS
@@ -178,7 +178,7 @@ struct EndotheliumParams {
 
 struct CalcificationParams {
   bool enabled = false;
-  double span = 2.0 * units::pi / 3;  // angular span of the sector, rad (MODEL.md §2)
+  double span = 2.0 * units::pi / 3;  // angular span of the sector, rad (docs/model.md §2)
   double center = 0.0;                // sector centre, rad
   double radial_start = 0.0;          // fraction of media thickness from the intima
   double radial_end = 1.0;
@@ -239,7 +239,7 @@ struct ScenarioParams {
 struct DerivedParams {
   double ros_basal_concentration;  // C_ROS^b, Eq. 28 (or the printed preset)
   double ros_basal_production;     // P_ROS^b
-  double a_lambda, b_lambda, c_lambda;  // Eq. 25b with MODEL.md's corrected a_lambda
+  double a_lambda, b_lambda, c_lambda;  // Eq. 25b with docs/model.md's corrected a_lambda
   double endothelial_slope;        // R_NO^max P_O2 / (K_m + P_O2), mol/(m^3 s Pa)
 };
 

@@ -104,7 +104,7 @@ struct Surrogate {
 Surrogate make_area_law(const Surrogate& fit, const std::vector<double>& p, const std::vector<double>& A,
                         const std::string& law, const char* what);
 
-// Eq. 1 with rho_b K_R = 8 pi mu_b (MODEL.md §1): R = 8 pi mu l / A^2, C = l dA/dp.
+// Eq. 1 with rho_b K_R = 8 pi mu_b (docs/model.md §1): R = 8 pi mu l / A^2, C = l dA/dp.
 inline double segment_resistance(double mu, double length, double area) {
   return 8.0 * units::pi * mu * length / (area * area);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The local model as the runtime coupling sees it (paper Sect. 2.3, Fig. 6): given the endothelial NO
 // level N = C_NO,e / C_NO^b (Eq. 24a; endothelial ROS stays at C_ROS^b), the segment's cycle-mean pressure
-// p_mean (the configuration in which the chemistry diffuses, MODEL.md §2) and the pathology, return the
+// p_mean (the configuration in which the chemistry diffuses, docs/model.md §2) and the pathology, return the
 // Eq. 27 surrogate A(p) of the cross-section plus the media means the outputs report.
 //
 // Two implementations behind one interface:

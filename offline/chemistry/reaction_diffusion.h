@@ -8,7 +8,7 @@
 //   dv/dt = D_ROS Div(K Grad v)         - K_RNS n (u + v + uv) - (K_RNS n - P_ROS / r)         (22b)
 // with K = J C^{-1} (current configuration, Eq. 22; J = lambda_z det F2D, C^{-1} its in-plane block) or
 // K = I (reference configuration), times epsilon in calcified elements. P_NO = P_NO^b, P_ROS = P_ROS^b in
-// healthy media and adventitia and 0 in calcified tissue (MODEL.md §2). With Eq. 28 both brackets
+// healthy media and adventitia and 0 in calcified tissue (docs/model.md §2). With Eq. 28 both brackets
 // vanish in healthy tissue, so u = v = 0 is the basal steady state exactly (to round-off).
 // Boundary conditions (Eq. 23): Dirichlet values on the intima nodes, zero flux on the outer boundary,
 // continuity at the media-adventitia interface (conforming mesh).
@@ -41,7 +41,7 @@ struct ChemistryConstants {
   double K = 0;                     // K_RNS, m^3/(mol s)
   double c_no_b = 0, c_ros_b = 0;   // C_NO^b, C_ROS^b, mol/m^3
   double p_no_b = 0, p_ros_b = 0;   // P_NO^b, P_ROS^b in healthy tissue, mol/(m^3 s)
-  double epsilon = 1e-3;            // calcified diffusivity factor (MODEL.md §2)
+  double epsilon = 1e-3;            // calcified diffusivity factor (docs/model.md §2)
   double lambda_z = 1.0;            // axial stretch, enters J in the current configuration
   static ChemistryConstants from(const Parameters& p);  // C_ROS^b, P_ROS^b from Parameters::derived()
 };

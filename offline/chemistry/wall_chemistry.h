@@ -4,7 +4,7 @@
 // values from Eq. 24a-b and 29, element-average C_NO -> lambda_a (Eq. 25) -> lambda_s (Eq. 26) per healthy
 // media element (adventitia and calcified elements carry no SMC: lambda_a = lambda_s = 1).
 //
-// Deformation (MODEL.md §2): with chemistry.diffusion_configuration = "current" the diffusion tensor is
+// Deformation (docs/model.md §2): with chemistry.diffusion_configuration = "current" the diffusion tensor is
 // J C^-1 of the wall at the segment's cycle-mean pressure p_mean, i.e. of CrossSectionModel::solve(p_mean,
 // state(lambda_a)). Since lambda_a in turn follows from C_NO, the steady solve iterates
 //     mechanics at p_mean with lambda_a^k -> chemistry steady state -> lambda_a^{k+1}

@@ -2,7 +2,7 @@
 // The full local model at one state of the endothelium (paper Sect. 2.3, Fig. 6 "local model" box), in
 // one function: steady chemistry (Eq. 22-23) at the endothelial NO ratio N = C_NO,e / C_NO^b with ROS at
 // basal (Eq. 24a), iterated with the mechanics at the cycle-mean pressure p_mean (tone: Eq. 25-26; the
-// chemistry diffuses in that configuration, MODEL.md §2), then the pressure sweep 0..p_max from the
+// chemistry diffuses in that configuration, docs/model.md §2), then the pressure sweep 0..p_max from the
 // unloaded state with the converged lambda_a field and the Eq. 27 fit (Sect. 2.3, 2.4.1).
 // Built on offline/chemistry (WallChemistry) and offline/sweep (pressure_sweep, fit_surrogate).
 //

@@ -55,7 +55,7 @@ InvariantTerms Collagen::of_I4(double I4, double lambda_s) const {
   const double q = k2 * E * E;
   const double ex = std::exp(q);
   InvariantTerms t;
-  // Corrected Eq. 11 (MODEL.md §1); expm1 keeps precision for small q, ex - 1 is exact enough above.
+  // Corrected Eq. 11 (docs/model.md §1); expm1 keeps precision for small q, ex - 1 is exact enough above.
   t.W = 0.5 * k1 / k2 * (q < 1e-3 ? std::expm1(q) : ex - 1.0);
   // d/dI4 through dI4e/dI4 = 1/lambda_s^2.
   t.d1 = k1 * E * ex * inv_ls2;

@@ -29,7 +29,7 @@ struct Elastin final : Material {
 
 // Collagen: two fibre families a_{1,2} = cos(phi) e_theta +- sin(phi) e_z (Eq. 6), with the inelastic
 // straightening of Eq. 8: since F_s^{-1} a = a / lambda_s, Eq. 9-10 give I4e = I4 / lambda_s^2 with
-// I4 = a . C a on the full C (MODEL.md §2). Energy per family, corrected Eq. 11 (MODEL.md §1):
+// I4 = a . C a on the full C (docs/model.md §2). Energy per family, corrected Eq. 11 (docs/model.md §1):
 //   W = k1/(2 k2) [exp(k2 <I4e - 1>^2) - 1],   tension only (Macaulay bracket: W = 0 for I4e < 1).
 // W is C1 in F; its second derivative jumps by k1/lambda_s^4 (d2W/dI4^2) where a family crosses I4e = 1.
 struct Collagen final : Material {
@@ -51,7 +51,7 @@ struct Collagen final : Material {
 // Smooth muscle, active strain along e_theta (Eq. 12-16). With F_a of Eq. 13, F_a^{-1} e_theta =
 // e_theta / lambda_a, so Eq. 14-15 give lambda_e = sqrt(e_theta . C e_theta) / lambda_a. Energy Eq. 16:
 //   W = Pmax/Csmc { Pmax log[1 + exp(2 Csmc/Pmax (lambda_e - 1))] - Csmc lambda_e },
-// whose scalar Piola stress is dW/dlambda_e = Pmax tanh(Csmc (lambda_e - 1) / Pmax) (MODEL.md §2).
+// whose scalar Piola stress is dW/dlambda_e = Pmax tanh(Csmc (lambda_e - 1) / Pmax) (docs/model.md §2).
 // Note W(lambda_e = 1) = Pmax/Csmc (Pmax log 2 - Csmc) != 0: Eq. 16 as printed; a constant shift of
 // the energy changes no stress.
 struct SmoothMuscle final : Material {

@@ -98,7 +98,7 @@ Mesh build_mesh(const GeometryParams& g, const CalcificationParams& c) {
         continue;
       }
       if (!c.enabled) continue;
-      // MODEL.md §2: a media sector of angular span c.span centred at c.center, between the radial
+      // docs/model.md §2: a media sector of angular span c.span centred at c.center, between the radial
       // fractions [radial_start, radial_end] of the media thickness; tagged by the element's centre.
       const double th = two_pi * (i + 0.5) / nc;
       double dth = std::fmod(th - c.center, two_pi);

@@ -51,7 +51,7 @@ double outer_radius(const GeometryParams& g, double theta);       // Eq. A.3
 
 // The structured mesh of Appendix A (or the circular variant): nodes at theta_i = 2 pi i / n_c on
 // rays from O, radially uniform in each layer between the boundaries, element counts from g (times
-// g.mesh_refinement), tissue tags with the calcified media sector of c (MODEL.md §2) when enabled.
+// g.mesh_refinement), tissue tags with the calcified media sector of c (docs/model.md §2) when enabled.
 Mesh build_mesh(const GeometryParams& g, const CalcificationParams& c);
 
 }  // namespace vasotone::offline

@@ -4,7 +4,7 @@
 //
 // Why: the full model's fit (offline/sweep fit_surrogate, c > 0 enforced) is continuous in N but kinked
 // where b reaches its bound (the sigmoid centre c = b/s reaches p = 0 as the wall relaxes; see
-// offline/local/surrogate_branches.h). Between FE nodes that straddle the kink the coefficients of the two
+// docs/tables.md section 6, "the c > 0 kink"). Between FE nodes that straddle the kink the coefficients of the two
 // nodes belong to different branches and a spline between them errs by several percent in A(p), although
 // A(p) itself and the FE sweep areas vary smoothly with N (lambda_a does).
 //

@@ -46,7 +46,7 @@ using cplx = std::complex<double>;
 struct TubeLayer {
   double R_in = 0.0, R_out = 0.0;  // reference radii, m
   double mu = 0.0;                 // elastin shear modulus (Eq. 11), Pa
-  double k1 = 0.0, k2 = 1.0;       // collagen, corrected Eq. 11 (MODEL.md §1)
+  double k1 = 0.0, k2 = 1.0;       // collagen, corrected Eq. 11 (docs/model.md §1)
   double angle = 0.0;              // collagen helix angle from e_theta, rad (Eq. 6)
   double lambda_s = 1.0;           // collagen inelastic straightening (Eq. 8, 26)
   bool smc = false;                // SMC active strain along e_theta (Eq. 12-16)

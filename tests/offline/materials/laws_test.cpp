@@ -1,7 +1,7 @@
 // Constitutive laws (paper Eq. 6-16, Yeoh of Sect. 2.4.1): stress against a central difference of the
 // energy, tangent against a central difference of the stress, zero stress where it must vanish,
 // objectivity, material frame (basis) consistency, major symmetry, closed-form stresses in simple
-// deformations, the collagen tension-only switch and the SMC stress formula of MODEL.md §2.
+// deformations, the collagen tension-only switch and the SMC stress formula of docs/model.md §2.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The wall chemistry with the FE mechanics (diffusion in the current configuration at the cycle-mean
-// pressure, MODEL.md §2): the basal state is an exact steady state of the coupled model, the chemistry <->
+// pressure, docs/model.md §2): the basal state is an exact steady state of the coupled model, the chemistry <->
 // mechanics fixed point is consistent, tone.regulation = false holds lambda_a, and a calcification makes
 // lambda_a non-uniform around it.
 #include <catch2/catch.hpp>
@@ -16,7 +16,7 @@ using namespace vasotone;
 using namespace vasotone::offline;
 
 namespace {
-constexpr double kMeanPressure = 94.0 * units::mmHg;  // the paper's basal segment mean (MODEL.md §2)
+constexpr double kMeanPressure = 94.0 * units::mmHg;  // the paper's basal segment mean (docs/model.md §2)
 constexpr double kTauB = 1.74;                        // Pa, paper Table 2
 
 double max_abs(const ChemFields& f) { return std::max(f.u.cwiseAbs().maxCoeff(), f.v.cwiseAbs().maxCoeff()); }
@@ -29,7 +29,7 @@ TEST_CASE("chemistry basal state is an exact steady state (default lobed mesh, c
   WallChemistry wc(p, model, kMeanPressure);
   wc.reset_to_basal();
   // Steady solve: the basal fields already solve Eq. 22 (Eq. 28), so no Newton iteration is needed, and
-  // lambda_a(C_NO^b) = lambda_b exactly (Eq. 25c with MODEL.md's a_lambda) closes the fixed point at once.
+  // lambda_a(C_NO^b) = lambda_b exactly (Eq. 25c with docs/model.md's a_lambda) closes the fixed point at once.
   const ChemCouplingReport rs = wc.solve_steady();
   CHECK(rs.newton_iterations == 0);
   CHECK(rs.iterations == 1);
@@ -56,7 +56,7 @@ TEST_CASE("chemistry basal state is an exact steady state (default lobed mesh, c
 }
 
 TEST_CASE("negative control: with Table 2's printed C_ROS^b, P_ROS^b the basal state is not steady", "[chemistry][basal]") {
-  // MODEL.md §1: the printed pair (1.74 nM, 69.9 nM/s) violates Eq. 28 with eta_NO = 0.01/s; the same
+  // docs/model.md §1: the printed pair (1.74 nM, 69.9 nM/s) violates Eq. 28 with eta_NO = 0.01/s; the same
   // basal test must then see the fields move (it would need eta_NO ~ 1.01/s).
   Parameters p;
   p.chemistry.ros_basal = "printed";

@@ -8,9 +8,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# compile_commands.json in the build tree: pipelines/tidy.sh runs clang-tidy over it (docs/development.md).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VASOTONE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(VASOTONE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(VASOTONE_CLANG_TIDY_TEST "Add the slow ctest test source-checks:clang-tidy (pipelines/tidy.sh, 10-20 min)" OFF)
 option(VASOTONE_WITH_FE "Link the offline finite-element model into the vasotone executable (local commands, full-FE fallback)" ON)
 option(VASOTONE_WITH_MPI "Distributed table builds with MPI (if found)" ON)
 option(VASOTONE_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer, assertions on (the CI's build-asan tree)" OFF)

@@ -94,3 +94,17 @@ if(VASOTONE_WITH_FE)
   set_tests_properties(pressure-area:shipped-table-law-vs-refined-fe-sweeps
                        PROPERTIES TIMEOUT 300)
 endif()
+
+# Source checks (docs/development.md, "Source checks"), seconds, no dependency beyond python3: no function over
+# 100 lines outside tests/ (pipelines/check_sources.py counts as clang-tidy's readability-function-size does;
+# pipelines/tidy.sh runs clang-tidy itself), no comment naming a file that does not exist, and the scanner's own
+# test on snippets with known answers.
+foreach(check function-size references self-test)
+  add_test(NAME source-checks:${check} COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/pipelines/check_sources.py ${check})
+  set_tests_properties(source-checks:${check} PROPERTIES LABELS source-checks TIMEOUT 120)
+endforeach()
+# clang-tidy itself with the root .clang-tidy over every non-test source (10-20 min on 2 cores): opt-in.
+if(VASOTONE_CLANG_TIDY_TEST)
+  add_test(NAME source-checks:clang-tidy COMMAND bash ${PROJECT_SOURCE_DIR}/pipelines/tidy.sh --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(source-checks:clang-tidy PROPERTIES LABELS source-checks TIMEOUT 3600)
+endif()

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Static checks of vasotone's C++ sources (docs/development.md, "Source checks").
+#   bash pipelines/tidy.sh [--build DIR] [--jobs N] [--fast] [FILE...]
+# With clang-tidy on the PATH and DIR/compile_commands.json (default DIR: build; every configure of this tree
+# writes the database, CMAKE_EXPORT_COMPILE_COMMANDS is ON in CMakeLists.txt): clang-tidy with the root
+# .clang-tidy (readability-function-size at 100 lines and the other checks listed there) over every non-test
+# source of the database (or the FILEs given), N at a time (default 2, niced). Every warning in the project's own
+# files is printed once (headers are seen by many sources), function-size offenders first with their line counts;
+# exit 1 if there is any. About 10-40 s of CPU per source: 10-20 min for the tree on 2 cores.
+# Without clang-tidy or the database, or with --fast: the dependency-free scan pipelines/check_sources.py
+# (function size counted as clang-tidy counts it; the ctest test source-checks:function-size runs the same).
+# Both modes then check the file references in comments (check_sources.py references).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=$here/build
+jobs=2
+fast=0
+files=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$(cd "$2" && pwd); shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    --fast) fast=1; shift ;;
+    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -*) echo "tidy.sh: unknown option $1" >&2; exit 2 ;;
+    *) files+=("$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"); shift ;;
+  esac
+done
+
+status=0
+if [ "$fast" = 0 ] && command -v clang-tidy > /dev/null && [ -f "$build/compile_commands.json" ]; then
+  if [ ${#files[@]} -eq 0 ]; then
+    # every non-test source of the compilation database (tests/ may have long TEST_CASEs)
+    mapfile -t files < <(/usr/bin/python3 -c '
+import json, os, sys
+db, root = sys.argv[1], sys.argv[2]
+seen = set()
+for e in json.load(open(db)):
+    f = os.path.normpath(os.path.join(e.get("directory", ""), e["file"]))
+    rel = os.path.relpath(f, root)
+    if rel.startswith(("tests/", "..")) or f in seen:
+        continue
+    seen.add(f)
+    print(f)
+' "$build/compile_commands.json" "$here")
+  fi
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+  echo "tidy.sh: clang-tidy ($(clang-tidy --version | grep -o 'version [0-9.]*')) on ${#files[@]} sources, $jobs at a time" >&2
+  export TIDY_OUT=$out TIDY_BUILD=$build TIDY_FILTER="^$here/(common|runtime|offline|python|bench)/"
+  printf '%s\n' "${files[@]}" | xargs -P "$jobs" -n1 bash -c '
+    o=$TIDY_OUT/$(printf "%s" "$1" | md5sum | cut -c1-16)
+    nice -n 10 clang-tidy -p "$TIDY_BUILD" --quiet --header-filter="$TIDY_FILTER" "$1" > "$o.out" 2> "$o.err" ||
+      printf "%s\n" "$1" > "$o.failed"' _
+  # Every warning once, paths relative to the root; function-size warnings with their line count (the note that
+  # follows them); sources clang-tidy could not compile.
+  /usr/bin/python3 -c '
+import glob, os, re, sys
+out, root = sys.argv[1], sys.argv[2]
+warn = re.compile(r"^(/[^:]+):(\d+):(\d+): (warning|error): (.*) \[([\w.,-]+)\]$")
+size_note = re.compile(r"^/[^:]+:\d+:\d+: note: (\d+) lines including")
+found = {}
+for path in sorted(glob.glob(os.path.join(out, "*.out"))):
+    lines = open(path, errors="replace").read().splitlines()
+    for k, line in enumerate(lines):
+        m = warn.match(line)
+        if not m:
+            continue
+        f, ln, col, kind, text, check = m.groups()
+        if check == "readability-function-size" and k + 1 < len(lines):
+            n = size_note.match(lines[k + 1])
+            text += " (%s lines)" % n.group(1) if n else ""
+        rel = os.path.relpath(f, root)
+        found[(check != "readability-function-size", rel, int(ln), check)] = \
+            "%s:%s:%s: %s: %s [%s]" % (rel, ln, col, kind, text, check)
+failed = [open(p).read().strip() for p in sorted(glob.glob(os.path.join(out, "*.failed")))]
+for key in sorted(found):
+    print(found[key])
+for f in failed:
+    print("%s: clang-tidy exited non-zero (compile error?): clang-tidy -p BUILD %s" % (os.path.relpath(f, root), f))
+sizes = sum(1 for k in found if not k[0])
+if found or failed:
+    print("tidy.sh: %d warning(s), %d of them readability-function-size; %d source(s) with errors"
+          % (len(found), sizes, len(failed)), file=sys.stderr)
+    sys.exit(1)
+print("tidy.sh: clang-tidy clean", file=sys.stderr)
+' "$out" "$here" || status=1
+else
+  [ "$fast" = 1 ] || echo "tidy.sh: no clang-tidy or no $build/compile_commands.json: the dependency-free scan" >&2
+  /usr/bin/python3 "$here/pipelines/check_sources.py" function-size "${files[@]}" || status=1
+fi
+/usr/bin/python3 "$here/pipelines/check_sources.py" references || status=1
+exit $status

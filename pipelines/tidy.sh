@@ -67,8 +67,8 @@ for path in sorted(glob.glob(os.path.join(out, "*.out"))):
         if not m:
             continue
         f, ln, col, kind, text, check = m.groups()
-        if check == "readability-function-size" and k + 1 < len(lines):
-            n = size_note.match(lines[k + 1])
+        if check == "readability-function-size":  # its note follows the source line and the caret
+            n = next((size_note.match(x) for x in lines[k + 1:k + 6] if size_note.match(x)), None)
             text += " (%s lines)" % n.group(1) if n else ""
         rel = os.path.relpath(f, root)
         found[(check != "readability-function-size", rel, int(ln), check)] = \

@@ -12,9 +12,11 @@ Usage:
              output, the alpha_dys readings.
   --full     also the candidates whose keys are in the table's parameter hash (tone map, calcified region): they
              run with `vasotone run --full` (FE model at every evaluation). The heart-rate rise is then the
-             180-bpm equilibrium of a two-step schedule (60 bpm, then 180 bpm from 0.5 min, held to 30 min in three 10-min slow steps),
+             180-bpm equilibrium of a two-step schedule (60 bpm, then 180 bpm from 0.5 min, held to 30 min in
+             three 10-min slow steps),
              which agrees with the 60-min value of the shipped schedule to 0.05 point on the default (see the
-             'check: two-step' rows); a calcification run costs 1-5 min of CPU.
+             'check: two-step' rows). Measured 2026-12-19 on the shared 2-core machine: 15-160 s per --full run,
+             ~30 min for all --full rows.
   --only     run only the candidates whose names are listed (comma separated).
 Environment: VASOTONE (default build/vasotone).
 

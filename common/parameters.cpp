@@ -111,6 +111,10 @@ void HeartParams::describe(KeyList& k) {
   k.text("waveform_csv", waveform_csv, {},
          "optional CSV file of one period of inflow (columns t_s, Q_mL_per_s); empty = Eq. 31 cosine pulse",
          "vasotone");
+  k.text("held_constant", held_constant, {"stroke_volume", "cardiac_output"},
+         "what a heart-rate schedule holds: 'stroke_volume' V_h (Eq. 31b, Q_a = 4 f_h V_h: the mean flow follows the "
+         "rate) or 'cardiac_output' V_h f_h at rate_bpm (the stroke volume falls as the rate rises)",
+         "Eq. 31b / Table 3 (docs/results.md 0.2)");
 }
 
 void SegmentParams::describe(KeyList& k) {
@@ -285,6 +289,11 @@ void EndotheliumParams::describe(KeyList& k) {
   k.real("oxygen_partial_pressure_mmHg", oxygen_partial_pressure, units::mmHg, "P_O2 (Eq. 24b)", kT2).positive();
   k.real("michaelis_menten_mmHg", michaelis_menten, units::mmHg, "K_m (Eq. 24b)", kT2).positive();
   k.real("alpha_dys", alpha_dys, 1.0, "endothelial dysfunction alpha_dys (Eq. 29)", "paper Sect. 2.4.1").range(0, 1);
+  k.text("dysfunction", dysfunction, {"shear_response", "total_production"},
+         "where alpha_dys acts: 'shear_response' P_NO,e = P_NO^b + (1 - alpha_dys) s (tau - tau_b) (Eq. 29 as printed) "
+         "or 'total_production' P_NO,e = (1 - alpha_dys) (P_NO^b + s (tau - tau_b)) (reduced NO bioavailability; "
+         "the dysfunctional endothelium is below basal NO at tau_b)",
+         "paper Sect. 2.4.1 (docs/results.md 0.2)");
 }
 
 void CalcificationParams::describe(KeyList& k) {

@@ -61,6 +61,11 @@ struct HeartParams {
   double rate = 60.0 * units::bpm;                       // f_h (Table 3)
   double stroke_volume = 5.6 * units::L / 60.0;          // V_h = 5.6 L/min at 60 bpm (MODEL.md §1)
   std::string waveform_csv;                              // optional periodic inflow Q(t) from a CSV file
+  // What a heart-rate schedule holds (Eq. 31b): "stroke_volume" (default, Q_a = 4 f_h V_h: the mean flow
+  // follows the rate) | "cardiac_output" (V_h f_h held at its value at rate_bpm: the stroke volume falls).
+  std::string held_constant = "stroke_volume";
+  // Stroke volume at heart rate f (Hz) under held_constant.
+  double stroke_volume_at(double f) const { return held_constant == "cardiac_output" ? stroke_volume * rate / f : stroke_volume; }
   void describe(KeyList& k);
 };
 
@@ -173,6 +178,10 @@ struct EndotheliumParams {
   double oxygen_partial_pressure = 90.0 * units::mmHg;       // P_O2
   double michaelis_menten = 5.5 * units::mmHg;               // K_m
   double alpha_dys = 0.0;                                    // Eq. 29
+  // Where alpha_dys acts: "shear_response" (Eq. 29 as printed, default: P_NO,e = P_NO^b + (1 - alpha) s
+  // (tau - tau_b)) | "total_production" (P_NO,e = (1 - alpha) (P_NO^b + s (tau - tau_b)): the whole
+  // endothelial production reduced, so a dysfunctional endothelium sits below basal NO even at tau_b).
+  std::string dysfunction = "shear_response";
   void describe(KeyList& k);
 };
 

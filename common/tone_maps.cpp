@@ -7,7 +7,10 @@ namespace vasotone {
 
 double endothelial_no_production(const Parameters& p, double tau, double tau_basal, double alpha_dys) {
   const double slope = p.derived().endothelial_slope;
-  return std::max(0.0, p.chemistry.no_basal_production + (1.0 - alpha_dys) * slope * (tau - tau_basal));
+  const double basal = p.chemistry.no_basal_production;
+  if (p.endothelium.dysfunction == "total_production")
+    return std::max(0.0, (1.0 - alpha_dys) * (basal + slope * (tau - tau_basal)));
+  return std::max(0.0, basal + (1.0 - alpha_dys) * slope * (tau - tau_basal));
 }
 
 EndothelialLevels endothelial_levels(const Parameters& p, double production_no) {

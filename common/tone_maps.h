@@ -6,7 +6,8 @@
 namespace vasotone {
 
 // Eq. 24b with Eq. 29: endothelial NO production for a TAWSS tau, clamped at >= 0 (a production rate
-// cannot be negative; the clamp only acts for tau far below tau_b).
+// cannot be negative; the clamp only acts for tau far below tau_b). With endothelium.dysfunction =
+// "total_production" alpha_dys scales the whole production instead of its shear term.
 double endothelial_no_production(const Parameters& p, double tau, double tau_basal, double alpha_dys);
 // Eq. 24a with P_ROS,e = P_ROS^b P_NO,e / P_NO^b: endothelial NO and ROS concentrations.
 struct EndothelialLevels {

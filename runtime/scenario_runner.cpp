@@ -27,7 +27,7 @@ namespace {
 
 std::unique_ptr<Inflow> inflow_at(const Parameters& p, double rate) {
   if (!p.heart.waveform_csv.empty()) return make_inflow(p);  // a measured waveform fixes its own period
-  return std::make_unique<CosinePulse>(rate, p.heart.stroke_volume);
+  return std::make_unique<CosinePulse>(rate, p.heart.stroke_volume_at(rate));
 }
 
 std::string fixed1(double x) {

@@ -276,7 +276,10 @@ def repository_files():
 def reference_exists(ref, path, names, paths):
     here = os.path.dirname(os.path.relpath(path, ROOT))
     if ref.startswith("../shared/"):
-        return os.path.exists(os.path.join(ROOT, ref))
+        # the shared folder beside the repository (the model specification, the paper) is not part of a clone:
+        # checked where it is present, accepted where it is not
+        shared = os.path.join(ROOT, "..", "shared")
+        return not os.path.isdir(shared) or os.path.exists(os.path.join(ROOT, ref))
     candidates = [os.path.normpath(ref), os.path.normpath(os.path.join(here, ref))]
     if any(c in paths for c in candidates):
         return True

@@ -35,7 +35,7 @@ SCEN = os.path.join(HERE, "pipelines", "scenarios")
 
 PAPER = {"tau_b": 1.74, "hr_healthy": 25.0, "hr_severe": 50.0, "pp": 17.0, "wss_reg": 28.0, "wss_noreg": 55.0}
 
-# The shipped heart-rate schedule (MODEL.md section 2) and the two-step equilibrium used on --full.
+# The shipped heart-rate schedule (../shared/MODEL.md section 2) and the two-step equilibrium used on --full.
 SHIPPED_T, SHIPPED_B = [0, 5, 10, 17, 22, 60], [60, 60, 120, 120, 180, 180]
 TWO_STEP = ["scenario.heart_rate_times_min=[0,0.5]", "scenario.heart_rate_bpm=[60,180]",
             "scenario.duration_min=30", "coupling.slow_time_step_min=10"]

@@ -167,7 +167,7 @@ void IntegrationParams::describe(KeyList& k) {
          "fast-time integrator: SUNDIALS CVODE BDF, backward Euler (the paper's) or fixed-step L-stable SDIRK3",
          "vasotone / paper Sect. 2.4.2");
   k.integer("steps_per_beat", steps_per_beat, "backward Euler steps per heartbeat", "vasotone").range(10, 1e7);
-  k.integer("sdirk_steps_per_beat", sdirk_steps_per_beat, "SDIRK3 steps per heartbeat", "vasotone").range(4, 1e7);
+  k.integer("sdirk_steps_per_beat", sdirk_steps_per_beat, "SDIRK3 steps per heartbeat (samples between steps from its cubic Hermite dense output)", "vasotone").range(4, 1e7);
   k.integer("samples_per_beat", samples_per_beat, "output and TAWSS quadrature samples per beat", "vasotone")
       .range(10, 1e7);
   k.real("relative_tolerance", relative_tolerance, 1.0, "CVODE relative tolerance", "vasotone").range(1e-14, 1e-2);

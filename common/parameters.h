@@ -94,7 +94,7 @@ struct NetworkParams {
 struct IntegrationParams {
   std::string method = "cvode";           // "cvode" (SUNDIALS BDF) | "backward-euler" (paper) | "sdirk3"
   int steps_per_beat = 2000;              // backward Euler steps per heartbeat
-  int sdirk_steps_per_beat = 50;          // SDIRK3 steps per heartbeat
+  int sdirk_steps_per_beat = 100;         // SDIRK3 steps per heartbeat
   int samples_per_beat = 100;             // output/quadrature samples per beat (both methods)
   double relative_tolerance = 1e-6;       // CVODE
   double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures

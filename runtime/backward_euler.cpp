@@ -80,6 +80,17 @@ std::unique_ptr<TimeStepper> make_backward_euler(const Network& net, const Inflo
   return std::make_unique<BackwardEuler>(net, inflow, steps_per_beat);
 }
 
+void TimeStepper::advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
+                                  std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y) {
+  slopes.clear();
+  samples.resize(at.size());
+  for (std::size_t k = 0; k < at.size(); ++k) advance(at[k], samples[k]);
+  if (!at.empty() && at.back() >= t_end)
+    y = samples.back();
+  else
+    advance(t_end, y);
+}
+
 std::unique_ptr<TimeStepper> make_time_stepper(const Network& net, const Inflow& inflow, const IntegrationParams& ip) {
   if (ip.method == "backward-euler") return make_backward_euler(net, inflow, ip.steps_per_beat);
   if (ip.method == "sdirk3") return make_sdirk3(net, inflow, ip.sdirk_steps_per_beat);

@@ -48,20 +48,56 @@ class AndersonMixer {
   std::vector<Eigen::VectorXd> X_, G_;  // history of beat starts and residuals g = Phi(x) - x
 };
 
+// The sample times of one beat after its start: T k / samples_per_beat, k = 1 .. samples_per_beat.
+std::vector<double> beat_sample_times(double T, int samples_per_beat) {
+  std::vector<double> at(static_cast<std::size_t>(samples_per_beat));
+  for (int k = 1; k <= samples_per_beat; ++k) at[static_cast<std::size_t>(k - 1)] = T * k / samples_per_beat;
+  return at;
+}
+
+// One beat from x, sampled: beat.y[0] = x, beat.y[k] the state at T k / samples_per_beat (the last one is the
+// beat's end), beat.f[k] its time derivative (the stepper's dense-output slope where it has one, else f(t, y)).
+struct SampledBeat {
+  std::vector<Eigen::VectorXd> y, f;
+};
+
+void sampled_beat(const Network& net, const Inflow& inflow, TimeStepper& stepper, const std::vector<double>& at,
+                  const Eigen::VectorXd& x, SampledBeat& beat, Eigen::VectorXd& phi) {
+  std::vector<Eigen::VectorXd> inner, slopes;
+  stepper.start(0.0, x);
+  stepper.advance_sampled(inflow.period(), at, inner, slopes, phi);
+  beat.y.resize(inner.size() + 1);
+  beat.f.resize(inner.size() + 1);
+  beat.y[0] = x;
+  net.rhs(inflow.flow(0.0), x, beat.f[0]);
+  for (std::size_t k = 0; k < inner.size(); ++k) {
+    beat.y[k + 1] = std::move(inner[k]);
+    if (slopes.size() == inner.size())
+      beat.f[k + 1] = std::move(slopes[k]);
+    else
+      net.rhs(inflow.flow(at[k]), beat.y[k + 1], beat.f[k + 1]);
+  }
+}
+
 // Preliminary beats until periodic: each beat maps its start state x to its end state Phi(x); we stop when
 // |Phi(x) - x| is below tolerance. With acceleration, the start of the next beat is chosen by Anderson
 // mixing of the previous beats (for a linear network the beat map is affine and this converges in about
-// as many beats as there are slow modes); without it, x_{k+1} = Phi(x_k) as in the paper. Returns the
-// periodic state; fills sol.steps, sol.periodic_change and sol.beats_to_periodic.
-Eigen::VectorXd run_preliminary_beats(const Network& net, TimeStepper& stepper, double T, const IntegrationParams& ip,
-                                      const Eigen::VectorXd& y, PeriodicSolution& sol) {
+// as many beats as there are slow modes); without it, x_{k+1} = Phi(x_k) as in the paper. Every beat is
+// sampled (the steppers' dense output: no extra steps), and the beat that passes the test is the first
+// physical beat: it is periodic to the tolerance, so integrating it once more from Phi(x) would repeat it.
+// Returns the periodic state Phi(x); fills sol.y and sol.f with the last beat's samples, sol.steps,
+// sol.periodic_change and sol.beats_to_periodic.
+Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, TimeStepper& stepper,
+                                      const IntegrationParams& ip, const Eigen::VectorXd& y, PeriodicSolution& sol) {
+  const double T = inflow.period();
   const bool anderson = ip.periodic_acceleration == "anderson";
   AndersonMixer mixer(std::max(1, std::min(net.num_states(), 6)));
+  const std::vector<double> at = beat_sample_times(T, ip.samples_per_beat);
   Eigen::VectorXd x = y, phi;
+  SampledBeat beat;
   int beats = 0;
   for (;;) {
-    stepper.start(0.0, x);
-    stepper.advance(T, phi);
+    sampled_beat(net, inflow, stepper, at, x, beat, phi);
     sol.steps += stepper.steps();
     ++beats;
     const Eigen::VectorXd g = phi - x;
@@ -78,26 +114,36 @@ Eigen::VectorXd run_preliminary_beats(const Network& net, TimeStepper& stepper, 
     x = anderson ? mixer.next(x, phi, g) : phi;
   }
   sol.beats_to_periodic = beats;
+  sol.y = std::move(beat.y);
+  sol.f = std::move(beat.f);
+  // The beat's start x is an Anderson mix whose fast nodes (rates ~1e5 /s) need not have relaxed, so f(0, x)
+  // is off by their deviation times their rate; the periodic orbit's state at t = 0 is its end state (to the
+  // tolerance), with the end step's slope.
+  sol.y.front() = sol.y.back();
+  sol.f.front() = sol.f.back();
   return phi;
 }
 
-// Physical beats, sampled (time restarts at 0: the inflow is T-periodic).
-void sample_physical_beats(const Network& net, const Inflow& inflow, TimeStepper& stepper, double T,
-                           const IntegrationParams& ip, Eigen::VectorXd y, PeriodicSolution& sol) {
-  stepper.start(0.0, y);
-  const double t0 = 0.0;
+// The physical beats (time restarts at 0 each beat: the inflow is T-periodic): the first is the last
+// preliminary beat, already in sol.y and sol.f; the others follow from its end y. Fills sol.t.
+void sample_physical_beats(const Network& net, const Inflow& inflow, TimeStepper& stepper, const IntegrationParams& ip,
+                           Eigen::VectorXd y, PeriodicSolution& sol) {
+  const double T = inflow.period();
+  const std::vector<double> at = beat_sample_times(T, ip.samples_per_beat);
+  SampledBeat beat;
+  for (int b = 1; b < ip.physical_beats; ++b) {
+    Eigen::VectorXd end;
+    sampled_beat(net, inflow, stepper, at, y, beat, end);
+    sol.steps += stepper.steps();
+    for (std::size_t k = 1; k < beat.y.size(); ++k) {
+      sol.y.push_back(std::move(beat.y[k]));
+      sol.f.push_back(std::move(beat.f[k]));
+    }
+    y = end;
+  }
   const int n = ip.physical_beats * ip.samples_per_beat;
   sol.t.resize(n + 1);
-  sol.y.resize(n + 1);
-  sol.f.resize(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double tk = t0 + T * k / ip.samples_per_beat;
-    if (k > 0) stepper.advance(tk, y);
-    sol.t[k] = tk - t0;
-    sol.y[k] = y;
-    net.rhs(inflow.flow(tk), y, sol.f[k]);
-  }
-  sol.steps += stepper.steps();
+  for (int k = 0; k <= n; ++k) sol.t[k] = T * k / ip.samples_per_beat;
 }
 
 // Time averages of segment s over the samples by the trapezoidal rule (periodic integrands: spectrally accurate
@@ -141,8 +187,8 @@ PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const 
   sol.period = T;
   const Eigen::VectorXd y = y0.size() == net.num_states() ? y0 : net.steady_state(inflow.mean_flow());
   auto stepper = make_time_stepper(net, inflow, ip);
-  sol.y_start = run_preliminary_beats(net, *stepper, T, ip, y, sol);
-  sample_physical_beats(net, inflow, *stepper, T, ip, sol.y_start, sol);
+  sol.y_start = run_preliminary_beats(net, inflow, *stepper, ip, y, sol);
+  sample_physical_beats(net, inflow, *stepper, ip, sol.y_start, sol);
   const int ns = static_cast<int>(net.segment_names().size());
   sol.segments.resize(ns);
   for (int s = 0; s < ns; ++s) sol.segments[s] = segment_summary(net, s, sol);

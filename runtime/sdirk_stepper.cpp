@@ -2,7 +2,9 @@
 // period/steps_per_beat, rounded so that every half beat (the switching times of Eq. 31) is a step
 // boundary. Simplified Newton: one Jacobian and one LU of (I - h gamma J) per step, shared by the stages.
 // L-stability damps the network's very fast modes (e.g. the downstream node, tau ~ 1e-5 s) in one step.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "common/errors.h"
 #include "runtime/time_stepper.h"
@@ -35,23 +37,77 @@ class Sdirk3 : public TimeStepper {
   }
 
   void advance(double t_end, Eigen::VectorXd& y) override {
-    const double half = 0.5 * inflow_.period();
-    while (t_ < t_end - 1e-12 * half) {
-      // Step within the current half beat so that no step straddles a switching time.
-      const double kink = (std::floor(t_ / half + 1e-9) + 1.0) * half;
-      const double stop = std::min(t_end, kink);
-      const double h_nominal = half / steps_per_half_;
-      const long n = std::max(1L, std::lround((stop - t_) / h_nominal));
-      const double h = (stop - t_) / static_cast<double>(n);
-      for (long k = 0; k < n; ++k) step(k + 1 == n ? stop - t_ : h);
+    march(t_end, [] {});
+    y = y_;
+  }
+
+  // Dense output: the cubic Hermite interpolant of each step's end states and slopes (local error O(h^4),
+  // the order of the method's local error), and its derivative as the samples' slopes; sampling leaves the
+  // steps as advance() takes them. The first step uses the quadratic through its start state and its end
+  // state and slope instead: the start state (e.g. an Anderson mix of beats) need not have its fast nodes
+  // relaxed, and f there would be off by their deviation times their rate (~1e5 /s).
+  void advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
+                       std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y) override {
+    samples.resize(at.size());
+    slopes.resize(at.size());
+    y_start_ = y_;
+    net_.rhs(inflow_.flow(t_), y_, f_start_);
+    std::size_t next = 0;
+    const double eps = 1e-12 * inflow_.period();
+    for (; next < at.size() && at[next] <= t_ + eps; ++next) {
+      samples[next] = y_;
+      slopes[next] = f_start_;
     }
+    bool first = true;
+    march(t_end, [&] {
+      // after a step from (t_ - h_, y_start_, f_start_) to (t_, y_, K_[2] = f(t_, y_)): stiffly accurate
+      for (; next < at.size() && at[next] <= t_ + eps; ++next)
+        interpolate(std::clamp((at[next] - (t_ - h_)) / h_, 0.0, 1.0), first, samples[next], slopes[next]);
+      y_start_ = y_;
+      f_start_ = K_[2];
+      first = false;
+    });
     y = y_;
   }
   long steps() const override { return steps_; }
 
  private:
+  // The state and slope at t_ - h_ + s h_ within the last step (see advance_sampled).
+  void interpolate(double s, bool quadratic, Eigen::VectorXd& y, Eigen::VectorXd& slope) const {
+    if (quadratic) {  // y_ + h f1 (s - 1) + c (s - 1)^2 with c = y_start_ - y_ + h f1
+      const double u = s - 1;
+      y = y_ + (h_ * u) * K_[2] + (u * u) * (y_start_ - y_ + h_ * K_[2]);
+      slope = K_[2] + (2 * u / h_) * (y_start_ - y_ + h_ * K_[2]);
+      return;
+    }
+    const double s2 = s * s, s3 = s2 * s;
+    y = (2 * s3 - 3 * s2 + 1) * y_start_ + (-2 * s3 + 3 * s2) * y_;
+    y += (h_ * (s3 - 2 * s2 + s)) * f_start_ + (h_ * (s3 - s2)) * K_[2];
+    slope = ((6 * s2 - 6 * s) / h_) * (y_start_ - y_);
+    slope += (3 * s2 - 4 * s + 1) * f_start_ + (3 * s2 - 2 * s) * K_[2];
+  }
+
+  // Steps to t_end within each half beat so that no step straddles a switching time; after_step() runs after
+  // every step.
+  template <class AfterStep>
+  void march(double t_end, AfterStep after_step) {
+    const double half = 0.5 * inflow_.period();
+    while (t_ < t_end - 1e-12 * half) {
+      const double kink = (std::floor(t_ / half + 1e-9) + 1.0) * half;
+      const double stop = std::min(t_end, kink);
+      const double h_nominal = half / steps_per_half_;
+      const long n = std::max(1L, std::lround((stop - t_) / h_nominal));
+      const double h = (stop - t_) / static_cast<double>(n);
+      for (long k = 0; k < n; ++k) {
+        step(k + 1 == n ? stop - t_ : h);
+        after_step();
+      }
+    }
+  }
+
   void step(double h) {
     const int m = net_.num_states();
+    h_ = h;
     net_.jacobian(inflow_.flow(t_ + h), y_, J_);
     M_ = -h * kGamma * J_;
     M_.diagonal().array() += 1.0;
@@ -89,9 +145,10 @@ class Sdirk3 : public TimeStepper {
   const Network& net_;
   const Inflow& inflow_;
   int steps_per_half_;
-  double t_ = 0;
+  double t_ = 0, h_ = 0;  // time, last step
   long steps_ = 0;
   Eigen::VectorXd y_, Y_, r_, f_, base_, dY_;
+  Eigen::VectorXd y_start_, f_start_;  // state and slope at the start of the last step (dense output)
   Eigen::VectorXd K_[3];
   Eigen::MatrixXd J_, M_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;

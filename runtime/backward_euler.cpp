@@ -81,8 +81,7 @@ std::unique_ptr<TimeStepper> make_backward_euler(const Network& net, const Inflo
 }
 
 void TimeStepper::advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
-                                  std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y) {
-  slopes.clear();
+                                  Eigen::VectorXd& y) {
   samples.resize(at.size());
   for (std::size_t k = 0; k < at.size(); ++k) advance(at[k], samples[k]);
   if (!at.empty() && at.back() >= t_end)

@@ -23,18 +23,16 @@ class CvodeStepper : public TimeStepper {
       : net_(net), inflow_(inflow), rtol_(rtol), atol_(atol), n_(net.num_states()), y_(n_), f_(n_), J_(n_, n_) {
     check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
     nv_ = N_VNew_Serial(n_, ctx_);
-    dky_ = N_VNew_Serial(n_, ctx_);
     mem_ = CVodeCreate(CV_BDF, ctx_);
     A_ = SUNDenseMatrix(n_, n_, ctx_);
     ls_ = SUNLinSol_Dense(nv_, A_, ctx_);
-    if (!nv_ || !dky_ || !mem_ || !A_ || !ls_) throw SolverError("CVODE: allocation failed");
+    if (!nv_ || !mem_ || !A_ || !ls_) throw SolverError("CVODE: allocation failed");
   }
   ~CvodeStepper() override {
     if (mem_) CVodeFree(&mem_);
     if (ls_) SUNLinSolFree(ls_);
     if (A_) SUNMatDestroy(A_);
     if (nv_) N_VDestroy(nv_);
-    if (dky_) N_VDestroy(dky_);
     if (ctx_) SUNContext_Free(&ctx_);
   }
 
@@ -65,20 +63,18 @@ class CvodeStepper : public TimeStepper {
 
   void advance(double t_end, Eigen::VectorXd& y) override {
     static const std::vector<double> none;
-    std::vector<Eigen::VectorXd> unused, unused_slopes;
-    advance_sampled(t_end, none, unused, unused_slopes, y);
+    std::vector<Eigen::VectorXd> unused;
+    advance_sampled(t_end, none, unused, y);
   }
 
   // Never step across the inflow's switching times (every half beat): the pulse of Eq. 31 has a jump in its
   // second derivative there, and stopping exactly on it spares the error test its failures. Samples inside a
-  // half beat come from CVODE's interpolant (CV_NORMAL), so they do not change the steps; their slopes are the
-  // interpolant's derivative (CVodeGetDky).
+  // half beat come from CVODE's interpolant (CV_NORMAL), so they do not change the steps.
   void advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
-                       std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y) override {
+                       Eigen::VectorXd& y) override {
     samples.resize(at.size());
-    slopes.resize(at.size());
     std::size_t next = 0;
-    for (; next < at.size() && at[next] <= t_; ++next) sample(t_, samples[next], slopes[next]);
+    for (; next < at.size() && at[next] <= t_; ++next) read(samples[next]);
     const double half = 0.5 * inflow_.period();
     while (t_ < t_end) {
       const double kink = (std::floor(t_ / half + 1e-9) + 1.0) * half;
@@ -86,11 +82,11 @@ class CvodeStepper : public TimeStepper {
       check(CVodeSetStopTime(mem_, target), "CVodeSetStopTime");
       for (; next < at.size() && at[next] < target; ++next) {
         solve_to(at[next]);
-        sample(at[next], samples[next], slopes[next]);
+        read(samples[next]);
       }
       solve_to(target);
       t_ = target;
-      for (; next < at.size() && at[next] <= t_; ++next) sample(t_, samples[next], slopes[next]);
+      for (; next < at.size() && at[next] <= t_; ++next) read(samples[next]);
     }
     read(y);
   }
@@ -112,18 +108,6 @@ class CvodeStepper : public TimeStepper {
       throw SolverError(buf + (last_error_.empty() ? std::string() : ": " + last_error_) +
                         " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
     }
-  }
-  // The state just returned by CVode at t, and the slope: f(t, y) before the first step, else the derivative of
-  // CVODE's interpolant at t.
-  void sample(double t, Eigen::VectorXd& y, Eigen::VectorXd& slope) {
-    read(y);
-    if (steps() == 0) {
-      net_.rhs(inflow_.flow(t), y, slope);
-      return;
-    }
-    check(CVodeGetDky(mem_, t, 1, dky_), "CVodeGetDky");
-    slope.resize(n_);
-    for (int i = 0; i < n_; ++i) slope[i] = NV_Ith_S(dky_, i);
   }
   void read(Eigen::VectorXd& y) const {
     y.resize(n_);
@@ -156,7 +140,7 @@ class CvodeStepper : public TimeStepper {
   Eigen::VectorXd y_, f_;
   Eigen::MatrixXd J_;
   SUNContext ctx_ = nullptr;
-  N_Vector nv_ = nullptr, dky_ = nullptr;  // state, interpolant derivative
+  N_Vector nv_ = nullptr;
   void* mem_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;

@@ -56,26 +56,23 @@ std::vector<double> beat_sample_times(double T, int samples_per_beat) {
 }
 
 // One beat from x, sampled: beat.y[0] = x, beat.y[k] the state at T k / samples_per_beat (the last one is the
-// beat's end), beat.f[k] its time derivative (the stepper's dense-output slope where it has one, else f(t, y)).
+// beat's end), beat.f[k] = f(t_k, y_k) (so that the flow balance holds at every sample).
 struct SampledBeat {
   std::vector<Eigen::VectorXd> y, f;
 };
 
 void sampled_beat(const Network& net, const Inflow& inflow, TimeStepper& stepper, const std::vector<double>& at,
                   const Eigen::VectorXd& x, SampledBeat& beat, Eigen::VectorXd& phi) {
-  std::vector<Eigen::VectorXd> inner, slopes;
+  std::vector<Eigen::VectorXd> inner;
   stepper.start(0.0, x);
-  stepper.advance_sampled(inflow.period(), at, inner, slopes, phi);
+  stepper.advance_sampled(inflow.period(), at, inner, phi);
   beat.y.resize(inner.size() + 1);
   beat.f.resize(inner.size() + 1);
   beat.y[0] = x;
   net.rhs(inflow.flow(0.0), x, beat.f[0]);
   for (std::size_t k = 0; k < inner.size(); ++k) {
     beat.y[k + 1] = std::move(inner[k]);
-    if (slopes.size() == inner.size())
-      beat.f[k + 1] = std::move(slopes[k]);
-    else
-      net.rhs(inflow.flow(at[k]), beat.y[k + 1], beat.f[k + 1]);
+    net.rhs(inflow.flow(at[k]), beat.y[k + 1], beat.f[k + 1]);
   }
 }
 

@@ -42,49 +42,40 @@ class Sdirk3 : public TimeStepper {
   }
 
   // Dense output: the cubic Hermite interpolant of each step's end states and slopes (local error O(h^4),
-  // the order of the method's local error), and its derivative as the samples' slopes; sampling leaves the
-  // steps as advance() takes them. The first step uses the quadratic through its start state and its end
-  // state and slope instead: the start state (e.g. an Anderson mix of beats) need not have its fast nodes
-  // relaxed, and f there would be off by their deviation times their rate (~1e5 /s).
+  // the order of the method's local error); sampling leaves the steps as advance() takes them. The first step
+  // uses the quadratic through its start state and its end state and slope instead: the start state (e.g. an
+  // Anderson mix of beats) need not have its fast nodes relaxed, and f there would be off by their deviation
+  // times their rate (~1e5 /s), which a Hermite interpolant would carry into the samples (measured: a 2-cycle
+  // in the slow steps of a heart-rate study at 50 steps and 100 samples a beat).
   void advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
-                       std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y) override {
+                       Eigen::VectorXd& y) override {
     samples.resize(at.size());
-    slopes.resize(at.size());
     y_start_ = y_;
-    net_.rhs(inflow_.flow(t_), y_, f_start_);
+    f_start_.resize(0);  // no start slope: the first step is quadratic
     std::size_t next = 0;
     const double eps = 1e-12 * inflow_.period();
-    for (; next < at.size() && at[next] <= t_ + eps; ++next) {
-      samples[next] = y_;
-      slopes[next] = f_start_;
-    }
-    bool first = true;
+    for (; next < at.size() && at[next] <= t_ + eps; ++next) samples[next] = y_;
     march(t_end, [&] {
       // after a step from (t_ - h_, y_start_, f_start_) to (t_, y_, K_[2] = f(t_, y_)): stiffly accurate
       for (; next < at.size() && at[next] <= t_ + eps; ++next)
-        interpolate(std::clamp((at[next] - (t_ - h_)) / h_, 0.0, 1.0), first, samples[next], slopes[next]);
+        samples[next] = interpolate(std::clamp((at[next] - (t_ - h_)) / h_, 0.0, 1.0));
       y_start_ = y_;
       f_start_ = K_[2];
-      first = false;
     });
     y = y_;
   }
   long steps() const override { return steps_; }
 
  private:
-  // The state and slope at t_ - h_ + s h_ within the last step (see advance_sampled).
-  void interpolate(double s, bool quadratic, Eigen::VectorXd& y, Eigen::VectorXd& slope) const {
-    if (quadratic) {  // y_ + h f1 (s - 1) + c (s - 1)^2 with c = y_start_ - y_ + h f1
+  // The state at t_ - h_ + s h_ within the last step (see advance_sampled).
+  Eigen::VectorXd interpolate(double s) const {
+    if (f_start_.size() == 0) {  // y_ + h f1 (s - 1) + (y_start_ - y_ + h f1) (s - 1)^2
       const double u = s - 1;
-      y = y_ + (h_ * u) * K_[2] + (u * u) * (y_start_ - y_ + h_ * K_[2]);
-      slope = K_[2] + (2 * u / h_) * (y_start_ - y_ + h_ * K_[2]);
-      return;
+      return y_ + (h_ * u) * K_[2] + (u * u) * (y_start_ - y_ + h_ * K_[2]);
     }
     const double s2 = s * s, s3 = s2 * s;
-    y = (2 * s3 - 3 * s2 + 1) * y_start_ + (-2 * s3 + 3 * s2) * y_;
-    y += (h_ * (s3 - 2 * s2 + s)) * f_start_ + (h_ * (s3 - s2)) * K_[2];
-    slope = ((6 * s2 - 6 * s) / h_) * (y_start_ - y_);
-    slope += (3 * s2 - 4 * s + 1) * f_start_ + (3 * s2 - 2 * s) * K_[2];
+    return (2 * s3 - 3 * s2 + 1) * y_start_ + (-2 * s3 + 3 * s2) * y_ + (h_ * (s3 - 2 * s2 + s)) * f_start_ +
+           (h_ * (s3 - s2)) * K_[2];
   }
 
   // Steps to t_end within each half beat so that no step straddles a switching time; after_step() runs after
@@ -148,7 +139,7 @@ class Sdirk3 : public TimeStepper {
   double t_ = 0, h_ = 0;  // time, last step
   long steps_ = 0;
   Eigen::VectorXd y_, Y_, r_, f_, base_, dY_;
-  Eigen::VectorXd y_start_, f_start_;  // state and slope at the start of the last step (dense output)
+  Eigen::VectorXd y_start_, f_start_;  // state and slope (empty: not used) at the last step's start (dense output)
   Eigen::VectorXd K_[3];
   Eigen::MatrixXd J_, M_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;

@@ -20,14 +20,12 @@ class TimeStepper {
   // Advance from the current time to t_end; y receives the state at t_end.
   virtual void advance(double t_end, Eigen::VectorXd& y) = 0;
   // Advance to t_end as advance() does, and return the states at the ascending times `at` (each in
-  // [current time, t_end]) in `samples`, and in `slopes` their time derivatives where the stepper has better
-  // ones than f(t, y) at the sample (empty otherwise). The sampling must not change the trajectory: the
-  // steppers whose steps would stop at every sample time (CVODE's stop times, SDIRK3's fixed steps) interpolate
-  // with their dense output instead, and give the interpolant's derivative as the slope (f at an interpolated
-  // state would amplify the interpolation error of a stiff node by its rate). The default advances to each
-  // sample time in turn (backward Euler: its steps are finer than the samples and aligned with them).
+  // [current time, t_end]) in `samples`. The sampling must not change the trajectory: the steppers whose
+  // steps would stop at every sample time (CVODE's stop times, SDIRK3's fixed steps) interpolate with their
+  // dense output instead. The default advances to each sample time in turn (backward Euler: its steps are
+  // finer than the samples and aligned with them).
   virtual void advance_sampled(double t_end, const std::vector<double>& at, std::vector<Eigen::VectorXd>& samples,
-                               std::vector<Eigen::VectorXd>& slopes, Eigen::VectorXd& y);
+                               Eigen::VectorXd& y);
   virtual long steps() const = 0;  // steps taken since start
 };
 

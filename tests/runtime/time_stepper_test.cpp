@@ -46,78 +46,56 @@ struct RcCompartment {
     const double w = 2 * units::pi / T, amp = R * Q1 / std::sqrt(1 + w * R * C * w * R * C);
     return p.network.outlet_pressure + R * Q0 + amp * std::sin(w * t - std::atan(w * R * C));
   }
-  double exact_slope(double t) const {
-    const double w = 2 * units::pi / T, amp = R * Q1 / std::sqrt(1 + w * R * C * w * R * C);
-    return amp * w * std::cos(w * t - std::atan(w * R * C));
-  }
 };
 
-// Largest errors of the state and of its slope at the step midpoints of one beat of SDIRK3 with n steps,
-// started on the exact solution: state (all steps), slope after the first step (cubic Hermite), slope in the
-// first step (quadratic: its start's slope is not used).
-struct MidpointErrors {
-  double state = 0, slope = 0, first_slope = 0;
-};
-MidpointErrors sdirk_midpoint_errors(const RcCompartment& rc, int n) {
+// Largest error of the state at the step midpoints of one beat of SDIRK3 with n steps, started on the exact
+// solution.
+double sdirk_midpoint_error(const RcCompartment& rc, int n) {
   Network net(rc.p);
   auto stepper = make_sdirk3(net, rc.inflow, n);
   std::vector<double> at;
   for (int j = 0; j < n; ++j) at.push_back(rc.T * (j + 0.5) / n);
-  std::vector<Eigen::VectorXd> samples, slopes;
+  std::vector<Eigen::VectorXd> samples;
   Eigen::VectorXd y0 = Eigen::VectorXd::Constant(1, rc.exact(0.0)), y;
   stepper->start(0.0, y0);
-  stepper->advance_sampled(rc.T, at, samples, slopes, y);
-  REQUIRE(slopes.size() == at.size());
-  MidpointErrors e;
-  for (std::size_t k = 0; k < at.size(); ++k) {
-    e.state = std::max(e.state, std::fabs(samples[k][0] - rc.exact(at[k])));
-    double& slope = k == 0 ? e.first_slope : e.slope;
-    slope = std::max(slope, std::fabs(slopes[k][0] - rc.exact_slope(at[k])));
-  }
-  return e;
+  stepper->advance_sampled(rc.T, at, samples, y);
+  double err = 0;
+  for (std::size_t k = 0; k < at.size(); ++k) err = std::max(err, std::fabs(samples[k][0] - rc.exact(at[k])));
+  return err;
 }
 }  // namespace
 
 TEST_CASE("steppers: SDIRK3's dense output between steps converges with order 3 or more", "[stepper][order]") {
   const RcCompartment rc;
-  std::vector<MidpointErrors> err;
-  for (int n : {16, 32, 64}) err.push_back(sdirk_midpoint_errors(rc, n));
-  for (std::size_t i = 0; i < 2; ++i) {
-    INFO("midpoint errors " << err[i].state / units::mmHg << " -> " << err[i + 1].state / units::mmHg
-                            << " mmHg, slopes " << err[i].slope << " -> " << err[i + 1].slope << " Pa/s, first step "
-                            << err[i].first_slope << " -> " << err[i + 1].first_slope << " Pa/s");
-    CHECK(std::log2(err[i].state / err[i + 1].state) > 2.8);
-    CHECK(std::log2(err[i].slope / err[i + 1].slope) > 2.5);
-    CHECK(std::log2(err[i].first_slope / err[i + 1].first_slope) > 1.8);
-  }
+  std::vector<double> err;
+  for (int n : {16, 32, 64}) err.push_back(sdirk_midpoint_error(rc, n));
+  INFO("midpoint errors " << err[0] / units::mmHg << " " << err[1] / units::mmHg << " " << err[2] / units::mmHg
+                          << " mmHg");
+  CHECK(std::log2(err[0] / err[1]) > 2.8);
+  CHECK(std::log2(err[1] / err[2]) > 2.8);
 }
 
-TEST_CASE("steppers: the sampled slopes of a stiff node are the interpolant's, not f at the interpolated state",
-          "[stepper]") {
-  // tau = R C = 3 us against 20 ms steps: f(t, y) at an interpolated state would carry the interpolation error
-  // times 1/tau; the slope of the dense output follows the quasi-static solution.
+TEST_CASE("steppers: SDIRK3's first sampled step does not use the slope of an unrelaxed start", "[stepper]") {
+  // tau = R C = 3 us against 20 ms steps, started 1 mmHg off the quasi-static solution: the node relaxes within
+  // microseconds, so f at the start (-1 mmHg / tau) says nothing about the step; a cubic Hermite interpolant
+  // through it would put ~h / (8 tau) = 800 mmHg into the first step's midpoint.
   RcCompartment rc;
   rc.C = 3e-6 * units::mL_per_mmHg;
   rc.p.network.segments["rc"].compliance = rc.C;
-  for (const std::string method : {"sdirk3", "cvode"}) {
-    Network net(rc.p);
-    IntegrationParams ip = rc.p.integration;
-    ip.method = method;
-    auto stepper = make_time_stepper(net, rc.inflow, ip);
-    std::vector<double> at;
-    for (int k = 1; k <= 100; ++k) at.push_back(rc.T * (k - 0.37) / 100.0);
-    std::vector<Eigen::VectorXd> samples, slopes;
-    Eigen::VectorXd y0 = Eigen::VectorXd::Constant(1, rc.exact(0.0)), y;
-    stepper->start(0.0, y0);
-    stepper->advance_sampled(rc.T, at, samples, slopes, y);
-    REQUIRE(slopes.size() == at.size());
-    const double slope_scale = 2 * units::pi / rc.T * rc.R * rc.Q1;
-    double err = 0;
-    for (std::size_t k = 0; k < at.size(); ++k)
-      err = std::max(err, std::fabs(slopes[k][0] - rc.exact_slope(at[k])));
-    INFO(method << ": largest slope error " << err / slope_scale << " of the slope's amplitude");
-    CHECK(err < 1e-2 * slope_scale);
-  }
+  Network net(rc.p);
+  auto stepper = make_sdirk3(net, rc.inflow, 50);
+  const double dev = 1 * units::mmHg;
+  const std::vector<double> at = {0.5 * rc.T / 50, 1.5 * rc.T / 50};
+  std::vector<Eigen::VectorXd> samples;
+  Eigen::VectorXd y0 = Eigen::VectorXd::Constant(1, rc.exact(0.0) + dev), y;
+  stepper->start(0.0, y0);
+  stepper->advance_sampled(rc.T, at, samples, y);
+  INFO("first-step midpoint error " << (samples[0][0] - rc.exact(at[0])) / units::mmHg << " mmHg, second "
+                                    << (samples[1][0] - rc.exact(at[1])) / units::mmHg << " mmHg");
+  // Measured: -0.47 and +0.36 mmHg (the second step's Hermite still sees the leftover of the first step's
+  // damping, R(h lambda) dev, times 1/tau in its start slope); 800 mmHg with a Hermite first step.
+  CHECK(std::fabs(samples[0][0] - rc.exact(at[0])) < dev);
+  CHECK(std::fabs(samples[1][0] - rc.exact(at[1])) < dev);
 }
 
 TEST_CASE("steppers: sampling does not change the steps", "[stepper]") {
@@ -135,9 +113,9 @@ TEST_CASE("steppers: sampling does not change the steps", "[stepper]") {
     std::vector<double> at;
     // 40 samples: between SDIRK3's 50 steps and CVODE's, on backward Euler's (2000 steps a beat)
     for (int k = 1; k <= 40; ++k) at.push_back(rc.T * k / 40.0);
-    std::vector<Eigen::VectorXd> samples, slopes;
+    std::vector<Eigen::VectorXd> samples;
     stepper->start(0.0, y0);
-    stepper->advance_sampled(rc.T, at, samples, slopes, sampled);
+    stepper->advance_sampled(rc.T, at, samples, sampled);
     INFO(method);
     REQUIRE(samples.size() == at.size());
     if (method == "backward-euler") {  // steps advance to each sample in turn: the same steps up to round-off

@@ -12,19 +12,19 @@
 
 namespace vasotone {
 
-hid_t in_memory_fapl() {
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  if (fapl < 0 || H5Pset_fapl_core(fapl, 1 << 20, 0) < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0)
+h5::Handle in_memory_fapl() {
+  h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), 1 << 20, 0) < 0 || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG) < 0)
     throw IoError("HDF5: cannot set up an in-memory file");
   return fapl;
 }
 
-void save_h5_image(hid_t file, const std::string& path, const std::string& shown) {
-  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw IoError("'" + shown + "': HDF5 flush failed (out of memory?)");
-  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+void save_h5_image(const h5::File& file, const std::string& path, const std::string& shown) {
+  if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0) throw IoError("'" + shown + "': HDF5 flush failed (out of memory?)");
+  const ssize_t size = H5Fget_file_image(file.id(), nullptr, 0);
   if (size <= 0) throw IoError("'" + shown + "': cannot take the HDF5 file image");
   std::vector<char> image(static_cast<std::size_t>(size));
-  if (H5Fget_file_image(file, image.data(), image.size()) != size)
+  if (H5Fget_file_image(file.id(), image.data(), image.size()) != size)
     throw IoError("'" + shown + "': cannot take the HDF5 file image");
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError("cannot write '" + shown + "' (" + path + "): " + std::strerror(errno));

@@ -63,19 +63,13 @@ std::uint64_t xxh64(const void* data, std::size_t len, std::uint64_t seed) {
 
 namespace {
 
-herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
-  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-  return 0;
-}
-
 // Hash of a chunked dataset's stored chunks (compressed bytes as written, with each chunk's filter mask), in
 // the order of the chunk grid: no decompression, so a read of the table verifies it in milliseconds.
 bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
-  const hid_t dcpl = H5Dget_create_plist(ds);
+  const h5::Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
   std::vector<hsize_t> chunk(dims.size(), 0);
-  const bool chunked = H5Pget_layout(dcpl) == H5D_CHUNKED &&
-                       H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(dims.size());
-  H5Pclose(dcpl);
+  const bool chunked = H5Pget_layout(dcpl.get()) == H5D_CHUNKED &&
+                       H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(dims.size());
   if (!chunked || dims.empty()) return false;
   std::vector<hsize_t> count(dims.size()), offset(dims.size(), 0);
   double n_chunks = 1;
@@ -111,13 +105,12 @@ bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
 
 // Appends one dataset's line (path, type size, rank, content hash, dims) to `record`; false for a group.
 bool dataset_record(hid_t file, const std::string& name, const std::string& path, std::string& record) {
-  const hid_t obj = H5Oopen(file, name.c_str(), H5P_DEFAULT);
+  const h5::Handle handle(H5Oopen(file, name.c_str(), H5P_DEFAULT), H5Oclose);
+  const hid_t obj = handle.get();
   if (obj < 0) throw InputError("table " + path + ": cannot open " + name + " to checksum it (damaged file?)");
-  if (H5Iget_type(obj) != H5I_DATASET) {
-    H5Oclose(obj);
-    return false;
-  }
-  const hid_t type = H5Dget_type(obj), space = H5Dget_space(obj);
+  if (H5Iget_type(obj) != H5I_DATASET) return false;
+  const h5::Handle type_handle(H5Dget_type(obj), H5Tclose), space_handle(H5Dget_space(obj), H5Sclose);
+  const hid_t type = type_handle.get(), space = space_handle.get();
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   const int rank = H5Sget_simple_extent_ndims(space);
   std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
@@ -156,9 +149,6 @@ bool dataset_record(hid_t file, const std::string& name, const std::string& path
       h = xxh64(bytes.data(), bytes.size());
     }
   }
-  H5Sclose(space);
-  H5Tclose(type);
-  H5Oclose(obj);
   if (!fail.empty()) throw InputError("table " + path + ": dataset " + name + " " + fail);
   char buf[64];
   std::snprintf(buf, sizeof buf, "|%zu|%d|%s%016llx|", size, rank, chunked ? "chunks:" : "",
@@ -171,13 +161,12 @@ bool dataset_record(hid_t file, const std::string& name, const std::string& path
 
 }  // namespace
 
-std::string data_checksum(hid_t file, const std::string& path) {
-  std::vector<std::string> names;
-  if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, collect_name, &names) < 0)
-    throw InputError("table " + path + ": cannot list its datasets (damaged file?)");
+std::string data_checksum(const h5::File& file) {
+  const std::string& path = file.name();
+  std::vector<std::string> names = file.link_names("table " + path + ": cannot list its datasets (damaged file?)");
   std::sort(names.begin(), names.end());
   std::string record;
-  for (const auto& n : names) dataset_record(file, "/" + n, path, record);
+  for (const auto& n : names) dataset_record(file.id(), "/" + n, path, record);
   char buf[32];
   std::snprintf(buf, sizeof buf, "xxh64:%016llx",
                 static_cast<unsigned long long>(xxh64(record.data(), record.size())));

@@ -1,8 +1,6 @@
 // HDF5 reading and writing of local-model tables (common/table_io.h, docs/tables.md).
 #include "common/table_io.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +12,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/h5.h"
 #include "common/h5_image.h"
 #include "common/table_checksum.h"
 
@@ -110,242 +109,93 @@ int TableData::points_done() const {
   return static_cast<int>(std::count(done.begin(), done.end(), static_cast<std::uint8_t>(1)));
 }
 
-// ---- HDF5 helpers -----------------------------------------------------------------------------------
+// ---- HDF5 helpers (common/h5.h) -----------------------------------------------------------------------
 namespace {
 
-// Owns one HDF5 identifier.
-class Id {
- public:
-  Id() = default;
-  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Id& operator=(Id&& o) noexcept {
-    std::swap(id_, o.id_);
-    std::swap(close_, o.close_);
-    return *this;
-  }
-  ~Id() {
-    if (id_ >= 0 && close_) close_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
+h5::Report write_report(const std::string& path) {
+  return {h5::Report::Kind::io, "table " + path + ": cannot write ", " (disk full?)"};
+}
+h5::Report read_report(const std::string& path) { return {h5::Report::Kind::input, "table " + path + ": ", ""}; }
 
- private:
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-// HDF5 prints its error stack by default; we turn failures into one-line InputErrors instead.
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
+// Every dataset of a table: no timestamps (equal data give equal files), a `units` and a `description`.
 struct Writer {
-  std::string path;
-  hid_t file;
+  const h5::File& file;
 
-  void fail(const std::string& what) const { throw IoError("table " + path + ": cannot write " + what + " (disk full?)"); }
+  void attr(const std::string& name, const std::string& value) const { file.write_attribute(name, value); }
+  void attr(const std::string& name, long long value) const {
+    file.write_attribute(name, static_cast<std::int64_t>(value));
+  }
+  h5::Group group(const std::string& name) const { return file.create_group(name); }
 
-  Id group(const std::string& name) {
-    Id g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    if (!g.ok()) fail("group " + name);
-    return g;
-  }
-
-  static void string_attr(hid_t obj, const std::string& name, const std::string& value, const std::string& where,
-                          const Writer& w) {
-    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), std::max<std::size_t>(1, value.size()));
-    H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    Id attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    std::string buf = value;
-    buf.resize(std::max<std::size_t>(1, value.size()), '\0');
-    if (!attr.ok() || H5Awrite(attr.get(), type.get(), buf.data()) < 0) w.fail("attribute " + where + "/" + name);
-  }
-  void attr(const std::string& name, const std::string& value) { string_attr(file, name, value, "/", *this); }
-  void attr(const std::string& name, long long value) {
-    Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    Id a(H5Acreate2(file, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    const std::int64_t v = value;
-    if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("attribute /" + name);
-  }
-  void attr_double(const std::string& name, double value) {
-    Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    Id a(H5Acreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("attribute /" + name);
-  }
-
-  // Dataset of rows x cols (cols = 0: 1-D of `rows`), native type `mem`, file type `ftype`.
-  void dataset(const std::string& name, hid_t ftype, hid_t mem, const void* data, hsize_t rows, hsize_t cols,
-               const std::string& units, const std::string& doc, bool compress = false) {
-    const int rank = cols == 0 ? 1 : 2;
-    const hsize_t dims[2] = {rows, cols};
-    Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
-    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    H5Pset_obj_track_times(dcpl.get(), 0);  // no timestamps: equal data give equal files
-    if (compress && rows > 0 && (rank == 1 || cols > 0)) {
-      const hsize_t chunk[2] = {1, rank == 2 ? cols : rows};
-      if (rank == 2) {
-        H5Pset_chunk(dcpl.get(), 2, chunk);
-      } else {
-        H5Pset_chunk(dcpl.get(), 1, &chunk[1]);
-      }
-      H5Pset_shuffle(dcpl.get());
-      H5Pset_deflate(dcpl.get(), 6);
-    }
-    Id ds(H5Dcreate2(file, name.c_str(), ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
-    if (!ds.ok()) fail("dataset " + name);
-    if (rows > 0 && H5Dwrite(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("dataset " + name);
-    string_attr(ds.get(), "units", units, name, *this);
-    if (!doc.empty()) string_attr(ds.get(), "description", doc, name, *this);
+  // Dataset of rows x cols (cols = 0: 1-D of `rows`).
+  template <class T>
+  void dataset(const std::string& name, const std::vector<T>& v, hsize_t rows, hsize_t cols, const std::string& units,
+               const std::string& doc, bool compress = false) const {
+    const std::vector<hsize_t> dims = cols == 0 ? std::vector<hsize_t>{rows} : std::vector<hsize_t>{rows, cols};
+    const h5::Dataset ds = file.write(name, v, dims, {false, compress});
+    ds.write_attribute("units", units);
+    if (!doc.empty()) ds.write_attribute("description", doc);
   }
   void doubles(const std::string& name, const std::vector<double>& v, hsize_t rows, hsize_t cols,
-               const std::string& units, const std::string& doc, bool compress = false) {
-    dataset(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), rows, cols, units, doc, compress);
+               const std::string& units, const std::string& doc, bool compress = false) const {
+    dataset(name, v, rows, cols, units, doc, compress);
   }
-  void ints(const std::string& name, const std::vector<int>& v, hsize_t rows, hsize_t cols, const std::string& doc) {
-    std::vector<std::int32_t> w(v.begin(), v.end());
-    dataset(name, H5T_STD_I32LE, H5T_NATIVE_INT32, w.data(), rows, cols, "1", doc, false);
+  void ints(const std::string& name, const std::vector<int>& v, hsize_t rows, hsize_t cols, const std::string& doc) const {
+    dataset(name, std::vector<std::int32_t>(v.begin(), v.end()), rows, cols, "1", doc);
   }
-  void bytes(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& doc) {
-    dataset(name, H5T_STD_U8LE, H5T_NATIVE_UINT8, v.data(), v.size(), 0, "1", doc, false);
+  void bytes(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& doc) const {
+    dataset(name, v, v.size(), 0, "1", doc);
   }
   // One variable-length UTF-8 string per entry (1-D), or a scalar text dataset when `scalar`.
-  void strings(const std::string& name, const std::vector<std::string>& v, const std::string& doc, bool scalar = false) {
-    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), H5T_VARIABLE);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    const hsize_t n = v.size();
-    Id space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
-    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    H5Pset_obj_track_times(dcpl.get(), 0);
-    Id ds(H5Dcreate2(file, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
-    if (!ds.ok()) fail("dataset " + name);
-    std::vector<const char*> ptr;
-    for (const auto& s : v) ptr.push_back(s.c_str());
-    if (!ptr.empty() && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0)
-      fail("dataset " + name);
-    string_attr(ds.get(), "units", "1", name, *this);
-    if (!doc.empty()) string_attr(ds.get(), "description", doc, name, *this);
+  void strings(const std::string& name, const std::vector<std::string>& v, const std::string& doc, bool scalar = false) const {
+    const h5::Dataset ds = file.write_strings(name, v, h5::Charset::utf8, {false, false}, scalar);
+    ds.write_attribute("units", "1");
+    if (!doc.empty()) ds.write_attribute("description", doc);
   }
 };
 
 struct Reader {
-  std::string path;
-  hid_t file;
+  const h5::File& file;
 
-  [[noreturn]] void fail(const std::string& what) const { throw InputError("table " + path + ": " + what); }
-
-  bool exists(const std::string& name) const {
-    // H5Lexists needs every intermediate group to exist: check the path step by step.
-    std::size_t pos = 0;
-    while (true) {
-      pos = name.find('/', pos + 1);
-      const std::string part = name.substr(0, pos);
-      if (H5Lexists(file, part.c_str(), H5P_DEFAULT) <= 0) return false;
-      if (pos == std::string::npos) return true;
-    }
-  }
-  Id open(const std::string& name) const {
+  const std::string& path() const { return file.name(); }
+  [[noreturn]] void fail(const std::string& what) const { file.fail(what); }
+  bool exists(const std::string& name) const { return file.exists(name); }
+  h5::Dataset open(const std::string& name) const {
     if (!exists(name)) fail("dataset " + name + " missing (schema " + std::to_string(kSchemaVersion) + ", see docs/tables.md)");
-    Id ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!ds.ok()) fail("cannot open dataset " + name);
-    return ds;
-  }
-  std::vector<hsize_t> dims(hid_t ds) const {
-    Id space(H5Dget_space(ds), H5Sclose);
-    const int rank = H5Sget_simple_extent_ndims(space.get());
-    std::vector<hsize_t> d(std::max(rank, 0));
-    if (rank > 0) H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
-    return d;
+    return file.open(name);
   }
   // Read a numeric dataset, checking its shape (cols = 0: 1-D).
   template <class T>
-  std::vector<T> read(const std::string& name, hid_t mem, hsize_t rows, hsize_t cols) const {
-    Id ds = open(name);
-    const auto d = dims(ds.get());
+  std::vector<T> read(const std::string& name, hsize_t rows, hsize_t cols) const {
+    const h5::Dataset ds = open(name);
+    const auto d = ds.dims();
     const bool shape_ok = cols == 0 ? (d.size() == 1 && d[0] == rows) : (d.size() == 2 && d[0] == rows && d[1] == cols);
-    if (!shape_ok) {
-      std::string got;
-      for (auto x : d) got += (got.empty() ? "" : " x ") + std::to_string(x);
-      fail("dataset " + name + " has shape " + (got.empty() ? "scalar" : got) + ", expected " + std::to_string(rows) +
+    if (!shape_ok)
+      fail("dataset " + name + " has shape " + ds.shape() + ", expected " + std::to_string(rows) +
            (cols ? " x " + std::to_string(cols) : ""));
-    }
     if (double(rows) * double(std::max<hsize_t>(cols, 1)) * sizeof(T) > double(kMaxDatasetBytes))
       fail("dataset " + name + " is larger than " + std::to_string(kMaxDatasetBytes >> 20) + " MiB");
-    std::vector<T> v(rows * std::max<hsize_t>(cols, 1));
-    if (!v.empty() && H5Dread(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-      fail("dataset " + name + " unreadable (truncated file?)");
-    return v;
+    return ds.read<T>();
   }
   std::vector<double> doubles(const std::string& name, hsize_t rows, hsize_t cols = 0) const {
-    return read<double>(name, H5T_NATIVE_DOUBLE, rows, cols);
+    return read<double>(name, rows, cols);
   }
   std::vector<int> ints(const std::string& name, hsize_t rows, hsize_t cols = 0) const {
-    auto v = read<std::int32_t>(name, H5T_NATIVE_INT32, rows, cols);
-    return {v.begin(), v.end()};
+    return read<std::int32_t>(name, rows, cols);
   }
   hsize_t length(const std::string& name) const {
-    Id ds = open(name);
-    const auto d = dims(ds.get());
+    const auto d = open(name).dims();
     if (d.size() != 1) fail("dataset " + name + " must be 1-D");
     return d[0];
   }
-  std::vector<std::string> strings(const std::string& name, bool scalar = false) const {
-    Id ds = open(name);
-    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), H5T_VARIABLE);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    Id space(H5Dget_space(ds.get()), H5Sclose);
-    const hssize_t n = scalar ? 1 : H5Sget_simple_extent_npoints(space.get());
-    std::vector<char*> ptr(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), nullptr);
-    if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptr.data()) < 0)
-      fail("dataset " + name + " unreadable (truncated file?)");
-    std::vector<std::string> out;
-    for (char* c : ptr) out.emplace_back(c ? c : "");
-    if (n > 0) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptr.data());
-    return out;
+  std::vector<std::string> strings(const std::string& name) const { return open(name).read_strings(); }
+  std::string text(const std::string& name) const {
+    const auto v = strings(name);
+    return v.empty() ? std::string() : v.front();
   }
-  std::string text(const std::string& name) const { return strings(name, true).at(0); }
-  bool has_attr(const std::string& name) const { return H5Aexists(file, name.c_str()) > 0; }
-  std::string attr_string(const std::string& name) const {
-    if (!has_attr(name)) fail("attribute /" + name + " missing");
-    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
-    Id ftype(H5Aget_type(a.get()), H5Tclose);
-    if (H5Tget_class(ftype.get()) != H5T_STRING) fail("attribute /" + name + " is not a string");
-    std::string buf(H5Tget_size(ftype.get()), '\0');
-    Id mtype(H5Tcopy(ftype.get()), H5Tclose);
-    if (H5Tis_variable_str(ftype.get()) > 0) fail("attribute /" + name + ": variable-length strings not expected");
-    if (H5Aread(a.get(), mtype.get(), buf.data()) < 0) fail("attribute /" + name + " unreadable");
-    return std::string(buf.c_str());
-  }
-  long long attr_int(const std::string& name) const {
-    if (!has_attr(name)) fail("attribute /" + name + " missing");
-    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
-    std::int64_t v = 0;
-    if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("attribute /" + name + " is not an integer");
-    return v;
-  }
-  double attr_double(const std::string& name) const {
-    if (!has_attr(name)) fail("attribute /" + name + " missing");
-    Id a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
-    double v = 0;
-    if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("attribute /" + name + " is not a number");
-    return v;
-  }
+  bool has_attr(const std::string& name) const { return file.has_attribute(name); }
+  std::string attr_string(const std::string& name) const { return file.attribute_string(name); }
+  long long attr_int(const std::string& name) const { return file.attribute_int(name); }
 };
 
 }  // namespace
@@ -543,15 +393,14 @@ void write_build_group(Writer& w, const TableData& t) {
 }  // namespace
 
 void write_table(const std::string& path, const TableData& t) {
-  QuietErrors quiet;
+  h5::QuietErrors quiet;
   const int np = t.grid.num_points();
   if (static_cast<int>(t.points.size()) != np || static_cast<int>(t.done.size()) != np)
     throw InternalError("write_table: points/done sizes differ from the grid");
-  Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
-  Id fapl(in_memory_fapl(), H5Pclose);  // assembled in memory, saved by save_h5_image (checked writes)
-  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
-  if (!file.ok()) throw IoError("table " + path + ": cannot create the file (directory missing or not writable?)");
-  Writer w{path, file.get()};
+  const h5::Handle fapl = in_memory_fapl();  // assembled in memory, saved by save_h5_image (checked writes)
+  const h5::File file = h5::File::create(
+      path, write_report(path), "table " + path + ": cannot create the file (directory missing or not writable?)", fapl.get());
+  Writer w{file};
   write_root_attributes(w, t);
   write_parameters_group(w, t);
   write_grid_group(w, t.grid);
@@ -559,9 +408,9 @@ void write_table(const std::string& path, const TableData& t) {
   write_points_groups(w, t);
   if (!t.lines.empty()) write_surrogate_group(w, t);
   write_build_group(w, t);
-  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw IoError("table " + path + ": flush failed (out of memory?)");
-  w.attr(kChecksumAttribute, data_checksum(file.get(), path));  // over the datasets as stored
-  save_h5_image(file.get(), path, "table " + path);
+  file.flush("table " + path + ": flush failed (out of memory?)");
+  w.attr(kChecksumAttribute, data_checksum(file));  // over the datasets as stored
+  save_h5_image(file, path, "table " + path);
 }
 
 // ---- read -----------------------------------------------------------------------------------------
@@ -569,23 +418,21 @@ namespace {
 
 constexpr long long kMaxPoints = 10'000'000;  // grid points a table may declare (crafted axes)
 
-Id open_table_file(const std::string& path) {
+h5::File open_table_file(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError("table " + path + ": no such file (build one with `vasotone tables build`)");
   if (!S_ISREG(st.st_mode)) throw InputError("table " + path + ": not a regular file");
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw InputError("table " + path + ": not an HDF5 file, or truncated (no valid superblock)");
-  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.ok()) throw InputError("table " + path + ": cannot open as HDF5 (truncated or damaged file?)");
-  return file;
+  if (!h5::is_hdf5(path)) throw InputError("table " + path + ": not an HDF5 file, or truncated (no valid superblock)");
+  return h5::File::open(path, h5::File::Mode::read, read_report(path),
+                        "table " + path + ": cannot open as HDF5 (truncated or damaged file?)");
 }
 
 // The data checksum (when present: accept_table_without_checksum) and the parameter hash recomputed from the
 // stored parameter text, which must also agree with the full parameter text of the build.
 void verify_integrity(const Reader& r, const TableData& t) {
   if (r.has_attr(kChecksumAttribute)) {
-    const std::string stored = r.attr_string(kChecksumAttribute), actual = data_checksum(r.file, r.path);
+    const std::string stored = r.attr_string(kChecksumAttribute), actual = data_checksum(r.file);
     if (stored != actual)
       r.fail("data checksum mismatch (stored " + stored + ", data " + actual + "): the file was damaged or edited");
   } else if (!accept_table_without_checksum()) {
@@ -611,7 +458,7 @@ void read_grid(const Reader& r, Grid& G) {
   G.mean_pressure = r.doubles("/grid/mean_pressure", r.length("/grid/mean_pressure"));
   const auto path_names = r.strings("/grid/variant_pathology");
   const hsize_t nv = path_names.size();
-  const auto reg = r.read<std::uint8_t>("/grid/variant_regulation", H5T_NATIVE_UINT8, nv, 0);
+  const auto reg = r.read<std::uint8_t>("/grid/variant_regulation", nv, 0);
   for (hsize_t v = 0; v < nv; ++v) G.variants.push_back({path_names[v], reg[v] != 0});
   try {
     G.validate();
@@ -628,8 +475,7 @@ void read_mesh(const Reader& r, TableMesh& M, hsize_t nv) {
   M.n_radial = structure[1];
   M.n_radial_media = structure[2];
   {
-    Id ds = r.open("/mesh/nodes");
-    const auto d = r.dims(ds.get());
+    const auto d = r.open("/mesh/nodes").dims();
     if (d.size() != 2 || d[1] != 2) r.fail("dataset /mesh/nodes must be n_nodes x 2");
     const auto nodes = r.doubles("/mesh/nodes", d[0], 2);
     M.nodes.resize(2, static_cast<Eigen::Index>(d[0]));
@@ -640,8 +486,7 @@ void read_mesh(const Reader& r, TableMesh& M, hsize_t nv) {
     if (!M.nodes.allFinite()) r.fail("dataset /mesh/nodes holds a non-finite coordinate");
   }
   {
-    Id ds = r.open("/mesh/elements");
-    const auto d = r.dims(ds.get());
+    const auto d = r.open("/mesh/elements").dims();
     if (d.size() != 2 || d[1] != 4) r.fail("dataset /mesh/elements must be n_elements x 4");
     const auto el = r.ints("/mesh/elements", d[0], 4);
     M.elements.resize(4, static_cast<Eigen::Index>(d[0]));
@@ -677,12 +522,11 @@ void read_mesh(const Reader& r, TableMesh& M, hsize_t nv) {
 
 void read_points(const Reader& r, TableData& t, bool with_fields) {
   const int np = t.grid.num_points(), nn = t.mesh.num_nodes(), ne = t.mesh.num_elements();
-  t.done = r.read<std::uint8_t>("/points/done", H5T_NATIVE_UINT8, np, 0);
+  t.done = r.read<std::uint8_t>("/points/done", np, 0);
   for (auto d : t.done)
     if (d > 1) r.fail("dataset /points/done holds a value other than 0 or 1");
   {
-    Id ds = r.open("/points/sweep_pressure");
-    const auto d = r.dims(ds.get());
+    const auto d = r.open("/points/sweep_pressure").dims();
     if (d.size() != 2 || d[0] != static_cast<hsize_t>(np) || d[1] < 2 || d[1] > 100000)
       r.fail("dataset /points/sweep_pressure must be n_points x n_sweep (2 <= n_sweep <= 100000)");
     t.n_sweep = static_cast<int>(d[1]);
@@ -737,7 +581,7 @@ void read_transient(const Reader& r, TableData& t) {
   const auto rates = r.doubles("/transient/rates", r.length("/transient/rates"));
   if (rates != transient_rates())
     r.fail("dataset /transient/rates differs from this vasotone's lag rates (schema " + std::to_string(kSchemaVersion) + ")");
-  const auto has = r.read<std::uint8_t>("/transient/has_weights", H5T_NATIVE_UINT8, np, 0);
+  const auto has = r.read<std::uint8_t>("/transient/has_weights", np, 0);
   const auto tw = r.doubles("/transient/weights", np, kTransientRates);
   const auto trms = r.doubles("/transient/rms", np);
   const auto trows = r.ints("/transient/rows", np);
@@ -772,7 +616,7 @@ void read_surrogate(const Reader& r, TableData& t) {
   const hsize_t total = static_cast<hsize_t>(start.back());
   const auto no = r.doubles("/surrogate/no_ratio", total);
   const auto coef = r.doubles("/surrogate/coefficients", total, 4);
-  const auto refit = r.read<std::uint8_t>("/surrogate/refit", H5T_NATIVE_UINT8, total, 0);
+  const auto refit = r.read<std::uint8_t>("/surrogate/refit", total, 0);
   const auto kstart = read_offsets(r, "/surrogate/kink_start", n_lines);
   const auto kinks = r.ints("/surrogate/kinks", static_cast<hsize_t>(kstart.back()));
   for (hsize_t l = 0; l < n_lines; ++l) {
@@ -834,9 +678,9 @@ void validate_values(const Reader& r, const TableData& t) {
 }  // namespace
 
 std::vector<double> read_point_field(const std::string& path, const std::string& name, int n_points, int columns) {
-  QuietErrors quiet;
-  Id file = open_table_file(path);
-  Reader r{path, file.get()};
+  h5::QuietErrors quiet;
+  const h5::File file = open_table_file(path);
+  const Reader r{file};
   auto v = r.doubles(name, static_cast<hsize_t>(n_points), static_cast<hsize_t>(columns));
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k])) r.fail("dataset " + name + ": non-finite value at point " + std::to_string(k / std::max(columns, 1)));
@@ -844,9 +688,9 @@ std::vector<double> read_point_field(const std::string& path, const std::string&
 }
 
 TableData read_table(const std::string& path, bool with_fields) {
-  QuietErrors quiet;
-  Id file = open_table_file(path);
-  Reader r{path, file.get()};
+  h5::QuietErrors quiet;
+  const h5::File file = open_table_file(path);
+  const Reader r{file};
   TableData t;
   if (!r.has_attr("schema_version")) r.fail("attribute /schema_version missing: not a vasotone table");
   t.schema_version = static_cast<int>(r.attr_int("schema_version"));

@@ -1,7 +1,6 @@
 #include "runtime/run_output.h"
 
 #include <fcntl.h>
-#include <hdf5.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,6 +16,7 @@
 #include "common/atomic_file.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/h5.h"
 #include "common/h5_image.h"
 #include "common/units.h"
 
@@ -51,73 +51,14 @@ std::string unit_of(const std::string& key) {
   return "1";
 }
 
-// HDF5 objects of one output file, every call checked: a failure (disk full, a name HDF5 refuses) is an
-// IoError naming the file; objects close in reverse order, also on the error path.
-struct H5Out {
-  std::string path;  // the final name (messages)
-  std::vector<std::pair<hid_t, herr_t (*)(hid_t)>> open;
-  ~H5Out() {
-    for (auto it = open.rbegin(); it != open.rend(); ++it) it->second(it->first);
-  }
-  hid_t keep(hid_t id, herr_t (*close)(hid_t), const std::string& what) {
-    if (id < 0) fail(what);
-    open.emplace_back(id, close);
-    return id;
-  }
-  void check(herr_t status, const std::string& what) const {
-    if (status < 0) fail(what);
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw IoError("--out: writing '" + path + "' failed at " + what + " (disk full or not writable?)");
-  }
-  hid_t group(hid_t parent, const std::string& name) {
-    return keep(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + name);
-  }
-  void string_attribute(hid_t obj, const char* name, const std::string& value) {
-    const hid_t type = keep(H5Tcopy(H5T_C_S1), H5Tclose, "a string type");
-    check(H5Tset_size(type, value.empty() ? 1 : value.size()), "a string type");
-    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
-    const hid_t attr = keep(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                            std::string("attribute ") + name);
-    check(H5Awrite(attr, type, value.empty() ? "" : value.c_str()), std::string("attribute ") + name);
-  }
-  void double_attribute(hid_t obj, const char* name, double value) {
-    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
-    const hid_t attr = keep(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                            std::string("attribute ") + name);
-    check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), std::string("attribute ") + name);
-  }
-  void text(hid_t group, const std::string& name, const std::string& value) {
-    const hid_t type = keep(H5Tcopy(H5T_C_S1), H5Tclose, "a string type");
-    check(H5Tset_size(type, value.empty() ? 1 : value.size()), "a string type");
-    const hid_t space = keep(H5Screate(H5S_SCALAR), H5Sclose, "a dataspace");
-    const hid_t ds = keep(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                          H5Dclose, "dataset " + name);
-    check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.empty() ? "" : value.c_str()), "dataset " + name);
-  }
-  void vector(hid_t group, const std::string& name, const std::vector<double>& v) {
-    const hsize_t n = v.size();
-    const hid_t space = keep(H5Screate_simple(1, &n, nullptr), H5Sclose, "a dataspace");
-    const hid_t ds = keep(H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                          H5Dclose, "dataset " + name);
-    if (n) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset " + name);
-    string_attribute(ds, "units", unit_of(name));
-  }
-};
+// Failures while writing an output file: an IoError naming the file and the object (common/h5.h).
+h5::Report out_report(const std::string& final_path) {
+  return {h5::Report::Kind::io, "--out: writing '" + final_path + "' failed at ", " (disk full or not writable?)"};
+}
 
-// HDF5 prints its error stack by default; failures become one-line IoErrors instead.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
+void write_vector(const h5::Group& g, const std::string& name, const std::vector<double>& v) {
+  g.write(name, v, {v.size()}).write_attribute("units", unit_of(name), h5::Charset::ascii);
+}
 
 }  // namespace
 
@@ -191,8 +132,8 @@ void write_csv(const std::string& tmp, const std::string& final_path, const Scen
   if (!f) throw IoError("--out: writing '" + final_path + "' failed (disk full?)");
 }
 
-void write_slow_group(H5Out& h, hid_t file, const ScenarioResult& r) {
-  const hid_t slow = h.group(file, "slow");
+void write_slow_group(const h5::File& file, const ScenarioResult& r) {
+  const h5::Group slow = file.create_group("slow");
   std::vector<double> t, hr, it, ev;
   for (const auto& s : r.steps) {
     t.push_back(s.t / units::minute);
@@ -200,17 +141,17 @@ void write_slow_group(H5Out& h, hid_t file, const ScenarioResult& r) {
     it.push_back(s.iterations);
     ev.push_back(s.evaluations);
   }
-  h.vector(slow, "t_min", t);
-  h.vector(slow, "heart_rate_bpm", hr);
-  h.vector(slow, "iterations", it);
-  h.vector(slow, "evaluations", ev);
+  write_vector(slow, "t_min", t);
+  write_vector(slow, "heart_rate_bpm", hr);
+  write_vector(slow, "iterations", it);
+  write_vector(slow, "evaluations", ev);
   for (std::size_t i = 0; i < r.active.size(); ++i) {
-    const hid_t g = h.group(slow, r.active[i]);
-    if (i < r.tau_b_segments.size()) h.double_attribute(g, "tau_b_Pa", r.tau_b_segments[i]);
+    const h5::Group g = slow.create_group(r.active[i]);
+    if (i < r.tau_b_segments.size()) g.write_attribute("tau_b_Pa", r.tau_b_segments[i]);
     for (const auto& c : kColumns) {
       std::vector<double> v;
       for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
-      h.vector(g, c.key, v);
+      write_vector(g, c.key, v);
     }
     // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
     const struct {
@@ -224,17 +165,17 @@ void write_slow_group(H5Out& h, hid_t file, const ScenarioResult& r) {
     for (const auto& c : coef) {
       std::vector<double> v;
       for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
-      h.vector(g, c.key, v);
+      write_vector(g, c.key, v);
     }
     // 1 where the segment's beat pressure left its law's range (the law extrapolated: surrogate.out_of_range).
     std::vector<double> outside;
     for (const auto& s : r.steps) outside.push_back(i < s.segments.size() && s.segments[i].out_of_range ? 1.0 : 0.0);
-    h.vector(g, "out_of_range", outside);
+    write_vector(g, "out_of_range", outside);
   }
 }
 
-void write_fast_group(H5Out& h, hid_t file, const ScenarioResult& r, const Network& net) {
-  const hid_t fast = h.group(file, "fast");
+void write_fast_group(const h5::File& file, const ScenarioResult& r, const Network& net) {
+  const h5::Group fast = file.create_group("fast");
   // The waveforms of a step need that step's lumen-area laws on the active segments.
   Network step_net = net;
   const std::vector<int> active = net.active_segments();
@@ -244,10 +185,9 @@ void write_fast_group(H5Out& h, hid_t file, const ScenarioResult& r, const Netwo
     for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], r.steps[k].segments[i].surrogate);
     char name[32];
     std::snprintf(name, sizeof name, "step_%04zu", k);
-    const std::size_t mark = h.open.size();
-    const hid_t g = h.group(fast, name);
-    h.double_attribute(g, "t_min", r.steps[k].t / units::minute);
-    h.vector(g, "t_s", sol.t);
+    const h5::Group g = fast.create_group(name);  // closed at the end of the step (long runs have thousands)
+    g.write_attribute("t_min", r.steps[k].t / units::minute);
+    write_vector(g, "t_s", sol.t);
     for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
       std::vector<double> pp, qq, rr, tt, RR, CC;
       for (std::size_t n = 0; n < sol.t.size(); ++n) {
@@ -259,58 +199,48 @@ void write_fast_group(H5Out& h, hid_t file, const ScenarioResult& r, const Netwo
         RR.push_back(st.resistance / units::mmHg_s_per_mL);
         CC.push_back(st.compliance / units::mL_per_mmHg);
       }
-      const hid_t sg = h.group(g, net.segment_names()[s]);
-      h.vector(sg, "p_mmHg", pp);
-      h.vector(sg, "q_mL_per_s", qq);
-      h.vector(sg, "r_mm", rr);
-      h.vector(sg, "tau_Pa", tt);
-      h.vector(sg, "R_mmHg_s_per_mL", RR);
-      h.vector(sg, "C_mL_per_mmHg", CC);
-    }
-    while (h.open.size() > mark) {  // close this step's objects now (long runs hold thousands)
-      h.open.back().second(h.open.back().first);
-      h.open.pop_back();
+      const h5::Group sg = g.create_group(net.segment_names()[s]);
+      write_vector(sg, "p_mmHg", pp);
+      write_vector(sg, "q_mL_per_s", qq);
+      write_vector(sg, "r_mm", rr);
+      write_vector(sg, "tau_Pa", tt);
+      write_vector(sg, "R_mmHg_s_per_mL", RR);
+      write_vector(sg, "C_mL_per_mmHg", CC);
     }
   }
 }
 
 void write_h5(const std::string& tmp, const std::string& final_path, const ScenarioResult& r, const Parameters& p,
               const Network& net) {
-  QuietHdf5 quiet;
-  H5Out h{final_path, {}};
-  const hid_t fcpl = h.keep(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "a property list");
-  const hid_t fapl = h.keep(in_memory_fapl(), H5Pclose, "a property list");
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
-  if (file < 0) throw IoError("--out: cannot create '" + final_path + "'");
-  const std::size_t file_at = h.open.size();
-  h.open.emplace_back(file, H5Fclose);
-  h.string_attribute(file, "scenario", r.name);
-  h.string_attribute(file, "vasotone_version", VASOTONE_VERSION);
-  h.double_attribute(file, "complete", r.complete ? 1.0 : 0.0);
-  h.string_attribute(file, "failure", r.failure);
+  h5::QuietErrors quiet;
+  const h5::Handle fapl = in_memory_fapl();
+  h5::File file = h5::File::create(tmp, out_report(final_path), "--out: cannot create '" + final_path + "'", fapl.get());
+  constexpr h5::Charset ascii = h5::Charset::ascii;
+  file.write_attribute("scenario", r.name, ascii);
+  file.write_attribute("vasotone_version", std::string(VASOTONE_VERSION), ascii);
+  file.write_attribute("complete", r.complete ? 1.0 : 0.0);
+  file.write_attribute("failure", r.failure, ascii);
   std::string notes;
   for (const auto& n : r.notes) notes += (notes.empty() ? "" : "\n") + n;
-  h.string_attribute(file, "notes", notes);
-  h.string_attribute(file, "surrogate_law", p.surrogate.law);
-  h.double_attribute(file, "tau_b_Pa", r.tau_b);
+  file.write_attribute("notes", notes, ascii);
+  file.write_attribute("surrogate_law", p.surrogate.law, ascii);
+  file.write_attribute("tau_b_Pa", r.tau_b);
   // The parameter texts as datasets /parameters/canonical and /parameters/json, and as root attributes when
   // they fit the 64 KiB of an attribute (a network of a few hundred segments does not).
   const std::string canonical = parameters_canonical(p, {}), json = parameters_to_json(p).dump(0);
-  const hid_t params = h.group(file, "parameters");
-  h.text(params, "canonical", canonical);
-  h.text(params, "json", json);
-  constexpr std::size_t kAttributeMax = 60000;
-  h.string_attribute(file, "parameters", canonical.size() < kAttributeMax ? canonical : "(too long: /parameters/canonical)");
-  h.string_attribute(file, "parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}");
-  write_slow_group(h, file, r);
-  write_fast_group(h, file, r, net);
-  while (h.open.size() > file_at + 1) {  // close everything opened after the file before taking its image
-    h.open.back().second(h.open.back().first);
-    h.open.pop_back();
+  {
+    const h5::Group params = file.create_group("parameters");
+    params.write_text("canonical", canonical, ascii);
+    params.write_text("json", json, ascii);
   }
+  constexpr std::size_t kAttributeMax = 60000;
+  file.write_attribute("parameters", canonical.size() < kAttributeMax ? canonical : "(too long: /parameters/canonical)",
+                       ascii);
+  file.write_attribute("parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}", ascii);
+  write_slow_group(file, r);  // each group is closed when its function returns: only the file is open below
+  write_fast_group(file, r, net);
   save_h5_image(file, tmp, final_path);  // built in memory: the disk write is ours, checked byte for byte
-  h.open.pop_back();
-  if (H5Fclose(file) < 0) h.fail("closing the file");
+  file.close();
 }
 
 }  // namespace

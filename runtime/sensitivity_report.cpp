@@ -1,10 +1,9 @@
 // Reports of `vasotone sensitivity`: the --json object, the text summary and results.h5.
-#include <hdf5.h>
-
 #include <cstdio>
 #include <filesystem>
 
 #include "common/errors.h"
+#include "common/h5.h"
 #include "runtime/sensitivity_analysis.h"
 
 namespace vasotone::sensitivity {
@@ -35,72 +34,33 @@ std::string key_unit(const std::string& key) {
   return "1";
 }
 
-// ---- a small RAII-free HDF5 writer (every handle closed in the function that opens it) ----
-void string_attr(hid_t obj, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.empty() ? "" : value.c_str());
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-void double_attr(hid_t obj, const char* name, double v) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t attr = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &v);
-  H5Aclose(attr);
-  H5Sclose(space);
-}
-void doubles(hid_t loc, const std::string& name, const std::vector<double>& v, hsize_t rows, hsize_t cols,
+// ---- results.h5 (common/h5.h): datasets with `units` and `description`, strings ASCII ----
+constexpr h5::Charset kAscii = h5::Charset::ascii;
+
+void doubles(const h5::Group& g, const std::string& name, const std::vector<double>& v, hsize_t rows, hsize_t cols,
              const std::string& units, const std::string& description) {
-  const hsize_t dims[2] = {rows, cols};
-  hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
-  hid_t ds = H5Dcreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw SolverError("HDF5: cannot create dataset " + name);
-  if (!v.empty()) H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  string_attr(ds, "units", units);
-  string_attr(ds, "description", description);
-  H5Dclose(ds);
-  H5Sclose(space);
+  const h5::Dataset ds = g.write(name, v, cols ? std::vector<hsize_t>{rows, cols} : std::vector<hsize_t>{rows});
+  ds.write_attribute("units", units, kAscii);
+  ds.write_attribute("description", description, kAscii);
 }
-void bytes(hid_t loc, const std::string& name, const std::vector<char>& v, const std::string& description) {
-  const hsize_t n = v.size();
-  hid_t space = H5Screate_simple(1, &n, nullptr);
-  hid_t ds = H5Dcreate2(loc, name.c_str(), H5T_NATIVE_UINT8, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw SolverError("HDF5: cannot create dataset " + name);
-  if (n) H5Dwrite(ds, H5T_NATIVE_CHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  string_attr(ds, "units", "1");
-  string_attr(ds, "description", description);
-  H5Dclose(ds);
-  H5Sclose(space);
+void bytes(const h5::Group& g, const std::string& name, const std::vector<char>& v, const std::string& description) {
+  const h5::Dataset ds = g.write(name, std::vector<std::uint8_t>(v.begin(), v.end()), {v.size()});
+  ds.write_attribute("units", "1", kAscii);
+  ds.write_attribute("description", description, kAscii);
 }
-void strings(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& description) {
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  const hsize_t n = v.size();
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, H5T_VARIABLE);
-  hid_t space = H5Screate_simple(1, &n, nullptr);
-  hid_t ds = H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (ds < 0) throw SolverError("HDF5: cannot create dataset " + name);
-  if (n) H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
-  string_attr(ds, "units", "1");
-  string_attr(ds, "description", description);
-  H5Dclose(ds);
-  H5Sclose(space);
-  H5Tclose(type);
+void strings(const h5::Group& g, const std::string& name, const std::vector<std::string>& v, const std::string& description) {
+  const h5::Dataset ds = g.write_strings(name, v, kAscii);
+  ds.write_attribute("units", "1", kAscii);
+  ds.write_attribute("description", description, kAscii);
 }
 
-void write_output_group(hid_t file, const Analysis& a, std::size_t k) {
+void write_output_group(const h5::File& file, const Analysis& a, std::size_t k) {
   const OutputSpec& o = a.spec.outputs[k];
   const Indices& I = a.indices[k];
   const int d = a.design.d, K = static_cast<int>(a.spec.outputs.size());
-  hid_t g = H5Gcreate2(file, ("/outputs/" + o.name).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) throw SolverError("HDF5: cannot create group /outputs/" + o.name);
-  string_attr(g, "expression", o.expression);
-  string_attr(g, "units", o.units);
+  const h5::Group g = file.create_group("/outputs/" + o.name);
+  g.write_attribute("expression", o.expression, kAscii);
+  g.write_attribute("units", o.units, kAscii);
   std::vector<double> y(static_cast<std::size_t>(a.runs()));
   for (int r = 0; r < a.runs(); ++r) y[r] = a.y[static_cast<std::size_t>(r) * K + k];
   doubles(g, "values", y, y.size(), 0, o.units, "the output of every run (NaN: failed)");
@@ -113,10 +73,9 @@ void write_output_group(hid_t file, const Analysis& a, std::size_t k) {
   }
   doubles(g, "S1_ci", c1, d, 2, "1", "bootstrap percentile interval [low, high] of S1");
   doubles(g, "ST_ci", ct, d, 2, "1", "bootstrap percentile interval [low, high] of ST");
-  double_attr(g, "mean", I.mean);
-  double_attr(g, "variance", I.variance);
-  string_attr(g, "variance_units", o.units == "1" ? "1" : "(" + o.units + ")^2");
-  H5Gclose(g);
+  g.write_attribute("mean", I.mean);
+  g.write_attribute("variance", I.variance);
+  g.write_attribute("variance_units", o.units == "1" ? "1" : "(" + o.units + ")^2", kAscii);
 }
 
 }  // namespace
@@ -182,13 +141,20 @@ std::string analysis_text(const Analysis& a) {
   return s;
 }
 
-std::string write_analysis_h5(const std::string& dir, const Analysis& a, const std::string& parameters_text) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("--out: cannot create directory '" + dir + "': " + ec.message());
-  const std::string path = dir + "/results.h5", tmp = path + ".partial";
-  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError("--out: cannot create '" + tmp + "'");
+namespace {
+
+// Written straight to disk under `tmp` (failures: IoError naming `path` and the object).
+h5::File create_results(const std::string& tmp, const std::string& path) {
+  try {
+    return h5::File::create(tmp, {h5::Report::Kind::io, "--out: writing '" + path + "' failed at ", ""});
+  } catch (const IoError&) {
+    throw InputError("--out: cannot create '" + tmp + "'");  // as before the HDF5 layer
+  }
+}
+
+void write_results(const std::string& tmp, const std::string& path, const Analysis& a, const std::string& parameters_text) {
+  h5::QuietErrors quiet;
+  h5::File f = create_results(tmp, path);
   const int d = a.design.d;
   std::vector<std::string> names, dists, units;
   for (const auto& p : a.spec.parameters) {
@@ -196,37 +162,48 @@ std::string write_analysis_h5(const std::string& dir, const Analysis& a, const s
     dists.push_back(p.dist.describe());
     units.push_back(a.spec.model == "scenario" ? key_unit(p.key) : "1");
   }
-  string_attr(f, "model", a.spec.model);
-  string_attr(f, "spec", a.spec.file);
-  string_attr(f, "scenario", a.spec.scenario);
-  string_attr(f, "parameters_canonical", parameters_text);
-  double_attr(f, "base_samples", a.spec.base_samples);
-  double_attr(f, "runs", a.runs());
-  double_attr(f, "failed_runs", a.failed);
-  double_attr(f, "excluded_rows", a.excluded_rows);
-  double_attr(f, "bootstrap", a.spec.estimator.bootstrap);
-  double_attr(f, "confidence", a.spec.estimator.confidence);
-  hid_t g = H5Gcreate2(f, "/parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  strings(g, "names", names, "the varied --set keys, in index order");
-  strings(g, "distributions", dists, "their distributions (config units)");
-  strings(g, "units", units, "the unit of each parameter (the config unit its key names)");
-  H5Gclose(g);
-  g = H5Gcreate2(f, "/samples", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  std::vector<double> unit;
-  for (int r = 0; r < a.runs(); ++r) {
-    const auto u = a.design.unit_point(r);
-    unit.insert(unit.end(), u.begin(), u.end());
+  f.write_attribute("model", a.spec.model, kAscii);
+  f.write_attribute("spec", a.spec.file, kAscii);
+  f.write_attribute("scenario", a.spec.scenario, kAscii);
+  f.write_attribute("parameters_canonical", parameters_text, kAscii);
+  f.write_attribute("base_samples", double(a.spec.base_samples));
+  f.write_attribute("runs", double(a.runs()));
+  f.write_attribute("failed_runs", double(a.failed));
+  f.write_attribute("excluded_rows", double(a.excluded_rows));
+  f.write_attribute("bootstrap", double(a.spec.estimator.bootstrap));
+  f.write_attribute("confidence", double(a.spec.estimator.confidence));
+  {
+    const h5::Group g = f.create_group("/parameters");
+    strings(g, "names", names, "the varied --set keys, in index order");
+    strings(g, "distributions", dists, "their distributions (config units)");
+    strings(g, "units", units, "the unit of each parameter (the config unit its key names)");
   }
-  doubles(g, "unit", unit, a.runs(), d, "1", "Sobol' point of every run in the unit cube (runs x parameters)");
-  doubles(g, "values", a.x, a.runs(), d, "per column: /parameters/units",
-          "parameter values of every run (runs x parameters); run r = row r/(d+2), block r%(d+2): 0 A, 1 B, 2+i A_B^i");
-  bytes(g, "status", a.status, "per run: 1 finished, 2 failed, 0 not run");
-  bytes(g, "row_used", a.use_row, "per base row: 1 used in the estimates, 0 excluded (a failed run)");
-  H5Gclose(g);
-  g = H5Gcreate2(f, "/outputs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Gclose(g);
+  {
+    const h5::Group g = f.create_group("/samples");
+    std::vector<double> unit;
+    for (int r = 0; r < a.runs(); ++r) {
+      const auto u = a.design.unit_point(r);
+      unit.insert(unit.end(), u.begin(), u.end());
+    }
+    doubles(g, "unit", unit, a.runs(), d, "1", "Sobol' point of every run in the unit cube (runs x parameters)");
+    doubles(g, "values", a.x, a.runs(), d, "per column: /parameters/units",
+            "parameter values of every run (runs x parameters); run r = row r/(d+2), block r%(d+2): 0 A, 1 B, 2+i A_B^i");
+    bytes(g, "status", a.status, "per run: 1 finished, 2 failed, 0 not run");
+    bytes(g, "row_used", a.use_row, "per base row: 1 used in the estimates, 0 excluded (a failed run)");
+  }
+  f.create_group("/outputs");
   for (std::size_t k = 0; k < a.spec.outputs.size(); ++k) write_output_group(f, a, k);
-  H5Fclose(f);
+  f.close();
+}
+
+}  // namespace
+
+std::string write_analysis_h5(const std::string& dir, const Analysis& a, const std::string& parameters_text) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("--out: cannot create directory '" + dir + "': " + ec.message());
+  const std::string path = dir + "/results.h5", tmp = path + ".partial";
+  write_results(tmp, path, a, parameters_text);
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw InputError("--out: cannot rename '" + tmp + "': " + ec.message());
   return path;

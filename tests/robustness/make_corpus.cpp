@@ -5,7 +5,6 @@
 // good.h5 edited one way; "sealed" edits recompute the checksum afterwards (a consistently crafted file, so
 // the reader's value checks are what must refuse it), the others leave it stale (damage, caught by it).
 #include <fcntl.h>
-#include <hdf5.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -18,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/h5.h"
 #include "common/table_checksum.h"
 #include "common/table_io.h"
 
@@ -34,59 +34,33 @@ void write_file(const std::string& name, const std::string& text) {
   ++made;
 }
 
-void set_checksum(hid_t f, const std::string& value) {
-  if (H5Aexists(f, table::kChecksumAttribute) > 0) H5Adelete(f, table::kChecksumAttribute);
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size());
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t a = H5Acreate2(f, table::kChecksumAttribute, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, value.data());
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
+void set_checksum(const h5::File& f, const std::string& value) {
+  if (f.has_attribute(table::kChecksumAttribute)) f.remove_attribute(table::kChecksumAttribute);
+  f.write_attribute(table::kChecksumAttribute, value, h5::Charset::ascii);
 }
 
 // A copy of good.h5 edited by `edit`; the checksum recomputed when `sealed`.
-void table_case(const std::string& name, const std::function<void(hid_t)>& edit, bool sealed = true) {
+void table_case(const std::string& name, const std::function<void(const h5::File&)>& edit, bool sealed = true) {
   const std::string path = out_dir + "/" + name + ".h5";
   fs::copy_file(out_dir + "/good.h5", path, fs::copy_options::overwrite_existing);
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error("cannot open " + path);
+  const h5::File f = h5::File::open(path, h5::File::Mode::read_write, {});
   edit(f);
-  if (sealed) set_checksum(f, table::data_checksum(f, path));
-  H5Fclose(f);
+  if (sealed) set_checksum(f, table::data_checksum(f));
   ++made;
 }
 
-// Overwrite element k (flat index) of a dataset with `value` (converted from the native type `mem`).
+// Overwrite element k (flat index) of a dataset with `value` (converted to the dataset's type).
 template <class T>
-void poke(hid_t f, const std::string& name, hsize_t k, T value, hid_t mem) {
-  const hid_t ds = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-  if (ds < 0) throw std::runtime_error("no dataset " + name);
-  const hid_t fs_ = H5Dget_space(ds);
-  const int rank = H5Sget_simple_extent_ndims(fs_);
-  hsize_t dims[2] = {1, 1};
-  H5Sget_simple_extent_dims(fs_, dims, nullptr);
-  hsize_t start[2] = {rank == 2 ? k / dims[1] : k, rank == 2 ? k % dims[1] : 0}, one[2] = {1, 1};
-  H5Sselect_hyperslab(fs_, H5S_SELECT_SET, start, nullptr, one, nullptr);
-  const hid_t ms = H5Screate_simple(1, one, nullptr);
-  if (H5Dwrite(ds, mem, ms, fs_, H5P_DEFAULT, &value) < 0) throw std::runtime_error("cannot write " + name);
-  H5Sclose(ms);
-  H5Sclose(fs_);
-  H5Dclose(ds);
+void poke(const h5::File& f, const std::string& name, hsize_t k, T value) {
+  f.open(name).write_element(k, value);
 }
 
 // Replace a dataset by one of another shape (zeros).
-void reshape(hid_t f, const std::string& name, std::vector<hsize_t> dims) {
-  H5Ldelete(f, name.c_str(), H5P_DEFAULT);
-  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  const hid_t ds = H5Dcreate2(f, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+void reshape(const h5::File& f, const std::string& name, const std::vector<hsize_t>& dims) {
+  f.remove(name);
   hsize_t n = 1;
   for (auto d : dims) n *= d;
-  std::vector<double> zeros(n, 0.0);
-  H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data());
-  H5Dclose(ds);
-  H5Sclose(space);
+  f.write(name, std::vector<double>(n, 0.0), dims);
 }
 
 std::string file_name(const std::string& prefix, const std::string& dataset) {
@@ -99,19 +73,20 @@ std::string file_name(const std::string& prefix, const std::string& dataset) {
 void flip_raw(const std::string& name, const std::string& dataset, hsize_t byte) {
   const std::string path = out_dir + "/" + name + ".h5";
   fs::copy_file(out_dir + "/good.h5", path, fs::copy_options::overwrite_existing);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t ds = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
-  haddr_t at = H5Dget_offset(ds);
-  if (at == HADDR_UNDEF) {  // chunked: the first chunk
-    const hsize_t origin[2] = {0, 0};
-    haddr_t addr = 0;
-    hsize_t size = 0;
-    unsigned mask = 0;
-    H5Dget_chunk_info_by_coord(ds, origin, &mask, &addr, &size);
-    at = addr;
+  haddr_t at = 0;
+  {
+    const h5::File f = h5::File::open(path, h5::File::Mode::read, {});
+    const h5::Dataset ds = f.open(dataset);
+    at = H5Dget_offset(ds.id());
+    if (at == HADDR_UNDEF) {  // chunked: the first chunk
+      const hsize_t origin[2] = {0, 0};
+      haddr_t addr = 0;
+      hsize_t size = 0;
+      unsigned mask = 0;
+      H5Dget_chunk_info_by_coord(ds.id(), origin, &mask, &addr, &size);
+      at = addr;
+    }
   }
-  H5Dclose(ds);
-  H5Fclose(f);
   std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
   io.seekg(static_cast<std::streamoff>(at + byte));
   char c = 0;
@@ -149,20 +124,20 @@ void make_tables(const std::string& shipped) {
                         "/points/lambda_a", "/points/lambda_s", "/transient/rates", "/transient/weights",
                         "/transient/rms", "/transient/row_weights", "/surrogate/no_ratio", "/surrogate/coefficients",
                         "/build/point_seconds", "/build/build_seconds"}) {
-    table_case(file_name("nan", d), [&](hid_t f) { poke(f, d, 0, nan, H5T_NATIVE_DOUBLE); });
-    table_case(file_name("inf", d), [&](hid_t f) { poke(f, d, 0, -inf, H5T_NATIVE_DOUBLE); });
+    table_case(file_name("nan", d), [&](const h5::File& f) { poke(f, d, 0, nan); });
+    table_case(file_name("inf", d), [&](const h5::File& f) { poke(f, d, 0, -inf); });
   }
   // NaN without a checksum (schema 2 requires it: refused for the missing checksum before any value is read).
-  table_case("legacy_nan_fit", [&](hid_t f) {
-    poke(f, "/points/fit", 5, nan, H5T_NATIVE_DOUBLE);
-    H5Adelete(f, table::kChecksumAttribute);
+  table_case("legacy_nan_fit", [&](const h5::File& f) {
+    poke(f, "/points/fit", 5, nan);
+    f.remove_attribute(table::kChecksumAttribute);
   }, false);
   // Out-of-range indices and counts.
   const struct {
     const char* name;
     const char* dataset;
     hsize_t at;
-    int value;
+    std::int32_t value;
   } ints[] = {{"kink_start_negative", "/surrogate/kink_start", 1, -1000000},
               {"kink_start_huge", "/surrogate/kink_start", 24, 2000000000},
               {"line_start_negative", "/surrogate/line_start", 3, -5},
@@ -181,34 +156,29 @@ void make_tables(const std::string& shipped) {
               {"tissue_negative", "/mesh/tissue", 5, -1},
               {"variant_index", "/points/variant", 3, 7},
               {"iterations_only", "/points/iterations", 0, -1}};
-  for (const auto& c : ints) table_case(c.name, [&](hid_t f) { poke(f, c.dataset, c.at, c.value, H5T_NATIVE_INT); });
-  table_case("done_flag", [](hid_t f) { poke(f, "/points/done", 2, std::uint8_t(3), H5T_NATIVE_UINT8); });
-  table_case("refit_flag", [](hid_t f) { poke(f, "/surrogate/refit", 2, std::uint8_t(9), H5T_NATIVE_UINT8); });
-  table_case("fit_c_negative", [](hid_t f) { poke(f, "/points/fit", 2, -40.0, H5T_NATIVE_DOUBLE); });
-  table_case("unloaded_area_zero", [](hid_t f) { poke(f, "/points/unloaded_area", 2, 0.0, H5T_NATIVE_DOUBLE); });
-  table_case("no_ratio_unsorted", [](hid_t f) { poke(f, "/grid/no_ratio", 1, 99.0, H5T_NATIVE_DOUBLE); });
-  table_case("tissue_no_media", [](hid_t f) {
-    const hid_t ds = H5Dopen2(f, "/mesh/tissue", H5P_DEFAULT);
-    std::vector<int> t(4 * 1536, 1);  // every element adventitia
-    H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data());
-    H5Dclose(ds);
+  for (const auto& c : ints) table_case(c.name, [&](const h5::File& f) { poke(f, c.dataset, c.at, c.value); });
+  table_case("done_flag", [](const h5::File& f) { poke(f, "/points/done", 2, std::uint8_t(3)); });
+  table_case("refit_flag", [](const h5::File& f) { poke(f, "/surrogate/refit", 2, std::uint8_t(9)); });
+  table_case("fit_c_negative", [](const h5::File& f) { poke(f, "/points/fit", 2, -40.0); });
+  table_case("unloaded_area_zero", [](const h5::File& f) { poke(f, "/points/unloaded_area", 2, 0.0); });
+  table_case("no_ratio_unsorted", [](const h5::File& f) { poke(f, "/grid/no_ratio", 1, 99.0); });
+  table_case("tissue_no_media", [](const h5::File& f) {
+    const h5::Dataset ds = f.open("/mesh/tissue");
+    for (hsize_t k = 0; k < ds.size(); ++k) ds.write_element(k, std::int32_t(1));  // every element adventitia
   });
   // Wrong shapes.
-  table_case("shape_fit", [](hid_t f) { reshape(f, "/points/fit", {720, 3}); });
-  table_case("shape_no_ratio_2d", [](hid_t f) { reshape(f, "/grid/no_ratio", {30, 2}); });
-  table_case("shape_nodes", [](hid_t f) { reshape(f, "/mesh/nodes", {1632, 3}); });
-  table_case("shape_row_weights", [](hid_t f) { reshape(f, "/transient/row_weights", {720, 10}); });
-  table_case("shape_structure", [](hid_t f) { reshape(f, "/mesh/structure", {2}); });
-  table_case("shape_huge_dataspace", [](hid_t f) {  // declared 2^34 doubles, never allocated
-    H5Ldelete(f, "/grid/no_ratio", H5P_DEFAULT);
+  table_case("shape_fit", [](const h5::File& f) { reshape(f, "/points/fit", {720, 3}); });
+  table_case("shape_no_ratio_2d", [](const h5::File& f) { reshape(f, "/grid/no_ratio", {30, 2}); });
+  table_case("shape_nodes", [](const h5::File& f) { reshape(f, "/mesh/nodes", {1632, 3}); });
+  table_case("shape_row_weights", [](const h5::File& f) { reshape(f, "/transient/row_weights", {720, 10}); });
+  table_case("shape_structure", [](const h5::File& f) { reshape(f, "/mesh/structure", {2}); });
+  table_case("shape_huge_dataspace", [](const h5::File& f) {  // declared 2^34 doubles, never allocated
+    f.remove("/grid/no_ratio");
     const hsize_t dims[1] = {hsize_t(1) << 34}, chunk[1] = {1024};
-    const hid_t space = H5Screate_simple(1, dims, nullptr);
-    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(dcpl, 1, chunk);
-    const hid_t ds = H5Dcreate2(f, "/grid/no_ratio", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-    H5Dclose(ds);
-    H5Pclose(dcpl);
-    H5Sclose(space);
+    const h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose), dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_chunk(dcpl.get(), 1, chunk);
+    const h5::Handle ds(H5Dcreate2(f.id(), "/grid/no_ratio", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                        H5Dclose);
   }, false);  // not sealed: the checksum itself refuses a dataset that large
   // Missing datasets (every one the reader needs) and attributes.
   for (const char* d : {"/grid/no_ratio", "/grid/mean_pressure", "/grid/variant_pathology", "/grid/variant_regulation",
@@ -221,23 +191,15 @@ void make_tables(const std::string& shipped) {
                         "/transient/rms", "/transient/rows", "/transient/row_weights", "/surrogate/line_start",
                         "/surrogate/no_ratio", "/surrogate/coefficients", "/surrogate/refit", "/surrogate/kink_start",
                         "/surrogate/kinks", "/mesh", "/points"})
-    table_case(file_name("missing", d), [&](hid_t f) { H5Ldelete(f, d, H5P_DEFAULT); });
+    table_case(file_name("missing", d), [&](const h5::File& f) { f.remove(d); });
   for (const char* a : {"schema_version", "parameter_hash", "complete", "vasotone_version", "build_time", "shard"})
-    table_case(std::string("missing_attr_") + a, [&](hid_t f) { H5Adelete(f, a); });
+    table_case(std::string("missing_attr_") + a, [&](const h5::File& f) { f.remove_attribute(a); });
   // A forged parameter hash (issue 16, defect 2): another build's hash copied in.
-  table_case("forged_hash", [](hid_t f) {
-    H5Adelete(f, "parameter_hash");
-    const std::string other = "0123456789abcdef";
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, other.size());
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(f, "parameter_hash", type, space, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(a, type, other.data());
-    H5Aclose(a);
-    H5Sclose(space);
-    H5Tclose(type);
+  table_case("forged_hash", [](const h5::File& f) {
+    f.remove_attribute("parameter_hash");
+    f.write_attribute("parameter_hash", std::string("0123456789abcdef"), h5::Charset::ascii);
   });
-  table_case("stale_checksum", [](hid_t f) { set_checksum(f, "xxh64:0000000000000000"); }, false);
+  table_case("stale_checksum", [](const h5::File& f) { set_checksum(f, "xxh64:0000000000000000"); }, false);
 }
 
 void make_text_inputs() {
@@ -320,10 +282,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   out_dir = argv[2];
+  const h5::QuietErrors quiet;
   try {
     fs::remove_all(out_dir);
     fs::create_directories(out_dir);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     make_tables(argv[1]);
     make_text_inputs();
   } catch (const std::exception& e) {

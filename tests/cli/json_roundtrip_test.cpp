@@ -5,7 +5,6 @@
 // reference for fails the test (only wall-clock seconds are exempt).
 #include <catch2/catch.hpp>
 
-#include <hdf5.h>
 
 #include <cstdint>
 #include <cstring>
@@ -16,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/h5.h"
 #include "common/parameters.h"
 #include "common/units.h"
 #include "runtime/inflow.h"
@@ -66,26 +66,10 @@ void require_round_trip(const std::map<std::string, double>& printed, const std:
   CHECK(checked >= 10);
 }
 
-std::vector<double> read_vector(hid_t file, const std::string& path) {
-  const hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
-  REQUIRE(ds >= 0);
-  const hid_t space = H5Dget_space(ds);
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space, &n, nullptr);
-  std::vector<double> v(n);
-  if (n) REQUIRE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
-  H5Sclose(space);
-  H5Dclose(ds);
-  return v;
-}
-
-double read_attribute(hid_t file, const char* name) {
-  double v = 0;
-  const hid_t a = H5Aopen(file, name, H5P_DEFAULT);
-  REQUIRE(a >= 0);
-  REQUIRE(H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0);
-  H5Aclose(a);
-  return v;
+std::vector<double> read_vector(const h5::File& file, const std::string& path) {
+  const h5::Dataset ds = file.open(path);
+  REQUIRE(ds.dims().size() == 1);
+  return ds.read<double>();
 }
 
 }  // namespace
@@ -101,10 +85,9 @@ TEST_CASE("run --json: every number parses back to the bits of results.h5 (basal
   std::map<std::string, double> printed;
   numbers(json::parse(r.out), "", printed);
 
-  const hid_t f = H5Fopen((out / "results.h5").string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(f >= 0);
+  const h5::File f = h5::File::open((out / "results.h5").string(), h5::File::Mode::read, {});
   std::map<std::string, double> expected;
-  expected["/tau_b_Pa"] = read_attribute(f, "tau_b_Pa");
+  expected["/tau_b_Pa"] = f.attribute_double("tau_b_Pa");
   const char* step_keys[] = {"t_min", "heart_rate_bpm", "iterations"};
   const char* segment_keys[] = {"p_mean_mmHg",          "pulse_pressure_mmHg", "tawss_Pa",
                                 "r_mean_mm",            "r_unloaded_mm",       "no_endothelial_ratio",
@@ -113,7 +96,6 @@ TEST_CASE("run --json: every number parses back to the bits of results.h5 (basal
   std::map<std::string, std::vector<double>> columns;
   for (const char* k : step_keys) columns[k] = read_vector(f, std::string("/slow/") + k);
   for (const char* k : segment_keys) columns[k] = read_vector(f, std::string("/slow/active/") + k);
-  H5Fclose(f);
   for (const auto& [k, v] : columns)
     for (std::size_t s = 0; s < v.size(); ++s) expected["/steps/" + std::to_string(s) + "/" + k] = v[s];
   require_round_trip(printed, expected, {});

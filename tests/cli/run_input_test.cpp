@@ -4,7 +4,6 @@
 
 #include "tests/support/run_cli.h"
 
-#include <hdf5.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -17,11 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "common/h5.h"
 #include "common/parameters.h"
 #include "common/tone_maps.h"
 
 namespace {
 namespace fs = std::filesystem;
+namespace h5 = vasotone::h5;
 
 using Run = vasotone_test::CliResult;
 Run run(const std::string& args, bool merge_stderr = true) {
@@ -114,18 +115,8 @@ std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
   return cols;
 }
 double group_attribute(const fs::path& h5, const std::string& group, const char* name) {
-  hid_t f = H5Fopen(h5.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(f >= 0);
-  hid_t g = H5Gopen2(f, group.c_str(), H5P_DEFAULT);
-  REQUIRE(g >= 0);
-  hid_t a = H5Aopen(g, name, H5P_DEFAULT);
-  REQUIRE(a >= 0);
-  double v = NAN;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-  H5Aclose(a);
-  H5Gclose(g);
-  H5Fclose(f);
-  return v;
+  const h5::File f = h5::File::open(h5.string(), h5::File::Mode::read, {});
+  return f.open_group(group).attribute_double(name);
 }
 }  // namespace
 
@@ -185,12 +176,6 @@ TEST_CASE("cli run: a fixed point that does not converge exits 1 and leaves only
   REQUIRE(!fs::exists(out / "slow.csv"));
   REQUIRE(fs::exists(out / "results-incomplete.h5"));
   REQUIRE(fs::exists(out / "slow-incomplete.csv"));
-  hid_t f = H5Fopen((out / "results-incomplete.h5").string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(f >= 0);
-  hid_t a = H5Aopen(f, "complete", H5P_DEFAULT);
-  double complete = -1;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &complete);
-  H5Aclose(a);
-  H5Fclose(f);
-  REQUIRE(complete == 0.0);
+  const h5::File f = h5::File::open((out / "results-incomplete.h5").string(), h5::File::Mode::read, {});
+  REQUIRE(f.attribute_double("complete") == 0.0);
 }

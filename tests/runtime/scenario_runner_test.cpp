@@ -4,12 +4,12 @@
 // tests/verification.
 #include <catch2/catch.hpp>
 
-#include <hdf5.h>
 
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
+#include "common/h5.h"
 #include "common/tone_maps.h"
 #include "common/units.h"
 #include "runtime/inflow.h"
@@ -58,16 +58,7 @@ SegmentParams active_segment(const std::string& name, const std::string& from, c
   return s;
 }
 
-std::vector<double> read_dataset(hid_t file, const std::string& path) {
-  hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
-  REQUIRE(ds >= 0);
-  hid_t space = H5Dget_space(ds);
-  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(space);
-  H5Dclose(ds);
-  return v;
-}
+std::vector<double> read_dataset(const h5::File& file, const std::string& path) { return file.open(path).read<double>(); }
 
 Parameters heart_rate_study(double alpha) {
   Parameters p;
@@ -219,8 +210,7 @@ TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lum
   const RunOutputPaths out = write_run_outputs(dir.string(), r, p, Network(p));
   REQUIRE(out.h5 == (dir / "results.h5").string());
   REQUIRE(!std::filesystem::exists(out.h5 + ".partial"));
-  hid_t f = H5Fopen(out.h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(f >= 0);
+  const h5::File f = h5::File::open(out.h5, h5::File::Mode::read, {});
   const auto a = read_dataset(f, "/slow/active/surrogate_a_cm2"), b = read_dataset(f, "/slow/active/surrogate_b"),
              c = read_dataset(f, "/slow/active/surrogate_c_mmHg"), d = read_dataset(f, "/slow/active/surrogate_d_cm2");
   const auto r_mean = read_dataset(f, "/slow/active/r_mean_mm"), tawss = read_dataset(f, "/slow/active/tawss_Pa");
@@ -246,7 +236,6 @@ TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lum
     REQUIRE(r_int / (t.back() - t.front()) == Approx(r_mean[k]).epsilon(1e-6));
     REQUIRE(tau_int / (t.back() - t.front()) == Approx(tawss[k]).epsilon(1e-6));
   }
-  H5Fclose(f);
   std::filesystem::remove_all(dir);
 }
 

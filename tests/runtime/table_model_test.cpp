@@ -3,13 +3,13 @@
 // incomplete table, parameter-hash mismatch, variant / N / p_mean outside the table.
 #include <catch2/catch.hpp>
 
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <vector>
 
+#include "common/h5.h"
 #include "common/errors.h"
 #include "runtime/local_model_table.h"
 #include "table_test_util.h"
@@ -192,20 +192,15 @@ TEST_CASE("Table files: truncated, wrong schema version, missing dataset, incomp
   auto edited = [&](const std::string& name, auto edit) {
     const std::string path = testing::temp_path(name);
     table::write_table(path, testing::synthetic_table(kN, kP, {{"healthy", true}}, p, weights()));
-    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    REQUIRE(f >= 0);
-    edit(f);
-    H5Fclose(f);
+    edit(h5::File::open(path, h5::File::Mode::read_write, {}));
     return path;
   };
-  const std::string schema = edited("schema.h5", [](hid_t f) {
-    const hid_t a = H5Aopen(f, "schema_version", H5P_DEFAULT);
-    const long long v = table::kSchemaVersion + 1;
-    H5Awrite(a, H5T_NATIVE_LLONG, &v);
-    H5Aclose(a);
+  const std::string schema = edited("schema.h5", [](const h5::File& f) {
+    f.remove_attribute("schema_version");
+    f.write_attribute("schema_version", std::int64_t{table::kSchemaVersion + 1});
   });
   expect_error(schema, "schema version " + std::to_string(table::kSchemaVersion + 1));
-  const std::string missing = edited("missing.h5", [](hid_t f) { H5Ldelete(f, "/points/fit", H5P_DEFAULT); });
+  const std::string missing = edited("missing.h5", [](const h5::File& f) { f.remove("/points/fit"); });
   expect_error(missing, "/points/fit missing");
   // Incomplete: a table with a point not done (e.g. one shard).
   const std::string partial = testing::temp_path("partial.h5");

@@ -62,9 +62,7 @@ Handle variable_string_type(Charset cs) {
 
 }  // namespace
 
-std::string Object::attribute_path(const std::string& name) const {
-  return (path_ == "/" ? "/" : path_ + "/") + name;
-}
+std::string Object::attribute_path(const std::string& name) const { return (path_ == "/" ? "/" : path_ + "/") + name; }
 
 bool Object::has_attribute(const std::string& name) const {
   const QuietErrors quiet;
@@ -77,8 +75,9 @@ void Object::remove_attribute(const std::string& name) const {
 
 void Object::write_attribute(const std::string& name, const std::string& value, Charset cs) const {
   const Handle type = string_type(value.size(), cs), space = scalar_space();
-  const Handle a(type.ok() && space.ok() ? H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT) : -1,
-                 H5Aclose);
+  const Handle a(
+      type.ok() && space.ok() ? H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT) : -1,
+      H5Aclose);
   std::string buf = value;
   buf.resize(std::max<std::size_t>(1, value.size()), '\0');
   if (!a.ok() || H5Awrite(a.get(), type.get(), buf.data()) < 0) fail("attribute " + attribute_path(name));
@@ -86,8 +85,9 @@ void Object::write_attribute(const std::string& name, const std::string& value, 
 
 void Object::write_attribute(const std::string& name, double value) const {
   const Handle space = scalar_space();
-  const Handle a(space.ok() ? H5Acreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT) : -1,
-                 H5Aclose);
+  const Handle a(
+      space.ok() ? H5Acreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT) : -1,
+      H5Aclose);
   if (!a.ok() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("attribute " + attribute_path(name));
 }
 
@@ -177,7 +177,8 @@ template <class T>
 void Dataset::write_element(hsize_t k, T value) const {
   const Handle file_space(H5Dget_space(id()), H5Sclose);
   const std::vector<hsize_t> d = dims();
-  if (!file_space.ok() || d.empty() || d.size() > 2 || k >= size()) fail("dataset " + path() + ": no element " + std::to_string(k));
+  if (!file_space.ok() || d.empty() || d.size() > 2 || k >= size())
+    fail("dataset " + path() + ": no element " + std::to_string(k));
   const hsize_t start[2] = {d.size() == 2 ? k / d[1] : k, d.size() == 2 ? k % d[1] : 0}, one[2] = {1, 1};
   const Handle mem_space(H5Screate_simple(1, one, nullptr), H5Sclose);
   if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, one, nullptr) < 0 ||
@@ -239,8 +240,9 @@ Dataset Group::create_dataset(const std::string& name, hid_t type, hid_t space, 
         H5Pset_deflate(dcpl.get(), 6) < 0)
       fail(at);
   }
-  Handle ds(type >= 0 && space >= 0 ? H5Dcreate2(id(), name.c_str(), type, space, H5P_DEFAULT, dcpl.get(), H5P_DEFAULT) : -1,
-            H5Dclose);
+  Handle ds(
+      type >= 0 && space >= 0 ? H5Dcreate2(id(), name.c_str(), type, space, H5P_DEFAULT, dcpl.get(), H5P_DEFAULT) : -1,
+      H5Dclose);
   if (!ds.ok()) fail(at);
   return Dataset(std::move(ds), child_path(name), report_);
 }
@@ -267,8 +269,8 @@ Dataset Group::write_text(const std::string& name, const std::string& value, Cha
   return ds;
 }
 
-Dataset Group::write_strings(const std::string& name, const std::vector<std::string>& values, Charset cs,
-                             Layout layout, bool scalar) const {
+Dataset Group::write_strings(const std::string& name, const std::vector<std::string>& values, Charset cs, Layout layout,
+                             bool scalar) const {
   VASOTONE_EXPECT(!scalar || values.size() == 1);
   const hsize_t n = values.size();
   const Handle type = variable_string_type(cs);

@@ -154,8 +154,8 @@ class Group : public Object {
   // A scalar fixed-length string (max(1, size) bytes).
   Dataset write_text(const std::string& name, const std::string& value, Charset cs, Layout layout = {}) const;
   // Variable-length strings: 1-D, or one scalar string when `scalar` (values.size() == 1).
-  Dataset write_strings(const std::string& name, const std::vector<std::string>& values, Charset cs,
-                        Layout layout = {}, bool scalar = false) const;
+  Dataset write_strings(const std::string& name, const std::vector<std::string>& values, Charset cs, Layout layout = {},
+                        bool scalar = false) const;
 
  private:
   Dataset create_dataset(const std::string& name, hid_t type, hid_t space, Layout layout,
@@ -171,13 +171,12 @@ class File : public Group {
   // access property list (in_memory_fapl()).
   static File open(const std::string& path, Mode mode, Report report, const std::string& failure = "",
                    hid_t fapl = H5P_DEFAULT);
-  static File create(const std::string& path, Report report, const std::string& failure = "",
-                     hid_t fapl = H5P_DEFAULT);
-  const std::string& name() const { return name_; }  // the path it was opened with
+  static File create(const std::string& path, Report report, const std::string& failure = "", hid_t fapl = H5P_DEFAULT);
+  const std::string& name() const { return name_; }   // the path it was opened with
   void flush(const std::string& failure = "") const;  // `failure` as in open; default "flush failed"
   // Every link below the root, without the leading '/' (H5Lvisit); `failure` as in open.
   std::vector<std::string> link_names(const std::string& failure = "") const;
-  void close();                                        // "closing the file" on failure
+  void close();  // "closing the file" on failure
 
  private:
   File(Handle h, std::string name, std::shared_ptr<const Report> report)

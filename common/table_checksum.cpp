@@ -68,8 +68,9 @@ namespace {
 bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
   const h5::Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
   std::vector<hsize_t> chunk(dims.size(), 0);
-  const bool chunked = H5Pget_layout(dcpl.get()) == H5D_CHUNKED &&
-                       H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(dims.size());
+  const bool chunked =
+      H5Pget_layout(dcpl.get()) == H5D_CHUNKED &&
+      H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(dims.size());
   if (!chunked || dims.empty()) return false;
   std::vector<hsize_t> count(dims.size()), offset(dims.size(), 0);
   double n_chunks = 1;

@@ -140,14 +140,16 @@ struct Writer {
                const std::string& units, const std::string& doc, bool compress = false) const {
     dataset(name, v, rows, cols, units, doc, compress);
   }
-  void ints(const std::string& name, const std::vector<int>& v, hsize_t rows, hsize_t cols, const std::string& doc) const {
+  void ints(const std::string& name, const std::vector<int>& v, hsize_t rows, hsize_t cols,
+            const std::string& doc) const {
     dataset(name, std::vector<std::int32_t>(v.begin(), v.end()), rows, cols, "1", doc);
   }
   void bytes(const std::string& name, const std::vector<std::uint8_t>& v, const std::string& doc) const {
     dataset(name, v, v.size(), 0, "1", doc);
   }
   // One variable-length UTF-8 string per entry (1-D), or a scalar text dataset when `scalar`.
-  void strings(const std::string& name, const std::vector<std::string>& v, const std::string& doc, bool scalar = false) const {
+  void strings(const std::string& name, const std::vector<std::string>& v, const std::string& doc,
+               bool scalar = false) const {
     const h5::Dataset ds = file.write_strings(name, v, h5::Charset::utf8, {false, false}, scalar);
     ds.write_attribute("units", "1");
     if (!doc.empty()) ds.write_attribute("description", doc);
@@ -398,8 +400,9 @@ void write_table(const std::string& path, const TableData& t) {
   if (static_cast<int>(t.points.size()) != np || static_cast<int>(t.done.size()) != np)
     throw InternalError("write_table: points/done sizes differ from the grid");
   const h5::Handle fapl = in_memory_fapl();  // assembled in memory, saved by save_h5_image (checked writes)
-  const h5::File file = h5::File::create(
-      path, write_report(path), "table " + path + ": cannot create the file (directory missing or not writable?)", fapl.get());
+  const h5::File file =
+      h5::File::create(path, write_report(path),
+                       "table " + path + ": cannot create the file (directory missing or not writable?)", fapl.get());
   Writer w{file};
   write_root_attributes(w, t);
   write_parameters_group(w, t);

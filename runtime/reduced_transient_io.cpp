@@ -39,7 +39,8 @@ void write_variant(const h5::Group& root, const ReducedVariant& r) {
   g.write_attribute("variant", double(r.variant));
   g.write_attribute("training_steps", double(r.training_steps));
   g.write_attribute("training_seconds", r.training_seconds);
-  write_vector(g, "constants", {B.D_no, B.D_ros, B.eta, B.K_r, B.K_n, B.media_no_lift}, "m^2/s, m^2/s, 1/s, 1/s, 1/s, 1");
+  write_vector(g, "constants", {B.D_no, B.D_ros, B.eta, B.K_r, B.K_n, B.media_no_lift},
+               "m^2/s, m^2/s, 1/s, 1/s, 1/s, 1");
   write_matrix(g, "C", B.C, "1");
   write_vector(g, "T_u", B.T_u, "1/m^2");
   write_vector(g, "T_v", B.T_v, "1/m^2");
@@ -72,8 +73,9 @@ void write_variant(const h5::Group& root, const ReducedVariant& r) {
   write_matrix(g, "map_centers", M.centers, "1");
   write_matrix(g, "map_rbf_weights", M.rbf_weights, "m^2");
   write_matrix(g, "map_poly_weights", M.poly_weights, "m^2");
-  write_vector(g, "map_scalars", {M.length_scale, M.max_training_residual, M.max_center_spacing, M.residual_factor,
-                                 M.distance_factor}, "1");
+  write_vector(g, "map_scalars",
+               {M.length_scale, M.max_training_residual, M.max_center_spacing, M.residual_factor, M.distance_factor},
+               "1");
 }
 }  // namespace
 
@@ -106,7 +108,8 @@ namespace {
 // Failures name the object (and say how to fix the table); `what` of a group: "/reduced/v0: ...".
 [[noreturn]] void fail(const h5::Group& g, const std::string& what) { g.fail(g.path() + ": " + what); }
 
-Eigen::MatrixXd read_matrix(const h5::Group& g, const std::string& name, Eigen::Index rows = -1, Eigen::Index cols = -1) {
+Eigen::MatrixXd read_matrix(const h5::Group& g, const std::string& name, Eigen::Index rows = -1,
+                            Eigen::Index cols = -1) {
   const h5::Dataset d = g.open(name);
   const std::string at = "dataset " + d.path();
   const std::vector<hsize_t> dims = d.dims();
@@ -133,7 +136,8 @@ double read_double_attr(const h5::Group& g, const char* name) {
   return v;
 }
 
-std::vector<Eigen::VectorXd> split(const std::vector<double>& flat, std::size_t n, const h5::Group& g, const char* name) {
+std::vector<Eigen::VectorXd> split(const std::vector<double>& flat, std::size_t n, const h5::Group& g,
+                                   const char* name) {
   if (n == 0 || flat.size() % n != 0) g.fail("dataset " + g.child_path(name) + " does not split into entries");
   std::vector<Eigen::VectorXd> out;
   for (std::size_t k = 0; k < flat.size(); k += n)
@@ -195,10 +199,10 @@ ReducedVariant read_variant(const h5::Group& g) {
 
 std::vector<ReducedVariant> read_reduced(const std::string& path) {
   h5::QuietErrors quiet;
-  const h5::File file = h5::File::open(
-      path, h5::File::Mode::read,
-      {h5::Report::Kind::input, "table " + path + ": ", " (rebuild it with `vasotone tables train`)"},
-      "table " + path + ": cannot open");
+  const h5::File file =
+      h5::File::open(path, h5::File::Mode::read,
+                     {h5::Report::Kind::input, "table " + path + ": ", " (rebuild it with `vasotone tables train`)"},
+                     "table " + path + ": cannot open");
   std::vector<ReducedVariant> out;
   if (!file.exists("/reduced")) return out;
   const h5::Group root = file.open_group("/reduced");

@@ -214,7 +214,8 @@ void write_h5(const std::string& tmp, const std::string& final_path, const Scena
               const Network& net) {
   h5::QuietErrors quiet;
   const h5::Handle fapl = in_memory_fapl();
-  h5::File file = h5::File::create(tmp, out_report(final_path), "--out: cannot create '" + final_path + "'", fapl.get());
+  h5::File file =
+      h5::File::create(tmp, out_report(final_path), "--out: cannot create '" + final_path + "'", fapl.get());
   constexpr h5::Charset ascii = h5::Charset::ascii;
   file.write_attribute("scenario", r.name, ascii);
   file.write_attribute("vasotone_version", std::string(VASOTONE_VERSION), ascii);
@@ -236,7 +237,8 @@ void write_h5(const std::string& tmp, const std::string& final_path, const Scena
   constexpr std::size_t kAttributeMax = 60000;
   file.write_attribute("parameters", canonical.size() < kAttributeMax ? canonical : "(too long: /parameters/canonical)",
                        ascii);
-  file.write_attribute("parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}", ascii);
+  file.write_attribute("parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}",
+                       ascii);
   write_slow_group(file, r);  // each group is closed when its function returns: only the file is open below
   write_fast_group(file, r, net);
   save_h5_image(file, tmp, final_path);  // built in memory: the disk write is ours, checked byte for byte

@@ -48,7 +48,8 @@ void bytes(const h5::Group& g, const std::string& name, const std::vector<char>&
   ds.write_attribute("units", "1", kAscii);
   ds.write_attribute("description", description, kAscii);
 }
-void strings(const h5::Group& g, const std::string& name, const std::vector<std::string>& v, const std::string& description) {
+void strings(const h5::Group& g, const std::string& name, const std::vector<std::string>& v,
+             const std::string& description) {
   const h5::Dataset ds = g.write_strings(name, v, kAscii);
   ds.write_attribute("units", "1", kAscii);
   ds.write_attribute("description", description, kAscii);
@@ -152,7 +153,8 @@ h5::File create_results(const std::string& tmp, const std::string& path) {
   }
 }
 
-void write_results(const std::string& tmp, const std::string& path, const Analysis& a, const std::string& parameters_text) {
+void write_results(const std::string& tmp, const std::string& path, const Analysis& a,
+                   const std::string& parameters_text) {
   h5::QuietErrors quiet;
   h5::File f = create_results(tmp, path);
   const int d = a.design.d;
@@ -186,8 +188,9 @@ void write_results(const std::string& tmp, const std::string& path, const Analys
       unit.insert(unit.end(), u.begin(), u.end());
     }
     doubles(g, "unit", unit, a.runs(), d, "1", "Sobol' point of every run in the unit cube (runs x parameters)");
-    doubles(g, "values", a.x, a.runs(), d, "per column: /parameters/units",
-            "parameter values of every run (runs x parameters); run r = row r/(d+2), block r%(d+2): 0 A, 1 B, 2+i A_B^i");
+    doubles(
+        g, "values", a.x, a.runs(), d, "per column: /parameters/units",
+        "parameter values of every run (runs x parameters); run r = row r/(d+2), block r%(d+2): 0 A, 1 B, 2+i A_B^i");
     bytes(g, "status", a.status, "per run: 1 finished, 2 failed, 0 not run");
     bytes(g, "row_used", a.use_row, "per base row: 1 used in the estimates, 0 excluded (a failed run)");
   }

@@ -5,7 +5,6 @@
 // reference for fails the test (only wall-clock seconds are exempt).
 #include <catch2/catch.hpp>
 
-
 #include <cstdint>
 #include <cstring>
 #include <filesystem>

@@ -123,7 +123,8 @@ TEST_CASE("h5: errors name the file and the object path, as the file's Report sa
   CHECK_THROWS_WITH(h5::File::open(path + ".absent", h5::File::Mode::read, reading(path + ".absent")),
                     "reading " + path + ".absent: cannot open the file");
   CHECK_THROWS_WITH(h5::File::open(path + ".absent", h5::File::Mode::read, {}), path + ".absent: cannot open the file");
-  CHECK_THROWS_WITH(h5::File::open(path + ".absent", h5::File::Mode::read, reading(path), "no table here"), "no table here");
+  CHECK_THROWS_WITH(h5::File::open(path + ".absent", h5::File::Mode::read, reading(path), "no table here"),
+                    "no table here");
   CHECK_THROWS_AS(h5::File::create("/nonexistent-dir/x.h5", writing("x")), IoError);
   std::filesystem::remove(path);
 }

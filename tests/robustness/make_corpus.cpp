@@ -128,10 +128,13 @@ void make_tables(const std::string& shipped) {
     table_case(file_name("inf", d), [&](const h5::File& f) { poke(f, d, 0, -inf); });
   }
   // NaN without a checksum (schema 2 requires it: refused for the missing checksum before any value is read).
-  table_case("legacy_nan_fit", [&](const h5::File& f) {
-    poke(f, "/points/fit", 5, nan);
-    f.remove_attribute(table::kChecksumAttribute);
-  }, false);
+  table_case(
+      "legacy_nan_fit",
+      [&](const h5::File& f) {
+        poke(f, "/points/fit", 5, nan);
+        f.remove_attribute(table::kChecksumAttribute);
+      },
+      false);
   // Out-of-range indices and counts.
   const struct {
     const char* name;
@@ -172,14 +175,19 @@ void make_tables(const std::string& shipped) {
   table_case("shape_nodes", [](const h5::File& f) { reshape(f, "/mesh/nodes", {1632, 3}); });
   table_case("shape_row_weights", [](const h5::File& f) { reshape(f, "/transient/row_weights", {720, 10}); });
   table_case("shape_structure", [](const h5::File& f) { reshape(f, "/mesh/structure", {2}); });
-  table_case("shape_huge_dataspace", [](const h5::File& f) {  // declared 2^34 doubles, never allocated
-    f.remove("/grid/no_ratio");
-    const hsize_t dims[1] = {hsize_t(1) << 34}, chunk[1] = {1024};
-    const h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose), dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    H5Pset_chunk(dcpl.get(), 1, chunk);
-    const h5::Handle ds(H5Dcreate2(f.id(), "/grid/no_ratio", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-                        H5Dclose);
-  }, false);  // not sealed: the checksum itself refuses a dataset that large
+  table_case(
+      "shape_huge_dataspace",
+      [](const h5::File& f) {  // declared 2^34 doubles, never allocated
+        f.remove("/grid/no_ratio");
+        const hsize_t dims[1] = {hsize_t(1) << 34}, chunk[1] = {1024};
+        const h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose),
+            dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+        H5Pset_chunk(dcpl.get(), 1, chunk);
+        const h5::Handle ds(
+            H5Dcreate2(f.id(), "/grid/no_ratio", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+            H5Dclose);
+      },
+      false);  // not sealed: the checksum itself refuses a dataset that large
   // Missing datasets (every one the reader needs) and attributes.
   for (const char* d : {"/grid/no_ratio", "/grid/mean_pressure", "/grid/variant_pathology", "/grid/variant_regulation",
                         "/mesh/nodes", "/mesh/elements", "/mesh/tissue", "/mesh/intima_nodes", "/mesh/structure",
@@ -199,7 +207,8 @@ void make_tables(const std::string& shipped) {
     f.remove_attribute("parameter_hash");
     f.write_attribute("parameter_hash", std::string("0123456789abcdef"), h5::Charset::ascii);
   });
-  table_case("stale_checksum", [](const h5::File& f) { set_checksum(f, "xxh64:0000000000000000"); }, false);
+  table_case(
+      "stale_checksum", [](const h5::File& f) { set_checksum(f, "xxh64:0000000000000000"); }, false);
 }
 
 void make_text_inputs() {

@@ -4,7 +4,6 @@
 // tests/verification.
 #include <catch2/catch.hpp>
 
-
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -58,7 +57,9 @@ SegmentParams active_segment(const std::string& name, const std::string& from, c
   return s;
 }
 
-std::vector<double> read_dataset(const h5::File& file, const std::string& path) { return file.open(path).read<double>(); }
+std::vector<double> read_dataset(const h5::File& file, const std::string& path) {
+  return file.open(path).read<double>();
+}
 
 Parameters heart_rate_study(double alpha) {
   Parameters p;

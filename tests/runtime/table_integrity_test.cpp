@@ -62,7 +62,8 @@ std::string edited(const std::string& name, Edit edit, bool reseal) {
 
 TEST_CASE("Every table writer stores a data checksum that the reader verifies") {
   Parameters p;
-  const Edited ok{edited("ck_ok.h5", [](const h5::File&) {}, false)};
+  const Edited ok{edited(
+      "ck_ok.h5", [](const h5::File&) {}, false)};
   const std::string sum = [&] {
     const h5::File f = h5::File::open(ok.path, h5::File::Mode::read, {});
     REQUIRE(f.has_attribute(table::kChecksumAttribute));
@@ -72,16 +73,17 @@ TEST_CASE("Every table writer stores a data checksum that the reader verifies") 
   CHECK(sum.size() == 6 + 16);
   CHECK_NOTHROW(table::read_table(ok.path, true));
   // One coefficient changed by one ulp (the silent corruption of issue 16): refused, naming the file.
-  const Edited flipped{edited("ck_flip.h5", [](const h5::File& h) {
-    poke(h, "/surrogate/coefficients", 5, std::nextafter(1.0, 2.0));
-  }, false)};
+  const Edited flipped{edited(
+      "ck_flip.h5", [](const h5::File& h) { poke(h, "/surrogate/coefficients", 5, std::nextafter(1.0, 2.0)); }, false)};
   CHECK_THROWS_WITH(table::read_table(flipped.path, false),
                     Catch::Contains(flipped.path) && Catch::Contains("data checksum mismatch"));
   // A compressed field (checksummed as its stored chunks).
-  const Edited field{edited("ck_field.h5", [](const h5::File& h) { poke(h, "/points/c_no", 3, 0.5); }, false)};
+  const Edited field{edited(
+      "ck_field.h5", [](const h5::File& h) { poke(h, "/points/c_no", 3, 0.5); }, false)};
   CHECK_THROWS_WITH(table::read_table(field.path, false), Catch::Contains("data checksum mismatch"));
   // Without the attribute (tables that predate it): accepted, in one place.
-  const Edited legacy{edited("ck_legacy.h5", [](const h5::File& h) { h.remove_attribute(table::kChecksumAttribute); }, false)};
+  const Edited legacy{edited(
+      "ck_legacy.h5", [](const h5::File& h) { h.remove_attribute(table::kChecksumAttribute); }, false)};
   if (table::accept_table_without_checksum()) {
     CHECK_NOTHROW(table::read_table(legacy.path, false));
   } else {
@@ -94,7 +96,8 @@ TEST_CASE("A forged parameter hash is refused: it is recomputed from the stored 
   other.media.elastin_shear_modulus *= 1.1;
   const std::string other_hash = table::parameter_hash(other);
   // The table claims another build's hash.
-  const Edited forged{edited("forged.h5", [&](const h5::File& h) { write_string_attr(h, "parameter_hash", other_hash); }, true)};
+  const Edited forged{edited(
+      "forged.h5", [&](const h5::File& h) { write_string_attr(h, "parameter_hash", other_hash); }, true)};
   CHECK_THROWS_WITH(table::read_table(forged.path, false), Catch::Contains("not the hash of /parameters/hashed"));
 }
 
@@ -110,14 +113,12 @@ TEST_CASE("The table reader validates shapes, indices and values before use") {
        "/surrogate/kink_start must be non-decreasing"},
       {"kink_start_first", [](const h5::File& h) { poke(h, "/surrogate/kink_start", 0, -5); },
        "/surrogate/kink_start must start at 0"},
-      {"line_start_huge", [](const h5::File& h) { poke(h, "/surrogate/line_start", 3, 2000000000); },
-       "/surrogate/"},
+      {"line_start_huge", [](const h5::File& h) { poke(h, "/surrogate/line_start", 3, 2000000000); }, "/surrogate/"},
       {"intima_out_of_range", [](const h5::File& h) { poke(h, "/mesh/intima_nodes", 1, 99); },
        "/mesh/intima_nodes: node index 99 out of range"},
       {"intima_negative", [](const h5::File& h) { poke(h, "/mesh/intima_nodes", 0, -7); },
        "/mesh/intima_nodes: node index -7"},
-      {"transient_rows_huge", [](const h5::File& h) { poke(h, "/transient/rows", 2, 1 << 30); },
-       "/transient/rows"},
+      {"transient_rows_huge", [](const h5::File& h) { poke(h, "/transient/rows", 2, 1 << 30); }, "/transient/rows"},
       {"structure", [](const h5::File& h) { poke(h, "/mesh/structure", 0, 5); }, "/mesh/structure"},
       {"structure_media", [](const h5::File& h) { poke(h, "/mesh/structure", 2, 0); }, "/mesh/structure"},
       {"tissue_tag", [](const h5::File& h) { poke(h, "/mesh/tissue", 0, 7); }, "/mesh/tissue: tag"},
@@ -141,7 +142,8 @@ TEST_CASE("The table reader validates shapes, indices and values before use") {
     }
   }
   SECTION("read_point_field refuses non-finite fields") {
-    const Edited e{edited("field_nan.h5", [=](const h5::File& h) { poke(h, "/points/lambda_a", 0, nan); }, true)};
+    const Edited e{edited(
+        "field_nan.h5", [=](const h5::File& h) { poke(h, "/points/lambda_a", 0, nan); }, true)};
     CHECK_THROWS_WITH(table::read_point_field(e.path, "/points/lambda_a", 15, 1), Catch::Contains("non-finite"));
   }
 }

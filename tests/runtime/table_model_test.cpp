@@ -3,14 +3,13 @@
 // incomplete table, parameter-hash mismatch, variant / N / p_mean outside the table.
 #include <catch2/catch.hpp>
 
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <vector>
 
-#include "common/h5.h"
 #include "common/errors.h"
+#include "common/h5.h"
 #include "runtime/local_model_table.h"
 #include "table_test_util.h"
 

@@ -285,7 +285,7 @@ def reference_exists(ref, path, names, paths):
         return True
     if "/" not in ref:
         return ref in names
-    # a trailing part of a repository path (`cli/run_command.cpp`, `tables/builder.cpp`)
+    # a trailing part of a repository path (`tables/builder.cpp`, `local/full_local_model.h`)
     return any(p.endswith("/" + ref) for p in paths)
 
 

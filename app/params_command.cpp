@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "common/config.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 namespace vasotone::cli {
 

@@ -1,6 +1,6 @@
 // The full FE local model for `run --full` and for the table model's fallback. The runtime library never
 // links FE code; the executable provides the factory when built with VASOTONE_WITH_FE.
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 #ifdef VASOTONE_WITH_FE
 #include "offline/local/full_local_model.h"

@@ -20,7 +20,7 @@
 #include "common/errors.h"
 #include "common/table_io.h"
 #include "common/units.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 #include "runtime/consistency.h"
 #include "runtime/local_model.h"
 #include "runtime/network.h"

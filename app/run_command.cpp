@@ -10,7 +10,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/units.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 #include "runtime/local_model.h"
 #include "runtime/network.h"
 #include "runtime/run_output.h"

@@ -5,7 +5,7 @@
 
 #include "common/errors.h"
 #include "common/units.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 #include "runtime/inflow.h"
 #include "runtime/network.h"
 #include "runtime/periodic.h"

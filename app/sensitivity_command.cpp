@@ -10,7 +10,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/table_io.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 #include "runtime/network.h"
 #include "runtime/sensitivity_analysis.h"
 #ifdef VASOTONE_WITH_FE

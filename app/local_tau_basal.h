@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 namespace vasotone::cli {
 

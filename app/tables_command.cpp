@@ -13,7 +13,7 @@
 #include "common/errors.h"
 #include "common/table_io.h"
 #include "common/units.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 #include "runtime/local_model.h"
 #include "runtime/reduced_transient_data.h"
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "common/errors.h"
-#include "runtime/cli/commands.h"
-#include "runtime/cli/local_tau_basal.h"
+#include "app/commands.h"
+#include "app/local_tau_basal.h"
 #include "runtime/scenario_runner.h"
 
 namespace vasotone::cli {

@@ -9,7 +9,7 @@
 #include "common/errors.h"
 #include "common/units.h"
 #include "offline/calibration/calibration.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 namespace vasotone::cli {
 

@@ -1,4 +1,4 @@
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 #include <cstdlib>
 #include <iostream>

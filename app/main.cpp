@@ -9,11 +9,11 @@
 #include <CLI/CLI.hpp>
 
 #include "common/errors.h"
-#include "runtime/cli/commands.h"
+#include "app/commands.h"
 
 #ifdef VASOTONE_WITH_FE
 namespace vasotone::cli {
-void register_check(CLI::App& app);  // runtime/cli/check_command.cpp (needs the FE model)
+void register_check(CLI::App& app);  // app/check_command.cpp (needs the FE model)
 }
 #endif
 

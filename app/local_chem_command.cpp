@@ -27,8 +27,8 @@
 #include "offline/fe/cross_section_model.h"
 #include "offline/mesh/mesh.h"
 #include "offline/sweep/vtu.h"
-#include "runtime/cli/commands.h"
-#include "runtime/cli/local_tau_basal.h"
+#include "app/commands.h"
+#include "app/local_tau_basal.h"
 
 namespace vasotone::cli {
 

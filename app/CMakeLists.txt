@@ -1,13 +1,15 @@
-# The single `vasotone` executable: parse, build, run, report.
+# The single `vasotone` executable: parse, build, run, report. The commands that need the FE model are in fe/ and
+# register themselves through add_fe_extensions (commands.h); without the FE target no_fe/ supplies an empty one.
 file(GLOB VASOTONE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT VASOTONE_WITH_FE)  # the `local`, `check` and `calibrate` subcommands are the FE model's own
-  list(FILTER VASOTONE_CLI_SOURCES EXCLUDE REGEX "/(local_[^/]*|check_command|calibrate_[^/]*)\\.cpp$")
+if(VASOTONE_WITH_FE)
+  file(GLOB VASOTONE_CLI_FE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fe/*.cpp)
+else()
+  set(VASOTONE_CLI_FE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/no_fe/fe_extensions.cpp)
 endif()
-add_executable(vasotone ${VASOTONE_CLI_SOURCES})
+add_executable(vasotone ${VASOTONE_CLI_SOURCES} ${VASOTONE_CLI_FE_SOURCES})
 target_link_libraries(vasotone PRIVATE vasotone::runtime vasotone::common CLI11::CLI11 vasotone_warnings)
 if(VASOTONE_WITH_FE)
   target_link_libraries(vasotone PRIVATE vasotone::offline)
-  target_compile_definitions(vasotone PRIVATE VASOTONE_WITH_FE=1)
 endif()
 # The executable sits at the top of the build tree: build/vasotone.
 set_target_properties(vasotone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -33,16 +33,24 @@ void note(const CommonOptions& o, const std::string& line) {
   if (!o.json || std::getenv("VASOTONE_VERBOSE")) std::cerr << line << "\n";
 }
 
+const FeExtensions& fe_extensions() {
+  static const FeExtensions x = [] {
+    FeExtensions e;
+    add_fe_extensions(e);
+    return e;
+  }();
+  return x;
+}
+
+LocalModelFactory full_model_factory() { return fe_extensions().full_factory; }
+
 void register_all(CLI::App& app) {
   register_params(app);
   register_global(app);
   register_run(app);
   register_tables(app);
   register_sensitivity(app);
-#ifdef VASOTONE_WITH_FE
-  register_local(app);
-  register_calibrate(app);
-#endif
+  for (const auto& add : fe_extensions().commands) add(app);  // local, calibrate, check (FE builds)
 }
 
 }  // namespace vasotone::cli

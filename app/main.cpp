@@ -11,12 +11,6 @@
 #include "common/errors.h"
 #include "app/commands.h"
 
-#ifdef VASOTONE_WITH_FE
-namespace vasotone::cli {
-void register_check(CLI::App& app);  // app/check_command.cpp (needs the FE model)
-}
-#endif
-
 namespace {
 // A command-line number that is not finite ("nan", "inf", "1e999", also as --opt=nan): several options use NaN
 // internally for "not given", so such a value would silently mean the default. Refused up front, for every
@@ -44,9 +38,6 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vasotone ") + VASOTONE_VERSION);
   vasotone::cli::register_all(app);
-#ifdef VASOTONE_WITH_FE
-  vasotone::cli::register_check(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,9 +13,6 @@
 #include "app/commands.h"
 #include "runtime/network.h"
 #include "runtime/sensitivity_analysis.h"
-#ifdef VASOTONE_WITH_FE
-#include "offline/tables/parallel.h"  // MPI ranks (the same launcher detection as `tables build`)
-#endif
 
 namespace vasotone::cli {
 
@@ -83,12 +80,8 @@ int run_sensitivity(const SensitivityOptions& so) {
     model = sensitivity::analytic_model(spec);
   }
   std::filesystem::create_directories(dir);
-#ifdef VASOTONE_WITH_FE
-  const auto comm = offline::world_communicator();  // serial unless started by mpirun
-  ao.rank = comm->rank();
-  ao.ranks = comm->size();
-  ao.barrier = [&comm] { comm->barrier(); };
-#endif
+  // MPI ranks (the same launcher detection as `tables build`): FE builds, serial unless started by mpirun
+  if (fe_extensions().distribute) fe_extensions().distribute(ao);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ao.threads = so.threads > 0 ? so.threads : std::max(1, cores / ao.ranks);
   ao.checkpoint = dir + "/checkpoint.txt";

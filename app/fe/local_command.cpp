@@ -4,7 +4,7 @@
 
 #include "common/errors.h"
 #include "app/commands.h"
-#include "app/local_tau_basal.h"
+#include "app/fe/local_tau_basal.h"
 #include "runtime/scenario_runner.h"
 
 namespace vasotone::cli {

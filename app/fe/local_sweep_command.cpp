@@ -28,7 +28,7 @@
 #include "offline/sweep/pressure_sweep.h"
 #include "offline/sweep/vtu.h"
 #include "app/commands.h"
-#include "app/local_tau_basal.h"
+#include "app/fe/local_tau_basal.h"
 
 namespace vasotone::cli {
 

@@ -35,6 +35,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SuiteSparseLibs REQUIRED)
+find_package(fmt REQUIRED)  # Debian libfmt-dev (9.1): the text output of the commands (vasotone::commands)
 # MPI for distributed table builds, optional: vasotone_mpi carries MPI::MPI_CXX and VASOTONE_HAVE_MPI when found.
 add_library(vasotone_mpi INTERFACE)
 if(VASOTONE_WITH_MPI)

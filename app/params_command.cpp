@@ -1,25 +1,25 @@
-// `vasotone params [--json] [--markdown]`: the effective, fully resolved parameter set.
+// `vasotone params [--json] [--markdown]`: the effective, fully resolved parameter set
+// (runtime/commands/params_command.h).
 #include <iostream>
 
-#include "common/config.h"
 #include "app/commands.h"
+#include "runtime/commands/params_command.h"
 
 namespace vasotone::cli {
 
 void register_params(CLI::App& app) {
   auto* sub = app.add_subcommand("params", "print the effective parameters (config units) and derived values");
   static CommonOptions o;
-  static bool markdown = false;
+  static commands::ParamsOptions po;
   add_common_options(sub, o);
-  sub->add_flag("--markdown", markdown, "print docs/parameters.md (the key reference with defaults)");
+  sub->add_flag("--markdown", po.markdown, "print docs/parameters.md (the key reference with defaults)");
   sub->callback([] {
-    if (markdown) {
-      std::cout << parameters_markdown();
-      return;
-    }
-    const Parameters p = o.load();
-    const Json j = parameters_to_json(p);
-    emit(o, j, j.dump(2) + "\n");
+    po.input = {o.config, o.sets};
+    const commands::ParamsResult r = commands::run_params(po);
+    if (r.markdown)
+      std::cout << commands::params_markdown(r);
+    else
+      emit(o, commands::params_json(r), commands::params_text(r));
   });
 }
 

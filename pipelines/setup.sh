@@ -5,7 +5,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$here/build}
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev libhdf5-dev
-  hdf5-tools libsundials-dev libcli11-dev catch2 libtomlplusplus-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
+  hdf5-tools libsundials-dev libcli11-dev libfmt-dev catch2 libtomlplusplus-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
   python3-matplotlib python3-h5py python3-numpy python3-dev python3-pybind11)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,7 @@
 #pragma once
 // `vasotone sensitivity`: the spec file, the models a sample runs, and the analysis driver (threads,
 // checkpoint, failure policy) around the estimators of runtime/sensitivity.h. docs/sensitivity.md has the
-// spec format; the CLI (app/sensitivity_command.cpp) only binds options and prints.
+// spec format; the command (runtime/commands/sensitivity_command.h) runs it, the CLI only binds options and prints.
 #include <functional>
 #include <string>
 #include <vector>

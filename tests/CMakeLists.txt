@@ -16,7 +16,7 @@ function(vasotone_add_test_folder name folder)
 endfunction()
 
 vasotone_add_test_folder(tests_common common vasotone::common)
-vasotone_add_test_folder(tests_runtime runtime vasotone::runtime vasotone::common)
+vasotone_add_test_folder(tests_runtime runtime vasotone::commands vasotone::runtime vasotone::common)
 # tests_cli parses the JSON it checks with nlohmann-json (json_roundtrip_test recomputes a solve: runtime).
 vasotone_add_test_folder(tests_cli cli vasotone::runtime vasotone::common nlohmann_json::nlohmann_json)
 if(TARGET tests_cli)

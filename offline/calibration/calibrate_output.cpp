@@ -1,4 +1,4 @@
-// The files of `vasotone calibrate --out DIR` (calibrate_command.cpp): the JSON report, the --config
+// The files of `vasotone calibrate --out DIR` (calibrate_command.h): the JSON report, the --config
 // fragment, residuals.csv, model_curves.csv and the data-vs-model plot (matplotlib via /usr/bin/python3,
 // or $PYTHON; a missing matplotlib is a note on stderr, not an error).
 #include <cstdlib>
@@ -8,10 +8,9 @@
 
 #include "common/errors.h"
 #include "common/units.h"
-#include "offline/calibration/calibration.h"
-#include "app/commands.h"
+#include "offline/calibration/calibrate_command.h"
 
-namespace vasotone::cli {
+namespace vasotone::offline {
 
 namespace {
 
@@ -57,8 +56,8 @@ std::ofstream open_out(const std::filesystem::path& path) {
 
 }  // namespace
 
-void write_calibration_files(const std::string& dir, const offline::CalibrationProblem& pb,
-                             const offline::CalibrationResult& r, const Json& j, const std::string& fragment) {
+void write_calibration_files(const std::string& dir, const CalibrationProblem& pb,
+                             const CalibrationResult& r, const Json& j, const std::string& fragment) {
   const std::filesystem::path out(dir);
   open_out(out / "calibration.json") << j.dump(2) << "\n";
   open_out(out / "fit.toml") << fragment;
@@ -91,4 +90,4 @@ void write_calibration_files(const std::string& dir, const offline::CalibrationP
     std::cerr << "calibrate: the plot was not drawn (" << cmd << " failed: is python3-matplotlib installed?)\n";
 }
 
-}  // namespace vasotone::cli
+}  // namespace vasotone::offline

@@ -1,0 +1,329 @@
+// The library side of `vasotone calibrate SPEC.toml [--json] [--out DIR]` (issue 15; docs/calibration.md):
+// reads the spec and the data, runs calibrate (or evaluates at the start values), builds the JSON
+// report, the text summary and the --config fragment; app/fe/calibrate_command.cpp binds the options and prints.
+#include "offline/calibration/calibrate_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "common/units.h"
+
+namespace vasotone::offline {
+
+namespace {
+
+// --start NAME=VALUE: the start value of the free parameter NAME (its name in the spec).
+void apply_starts(CalibrationSpec& spec, const std::vector<std::string>& starts) {
+  for (const auto& a : starts) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos) throw InputError("--start " + a + ": expected NAME=VALUE");
+    const std::string name = a.substr(0, eq), value = a.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(v)) throw InputError("--start " + a + ": expected a number");
+    bool found = false;
+    std::string known;
+    for (auto& f : spec.parameters) {
+      known += (known.empty() ? "" : ", ") + f.name;
+      if (f.name != name) continue;
+      if (v < f.lower || v > f.upper) throw InputError("--start " + a + ": outside [lower, upper] of '" + name + "'");
+      f.start = v;
+      found = true;
+    }
+    if (!found) throw InputError("--start " + a + ": no free parameter '" + name + "' (known: " + known + ")");
+  }
+}
+
+// --evaluate: the model at the start values only, reported like a fit (no optimisation, no Hessian).
+CalibrationResult evaluate_only(CalibrationProblem& pb) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CalibrationResult r;
+  r.start = r.global_best = r.best = pb.start();
+  r.at_best = pb.evaluate(r.start);
+  if (r.at_best.failed) throw SolverError("calibrate --evaluate: " + r.at_best.failure);
+  r.start_objective = r.global_objective = r.at_best.objective;
+  r.global_status = r.local_status = "not run (--evaluate)";
+  r.identifiability.note = "not computed (--evaluate)";
+  r.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string g(double v, const char* f = "%.6g") {
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// The data's column unit: SI value / unit = column value.
+double column(const CalibrationData& d, double si) { return si / d.value_unit; }
+
+Json matrix_json(const Eigen::MatrixXd& m) {
+  Json a = Json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    Json r = Json::array();
+    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    a.push_back(r);
+  }
+  return a;
+}
+
+// The --config fragment: the spec's and the command line's fixed overrides, then the fitted keys.
+std::string config_fragment(const CalibrationProblem& pb, const CalibrationResult& r,
+                            const std::vector<std::string>& sets, const std::string& base_config) {
+  std::map<std::string, std::map<std::string, std::string>> sections;
+  auto put = [&](const std::string& key, const std::string& value) {
+    const auto dot = key.find_last_of('.');
+    if (dot == std::string::npos) return;
+    sections[key.substr(0, dot)][key.substr(dot + 1)] = value;
+  };
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) continue;
+    auto trim = [](std::string x) {
+      x.erase(0, x.find_first_not_of(" \t"));
+      x.erase(x.find_last_not_of(" \t") + 1);
+      return x;
+    };
+    std::string v = trim(s.substr(eq + 1));
+    const bool bare = v.find_first_not_of("0123456789+-.eE") != std::string::npos && v != "true" && v != "false" &&
+                      v.front() != '"' && v.front() != '[';
+    put(trim(s.substr(0, eq)), bare ? "\"" + v + "\"" : v);
+  }
+  for (const auto& [k, v] : pb.key_values(r.best)) put(k, g(v, "%.8g"));
+  std::string t = "# vasotone calibrate " + pb.spec().path + ": best fit to " + pb.data().path + ", RMS " +
+                  g(std::sqrt(r.at_best.objective) * (pb.spec().residual == "relative" ? 100.0 : 1.0), "%.4g") +
+                  (pb.spec().residual == "relative" ? " %" : " (absolute, relative to the data's RMS)") + ".\n";
+  t += "# The spec's fixed overrides and the fitted keys; use with --config";
+  t += base_config.empty() ? ".\n" : " (on top of the base config " + base_config + ": merge the two).\n";
+  for (const auto& [sec, keys] : sections) {
+    t += "\n[" + sec + "]\n";
+    for (const auto& [k, v] : keys) t += k + " = " + v + "\n";
+  }
+  return t;
+}
+
+Json identifiability_json(const CalibrationProblem& pb, const Identifiability& id) {
+  Json j = Json::object();
+  j["available"] = id.available;
+  j["note"] = id.note;
+  j["evaluations"] = id.evaluations;
+  j["seconds"] = id.seconds;
+  Json names = Json::array();
+  for (const auto& f : pb.spec().parameters) names.push_back((f.log_scale ? "ln " : "") + f.name);
+  j["coordinates"] = names;
+  if (!id.available) return j;
+  j["hessian"] = matrix_json(id.hessian);
+  Json ev = Json::array();
+  for (int i = 0; i < id.eigenvalues.size(); ++i) ev.push_back(id.eigenvalues(i));
+  j["eigenvalues"] = ev;
+  j["eigenvectors"] = matrix_json(id.eigenvectors);
+  j["condition_number"] = std::isfinite(id.condition) ? Json(id.condition) : Json();
+  if (id.correlation.size() > 0) j["correlation"] = matrix_json(id.correlation);
+  Json se = Json::array();
+  for (double s : id.standard_error) se.push_back(s);
+  j["standard_error"] = se;
+  return j;
+}
+
+Json parameters_json(const CalibrationProblem& pb, const CalibrationResult& r) {
+  Json a = Json::array();
+  const auto& ps = pb.spec().parameters;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto& f = ps[i];
+    Json j = Json::object();
+    j["name"] = f.name;
+    Json keys = Json::array();
+    for (const auto& k : f.keys) keys.push_back(k);
+    j["keys"] = keys;
+    j["factor"] = f.factor;
+    j["log"] = f.log_scale;
+    j["lower"] = f.lower;
+    j["upper"] = f.upper;
+    j["start"] = r.start[i];
+    j["global_best"] = r.global_best[i];
+    j["value"] = r.best[i];
+    const double x = pb.to_unit(static_cast<int>(i), r.best[i]);
+    j["at_bound"] = x < 1e-3 ? Json("lower") : x > 1 - 1e-3 ? Json("upper") : Json();
+    if (i < r.identifiability.standard_error.size()) j["standard_error"] = r.identifiability.standard_error[i];
+    a.push_back(j);
+  }
+  return a;
+}
+
+Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
+  const auto& d = pb.data();
+  const bool rel = pb.spec().residual == "relative";
+  const Parameters p = pb.parameters_at(r.best);
+  Json j = Json::object();
+  j["spec"] = pb.spec().path;
+  j["data"] = d.path;
+  j["observable"] = d.observable == Observable::Area ? "area" : "radius";
+  j["residual"] = pb.spec().residual;
+  j["parameters"] = parameters_json(pb, r);
+  Json kv = Json::object();
+  for (const auto& [k, v] : pb.key_values(r.best)) kv[k] = v;
+  j["key_values"] = kv;
+  j["objective"] = r.at_best.objective;
+  j["start_objective"] = r.start_objective;
+  j["global_objective"] = r.global_objective;
+  if (!std::isnan(r.global_coarse_objective)) j["global_stage_objective"] = r.global_coarse_objective;
+  j["rms"] = std::sqrt(r.at_best.objective);
+  if (rel) j["rms_percent"] = 100.0 * std::sqrt(r.at_best.objective);
+  Json curves = Json::array(), points = Json::array();
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < d.curves.size(); ++c) {
+    const auto& dc = d.curves[c];
+    Json cj = Json::object();
+    cj["id"] = dc.id;
+    cj["lambda_a"] = pb.lambda_a(static_cast<int>(c), p);
+    cj["points"] = static_cast<int>(dc.points.size());
+    cj["rms"] = r.at_best.curve_rms[c];
+    if (rel) cj["rms_percent"] = 100.0 * r.at_best.curve_rms[c];
+    Json gp = Json::array(), gv = Json::array();
+    for (std::size_t q = 0; q < r.at_best.grid_pressure[c].size(); ++q) {
+      gp.push_back(r.at_best.grid_pressure[c][q] / units::mmHg);
+      gv.push_back(column(d, r.at_best.grid_value[c][q]));
+    }
+    cj["sweep_pressure_mmHg"] = gp;
+    cj["sweep_" + d.value_column] = gv;
+    curves.push_back(cj);
+    for (std::size_t q = 0; q < dc.points.size(); ++q, ++k) {
+      Json pj = Json::object();
+      pj["curve"] = dc.id;
+      pj["line"] = dc.points[q].line;
+      pj[d.pressure_column] = dc.points[q].pressure / d.pressure_unit;
+      pj["pressure_mmHg"] = dc.points[q].pressure / units::mmHg;
+      pj["data"] = column(d, dc.points[q].value);
+      pj["model"] = column(d, r.at_best.model[c][q]);
+      pj["residual"] = r.at_best.residual[k];
+      pj["weight"] = dc.points[q].weight;
+      points.push_back(pj);
+    }
+  }
+  j["curves"] = curves;
+  j["points"] = points;
+  j["value_column"] = d.value_column;
+  Json ev = Json::object();
+  ev["global"] = r.global_evaluations;
+  ev["local"] = r.local_evaluations;
+  ev["hessian"] = r.identifiability.evaluations;
+  ev["total"] = pb.evaluations() + (std::isnan(r.global_coarse_objective) ? 0 : r.global_evaluations);
+  ev["failed"] = pb.failures();
+  ev["cold_restarts"] = pb.cold_restarts();
+  ev["warm_sweep_points"] = pb.warm_points();
+  j["evaluations"] = ev;
+  Json st = Json::object();
+  st["global_algorithm"] = pb.spec().optimizer.global;
+  st["global"] = r.global_status;
+  st["local"] = r.local_status;
+  st["seed"] = static_cast<int>(pb.spec().optimizer.seed);
+  j["status"] = st;
+  Json sec = Json::object();
+  sec["global"] = r.global_seconds;
+  sec["local"] = r.local_seconds;
+  sec["hessian"] = r.identifiability.seconds;
+  sec["total"] = r.total_seconds;
+  j["seconds"] = sec;
+  j["identifiability"] = identifiability_json(pb, r.identifiability);
+  return j;
+}
+
+std::string human_summary(const CalibrationProblem& pb, const CalibrationResult& r) {
+  const bool rel = pb.spec().residual == "relative";
+  auto rms = [&](double J) { return rel ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
+  std::string h = "calibrate " + pb.spec().path + ": " + std::to_string(pb.data().num_points()) + " points in " +
+                  std::to_string(pb.data().curves.size()) + " curves, " + std::to_string(pb.dimension()) +
+                  " free parameters\n";
+  h += "  RMS " + rms(r.at_best.objective) + " (start " + rms(r.start_objective) + ", after the global stage " +
+       rms(r.global_objective) + ")\n";
+  const auto& id = r.identifiability;
+  for (std::size_t i = 0; i < r.best.size(); ++i) {
+    const auto& f = pb.spec().parameters[i];
+    h += "  " + f.name + (f.factor ? " (factor)" : "") + " = " + g(r.best[i]) + "  [" + g(f.lower) + ", " + g(f.upper) +
+         "], start " + g(r.start[i]);
+    if (i < id.standard_error.size()) h += ", 1-sigma " + g(100.0 * id.standard_error[i], "%.2g") + (f.log_scale ? " %" : " (scaled)");
+    h += "\n";
+  }
+  const Parameters p = pb.parameters_at(r.best);
+  for (std::size_t c = 0; c < pb.data().curves.size(); ++c)
+    h += "  curve " + pb.data().curves[c].id + " (lambda_a " + g(pb.lambda_a(static_cast<int>(c), p), "%.4g") +
+         "): RMS " + rms(r.at_best.curve_rms[c] * r.at_best.curve_rms[c]) + "\n";
+  if (id.available) {
+    h += "  Hessian condition number " + (std::isfinite(id.condition) ? g(id.condition, "%.3g") : std::string("inf"));
+    if (id.correlation.size() > 0) {
+      double worst = 0.0;
+      for (int i = 0; i < id.correlation.rows(); ++i)
+        for (int jj = 0; jj < i; ++jj) worst = std::max(worst, std::abs(id.correlation(i, jj)));
+      h += ", largest |correlation| " + g(worst, "%.3f");
+    }
+    h += "\n";
+  } else {
+    h += "  identifiability " + id.note + "\n";
+  }
+  h += "  evaluations: " + std::to_string(r.global_evaluations) + " global (" + r.global_status + "), " +
+       std::to_string(r.local_evaluations) + " local (" + r.local_status + "), " + std::to_string(id.evaluations) +
+       " Hessian; " + std::to_string(pb.failures()) + " failed; " + g(r.total_seconds, "%.1f") + " s\n";
+  return h;
+}
+
+// A progress line at most every 5 s of a stage, and at its end (calibrate: STAGE k/n, ...).
+ProgressCallback progress_lines(const CalibrateOptions& co, bool relative) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now() -
+                                                                        std::chrono::hours(1));
+  auto stage = std::make_shared<std::string>();
+  return [co_progress = co.progress, relative, last, stage](const ProgressInfo& pi) {
+    if (!co_progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool end = pi.stage_evaluation == pi.stage_budget;
+    if (pi.stage == *stage && !end && now - *last < std::chrono::seconds(5)) return;
+    *last = now;
+    *stage = pi.stage;
+    auto f = [&](double J) { return relative ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
+    co_progress("calibrate: " + pi.stage + " " + std::to_string(pi.stage_evaluation) + "/" +
+                std::to_string(pi.stage_budget) + ", " + std::to_string(pi.evaluation) + " evaluations, best RMS " +
+                f(pi.best_objective) + " (last " + f(pi.last_objective) + "), " + g(pi.elapsed, "%.0f") +
+                " s, ETA <= " + g(pi.eta, "%.0f") + " s");
+  };
+}
+
+}  // namespace
+
+CalibrateResult run_calibrate(const CalibrateOptions& co) {
+  CalibrationSpec spec = read_calibration_spec(co.spec);
+  apply_starts(spec, co.starts);
+  const CalibrationData data = read_calibration_csv(spec.data_path);
+  std::vector<std::string> sets = spec.sets;
+  sets.insert(sets.end(), co.sets.begin(), co.sets.end());
+  const std::string config = co.config.empty() ? spec.config_path : co.config;
+  const Parameters base = load_parameters(config, sets);
+  if (!co.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(co.out_dir, ec);
+    if (ec) throw InputError("--out: cannot create directory '" + co.out_dir + "': " + ec.message());
+  }
+  CalibrateResult res;
+  res.problem = std::make_shared<CalibrationProblem>(base, spec, data);
+  CalibrationProblem& pb = *res.problem;
+  res.result = co.evaluate ? evaluate_only(pb) : calibrate(pb, progress_lines(co, spec.residual == "relative"));
+  res.json = result_json(pb, res.result);
+  res.fragment = config_fragment(pb, res.result, sets, config);
+  res.json["config_fragment"] = res.fragment;
+  res.out_dir = co.out_dir;
+  if (!co.out_dir.empty()) write_calibration_files(co.out_dir, pb, res.result, res.json, res.fragment);
+  return res;
+}
+
+Json calibrate_json(const CalibrateResult& r) { return r.json; }
+
+std::string calibrate_text(const CalibrateResult& r) {
+  return human_summary(*r.problem, r.result) + (r.out_dir.empty() ? "" : "  files in " + r.out_dir + "\n");
+}
+
+}  // namespace vasotone::offline

@@ -1,0 +1,38 @@
+#pragma once
+// `vasotone global`: one periodic solve of the network with an Eq. 27 surrogate for the active segments
+// (app/global_command.cpp binds the options and prints).
+#include <string>
+#include <vector>
+
+#include "common/json.h"
+#include "common/surrogate.h"
+#include "runtime/commands/command_input.h"
+#include "runtime/periodic.h"
+
+namespace vasotone::commands {
+
+struct GlobalOptions {
+  ConfigInput input;
+  std::string surrogate;  // "a,b,c,d" (cm^2, -, mmHg, cm^2); empty: Table 4 at lambda_a = 0.75
+  std::string segment;    // active segment reported at the top level; empty: the first active one
+  std::string waveform;   // CSV of every segment's waveforms over the physical beats; empty: none
+};
+
+struct GlobalResult {
+  std::vector<std::string> segments;  // names, by index
+  std::vector<bool> active;           // by index
+  int report = -1;                    // the reported segment, -1 if the network has no active one
+  Surrogate law;                      // of every active segment
+  PeriodicSolution solution;
+  std::string method;                 // integration.method
+  int physical_beats = 0;
+  std::string waveform;               // the CSV written, or empty
+  double seconds = 0;                 // wall time: parameters, solve and CSV
+};
+
+// Throws InputError (bad --surrogate / --segment / parameters), SolverError, IoError.
+GlobalResult run_global(const GlobalOptions& o);
+Json global_json(const GlobalResult& r);
+std::string global_text(const GlobalResult& r);
+
+}  // namespace vasotone::commands

@@ -1,0 +1,43 @@
+#pragma once
+// `vasotone run SCENARIO.toml [--full] [--table FILE] [--fallback full|error] [--out DIR]`: a paper study on the
+// slow time scale (issue 6), on the tables (fast) or the full FE model (app/run_command.cpp binds and prints).
+#include <string>
+
+#include "common/json.h"
+#include "common/parameters.h"
+#include "runtime/commands/command_input.h"
+#include "runtime/local_model.h"
+#include "runtime/run_output.h"
+#include "runtime/scenario_runner.h"
+
+namespace vasotone::commands {
+
+struct RunOptions {
+  ConfigInput input;             // input.config: a preset applied before the scenario file
+  std::string scenario;          // the scenario file (a config file with a [scenario] section)
+  std::string table;             // empty: the shipped tables/default.h5
+  std::string out_dir;           // empty: out/<scenario name>
+  std::string fallback = "full"; // full | error: when the table does not cover a query
+  bool full = false;             // the full FE local model at every evaluation (needs full_factory)
+  LocalModelFactory full_factory;  // empty without the FE model
+  LineSink note;                 // the one-line summary before the run
+  LineSink notify;               // the local model's notes (a fallback taken, ...)
+  LineSink progress;             // one line per slow step
+};
+
+struct RunResult {
+  Parameters parameters;
+  ScenarioResult scenario;
+  RunOutputPaths paths;  // results.h5 + slow.csv (or the -incomplete pair)
+  int signal = 0;        // SIGINT / SIGTERM that stopped the run, 0 if none
+  // 0 complete; 128 + signal when interrupted; 2 when bad input stopped it mid-run; 1 otherwise.
+  int exit_code() const;
+};
+
+// SIGINT / SIGTERM during the slow steps stop the run after the current step (handlers restored on return); a
+// checkpoint (results-incomplete.h5) every few seconds of computing. Throws InputError / IoError before the run.
+RunResult run_study(const RunOptions& o);
+Json run_json(const RunResult& r);
+std::string run_text(const RunResult& r);
+
+}  // namespace vasotone::commands

@@ -1,0 +1,124 @@
+#include "runtime/commands/sensitivity_command.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "common/table_io.h"
+#include "runtime/network.h"
+
+namespace vasotone::commands {
+
+namespace {
+
+std::string table_context(const SensitivityOptions& so, const Parameters& base) {
+  if (so.full) return "full";
+  const std::string path = so.table.empty() ? default_table_path() : so.table;
+  std::string h = "?";
+  try {
+    h = table::read_table(path, false).parameter_hash;
+  } catch (const InputError&) {
+  }
+  return "table " + h + " fallback " + so.fallback + " hash " + table::parameter_hash(base);
+}
+
+// The model of a `scenario` spec (tables or full FE); sets the context and path of the analysis.
+sensitivity::SampleModel scenario_sample_model(const SensitivityOptions& so, sensitivity::Spec& spec,
+                                               sensitivity::AnalysisOptions& ao, std::string& parameters_text) {
+  const Parameters base = sensitivity::base_parameters(spec);
+  Network net(base);  // topology errors before anything runs
+  sensitivity::resolve_outputs(spec, base);
+  if (!so.full) sensitivity::check_table_keys(spec, base);
+  sensitivity::ScenarioModelOptions mo;
+  mo.full = so.full;
+  mo.local.table_path = so.table;
+  mo.local.fallback = so.fallback == "error" ? Fallback::Error : Fallback::Full;
+  mo.local.full_factory = so.full_factory;
+  static std::mutex notify_mutex;
+  mo.local.notify = [notify = so.notify](const std::string& line) {
+    std::lock_guard<std::mutex> lock(notify_mutex);
+    if (notify) notify(line);
+  };
+  if (!so.full) make_table_local_model(base, mo.local);  // an unusable table is an input error now
+  sensitivity::SampleModel model = sensitivity::scenario_model(spec, base, mo);
+  parameters_text = parameters_canonical(base, {});
+  ao.context = table_context(so, base);
+  return model;
+}
+
+// DIR/results.json, whole under a temporary name first.
+void write_results_json(const std::string& dir, const Json& j) {
+  {
+    std::ofstream f(dir + "/results.json.partial");
+    f << j.dump(2) << "\n";
+  }
+  std::filesystem::rename(dir + "/results.json.partial", dir + "/results.json");
+}
+
+// The bar chart (pipelines/sensitivity/plot_sensitivity.py): true if drawn.
+bool draw_figure(const SensitivityOptions& so, const std::string& dir) {
+  if (so.plot_script.empty() || !std::filesystem::exists("/usr/bin/python3")) return false;
+  const std::string cmd = "/usr/bin/python3 '" + so.plot_script + "' '" + dir + "' >&2";
+  if (std::system(cmd.c_str()) == 0) return true;
+  if (so.progress) so.progress("vasotone: the bar chart failed (" + cmd + ")");
+  return false;
+}
+
+}  // namespace
+
+SensitivityResult run_sensitivity(const SensitivityOptions& so) {
+  if (!so.input.config.empty()) throw InputError("sensitivity: give the spec file as the argument, not --config");
+  sensitivity::Spec spec = sensitivity::read_spec(so.spec, so.input.sets);
+  const std::string stem = std::filesystem::path(so.spec).stem().string();
+  SensitivityResult r;
+  r.dir = so.out_dir.empty() ? "out/sensitivity/" + stem : so.out_dir;
+  sensitivity::SampleModel model;
+  sensitivity::AnalysisOptions ao;
+  std::string parameters_text, path = "analytic";
+  if (spec.model == "scenario") {
+    model = scenario_sample_model(so, spec, ao, parameters_text);
+    path = so.full ? "full FE" : "table";
+  } else {
+    model = sensitivity::analytic_model(spec);
+  }
+  std::filesystem::create_directories(r.dir);
+  if (so.distribute) so.distribute(ao);  // MPI ranks (the same launcher detection as `tables build`)
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ao.threads = so.threads > 0 ? so.threads : std::max(1, cores / ao.ranks);
+  ao.checkpoint = r.dir + "/checkpoint.txt";
+  ao.progress = so.progress;
+  if (so.note)
+    so.note(fmt::format("sensitivity: {} ({}), {} parameters, N = {}, {} runs on {} thread(s){}; checkpoint {}",
+                        spec.model, path, spec.parameters.size(), spec.base_samples,
+                        spec.base_samples * (spec.parameters.size() + 2), ao.threads,
+                        ao.ranks > 1 ? fmt::format(" x {} MPI ranks", ao.ranks) : std::string(), ao.checkpoint));
+  r.analysis = sensitivity::run_analysis(spec, model, ao);
+  r.rank = ao.rank;
+  if (ao.rank != 0) return r;  // rank 0 reports
+  r.json = sensitivity::analysis_json(r.analysis);
+  r.json["path"] = path;
+  r.json["threads"] = ao.threads;
+  r.json["ranks"] = ao.ranks;
+  r.h5 = sensitivity::write_analysis_h5(r.dir, r.analysis, parameters_text);
+  r.json["results"] = r.h5;
+  write_results_json(r.dir, r.json);
+  r.figure = draw_figure(so, r.dir);
+  return r;
+}
+
+Json sensitivity_json(const SensitivityResult& r) { return r.json; }
+
+std::string sensitivity_text(const SensitivityResult& r) {
+  std::string h = sensitivity::analysis_text(r.analysis) + "results: " + r.h5 + ", " + r.dir + "/results.json\n";
+  if (r.figure) h += "figure: " + r.dir + "/indices.png\n";
+  return h;
+}
+
+}  // namespace vasotone::commands

@@ -1,0 +1,57 @@
+#pragma once
+// `vasotone tables info FILE` and `vasotone tables query FILE --no-ratio N ...` (app/tables_command.cpp binds the
+// options and prints; docs/tables.md).
+#include <string>
+#include <vector>
+
+#include "common/json.h"
+#include "common/table_io.h"
+#include "runtime/commands/command_input.h"
+#include "runtime/local_model.h"
+#include "runtime/reduced_transient_data.h"
+
+namespace vasotone::commands {
+
+struct TablesInfoOptions {
+  ConfigInput input;  // the parameters the table's hash is compared with
+  std::string file;
+};
+
+struct TablesInfoResult {
+  std::string file;
+  table::TableData table;  // read without the field datasets
+  std::string run_hash;    // parameter_hash of the loaded parameters
+  double fit_rms_max = 0;  // m^2, over the points done
+  double sweep_max_pressure = 0;  // Pa
+  int transient_fits = 0;
+  std::vector<ReducedVariant> reduced;  // the reduced transient model (docs/tables.md section 7.1), if any
+};
+
+// Throws InputError naming the file when it is missing or damaged (read_table verifies it).
+TablesInfoResult run_tables_info(const TablesInfoOptions& o);
+Json tables_info_json(const TablesInfoResult& r);
+std::string tables_info_text(const TablesInfoResult& r);
+
+struct TablesQueryOptions {
+  ConfigInput input;
+  std::string file, pathology = "healthy", fallback = "full";
+  double no_ratio = 1.0, mean_pressure_mmHg = 100.0;
+  std::vector<double> pressures_mmHg;  // where to evaluate the lumen law; empty: the sweep pressures
+  LocalModelFactory full_factory;      // for --fallback full (empty without the FE model)
+  LineSink note;                       // each note as it arises (also kept in the result)
+};
+
+struct TablesQueryResult {
+  std::string file, pathology, model;  // model: describe() of the local model
+  bool regulation = true;               // tone.regulation of the parameters
+  double no_ratio = 0, mean_pressure_mmHg = 0;
+  LocalResponse response;
+  std::vector<double> pressure_mmHg, area_cm2;  // the lumen law at the requested pressures
+  std::vector<std::string> notes;
+};
+
+TablesQueryResult run_tables_query(const TablesQueryOptions& o);
+Json tables_query_json(const TablesQueryResult& r);
+std::string tables_query_text(const TablesQueryResult& r);
+
+}  // namespace vasotone::commands

@@ -3,13 +3,12 @@
 //   info FILE [--json]
 //   query FILE --no-ratio N [--pathology P] [--mean-pressure-mmHg P] [--fallback full|error]
 //   merge OUT.h5 IN1.h5 IN2.h5 ...
-// build and train run the FE model: app/fe/tables_build_command.cpp. info and query: runtime/commands/tables_command.h.
+// build and train run the FE model: app/fe/tables_build_command.cpp. info, query and merge:
+// runtime/commands/tables_command.h.
 #include <functional>
 #include <string>
 
 #include "app/commands.h"
-#include "common/errors.h"
-#include "common/table_io.h"
 #include "runtime/commands/tables_command.h"
 
 namespace vasotone::cli {
@@ -55,30 +54,14 @@ void register_query(CLI::App* tables) {
 void register_merge(CLI::App* tables) {
   auto* sub = tables->add_subcommand("merge", "join shard tables of one build (--shard K/N) into one table");
   static CommonOptions o;
-  static std::string out;
-  static std::vector<std::string> inputs;
+  static commands::TablesMergeOptions mo;
   add_common_options(sub, o);
-  sub->add_option("OUT", out, "merged table (written as OUT.partial, then renamed)")->required();
-  sub->add_option("INPUTS", inputs, "shard tables")->required()->expected(1, -1);
+  sub->add_option("OUT", mo.out, "merged table (written as OUT.partial, then renamed)")->required();
+  sub->add_option("INPUTS", mo.inputs, "shard tables")->required()->expected(1, -1);
   sub->callback([] {
-    // Without the FE code the coefficient lines cannot be refined (they need fit_surrogate): say so.
-    std::function<void(table::TableData&)> finish = fe_extensions().finish_merged_table;
-    if (!finish)
-      finish = [](table::TableData&) {
-        throw InputError("tables merge: this vasotone has no FE code to finish the table (surrogate lines); "
-                         "merge with an FE build");
-      };
-    const table::TableData m = table::merge_tables(out, inputs, finish);
-    Json j = Json::object();
-    j["file"] = out;
-    j["inputs"] = static_cast<int>(inputs.size());
-    j["points_done"] = m.points_done();
-    j["points_total"] = m.grid.num_points();
-    j["complete"] = m.complete();
-    j["parameter_hash"] = m.parameter_hash;
-    emit(o, j,
-         out + ": " + std::to_string(m.points_done()) + "/" + std::to_string(m.grid.num_points()) + " points from " +
-             std::to_string(inputs.size()) + " tables" + (m.complete() ? " (complete)\n" : " (still incomplete)\n"));
+    mo.finish = fe_extensions().finish_merged_table;  // empty without the FE model: the merge says so
+    const commands::TablesMergeResult r = commands::run_tables_merge(mo);
+    emit(o, commands::tables_merge_json(r), commands::tables_merge_text(r));
   });
 }
 

@@ -224,4 +224,39 @@ std::string tables_query_text(const TablesQueryResult& r) {
   return h;
 }
 
+TablesMergeResult run_tables_merge(const TablesMergeOptions& o) {
+  // Without the FE code the coefficient lines cannot be refined (they need fit_surrogate): say so.
+  std::function<void(table::TableData&)> finish = o.finish;
+  if (!finish)
+    finish = [](table::TableData&) {
+      throw InputError("tables merge: this vasotone has no FE code to finish the table (surrogate lines); "
+                       "merge with an FE build");
+    };
+  const table::TableData m = table::merge_tables(o.out, o.inputs, finish);
+  TablesMergeResult r;
+  r.file = o.out;
+  r.inputs = static_cast<int>(o.inputs.size());
+  r.points_done = m.points_done();
+  r.points_total = m.grid.num_points();
+  r.complete = m.complete();
+  r.parameter_hash = m.parameter_hash;
+  return r;
+}
+
+Json tables_merge_json(const TablesMergeResult& r) {
+  Json j = Json::object();
+  j["file"] = r.file;
+  j["inputs"] = r.inputs;
+  j["points_done"] = r.points_done;
+  j["points_total"] = r.points_total;
+  j["complete"] = r.complete;
+  j["parameter_hash"] = r.parameter_hash;
+  return j;
+}
+
+std::string tables_merge_text(const TablesMergeResult& r) {
+  return fmt::format("{}: {}/{} points from {} tables{}", r.file, r.points_done, r.points_total, r.inputs,
+                     r.complete ? " (complete)\n" : " (still incomplete)\n");
+}
+
 }  // namespace vasotone::commands

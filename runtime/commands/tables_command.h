@@ -1,6 +1,7 @@
 #pragma once
-// `vasotone tables info FILE` and `vasotone tables query FILE --no-ratio N ...` (app/tables_command.cpp binds the
-// options and prints; docs/tables.md).
+// `vasotone tables info FILE`, `vasotone tables query FILE --no-ratio N ...` and `vasotone tables merge OUT IN...`
+// (app/tables_command.cpp binds the options and prints; docs/tables.md).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,5 +54,24 @@ struct TablesQueryResult {
 TablesQueryResult run_tables_query(const TablesQueryOptions& o);
 Json tables_query_json(const TablesQueryResult& r);
 std::string tables_query_text(const TablesQueryResult& r);
+
+// `tables merge OUT IN1 IN2 ...`: shard tables of one build (--shard K/N) joined into one.
+struct TablesMergeOptions {
+  std::string out;
+  std::vector<std::string> inputs;
+  // Refines the merged table's surrogate lines (needs fit_surrogate: the FE model); empty: the merge stops with
+  // an InputError saying so.
+  std::function<void(table::TableData&)> finish;
+};
+
+struct TablesMergeResult {
+  std::string file, parameter_hash;
+  int inputs = 0, points_done = 0, points_total = 0;
+  bool complete = false;
+};
+
+TablesMergeResult run_tables_merge(const TablesMergeOptions& o);
+Json tables_merge_json(const TablesMergeResult& r);
+std::string tables_merge_text(const TablesMergeResult& r);
 
 }  // namespace vasotone::commands

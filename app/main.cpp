@@ -9,13 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/errors.h"
-#include "runtime/cli/commands.h"
-
-#ifdef VASOTONE_WITH_FE
-namespace vasotone::cli {
-void register_check(CLI::App& app);  // runtime/cli/check_command.cpp (needs the FE model)
-}
-#endif
+#include "app/commands.h"
 
 namespace {
 // A command-line number that is not finite ("nan", "inf", "1e999", also as --opt=nan): several options use NaN
@@ -44,9 +38,6 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vasotone ") + VASOTONE_VERSION);
   vasotone::cli::register_all(app);
-#ifdef VASOTONE_WITH_FE
-  vasotone::cli::register_check(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

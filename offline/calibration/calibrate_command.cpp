@@ -1,39 +1,26 @@
-// `vasotone calibrate SPEC.toml [--json] [--out DIR]` — fit wall parameters to pressure-area or
-// pressure-radius curves (issue 15; docs/calibration.md). The numerics are offline/calibration; this file
-// reads the spec and the data, prints progress on stderr and writes the report.
-//
-// Base parameters: defaults, then --config (or the spec's `config` when --config is not given), then the
-// spec's `set` list, then --set. Files in --out DIR: calibration.json (what --json prints), fit.toml
-// (a --config fragment), residuals.csv, model_curves.csv, plot_calibration.py and calibration.png.
+// The library side of `vasotone calibrate SPEC.toml [--json] [--out DIR]` (issue 15; docs/calibration.md):
+// reads the spec and the data, runs calibrate (or evaluates at the start values), builds the JSON
+// report, the text summary and the --config fragment; app/fe/calibrate_command.cpp binds the options and prints.
+#include "offline/calibration/calibrate_command.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <map>
+#include <memory>
 
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/units.h"
-#include "offline/calibration/calibration.h"
-#include "runtime/cli/commands.h"
 
-namespace vasotone::cli {
+namespace vasotone::offline {
 
 namespace {
 
-struct CalibrateOptions {
-  std::string spec;
-  std::string out_dir;
-  bool quiet = false;
-  bool evaluate = false;
-  std::vector<std::string> starts;  // NAME=VALUE
-};
-
 // --start NAME=VALUE: the start value of the free parameter NAME (its name in the spec).
-void apply_starts(offline::CalibrationSpec& spec, const std::vector<std::string>& starts) {
+void apply_starts(CalibrationSpec& spec, const std::vector<std::string>& starts) {
   for (const auto& a : starts) {
     const auto eq = a.find('=');
     if (eq == std::string::npos) throw InputError("--start " + a + ": expected NAME=VALUE");
@@ -55,9 +42,9 @@ void apply_starts(offline::CalibrationSpec& spec, const std::vector<std::string>
 }
 
 // --evaluate: the model at the start values only, reported like a fit (no optimisation, no Hessian).
-offline::CalibrationResult evaluate_only(offline::CalibrationProblem& pb) {
+CalibrationResult evaluate_only(CalibrationProblem& pb) {
   const auto t0 = std::chrono::steady_clock::now();
-  offline::CalibrationResult r;
+  CalibrationResult r;
   r.start = r.global_best = r.best = pb.start();
   r.at_best = pb.evaluate(r.start);
   if (r.at_best.failed) throw SolverError("calibrate --evaluate: " + r.at_best.failure);
@@ -75,7 +62,7 @@ std::string g(double v, const char* f = "%.6g") {
 }
 
 // The data's column unit: SI value / unit = column value.
-double column(const offline::CalibrationData& d, double si) { return si / d.value_unit; }
+double column(const CalibrationData& d, double si) { return si / d.value_unit; }
 
 Json matrix_json(const Eigen::MatrixXd& m) {
   Json a = Json::array();
@@ -88,7 +75,7 @@ Json matrix_json(const Eigen::MatrixXd& m) {
 }
 
 // The --config fragment: the spec's and the command line's fixed overrides, then the fitted keys.
-std::string config_fragment(const offline::CalibrationProblem& pb, const offline::CalibrationResult& r,
+std::string config_fragment(const CalibrationProblem& pb, const CalibrationResult& r,
                             const std::vector<std::string>& sets, const std::string& base_config) {
   std::map<std::string, std::map<std::string, std::string>> sections;
   auto put = [&](const std::string& key, const std::string& value) {
@@ -122,7 +109,7 @@ std::string config_fragment(const offline::CalibrationProblem& pb, const offline
   return t;
 }
 
-Json identifiability_json(const offline::CalibrationProblem& pb, const offline::Identifiability& id) {
+Json identifiability_json(const CalibrationProblem& pb, const Identifiability& id) {
   Json j = Json::object();
   j["available"] = id.available;
   j["note"] = id.note;
@@ -145,7 +132,7 @@ Json identifiability_json(const offline::CalibrationProblem& pb, const offline::
   return j;
 }
 
-Json parameters_json(const offline::CalibrationProblem& pb, const offline::CalibrationResult& r) {
+Json parameters_json(const CalibrationProblem& pb, const CalibrationResult& r) {
   Json a = Json::array();
   const auto& ps = pb.spec().parameters;
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -170,14 +157,14 @@ Json parameters_json(const offline::CalibrationProblem& pb, const offline::Calib
   return a;
 }
 
-Json result_json(const offline::CalibrationProblem& pb, const offline::CalibrationResult& r) {
+Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
   const auto& d = pb.data();
   const bool rel = pb.spec().residual == "relative";
   const Parameters p = pb.parameters_at(r.best);
   Json j = Json::object();
   j["spec"] = pb.spec().path;
   j["data"] = d.path;
-  j["observable"] = d.observable == offline::Observable::Area ? "area" : "radius";
+  j["observable"] = d.observable == Observable::Area ? "area" : "radius";
   j["residual"] = pb.spec().residual;
   j["parameters"] = parameters_json(pb, r);
   Json kv = Json::object();
@@ -248,7 +235,7 @@ Json result_json(const offline::CalibrationProblem& pb, const offline::Calibrati
   return j;
 }
 
-std::string human_summary(const offline::CalibrationProblem& pb, const offline::CalibrationResult& r) {
+std::string human_summary(const CalibrationProblem& pb, const CalibrationResult& r) {
   const bool rel = pb.spec().residual == "relative";
   auto rms = [&](double J) { return rel ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
   std::string h = "calibrate " + pb.spec().path + ": " + std::to_string(pb.data().num_points()) + " points in " +
@@ -286,57 +273,57 @@ std::string human_summary(const offline::CalibrationProblem& pb, const offline::
   return h;
 }
 
-}  // namespace
-
-void write_calibration_files(const std::string& dir, const offline::CalibrationProblem& pb,
-                             const offline::CalibrationResult& r, const Json& j, const std::string& fragment);
-
-void register_calibrate(CLI::App& app) {
-  auto* sub = app.add_subcommand("calibrate", "fit wall parameters to pressure-area or pressure-radius data");
-  static CommonOptions o;
-  static CalibrateOptions co;
-  sub->add_option("spec", co.spec, "calibration spec (TOML, docs/calibration.md)")->required();
-  add_common_options(sub, o);
-  sub->add_option("--out", co.out_dir, "write calibration.json, fit.toml, residuals.csv and the plot to DIR");
-  sub->add_flag("--quiet", co.quiet, "no progress lines on stderr");
-  sub->add_flag("--evaluate", co.evaluate, "only evaluate the model at the start values (no fit)");
-  sub->add_option("--start", co.starts, "start value of a free parameter: NAME=VALUE (repeatable)")->take_all();
-  sub->callback([] {
-    offline::CalibrationSpec spec = offline::read_calibration_spec(co.spec);
-    apply_starts(spec, co.starts);
-    const offline::CalibrationData data = offline::read_calibration_csv(spec.data_path);
-    std::vector<std::string> sets = spec.sets;
-    sets.insert(sets.end(), o.sets.begin(), o.sets.end());
-    const std::string config = o.config.empty() ? spec.config_path : o.config;
-    const Parameters base = load_parameters(config, sets);
-    if (!co.out_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(co.out_dir, ec);
-      if (ec) throw InputError("--out: cannot create directory '" + co.out_dir + "': " + ec.message());
-    }
-    offline::CalibrationProblem pb(base, spec, data);
-    const bool rel = spec.residual == "relative";
-    auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    std::string stage;
-    auto progress = [&](const offline::ProgressInfo& pi) {
-      if (co.quiet) return;
-      const auto now = std::chrono::steady_clock::now();
-      const bool end = pi.stage_evaluation == pi.stage_budget;
-      if (pi.stage == stage && !end && now - last < std::chrono::seconds(5)) return;
-      last = now;
-      stage = pi.stage;
-      auto f = [&](double J) { return rel ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
-      std::cerr << "calibrate: " << pi.stage << " " << pi.stage_evaluation << "/" << pi.stage_budget << ", "
-                << pi.evaluation << " evaluations, best RMS " << f(pi.best_objective) << " (last " << f(pi.last_objective)
-                << "), " << g(pi.elapsed, "%.0f") << " s, ETA <= " << g(pi.eta, "%.0f") << " s\n";
-    };
-    const offline::CalibrationResult r = co.evaluate ? evaluate_only(pb) : offline::calibrate(pb, progress);
-    Json j = result_json(pb, r);
-    const std::string fragment = config_fragment(pb, r, sets, config);
-    j["config_fragment"] = fragment;
-    if (!co.out_dir.empty()) write_calibration_files(co.out_dir, pb, r, j, fragment);
-    emit(o, j, human_summary(pb, r) + (co.out_dir.empty() ? "" : "  files in " + co.out_dir + "\n"));
-  });
+// A progress line at most every 5 s of a stage, and at its end (calibrate: STAGE k/n, ...).
+ProgressCallback progress_lines(const CalibrateOptions& co, bool relative) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now() -
+                                                                        std::chrono::hours(1));
+  auto stage = std::make_shared<std::string>();
+  return [co_progress = co.progress, relative, last, stage](const ProgressInfo& pi) {
+    if (!co_progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool end = pi.stage_evaluation == pi.stage_budget;
+    if (pi.stage == *stage && !end && now - *last < std::chrono::seconds(5)) return;
+    *last = now;
+    *stage = pi.stage;
+    auto f = [&](double J) { return relative ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
+    co_progress("calibrate: " + pi.stage + " " + std::to_string(pi.stage_evaluation) + "/" +
+                std::to_string(pi.stage_budget) + ", " + std::to_string(pi.evaluation) + " evaluations, best RMS " +
+                f(pi.best_objective) + " (last " + f(pi.last_objective) + "), " + g(pi.elapsed, "%.0f") +
+                " s, ETA <= " + g(pi.eta, "%.0f") + " s");
+  };
 }
 
-}  // namespace vasotone::cli
+}  // namespace
+
+CalibrateResult run_calibrate(const CalibrateOptions& co) {
+  CalibrationSpec spec = read_calibration_spec(co.spec);
+  apply_starts(spec, co.starts);
+  const CalibrationData data = read_calibration_csv(spec.data_path);
+  std::vector<std::string> sets = spec.sets;
+  sets.insert(sets.end(), co.sets.begin(), co.sets.end());
+  const std::string config = co.config.empty() ? spec.config_path : co.config;
+  const Parameters base = load_parameters(config, sets);
+  if (!co.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(co.out_dir, ec);
+    if (ec) throw InputError("--out: cannot create directory '" + co.out_dir + "': " + ec.message());
+  }
+  CalibrateResult res;
+  res.problem = std::make_shared<CalibrationProblem>(base, spec, data);
+  CalibrationProblem& pb = *res.problem;
+  res.result = co.evaluate ? evaluate_only(pb) : calibrate(pb, progress_lines(co, spec.residual == "relative"));
+  res.json = result_json(pb, res.result);
+  res.fragment = config_fragment(pb, res.result, sets, config);
+  res.json["config_fragment"] = res.fragment;
+  res.out_dir = co.out_dir;
+  if (!co.out_dir.empty()) write_calibration_files(co.out_dir, pb, res.result, res.json, res.fragment);
+  return res;
+}
+
+Json calibrate_json(const CalibrateResult& r) { return r.json; }
+
+std::string calibrate_text(const CalibrateResult& r) {
+  return human_summary(*r.problem, r.result) + (r.out_dir.empty() ? "" : "  files in " + r.out_dir + "\n");
+}
+
+}  // namespace vasotone::offline

@@ -3,6 +3,13 @@ include(Catch)
 add_library(vasotone_test_main STATIC test_main.cpp)
 target_link_libraries(vasotone_test_main PUBLIC Catch2::Catch2)
 target_compile_definitions(vasotone_test_main PUBLIC VASOTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Compile time (docs/development.md, "CI time"): in optimised builds the test sources' own code (Catch2's main and
+# assertions, fixtures) is compiled at -O1 instead of -O3, about half the CPU time of those objects; the libraries
+# and the executable under test keep the build type's flags. ISO C++ (no FP contraction) and no -march: the
+# floating-point results of header code inlined into a test are the same at -O1 and -O3. Empty: the build type's.
+set(VASOTONE_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimisation flag of the test sources in non-Debug builds")
+set(vasotone_test_opt $<$<NOT:$<CONFIG:Debug>>:${VASOTONE_TEST_OPTIMIZATION}>)
+target_compile_options(vasotone_test_main PRIVATE ${vasotone_test_opt})
 
 function(vasotone_add_test_folder name folder)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -10,8 +17,9 @@ function(vasotone_add_test_folder name folder)
     add_executable(${name} ${srcs})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE vasotone_test_main ${ARGN} vasotone_warnings)
+    target_compile_options(${name} PRIVATE ${vasotone_test_opt})
     target_compile_definitions(${name} PRIVATE VASOTONE_BINARY="$<TARGET_FILE:vasotone>")
-    catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 900)
+    catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 900 ${vasotone_test_properties_${name}})
   endif()
 endfunction()
 
@@ -22,6 +30,9 @@ vasotone_add_test_folder(tests_cli cli vasotone::runtime vasotone::common nlohma
 if(TARGET tests_cli)
   add_dependencies(tests_cli vasotone)  # runs the real executable
 endif()
+# verification/reduced: its checks share one coarse table with /reduced, built and trained once by a fixture setup
+# (the hidden test case [.coarse-table], ~2-3 min of CPU); the checks then run side by side under ctest -j.
+set(vasotone_test_properties_tests_verification_reduced FIXTURES_REQUIRED reduced_coarse_table)
 if(VASOTONE_WITH_FE)
   foreach(area offline verification)
     file(GLOB subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${area} ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*)
@@ -34,6 +45,15 @@ if(VASOTONE_WITH_FE)
       endif()
     endforeach()
   endforeach()
+endif()
+
+if(TARGET tests_verification_reduced)
+  add_test(NAME "verification/reduced:coarse-table-build-and-train" COMMAND tests_verification_reduced "[.coarse-table]")
+  # COST: the longest test, started first on a fresh tree (no CTestCostData.txt yet).
+  set_tests_properties("verification/reduced:coarse-table-build-and-train" PROPERTIES
+                       FIXTURES_SETUP reduced_coarse_table TIMEOUT 900 COST 1000)
+  add_test(NAME "verification/reduced:coarse-table-remove" COMMAND ${CMAKE_COMMAND} -E rm -rf reduced-coarse-table)
+  set_tests_properties("verification/reduced:coarse-table-remove" PROPERTIES FIXTURES_CLEANUP reduced_coarse_table)
 endif()
 
 # Robustness corpus (tests/robustness/README.md): inputs generated at test time from the shipped table, every

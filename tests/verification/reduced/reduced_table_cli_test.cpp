@@ -4,6 +4,9 @@
 // fast heart-rate schedule with alpha_dys = 0.5, a calcified wall's transient, two active segments): every one must
 // pass at the shipped thresholds with no slow step handed to the full model, and the table path must be faster.
 // The same scenarios on the table without /reduced (the lag model) hand steps over: what the reduced model removes.
+// The tables are built once, by the hidden test case [.coarse-table] (ctest runs it as the fixture setup
+// "verification/reduced:coarse-table-build-and-train", tests/CMakeLists.txt), into reduced-coarse-table/ of the
+// working directory; the checks are separate test cases so that ctest -j2 runs them side by side.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -28,6 +31,15 @@ namespace fs = std::filesystem;
 namespace {
 const char* kCliSets =
     " --set geometry.mesh_circumferential=32 --set geometry.mesh_radial_media=4 --set geometry.mesh_radial_adventitia=2";
+// Written by the setup test case, read by the others (ctest's working directory: build/tests).
+const std::string kDir = "reduced-coarse-table";
+const std::string kTable = kDir + "/coarse.h5", kLagTable = kDir + "/lag.h5";
+// The coarse table with /reduced, or a failed REQUIRE naming the setup when it is missing.
+std::string coarse_table(const std::string& path = kTable) {
+  INFO("missing " << path << ": run the setup first (ctest runs it: verification/reduced:coarse-table-build-and-train)");
+  REQUIRE(fs::exists(path));
+  return path;
+}
 std::vector<std::string> values_of(const std::string& json, const std::string& key) {
   std::vector<std::string> out;
   const std::string tag = "\"" + key + "\": ";
@@ -39,40 +51,62 @@ std::vector<std::string> values_of(const std::string& json, const std::string& k
 }
 }  // namespace
 
-TEST_CASE("reduced transient model: scenarios beyond the shipped ones pass with zero hand-over (coarse table)") {
-  const std::string dir = "/tmp/vasotone_reduced_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir + "/grid.toml")
+// The fixture setup (hidden from Catch's listing, so not discovered: tests/CMakeLists.txt adds it to ctest).
+TEST_CASE("reduced transient model: coarse table: build and train", "[.coarse-table]") {
+  fs::remove_all(kDir);
+  fs::create_directories(kDir);
+  std::ofstream(kDir + "/grid.toml")
       << "no_ratio = [0.0, 0.5, 0.8, 0.9, 0.95, 0.975, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.075, 1.1, 1.2, 1.5, 2.0, 5.0]\n"
          "mean_pressure_mmHg = [60, 80, 100, 150, 200, 300]\n"
          "variants = [\"healthy\", \"calcified\", \"healthy/no-regulation\"]\n"
          "set = [\"geometry.mesh_circumferential=32\", \"geometry.mesh_radial_media=4\", "
          "\"geometry.mesh_radial_adventitia=2\"]\n";
-  const std::string table = dir + "/coarse.h5", lag_table = dir + "/lag.h5";
-  auto b = vasotone_test::run_vasotone("tables build " + dir + "/grid.toml --out " + table);
+  const std::string tmp = kTable + ".part";  // renamed when trained: a failed setup leaves no table
+  auto b = vasotone_test::run_vasotone("tables build " + kDir + "/grid.toml --out " + tmp);
   REQUIRE(b.status == 0);
-  fs::copy_file(table, lag_table);
-  auto t = vasotone_test::run_vasotone("tables train " + dir + "/grid.toml --table " + table + " --json");
+  fs::copy_file(tmp, kLagTable);
+  auto t = vasotone_test::run_vasotone("tables train " + kDir + "/grid.toml --table " + tmp + " --json");
   INFO(t.err);
   REQUIRE(t.status == 0);
   CHECK(t.out.find("\"chemistry_modes\": 60") != std::string::npos);  // 30 + 30 (NO, ROS)
+  fs::rename(tmp, kTable);
+}
+
+// One scenario of the four that pass on this coarse table: exit 0, no step on the full model, every quantity
+// passing, the table path faster than the full model.
+static void check_beyond_scenario(const std::string& name) {
+  const std::string table = coarse_table();
   const std::string root = VASOTONE_SOURCE_DIR;
-  std::string scenarios;
-  // tawss-up-down is checked on its own below: on this coarse mesh its r_unloaded misses the threshold.
-  for (const char* s : {"tawss-fast-reversal", "heart-rate-fast", "heart-rate-calcified", "two-active-segments"})
-    scenarios += " --scenario " + root + "/pipelines/scenarios/beyond/" + s + ".toml";
-  const auto c = vasotone_test::run_vasotone("check consistency --table " + table + scenarios + kCliSets + " --json");
+  const std::string scenario = " --scenario " + root + "/pipelines/scenarios/beyond/" + name + ".toml";
+  const auto c = vasotone_test::run_vasotone("check consistency --table " + table + scenario + kCliSets + " --json");
   INFO(c.err);
   CHECK(c.status == 0);
   const auto on_full = values_of(c.out, "table_steps_on_full");
-  REQUIRE(on_full.size() == 4);
+  REQUIRE(on_full.size() == 1);
   for (const auto& n : on_full) CHECK(n == "0");
   const auto passes = values_of(c.out, "pass");
   for (const auto& p : passes) CHECK(p == "true");
   const auto st = values_of(c.out, "seconds_table"), sf = values_of(c.out, "seconds_full");
   REQUIRE(st.size() == sf.size());
   for (std::size_t k = 0; k < st.size(); ++k) CHECK(std::stod(st[k]) < std::stod(sf[k]));
+}
+
+// tawss-up-down is checked on its own below: on this coarse mesh its r_unloaded misses the threshold.
+TEST_CASE("reduced transient model: tawss-fast-reversal passes with zero hand-over (coarse table)") {
+  check_beyond_scenario("tawss-fast-reversal");
+}
+TEST_CASE("reduced transient model: heart-rate-fast passes with zero hand-over (coarse table)") {
+  check_beyond_scenario("heart-rate-fast");
+}
+TEST_CASE("reduced transient model: heart-rate-calcified passes with zero hand-over (coarse table)") {
+  check_beyond_scenario("heart-rate-calcified");
+}
+TEST_CASE("reduced transient model: two-active-segments passes with zero hand-over (coarse table)") {
+  check_beyond_scenario("two-active-segments");
+}
+
+TEST_CASE("reduced transient model: the training-envelope indicator hands an untrained state over (coarse table)") {
+  const std::string table = coarse_table();
   // The indicator, through the composed model: quiet on a ramp from rest (the step stays on the table), triggered
   // by a state no schedule makes (a chemistry mode far beyond its trained range), which the composed model then
   // hands to the full model.
@@ -128,6 +162,11 @@ TEST_CASE("reduced transient model: scenarios beyond the shipped ones pass with 
     INFO("refused with: " << refusal);
     CHECK((noted || refused));
   }
+}
+
+TEST_CASE("reduced transient model: tawss-up-down on the coarse table: no hand-over, errors bounded") {
+  const std::string table = coarse_table();
+  const std::string root = VASOTONE_SOURCE_DIR;
   // tawss-up-down on this coarse table (measured 2026-12-17): no hand-over, every quantity within its threshold but
   // r_unloaded (1.1 % against 0.5 %; on the default table it passes, docs/consistency.md). Bounded here so that a
   // regression shows.
@@ -144,11 +183,15 @@ TEST_CASE("reduced transient model: scenarios beyond the shipped ones pass with 
       CHECK(std::stod(diffs[k]) < (keys[k] == "\"r_unloaded_mm\"" ? 0.015 : 0.02));
     }
   }
+}
+
+TEST_CASE("reduced transient model: without /reduced the lag model hands tawss-up-down steps over (coarse table)") {
+  const std::string lag_table = coarse_table(kLagTable);
+  const std::string root = VASOTONE_SOURCE_DIR;
   // Without /reduced the lag model answers and hands the switching steps to the full model.
   const auto l = vasotone_test::run_vasotone("check consistency --table " + lag_table + " --scenario " + root +
                                              "/pipelines/scenarios/beyond/tawss-up-down.toml" + kCliSets + " --json");
   const auto lag_on_full = values_of(l.out, "table_steps_on_full");
   REQUIRE(lag_on_full.size() == 1);
   CHECK(std::stoi(lag_on_full[0]) > 0);
-  fs::remove_all(dir);
 }

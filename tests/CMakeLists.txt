@@ -49,9 +49,10 @@ endif()
 
 if(TARGET tests_verification_reduced)
   add_test(NAME "verification/reduced:coarse-table-build-and-train" COMMAND tests_verification_reduced "[.coarse-table]")
-  # COST: the longest test, started first on a fresh tree (no CTestCostData.txt yet).
+  # COST: the longest test, started first on a fresh tree (no cost data yet). TIMEOUT: 900 s was not enough on the
+  # shared 2-core machine at load 10 (build ~7 min + training ~12 min wall there; ~3.5 min on an idle machine).
   set_tests_properties("verification/reduced:coarse-table-build-and-train" PROPERTIES
-                       FIXTURES_SETUP reduced_coarse_table TIMEOUT 900 COST 1000)
+                       FIXTURES_SETUP reduced_coarse_table TIMEOUT 1800 COST 1000)
   add_test(NAME "verification/reduced:coarse-table-remove" COMMAND ${CMAKE_COMMAND} -E rm -rf reduced-coarse-table)
   set_tests_properties("verification/reduced:coarse-table-remove" PROPERTIES FIXTURES_CLEANUP reduced_coarse_table)
 endif()

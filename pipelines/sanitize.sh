@@ -15,5 +15,5 @@ cmake --build "$build" -j2 --target vasotone tests_common tests_runtime vasotone
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
 start=$(date +%s)
-ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime): |^robustness:'
+ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime):|^robustness:'
 echo "sanitize: build-asan tests passed in $(( $(date +%s) - start )) s" >&2

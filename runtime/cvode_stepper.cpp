@@ -88,6 +88,7 @@ class CvodeStepper : public TimeStepper {
       t_ = target;
       for (; next < at.size() && at[next] <= t_; ++next) read(samples[next]);
     }
+    for (; next < at.size(); ++next) read(samples[next]);  // at t_end up to round-off
     read(y);
   }
 

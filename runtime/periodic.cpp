@@ -52,6 +52,7 @@ class AndersonMixer {
 std::vector<double> beat_sample_times(double T, int samples_per_beat) {
   std::vector<double> at(static_cast<std::size_t>(samples_per_beat));
   for (int k = 1; k <= samples_per_beat; ++k) at[static_cast<std::size_t>(k - 1)] = T * k / samples_per_beat;
+  at.back() = T;  // T k / n rounds above T for some periods (72 bpm): the last sample is the beat's end
   return at;
 }
 

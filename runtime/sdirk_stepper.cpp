@@ -62,6 +62,7 @@ class Sdirk3 : public TimeStepper {
       y_start_ = y_;
       f_start_ = K_[2];
     });
+    for (; next < at.size(); ++next) samples[next] = y_;  // at t_end up to round-off
     y = y_;
   }
   long steps() const override { return steps_; }

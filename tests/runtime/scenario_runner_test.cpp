@@ -90,10 +90,12 @@ TEST_CASE("scenario: the basal state is an exact equilibrium of the coupled mode
   REQUIRE(r.steps.size() == 4);
   for (const auto& s : r.steps) {
     const auto& a = s.segments.front();
-    // Exact up to the periodic solve's own tolerance (each step re-solves the beats from a warm start).
-    REQUIRE(a.tawss == Approx(r.tau_b).epsilon(1e-8));
-    REQUIRE(a.no_endothelial_ratio == Approx(1.0).epsilon(1e-8));
-    REQUIRE(a.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-8));
+    // Exact up to the periodic solve's own tolerance (each step re-solves the beats from a warm start; the
+    // physical beat is the preliminary beat that passed the test, so step 0's, from the mean-flow start, and
+    // the later ones', from the warm start, differ within integration.periodic_tolerance: 1.2e-8 in lambda_a).
+    REQUIRE(a.tawss == Approx(r.tau_b).epsilon(1e-7));
+    REQUIRE(a.no_endothelial_ratio == Approx(1.0).epsilon(1e-7));
+    REQUIRE(a.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-7));
     REQUIRE(s.iterations <= 1);
   }
 }
@@ -166,7 +168,9 @@ void check_two_active_segments(Parameters p, double gain_second) {
     const PeriodicSolution sol = solve_periodic(net, inflow, p.integration, step.global.y_start);
     for (int i = 0; i < 2; ++i) {
       const auto& seg = step.segments[i];
-      REQUIRE(sol.segments[act[i]].tawss == Approx(seg.tawss).epsilon(1e-6));
+      // To the periodic solve's tolerance (1e-5 on the pressures): the re-solve starts from the reported
+      // periodic state, the reported beat from its Anderson-mixed start (measured 1.4e-6).
+      REQUIRE(sol.segments[act[i]].tawss == Approx(seg.tawss).epsilon(1e-5));
       // N comes from the fixed point tau*, the TAWSS from g(tau*): they agree to the Eq. 33 tolerance.
       const double N_of_tawss = endothelial_no_ratio(p, seg.tawss, r.tau_b_segments[i], p.endothelium.alpha_dys);
       REQUIRE(std::fabs(seg.no_endothelial_ratio - N_of_tawss) < p.coupling.tolerance);

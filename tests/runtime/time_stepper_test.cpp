@@ -158,3 +158,28 @@ TEST_CASE("periodic: the first physical beat is the preliminary beat that passed
     CHECK(err < 1e-4 * rc.exact(0.0));
   }
 }
+
+TEST_CASE("periodic: every sample is filled when T k / n rounds above the period (72 bpm)", "[periodic]") {
+  // 60/72 s: T * 100 / 100 > T in floating point; the last sample used to be left empty (a crash in f(t, y)).
+  RcCompartment rc;
+  rc.T = 60.0 / 72.0;
+  rc.inflow = SineInflow(rc.Q0, rc.Q1, rc.T);
+  REQUIRE(rc.T * 100 / 100 > rc.T);
+  Network net(rc.p);
+  for (const std::string method : {"sdirk3", "cvode", "backward-euler"}) {
+    IntegrationParams ip = rc.p.integration;
+    ip.method = method;
+    const PeriodicSolution sol = solve_periodic(net, rc.inflow, ip);
+    INFO(method);
+    REQUIRE(sol.y.size() == std::size_t(ip.physical_beats * ip.samples_per_beat + 1));
+    for (std::size_t k = 0; k < sol.y.size(); ++k) REQUIRE(sol.y[k].size() == 1);
+    // and the stepper itself, asked for a sample a hair beyond t_end
+    auto stepper = make_time_stepper(net, rc.inflow, ip);
+    std::vector<Eigen::VectorXd> samples;
+    Eigen::VectorXd y;
+    stepper->start(0.0, sol.y_start);
+    stepper->advance_sampled(rc.T, {0.5 * rc.T, rc.T * (1 + 1e-15)}, samples, y);
+    REQUIRE(samples.size() == 2);
+    CHECK(samples[1].size() == 1);
+  }
+}

@@ -87,5 +87,7 @@ TEST_CASE("literal preset: the earlier basal TAWSS with the paper's sweep and Eq
   REQUIRE(r.status == 0);
   const auto pos = r.out.find("\"tau_b_Pa\": ");
   REQUIRE(pos != std::string::npos);
-  CHECK(std::stod(r.out.substr(pos + 12)) == Approx(1.2524319).epsilon(2e-6));
+  // 5e-6: the periodic solve's physical beat is, since 2026-12-19, the preliminary beat that passed the
+  // periodicity test (1e-5), which moved this number by 3e-6 (1.2524356).
+  CHECK(std::stod(r.out.substr(pos + 12)) == Approx(1.2524319).epsilon(5e-6));
 }

@@ -15,7 +15,7 @@ cmake --build "$build" -j2 --target vasotone tests_common tests_runtime vasotone
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
 start=$(date +%s)
-# One unit test is left out: a coupled 8-step scenario with a mock FE hand-over (6 s in Release, over 5 min under
+# One unit test is left out: a coupled 8-step scenario with a mock FE hand-over (6 s in Release, over 13 min under
 # ASan in Debug: measured 2026-12-20 in the CI rehearsal), against the stage's 20-minute budget.
 ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime):|^robustness:' \
   -E "changes source inside a step's fixed point"

@@ -57,24 +57,26 @@ std::vector<double> beat_sample_times(double T, int samples_per_beat) {
 }
 
 // One beat from x, sampled: beat.y[0] = x, beat.y[k] the state at T k / samples_per_beat (the last one is the
-// beat's end), beat.f[k] = f(t_k, y_k) (so that the flow balance holds at every sample).
+// beat's end). beat.f (f(t_k, y_k), so that the flow balance holds at every sample) is filled by
+// fill_slopes, only for the beats that are kept.
 struct SampledBeat {
   std::vector<Eigen::VectorXd> y, f;
 };
 
-void sampled_beat(const Network& net, const Inflow& inflow, TimeStepper& stepper, const std::vector<double>& at,
-                  const Eigen::VectorXd& x, SampledBeat& beat, Eigen::VectorXd& phi) {
+void sampled_beat(const Inflow& inflow, TimeStepper& stepper, const std::vector<double>& at, const Eigen::VectorXd& x,
+                  SampledBeat& beat, Eigen::VectorXd& phi) {
   std::vector<Eigen::VectorXd> inner;
   stepper.start(0.0, x);
   stepper.advance_sampled(inflow.period(), at, inner, phi);
   beat.y.resize(inner.size() + 1);
-  beat.f.resize(inner.size() + 1);
   beat.y[0] = x;
-  net.rhs(inflow.flow(0.0), x, beat.f[0]);
-  for (std::size_t k = 0; k < inner.size(); ++k) {
-    beat.y[k + 1] = std::move(inner[k]);
-    net.rhs(inflow.flow(at[k]), beat.y[k + 1], beat.f[k + 1]);
-  }
+  for (std::size_t k = 0; k < inner.size(); ++k) beat.y[k + 1] = std::move(inner[k]);
+}
+
+void fill_slopes(const Network& net, const Inflow& inflow, const std::vector<double>& at, SampledBeat& beat) {
+  beat.f.resize(beat.y.size());
+  net.rhs(inflow.flow(0.0), beat.y[0], beat.f[0]);
+  for (std::size_t k = 1; k < beat.y.size(); ++k) net.rhs(inflow.flow(at[k - 1]), beat.y[k], beat.f[k]);
 }
 
 // Preliminary beats until periodic: each beat maps its start state x to its end state Phi(x); we stop when
@@ -95,7 +97,7 @@ Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, 
   SampledBeat beat;
   int beats = 0;
   for (;;) {
-    sampled_beat(net, inflow, stepper, at, x, beat, phi);
+    sampled_beat(inflow, stepper, at, x, beat, phi);
     sol.steps += stepper.steps();
     ++beats;
     const Eigen::VectorXd g = phi - x;
@@ -112,6 +114,7 @@ Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, 
     x = anderson ? mixer.next(x, phi, g) : phi;
   }
   sol.beats_to_periodic = beats;
+  fill_slopes(net, inflow, at, beat);
   sol.y = std::move(beat.y);
   sol.f = std::move(beat.f);
   // The beat's start x is an Anderson mix whose fast nodes (rates ~1e5 /s) need not have relaxed, so f(0, x)
@@ -131,7 +134,8 @@ void sample_physical_beats(const Network& net, const Inflow& inflow, TimeStepper
   SampledBeat beat;
   for (int b = 1; b < ip.physical_beats; ++b) {
     Eigen::VectorXd end;
-    sampled_beat(net, inflow, stepper, at, y, beat, end);
+    sampled_beat(inflow, stepper, at, y, beat, end);
+    fill_slopes(net, inflow, at, beat);
     sol.steps += stepper.steps();
     for (std::size_t k = 1; k < beat.y.size(); ++k) {
       sol.y.push_back(std::move(beat.y[k]));

@@ -1,0 +1,467 @@
+#pragma once
+// One nonlinear-solver layer (issue 16, item 5): a problem interface, one Newton iteration with pluggable line
+// search, Jacobian reuse and convergence test, one result/failure convention. Modelled on deal.II's SolverControl,
+// SUNDIALS KINSOL and MFEM's NewtonSolver: the iteration is fixed, the policies are small named objects.
+//
+// Problem interface (a concept: the solver is a template on it, so the time steppers' hot path has no virtual call
+// and no heap allocation per iteration; NonlinearProblem below is the same interface as virtuals, for callers where
+// that does not matter):
+//   bool residual(const Vector& x, Vector& F)   F(x); false where it cannot be evaluated (outside the laws' domain)
+//   bool update_jacobian(const Vector& x)       evaluate and factorise J(x); false if singular
+//   void solve(const Vector& F, Vector& dx)     the Newton step dx = -J^{-1} F with the last factorisation
+//   double norm(const Vector& v) const          the norm of residuals and increments (convergence tests)
+// optional:
+//   bool admissible(const Vector& x) const      a trial that is not admissible is refused by the line searches
+//   double max_admissible_step(x, dx) const     the first step length a line search tries (AdmissibilityFloor)
+//   double merit(const Vector& x)               the line-search merit (ArmijoBacktracking); default: norm(F(x))
+//
+// The loops of vasotone this layer describes (status: ported = uses this layer; not yet = same policies, own loop):
+//  - Network cold start (runtime/network.cpp, ported): plain Newton (Jacobian every iteration, FiniteBacktracking:
+//    a step whose residual is not finite is halved, up to 30 times), StepIncrement test alpha |dx|_inf < 1e-10
+//    max(1, |x|_inf), 25 iterations; if that fails, from the start again with ArmijoBacktracking on the flow
+//    balance ||N||_2 (c = 1e-4, halving down to 1/1024, a full step that meets the increment test is taken),
+//    100 iterations. Failure: std::nullopt (plain), SolverError naming iteration, residual, pressure (Armijo).
+//  - Backward Euler (runtime/backward_euler.cpp, ported): FullStep, PeriodicRefresh (I - dt J refactorised at
+//    iterations 0, 3, 7, ...), RelativeIncrement |dx|_inf <= 1e-12 (1 + |x|_inf), 30 iterations; SolverError
+//    naming t.
+//  - SDIRK3 stages (runtime/sdirk_stepper.cpp, ported): FullStep, CallerFactored (one LU of I - h gamma J per
+//    step, at the step's start state, shared by the three stages), RelativeIncrement 1e-9, 25 iterations;
+//    SolverError naming the stage time.
+//  - Reduced chemistry (runtime/reduced_chemistry.cpp, not yet): FullStep, Chord (refresh when the increment
+//    falls by less than 0.3; a factorisation carried from an earlier step that fails is retried fresh), increment
+//    test 1e-10 of max(1e-8, |x|) or a round-off plateau (after 2 iterations, increments <= 1e-7 that stop
+//    halving), 40 iterations; bool.
+//  - Chemistry (offline/chemistry/reaction_diffusion.cpp, not yet): DeuflhardMonotonicity (theta = |dx_bar| /
+//    |dx| <= 1 - alpha/4 with the simplified correction), AdmissibilityFloor (C >= -undershoot C^b, step
+//    fraction 0.9), Chord while theta <= refactor_contraction, ResidualTest on the scaled residual plus the
+//    a-posteriori increment estimate theta/(1-theta)|dx|; bool + ChemSolveReport; pseudo-transient continuation.
+//  - FE cross section (offline/fe/cross_section_model.cpp, not yet): strict decrease of the weighted merit
+//    sqrt(|r_u|^2 + w^2 |r_p|^2), w = min(1, mu/kappa) (WeightedMerit), halving max_line_search times, Jacobian
+//    every iteration (CHOLMOD LDL^T, UMFPACK fallback), ResidualTest with the PlateauRule (a search without
+//    decrease, or a round-off increment, within 1e3 of the tolerance, is converged); bool + `why` string;
+//    Continuation in (p, lambda_z, state) with step doubling/halving (offline/sweep/pressure_sweep.cpp drives it).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Core>
+
+namespace vasotone::nonlinear {
+
+using Vector = Eigen::VectorXd;
+
+// ---- Result: one failure convention for every loop. ----
+enum class Status {
+  Converged,
+  MaxIterations,     // the convergence test was not met within Control::max_iterations
+  NotAdmissible,     // the residual could not be evaluated at an iterate (non-finite, outside the domain)
+  Singular,          // the Jacobian could not be factorised, or the Newton step is not finite
+  LineSearchFailed,  // no step length down to the search's minimum was accepted
+};
+const char* to_string(Status s);
+
+struct Result {
+  Status status = Status::MaxIterations;
+  int iterations = 0;                                         // Newton steps taken (accepted updates)
+  double residual = std::numeric_limits<double>::quiet_NaN();  // norm(F) at the last iterate evaluated
+  double increment = std::numeric_limits<double>::quiet_NaN(); // alpha norm(dx) of the last accepted step
+  double step_length = 1.0;                                    // alpha of the last line search
+  double merit = std::numeric_limits<double>::quiet_NaN();     // the line search's merit at the last iterate
+  int jacobian_updates = 0;
+  bool converged() const { return status == Status::Converged; }
+  // "<status> after <iterations> iterations (residual r)" for error messages; callers add where (t, step, p).
+  std::string message() const;
+};
+
+struct Control {
+  int max_iterations = 30;
+};
+
+// Same interface as the concept above, with virtuals (offline callers, tests).
+class NonlinearProblem {
+ public:
+  virtual ~NonlinearProblem() = default;
+  virtual bool residual(const Vector& x, Vector& F) = 0;
+  virtual bool update_jacobian(const Vector& x) = 0;
+  virtual void solve(const Vector& F, Vector& dx) = 0;
+  virtual double norm(const Vector& v) const { return v.lpNorm<Eigen::Infinity>(); }
+  virtual bool admissible(const Vector&) const { return true; }
+};
+
+namespace detail {
+template <class P, class = void>
+struct HasAdmissible : std::false_type {};
+template <class P>
+struct HasAdmissible<P, std::void_t<decltype(std::declval<const P&>().admissible(std::declval<const Vector&>()))>>
+    : std::true_type {};
+template <class P, class = void>
+struct HasMaxStep : std::false_type {};
+template <class P>
+struct HasMaxStep<P, std::void_t<decltype(std::declval<const P&>().max_admissible_step(
+                         std::declval<const Vector&>(), std::declval<const Vector&>()))>> : std::true_type {};
+template <class P, class = void>
+struct HasMerit : std::false_type {};
+template <class P>
+struct HasMerit<P, std::void_t<decltype(std::declval<P&>().merit(std::declval<const Vector&>()))>> : std::true_type {
+};
+
+template <class P>
+bool admissible(const P& p, const Vector& x) {
+  if constexpr (HasAdmissible<P>::value) return p.admissible(x);
+  return true;
+}
+template <class P>
+double max_step(const P& p, const Vector& x, const Vector& dx) {
+  if constexpr (HasMaxStep<P>::value) return p.max_admissible_step(x, dx);
+  return 1.0;
+}
+}  // namespace detail
+
+// ---- Convergence tests: residual_met(norm F) before a step, step_met(...) after it. ----
+
+// |dx| <= tol (1 + |x|) after the update (backward Euler 1e-12, SDIRK3 1e-9: far below the local error).
+struct RelativeIncrement {
+  double tolerance = 1e-12;
+  void start() {}
+  bool residual_met(double) const { return false; }
+  template <class P>
+  bool step_met(const P& p, double alpha, const Vector& dx, const Vector& x) const {
+    (void)alpha;  // full steps only (FullStep)
+    return p.norm(dx) <= tolerance * (1.0 + p.norm(x));
+  }
+  bool stalled_met(double) const { return false; }
+};
+
+// alpha |dx| < tol max(1, |x|) (the network's cold start, 1e-10; strict).
+struct StepIncrement {
+  double tolerance = 1e-10;
+  void start() {}
+  bool residual_met(double) const { return false; }
+  template <class P>
+  bool step_met(const P& p, double alpha, const Vector& dx, const Vector& x) const {
+    return alpha * p.norm(dx) < tolerance * std::max(1.0, p.norm(x));
+  }
+  bool stalled_met(double) const { return false; }
+};
+
+// Plateau rule (FE): at round-off a residual within `factor` of the tolerance that no step lowers, or reached by
+// an increment below `increment_floor`, counts as converged (the floor grows with kappa and the number of dofs).
+struct PlateauRule {
+  double factor = 1e3;
+  double increment_floor = 0.0;  // absolute; 0: only the stalled-search half of the rule
+};
+
+// norm(F) <= tol before a step (and once more after the last one), with the plateau rule when plateau.factor > 0:
+// a search that finds no decrease at a residual within factor * tol, or a step below plateau.increment_floor
+// that lands within factor * tol, is converged (FE).
+struct ResidualTest {
+  double tolerance = 1e-10;
+  PlateauRule plateau{0.0, 0.0};  // factor 0: off
+  bool at_round_off = false;      // the last step was below the increment floor
+  void start() { at_round_off = false; }
+  bool residual_met(double r) {
+    const bool met = r <= tolerance || (at_round_off && plateau.factor > 0 && r <= plateau.factor * tolerance);
+    at_round_off = false;
+    return met;
+  }
+  template <class P>
+  bool step_met(const P& p, double alpha, const Vector& dx, const Vector&) {
+    at_round_off = plateau.factor > 0 && alpha * p.norm(dx) <= plateau.increment_floor;
+    return false;  // decided by the next residual
+  }
+  bool stalled_met(double r) const { return plateau.factor > 0 && r <= plateau.factor * tolerance; }
+};
+
+// ---- Jacobian reuse. ----
+
+// Newton proper: J at every iterate (network cold start, FE).
+struct EveryIteration {
+  bool refresh(int) const { return true; }
+  void observe(double) {}
+  void start() {}
+};
+
+// Simplified Newton refreshed at iterations 0, period-1, 2 period-1, ... (backward Euler: period 4).
+struct PeriodicRefresh {
+  int period = 4;
+  bool refresh(int it) const { return it == 0 || it % period == period - 1; }
+  void observe(double) {}
+  void start() {}
+};
+
+// The caller factorises before solve() (SDIRK3: one LU per step shared by the stages); never refreshed here.
+struct CallerFactored {
+  bool refresh(int) const { return false; }
+  void observe(double) {}
+  void start() {}
+};
+
+// Chord iteration: the factorisation is kept across iterations and solves while the increments contract by at
+// least max_contraction per iteration (reduced chemistry: 0.3), refreshed at the iterate where they do not.
+struct Chord {
+  double max_contraction = 0.3;
+  bool valid = false;  // a factorisation from an earlier iterate or solve is held
+  bool slow = false;
+  double last = std::numeric_limits<double>::infinity();
+  void start() {
+    slow = false;
+    last = std::numeric_limits<double>::infinity();
+  }
+  bool refresh(int) {
+    const bool r = !valid || slow;
+    valid = true;
+    slow = false;
+    return r;
+  }
+  void observe(double inc) {
+    slow = std::isfinite(last) && inc > max_contraction * last;
+    last = inc;
+  }
+  void invalidate() { valid = false; }
+};
+
+// ---- Admissibility floor (chemistry): components above `floor` stay above it. ----
+// The largest alpha <= 1 with x + alpha dx >= floor for every component now above the floor, times `fraction`
+// (0.9) for those it binds: keeps iterates out of the spurious negative-concentration roots of the bilinear
+// reaction without touching the quadratic convergence near the physical root.
+struct AdmissibilityFloor {
+  double floor = -1.0;
+  double fraction = 0.9;
+  double max_step(const Vector& x, const Vector& dx) const {
+    double a = 1.0;
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (x[i] > floor && x[i] + dx[i] < floor) a = std::min(a, fraction * (x[i] - floor) / -dx[i]);
+    return a;
+  }
+};
+
+// ---- Line searches: search(p, x, dx, test, out) sets x to the accepted x + alpha dx. ----
+struct SearchOutcome {
+  bool accepted = false;
+  double alpha = 1.0;
+  double merit = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Full Newton steps, x += dx in place (the implicit steppers).
+struct FullStep {
+  template <class P>
+  void start(P&, const Vector&) {}
+  template <class P, class Test>
+  SearchOutcome search(P&, Vector& x, const Vector& dx, Test&) {
+    x += dx;
+    return {true, 1.0};
+  }
+};
+
+// Full steps, halved while the residual at the trial is not finite (or the trial not admissible), at most
+// max_halvings times (network plain Newton: 30). No decrease is asked for: plain Newton on the default network
+// raises the residual on its first step and converges in about 7 (network.cpp).
+struct FiniteBacktracking {
+  FiniteBacktracking(int halvings = 30) : max_halvings(halvings) {}
+  int max_halvings;
+  Vector trial, F_trial;
+  template <class P>
+  void start(P&, const Vector& x) {
+    trial.resize(x.size());
+    F_trial.resize(x.size());
+  }
+  template <class P, class Test>
+  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test&) {
+    double alpha = 1.0;
+    trial = x + dx;
+    for (int ls = 0; ls < max_halvings; ++ls) {
+      if (detail::admissible(p, trial) && p.residual(trial, F_trial) && F_trial.allFinite()) {
+        x.swap(trial);
+        return {true, alpha};
+      }
+      alpha *= 0.5;
+      trial = x + alpha * dx;
+    }
+    return {false, alpha};
+  }
+};
+
+// Backtracking (Armijo) on a merit m: alpha is accepted when m(x + alpha dx) <= (1 - c alpha) m(x), else halved,
+// down to min_step. A full step that already meets the convergence test is taken (the merit is at round-off
+// there and need not decrease). A trial with a non-finite merit counts as not decreasing. The network's search
+// uses the flow balance ||N||_2 as the merit, not ||f||: f = N / cap with capacitances over three decades.
+struct ArmijoBacktracking {
+  ArmijoBacktracking(double c_ = 1e-4, double min_step_ = 1.0 / 1024.0) : c(c_), min_step(min_step_) {}
+  double c;
+  double min_step;
+  bool take_converged_full_step = true;
+  double merit_x = std::numeric_limits<double>::quiet_NaN();
+  Vector trial, F_trial;
+  template <class P>
+  double merit(P& p, const Vector& x) {
+    if constexpr (detail::HasMerit<P>::value) {
+      return p.merit(x);
+    } else {
+      if (!p.residual(x, F_trial) || !F_trial.allFinite()) return std::numeric_limits<double>::infinity();
+      return p.norm(F_trial);
+    }
+  }
+  template <class P>
+  void start(P& p, const Vector& x) {
+    trial.resize(x.size());
+    F_trial.resize(x.size());
+    merit_x = merit(p, x);
+  }
+  template <class P, class Test>
+  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test& test) {
+    double alpha = 1.0;
+    for (;;) {
+      trial = x + alpha * dx;
+      const double m = detail::admissible(p, trial) ? merit(p, trial) : std::numeric_limits<double>::infinity();
+      const bool converging = take_converged_full_step && alpha == 1.0 && test.step_met(p, 1.0, dx, trial);
+      if (std::isfinite(m) && (converging || m <= (1.0 - c * alpha) * merit_x)) {
+        x.swap(trial);
+        merit_x = m;
+        return {true, alpha, m};
+      }
+      alpha *= 0.5;
+      if (alpha < min_step) return {false, alpha, merit_x};
+    }
+  }
+};
+
+// Deuflhard's natural monotonicity test (error-oriented, scale-free; chemistry): alpha is accepted when the
+// simplified correction dx_bar = -J^{-1} F(x + alpha dx), with the same factorisation, satisfies
+// norm(dx_bar) <= (1 - alpha/4) norm(dx); else alpha is halved, down to min_step. The first alpha is the
+// problem's max_admissible_step (AdmissibilityFloor). theta = norm(dx_bar)/norm(dx) of the accepted step is kept
+// (the chord refresh rule and the a-posteriori error estimate theta/(1-theta) norm(dx) use it).
+struct DeuflhardMonotonicity {
+  DeuflhardMonotonicity(double min_step_ = 1.0 / (1 << 20)) : min_step(min_step_) {}
+  double min_step;
+  double theta = std::numeric_limits<double>::quiet_NaN();
+  Vector trial, F_trial, dx_bar;
+  template <class P>
+  void start(P&, const Vector& x) {
+    trial.resize(x.size());
+    F_trial.resize(x.size());
+    dx_bar.resize(x.size());
+  }
+  template <class P, class Test>
+  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test&) {
+    const double inc = p.norm(dx);
+    double alpha = std::min(1.0, detail::max_step(p, x, dx));
+    while (alpha >= min_step) {
+      trial = x + alpha * dx;
+      if (detail::admissible(p, trial) && p.residual(trial, F_trial) && F_trial.allFinite()) {
+        p.solve(F_trial, dx_bar);
+        theta = p.norm(dx_bar) / inc;
+        if (std::isfinite(theta) && theta <= 1.0 - 0.25 * alpha) {
+          x.swap(trial);
+          return {true, alpha, theta};
+        }
+      }
+      alpha *= 0.5;
+    }
+    return {false, alpha};
+  }
+};
+
+// ---- The Newton iteration. ----
+// Per iteration: F(x) (NotAdmissible if it cannot be evaluated), the residual test, J(x) when the reuse policy
+// asks (Singular if it cannot be factorised), dx = -J^{-1} F (Singular if not finite), the line search
+// (LineSearchFailed, unless the test's plateau rule accepts the stalled residual), the increment test. After
+// max_iterations steps the residual is evaluated once more (MaxIterations unless the residual test is met).
+// The work vectors live in the solver: repeated solves of one size do not allocate.
+template <class LineSearch = FullStep, class Reuse = EveryIteration, class Test = RelativeIncrement>
+class NewtonSolver {
+ public:
+  NewtonSolver() = default;
+  NewtonSolver(Control control, LineSearch search, Reuse reuse, Test test)
+      : control_(control), search_(std::move(search)), reuse_(std::move(reuse)), test_(std::move(test)) {}
+
+  template <class P>
+  Result solve(P& p, Vector& x) {
+    Result res;
+    F_.resize(x.size());
+    dx_.resize(x.size());
+    search_.start(p, x);
+    reuse_.start();
+    test_.start();
+    for (int it = 0; it < control_.max_iterations; ++it) {
+      if (!p.residual(x, F_) || !F_.allFinite()) return finish(res, Status::NotAdmissible);
+      res.residual = p.norm(F_);
+      if (test_.residual_met(res.residual)) return finish(res, Status::Converged);
+      if (reuse_.refresh(it)) {
+        ++res.jacobian_updates;
+        if (!p.update_jacobian(x)) return finish(res, Status::Singular);
+      }
+      p.solve(F_, dx_);
+      if (!dx_.allFinite()) return finish(res, Status::Singular);
+      const SearchOutcome s = search_.search(p, x, dx_, test_);
+      res.step_length = s.alpha;
+      res.merit = s.merit;
+      if (!s.accepted)
+        return finish(res, test_.stalled_met(res.residual) ? Status::Converged : Status::LineSearchFailed);
+      ++res.iterations;
+      res.increment = s.alpha * p.norm(dx_);
+      reuse_.observe(res.increment);
+      if (test_.step_met(p, s.alpha, dx_, x)) return finish(res, Status::Converged);
+    }
+    // The residual after the last step (a residual test may be met there; increment tests are not).
+    if (!p.residual(x, F_) || !F_.allFinite()) return finish(res, Status::NotAdmissible);
+    res.residual = p.norm(F_);
+    return finish(res, test_.residual_met(res.residual) ? Status::Converged : Status::MaxIterations);
+  }
+
+  Control& control() { return control_; }
+  LineSearch& line_search() { return search_; }
+  Reuse& reuse() { return reuse_; }
+  Test& test() { return test_; }
+
+ private:
+  static const Result& finish(Result& r, Status s) {
+    r.status = s;
+    return r;
+  }
+  Control control_;
+  LineSearch search_;
+  Reuse reuse_;
+  Test test_;
+  Vector F_, dx_;
+};
+
+// ---- Continuation (load stepping with step cutting, as the FE homotopy in p, lambda_z and the state). ----
+// solve_step(t0, t1) tries to move the solution from the parameter t0 to t1 (it keeps the solution at t0 when it
+// fails). From t = 0 to 1: a step that succeeds doubles the step (up to max_step), one that fails halves it;
+// more than max_cuts failures in all end the continuation.
+struct ContinuationControl {
+  double first_step = 1.0;
+  double max_step = 1.0;
+  int max_cuts = 10;
+};
+struct ContinuationResult {
+  bool converged = false;
+  int steps = 0;       // accepted load steps
+  int cuts = 0;        // step halvings
+  double t = 0.0;      // the parameter reached
+  double t_failed = 0.0;  // the target of the step that failed last (where it gave up)
+};
+template <class SolveStep>
+ContinuationResult continuation(SolveStep&& solve_step, const ContinuationControl& c = {}) {
+  ContinuationResult r;
+  double dt = std::min(c.first_step, c.max_step);
+  while (r.t < 1.0) {
+    const double t_new = std::min(1.0, r.t + dt);
+    if (solve_step(r.t, t_new)) {
+      r.t = t_new;
+      ++r.steps;
+      dt = std::min(2.0 * dt, c.max_step);
+      continue;
+    }
+    r.t_failed = t_new;
+    if (++r.cuts > c.max_cuts) return r;
+    dt *= 0.5;
+  }
+  r.converged = true;
+  return r;
+}
+
+}  // namespace vasotone::nonlinear

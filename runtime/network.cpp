@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 
 #include "common/errors.h"
+#include "common/newton.h"
 
 namespace vasotone {
 
@@ -201,73 +203,79 @@ SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen
   return st;
 }
 
-// Plain Newton on f from P_out (full steps; a step that leaves the domain where the laws are finite is halved):
-// the steady state if it converges within max_iterations, else std::nullopt.
-std::optional<Eigen::VectorXd> Network::plain_newton(double inflow, int max_iterations) const {
-  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_), f;
+namespace {
+// The steady state dy/dt = f(y) = 0 as a nonlinear::NewtonSolver problem: residual f (node by node N / cap),
+// Jacobian df/dy (dense: a handful of nodes), the flow balance ||N||_2 as the line-search merit.
+struct SteadyStateProblem {
+  SteadyStateProblem(const Network& n, double q) : net(n), inflow(q) {}
+  const Network& net;
+  double inflow;
   Eigen::MatrixXd J;
-  for (int it = 0; it < max_iterations; ++it) {
-    rhs(inflow, y, f);
-    jacobian(inflow, y, J);
-    const Eigen::VectorXd dy = J.partialPivLu().solve(-f);
-    if (!dy.allFinite()) return std::nullopt;
-    double step = 1.0;
-    Eigen::VectorXd trial = y + dy;
-    for (int ls = 0; ls < 30; ++ls) {
-      rhs(inflow, trial, f);
-      if (f.allFinite()) break;
-      step *= 0.5;
-      trial = y + step * dy;
-    }
-    y = trial;
-    if (step * dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, y.lpNorm<Eigen::Infinity>())) return y;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::VectorXd N;
+  bool residual(const Eigen::VectorXd& y, Eigen::VectorXd& f) {
+    net.rhs(inflow, y, f);
+    return true;  // finiteness is checked by the solver and the line searches
   }
+  bool update_jacobian(const Eigen::VectorXd& y) {
+    net.jacobian(inflow, y, J);
+    lu.compute(J);
+    return true;  // a singular J shows as a non-finite step
+  }
+  void solve(const Eigen::VectorXd& f, Eigen::VectorXd& dy) { dy = lu.solve(-f); }
+  double norm(const Eigen::VectorXd& v) const { return v.lpNorm<Eigen::Infinity>(); }
+  double merit(const Eigen::VectorXd& y) {
+    net.flow_balance(inflow, y, N);
+    return N.allFinite() ? N.norm() : std::numeric_limits<double>::infinity();
+  }
+};
+constexpr double kIncrementTolerance = 1e-10;  // alpha |dy|_inf < 1e-10 max(1, |y|_inf)
+}  // namespace
+
+// Plain Newton on f from P_out (full steps; a step that leaves the domain where the laws are finite is halved, up
+// to 30 times): the steady state if it converges within max_iterations, else std::nullopt.
+std::optional<Eigen::VectorXd> Network::plain_newton(double inflow, int max_iterations) const {
+  namespace nl = nonlinear;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_);
+  SteadyStateProblem problem(*this, inflow);
+  nl::NewtonSolver<nl::FiniteBacktracking, nl::EveryIteration, nl::StepIncrement> newton(
+      {max_iterations}, nl::FiniteBacktracking(30), {}, {kIncrementTolerance});
+  if (newton.solve(problem, y).converged()) return y;
   return std::nullopt;
 }
 
-// Newton on f from P_out with a backtracking (Armijo) line search on the residual norm ||N||_2: a step s dy is
-// accepted when ||N(y + s dy)|| <= (1 - c s) ||N(y)|| (c = 1e-4), else s is halved, down to kMinStep. The merit
-// is the flow balance, not f: f divides by the node capacitances, which differ by orders of magnitude (0.5 and
-// 0.001 mL/mmHg in the default network), and a search on ||f|| crawls there in steps of 1/256 (measured). For
-// constant capacitances the Newton direction of f is a descent direction of ||N||. A step that leaves the
-// domain where the laws are finite counts as not decreasing.
+// Newton on f from P_out with a backtracking (Armijo) line search on the residual norm ||N||_2 (ArmijoBacktracking:
+// a step s dy is accepted when ||N(y + s dy)|| <= (1 - c s) ||N(y)||, c = 1e-4, else s is halved, down to 1/1024;
+// a full step below the convergence test is taken, the residual is at round-off there). The merit is the flow
+// balance, not f: f divides by the node capacitances, which differ by orders of magnitude (0.5 and 0.001
+// mL/mmHg in the default network), and a search on ||f|| crawls there in steps of 1/256 (measured). For constant
+// capacitances the Newton direction of f is a descent direction of ||N||. A step that leaves the domain where the
+// laws are finite counts as not decreasing.
 Eigen::VectorXd Network::line_search_newton(double inflow) const {
+  namespace nl = nonlinear;
   constexpr int kMaxIterations = 100;
   constexpr double kArmijo = 1e-4, kMinStep = 1.0 / 1024.0;
-  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_), f, N, N_trial, trial;
-  Eigen::MatrixXd J;
-  flow_balance(inflow, y, N);
-  for (int it = 0; it < kMaxIterations; ++it) {
-    rhs(inflow, y, f);
-    jacobian(inflow, y, J);
-    const Eigen::VectorXd dy = J.partialPivLu().solve(-f);
-    if (!dy.allFinite())
-      throw SolverError("network steady state: the Newton step is not finite at iteration " + std::to_string(it) +
-                        " (singular Jacobian or non-finite residual)");
-    const double norm = N.norm();
-    double step = 1.0;
-    for (;;) {
-      trial = y + step * dy;
-      flow_balance(inflow, trial, N_trial);
-      // A full step below the convergence test ends the iteration (the residual is at round-off there and need
-      // not decrease).
-      const bool converging =
-          step == 1.0 && dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, trial.lpNorm<Eigen::Infinity>());
-      if (N_trial.allFinite() && (converging || N_trial.norm() <= (1.0 - kArmijo * step) * norm)) break;
-      step *= 0.5;
-      if (step < kMinStep) {
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "network steady state: the Newton line search stalled at iteration %d (flow-balance residual "
-                      "%.3e m^3/s not reduced by any step down to %g of the Newton step; largest node pressure "
-                      "%.4g mmHg)",
-                      it, norm, kMinStep, y.lpNorm<Eigen::Infinity>() / units::mmHg);
-        throw SolverError(buf);
-      }
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(num_states(), p_out_);
+  SteadyStateProblem problem(*this, inflow);
+  nl::NewtonSolver<nl::ArmijoBacktracking, nl::EveryIteration, nl::StepIncrement> newton(
+      {kMaxIterations}, nl::ArmijoBacktracking(kArmijo, kMinStep), {}, {kIncrementTolerance});
+  const nl::Result r = newton.solve(problem, y);
+  switch (r.status) {
+    case nl::Status::Converged: return y;
+    case nl::Status::NotAdmissible:
+    case nl::Status::Singular:
+      throw SolverError("network steady state: the Newton step is not finite at iteration " +
+                        std::to_string(r.iterations) + " (singular Jacobian or non-finite residual)");
+    case nl::Status::LineSearchFailed: {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "network steady state: the Newton line search stalled at iteration %d (flow-balance residual "
+                    "%.3e m^3/s not reduced by any step down to %g of the Newton step; largest node pressure "
+                    "%.4g mmHg)",
+                    r.iterations, r.merit, kMinStep, y.lpNorm<Eigen::Infinity>() / units::mmHg);
+      throw SolverError(buf);
     }
-    y = trial;
-    N = N_trial;
-    if (step * dy.lpNorm<Eigen::Infinity>() < 1e-10 * std::max(1.0, y.lpNorm<Eigen::Infinity>())) return y;
+    case nl::Status::MaxIterations: break;
   }
   throw SolverError("network steady state: Newton with line search did not converge in " +
                     std::to_string(kMaxIterations) + " iterations");

@@ -1,17 +1,46 @@
 // Backward Euler: y_{n+1} - y_n = dt f(t_{n+1}, y_{n+1}), i.e. the paper's discretisation of
-// B1(y) dy/dt + B2(y) y = b (Eq. 30) with B1 diagonal. Newton with the analytic Jacobian per step.
+// B1(y) dy/dt + B2(y) y = b (Eq. 30) with B1 diagonal. Simplified Newton (common/newton.h) with the analytic
+// Jacobian per step.
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/newton.h"
 #include "runtime/time_stepper.h"
 
 namespace vasotone {
 
 namespace {
+namespace nl = nonlinear;
+
+// One step's equations r(y) = y - y_n - dt f(t_{n+1}, y) = 0; the iteration matrix is I - dt J.
+struct BackwardEulerStep {
+  explicit BackwardEulerStep(const Network& n) : net(n) {}
+  const Network& net;
+  double q = 0, dt = 0;                 // inflow at t_{n+1}, step
+  const Eigen::VectorXd* y_n = nullptr;  // the previous step
+  Eigen::VectorXd f;
+  Eigen::MatrixXd J, K;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool residual(const Eigen::VectorXd& y, Eigen::VectorXd& r) {
+    net.rhs(q, y, f);
+    r = y - *y_n - dt * f;
+    return true;
+  }
+  bool update_jacobian(const Eigen::VectorXd& y) {
+    net.jacobian(q, y, J);
+    K = -dt * J;
+    K.diagonal().array() += 1.0;
+    lu.compute(K);
+    return true;
+  }
+  void solve(const Eigen::VectorXd& r, Eigen::VectorXd& dy) { dy = lu.solve(-r); }
+  double norm(const Eigen::VectorXd& v) const { return v.lpNorm<Eigen::Infinity>(); }
+};
+
 class BackwardEuler : public TimeStepper {
  public:
   BackwardEuler(const Network& net, const Inflow& inflow, int steps_per_beat)
-      : net_(net), inflow_(inflow), dt_nominal_(inflow.period() / steps_per_beat) {}
+      : inflow_(inflow), dt_nominal_(inflow.period() / steps_per_beat), step_(net) {}
 
   void start(double t0, const Eigen::VectorXd& y0) override {
     t_ = t0;
@@ -22,39 +51,16 @@ class BackwardEuler : public TimeStepper {
   void advance(double t_end, Eigen::VectorXd& y) override {
     const long n = std::max(1L, std::lround((t_end - t_) / dt_nominal_));
     const double dt = (t_end - t_) / static_cast<double>(n);
-    const int m = net_.num_states();
-    f_.resize(m);
-    r_.resize(m);
-    yn_.resize(m);
-    dy_.resize(m);
     for (long k = 0; k < n; ++k) {
       const double t1 = (k + 1 == n) ? t_end : t_ + dt;
-      const double q = inflow_.flow(t1);
-      Eigen::VectorXd& yn = yn_;
-      yn = y_;  // previous step as the predictor
-      bool converged = false;
-      for (int it = 0; it < 30; ++it) {
-        net_.rhs(q, yn, f_);
-        r_ = yn - y_ - dt * f_;
-        // Simplified Newton: the iteration matrix I - dt J is refreshed on the first iteration of each
-        // step (and when convergence is slow), then reused.
-        if (it == 0 || it % 4 == 3) {
-          net_.jacobian(q, yn, J_);
-          K_ = -dt * J_;
-          K_.diagonal().array() += 1.0;
-          lu_.compute(K_);
-        }
-        dy_ = lu_.solve(-r_);
-        const Eigen::VectorXd& dy = dy_;
-        yn += dy;
-        if (dy.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + yn.lpNorm<Eigen::Infinity>())) {
-          converged = true;
-          break;
-        }
-      }
-      if (!converged || !yn.allFinite())
+      step_.q = inflow_.flow(t1);
+      step_.dt = dt;
+      step_.y_n = &y_;
+      yn_ = y_;  // previous step as the predictor
+      const nl::Result r = newton_.solve(step_, yn_);
+      if (!r.converged() || !yn_.allFinite())
         throw SolverError("backward Euler: Newton did not converge at t = " + std::to_string(t1) + " s");
-      y_ = yn;
+      y_.swap(yn_);
       t_ = t1;
       ++steps_;
     }
@@ -63,16 +69,17 @@ class BackwardEuler : public TimeStepper {
   long steps() const override { return steps_; }
 
  private:
-  const Network& net_;
   const Inflow& inflow_;
   double dt_nominal_;
   double t_ = 0;
   Eigen::VectorXd y_;
   long steps_ = 0;
-  // Scratch, kept between calls so the inner loop does not allocate.
-  Eigen::VectorXd f_, r_, yn_, dy_;
-  Eigen::MatrixXd J_, K_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  // Simplified Newton: the iteration matrix I - dt J is refreshed on the first iteration of each step and at
+  // iterations 3, 7, ... (when convergence is slow), then reused; converged at |dy| <= 1e-12 (1 + |y|).
+  // The problem and the solver keep their scratch between calls so that the inner loop does not allocate.
+  BackwardEulerStep step_;
+  Eigen::VectorXd yn_;
+  nl::NewtonSolver<nl::FullStep, nl::PeriodicRefresh, nl::RelativeIncrement> newton_{{30}, {}, {4}, {1e-12}};
 };
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/newton.h"
 #include "runtime/time_stepper.h"
 
 namespace vasotone {
@@ -17,6 +18,27 @@ constexpr double kB1 = -(6 * kGamma * kGamma - 16 * kGamma + 1) / 4;
 constexpr double kB2 = (6 * kGamma * kGamma - 20 * kGamma + 5) / 4;
 constexpr double kA[3][3] = {{kGamma, 0, 0}, {(1 - kGamma) / 2, kGamma, 0}, {kB1, kB2, kGamma}};
 constexpr double kC[3] = {kGamma, (1 + kGamma) / 2, 1.0};
+
+namespace nl = nonlinear;
+
+// One stage's equations F(Y) = Y - base - h gamma f(t_i, Y) = 0 (base: y_n plus the explicit part of the stage).
+struct StageEquations {
+  StageEquations(const Network& n, const Eigen::VectorXd& b) : net(n), base(b) {}
+  const Network& net;
+  const Eigen::VectorXd& base;
+  double q = 0, h_gamma = 0;
+  Eigen::VectorXd f;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of I - h gamma J, factorised by the stepper once per step
+  bool residual(const Eigen::VectorXd& Y, Eigen::VectorXd& F) {
+    net.rhs(q, Y, f);
+    F = Y - base;
+    F.noalias() -= h_gamma * f;
+    return true;
+  }
+  bool update_jacobian(const Eigen::VectorXd&) { return false; }  // never called (CallerFactored)
+  void solve(const Eigen::VectorXd& F, Eigen::VectorXd& dY) { dY = lu.solve(-F); }
+  double norm(const Eigen::VectorXd& v) const { return v.lpNorm<Eigen::Infinity>(); }
+};
 
 class Sdirk3 : public TimeStepper {
  public:
@@ -30,10 +52,8 @@ class Sdirk3 : public TimeStepper {
     const int m = net_.num_states();
     for (auto& k : K_) k.resize(m);
     Y_.resize(m);
-    r_.resize(m);
     f_.resize(m);
     base_.resize(m);
-    dY_.resize(m);
   }
 
   void advance(double t_end, Eigen::VectorXd& y) override {
@@ -98,32 +118,21 @@ class Sdirk3 : public TimeStepper {
   }
 
   void step(double h) {
-    const int m = net_.num_states();
     h_ = h;
     net_.jacobian(inflow_.flow(t_ + h), y_, J_);
     M_ = -h * kGamma * J_;
     M_.diagonal().array() += 1.0;
-    lu_.compute(M_);
+    stage_.lu.compute(M_);
     for (int i = 0; i < 3; ++i) {
       const double ti = t_ + kC[i] * h, q = inflow_.flow(ti);
       base_ = y_;
       for (int j = 0; j < i; ++j) base_.noalias() += (h * kA[i][j]) * K_[j];
       Y_ = base_;  // predictor: the previous stage's slope over this stage's implicit part
       if (i > 0) Y_.noalias() += (h * kGamma) * K_[i - 1];
-      bool converged = false;
-      for (int it = 0; it < 25; ++it) {
-        net_.rhs(q, Y_, f_);
-        r_ = base_ - Y_;
-        r_.noalias() += (h * kGamma) * f_;
-        dY_ = lu_.solve(r_);
-        Y_ += dY_;
-        // Simplified Newton converges linearly; 1e-9 relative is far below the step's local error.
-        if (dY_.lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + Y_.lpNorm<Eigen::Infinity>())) {
-          converged = true;
-          break;
-        }
-      }
-      if (!converged || !Y_.allFinite())
+      stage_.q = q;
+      stage_.h_gamma = h * kGamma;
+      const nl::Result r = newton_.solve(stage_, Y_);
+      if (!r.converged() || !Y_.allFinite())
         throw SolverError("SDIRK3: stage Newton did not converge at t = " + std::to_string(ti) + " s");
       net_.rhs(q, Y_, f_);
       K_[i] = f_;
@@ -131,7 +140,6 @@ class Sdirk3 : public TimeStepper {
     y_ = Y_;  // stiffly accurate: the last stage is the new state
     t_ += h;
     ++steps_;
-    (void)m;
   }
 
   const Network& net_;
@@ -139,11 +147,14 @@ class Sdirk3 : public TimeStepper {
   int steps_per_half_;
   double t_ = 0, h_ = 0;  // time, last step
   long steps_ = 0;
-  Eigen::VectorXd y_, Y_, r_, f_, base_, dY_;
+  Eigen::VectorXd y_, Y_, f_, base_;
   Eigen::VectorXd y_start_, f_start_;  // state and slope (empty: not used) at the last step's start (dense output)
   Eigen::VectorXd K_[3];
   Eigen::MatrixXd J_, M_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  // Stage equations and their simplified Newton: the LU of I - h gamma J, factorised in step(), is shared by the
+  // three stages (CallerFactored); converged at |dY| <= 1e-9 (1 + |Y|), far below the step's local error.
+  StageEquations stage_{net_, base_};
+  nl::NewtonSolver<nl::FullStep, nl::CallerFactored, nl::RelativeIncrement> newton_{{25}, {}, {}, {1e-9}};
 };
 }  // namespace
 

@@ -6,11 +6,16 @@ namespace vasotone::nonlinear {
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::Converged: return "converged";
-    case Status::MaxIterations: return "no convergence";
-    case Status::NotAdmissible: return "residual not evaluable (non-finite or outside the domain)";
-    case Status::Singular: return "singular Jacobian or non-finite Newton step";
-    case Status::LineSearchFailed: return "line search found no acceptable step";
+    case Status::Converged:
+      return "converged";
+    case Status::MaxIterations:
+      return "no convergence";
+    case Status::NotAdmissible:
+      return "residual not evaluable (non-finite or outside the domain)";
+    case Status::Singular:
+      return "singular Jacobian or non-finite Newton step";
+    case Status::LineSearchFailed:
+      return "line search found no acceptable step";
   }
   return "unknown status";
 }

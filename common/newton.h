@@ -27,10 +27,10 @@
 //  - SDIRK3 stages (runtime/sdirk_stepper.cpp, ported): FullStep, CallerFactored (one LU of I - h gamma J per
 //    step, at the step's start state, shared by the three stages), RelativeIncrement 1e-9, 25 iterations;
 //    SolverError naming the stage time.
-//  - Reduced chemistry (runtime/reduced_chemistry.cpp, not yet): FullStep, Chord (refresh when the increment
-//    falls by less than 0.3; a factorisation carried from an earlier step that fails is retried fresh), increment
-//    test 1e-10 of max(1e-8, |x|) or a round-off plateau (after 2 iterations, increments <= 1e-7 that stop
-//    halving), 40 iterations; bool.
+//  - Reduced chemistry (runtime/reduced_chemistry.cpp, ported): FullStep, Chord (refresh when the increment
+//    falls by less than 0.3; a factorisation carried from an earlier substep that fails is retried fresh),
+//    IncrementPlateau (1e-10 of max(1e-8, |x|), or after 2 iterations increments <= 1e-7 that stop halving),
+//    40 iterations; SolverError naming the substep or N.
 //  - Chemistry (offline/chemistry/reaction_diffusion.cpp, not yet): DeuflhardMonotonicity (theta = |dx_bar| /
 //    |dx| <= 1 - alpha/4 with the simplified correction), AdmissibilityFloor (C >= -undershoot C^b, step
 //    fraction 0.9), Chord while theta <= refactor_contraction, ResidualTest on the scaled residual plus the
@@ -65,11 +65,11 @@ const char* to_string(Status s);
 
 struct Result {
   Status status = Status::MaxIterations;
-  int iterations = 0;                                         // Newton steps taken (accepted updates)
-  double residual = std::numeric_limits<double>::quiet_NaN();  // norm(F) at the last iterate evaluated
-  double increment = std::numeric_limits<double>::quiet_NaN(); // alpha norm(dx) of the last accepted step
-  double step_length = 1.0;                                    // alpha of the last line search
-  double merit = std::numeric_limits<double>::quiet_NaN();     // the line search's merit at the last iterate
+  int iterations = 0;                                           // Newton steps taken (accepted updates)
+  double residual = std::numeric_limits<double>::quiet_NaN();   // norm(F) at the last iterate evaluated
+  double increment = std::numeric_limits<double>::quiet_NaN();  // alpha norm(dx) of the last accepted step
+  double step_length = 1.0;                                     // alpha of the last line search
+  double merit = std::numeric_limits<double>::quiet_NaN();      // the line search's merit at the last iterate
   int jacobian_updates = 0;
   bool converged() const { return status == Status::Converged; }
   // "<status> after <iterations> iterations (residual r)" for error messages; callers add where (t, step, p).
@@ -105,8 +105,7 @@ struct HasMaxStep<P, std::void_t<decltype(std::declval<const P&>().max_admissibl
 template <class P, class = void>
 struct HasMerit : std::false_type {};
 template <class P>
-struct HasMerit<P, std::void_t<decltype(std::declval<P&>().merit(std::declval<const Vector&>()))>> : std::true_type {
-};
+struct HasMerit<P, std::void_t<decltype(std::declval<P&>().merit(std::declval<const Vector&>()))>> : std::true_type {};
 
 template <class P>
 bool admissible(const P& p, const Vector& x) {
@@ -143,6 +142,31 @@ struct StepIncrement {
   template <class P>
   bool step_met(const P& p, double alpha, const Vector& dx, const Vector& x) const {
     return alpha * p.norm(dx) < tolerance * std::max(1.0, p.norm(x));
+  }
+  bool stalled_met(double) const { return false; }
+};
+
+// Reduced chemistry: |dx| <= tol max(floor, |x|), or a round-off plateau: after min_iterations steps, increments
+// below plateau max(floor, |x|) that fell by less than stall_ratio (the reduced system mixes rates from 1e-4/s to
+// 1e3/s; its condition number can keep the increments above tol).
+struct IncrementPlateau {
+  double tolerance = 1e-10, plateau = 1e-7, stall_ratio = 0.5, scale_floor = 1e-8;
+  int min_iterations = 2;
+  int it = 0;
+  double last = std::numeric_limits<double>::infinity();
+  void start() {
+    it = 0;
+    last = std::numeric_limits<double>::infinity();
+  }
+  bool residual_met(double) const { return false; }
+  template <class P>
+  bool step_met(const P& p, double alpha, const Vector& dx, const Vector& x) {
+    const double inc = alpha * p.norm(dx), scale = std::max(scale_floor, p.norm(x));
+    const bool met =
+        inc <= tolerance * scale || (it >= min_iterations && inc <= plateau * scale && inc > stall_ratio * last);
+    last = inc;
+    ++it;
+    return met;
   }
   bool stalled_met(double) const { return false; }
 };
@@ -401,6 +425,7 @@ class NewtonSolver {
       if (!s.accepted)
         return finish(res, test_.stalled_met(res.residual) ? Status::Converged : Status::LineSearchFailed);
       ++res.iterations;
+      if (!x.allFinite()) return finish(res, Status::NotAdmissible);
       res.increment = s.alpha * p.norm(dx_);
       reuse_.observe(res.increment);
       if (test_.step_met(p, s.alpha, dx_, x)) return finish(res, Status::Converged);
@@ -439,9 +464,9 @@ struct ContinuationControl {
 };
 struct ContinuationResult {
   bool converged = false;
-  int steps = 0;       // accepted load steps
-  int cuts = 0;        // step halvings
-  double t = 0.0;      // the parameter reached
+  int steps = 0;          // accepted load steps
+  int cuts = 0;           // step halvings
+  double t = 0.0;         // the parameter reached
   double t_failed = 0.0;  // the target of the step that failed last (where it gave up)
 };
 template <class SolveStep>

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/newton.h"
 
 namespace vasotone {
 
@@ -80,49 +81,59 @@ void ReducedChemistry::residual(const Eigen::VectorXd& y, double N, double ct, c
   J->bottomRightCorner(rv, rv).diagonal().array() += ct + B_.K_n;
 }
 
-bool ReducedChemistry::newton(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
-                              const ReducedDiffusion& d, ReducedStepReport& rep, ChordJacobian& jac) const {
+namespace nl = nonlinear;
+
+// The implicit equations F(y) = ct y + hist - f(y, N) = 0 (steady: ct = 0, hist = 0) on the 2r unknowns, dense LU
+// of the Jacobian, and their chord Newton: FullStep, Chord (refactorised where the increments fall by less than
+// 0.3 per iteration), IncrementPlateau. Increments in coefficient units (the modes are M-normalised: |a| ~ the
+// field's rms in ratio units times sqrt(wall area)). Converged at 1e-10 of the state, or where the increments stop
+// falling at round-off (the reduced system mixes rates from ~1e-4/s to ~1e3/s: its condition number can keep them
+// above 1e-10).
+struct ReducedChemistry::StepSolver {
+  StepSolver(const ReducedChemistry& c, const ReducedDiffusion& diffusion) : chem(c), d(diffusion) {}
+  const ReducedChemistry& chem;
+  const ReducedDiffusion& d;
+  double N = 0, ct = 0;
+  const Eigen::VectorXd* hist = nullptr;
+  Eigen::VectorXd F_jac;
+  Eigen::MatrixXd J;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  nl::NewtonSolver<nl::FullStep, nl::Chord, nl::IncrementPlateau> newton{{40}, {}, {0.3}, {}};
+  bool residual(const Eigen::VectorXd& y, Eigen::VectorXd& F) {
+    chem.residual(y, N, ct, *hist, d, F, nullptr);
+    return true;
+  }
+  bool update_jacobian(const Eigen::VectorXd& y) {
+    chem.residual(y, N, ct, *hist, d, F_jac, &J);
+    lu.compute(J);
+    return true;
+  }
+  void solve(const Eigen::VectorXd& F, Eigen::VectorXd& dy) {
+    dy = lu.solve(F);
+    dy = -dy;
+  }
+  double norm(const Eigen::VectorXd& v) const { return v.lpNorm<Eigen::Infinity>(); }
+};
+
+bool ReducedChemistry::newton(Eigen::VectorXd& y, StepSolver& s, ReducedStepReport& rep) const {
   const Eigen::VectorXd y0 = y;
-  const bool reused = jac.valid;
-  if (chord(y, N, ct, hist, d, rep, jac)) return true;
+  const bool reused = s.newton.reuse().valid;
+  if (chord(y, s, rep)) return true;
   if (!reused) return false;
   y = y0;  // the factorization carried from an earlier step did not do: once more with a fresh one
-  jac.valid = false;
-  return chord(y, N, ct, hist, d, rep, jac);
+  s.newton.reuse().invalidate();
+  return chord(y, s, rep);
 }
 
-bool ReducedChemistry::chord(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist,
-                             const ReducedDiffusion& d, ReducedStepReport& rep, ChordJacobian& jac) const {
-  thread_local Eigen::VectorXd F, dy;
-  thread_local Eigen::MatrixXd J;
-  double last = std::numeric_limits<double>::infinity();
-  // Chord iterations on the factorization in `jac` (of an earlier iterate), refreshed when they contract slowly.
-  bool fresh = !jac.valid;
-  for (int it = 0; it < 40; ++it) {
-    residual(y, N, ct, hist, d, F, fresh ? &J : nullptr);
-    if (fresh) {
-      jac.lu.compute(J);
-      jac.valid = true;
-      ++rep.factorizations;
-    }
-    dy = jac.lu.solve(F);
-    fresh = false;
-    y -= dy;
-    ++rep.newton_iterations;
-    if (!y.allFinite()) return false;
-    // Increments in coefficient units (the modes are M-normalised: |a| ~ the field's rms in ratio units times
-    // sqrt(wall area)). Converged at 1e-10 of the state, or where the increments stop falling at round-off (the
-    // reduced system mixes rates from ~1e-4/s to ~1e3/s: its condition number can keep them above 1e-10).
-    const double inc = dy.lpNorm<Eigen::Infinity>(), scale = std::max(1e-8, y.lpNorm<Eigen::Infinity>());
-    if (inc <= 1e-10 * scale || (it >= 2 && inc <= 1e-7 * scale && inc > 0.5 * last)) {
-      residual(y, N, ct, hist, d, F, nullptr);
-      rep.residual = F.lpNorm<Eigen::Infinity>();
-      return true;
-    }
-    if (it > 0 && inc > 0.3 * last) fresh = true;  // slow contraction: a new Jacobian
-    last = inc;
-  }
-  return false;
+bool ReducedChemistry::chord(Eigen::VectorXd& y, StepSolver& s, ReducedStepReport& rep) const {
+  const nl::Result r = s.newton.solve(s, y);
+  rep.newton_iterations += r.iterations;
+  rep.factorizations += r.jacobian_updates;
+  if (!r.converged()) return false;
+  thread_local Eigen::VectorXd F;
+  s.residual(y, F);
+  rep.residual = F.lpNorm<Eigen::Infinity>();
+  return true;
 }
 
 ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_end, double dt, double h_max,
@@ -135,7 +146,7 @@ ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_e
   Eigen::VectorXd y(ru + rv), y_prev;
   y << s.a, s.b;
   ReducedStepReport rep;
-  ChordJacobian jac;  // one factorization for the substeps while the chord iterations contract fast
+  StepSolver solver(*this, d);  // one factorization for the substeps while the chord iterations contract fast
   for (int k = 0; k < n; ++k) {
     const double N = n0 + (n_end - n0) * (k + 1.0) / n;
     double a0 = 1.0, a1 = -1.0, a2 = 0.0;
@@ -146,7 +157,10 @@ ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_e
     }
     Eigen::VectorXd hist = (a1 * y + (k > 0 ? (a2 * y_prev).eval() : Eigen::VectorXd::Zero(ru + rv))) / h;
     Eigen::VectorXd y_new = k > 0 ? (2.0 * y - y_prev).eval() : y;
-    if (!newton(y_new, N, a0 / h, hist, d, rep, jac))
+    solver.N = N;
+    solver.ct = a0 / h;
+    solver.hist = &hist;
+    if (!newton(y_new, solver, rep))
       throw SolverError("reduced chemistry: Newton failed in a step of " + std::to_string(h) + " s");
     y_prev = y;
     y = y_new;
@@ -167,8 +181,11 @@ ReducedStepReport ReducedChemistry::solve_steady(ReducedChemistryState& s, doubl
   Eigen::VectorXd y(ru + rv);
   y << s.a, s.b;
   ReducedStepReport rep;
-  ChordJacobian jac;
-  if (!newton(y, N, 0.0, Eigen::VectorXd::Zero(ru + rv), d, rep, jac))
+  StepSolver solver(*this, d);
+  const Eigen::VectorXd hist = Eigen::VectorXd::Zero(ru + rv);
+  solver.N = N;
+  solver.hist = &hist;
+  if (!newton(y, solver, rep))
     throw SolverError("reduced chemistry: steady Newton failed at N = " + std::to_string(N));
   s.a = y.head(ru);
   s.b = y.tail(rv);

@@ -88,17 +88,13 @@ class ReducedChemistry {
   // Residual F(y) = y' + ... rearranged as ct y + hist - f(y, N) = 0 (ct = 0, hist = 0: steady), and its Jacobian.
   void residual(const Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
                 Eigen::VectorXd& F, Eigen::MatrixXd* J) const;
-  // The LU factorization a chord iteration runs on, carried across the substeps of one advance().
-  struct ChordJacobian {
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-    bool valid = false;
-  };
-  // Chord Newton from y on jac's factorization (computed first if not valid, refreshed on slow contraction);
-  // if a carried factorization fails, once more from y with a fresh one. False if that fails too.
-  bool newton(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
-              ReducedStepReport& rep, ChordJacobian& jac) const;
-  bool chord(Eigen::VectorXd& y, double N, double ct, const Eigen::VectorXd& hist, const ReducedDiffusion& d,
-             ReducedStepReport& rep, ChordJacobian& jac) const;
+  // One implicit substep (or the steady state) as a nonlinear problem with its chord Newton solver
+  // (reduced_chemistry.cpp); its factorization is carried across the substeps of one advance().
+  struct StepSolver;
+  // Chord Newton from y (factorization computed first if there is none, refreshed on slow contraction); if a
+  // carried factorization fails, once more from y with a fresh one. False if that fails too.
+  bool newton(Eigen::VectorXd& y, StepSolver& s, ReducedStepReport& rep) const;
+  bool chord(Eigen::VectorXd& y, StepSolver& s, ReducedStepReport& rep) const;
   const ReducedChemistryBasis& B_;
 };
 

@@ -279,3 +279,27 @@ TEST_CASE("Continuation: step cutting and doubling, and the cut limit", "[newton
   REQUIRE(f.cuts == 2);
   REQUIRE(f.t == 0.0);
 }
+
+TEST_CASE("Newton: the increment plateau test accepts increments that stop falling at round-off", "[newton]") {
+  struct Norm {
+    double norm(const Vector& v) const { return v.lpNorm<Eigen::Infinity>(); }
+  } p;
+  const Vector x = vec(1.0);
+  IncrementPlateau test;
+  test.start();
+  // Falling increments above the tolerance are not converged, however small ...
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(1e-3), x));
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(4e-8), x));
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(1e-8), x));  // fell by 4: still contracting
+  // ... one that falls by less than half below 1e-7 is the round-off plateau,
+  REQUIRE(test.step_met(p, 1.0, vec(0.8e-8), x));
+  // but not before min_iterations steps, and not above 1e-7 of the state.
+  test.start();
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(5e-8), x));
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(4e-8), x));
+  test.start();
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(1e-3), x));
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(4e-6), x));
+  REQUIRE_FALSE(test.step_met(p, 1.0, vec(3e-6), x));
+  REQUIRE(test.step_met(p, 1.0, vec(1e-10), x));  // the plain test
+}

@@ -40,6 +40,8 @@
 //    every iteration (CHOLMOD LDL^T, UMFPACK fallback), ResidualTest with the PlateauRule (a search without
 //    decrease, or a round-off increment, within 1e3 of the tolerance, is converged); bool + `why` string;
 //    Continuation in (p, lambda_z, state) with step doubling/halving (offline/sweep/pressure_sweep.cpp drives it).
+//  - Not Newton loops, left as they are: runtime/reduced_transient_model.cpp (bisection and Illinois regula falsi
+//    on bracketed scalar equations), offline/local/local_steady.cpp (a driver of the chemistry and FE solves).
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -2,7 +2,8 @@
 #   mesh/ (geometry + mesh), materials/ (constitutive laws), fe/ (assembly, Newton, linear solvers),
 #   chemistry/ (NO/ROS reaction-diffusion, tone coupling), sweep/ (pressure sweep, Eq. 27 fit, VTU),
 #   local/ (the full local model: steady chemistry + tone + sweep + fit, the full-FE LocalModel),
-#   tables/ (HDF5 table builder), calibration/ (fit of wall parameters to pressure-area data).
+#   tables/ (HDF5 table builder), calibration/ (fit of wall parameters to pressure-area data),
+#   commands/ (the library side of the FE commands: local, check, tables build / train).
 #   vasotone::offline links them all.
 function(vasotone_offline_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -25,10 +26,14 @@ find_package(Threads REQUIRED)
 vasotone_offline_module(sweep vasotone::offline_fe vasotone::offline_chemistry NLopt::nlopt Threads::Threads)
 vasotone_offline_module(local vasotone::offline_sweep vasotone::offline_chemistry vasotone::runtime)
 vasotone_offline_module(tables vasotone::offline_local HDF5::HDF5 vasotone_mpi)
-vasotone_offline_module(calibration vasotone::offline_sweep NLopt::nlopt Threads::Threads tomlplusplus::tomlplusplus)
+vasotone_offline_module(calibration vasotone::offline_sweep NLopt::nlopt Threads::Threads tomlplusplus::tomlplusplus fmt::fmt)
+# The library side of the commands that need the FE model (options, run_*, JSON / text / Markdown formatters;
+# app/fe/ binds and prints). Text by libfmt.
+vasotone_offline_module(commands vasotone::commands vasotone::offline_local vasotone::offline_tables
+  vasotone::offline_calibration fmt::fmt)
 
 add_library(vasotone_offline INTERFACE)
 target_link_libraries(vasotone_offline INTERFACE vasotone::offline_mesh vasotone::offline_materials vasotone::offline_fe
   vasotone::offline_chemistry vasotone::offline_sweep vasotone::offline_local vasotone::offline_tables
-  vasotone::offline_calibration)
+  vasotone::offline_calibration vasotone::offline_commands)
 add_library(vasotone::offline ALIAS vasotone_offline)

@@ -22,20 +22,6 @@ std::string variant_name(const TablesInfoResult& r, const ReducedVariant& v) {
   return r.table.grid.variants[static_cast<std::size_t>(v.variant)].name();
 }
 
-Json reduced_json(const TablesInfoResult& r) {
-  Json red = Json::array();
-  for (const ReducedVariant& v : r.reduced) {
-    Json x = Json::object();
-    x["variant"] = variant_name(r, v);
-    x["chemistry_modes"] = v.basis.r_u() + v.basis.r_v();
-    x["map_modes"] = v.map.num_modes();
-    x["map_fields"] = static_cast<int>(v.map.centers.rows());
-    x["training_steps"] = v.training_steps;
-    red.push_back(x);
-  }
-  return red;
-}
-
 std::string reduced_text(const TablesInfoResult& r) {
   if (r.reduced.empty()) return "none (transients of regulated walls: lag model, section 7)";
   std::string s;
@@ -46,6 +32,20 @@ std::string reduced_text(const TablesInfoResult& r) {
 }
 
 }  // namespace
+
+Json reduced_variants_json(const table::Grid& grid, const std::vector<ReducedVariant>& reduced) {
+  Json red = Json::array();
+  for (const ReducedVariant& v : reduced) {
+    Json x = Json::object();
+    x["variant"] = grid.variants[static_cast<std::size_t>(v.variant)].name();
+    x["chemistry_modes"] = v.basis.r_u() + v.basis.r_v();
+    x["map_modes"] = v.map.num_modes();
+    x["map_fields"] = static_cast<int>(v.map.centers.rows());
+    x["training_steps"] = v.training_steps;
+    red.push_back(x);
+  }
+  return red;
+}
 
 TablesInfoResult run_tables_info(const TablesInfoOptions& o) {
   TablesInfoResult r;
@@ -96,7 +96,7 @@ Json tables_info_json(const TablesInfoResult& r) {
   j["fit_rms_max_cm2"] = r.fit_rms_max / units::cm2;
   j["transient_fits"] = r.transient_fits;
   j["build_seconds"] = t.build_seconds;
-  j["reduced"] = reduced_json(r);
+  j["reduced"] = reduced_variants_json(t.grid, r.reduced);
   return j;
 }
 

@@ -30,6 +30,8 @@ struct TablesInfoResult {
 
 // Throws InputError naming the file when it is missing or damaged (read_table verifies it).
 TablesInfoResult run_tables_info(const TablesInfoOptions& o);
+// The reduced transient model's variants (`tables info` "reduced", `tables train` "variants"): name, modes, fields.
+Json reduced_variants_json(const table::Grid& grid, const std::vector<ReducedVariant>& reduced);
 Json tables_info_json(const TablesInfoResult& r);
 std::string tables_info_text(const TablesInfoResult& r);
 

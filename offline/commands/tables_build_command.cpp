@@ -1,0 +1,105 @@
+#include "offline/commands/tables_build_command.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "offline/tables/builder.h"
+#include "offline/tables/parallel.h"
+#include "offline/tables/point_solver.h"
+#include "offline/tables/reduced_training.h"
+#include "runtime/commands/tables_command.h"
+
+namespace vasotone::commands {
+
+Parameters load_with_grid(const ConfigInput& input, const table::GridFile& g) {
+  std::vector<std::string> sets = g.overrides;  // the grid's overrides first, the command line's win
+  sets.insert(sets.end(), input.sets.begin(), input.sets.end());
+  return load_parameters(input.config, sets);
+}
+
+TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
+  const table::GridFile g = table::read_grid_file(o.grid_file);
+  const Parameters p = load_with_grid(o.input, g);
+  auto comm = offline::world_communicator();
+  offline::BuildOptions bo;
+  bo.out = o.out;
+  bo.fresh = o.fresh;
+  if (!o.shard.empty()) std::tie(bo.shard, bo.shards) = offline::parse_shard(o.shard);
+  bo.log = o.log;
+  const offline::BuildSummary S = offline::build_table(
+      p, g.grid, [](const Parameters& vp, const offline::PointSpec& s) { return offline::solve_table_point(vp, s); },
+      bo, *comm);
+  TablesBuildResult r;
+  r.file = o.out;
+  r.rank = comm->rank();
+  r.ranks = comm->size();
+  r.points_total = S.total;
+  r.points_built = S.shard_points;
+  r.resumed = S.resumed;
+  r.computed = S.computed;
+  r.complete = S.complete;
+  r.seconds = S.seconds;
+  r.parameter_hash = table::parameter_hash(p);
+  return r;
+}
+
+Json tables_build_json(const TablesBuildResult& r) {
+  Json j = Json::object();
+  j["file"] = r.file;
+  j["points_total"] = r.points_total;
+  j["points_built"] = r.points_built;
+  j["resumed"] = r.resumed;
+  j["computed"] = r.computed;
+  j["complete"] = r.complete;
+  j["ranks"] = r.ranks;
+  j["seconds"] = r.seconds;
+  j["parameter_hash"] = r.parameter_hash;
+  return j;
+}
+
+std::string tables_build_text(const TablesBuildResult& r) {
+  return fmt::format("{}: {} points ({} computed, {} from checkpoints) in {:.1f} s on {} rank(s)\n", r.file,
+                     r.points_built, r.computed, r.resumed, r.seconds, r.ranks);
+}
+
+TablesTrainResult run_tables_train(const TablesTrainOptions& o) {
+  const table::GridFile g = table::read_grid_file(o.grid_file);
+  const Parameters p = load_with_grid(o.input, g);
+  const table::TableData t = table::read_table(o.table, false);
+  if (!t.complete()) throw InputError("tables train: table " + o.table + " is incomplete (build or merge it first)");
+  if (t.parameter_hash != table::parameter_hash(p))
+    throw InputError("tables train: table " + o.table + " was built with other parameters (hash " + t.parameter_hash +
+                     ", these " + table::parameter_hash(p) + "): give the grid file and --set of its build");
+  if (!(t.grid.canonical() == g.grid.canonical()))
+    throw InputError("tables train: table " + o.table + " has other axes than grid file " + o.grid_file);
+  offline::ReducedTrainingOptions to;
+  to.threads = o.threads;
+  to.chemistry_modes = o.chemistry_modes;
+  to.log = o.log;
+  const auto t0 = std::chrono::steady_clock::now();
+  TablesTrainResult r;
+  r.variants = offline::train_reduced(p, o.table, t, to);
+  write_reduced(o.table, r.variants);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.file = o.table;
+  r.grid = t.grid;
+  return r;
+}
+
+Json tables_train_json(const TablesTrainResult& r) {
+  Json j = Json::object();
+  j["file"] = r.file;
+  j["seconds"] = r.seconds;
+  j["variants"] = reduced_variants_json(r.grid, r.variants);
+  return j;
+}
+
+std::string tables_train_text(const TablesTrainResult& r) {
+  std::string h = fmt::format("{}: reduced transient model added in {:.1f} s:", r.file, r.seconds);
+  for (const ReducedVariant& v : r.variants) h += " " + r.grid.variants[static_cast<std::size_t>(v.variant)].name();
+  return h + "\n";
+}
+
+}  // namespace vasotone::commands

@@ -5,11 +5,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+
+#include <fmt/format.h>
 
 #include "common/config.h"
 #include "common/errors.h"
@@ -55,10 +56,9 @@ CalibrationResult evaluate_only(CalibrationProblem& pb) {
   return r;
 }
 
-std::string g(double v, const char* f = "%.6g") {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+// The RMS of objective J as the report gives it: in percent for relative residuals.
+std::string rms_text(double J, bool relative) {
+  return relative ? fmt::format("{:.3f} %", 100.0 * std::sqrt(J)) : fmt::format("{:.4g}", std::sqrt(J));
 }
 
 // The data's column unit: SI value / unit = column value.
@@ -96,9 +96,9 @@ std::string config_fragment(const CalibrationProblem& pb, const CalibrationResul
                       v.front() != '"' && v.front() != '[';
     put(trim(s.substr(0, eq)), bare ? "\"" + v + "\"" : v);
   }
-  for (const auto& [k, v] : pb.key_values(r.best)) put(k, g(v, "%.8g"));
+  for (const auto& [k, v] : pb.key_values(r.best)) put(k, fmt::format("{:.8g}", v));
   std::string t = "# vasotone calibrate " + pb.spec().path + ": best fit to " + pb.data().path + ", RMS " +
-                  g(std::sqrt(r.at_best.objective) * (pb.spec().residual == "relative" ? 100.0 : 1.0), "%.4g") +
+                  fmt::format("{:.4g}", std::sqrt(r.at_best.objective) * (pb.spec().residual == "relative" ? 100.0 : 1.0)) +
                   (pb.spec().residual == "relative" ? " %" : " (absolute, relative to the data's RMS)") + ".\n";
   t += "# The spec's fixed overrides and the fitted keys; use with --config";
   t += base_config.empty() ? ".\n" : " (on top of the base config " + base_config + ": merge the two).\n";
@@ -237,39 +237,40 @@ Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
 
 std::string human_summary(const CalibrationProblem& pb, const CalibrationResult& r) {
   const bool rel = pb.spec().residual == "relative";
-  auto rms = [&](double J) { return rel ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
-  std::string h = "calibrate " + pb.spec().path + ": " + std::to_string(pb.data().num_points()) + " points in " +
-                  std::to_string(pb.data().curves.size()) + " curves, " + std::to_string(pb.dimension()) +
-                  " free parameters\n";
-  h += "  RMS " + rms(r.at_best.objective) + " (start " + rms(r.start_objective) + ", after the global stage " +
-       rms(r.global_objective) + ")\n";
+  auto rms = [rel](double J) { return rms_text(J, rel); };
+  std::string h = fmt::format("calibrate {}: {} points in {} curves, {} free parameters\n", pb.spec().path,
+                              pb.data().num_points(), pb.data().curves.size(), pb.dimension());
+  h += fmt::format("  RMS {} (start {}, after the global stage {})\n", rms(r.at_best.objective), rms(r.start_objective),
+                   rms(r.global_objective));
   const auto& id = r.identifiability;
   for (std::size_t i = 0; i < r.best.size(); ++i) {
     const auto& f = pb.spec().parameters[i];
-    h += "  " + f.name + (f.factor ? " (factor)" : "") + " = " + g(r.best[i]) + "  [" + g(f.lower) + ", " + g(f.upper) +
-         "], start " + g(r.start[i]);
-    if (i < id.standard_error.size()) h += ", 1-sigma " + g(100.0 * id.standard_error[i], "%.2g") + (f.log_scale ? " %" : " (scaled)");
+    h += fmt::format("  {}{} = {:.6g}  [{:.6g}, {:.6g}], start {:.6g}", f.name, f.factor ? " (factor)" : "", r.best[i],
+                     f.lower, f.upper, r.start[i]);
+    if (i < id.standard_error.size())
+      h += fmt::format(", 1-sigma {:.2g}{}", 100.0 * id.standard_error[i], f.log_scale ? " %" : " (scaled)");
     h += "\n";
   }
   const Parameters p = pb.parameters_at(r.best);
   for (std::size_t c = 0; c < pb.data().curves.size(); ++c)
-    h += "  curve " + pb.data().curves[c].id + " (lambda_a " + g(pb.lambda_a(static_cast<int>(c), p), "%.4g") +
-         "): RMS " + rms(r.at_best.curve_rms[c] * r.at_best.curve_rms[c]) + "\n";
+    h += fmt::format("  curve {} (lambda_a {:.4g}): RMS {}\n", pb.data().curves[c].id,
+                     pb.lambda_a(static_cast<int>(c), p), rms(r.at_best.curve_rms[c] * r.at_best.curve_rms[c]));
   if (id.available) {
-    h += "  Hessian condition number " + (std::isfinite(id.condition) ? g(id.condition, "%.3g") : std::string("inf"));
+    h += "  Hessian condition number " +
+         (std::isfinite(id.condition) ? fmt::format("{:.3g}", id.condition) : std::string("inf"));
     if (id.correlation.size() > 0) {
       double worst = 0.0;
       for (int i = 0; i < id.correlation.rows(); ++i)
         for (int jj = 0; jj < i; ++jj) worst = std::max(worst, std::abs(id.correlation(i, jj)));
-      h += ", largest |correlation| " + g(worst, "%.3f");
+      h += fmt::format(", largest |correlation| {:.3f}", worst);
     }
     h += "\n";
   } else {
     h += "  identifiability " + id.note + "\n";
   }
-  h += "  evaluations: " + std::to_string(r.global_evaluations) + " global (" + r.global_status + "), " +
-       std::to_string(r.local_evaluations) + " local (" + r.local_status + "), " + std::to_string(id.evaluations) +
-       " Hessian; " + std::to_string(pb.failures()) + " failed; " + g(r.total_seconds, "%.1f") + " s\n";
+  h += fmt::format("  evaluations: {} global ({}), {} local ({}), {} Hessian; {} failed; {:.1f} s\n",
+                   r.global_evaluations, r.global_status, r.local_evaluations, r.local_status, id.evaluations,
+                   pb.failures(), r.total_seconds);
   return h;
 }
 
@@ -285,11 +286,10 @@ ProgressCallback progress_lines(const CalibrateOptions& co, bool relative) {
     if (pi.stage == *stage && !end && now - *last < std::chrono::seconds(5)) return;
     *last = now;
     *stage = pi.stage;
-    auto f = [&](double J) { return relative ? g(100.0 * std::sqrt(J), "%.3f %%") : g(std::sqrt(J), "%.4g"); };
-    co_progress("calibrate: " + pi.stage + " " + std::to_string(pi.stage_evaluation) + "/" +
-                std::to_string(pi.stage_budget) + ", " + std::to_string(pi.evaluation) + " evaluations, best RMS " +
-                f(pi.best_objective) + " (last " + f(pi.last_objective) + "), " + g(pi.elapsed, "%.0f") +
-                " s, ETA <= " + g(pi.eta, "%.0f") + " s");
+    co_progress(fmt::format("calibrate: {} {}/{}, {} evaluations, best RMS {} (last {}), {:.0f} s, ETA <= {:.0f} s",
+                            pi.stage, pi.stage_evaluation, pi.stage_budget, pi.evaluation,
+                            rms_text(pi.best_objective, relative), rms_text(pi.last_objective, relative), pi.elapsed,
+                            pi.eta));
   };
 }
 

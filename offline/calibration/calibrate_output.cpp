@@ -1,10 +1,12 @@
 // The files of `vasotone calibrate --out DIR` (calibrate_command.h): the JSON report, the --config
-// fragment, residuals.csv, model_curves.csv and the data-vs-model plot (matplotlib via /usr/bin/python3,
-// or $PYTHON; a missing matplotlib is a note on stderr, not an error).
+// fragment, residuals.csv and model_curves.csv (numbers with 10 significant digits, libfmt) and the data-vs-model
+// plot (matplotlib via /usr/bin/python3, or $PYTHON; a missing matplotlib is a note on stderr, not an error).
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/units.h"
@@ -50,7 +52,6 @@ fig.savefig(os.path.join(d, "calibration.png"), dpi=120)
 std::ofstream open_out(const std::filesystem::path& path) {
   std::ofstream f(path);
   if (!f) throw InputError("--out: cannot write '" + path.string() + "'");
-  f.precision(10);
   return f;
 }
 
@@ -70,8 +71,9 @@ void write_calibration_files(const std::string& dir, const CalibrationProblem& p
     for (std::size_t c = 0; c < d.curves.size(); ++c)
       for (std::size_t q = 0; q < d.curves[c].points.size(); ++q, ++k) {
         const auto& pt = d.curves[c].points[q];
-        f << d.curves[c].id << "," << pt.line << "," << pt.pressure / d.pressure_unit << "," << pt.value / d.value_unit
-          << "," << r.at_best.model[c][q] / d.value_unit << "," << r.at_best.residual[k] << "," << pt.weight << "\n";
+        f << fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", d.curves[c].id, pt.line,
+                         pt.pressure / d.pressure_unit, pt.value / d.value_unit, r.at_best.model[c][q] / d.value_unit,
+                         r.at_best.residual[k], pt.weight);
       }
   }
   {
@@ -79,8 +81,8 @@ void write_calibration_files(const std::string& dir, const CalibrationProblem& p
     f << "curve,pressure_mmHg," << d.value_column << "\n";
     for (std::size_t c = 0; c < d.curves.size(); ++c)
       for (std::size_t q = 0; q < r.at_best.grid_pressure[c].size(); ++q)
-        f << d.curves[c].id << "," << r.at_best.grid_pressure[c][q] / units::mmHg << ","
-          << r.at_best.grid_value[c][q] / d.value_unit << "\n";
+        f << fmt::format("{},{:.10g},{:.10g}\n", d.curves[c].id, r.at_best.grid_pressure[c][q] / units::mmHg,
+                         r.at_best.grid_value[c][q] / d.value_unit);
   }
   open_out(out / "plot_calibration.py") << plot_script;
   const char* py = std::getenv("PYTHON");

@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "common/config.h"
 
 namespace vasotone::cli {
 
@@ -13,11 +12,9 @@ int g_exit_code = 0;
 int exit_code() { return g_exit_code; }
 void set_exit_code(int code) { g_exit_code = code; }
 
-Parameters CommonOptions::load() const { return load_parameters(config, sets); }
-
 void add_common_options(CLI::App* sub, CommonOptions& o) {
-  sub->add_option("--config", o.config, "TOML config file (defaults built in)");
-  sub->add_option("--set", o.sets, "override one key: section.key=value (repeatable)")->take_all();
+  sub->add_option("--config", o.input.config, "TOML config file (defaults built in)");
+  sub->add_option("--set", o.input.sets, "override one key: section.key=value (repeatable)")->take_all();
   sub->add_flag("--json", o.json, "print one JSON object with the results on stdout");
 }
 
@@ -32,6 +29,12 @@ void emit(const CommonOptions& o, const Json& result, const std::string& human) 
 void note(const CommonOptions& o, const std::string& line) {
   if (!o.json || std::getenv("VASOTONE_VERBOSE")) std::cerr << line << "\n";
 }
+
+commands::LineSink note_sink(const CommonOptions& o, const std::string& prefix) {
+  return [&o, prefix](const std::string& line) { note(o, prefix + line); };
+}
+
+void stderr_line(const std::string& line) { std::cerr << line << std::endl; }
 
 const FeExtensions& fe_extensions() {
   static const FeExtensions x = [] {

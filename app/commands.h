@@ -2,6 +2,7 @@
 // Subcommand registration. Each subcommand lives in its own file and adds itself in register_all.
 // Common options of every subcommand: --config FILE, repeated --set section.key=value, --json.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 
 #include "common/json.h"
 #include "common/parameters.h"
+#include "runtime/commands/command_input.h"
 #include "runtime/local_model.h"
 
 namespace vasotone::table {
@@ -21,10 +23,8 @@ struct AnalysisOptions;
 namespace vasotone::cli {
 
 struct CommonOptions {
-  std::string config;
-  std::vector<std::string> sets;
+  commands::ConfigInput input;  // --config, --set
   bool json = false;
-  Parameters load() const;  // defaults + config + --set, validated
 };
 
 void add_common_options(CLI::App* sub, CommonOptions& o);
@@ -32,6 +32,44 @@ void add_common_options(CLI::App* sub, CommonOptions& o);
 void emit(const CommonOptions& o, const Json& result, const std::string& human);
 // Progress and notes for humans: stderr, silent with --json unless VASOTONE_VERBOSE is set.
 void note(const CommonOptions& o, const std::string& line);
+// note() as a sink for a command's options (o must outlive it: it lives in the command's Command struct).
+commands::LineSink note_sink(const CommonOptions& o, const std::string& prefix = "");
+// A line on stderr, flushed (progress lines that are not silenced by --json).
+void stderr_line(const std::string& line);
+
+// The options of one subcommand, owned by its callback (no static option variables): the common ones and the
+// command's own (commands::XOptions, bound to the subcommand's options by the register_* function).
+template <class Options>
+struct Command {
+  CommonOptions common;
+  Options options;
+};
+
+// A Command for subcommand sub, with the common options added.
+template <class Options>
+std::shared_ptr<Command<Options>> add_command(CLI::App* sub) {
+  auto c = std::make_shared<Command<Options>>();
+  add_common_options(sub, c->common);
+  return c;
+}
+
+// The callback of a command that binds, runs and prints: options.input from --config / --set, then
+// prepare(options, common) (the hooks and sinks of the executable), run, print JSON (--json) or text.
+template <class Options, class Result, class Prepare>
+void set_callback(CLI::App* sub, std::shared_ptr<Command<Options>> c, Result (*run)(const Options&),
+                  Json (*to_json)(const Result&), std::string (*to_text)(const Result&), Prepare prepare) {
+  sub->callback([c, run, to_json, to_text, prepare] {
+    c->options.input = c->common.input;
+    prepare(c->options, c->common);
+    const Result r = run(c->options);
+    emit(c->common, to_json(r), to_text(r));
+  });
+}
+template <class Options, class Result>
+void set_callback(CLI::App* sub, std::shared_ptr<Command<Options>> c, Result (*run)(const Options&),
+                  Json (*to_json)(const Result&), std::string (*to_text)(const Result&)) {
+  set_callback(sub, c, run, to_json, to_text, [](Options&, const CommonOptions&) {});
+}
 
 void register_all(CLI::App& app);
 void register_params(CLI::App& app);

@@ -9,17 +9,15 @@ namespace vasotone::cli {
 
 void register_params(CLI::App& app) {
   auto* sub = app.add_subcommand("params", "print the effective parameters (config units) and derived values");
-  static CommonOptions o;
-  static commands::ParamsOptions po;
-  add_common_options(sub, o);
-  sub->add_flag("--markdown", po.markdown, "print docs/parameters.md (the key reference with defaults)");
-  sub->callback([] {
-    po.input = {o.config, o.sets};
-    const commands::ParamsResult r = commands::run_params(po);
+  auto c = add_command<commands::ParamsOptions>(sub);
+  sub->add_flag("--markdown", c->options.markdown, "print docs/parameters.md (the key reference with defaults)");
+  sub->callback([c] {
+    c->options.input = c->common.input;
+    const commands::ParamsResult r = commands::run_params(c->options);
     if (r.markdown)
       std::cout << commands::params_markdown(r);
     else
-      emit(o, commands::params_json(r), commands::params_text(r));
+      emit(c->common, commands::params_json(r), commands::params_text(r));
   });
 }
 

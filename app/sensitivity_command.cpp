@@ -24,19 +24,13 @@ std::string plot_script() {
   return "";
 }
 
-struct SensitivityCli {
-  CommonOptions common;
-  commands::SensitivityOptions options;
-  bool no_plot = false;
-};
-
 }  // namespace
 
 void register_sensitivity(CLI::App& app) {
   auto* sub = app.add_subcommand("sensitivity", "global sensitivity analysis (Sobol' indices, Saltelli sampling)");
-  auto c = std::make_shared<SensitivityCli>();
+  auto c = add_command<commands::SensitivityOptions>(sub);
+  auto no_plot = std::make_shared<bool>(false);
   commands::SensitivityOptions& so = c->options;
-  add_common_options(sub, c->common);
   sub->add_option("spec", so.spec, "sensitivity spec (TOML: [sensitivity], [[parameters]], [[outputs]])")->required();
   sub->add_option("--out", so.out_dir, "output directory: checkpoint, results.h5, results.json, indices.png "
                                        "(default out/sensitivity/<spec name>)");
@@ -45,16 +39,16 @@ void register_sensitivity(CLI::App& app) {
   sub->add_option("--table", so.table, "local-model table (default: the shipped tables/default.h5)");
   sub->add_option("--fallback", so.fallback, "when the table does not cover a query: full (solve it) or error")
       ->check(CLI::IsMember({"full", "error"}));
-  sub->add_flag("--no-plot", c->no_plot, "do not draw indices.png");
-  sub->callback([c] {
+  sub->add_flag("--no-plot", *no_plot, "do not draw indices.png");
+  sub->callback([c, no_plot] {
     commands::SensitivityOptions& o = c->options;
-    o.input = {c->common.config, c->common.sets};
+    o.input = c->common.input;
     o.full_factory = full_model_factory();
     o.distribute = fe_extensions().distribute;
-    o.plot_script = c->no_plot ? "" : plot_script();
-    o.note = [common = &c->common](const std::string& line) { note(*common, line); };
+    o.plot_script = *no_plot ? "" : plot_script();
+    o.note = note_sink(c->common);
     o.notify = [](const std::string& line) { std::cerr << "vasotone: " << line << "\n"; };
-    o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+    o.progress = stderr_line;
     const commands::SensitivityResult r = commands::run_sensitivity(o);
     if (r.rank == 0) emit(c->common, commands::sensitivity_json(r), commands::sensitivity_text(r));
     set_exit_code(0);

@@ -17,22 +17,15 @@ namespace {
 
 void register_info(CLI::App* tables) {
   auto* sub = tables->add_subcommand("info", "axes, ranges, points, parameter hash and completeness of a table");
-  static CommonOptions o;
-  static commands::TablesInfoOptions io;
-  add_common_options(sub, o);
-  sub->add_option("FILE", io.file, "table (HDF5)")->required();
-  sub->callback([] {
-    io.input = {o.config, o.sets};
-    const commands::TablesInfoResult r = commands::run_tables_info(io);
-    emit(o, commands::tables_info_json(r), commands::tables_info_text(r));
-  });
+  auto c = add_command<commands::TablesInfoOptions>(sub);
+  sub->add_option("FILE", c->options.file, "table (HDF5)")->required();
+  set_callback(sub, c, commands::run_tables_info, commands::tables_info_json, commands::tables_info_text);
 }
 
 void register_query(CLI::App* tables) {
   auto* sub = tables->add_subcommand("query", "the interpolated Eq. 27 surrogate and media means at one point");
-  static CommonOptions o;
-  static commands::TablesQueryOptions qo;
-  add_common_options(sub, o);
+  auto c = add_command<commands::TablesQueryOptions>(sub);
+  commands::TablesQueryOptions& qo = c->options;
   sub->add_option("FILE", qo.file, "table (HDF5)")->required();
   sub->add_option("--pressures-mmHg", qo.pressures_mmHg,
                   "pressures at which to evaluate the runtime lumen law (comma-separated; default: the sweep pressures)")
@@ -42,26 +35,22 @@ void register_query(CLI::App* tables) {
   sub->add_option("--mean-pressure-mmHg", qo.mean_pressure_mmHg, "cycle-mean segment pressure (default 100 mmHg)");
   sub->add_option("--fallback", qo.fallback, "when the table cannot answer: full (solve with the FE model) or error")
       ->check(CLI::IsMember({"full", "error"}));
-  sub->callback([] {
-    qo.input = {o.config, o.sets};
-    qo.full_factory = full_model_factory();
-    qo.note = [](const std::string& s) { note(o, "vasotone: note: " + s); };
-    const commands::TablesQueryResult r = commands::run_tables_query(qo);
-    emit(o, commands::tables_query_json(r), commands::tables_query_text(r));
-  });
+  set_callback(sub, c, commands::run_tables_query, commands::tables_query_json, commands::tables_query_text,
+               [](commands::TablesQueryOptions& o, const CommonOptions& common) {
+                 o.full_factory = full_model_factory();
+                 o.note = note_sink(common, "vasotone: note: ");
+               });
 }
 
 void register_merge(CLI::App* tables) {
   auto* sub = tables->add_subcommand("merge", "join shard tables of one build (--shard K/N) into one table");
-  static CommonOptions o;
-  static commands::TablesMergeOptions mo;
-  add_common_options(sub, o);
-  sub->add_option("OUT", mo.out, "merged table (written as OUT.partial, then renamed)")->required();
-  sub->add_option("INPUTS", mo.inputs, "shard tables")->required()->expected(1, -1);
-  sub->callback([] {
-    mo.finish = fe_extensions().finish_merged_table;  // empty without the FE model: the merge says so
-    const commands::TablesMergeResult r = commands::run_tables_merge(mo);
-    emit(o, commands::tables_merge_json(r), commands::tables_merge_text(r));
+  auto c = add_command<commands::TablesMergeOptions>(sub);
+  sub->add_option("OUT", c->options.out, "merged table (written as OUT.partial, then renamed)")->required();
+  sub->add_option("INPUTS", c->options.inputs, "shard tables")->required()->expected(1, -1);
+  sub->callback([c] {
+    c->options.finish = fe_extensions().finish_merged_table;  // empty without the FE model: the merge says so
+    const commands::TablesMergeResult r = commands::run_tables_merge(c->options);
+    emit(c->common, commands::tables_merge_json(r), commands::tables_merge_text(r));
   });
 }
 

@@ -15,14 +15,9 @@ namespace {
 void register_consistency(CLI::App* check) {
   auto* sub = check->add_subcommand(
       "consistency", "run scenarios on the table and on the full FE model and compare (docs/consistency.md)");
-  struct Cli {
-    CommonOptions common;
-    commands::ConsistencyOptions options;
-    bool markdown = false;
-  };
-  auto c = std::make_shared<Cli>();
+  auto c = add_command<commands::ConsistencyOptions>(sub);
+  auto markdown = std::make_shared<bool>(false);
   commands::ConsistencyOptions& co = c->options;
-  add_common_options(sub, c->common);
   sub->add_option("--table", co.table_file, "local-model table (default: the shipped tables/default.h5)");
   sub->add_option("--scenario", co.scenarios, "scenario file (repeatable; default: every pipelines/scenarios/*.toml)")
       ->take_all();
@@ -34,16 +29,16 @@ void register_consistency(CLI::App* check) {
   sub->add_option("--fallback", co.fallback,
                   "table path: full (solve uncovered queries with the FE model, noted) or error")
       ->check(CLI::IsMember({"full", "error"}));
-  sub->add_flag("--markdown", c->markdown, "print the report as Markdown tables (docs/consistency.md)");
-  sub->callback([c] {
+  sub->add_flag("--markdown", *markdown, "print the report as Markdown tables (docs/consistency.md)");
+  sub->callback([c, markdown] {
     commands::ConsistencyOptions& o = c->options;
-    o.input = {c->common.config, c->common.sets};
+    o.input = c->common.input;
     o.full_factory = full_model_factory();
-    o.log = [](const std::string& line) { std::cerr << line << std::endl; };
+    o.log = stderr_line;
     if (std::getenv("VASOTONE_VERBOSE")) o.progress = o.log;
     const commands::ConsistencyResult r = commands::run_consistency(o);
     emit(c->common, commands::consistency_json(r),
-         c->markdown ? commands::consistency_markdown(r) : commands::consistency_text(r));
+         *markdown ? commands::consistency_markdown(r) : commands::consistency_text(r));
     std::cerr << "check consistency: " << (r.all_pass ? "PASS" : "FAIL") << std::endl;
     set_exit_code(r.exit_code());
   });

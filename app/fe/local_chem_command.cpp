@@ -1,7 +1,5 @@
 // `vasotone local chem` — NO/ROS reaction-diffusion in the wall and its control of tone
 // (offline/commands/local_chem_command.h).
-#include <memory>
-
 #include "app/commands.h"
 #include "offline/commands/local_chem_command.h"
 
@@ -9,13 +7,8 @@ namespace vasotone::cli {
 
 void register_local_chem(CLI::App* local) {
   auto* sub = local->add_subcommand("chem", "NO/ROS reaction-diffusion in the wall and tone (Eq. 22-26), transient or steady");
-  struct Cli {
-    CommonOptions common;
-    commands::LocalChemOptions options;
-  };
-  auto c = std::make_shared<Cli>();
+  auto c = add_command<commands::LocalChemOptions>(sub);
   commands::LocalChemOptions& co = c->options;
-  add_common_options(sub, c->common);
   auto* tr = sub->add_option("--tawss-ratio", co.tawss_ratio, "endothelial TAWSS target as a multiple of tau_b (Eq. 24b, 29)");
   auto* nr = sub->add_option("--no-ratio", co.no_ratio, "endothelial NO target C_NO,e / C_NO^b (ROS at basal, Eq. 24a)");
   tr->excludes(nr);
@@ -36,14 +29,11 @@ void register_local_chem(CLI::App* local) {
   sub->add_flag("--element-fields", co.element_fields,
                 "JSON: reference mesh, per-element centroids, tissue, lambda_a, NO and ROS ratios (for plots)");
   sub->add_option("--vtu", co.vtu_dir, "write the wall at the mean pressure with C_NO, C_ROS, dNO, dROS, lambda_a (VTU)");
-  sub->callback([c] {
-    commands::LocalChemOptions& o = c->options;
-    o.input = {c->common.config, c->common.sets};
-    o.full_factory = full_model_factory();
-    o.note = [common = &c->common](const std::string& line) { note(*common, line); };
-    const commands::LocalChemResult r = commands::run_local_chem(o);
-    emit(c->common, commands::local_chem_json(r), commands::local_chem_text(r));
-  });
+  set_callback(sub, c, commands::run_local_chem, commands::local_chem_json, commands::local_chem_text,
+               [](commands::LocalChemOptions& o, const CommonOptions& common) {
+                 o.full_factory = full_model_factory();
+                 o.note = note_sink(common);
+               });
 }
 
 }  // namespace vasotone::cli

@@ -1,7 +1,5 @@
 // `vasotone local sweep` — pressure sweep of the FE cross-section and its Eq. 27 fit
 // (offline/commands/local_sweep_command.h).
-#include <memory>
-
 #include "app/commands.h"
 #include "offline/commands/local_sweep_command.h"
 
@@ -9,13 +7,8 @@ namespace vasotone::cli {
 
 void register_local_sweep(CLI::App* local) {
   auto* sub = local->add_subcommand("sweep", "pressure sweep of the FE cross-section and its Eq. 27 fit");
-  struct Cli {
-    CommonOptions common;
-    commands::LocalSweepOptions options;
-  };
-  auto c = std::make_shared<Cli>();
+  auto c = add_command<commands::LocalSweepOptions>(sub);
   commands::LocalSweepOptions& so = c->options;
-  add_common_options(sub, c->common);
   auto* la_opt = sub->add_option(
       "--lambda-a", so.lambda_a,
       "uniform SMC active stretch in the healthy media, lambda_s from Eq. 26 (default: tone.lambda_basal)");
@@ -34,14 +27,11 @@ void register_local_sweep(CLI::App* local) {
                   "local-model table of the basal periodic solve that gives tau_b (default: the shipped table)");
   sub->add_option("--mean-pressure-mmHg", so.mean_pressure_mmHg,
                   "cycle-mean pressure of the wall state the chemistry diffuses in (default 94, the paper's basal mean)");
-  sub->callback([c] {
-    commands::LocalSweepOptions& o = c->options;
-    o.input = {c->common.config, c->common.sets};
-    o.full_factory = full_model_factory();
-    o.note = [common = &c->common](const std::string& line) { note(*common, line); };
-    const commands::LocalSweepResult r = commands::run_local_sweep(o);
-    emit(c->common, commands::local_sweep_json(r), commands::local_sweep_text(r));
-  });
+  set_callback(sub, c, commands::run_local_sweep, commands::local_sweep_json, commands::local_sweep_text,
+               [](commands::LocalSweepOptions& o, const CommonOptions& common) {
+                 o.full_factory = full_model_factory();
+                 o.note = note_sink(common);
+               });
 }
 
 }  // namespace vasotone::cli

@@ -300,8 +300,8 @@ CalibrateResult run_calibrate(const CalibrateOptions& co) {
   apply_starts(spec, co.starts);
   const CalibrationData data = read_calibration_csv(spec.data_path);
   std::vector<std::string> sets = spec.sets;
-  sets.insert(sets.end(), co.sets.begin(), co.sets.end());
-  const std::string config = co.config.empty() ? spec.config_path : co.config;
+  sets.insert(sets.end(), co.input.sets.begin(), co.input.sets.end());
+  const std::string config = co.input.config.empty() ? spec.config_path : co.input.config;
   const Parameters base = load_parameters(config, sets);
   if (!co.out_dir.empty()) {
     std::error_code ec;

@@ -13,13 +13,13 @@
 
 #include "common/json.h"
 #include "offline/calibration/calibration.h"
+#include "runtime/commands/command_input.h"
 
 namespace vasotone::offline {
 
 struct CalibrateOptions {
   std::string spec;
-  std::string config;                // --config; empty: the spec's `config`
-  std::vector<std::string> sets;     // --set, after the spec's `set` list
+  commands::ConfigInput input;       // --config (empty: the spec's `config`); --set, after the spec's `set` list
   std::string out_dir;               // empty: no files
   bool evaluate = false;             // only the model at the start values (no fit)
   std::vector<std::string> starts;   // NAME=VALUE

@@ -13,6 +13,7 @@
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
 #include "offline/sweep/vtu.h"
+#include "runtime/commands/surrogate_json.h"
 
 namespace vasotone::commands {
 
@@ -150,18 +151,8 @@ Json local_sweep_json(const LocalSweepResult& R) {
   std::vector<double> law_area;
   for (double pk : r.pressure) law_area.push_back(law.area(pk));
   j["surrogate_area_cm2"] = vector_json(law_area, units::cm2);
-  Json sj = Json::object();
-  sj["law"] = law.law_name();
-  Json range = Json::array();
-  range.push_back(Json(law.p_lo / units::mmHg));
-  range.push_back(Json(law.p_hi / units::mmHg));
-  sj["range_mmHg"] = range;
-  j["surrogate"] = sj;
-  Json fit = Json::object();
-  fit["a_cm2"] = s.a / units::cm2;
-  fit["b"] = s.b;
-  fit["c_mmHg"] = s.c / units::mmHg;
-  fit["d_cm2"] = s.d / units::cm2;
+  j["surrogate"] = lumen_law_json(law);
+  Json fit = eq27_json(s);
   fit["rms_cm2"] = r.fit.rms / units::cm2;
   // The slope b/c stays finite when the c > 0 bound is active (b, c -> 0 together, sigmoid centre at p <= 0).
   fit["slope_per_mmHg"] = s.b / (s.c / units::mmHg);

@@ -10,6 +10,7 @@
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/commands/surrogate_json.h"
 #include "runtime/inflow.h"
 #include "runtime/network.h"
 #include "runtime/waveform_csv.h"
@@ -97,12 +98,7 @@ Json global_json(const GlobalResult& r) {
   j["heart_rate_bpm"] = 60.0 / sol.period;
   j["method"] = r.method;
   j["steps"] = sol.steps;
-  Json sj = Json::object();
-  sj["a_cm2"] = r.law.a / units::cm2;
-  sj["b"] = r.law.b;
-  sj["c_mmHg"] = r.law.c / units::mmHg;
-  sj["d_cm2"] = r.law.d / units::cm2;
-  j["surrogate"] = sj;
+  j["surrogate"] = eq27_json(r.law);
   Json segs = Json::object();
   for (std::size_t s = 0; s < r.segments.size(); ++s) segs[r.segments[s]] = segment_json(sol.segments[s], r.active[s]);
   j["segments"] = segs;

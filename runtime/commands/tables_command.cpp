@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/commands/surrogate_json.h"
 
 namespace vasotone::commands {
 
@@ -184,19 +185,8 @@ Json tables_query_json(const TablesQueryResult& r) {
   j["mean_pressure_mmHg"] = r.mean_pressure_mmHg;
   j["pathology"] = r.pathology;
   j["regulation"] = r.regulation;
-  Json fit = Json::object();
-  fit["a_cm2"] = x.surrogate.a / units::cm2;
-  fit["b"] = x.surrogate.b;
-  fit["c_mmHg"] = x.surrogate.c / units::mmHg;
-  fit["d_cm2"] = x.surrogate.d / units::cm2;
-  j["fit"] = fit;
-  Json law = Json::object();
-  law["law"] = x.surrogate.law_name();
-  Json range = Json::array();
-  range.push_back(Json(x.surrogate.p_lo / units::mmHg));
-  range.push_back(Json(x.surrogate.p_hi / units::mmHg));
-  law["range_mmHg"] = range;
-  j["surrogate"] = law;
+  j["fit"] = eq27_json(x.surrogate);
+  j["surrogate"] = lumen_law_json(x.surrogate);
   j["pressure_mmHg"] = Json(r.pressure_mmHg);
   j["area_cm2"] = Json(r.area_cm2);
   j["no_media_mean_ratio"] = x.no_media_mean;

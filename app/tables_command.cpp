@@ -3,8 +3,8 @@
 //   info FILE [--json]
 //   query FILE --no-ratio N [--pathology P] [--mean-pressure-mmHg P] [--fallback full|error]
 //   merge OUT.h5 IN1.h5 IN2.h5 ...
-// build and train run the FE model: app/fe/tables_build_command.cpp. info, query and merge:
-// runtime/commands/tables_command.h.
+// build and train run the FE model: app/fe/tables_build_command.cpp (offline/commands/tables_build_command.h).
+// info, query and merge: runtime/commands/tables_command.h.
 #include <functional>
 #include <string>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Table-versus-full-model consistency (issue 7, docs/consistency.md): the pure comparison of two runs of one scenario
 // (the table path and the full FE path, runtime/scenario_runner.h) and of two local-model answers at one point. No FE
-// code here: `vasotone check consistency` (app/fe/check_command.cpp) runs the two paths and hands the results to
+// code here: `vasotone check consistency` (offline/commands/check_command.h) runs the two paths and hands the results to
 // these functions.
 //
 // What is compared (every quantity has a threshold; the run passes when all do):

@@ -38,7 +38,8 @@ if(VASOTONE_WITH_FE)
     file(GLOB subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${area} ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*)
     foreach(sub ${subdirs})
       if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area}/${sub})
-        vasotone_add_test_folder(tests_${area}_${sub} ${area}/${sub} vasotone::offline vasotone::runtime vasotone::common)
+        vasotone_add_test_folder(tests_${area}_${sub} ${area}/${sub} vasotone::offline vasotone::runtime vasotone::common
+                                 nlohmann_json::nlohmann_json)  # the CLI tests parse the JSON they check
         if(TARGET tests_${area}_${sub})
           add_dependencies(tests_${area}_${sub} vasotone)  # some verification cases run the executable
         endif()

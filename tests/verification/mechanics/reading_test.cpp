@@ -5,6 +5,8 @@
 // and the literal preset reproduces the numbers vasotone gave before the default changed.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -21,18 +23,8 @@ const std::string kCoarse =
 std::vector<double> areas(const std::string& args) {
   const vasotone_test::CliResult r = vasotone_test::run_vasotone("local sweep --lambda-a 0.75" + kCoarse + args + " --json");
   REQUIRE(r.status == 0);
-  const auto pos = r.out.find("\"area_cm2\": [");
-  REQUIRE(pos != std::string::npos);
-  const auto open = r.out.find('[', pos), close = r.out.find(']', open);
-  std::vector<double> v;
-  const std::string body = r.out.substr(open + 1, close - open - 1);
-  for (std::size_t i = 0; i < body.size();) {
-    std::size_t used = 0;
-    v.push_back(std::stod(body.substr(i), &used));
-    i += used;
-    while (i < body.size() && (body[i] == ',' || body[i] == ' ' || body[i] == '\n')) ++i;
-  }
-  return v;
+  REQUIRE(nlohmann::json::accept(r.out));
+  return nlohmann::json::parse(r.out).at("area_cm2").get<std::vector<double>>();
 }
 
 double max_rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
@@ -85,9 +77,9 @@ TEST_CASE("literal preset: the earlier basal TAWSS with the paper's sweep and Eq
       " --set sweep.max_pressure_mmHg=250 --set sweep.steps=10 --set sweep.grading=1 --set surrogate.law=eq27"
       " --out /tmp/vasotone_reading_test_" + std::to_string(::getpid()) + " --json");
   REQUIRE(r.status == 0);
-  const auto pos = r.out.find("\"tau_b_Pa\": ");
-  REQUIRE(pos != std::string::npos);
+  REQUIRE(nlohmann::json::accept(r.out));
+  const double tau_b = nlohmann::json::parse(r.out).at("tau_b_Pa").get<double>();
   // 5e-6: the periodic solve's physical beat is, since 2026-12-19, the preliminary beat that passed the
   // periodicity test (1e-5), which moved this number by 3e-6 (1.2524356).
-  CHECK(std::stod(r.out.substr(pos + 12)) == Approx(1.2524319).epsilon(5e-6));
+  CHECK(tau_b == Approx(1.2524319).epsilon(5e-6));
 }

@@ -5,6 +5,8 @@
 // (pipelines/presets/literal.toml) must miss it by far (the test can fail both ways).
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -14,19 +16,10 @@
 #include "tests/support/run_cli.h"
 
 namespace {
+// An array of the command's JSON output (the test fails if the output does not parse).
 std::vector<double> json_array(const std::string& text, const std::string& key) {
-  const auto pos = text.find("\"" + key + "\": [");
-  REQUIRE(pos != std::string::npos);
-  const auto open = text.find('[', pos), close = text.find(']', open);
-  std::vector<double> v;
-  const std::string body = text.substr(open + 1, close - open - 1);
-  for (std::size_t i = 0; i < body.size();) {
-    std::size_t used = 0;
-    v.push_back(std::stod(body.substr(i), &used));
-    i += used;
-    while (i < body.size() && (body[i] == ',' || body[i] == ' ' || body[i] == '\n')) ++i;
-  }
-  return v;
+  REQUIRE(nlohmann::json::accept(text));
+  return nlohmann::json::parse(text).at(key).get<std::vector<double>>();
 }
 
 struct Row {

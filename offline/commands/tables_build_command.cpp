@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
-#include "offline/tables/builder.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/reduced_training.h"
@@ -28,19 +27,13 @@ TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
   bo.fresh = o.fresh;
   if (!o.shard.empty()) std::tie(bo.shard, bo.shards) = offline::parse_shard(o.shard);
   bo.log = o.log;
-  const offline::BuildSummary S = offline::build_table(
+  TablesBuildResult r;
+  r.summary = offline::build_table(
       p, g.grid, [](const Parameters& vp, const offline::PointSpec& s) { return offline::solve_table_point(vp, s); },
       bo, *comm);
-  TablesBuildResult r;
   r.file = o.out;
   r.rank = comm->rank();
   r.ranks = comm->size();
-  r.points_total = S.total;
-  r.points_built = S.shard_points;
-  r.resumed = S.resumed;
-  r.computed = S.computed;
-  r.complete = S.complete;
-  r.seconds = S.seconds;
   r.parameter_hash = table::parameter_hash(p);
   return r;
 }
@@ -48,20 +41,20 @@ TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
 Json tables_build_json(const TablesBuildResult& r) {
   Json j = Json::object();
   j["file"] = r.file;
-  j["points_total"] = r.points_total;
-  j["points_built"] = r.points_built;
-  j["resumed"] = r.resumed;
-  j["computed"] = r.computed;
-  j["complete"] = r.complete;
+  j["points_total"] = r.summary.total;
+  j["points_built"] = r.summary.shard_points;
+  j["resumed"] = r.summary.resumed;
+  j["computed"] = r.summary.computed;
+  j["complete"] = r.summary.complete;
   j["ranks"] = r.ranks;
-  j["seconds"] = r.seconds;
+  j["seconds"] = r.summary.seconds;
   j["parameter_hash"] = r.parameter_hash;
   return j;
 }
 
 std::string tables_build_text(const TablesBuildResult& r) {
   return fmt::format("{}: {} points ({} computed, {} from checkpoints) in {:.1f} s on {} rank(s)\n", r.file,
-                     r.points_built, r.computed, r.resumed, r.seconds, r.ranks);
+                     r.summary.shard_points, r.summary.computed, r.summary.resumed, r.summary.seconds, r.ranks);
 }
 
 TablesTrainResult run_tables_train(const TablesTrainOptions& o) {

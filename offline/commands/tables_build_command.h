@@ -7,6 +7,7 @@
 
 #include "common/json.h"
 #include "common/table_io.h"
+#include "offline/tables/builder.h"
 #include "runtime/commands/command_input.h"
 #include "runtime/reduced_transient_data.h"
 
@@ -27,9 +28,7 @@ struct TablesBuildOptions {
 struct TablesBuildResult {
   std::string file, parameter_hash;
   int rank = 0, ranks = 1;  // this process's MPI rank (only rank 0 reports) and the number of ranks
-  int points_total = 0, points_built = 0, resumed = 0, computed = 0;
-  bool complete = false;
-  double seconds = 0;
+  offline::BuildSummary summary;
 };
 
 // Collective under mpirun. Throws InputError (grid file, options), SolverError (a point failed).

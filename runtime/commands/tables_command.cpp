@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/commands/surrogate_json.h"
 
 namespace vasotone::commands {
 
@@ -22,20 +23,6 @@ std::string variant_name(const TablesInfoResult& r, const ReducedVariant& v) {
   return r.table.grid.variants[static_cast<std::size_t>(v.variant)].name();
 }
 
-Json reduced_json(const TablesInfoResult& r) {
-  Json red = Json::array();
-  for (const ReducedVariant& v : r.reduced) {
-    Json x = Json::object();
-    x["variant"] = variant_name(r, v);
-    x["chemistry_modes"] = v.basis.r_u() + v.basis.r_v();
-    x["map_modes"] = v.map.num_modes();
-    x["map_fields"] = static_cast<int>(v.map.centers.rows());
-    x["training_steps"] = v.training_steps;
-    red.push_back(x);
-  }
-  return red;
-}
-
 std::string reduced_text(const TablesInfoResult& r) {
   if (r.reduced.empty()) return "none (transients of regulated walls: lag model, section 7)";
   std::string s;
@@ -46,6 +33,20 @@ std::string reduced_text(const TablesInfoResult& r) {
 }
 
 }  // namespace
+
+Json reduced_variants_json(const table::Grid& grid, const std::vector<ReducedVariant>& reduced) {
+  Json red = Json::array();
+  for (const ReducedVariant& v : reduced) {
+    Json x = Json::object();
+    x["variant"] = grid.variants[static_cast<std::size_t>(v.variant)].name();
+    x["chemistry_modes"] = v.basis.r_u() + v.basis.r_v();
+    x["map_modes"] = v.map.num_modes();
+    x["map_fields"] = static_cast<int>(v.map.centers.rows());
+    x["training_steps"] = v.training_steps;
+    red.push_back(x);
+  }
+  return red;
+}
 
 TablesInfoResult run_tables_info(const TablesInfoOptions& o) {
   TablesInfoResult r;
@@ -96,7 +97,7 @@ Json tables_info_json(const TablesInfoResult& r) {
   j["fit_rms_max_cm2"] = r.fit_rms_max / units::cm2;
   j["transient_fits"] = r.transient_fits;
   j["build_seconds"] = t.build_seconds;
-  j["reduced"] = reduced_json(r);
+  j["reduced"] = reduced_variants_json(t.grid, r.reduced);
   return j;
 }
 
@@ -184,19 +185,8 @@ Json tables_query_json(const TablesQueryResult& r) {
   j["mean_pressure_mmHg"] = r.mean_pressure_mmHg;
   j["pathology"] = r.pathology;
   j["regulation"] = r.regulation;
-  Json fit = Json::object();
-  fit["a_cm2"] = x.surrogate.a / units::cm2;
-  fit["b"] = x.surrogate.b;
-  fit["c_mmHg"] = x.surrogate.c / units::mmHg;
-  fit["d_cm2"] = x.surrogate.d / units::cm2;
-  j["fit"] = fit;
-  Json law = Json::object();
-  law["law"] = x.surrogate.law_name();
-  Json range = Json::array();
-  range.push_back(Json(x.surrogate.p_lo / units::mmHg));
-  range.push_back(Json(x.surrogate.p_hi / units::mmHg));
-  law["range_mmHg"] = range;
-  j["surrogate"] = law;
+  j["fit"] = eq27_json(x.surrogate);
+  j["surrogate"] = lumen_law_json(x.surrogate);
   j["pressure_mmHg"] = Json(r.pressure_mmHg);
   j["area_cm2"] = Json(r.area_cm2);
   j["no_media_mean_ratio"] = x.no_media_mean;

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       if (!I.covers_no(N) || !I.covers_pressure(pm)) continue;
       const table::PointData& P = R.points[i];
       const LocalResponse r = I.response(v, pm, N);
-      const Surrogate ref = Surrogate::eq27(P.fit[0], P.fit[1], P.fit[2], P.fit[3]);
+      const Eq27 ref = P.fit;
       char where[96];
       std::snprintf(where, sizeof where, "N = %.5g, p_mean = %.4g mmHg", N, pm / units::mmHg);
       double ef = 0, efe = 0, eref = 0;

@@ -10,6 +10,8 @@
 // the interpolant. [p_lo, p_hi] is the pressure range the law was built on (the sweep); outside it both laws
 // extrapolate (PCHIP linearly with its end slope), which the scenario runner refuses or reports
 // (surrogate.out_of_range), never silently.
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -47,34 +49,70 @@ class PchipArea {
   mutable std::atomic<int> hint_{0};
 };
 
-struct Surrogate {
-  double a = 0, b = 0, c = 1, d = 0;  // Eq. 27
+// The Eq. 27 coefficients, the one value type for them (SI: a, d in m^2, b dimensionless, c in Pa):
+//   A(p) = a / (1 + exp(-b (p/c - 1))) + d.
+// Two other layouts exist only at the boundaries, through the named conversions below:
+//   the slope form (a, b, s = b/c, d) that the table's coefficient lines store (/surrogate/coefficients) and the
+//     runtime interpolates componentwise (runtime/local_model_table.h: near b -> 0, c -> 0 only s stays smooth);
+//   the array (a, b, c, d) of a table point's /points/fit row (common/table_io.cpp, offline/tables/checkpoint.cpp).
+struct Eq27 {
+  double a = 0, b = 0, c = 1, d = 0;
+
+  using SlopeForm = std::array<double, 4>;  // (a, b, s = b/c, d)
+  using Array = std::array<double, 4>;      // (a, b, c, d)
+  // Smallest b and s from_slope_form keeps (interpolated b, s can round to <= 0 near the c > 0 bound).
+  static constexpr double kMinB = 1e-12, kMinS = 1e-300;
+
+  static Eq27 from_array(const Array& v) { return {v[0], v[1], v[2], v[3]}; }
+  Array to_array() const { return {a, b, c, d}; }
+  SlopeForm to_slope_form() const { return {a, b, b / c, d}; }
+  // The coefficients of an (interpolated) slope form: b and s clamped to kMinB, kMinS, then c = b / s > 0.
+  static Eq27 from_slope_form(const SlopeForm& f) {
+    const double b = std::max(f[1], kMinB), s = std::max(f[2], kMinS);
+    return {f[0], b, b / s, f[3]};
+  }
+  // Table 4's row at lambda_a = 0.75 (a, d in cm^2, c in mmHg in the paper).
+  static Eq27 table4_basal() { return from_paper_units(1.749, 1.669, 73.509, 0.273); }
+  static Eq27 from_paper_units(double a_cm2, double b, double c_mmHg, double d_cm2) {
+    return {a_cm2 * units::cm2, b, c_mmHg * units::mmHg, d_cm2 * units::cm2};
+  }
+
+  double area(double p) const { return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d; }
+  double darea_dp(double p) const {
+    const double e = std::exp(-b * (p / c - 1.0));
+    return a * e * (b / c) / ((1.0 + e) * (1.0 + e));
+  }
+  // A(p) and dA/dp with one exponential (the network's inner loop).
+  void area_and_slope(double p, double& A, double& dA) const {
+    const double e = std::exp(-b * (p / c - 1.0));
+    const double inv = 1.0 / (1.0 + e);
+    A = a * inv + d;
+    dA = a * e * (b / c) * inv * inv;
+  }
+  double d2area_dp2(double p) const {
+    const double s = b / c, e = std::exp(-b * (p / c - 1.0));
+    return a * s * s * e * (e - 1.0) / ((1.0 + e) * (1.0 + e) * (1.0 + e));
+  }
+};
+
+// The runtime lumen law of a segment: the Eq. 27 coefficients (always present: a user-facing output), the PCHIP
+// interpolant of the sweep when surrogate.law = "pchip", and the pressure range the law was built on.
+struct Surrogate : Eq27 {
   std::shared_ptr<const PchipArea> pchip;  // the runtime law when set ("pchip"), else Eq. 27
   double p_lo = 0.0, p_hi = std::numeric_limits<double>::infinity();  // range the law was built on, Pa
   const char* law_name() const { return pchip ? "pchip" : "eq27"; }
 
-  // Table 4's row at lambda_a = 0.75 (a, d in cm^2, c in mmHg in the paper).
-  static Surrogate table4_basal() { return from_paper_units(1.749, 1.669, 73.509, 0.273); }
+  Surrogate() = default;
+  explicit Surrogate(const Eq27& e) : Eq27(e) {}
+  const Eq27& coefficients() const { return *this; }
+
+  static Surrogate table4_basal() { return Surrogate(Eq27::table4_basal()); }
   static Surrogate from_paper_units(double a_cm2, double b, double c_mmHg, double d_cm2) {
-    return eq27(a_cm2 * units::cm2, b, c_mmHg * units::mmHg, d_cm2 * units::cm2);
+    return Surrogate(Eq27::from_paper_units(a_cm2, b, c_mmHg, d_cm2));
   }
-  static Surrogate eq27(double a, double b, double c, double d) {  // SI
-    Surrogate s;
-    s.a = a;
-    s.b = b;
-    s.c = c;
-    s.d = d;
-    return s;
-  }
-  double area(double p) const {
-    if (pchip) return pchip_eval(p, 0);
-    return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d;
-  }
-  double darea_dp(double p) const {
-    if (pchip) return pchip_eval(p, 1);
-    const double e = std::exp(-b * (p / c - 1.0));
-    return a * e * (b / c) / ((1.0 + e) * (1.0 + e));
-  }
+  static Surrogate eq27(double a, double b, double c, double d) { return Surrogate(Eq27{a, b, c, d}); }  // SI
+  double area(double p) const { return pchip ? pchip_eval(p, 0) : Eq27::area(p); }
+  double darea_dp(double p) const { return pchip ? pchip_eval(p, 1) : Eq27::darea_dp(p); }
   // A(p) and dA/dp with one exponential (the network's inner loop).
   void area_and_slope(double p, double& A, double& dA) const {
     if (pchip) {
@@ -82,18 +120,11 @@ struct Surrogate {
       pchip->evaluate(p, A, dA, d2);
       return;
     }
-    const double e = std::exp(-b * (p / c - 1.0));
-    const double inv = 1.0 / (1.0 + e);
-    A = a * inv + d;
-    dA = a * e * (b / c) * inv * inv;
+    Eq27::area_and_slope(p, A, dA);
   }
-  double d2area_dp2(double p) const {
-    if (pchip) return pchip_eval(p, 2);
-    const double s = b / c, e = std::exp(-b * (p / c - 1.0));
-    return a * s * s * e * (e - 1.0) / ((1.0 + e) * (1.0 + e) * (1.0 + e));
-  }
+  double d2area_dp2(double p) const { return pchip ? pchip_eval(p, 2) : Eq27::d2area_dp2(p); }
   // The Eq. 27 area alone (whatever the runtime law).
-  double eq27_area(double p) const { return a / (1.0 + std::exp(-b * (p / c - 1.0))) + d; }
+  double eq27_area(double p) const { return Eq27::area(p); }
 
  private:
   double pchip_eval(double p, int order) const {

@@ -289,7 +289,8 @@ struct PointColumns {
     copy(P.lambda_s, ls, ne, "lambda_s");
     copy(P.sweep_pressure, sp, ns, "sweep_pressure");
     copy(P.sweep_area, sa, ns, "sweep_area");
-    std::copy(P.fit, P.fit + 4, fit.begin() + 4 * i);
+    const Eq27::Array f = P.fit.to_array();
+    std::copy(f.begin(), f.end(), fit.begin() + 4 * i);
     rms[i] = P.fit_rms;
     nom[i] = P.no_media_mean;
     rosm[i] = P.ros_media_mean;
@@ -562,7 +563,7 @@ void read_points(const Reader& r, TableData& t, bool with_fields) {
     PointData& P = t.points[i];
     P.sweep_pressure.assign(sp.begin() + std::size_t(i) * ns, sp.begin() + std::size_t(i + 1) * ns);
     P.sweep_area.assign(sa.begin() + std::size_t(i) * ns, sa.begin() + std::size_t(i + 1) * ns);
-    std::copy(fit.begin() + 4 * i, fit.begin() + 4 * i + 4, P.fit);
+    P.fit = Eq27::from_array({fit[4 * i], fit[4 * i + 1], fit[4 * i + 2], fit[4 * i + 3]});
     P.fit_rms = rms[i];
     P.no_media_mean = nom[i];
     P.ros_media_mean = rosm[i];
@@ -656,7 +657,7 @@ void validate_values(const Reader& r, const TableData& t) {
     finite(P.c_ros, "/points/c_ros", i);
     finite(P.lambda_a, "/points/lambda_a", i);
     finite(P.lambda_s, "/points/lambda_s", i);
-    finite({P.fit[0], P.fit[1], P.fit[2], P.fit[3]}, "/points/fit", i);
+    finite({P.fit.a, P.fit.b, P.fit.c, P.fit.d}, "/points/fit", i);
     finite({P.fit_rms, P.unloaded_area}, "/points/fit_rms or /points/unloaded_area", i);
     finite({P.no_media_mean, P.ros_media_mean, P.lambda_a_media_mean}, "/points/*_media_mean", i);
     finite({P.transient_rms}, "/transient/rms", i);
@@ -664,7 +665,7 @@ void validate_values(const Reader& r, const TableData& t) {
     finite(std::vector<double>(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates),
            "/transient/row_weights", i);
     if (!t.done[i]) continue;
-    if (!(P.fit[2] > 0)) r.fail("dataset /points/fit: c <= 0" + at);
+    if (!(P.fit.c > 0)) r.fail("dataset /points/fit: c <= 0" + at);
     if (P.no_media_mean < 0 || P.ros_media_mean < 0 || !(P.lambda_a_media_mean > 0))
       r.fail("dataset /points/*_media_mean: negative NO/ROS ratio or lambda_a <= 0" + at);
     if (!(P.unloaded_area > 0)) r.fail("dataset /points/unloaded_area: not positive" + at);

@@ -22,6 +22,7 @@
 #include <Eigen/Dense>
 
 #include "common/parameters.h"
+#include "common/surrogate.h"
 
 namespace vasotone::table {
 
@@ -126,7 +127,7 @@ struct PointData {
   std::vector<double> lambda_a, lambda_s;    // per element (empty when read without fields)
   std::vector<double> sweep_pressure;        // Pa, n_sweep
   std::vector<double> sweep_area;            // m^2, n_sweep
-  double fit[4] = {0, 0, 1, 0};              // Eq. 27 a (m^2), b (1), c (Pa), d (m^2)
+  Eq27 fit;                                  // Eq. 27 a (m^2), b (1), c (Pa), d (m^2); file: /points/fit
   double fit_rms = 0;                        // m^2
   double no_media_mean = 1, ros_media_mean = 1, lambda_a_media_mean = 0.75;  // ratios to basal / stretch
   double unloaded_area = 0;                  // FE lumen area at p = 0, m^2
@@ -145,7 +146,7 @@ struct PointData {
 // interpolates each side of a kink separately.
 struct SurrogateLine {
   std::vector<double> no_ratio;              // increasing
-  std::vector<std::array<double, 4>> coef;   // a (m^2), b (1), s = b/c (1/Pa), d (m^2)
+  std::vector<Eq27::SlopeForm> coef;         // a (m^2), b (1), s = b/c (1/Pa), d (m^2)
   std::vector<std::uint8_t> refit;           // 0 = FE node (the full model's own fit), 1 = refined node
   std::vector<int> kinks;                    // node indices where b switches to its bound
 };

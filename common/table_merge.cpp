@@ -27,11 +27,11 @@ std::vector<SurrogateLine> coarse_surrogate_lines(const TableData& t, double b_b
       for (std::size_t jn = 0; jn < G.no_ratio.size(); ++jn) {
         const PointData& P = t.points[G.index(static_cast<int>(v), static_cast<int>(jp), static_cast<int>(jn))];
         L.no_ratio.push_back(G.no_ratio[jn]);
-        L.coef.push_back({P.fit[0], P.fit[1], P.fit[1] / P.fit[2], P.fit[3]});
+        L.coef.push_back(P.fit.to_slope_form());
         L.refit.push_back(0);
-        if (jn > 0 && (L.coef[jn - 1][1] > b_bound) != (P.fit[1] > b_bound)) {
+        if (jn > 0 && (L.coef[jn - 1][1] > b_bound) != (P.fit.b > b_bound)) {
           // the switch lies inside (jn-1, jn): without refinement the node on the bound side stands for it
-          L.kinks.push_back(P.fit[1] > b_bound ? static_cast<int>(jn) - 1 : static_cast<int>(jn));
+          L.kinks.push_back(P.fit.b > b_bound ? static_cast<int>(jn) - 1 : static_cast<int>(jn));
         }
       }
       lines.push_back(std::move(L));
@@ -65,7 +65,7 @@ TableData merge_tables(const std::string& out, const std::vector<std::string>& i
         const auto& b = t.points[i];
         const bool same = a.c_no == b.c_no && a.c_ros == b.c_ros && a.lambda_a == b.lambda_a &&
                           a.lambda_s == b.lambda_s && a.sweep_pressure == b.sweep_pressure &&
-                          a.sweep_area == b.sweep_area && std::equal(a.fit, a.fit + 4, b.fit) &&
+                          a.sweep_area == b.sweep_area && a.fit.to_array() == b.fit.to_array() &&
                           a.fit_rms == b.fit_rms && a.no_media_mean == b.no_media_mean &&
                           a.ros_media_mean == b.ros_media_mean && a.lambda_a_media_mean == b.lambda_a_media_mean &&
                           a.unloaded_area == b.unloaded_area && a.has_transient == b.has_transient &&

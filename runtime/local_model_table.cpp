@@ -35,11 +35,11 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
       bool found = false;
       for (int jn = 0; jn < nn; ++jn) {
         const table::PointData& P = t.points[G.index(static_cast<int>(v), jp, jn)];
-        const double a = P.fit[0], b = P.fit[1], c = P.fit[2], d = P.fit[3];
-        const double q[kQuantities] = {a,
-                                       b,
-                                       b / c,
-                                       d,
+        const Eq27::SlopeForm f = P.fit.to_slope_form();
+        const double q[kQuantities] = {f[0],
+                                       f[1],
+                                       f[2],
+                                       f[3],
                                        P.no_media_mean,
                                        P.ros_media_mean,
                                        P.lambda_a_media_mean,
@@ -167,11 +167,11 @@ std::vector<double> TableInterpolator::sweep_areas(int v, double p_mean, double 
   return out;
 }
 
-std::array<double, 4> TableInterpolator::line_value(const Line& L, double N) const {
+Eq27::SlopeForm TableInterpolator::line_value(const Line& L, double N) const {
   if (L.x.size() == 1) return L.y[0];
   N = std::clamp(N, L.x.front(), L.x.back());
   const int j = bracket(L.x, N);
-  std::array<double, 4> out;
+  Eq27::SlopeForm out;
   for (int q = 0; q < 4; ++q)
     out[q] = hermite(L.x[j], L.x[j + 1], L.y[j][q], L.y[j + 1][q], L.d_right[j][q], L.d_left[j + 1][q], N);
   return out;
@@ -274,8 +274,7 @@ LocalResponse TableInterpolator::response(int v, double p_mean, double N, bool p
   double q[kQuantities];
   evaluate(v, p_mean, N, q);
   LocalResponse r;
-  const double b = std::max(q[B], 1e-12), s = std::max(q[S], 1e-300);
-  r.surrogate = Surrogate::eq27(q[A], b, b / s, q[D]);
+  r.surrogate = Surrogate(Eq27::from_slope_form({q[A], q[B], q[S], q[D]}));
   r.surrogate.p_lo = sweep_p_.empty() ? 0.0 : sweep_p_.front();
   r.surrogate.p_hi = p_max_;
   if (pchip_law) r.surrogate.pchip = PchipArea::make(sweep_p_, sweep_areas(v, p_mean, N), "table sweep areas");

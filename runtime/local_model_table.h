@@ -106,9 +106,9 @@ class TableInterpolator {
   // Eq. 27 coefficients (a, b, s, d) of line (v, jp) at N.
   struct Line {
     std::vector<double> x;
-    std::vector<std::array<double, 4>> y, d_left, d_right;  // slopes at node k for the interval ending / starting there
+    std::vector<Eq27::SlopeForm> y, d_left, d_right;  // slopes at node k for the interval ending / starting there
   };
-  std::array<double, 4> line_value(const Line& L, double N) const;
+  Eq27::SlopeForm line_value(const Line& L, double N) const;
   void coefficients(int v, double p_mean, double N, double out[4]) const;
 
   std::vector<table::Variant> variants_;

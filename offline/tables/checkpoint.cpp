@@ -97,7 +97,7 @@ std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const Che
     P.has_transient = tail[10] != 0.0;
     std::copy(tr.begin(), tr.begin() + table::kTransientRates, P.transient_weights);
     P.transient_rms = tr[table::kTransientRates];
-    std::copy(tail.begin(), tail.begin() + 4, P.fit);
+    P.fit = Eq27::from_array({tail[0], tail[1], tail[2], tail[3]});
     P.fit_rms = tail[4];
     P.no_media_mean = tail[5];
     P.ros_media_mean = tail[6];
@@ -155,8 +155,9 @@ void CheckpointWriter::append(int index, const table::PointData& P, double secon
   put_doubles(buf, P.lambda_s, L.n_elements, "lambda_s");
   put_doubles(buf, P.sweep_pressure, L.n_sweep, "sweep_pressure");
   put_doubles(buf, P.sweep_area, L.n_sweep, "sweep_area");
-  const double tail[11] = {P.fit[0],          P.fit[1],           P.fit[2],
-                           P.fit[3],          P.fit_rms,          P.no_media_mean,
+  const Eq27::Array fit = P.fit.to_array();
+  const double tail[11] = {fit[0],            fit[1],             fit[2],
+                           fit[3],            P.fit_rms,          P.no_media_mean,
                            P.ros_media_mean,  P.lambda_a_media_mean, P.unloaded_area,
                            seconds,           P.has_transient ? 1.0 : 0.0};
   put(buf, tail, sizeof tail);

@@ -32,10 +32,7 @@ table::PointData solve_table_point(const Parameters& vp, const PointSpec& s, con
   d.lambda_s = L.lambda_s;
   d.sweep_pressure = L.sweep_pressure;
   d.sweep_area = L.sweep_area;
-  d.fit[0] = L.fit.surrogate.a;
-  d.fit[1] = L.fit.surrogate.b;
-  d.fit[2] = L.fit.surrogate.c;
-  d.fit[3] = L.fit.surrogate.d;
+  d.fit = L.fit.surrogate.coefficients();
   d.fit_rms = L.fit.rms;
   d.no_media_mean = L.no_media_mean;
   d.ros_media_mean = L.ros_media_mean;

@@ -18,11 +18,6 @@ void pchip(const std::vector<double>& x, const std::vector<double>& y, std::vect
   if (!x.empty()) pchip_slopes(x.data(), y.data(), static_cast<int>(x.size()), d.data());
 }
 
-Surrogate from_coef(const std::array<double, 4>& c) {
-  const double b = std::max(c[1], 1e-12), s = std::max(c[2], 1e-300);
-  return Surrogate::eq27(c[0], b, b / s, c[3]);
-}
-
 // One line: FE areas per sweep pressure as PCHIP interpolants in N.
 struct LineData {
   std::vector<double> N;                   // FE nodes
@@ -39,7 +34,7 @@ struct LineData {
 };
 
 // Coefficient predictions on a line whose interpolation is split at its kinks.
-std::array<double, 4> predict(const table::SurrogateLine& L, double n) {
+Eq27::SlopeForm predict(const table::SurrogateLine& L, double n) {
   const int m = static_cast<int>(L.no_ratio.size());
   int j = 0;
   while (j + 2 < m && n > L.no_ratio[j + 1]) ++j;
@@ -50,7 +45,7 @@ std::array<double, 4> predict(const table::SurrogateLine& L, double n) {
     if (k >= j + 1) hi = std::min(hi, k);
   }
   std::vector<double> x(L.no_ratio.begin() + lo, L.no_ratio.begin() + hi + 1), y(x.size()), d;
-  std::array<double, 4> out{};
+  Eq27::SlopeForm out{};
   for (int c = 0; c < 4; ++c) {
     for (int k = lo; k <= hi; ++k) y[k - lo] = L.coef[k][c];
     pchip(x, y, d);
@@ -59,7 +54,7 @@ std::array<double, 4> predict(const table::SurrogateLine& L, double n) {
   return out;
 }
 
-void insert_node(table::SurrogateLine& L, double n, const std::array<double, 4>& c) {
+void insert_node(table::SurrogateLine& L, double n, const Eq27::SlopeForm& c) {
   const auto it = std::upper_bound(L.no_ratio.begin(), L.no_ratio.end(), n);
   const int pos = static_cast<int>(it - L.no_ratio.begin());
   L.no_ratio.insert(it, n);
@@ -97,7 +92,7 @@ void line_from_table(const table::TableData& t, int v, int jp, LineData& D, tabl
     const auto& P = t.points[G.index(v, jp, jn)];
     for (std::size_t k = 0; k < D.p.size(); ++k) D.A[k][jn] = P.sweep_area[k];
     L.no_ratio.push_back(D.N[jn]);
-    L.coef.push_back({P.fit[0], P.fit[1], P.fit[1] / P.fit[2], P.fit[3]});
+    L.coef.push_back(P.fit.to_slope_form());
     L.refit.push_back(0);
   }
   for (std::size_t k = 0; k < D.p.size(); ++k) pchip(D.N, D.A[k], D.dA[k]);
@@ -107,24 +102,24 @@ void line_from_table(const table::TableData& t, int v, int jp, LineData& D, tabl
 struct Refit {
   const LineData& D;
   RefineReport& rep;
-  std::array<double, 4> operator()(double n) const {
+  Eq27::SlopeForm operator()(double n) const {
     ++rep.refits;
     const SurrogateFit f = fit_surrogate(D.p, D.area_at(n));
-    return std::array<double, 4>{f.surrogate.a, f.surrogate.b, f.surrogate.b / f.surrogate.c, f.surrogate.d};
+    return f.surrogate.to_slope_form();
   }
 };
 
 // 1. Kinks between FE nodes on different branches (b on its bound on one side only), found by bisection.
 void add_kinks(table::SurrogateLine& L, const LineData& D, const RefineOptions& o, const Refit& refit,
                RefineReport& rep) {
-  auto on_bound = [&](const std::array<double, 4>& c) { return c[1] <= o.b_bound; };
+  auto on_bound = [&](const Eq27::SlopeForm& c) { return c[1] <= o.b_bound; };
   const int nn = static_cast<int>(D.N.size());
-  std::vector<std::pair<double, std::array<double, 4>>> kink_nodes;
+  std::vector<std::pair<double, Eq27::SlopeForm>> kink_nodes;
   for (int jn = 0; jn + 1 < nn; ++jn) {
     if (on_bound(L.coef[jn]) == on_bound(L.coef[jn + 1])) continue;
     double lo = D.N[jn], hi = D.N[jn + 1];
     const bool lo_bound = on_bound(L.coef[jn]);
-    std::array<double, 4> c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
+    Eq27::SlopeForm c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
     double n_bound = lo_bound ? lo : hi;
     for (int it = 0; it < o.kink_bisections; ++it) {
       const double mid = 0.5 * (lo + hi);
@@ -164,13 +159,13 @@ double refine_midpoints(table::SurrogateLine& L, const LineData& D, const Refine
   std::vector<double> dirty;  // left ends of intervals to test (empty: all)
   bool full_pass = true;
   for (int round = 0; round < 4 * o.max_rounds; ++round) {
-    std::vector<std::pair<double, std::array<double, 4>>> add;
+    std::vector<std::pair<double, Eq27::SlopeForm>> add;
     double round_max = 0;
     for (std::size_t j = 0; j + 1 < L.no_ratio.size(); ++j) {
       if (!full_pass && !std::binary_search(dirty.begin(), dirty.end(), L.no_ratio[j])) continue;
       const double mid = 0.5 * (L.no_ratio[j] + L.no_ratio[j + 1]);
       const auto c = refit(mid);
-      const Surrogate S = from_coef(c), P = from_coef(predict(L, mid));
+      const Eq27 S = Eq27::from_slope_form(c), P = Eq27::from_slope_form(predict(L, mid));
       double e = 0;
       for (double p : D.p) e = std::max(e, std::abs(P.area(p) / S.area(p) - 1));
       round_max = std::max(round_max, e);

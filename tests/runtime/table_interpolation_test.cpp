@@ -119,7 +119,7 @@ TEST_CASE("Cubic Hermite in p_mean with three-point slopes: third order for curv
     std::vector<double> pm(n);
     for (int j = 0; j < n; ++j) pm[j] = (60 + 200.0 * std::pow(j / (n - 1.0), 1.3)) * units::mmHg;  // graded
     auto t = testing::synthetic_table({0.0, 1.0, 2.0}, pm, {{"healthy", true}}, p);
-    for (int i = 0; i < t.grid.num_points(); ++i) t.points[i].fit[0] = g(t.grid.mean_pressure[t.grid.pressure_of(i)]);
+    for (int i = 0; i < t.grid.num_points(); ++i) t.points[i].fit.a = g(t.grid.mean_pressure[t.grid.pressure_of(i)]);
     t.lines = table::coarse_surrogate_lines(t);
     const TableInterpolator I(t);
     double e = 0;

@@ -227,7 +227,7 @@ TEST_CASE("Table files round-trip exactly through HDF5") {
   CHECK(r.mesh.tissue == t.mesh.tissue);
   REQUIRE(r.points.size() == t.points.size());
   for (std::size_t i = 0; i < t.points.size(); ++i) {
-    CHECK(std::equal(t.points[i].fit, t.points[i].fit + 4, r.points[i].fit));
+    CHECK(t.points[i].fit.to_array() == r.points[i].fit.to_array());
     CHECK(r.points[i].c_no == t.points[i].c_no);
     CHECK(r.points[i].sweep_area == t.points[i].sweep_area);
     CHECK(r.points[i].has_transient == t.points[i].has_transient);

@@ -69,10 +69,7 @@ inline table::TableData synthetic_table(const std::vector<double>& no_ratio, con
     P.lambda_a = P.lambda_s = {T.lambda_mean(N, pm)};
     P.sweep_pressure = {0.0, 125 * units::mmHg, 250 * units::mmHg};
     const double b = T.b(N, pm);
-    P.fit[0] = T.a(N, pm);
-    P.fit[1] = b;
-    P.fit[2] = b / T.s(N, pm);
-    P.fit[3] = T.d(N, pm);
+    P.fit = {T.a(N, pm), b, b / T.s(N, pm), T.d(N, pm)};
     P.sweep_area = {T.sweep_area(N, pm, 0), T.sweep_area(N, pm, 1), T.sweep_area(N, pm, 2)};
     P.no_media_mean = T.no_mean(N, pm);
     P.ros_media_mean = T.ros_mean(N, pm);

@@ -43,10 +43,7 @@ inline table::PointData stand_in_point(const Parameters& vp, const offline::Poin
     d.sweep_pressure.push_back(p);
     d.sweep_area.push_back(S.area(p));
   }
-  d.fit[0] = S.a;
-  d.fit[1] = S.b;
-  d.fit[2] = S.c;
-  d.fit[3] = S.d;
+  d.fit = S.coefficients();
   d.fit_rms = 1e-7 * N;
   d.no_media_mean = 1 + 0.5 * (N - 1);
   d.ros_media_mean = 1 - 0.1 * (N - 1);
@@ -81,8 +78,7 @@ inline std::string tables_differ(const table::TableData& a, const table::TableDa
     if (p.c_no != q.c_no || p.c_ros != q.c_ros) return "concentration fields at point " + std::to_string(i);
     if (p.lambda_a != q.lambda_a || p.lambda_s != q.lambda_s) return "lambda fields at point " + std::to_string(i);
     if (p.sweep_pressure != q.sweep_pressure || p.sweep_area != q.sweep_area) return "sweep at point " + std::to_string(i);
-    for (int k = 0; k < 4; ++k)
-      if (p.fit[k] != q.fit[k]) return "fit at point " + std::to_string(i);
+    if (p.fit.to_array() != q.fit.to_array()) return "fit at point " + std::to_string(i);
     if (p.fit_rms != q.fit_rms || p.no_media_mean != q.no_media_mean || p.ros_media_mean != q.ros_media_mean ||
         p.lambda_a_media_mean != q.lambda_a_media_mean || p.unloaded_area != q.unloaded_area)
       return "scalars at point " + std::to_string(i);

@@ -163,7 +163,7 @@ TEST_CASE("tables build --shard K/N, merge, info and query: reports and refusals
   REQUIRE(q.status == 0);
   CHECK(q.out.find("\"source\": \"table\"") != std::string::npos);
   char a_text[64];
-  std::snprintf(a_text, sizeof a_text, "\"a_cm2\": %.12g", t.points[i].fit[0] / units::cm2);
+  std::snprintf(a_text, sizeof a_text, "\"a_cm2\": %.12g", t.points[i].fit.a / units::cm2);
   CHECK(q.out.find(std::string(a_text).substr(0, 18)) != std::string::npos);
   // With the default (fine-mesh) parameters the hash differs: refused with --fallback=error.
   const Run qh = run("tables query " + dir + "/all.h5 --no-ratio 1 --fallback error");

@@ -55,7 +55,7 @@ TEST_CASE("shipped table: complete, built with the default parameters, recompute
     for (std::size_t k = 0; k < d.sweep_area.size(); ++k) CHECK(d.sweep_area[k] == Approx(T.sweep_area[k]).epsilon(1e-8));
     CHECK(d.no_media_mean == Approx(T.no_media_mean).epsilon(1e-8));
     CHECK(d.lambda_a_media_mean == Approx(T.lambda_a_media_mean).epsilon(1e-8));
-    const Surrogate a{d.fit[0], d.fit[1], d.fit[2], d.fit[3]}, b{T.fit[0], T.fit[1], T.fit[2], T.fit[3]};
+    const Eq27 a = d.fit, b = T.fit;
     for (double pk : d.sweep_pressure) CHECK(a.area(pk) == Approx(b.area(pk)).epsilon(1e-6));
   }
 }

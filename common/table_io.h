@@ -21,6 +21,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/local_state.h"
 #include "common/parameters.h"
 #include "common/surrogate.h"
 
@@ -100,13 +101,8 @@ struct TableMesh {
   int num_elements() const { return static_cast<int>(elements.cols()); }
 };
 
-// Solver statistics of one point (deterministic counts only).
-struct PointStats {
-  int tone_iterations = 0;     // chemistry <-> mechanics fixed-point iterations at p_mean
-  int chem_iterations = 0;     // Newton iterations of the chemistry solves
-  int fe_iterations = 0;       // Newton iterations of the FE solves (tone iteration + sweep)
-  int fit_evaluations = 0;     // objective evaluations of the Eq. 27 fit
-};
+// Solver statistics of one point (deterministic counts only; /points/stats columns).
+using PointStats = LocalSolverStats;
 inline constexpr int kStatsColumns = 4;
 
 // Slow-time transients from the table (docs/tables.md, runtime/local_model_table.h): the NO response of
@@ -122,16 +118,9 @@ inline constexpr int kTransientRates = 10;
 inline constexpr int kMaxTransientRows = 32;  // radial media element rows with their own lag weights
 const std::vector<double>& transient_rates();  // 1e-3 .. 10 1/s, log-spaced
 
-struct PointData {
-  std::vector<double> c_no, c_ros;           // nodal, mol/m^3 (empty when read without fields)
-  std::vector<double> lambda_a, lambda_s;    // per element (empty when read without fields)
-  std::vector<double> sweep_pressure;        // Pa, n_sweep
-  std::vector<double> sweep_area;            // m^2, n_sweep
-  Eq27 fit;                                  // Eq. 27 a (m^2), b (1), c (Pa), d (m^2); file: /points/fit
-  double fit_rms = 0;                        // m^2
-  double no_media_mean = 1, ros_media_mean = 1, lambda_a_media_mean = 0.75;  // ratios to basal / stretch
-  double unloaded_area = 0;                  // FE lumen area at p = 0, m^2
-  PointStats stats;
+// One grid point: the local steady state (common/local_state.h, what solve_local_steady returns; fields empty when read
+// without fields) and, at the transient points, the step-response fit.
+struct PointData : LocalSteadyState {
   bool has_transient = false;                // the step-response fit below was computed at this point
   double transient_weights[kTransientRates] = {};  // weights of transient_rates() (sum 1)
   double transient_rms = 0;                  // rms misfit of the normalised step response (1)

@@ -11,6 +11,7 @@
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
 #include "offline/fe/cross_section_model.h"
+#include "offline/local/local_steady.h"
 #include "offline/sweep/pressure_sweep.h"
 
 namespace vasotone::offline {
@@ -200,17 +201,7 @@ class FullLocalModel final : public LocalModel {
     s.timing.sweep_fe += sw.seconds;
     s.timing.fit += sw.fit_seconds;
     ++s.timing.sweeps;
-    LocalResponse r;
-    r.surrogate = make_area_law(sw.fit.surrogate, sw.pressure, sw.area, s.p.surrogate.law, "full local model sweep");
-    const WallSummary sum = s.chem->summary();
-    r.no_media_mean = sum.media_mean_no_ratio;
-    r.ros_media_mean = sum.media_mean_ros_ratio;
-    r.lambda_a_media_mean = sum.media_mean_lambda_a;
-    r.unloaded_radius = std::sqrt(sw.area.front() / units::pi);
-    r.max_pressure = sw.pressure.back();
-    r.fit_rms = sw.fit.rms;
-    r.source = LocalSource::Full;
-    return r;
+    return steady_response(local_state_summary(s.chem->summary(), sw), s.p.surrogate.law, "full local model sweep");
   }
 
   ChemistryState state_of(Slot& s, const LocalQuery& q) const {

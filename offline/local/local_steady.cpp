@@ -1,7 +1,6 @@
 // The full local model at a steady endothelial state (offline/local/local_steady.h).
 #include "offline/local/local_steady.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -20,15 +19,39 @@ SweepResult unregulated_sweep(const Parameters& p) {
   return pressure_sweep(model, element_state_from_active_stretch(p, mesh, la), p.sweep);
 }
 
-LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
-                                       const SweepResult* given_sweep) {
+LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& sw) {
+  LocalSteadyState S;
+  S.no_media_mean = sum.media_mean_no_ratio;
+  S.ros_media_mean = sum.media_mean_ros_ratio;
+  S.lambda_a_media_mean = sum.media_mean_lambda_a;
+  S.sweep_pressure = sw.pressure;
+  S.sweep_area = sw.area;
+  S.fit = sw.fit.surrogate.coefficients();
+  S.fit_rms = sw.fit.rms;
+  S.unloaded_area = sw.area.front();
+  return S;
+}
+
+LocalResponse steady_response(const LocalSteadyState& s, const std::string& law, const char* what) {
+  LocalResponse r;
+  r.surrogate = make_area_law(Surrogate(s.fit), s.sweep_pressure, s.sweep_area, law, what);
+  r.no_media_mean = s.no_media_mean;
+  r.ros_media_mean = s.ros_media_mean;
+  r.lambda_a_media_mean = s.lambda_a_media_mean;
+  r.unloaded_radius = s.unloaded_radius();
+  r.max_pressure = s.sweep_pressure.back();
+  r.fit_rms = s.fit_rms;
+  r.source = LocalSource::Full;
+  return r;
+}
+
+LocalSteadyState solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
+                                    const SweepResult* given_sweep) {
   if (!(no_ratio >= 0)) throw InputError("local model: N = C_NO,e / C_NO^b must be >= 0");
   if (!(mean_pressure >= 0)) throw InputError("local model: the mean pressure must be >= 0");
-  const auto t0 = std::chrono::steady_clock::now();
   char where[96];
   std::snprintf(where, sizeof where, " (N = %.6g, p_mean = %.6g mmHg)", no_ratio, mean_pressure / units::mmHg);
 
-  LocalSteadySolution S;
   CrossSectionModel model(p);
   WallChemistry chem(p, model, mean_pressure);
   chem.set_endothelium(endothelium_for_no_ratio(no_ratio));
@@ -39,24 +62,9 @@ LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, dou
   } catch (const SolverError& e) {
     throw SolverError(std::string("steady chemistry/tone") + where + ": " + e.what());
   }
-  S.tone_iterations = rep.iterations;
-  S.chem_newton_iterations = rep.newton_iterations;
-  S.fe_newton_iterations = model.stats().newton_iterations;
-
-  const auto& c = chem.solver().constants();
-  S.c_no = chem.node_no_ratio() * c.c_no_b;
-  S.c_ros = chem.node_ros_ratio() * c.c_ros_b;
+  const int fe_iterations_at_p_mean = model.stats().newton_iterations;
   const std::vector<InelasticState> state = chem.element_state();
-  S.lambda_a.resize(state.size());
-  S.lambda_s.resize(state.size());
-  for (std::size_t e = 0; e < state.size(); ++e) {
-    S.lambda_a[e] = state[e].lambda_a;
-    S.lambda_s[e] = state[e].lambda_s;
-  }
-  const WallSummary sum = chem.summary();
-  S.no_media_mean = sum.media_mean_no_ratio;
-  S.ros_media_mean = sum.media_mean_ros_ratio;
-  S.lambda_a_media_mean = sum.media_mean_lambda_a;
+  const WallSummary sum = chem.summary();  // before the sweep moves the model (as the table has always had it)
 
   model.reset_stats();
   SweepResult sw;
@@ -70,14 +78,18 @@ LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, dou
       throw SolverError(std::string("pressure sweep") + where + ": " + e.what());
     }
   }
-  S.fe_newton_iterations += sw.newton_iterations;
-  S.sweep_pressure = sw.pressure;
-  S.sweep_area = sw.area;
-  S.fit = sw.fit;
-  S.fit_evaluations = sw.fit.evaluations;
-  S.unloaded_area = sw.area.front();
-  S.unloaded_radius = std::sqrt(S.unloaded_area / units::pi);
-  S.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  LocalSteadyState S = local_state_summary(sum, sw);
+  const auto& c = chem.solver().constants();
+  const Eigen::VectorXd c_no = chem.node_no_ratio() * c.c_no_b, c_ros = chem.node_ros_ratio() * c.c_ros_b;
+  S.c_no.assign(c_no.data(), c_no.data() + c_no.size());
+  S.c_ros.assign(c_ros.data(), c_ros.data() + c_ros.size());
+  S.lambda_a.resize(state.size());
+  S.lambda_s.resize(state.size());
+  for (std::size_t e = 0; e < state.size(); ++e) {
+    S.lambda_a[e] = state[e].lambda_a;
+    S.lambda_s[e] = state[e].lambda_s;
+  }
+  S.stats = {rep.iterations, rep.newton_iterations, fe_iterations_at_p_mean + sw.newton_iterations, sw.fit.evaluations};
   return S;
 }
 

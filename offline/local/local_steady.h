@@ -9,39 +9,32 @@
 // Deterministic: a fresh CrossSectionModel and WallChemistry per call, started from the basal state, so
 // the result depends only on (parameters, N, p_mean) — what the table builder needs for bitwise
 // reproducible, order-independent builds.
+#include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-
+#include "common/local_state.h"
 #include "common/parameters.h"
 #include "offline/sweep/pressure_sweep.h"
+#include "runtime/local_model.h"
 
 namespace vasotone::offline {
 
-struct LocalSteadySolution {
-  Eigen::VectorXd c_no, c_ros;             // nodal on the mechanics mesh, mol/m^3
-  std::vector<double> lambda_a, lambda_s;  // per element (1 without SMC)
-  std::vector<double> sweep_pressure;      // Pa, n_p + 1 points from 0
-  std::vector<double> sweep_area;          // m^2
-  SurrogateFit fit;                        // Eq. 27, SI
-  double no_media_mean = 1, ros_media_mean = 1, lambda_a_media_mean = 0;  // healthy media, area mean
-  double unloaded_area = 0;                // sweep_area[0], m^2
-  double unloaded_radius = 0;              // sqrt(unloaded_area / pi), m
-  // solver statistics
-  int tone_iterations = 0;                 // chemistry <-> mechanics iterations
-  int chem_newton_iterations = 0;
-  int fe_newton_iterations = 0;            // tone iteration + sweep
-  int fit_evaluations = 0;
-  double seconds = 0;                      // wall time (not reproducible)
-};
+struct WallSummary;
 
-// Throws SolverError (what failed, at which N and p_mean) when the chemistry, the mechanics or the fit
-// fails; InputError for N < 0 or p_mean < 0.
+// The state's sweep, fit and media means (no fields, no statistics) from a converged chemistry's summary and the
+// sweep at its lambda_a field: the part solve_local_steady and the full LocalModel (full_local_model.cpp) share.
+LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& sw);
+// The runtime's response to that state when the full model computed it: the lumen law (Eq. 27 fit, or the PCHIP
+// of the sweep with law == "pchip", over the sweep's range), the media means and the unloaded radius.
+LocalResponse steady_response(const LocalSteadyState& s, const std::string& law, const char* what);
+
+// The steady state at (N, p_mean), fields and solver statistics included. Throws SolverError (what failed, at
+// which N and p_mean) when the chemistry, the mechanics or the fit fails; InputError for N < 0 or p_mean < 0.
 // `sweep` (optional): a sweep already computed for this element state, used instead of running one (the
 // table builder passes the one sweep of a variant without tone regulation, whose lambda_a field does not
 // depend on N or p_mean).
-LocalSteadySolution solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
-                                       const SweepResult* sweep = nullptr);
+LocalSteadyState solve_local_steady(const Parameters& p, double no_ratio, double mean_pressure,
+                                    const SweepResult* sweep = nullptr);
 // The sweep of a variant without tone regulation (lambda_a = lambda_b in the healthy media, Sect. 3.2.2),
 // computed on a fresh model from the reference state: the same for every N and p_mean. InputError if
 // p.tone.regulation is true.

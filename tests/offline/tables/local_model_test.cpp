@@ -2,6 +2,7 @@
 // pathology and no-regulation variants, the lag fit of step responses, and the full-FE LocalModel.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/errors.h"
@@ -17,7 +18,7 @@ using namespace vasotone;
 TEST_CASE("solve_local_steady at N = 1 is the basal state exactly, and its sweep the uniform-lambda_b sweep") {
   const Parameters p = testing::coarse_parameters();
   const double pm = 100 * units::mmHg;
-  const offline::LocalSteadySolution S = offline::solve_local_steady(p, 1.0, pm);
+  const LocalSteadyState S = offline::solve_local_steady(p, 1.0, pm);
   const offline::Mesh mesh = offline::build_mesh(p.geometry, p.calcification);
   for (int e = 0; e < mesh.num_elements(); ++e) {
     const double expect = mesh.tissue[e] == offline::Tissue::Media ? p.tone.lambda_basal : 1.0;
@@ -28,9 +29,9 @@ TEST_CASE("solve_local_steady at N = 1 is the basal state exactly, and its sweep
                                .margin(1e-12));
   }
   const double c_no_b = p.chemistry.no_basal_concentration, c_ros_b = p.derived().ros_basal_concentration;
-  CHECK(S.c_no.maxCoeff() == Approx(c_no_b).epsilon(1e-9));
-  CHECK(S.c_no.minCoeff() == Approx(c_no_b).epsilon(1e-9));
-  CHECK(S.c_ros.maxCoeff() == Approx(c_ros_b).epsilon(1e-9));
+  CHECK(*std::max_element(S.c_no.begin(), S.c_no.end()) == Approx(c_no_b).epsilon(1e-9));
+  CHECK(*std::min_element(S.c_no.begin(), S.c_no.end()) == Approx(c_no_b).epsilon(1e-9));
+  CHECK(*std::max_element(S.c_ros.begin(), S.c_ros.end()) == Approx(c_ros_b).epsilon(1e-9));
   CHECK(S.no_media_mean == Approx(1.0).epsilon(1e-10));
   CHECK(S.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-12));
   offline::CrossSectionModel model(p);
@@ -38,7 +39,7 @@ TEST_CASE("solve_local_steady at N = 1 is the basal state exactly, and its sweep
       offline::pressure_sweep(model, offline::uniform_active_state(p, model.mesh(), p.tone.lambda_basal), p.sweep);
   REQUIRE(sw.area.size() == S.sweep_area.size());
   for (std::size_t k = 0; k < sw.area.size(); ++k) CHECK(S.sweep_area[k] == Approx(sw.area[k]).epsilon(1e-7));
-  CHECK(S.unloaded_radius == Approx(std::sqrt(sw.area[0] / units::pi)).epsilon(1e-7));
+  CHECK(S.unloaded_radius() == Approx(std::sqrt(sw.area[0] / units::pi)).epsilon(1e-7));
   CHECK_THROWS_AS(offline::solve_local_steady(p, -0.1, pm), InputError);
 }
 
@@ -50,11 +51,11 @@ TEST_CASE("more endothelial NO relaxes the wall: lambda_a, unloaded and loaded a
     const auto S = offline::solve_local_steady(p, N, pm);
     CHECK(S.lambda_a_media_mean > la);
     CHECK(S.unloaded_area > a0);
-    CHECK(S.fit.surrogate.area(100 * units::mmHg) > a100);
+    CHECK(S.fit.area(100 * units::mmHg) > a100);
     CHECK((S.no_media_mean - 1) * (N - 1) >= 0);  // the media follows the endothelium
     la = S.lambda_a_media_mean;
     a0 = S.unloaded_area;
-    a100 = S.fit.surrogate.area(100 * units::mmHg);
+    a100 = S.fit.area(100 * units::mmHg);
   }
 }
 
@@ -139,7 +140,7 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
   CHECK(r.source == LocalSource::Full);
   for (std::size_t k = 0; k < S.sweep_pressure.size(); ++k) {
     const double pk = S.sweep_pressure[k];
-    CHECK(r.surrogate.eq27_area(pk) == Approx(S.fit.surrogate.area(pk)).epsilon(1e-5));
+    CHECK(r.surrogate.eq27_area(pk) == Approx(S.fit.area(pk)).epsilon(1e-5));
     CHECK(r.surrogate.area(pk) == Approx(S.sweep_area[k]).epsilon(1e-5));  // the PCHIP law passes through the points
   }
   CHECK(r.lambda_a_media_mean == Approx(S.lambda_a_media_mean).epsilon(1e-6));

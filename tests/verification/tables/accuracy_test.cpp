@@ -26,12 +26,12 @@ TEST_CASE("table A(p) at off-grid N within 0.5 % of the full model, refined line
   const TableInterpolator refined(t), coarse(plain);
   double e_refined = 0, e_plain = 0;
   for (double N : {0.93, 0.99375, 1.00625, 1.01875, 1.03125, 1.04375, 1.06875, 1.09375, 1.15}) {
-    const offline::LocalSteadySolution full = offline::solve_local_steady(p, N, pm);
+    const LocalSteadyState full = offline::solve_local_steady(p, N, pm);
     for (const auto* I : {&refined, &coarse}) {
       const LocalResponse r = I->response(0, pm, N);
       double e = 0;
       for (double pk : full.sweep_pressure)
-        e = std::max(e, std::abs(r.surrogate.area(pk) / full.fit.surrogate.area(pk) - 1));
+        e = std::max(e, std::abs(r.surrogate.area(pk) / full.fit.area(pk) - 1));
       (I == &refined ? e_refined : e_plain) = std::max(I == &refined ? e_refined : e_plain, e);
     }
   }

@@ -50,6 +50,26 @@ endif()
 add_library(vasotone_warnings INTERFACE)
 target_compile_options(vasotone_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
+# Precompiled headers (CI time, docs/development.md "CI time"): Eigen and the standard headers that nearly every
+# source parses (Eigen/Dense + Eigen/Sparse alone ~4-5 s of CPU per source), precompiled once per target; CLI11 for
+# the executable, Catch2 for the test executables. A precompiled header costs ~10 s to generate, so only targets
+# with three or more sources get one. The generated code is the same (same declarations, same flags); OFF for
+# builds that want each source to stand on its own includes (clang-tidy, include hygiene).
+option(VASOTONE_PRECOMPILED_HEADERS "Precompile Eigen, the standard library and CLI11/Catch2 headers per target" ON)
+set(VASOTONE_PCH_HEADERS <Eigen/Dense> <Eigen/Sparse> <algorithm> <array> <cmath> <cstddef> <functional> <map>
+    <memory> <optional> <sstream> <stdexcept> <string> <utility> <vector>)
+function(vasotone_precompile_headers target)
+  if(NOT VASOTONE_PRECOMPILED_HEADERS)
+    return()
+  endif()
+  get_target_property(sources ${target} SOURCES)
+  list(FILTER sources INCLUDE REGEX "\\.cpp$")
+  list(LENGTH sources count)
+  if(count GREATER_EQUAL 3)
+    target_precompile_headers(${target} PRIVATE ${VASOTONE_PCH_HEADERS} ${ARGN})
+  endif()
+endfunction()
+
 add_subdirectory(common)
 add_subdirectory(runtime)
 if(VASOTONE_WITH_FE)

@@ -11,6 +11,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${VASOTONE_BUILD:-$root/build}
 exe=$build/vasotone
 grid=${1:-$root/pipelines/grids/speedup.toml}
+cmake --build "$build" -j2 --target vasotone table_query_bench >&2  # the benchmarks are not in the default build
 [ -f "$grid" ] || { echo "bench_tables: grid file $grid not found" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -10,6 +10,7 @@ build=${VASOTONE_BUILD:-$root/build}
 exe=${VASOTONE:-$build/vasotone}
 bench=${VASOTONE_ACCURACY_BENCH:-$build/bench/table_accuracy_bench}
 ranks=${1:-$(nproc)}
+[ -n "${VASOTONE_ACCURACY_BENCH:-}" ] || cmake --build "$build" -j2 --target table_accuracy_bench >&2  # not in the default build
 ref=${VASOTONE_CHECK_TABLE:-/tmp/vasotone-default-check.h5}
 launcher=()
 if [ "$ranks" -gt 1 ] && command -v mpirun > /dev/null && ldd "$exe" 2> /dev/null | grep libmpi > /dev/null; then

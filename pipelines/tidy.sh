@@ -47,7 +47,17 @@ for e in json.load(open(db)):
   out=$(mktemp -d)
   trap 'rm -rf "$out"' EXIT
   echo "tidy.sh: clang-tidy ($(clang-tidy --version | grep -o 'version [0-9.]*')) on ${#files[@]} sources, $jobs at a time" >&2
-  export TIDY_OUT=$out TIDY_BUILD=$build TIDY_FILTER="^$here/(common|runtime|offline|python|bench)/"
+  # GCC's precompiled headers (VASOTONE_PRECOMPILED_HEADERS, CMakeLists.txt) are not clang's: clang-tidy reads a
+  # copy of the database without the forced `-include .../cmake_pch.hxx`, so each source stands on its own includes.
+  /usr/bin/python3 -c '
+import json, re, sys
+db = json.load(open(sys.argv[1]))
+pch = re.compile(r"\s+-Winvalid-pch|\s+-include\s+\S*cmake_pch\.hxx")
+for e in db:
+    e["command"] = pch.sub("", e["command"])
+json.dump(db, open(sys.argv[2], "w"))
+' "$build/compile_commands.json" "$out/compile_commands.json"
+  export TIDY_OUT=$out TIDY_BUILD=$out TIDY_FILTER="^$here/(common|runtime|offline|python|bench)/"
   printf '%s\n' "${files[@]}" | xargs -P "$jobs" -n1 bash -c '
     o=$TIDY_OUT/$(printf "%s" "$1" | md5sum | cut -c1-16)
     nice -n 10 clang-tidy -p "$TIDY_BUILD" --quiet --header-filter="$TIDY_FILTER" "$1" > "$o.out" 2> "$o.err" ||

@@ -2,6 +2,7 @@
 file(GLOB VASOTONE_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vasotone_runtime ${VASOTONE_RUNTIME_SOURCES})
 add_library(vasotone::runtime ALIAS vasotone_runtime)
+vasotone_precompile_headers(vasotone_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(vasotone_runtime PUBLIC vasotone::common
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
@@ -12,4 +13,5 @@ target_link_libraries(vasotone_runtime PUBLIC vasotone::common
 file(GLOB VASOTONE_COMMANDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_library(vasotone_commands ${VASOTONE_COMMANDS_SOURCES})
 add_library(vasotone::commands ALIAS vasotone_commands)
+vasotone_precompile_headers(vasotone_commands)
 target_link_libraries(vasotone_commands PUBLIC vasotone::runtime vasotone::common PRIVATE fmt::fmt vasotone_warnings)

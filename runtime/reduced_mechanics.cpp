@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "common/dense_svd.h"
 #include "common/errors.h"
 
 namespace vasotone {
@@ -70,8 +71,7 @@ LambdaAreaMap fit_lambda_area_map(const std::vector<int>& elements, const std::v
   for (int k = 0; k < n; ++k) Z.col(k) = X[k];
   map.mean = Z.rowwise().mean();
   Z.colwise() -= map.mean;
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(Z, Eigen::ComputeThinU);
-  map.modes = svd.matrixU().leftCols(m);
+  map.modes = thin_left_svd(Z).u.leftCols(m);
   const Eigen::MatrixXd xi_raw = map.modes.transpose() * Z;  // m x n
   for (int k = 0; k < n; ++k)
     map.max_training_residual =

@@ -9,7 +9,8 @@ target_compile_definitions(vasotone_test_main PUBLIC VASOTONE_SOURCE_DIR="${PROJ
 # floating-point results of header code inlined into a test are the same at -O1 and -O3. Empty: the build type's.
 set(VASOTONE_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimisation flag of the test sources in non-Debug builds")
 set(vasotone_test_opt $<$<NOT:$<CONFIG:Debug>>:${VASOTONE_TEST_OPTIMIZATION}>)
-target_compile_options(vasotone_test_main PRIVATE ${vasotone_test_opt})
+# Catch2's own implementation (the test runner, not code under test) at -O0: 34 -> 26 s of CPU (2026-12-20).
+target_compile_options(vasotone_test_main PRIVATE -O0)
 
 function(vasotone_add_test_folder name folder)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -18,6 +19,7 @@ function(vasotone_add_test_folder name folder)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE vasotone_test_main ${ARGN} vasotone_warnings)
     target_compile_options(${name} PRIVATE ${vasotone_test_opt})
+    vasotone_precompile_headers(${name} <catch2/catch.hpp>)
     target_compile_definitions(${name} PRIVATE VASOTONE_BINARY="$<TARGET_FILE:vasotone>")
     catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 900 ${vasotone_test_properties_${name}})
   endif()

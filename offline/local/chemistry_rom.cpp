@@ -5,7 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
+#include <utility>
 
+#include "common/dense_svd.h"
 #include "common/errors.h"
 
 namespace vasotone::offline {
@@ -29,9 +31,9 @@ Eigen::MatrixXd pod(const Eigen::MatrixXd& X, const Eigen::VectorXd& m, const Po
       Uall.col(k) = eig.eigenvectors().col(n - 1 - k);
     }
   } else {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeThinU);
-    s = svd.singularValues();
-    Uall = svd.matrixU();
+    ThinLeftSvd svd = thin_left_svd(W);
+    s = std::move(svd.singular_values);
+    Uall = std::move(svd.u);
   }
   sv.assign(s.data(), s.data() + s.size());
   int r = 0;

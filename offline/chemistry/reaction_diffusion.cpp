@@ -11,6 +11,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include "common/errors.h"
+#include "common/newton.h"
 
 namespace vasotone::offline {
 
@@ -107,11 +108,7 @@ struct WallReactionDiffusion::Impl {
   void jacobian(const ChemFields& y, double ct);
   // Newton on the implicit equations; false if not converged (y then holds the last iterate).
   bool newton(ChemFields& y, double ct, const ChemFields* hist, double t, ChemSolveReport& rep);
-  // Parts of newton: the correction out = -J^-1 res on the free dofs with the current factorisation (rhs:
-  // scratch), returning max |out|; the trial point y + alpha delta; the largest admissible step length.
-  double solve_correction(const Eigen::Matrix2Xd& res, Eigen::VectorXd& rhs, Eigen::VectorXd& out);
-  void set_trial(const ChemFields& y, const Eigen::VectorXd& delta, double alpha, ChemFields& trial) const;
-  double max_admissible_step(const ChemFields& y, const Eigen::VectorXd& delta) const;
+  struct Problem;  // newton's equations as a nonlinear:: problem on the free dofs
   bool factorize_at(const ChemFields& y, double ct);  // Newton matrix at y, numeric LU
   // One BDF2 (or BE) step; false if Newton failed (s unchanged).
   bool try_step(ChemTransient& s, double h, ChemSolveReport& rep);
@@ -423,43 +420,66 @@ bool WallReactionDiffusion::Impl::factorize_at(const ChemFields& y, double ct) {
   return factor_valid;
 }
 
-double WallReactionDiffusion::Impl::solve_correction(const Eigen::Matrix2Xd& res, Eigen::VectorXd& rhs,
-                                                     Eigen::VectorXd& out) {
-  const int nf = static_cast<int>(free_nodes.size());
-  for (int k = 0; k < nf; ++k) {
-    rhs[2 * k] = -res(0, free_nodes[k]);
-    rhs[2 * k + 1] = -res(1, free_nodes[k]);
-  }
-  const auto t0 = Clock::now();
-  out = solver_kind == ChemLinearSolver::SparseLU ? Eigen::VectorXd(slu.solve(rhs)) : Eigen::VectorXd(umf.solve(rhs));
-  stats.solve_seconds += seconds_since(t0);
-  return out.cwiseAbs().maxCoeff();
-}
+// The implicit equations of one solve (steady: ct = 0, hist = null; a BDF2/BE step: ct = a0/h, hist) as a
+// nonlinear:: problem on the free dofs x = (u, v) of each free node, interleaved: the residual of the free rows,
+// its scaled norm, the Newton matrix factorised at x, the correction -J^-1 F, the max-norm of increments
+// (dimensionless ratios C / C^b), and the admissibility floor.
+struct WallReactionDiffusion::Impl::Problem {
+  Impl& I;
+  double ct;
+  const ChemFields* hist;
+  double t;
+  ChemFields y;  // x on the free nodes, the Dirichlet values elsewhere
+  Eigen::Matrix2Xd r;
+  Eigen::VectorXd rhs;
 
-void WallReactionDiffusion::Impl::set_trial(const ChemFields& y, const Eigen::VectorXd& delta, double alpha,
-                                            ChemFields& trial) const {
-  for (int k = 0; k < static_cast<int>(free_nodes.size()); ++k) {
-    const int a = free_nodes[k];
-    trial.u[a] = y.u[a] + alpha * delta[2 * k];
-    trial.v[a] = y.v[a] + alpha * delta[2 * k + 1];
+  void set_fields(const nonlinear::Vector& x) {
+    for (int k = 0; k < static_cast<int>(I.free_nodes.size()); ++k) {
+      const int a = I.free_nodes[k];
+      y.u[a] = x[2 * k];
+      y.v[a] = x[2 * k + 1];
+    }
   }
-}
-
-// Keep concentrations admissible: a step may not take a node that is above the floor
-// -1 - admissible_undershoot (C >= -undershoot C^b) below it. The bilinear reaction has spurious
-// roots with negative concentrations (e.g. ROS < 0 where NO ~ 0 in a calcification); this keeps
-// the iteration in the physical region without touching the quadratic convergence near the root.
-double WallReactionDiffusion::Impl::max_admissible_step(const ChemFields& y, const Eigen::VectorXd& delta) const {
-  double am = 1.0;
-  const double floor = -1.0 - options.admissible_undershoot;
-  for (int k = 0; k < static_cast<int>(free_nodes.size()); ++k) {
-    const int a = free_nodes[k];
-    const double yu = y.u[a], yv = y.v[a], du = delta[2 * k], dv = delta[2 * k + 1];
-    if (yu > floor && yu + du < floor) am = std::min(am, 0.9 * (yu - floor) / -du);
-    if (yv > floor && yv + dv < floor) am = std::min(am, 0.9 * (yv - floor) / -dv);
+  bool residual(const nonlinear::Vector& x, nonlinear::Vector& F) {
+    set_fields(x);
+    I.residual(y, ct, hist, t, r);
+    F.resize(2 * static_cast<Eigen::Index>(I.free_nodes.size()));
+    for (int k = 0; k < static_cast<int>(I.free_nodes.size()); ++k) {
+      F[2 * k] = r(0, I.free_nodes[k]);
+      F[2 * k + 1] = r(1, I.free_nodes[k]);
+    }
+    return true;
   }
-  return am;
-}
+  // max over free nodes of |r| / (m rho) (scaled_norm; the Dirichlet rows are zero).
+  double residual_norm(const nonlinear::Vector& F) const {
+    double nrm = 0;
+    for (int k = 0; k < static_cast<int>(I.free_nodes.size()); ++k) {
+      const int a = I.free_nodes[k];
+      nrm = std::max(nrm, F.segment<2>(2 * k).cwiseAbs().maxCoeff() / (I.m[a] * I.rho));
+    }
+    return nrm;
+  }
+  bool update_jacobian(const nonlinear::Vector& x) {
+    set_fields(x);
+    return I.factorize_at(y, ct);
+  }
+  bool holds_factorization() const { return I.factor_valid && I.factor_ct == ct; }
+  void solve(const nonlinear::Vector& F, nonlinear::Vector& dx) {
+    rhs = -F;
+    const auto t0 = Clock::now();
+    dx = I.solver_kind == ChemLinearSolver::SparseLU ? Eigen::VectorXd(I.slu.solve(rhs))
+                                                     : Eigen::VectorXd(I.umf.solve(rhs));
+    I.stats.solve_seconds += seconds_since(t0);
+  }
+  double norm(const nonlinear::Vector& v) const { return v.cwiseAbs().maxCoeff(); }
+  // Keep concentrations admissible: a step may not take a node that is above the floor
+  // -1 - admissible_undershoot (C >= -undershoot C^b) below it. The bilinear reaction has spurious
+  // roots with negative concentrations (e.g. ROS < 0 where NO ~ 0 in a calcification); this keeps
+  // the iteration in the physical region without touching the quadratic convergence near the root.
+  double max_admissible_step(const nonlinear::Vector& x, const nonlinear::Vector& dx) const {
+    return nonlinear::AdmissibilityFloor{-1.0 - I.options.admissible_undershoot, 0.9}.max_step(x, dx);
+  }
+};
 
 bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFields* hist, double t,
                                          ChemSolveReport& rep) {
@@ -470,84 +490,28 @@ bool WallReactionDiffusion::Impl::newton(ChemFields& y, double ct, const ChemFie
   // Dirichlet jump is ~1e-3 of the 48/s reaction scale, while the first full Newton step leaves a
   // quadratic uv remainder ~0.1 that a residual line search wrongly refuses.
   // The factorisation is reused (modified Newton) across iterations, steps and solves while
-  // theta = |delta_bar| / |delta| <= refactor_contraction; otherwise it is refreshed at the iterate.
+  // theta = |delta_bar| / |delta| <= refactor_contraction; otherwise it is refreshed at the iterate
+  // (nonlinear::ErrorOrientedNewton with ContractionChord, AposterioriIncrement, AdmissibilityFloor).
   apply_dirichlet(y, t);
-  Eigen::Matrix2Xd r, r_trial;
-  residual(y, ct, hist, t, r);
-  double nrm = scaled_norm(r);
-  rep.residual = nrm;
-  rep.increment = 0;
-  if (!std::isfinite(nrm)) return false;
-  if (nrm <= options.residual_tolerance) return true;  // already a solution (e.g. the basal state)
   const int nf = static_cast<int>(free_nodes.size());
-  Eigen::VectorXd rhs(2 * nf), delta(2 * nf), delta_bar(2 * nf);
-  ChemFields trial = y;
-  auto solve = [&](const Eigen::Matrix2Xd& res, Eigen::VectorXd& out) { return solve_correction(res, rhs, out); };
-  bool fresh = false;
-  if (!options.reuse_factorization || !factor_valid || factor_ct != ct) {
-    if (!factorize_at(y, ct)) return false;
-    fresh = true;
+  Problem P{*this, ct, hist, t, y, {}, Eigen::VectorXd(2 * nf)};
+  nonlinear::Vector x(2 * nf);
+  for (int k = 0; k < nf; ++k) {
+    x[2 * k] = y.u[free_nodes[k]];
+    x[2 * k + 1] = y.v[free_nodes[k]];
   }
-  double inc = solve(r, delta);
-  double theta_last = 1.0;  // contraction of the last accepted step (1: unknown)
-  for (int it = 0; it < options.max_iterations; ++it) {
-    ++rep.iterations;
-    if (!std::isfinite(inc)) {
-      if (fresh) return false;
-      if (!factorize_at(y, ct)) return false;
-      fresh = true;
-      inc = solve(r, delta);
-      continue;
-    }
-    // Error estimate after taking delta: theta / (1 - theta) |delta| with the last observed contraction.
-    const double est = (theta_last < 0.5 ? theta_last / (1 - theta_last) : 1.0) * inc;
-    if (est <= options.increment_tolerance || inc <= options.increment_tolerance) {
-      set_trial(y, delta, 1.0, trial);
-      std::swap(y.u, trial.u);
-      std::swap(y.v, trial.v);
-      residual(y, ct, hist, t, r);
-      rep.residual = scaled_norm(r);
-      rep.increment = inc;
-      return std::isfinite(rep.residual);
-    }
-    double alpha = max_admissible_step(y, delta), theta = 0.0, inc_bar = 0.0;
-    while (true) {
-      set_trial(y, delta, alpha, trial);
-      residual(trial, ct, hist, t, r_trial);
-      inc_bar = solve(r_trial, delta_bar);
-      theta = inc_bar / inc;
-      if (std::isfinite(theta) && theta <= 1.0 - 0.25 * alpha) break;
-      if (!fresh) {  // a stale factorisation that does not contract: refresh it at y and start over
-        if (!factorize_at(y, ct)) return false;
-        fresh = true;
-        inc = solve(r, delta);
-        if (!std::isfinite(inc)) return false;
-        alpha = max_admissible_step(y, delta);
-        continue;
-      }
-      alpha *= 0.5;
-      if (alpha < std::ldexp(1.0, -options.max_line_search)) return false;
-    }
-    std::swap(y.u, trial.u);
-    std::swap(y.v, trial.v);
-    std::swap(r, r_trial);
-    trial.u = y.u;
-    trial.v = y.v;
-    rep.residual = scaled_norm(r);
-    rep.increment = alpha * inc;
-    if (rep.residual <= options.residual_tolerance) return true;
-    theta_last = alpha == 1.0 ? theta : 1.0;
-    if (!options.reuse_factorization || alpha < 1.0 || theta > options.refactor_contraction) {
-      if (!factorize_at(y, ct)) return false;
-      fresh = true;
-      inc = solve(r, delta);
-    } else {
-      std::swap(delta, delta_bar);  // the simplified correction is the next modified-Newton step
-      inc = inc_bar;
-      fresh = false;
-    }
-  }
-  return false;
+  nonlinear::ErrorOrientedNewton<> solver(
+      {options.max_iterations}, nonlinear::DeuflhardMonotonicity(std::ldexp(1.0, -options.max_line_search)),
+      {options.reuse_factorization, options.refactor_contraction},
+      {options.residual_tolerance, options.increment_tolerance});
+  const nonlinear::Result res = solver.solve(P, x);
+  P.set_fields(x);
+  std::swap(y.u, P.y.u);
+  std::swap(y.v, P.y.v);
+  rep.iterations += res.iterations;
+  rep.residual = res.residual;
+  rep.increment = res.increment;
+  return res.converged();
 }
 
 WallReactionDiffusion::WallReactionDiffusion(const Mesh& mesh, const ChemistryConstants& c)

@@ -497,8 +497,8 @@ struct HasResidualNorm<P, std::void_t<decltype(std::declval<const P&>().residual
 template <class P, class = void>
 struct HasHeldFactorization : std::false_type {};
 template <class P>
-struct HasHeldFactorization<P, std::void_t<decltype(std::declval<const P&>().holds_factorization())>>
-    : std::true_type {};
+struct HasHeldFactorization<P, std::void_t<decltype(std::declval<const P&>().holds_factorization())>> : std::true_type {
+};
 template <class P>
 double residual_norm(const P& p, const Vector& F) {
   if constexpr (HasResidualNorm<P>::value) return p.residual_norm(F);

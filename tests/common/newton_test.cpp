@@ -333,14 +333,13 @@ TEST_CASE("Error-oriented Newton: damped from arctan's divergent start, stops on
   const Result r = newton.solve(P, x);
   REQUIRE(r.converged());
   REQUIRE(std::fabs(x[0]) < 1e-9);  // the estimated error after the last step is <= 1e-10 (chord: linear)
-  REQUIRE(r.increment < 1e-7);  // ended by the a-posteriori test: the estimate theta/(1-theta) r.increment <= 1e-10
+  REQUIRE(r.increment < 1e-7);      // ended by the a-posteriori test: the estimate theta/(1-theta) r.increment <= 1e-10
   REQUIRE(P.jacobian_at.front() == 3.0);
   // Without the damping the full step from 3 goes to -9.5 and diverges; with it no iterate leaves [-3, 3].
   for (double xj : P.jacobian_at) REQUIRE(std::fabs(xj) <= 3.0);
 }
 
-TEST_CASE("Error-oriented Newton: a stale factorisation that fails the test is refreshed at the iterate",
-          "[newton]") {
+TEST_CASE("Error-oriented Newton: a stale factorisation that fails the test is refreshed at the iterate", "[newton]") {
   AtanChord P;
   P.J = 0.05;  // held from x ~ 4.4: the chord step from 0.5 overshoots to -8.8, where theta > 1
   P.held = true;

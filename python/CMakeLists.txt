@@ -6,7 +6,10 @@ if(NOT pybind11_FOUND OR NOT Python3_FOUND)
   message(STATUS "vasotone: no pybind11 / Python 3 development files: the Python module is not built")
   return()
 endif()
-pybind11_add_module(vasotone_python vasotone_module.cpp)
+# NO_EXTRAS: no link-time optimisation and no strip (CI time, docs/development.md: the LTO link recompiled the
+# module's one source at link time, ~24 s serial). The module's own source only converts arguments and results; the
+# numbers are computed in the static libraries, which are not LTO objects either way.
+pybind11_add_module(vasotone_python NO_EXTRAS vasotone_module.cpp)
 set_target_properties(vasotone_python PROPERTIES OUTPUT_NAME vasotone LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(vasotone_python PRIVATE vasotone::runtime vasotone::common)
 target_compile_definitions(vasotone_python PRIVATE VASOTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

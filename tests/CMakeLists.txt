@@ -26,7 +26,8 @@ function(vasotone_add_test_folder name folder)
 endfunction()
 
 vasotone_add_test_folder(tests_common common vasotone::common)
-vasotone_add_test_folder(tests_runtime runtime vasotone::commands vasotone::runtime vasotone::common)
+vasotone_add_test_folder(tests_runtime runtime vasotone::commands vasotone::runtime vasotone::common
+                         nlohmann_json::nlohmann_json)  # commands_test parses the JSON it checks
 # tests_cli parses the JSON it checks with nlohmann-json (json_roundtrip_test recomputes a solve: runtime).
 vasotone_add_test_folder(tests_cli cli vasotone::runtime vasotone::common nlohmann_json::nlohmann_json)
 if(TARGET tests_cli)

@@ -11,6 +11,7 @@
 #include "runtime/commands/global_command.h"
 #include "runtime/commands/params_command.h"
 #include "runtime/commands/tables_command.h"
+#include "support/json_values.h"
 
 namespace {
 using namespace vasotone;
@@ -21,7 +22,7 @@ TEST_CASE("commands: params, JSON and text agree; --markdown reads no config", "
   commands::ParamsOptions o;
   o.input.sets = {"tone.regulation=false"};
   const commands::ParamsResult r = commands::run_params(o);
-  CHECK(commands::params_json(r).dump(2).find("\"regulation\": false") != std::string::npos);
+  CHECK(vasotone_test::has_value(commands::params_json(r).dump(2), "regulation", "false"));
   CHECK(commands::params_text(r) == commands::params_json(r).dump(2) + "\n");
   o.input.sets = {"no_such.key=1"};
   CHECK_THROWS_AS(commands::run_params(o), InputError);
@@ -36,7 +37,7 @@ TEST_CASE("commands: global, the reported segment and the surrogate of the resul
   REQUIRE(r.report >= 0);
   CHECK(r.active[static_cast<std::size_t>(r.report)]);
   const std::string j = commands::global_json(r).dump(2);
-  CHECK(j.find("\"segment\": \"" + r.segments[static_cast<std::size_t>(r.report)] + "\"") != std::string::npos);
+  CHECK(vasotone_test::has_value(j, "segment", nlohmann::json(r.segments[static_cast<std::size_t>(r.report)]).dump()));
   CHECK(r.law.c / units::mmHg == Approx(73.509));
   CHECK(commands::global_text(r).find("segment '" + r.segments[static_cast<std::size_t>(r.report)] + "': TAWSS") == 0);
   o.surrogate = "1,2,3";
@@ -74,7 +75,7 @@ TEST_CASE("commands: tables info of the shipped table and of a missing file", "[
   const std::string text = commands::tables_info_text(r);
   CHECK(text.find(kTable + ": vasotone table, schema ") == 0);
   CHECK(text.find(" (complete)\n") != std::string::npos);
-  CHECK(commands::tables_info_json(r).dump(2).find("\"complete\": true") != std::string::npos);
+  CHECK(vasotone_test::has_value(commands::tables_info_json(r).dump(2), "complete", "true"));
   o.file = "/nonexistent/table.h5";
   CHECK_THROWS_WITH(commands::run_tables_info(o), Catch::Contains("/nonexistent/table.h5"));
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/support/run_cli.h"
+#include "support/json_values.h"
 
 namespace {
 using Run = vasotone_test::CliResult;
@@ -70,12 +71,12 @@ TEST_CASE("calibrate cli: --evaluate reports the residuals and writes a usable -
   const Run r = vasotone_test::run_vasotone("calibrate " + s + " --evaluate --start elastin=2.5 --out " + out + " --json");
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("\"rms_percent\"") != std::string::npos);
-  CHECK(r.out.find("\"line\": 7") != std::string::npos);  // the point of line 7 (passive, 200 mmHg)
+  CHECK(!vasotone_test::json_values(r.out, "rms_percent").empty());
+  CHECK(vasotone_test::has_value(r.out, "line", "7"));  // the point of line 7 (passive, 200 mmHg)
   CHECK(std::filesystem::exists(std::filesystem::path(out) / "residuals.csv"));
   // fit.toml as --config: elastin x 2.5 of the spec's 10 kPa
   const Run p = vasotone_test::run_vasotone("params --config " + out + "/fit.toml --json");
   REQUIRE(p.status == 0);
-  CHECK(p.out.find("\"elastin_shear_modulus_kPa\": 25") != std::string::npos);
-  CHECK(p.out.find("\"mesh_circumferential\": 32") != std::string::npos);
+  CHECK(vasotone_test::has_value(p.out, "elastin_shear_modulus_kPa", "25"));
+  CHECK(vasotone_test::has_value(p.out, "mesh_circumferential", "32"));
 }

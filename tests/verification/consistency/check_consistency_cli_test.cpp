@@ -18,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support/json_values.h"
 
 using namespace std::string_literals;
 namespace fs = std::filesystem;
@@ -34,16 +35,7 @@ using Run = vasotone_test::CliResult;
 Run run(const std::string& args) { return vasotone_test::run_vasotone(args); }
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
-// The values of one JSON key in the order they appear (the run's steps).
-std::vector<std::string> values_of(const std::string& json, const std::string& key) {
-  std::vector<std::string> out;
-  const std::string tag = "\"" + key + "\": ";
-  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
-    const auto start = at + tag.size();
-    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
-  }
-  return out;
-}
+using vasotone_test::values_of;  // the values of one JSON key in document order (the run's steps)
 
 // The test files, written once per process; each table is built on first use (ctest runs every test case in its own
 // process: the dense table, ~10 s, only where it is needed).

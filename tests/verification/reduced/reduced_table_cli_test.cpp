@@ -25,6 +25,7 @@
 #include "offline/mesh/mesh.h"
 #include "runtime/local_model.h"
 #include "tests/support/run_cli.h"
+#include "support/json_values.h"
 
 namespace fs = std::filesystem;
 
@@ -40,15 +41,7 @@ std::string coarse_table(const std::string& path = kTable) {
   REQUIRE(fs::exists(path));
   return path;
 }
-std::vector<std::string> values_of(const std::string& json, const std::string& key) {
-  std::vector<std::string> out;
-  const std::string tag = "\"" + key + "\": ";
-  for (auto at = json.find(tag); at != std::string::npos; at = json.find(tag, at + 1)) {
-    const auto start = at + tag.size();
-    out.push_back(json.substr(start, json.find_first_of(",\n}", start) - start));
-  }
-  return out;
-}
+using vasotone_test::values_of;
 }  // namespace
 
 // The fixture setup (hidden from Catch's listing, so not discovered: tests/CMakeLists.txt adds it to ctest).
@@ -68,7 +61,7 @@ TEST_CASE("reduced transient model: coarse table: build and train", "[.coarse-ta
   auto t = vasotone_test::run_vasotone("tables train " + kDir + "/grid.toml --table " + tmp + " --json");
   INFO(t.err);
   REQUIRE(t.status == 0);
-  CHECK(t.out.find("\"chemistry_modes\": 60") != std::string::npos);  // 30 + 30 (NO, ROS)
+  CHECK(vasotone_test::has_value(t.out, "chemistry_modes", "60"));  // 30 + 30 (NO, ROS)
   fs::rename(tmp, kTable);
 }
 

@@ -25,6 +25,7 @@
 #include "offline/tables/builder.h"
 #include "offline/tables/checkpoint.h"
 #include "offline/tables/parallel.h"
+#include "support/json_values.h"
 
 using namespace vasotone;
 namespace fs = std::filesystem;
@@ -139,8 +140,8 @@ TEST_CASE("tables build --shard K/N, merge, info and query: reports and refusals
                 .status == 0);
   const Run partial = run("tables info " + dir + "/s1.h5 --json");
   REQUIRE(partial.status == 0);
-  CHECK(partial.out.find("\"complete\": false") != std::string::npos);
-  CHECK(partial.out.find("\"shard\": \"1/2\"") != std::string::npos);
+  CHECK(vasotone_test::has_value(partial.out, "complete", "false"));
+  CHECK(vasotone_test::has_value(partial.out, "shard", "\"1/2\""));
   // An incomplete table is refused by query (exit 2, naming the shard).
   const Run q0 = run("tables query " + dir + "/s1.h5 --no-ratio 1 --fallback error" + std::string(kTableSets));
   CHECK(q0.status == 2);
@@ -152,16 +153,16 @@ TEST_CASE("tables build --shard K/N, merge, info and query: reports and refusals
 
   const Run info = run("tables info " + dir + "/all.h5 --json" + std::string(kTableSets));
   REQUIRE(info.status == 0);
-  CHECK(info.out.find("\"complete\": true") != std::string::npos);
-  CHECK(info.out.find("\"parameters_match\": true") != std::string::npos);
-  CHECK(info.out.find("\"points_total\": 8") != std::string::npos);
+  CHECK(vasotone_test::has_value(info.out, "complete", "true"));
+  CHECK(vasotone_test::has_value(info.out, "parameters_match", "true"));
+  CHECK(vasotone_test::has_value(info.out, "points_total", "8"));
 
   // Query at a node: the stored fit of that point (source table).
   const auto t = table::read_table(dir + "/all.h5", false);
   const int i = t.grid.index(0, 0, 1);  // healthy, 110 mmHg, N = 1
   const Run q = run("tables query " + dir + "/all.h5 --no-ratio 1 --mean-pressure-mmHg 110 --json" + std::string(kTableSets));
   REQUIRE(q.status == 0);
-  CHECK(q.out.find("\"source\": \"table\"") != std::string::npos);
+  CHECK(vasotone_test::has_value(q.out, "source", "\"table\""));
   char a_text[64];
   std::snprintf(a_text, sizeof a_text, "\"a_cm2\": %.12g", t.points[i].fit.a / units::cm2);
   CHECK(q.out.find(std::string(a_text).substr(0, 18)) != std::string::npos);

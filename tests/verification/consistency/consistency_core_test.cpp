@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <set>
+#include <nlohmann/json.hpp>
 
 #include "runtime/consistency.h"
 #include "runtime/network.h"
@@ -222,14 +222,11 @@ TEST_CASE("consistency: the compared slow quantities are exactly the run's JSON 
   Parameters p = short_study();
   p.scenario.duration = 0;
   const ScenarioResult r = run_with(p, 1.0);
-  const std::string text = scenario_json(r, p).dump(2);
-  const auto steps = text.find("\"steps\"");
-  REQUIRE(steps != std::string::npos);
-  const std::string step = text.substr(steps, text.find('}', steps) - steps);
+  const auto doc = nlohmann::ordered_json::parse(scenario_json(r, p).dump(2));  // parsed, not scanned
+  REQUIRE(doc.contains("steps"));
+  REQUIRE(!doc["steps"].empty());
   std::set<std::string> run_keys;
-  const std::regex key("\"([A-Za-z_]+)\":");
-  for (auto it = std::sregex_iterator(step.begin(), step.end(), key); it != std::sregex_iterator(); ++it)
-    run_keys.insert((*it)[1]);
+  for (const auto& [k, v] : doc["steps"][0].items()) run_keys.insert(k);
   // Not compared: the step's time and rate (the same on both paths), the solver's counts and the model that
   // answered (local_model: "table" | "full"), the lumen law's name and range flag (law, out_of_range).
   for (const char* k : {"steps", "t_min", "heart_rate_bpm", "iterations", "converged", "local_model", "law", "out_of_range"})

@@ -14,6 +14,10 @@
 //   bool admissible(const Vector& x) const      a trial that is not admissible is refused by the line searches
 //   double max_admissible_step(x, dx) const     the first step length a line search tries (AdmissibilityFloor)
 //   double merit(const Vector& x)               the line-search merit (ArmijoBacktracking); default: norm(F(x))
+//   TwoBlockNorm residual_blocks(const Vector& F) const   the residual measured in two blocks (FE: displacement and
+//                                               pressure equations); NewtonSolver's tests and WeightedMerit then
+//                                               use it, and Result::residual is its strict() norm
+//   void monitor(double residual)               called with the residual norm of every iterate tested (a history)
 //
 // The loops of vasotone this layer describes (status: ported = uses this layer; not yet = same policies, own loop):
 //  - Network cold start (runtime/network.cpp, ported): plain Newton (Jacobian every iteration, FiniteBacktracking:
@@ -37,11 +41,15 @@
 //    solves too; a stale one that fails the search is refreshed there), AposterioriIncrement (scaled residual
 //    <= 1e-14, or theta/(1-theta)|dx| <= 1e-10 before a step); bool + ChemSolveReport; the steady solve's
 //    pseudo-transient continuation stays in solve_steady (a driver of these solves, as wall_chemistry.cpp).
-//  - FE cross section (offline/fe/cross_section_model.cpp, not yet): strict decrease of the weighted merit
-//    sqrt(|r_u|^2 + w^2 |r_p|^2), w = min(1, mu/kappa) (WeightedMerit), halving max_line_search times, Jacobian
-//    every iteration (CHOLMOD LDL^T, UMFPACK fallback), ResidualTest with the PlateauRule (a search without
-//    decrease, or a round-off increment, within 1e3 of the tolerance, is converged); bool + `why` string;
-//    Continuation in (p, lambda_z, state) with step doubling/halving (offline/sweep/pressure_sweep.cpp drives it).
+//  - FE cross section (offline/fe/cross_section_model.cpp, ported): x = (u, p_e) stacked, F = (r_u, m_e); the
+//    residual measured by TwoBlockNorm (displacement and pressure equations, both as forces); WeightedMerit (strict
+//    decrease of sqrt(|r_u|^2 + w^2 |r_p|^2), w = min(1, mu/kappa), max_line_search halvings, an inverted trial
+//    skipped), EveryIteration (CHOLMOD LDL^T, UMFPACK fallback), ResidualTest on both blocks with the PlateauRule
+//    (a search without decrease, or a round-off increment, within 1e3 of the tolerance, is converged); bool + `why`
+//    string. Warm starts: MeritRatioStep (full chord steps while the merit falls by < 0.5), CallerFactored, the
+//    two-block ResidualTest without plateau, 8 iterations, and ChordRefreshRule (refactorize after more than 4
+//    iterations or a merit ratio above 0.2). The homotopy in (p, lambda_z, state) runs on continuation() (step
+//    doubling/halving, max_step_cuts; offline/sweep/pressure_sweep.cpp drives it).
 //  - Not Newton loops, left as they are: runtime/reduced_transient_model.cpp (bisection and Illinois regula falsi
 //    on bracketed scalar equations), offline/local/local_steady.cpp (a driver of the chemistry and FE solves).
 #include <algorithm>
@@ -123,6 +131,49 @@ double max_step(const P& p, const Vector& x, const Vector& dx) {
 }
 }  // namespace detail
 
+// ---- Two-block residual norm (FE: the displacement equations and the element pressure equations). ----
+// Both blocks in one unit (the FE gives the pressure equations as forces ||G_e|| m_e, N/m). merit() weighs the
+// second block by `weight` (the FE's mu/kappa: a linearised step of strain eps leaves a volume error O(eps^2),
+// which the next step removes; weighed by kappa every large but good step would look like a failure); strict() is
+// the unweighted norm (the reported residual, the plateau rule); the residual test asks for both blocks.
+struct TwoBlockNorm {
+  double first = 0.0, second = 0.0, weight = 1.0;
+  double merit() const { return std::sqrt(first * first + weight * weight * second * second); }
+  double strict() const { return std::sqrt(first * first + second * second); }
+  bool within(double tol) const { return first <= tol && second <= tol; }
+};
+
+namespace detail {
+template <class P, class = void>
+struct HasResidualBlocks : std::false_type {};
+template <class P>
+struct HasResidualBlocks<P,
+                         std::void_t<decltype(std::declval<const P&>().residual_blocks(std::declval<const Vector&>()))>>
+    : std::true_type {};
+template <class P, class = void>
+struct HasMonitor : std::false_type {};
+template <class P>
+struct HasMonitor<P, std::void_t<decltype(std::declval<P&>().monitor(0.0))>> : std::true_type {};
+
+// The residual as the tests see it: the problem's block norms, or norm(F).
+template <class P>
+auto residual_measure(const P& p, const Vector& F) {
+  if constexpr (HasResidualBlocks<P>::value) {
+    return p.residual_blocks(F);
+  } else {
+    return p.norm(F);
+  }
+}
+inline double scalar_norm(double n) { return n; }
+inline double scalar_norm(const TwoBlockNorm& n) { return n.strict(); }
+inline double merit_of(double n) { return n; }
+inline double merit_of(const TwoBlockNorm& n) { return n.merit(); }
+template <class P>
+void monitor(P& p, double residual) {
+  if constexpr (HasMonitor<P>::value) p.monitor(residual);
+}
+}  // namespace detail
+
 // ---- Convergence tests: residual_met(norm F) before a step, step_met(...) after it. ----
 
 // |dx| <= tol (1 + |x|) after the update (backward Euler 1e-12, SDIRK3 1e-9: far below the local error).
@@ -182,7 +233,8 @@ struct PlateauRule {
   double increment_floor = 0.0;  // absolute; 0: only the stalled-search half of the rule
 };
 
-// norm(F) <= tol before a step (and once more after the last one), with the plateau rule when plateau.factor > 0:
+// norm(F) <= tol (or both blocks of a TwoBlockNorm) before a step (and once more after the last one), with the
+// plateau rule when plateau.factor > 0:
 // a search that finds no decrease at a residual within factor * tol, or a step below plateau.increment_floor
 // that lands within factor * tol, is converged (FE).
 struct ResidualTest {
@@ -192,6 +244,13 @@ struct ResidualTest {
   void start() { at_round_off = false; }
   bool residual_met(double r) {
     const bool met = r <= tolerance || (at_round_off && plateau.factor > 0 && r <= plateau.factor * tolerance);
+    at_round_off = false;
+    return met;
+  }
+  // Two blocks (FE): both within the tolerance, or the plateau rule on the strict norm.
+  bool residual_met(const TwoBlockNorm& n) {
+    const bool met =
+        n.within(tolerance) || (at_round_off && plateau.factor > 0 && n.strict() <= plateau.factor * tolerance);
     at_round_off = false;
     return met;
   }
@@ -266,11 +325,14 @@ struct AdmissibilityFloor {
   }
 };
 
-// ---- Line searches: search(p, x, dx, test, out) sets x to the accepted x + alpha dx. ----
+// ---- Line searches: search(p, x, F, dx, test) sets x to the accepted x + alpha dx. ----
+// F holds F(x) on entry. A search that leaves F(x + alpha dx) of the accepted trial in F says so (residual_known):
+// the solver then does not evaluate it again (FE: an assembly per residual).
 struct SearchOutcome {
   bool accepted = false;
   double alpha = 1.0;
   double merit = std::numeric_limits<double>::quiet_NaN();
+  bool residual_known = false;
 };
 
 // Full Newton steps, x += dx in place (the implicit steppers).
@@ -278,7 +340,7 @@ struct FullStep {
   template <class P>
   void start(P&, const Vector&) {}
   template <class P, class Test>
-  SearchOutcome search(P&, Vector& x, const Vector& dx, Test&) {
+  SearchOutcome search(P&, Vector& x, Vector&, const Vector& dx, Test&) {
     x += dx;
     return {true, 1.0};
   }
@@ -297,7 +359,7 @@ struct FiniteBacktracking {
     F_trial.resize(x.size());
   }
   template <class P, class Test>
-  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test&) {
+  SearchOutcome search(P& p, Vector& x, Vector&, const Vector& dx, Test&) {
     double alpha = 1.0;
     trial = x + dx;
     for (int ls = 0; ls < max_halvings; ++ls) {
@@ -339,7 +401,7 @@ struct ArmijoBacktracking {
     merit_x = merit(p, x);
   }
   template <class P, class Test>
-  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test& test) {
+  SearchOutcome search(P& p, Vector& x, Vector&, const Vector& dx, Test& test) {
     double alpha = 1.0;
     for (;;) {
       trial = x + alpha * dx;
@@ -353,6 +415,86 @@ struct ArmijoBacktracking {
       alpha *= 0.5;
       if (alpha < min_step) return {false, alpha, merit_x};
     }
+  }
+};
+
+// Strict decrease of the merit (FE): alpha = 1, 1/2, ... (max_halvings + 1 trials) until merit(F(x + alpha dx))
+// < merit(F(x)), the merit being TwoBlockNorm::merit() of the problem's residual_blocks (or norm(F)). A trial whose
+// residual cannot be evaluated (FE: an inverted element, det F <= 0) or that is not admissible is skipped (halved).
+// No sufficient-decrease constant: the FE merit is at round-off near the solution, where the plateau rule of
+// ResidualTest decides. The accepted trial's residual is handed back (residual_known). `accepted` says whether the
+// last search found a step (the FE restores its assembly scratch after one that did not).
+struct WeightedMerit {
+  WeightedMerit(int halvings = 8) : max_halvings(halvings) {}
+  int max_halvings;
+  bool accepted = true;
+  Vector trial, F_trial;
+  template <class P>
+  void start(P&, const Vector& x) {
+    trial.resize(x.size());
+    accepted = true;
+  }
+  template <class P, class Test>
+  SearchOutcome search(P& p, Vector& x, Vector& F, const Vector& dx, Test&) {
+    const double m0 = detail::merit_of(detail::residual_measure(p, F));
+    double alpha = 1.0;
+    for (int ls = 0; ls <= max_halvings; ++ls, alpha *= 0.5) {
+      trial = x + alpha * dx;
+      if (!detail::admissible(p, trial) || !p.residual(trial, F_trial) || !F_trial.allFinite()) continue;
+      const double m = detail::merit_of(detail::residual_measure(p, F_trial));
+      if (m < m0) {
+        x.swap(trial);
+        F.swap(F_trial);
+        accepted = true;
+        return {true, alpha, m, true};
+      }
+    }
+    accepted = false;
+    return {false, alpha, m0};
+  }
+};
+
+// Full steps of a chord iteration (FE warm starts, with a stored factorisation): a step is taken while it lowers
+// the merit by the factor max_ratio (0.5) or more; a slower step, or a trial that cannot be evaluated, ends the
+// iteration (LineSearchFailed: the stored matrix no longer fits; the caller falls back to Newton or to the
+// continuation). `trials` counts the trial residuals, `worst` is the largest merit ratio accepted (for
+// ChordRefreshRule).
+struct MeritRatioStep {
+  MeritRatioStep(double ratio = 0.5) : max_ratio(ratio) {}
+  double max_ratio;
+  int trials = 0;
+  double worst = 0.0;
+  Vector trial, F_trial;
+  template <class P>
+  void start(P&, const Vector& x) {
+    trial.resize(x.size());
+    trials = 0;
+    worst = 0.0;
+  }
+  template <class P, class Test>
+  SearchOutcome search(P& p, Vector& x, Vector& F, const Vector& dx, Test&) {
+    const double m0 = detail::merit_of(detail::residual_measure(p, F));  // before the trial (FE: its scratch)
+    trial = x + dx;
+    ++trials;
+    if (!detail::admissible(p, trial) || !p.residual(trial, F_trial) || !F_trial.allFinite()) return {false, 1.0};
+    const double m = detail::merit_of(detail::residual_measure(p, F_trial));
+    const double q = m / m0;
+    if (!(q < max_ratio)) return {false, 1.0, m};
+    worst = std::max(worst, q);
+    x.swap(trial);
+    F.swap(F_trial);
+    return {true, 1.0, m, true};
+  }
+};
+
+// When a chord solve's stored factorisation is refreshed at its solution (FE warm starts): after more than
+// max_iterations chord iterations, or a worst merit ratio above max_ratio (0.2): the matrix has drifted from the
+// solutions it now serves, and the next solve would stall at MeritRatioStep's 0.5.
+struct ChordRefreshRule {
+  int max_iterations = 4;
+  double max_ratio = 0.2;
+  bool refresh(int iterations, double worst_ratio) const {
+    return iterations > max_iterations || worst_ratio > max_ratio;
   }
 };
 
@@ -374,7 +516,7 @@ struct DeuflhardMonotonicity {
     dx_bar.resize(x.size());
   }
   template <class P, class Test>
-  SearchOutcome search(P& p, Vector& x, const Vector& dx, Test&) {
+  SearchOutcome search(P& p, Vector& x, Vector&, const Vector& dx, Test&) {
     const double inc = p.norm(dx);
     double alpha = std::min(1.0, detail::max_step(p, x, dx));
     while (alpha >= min_step) {
@@ -394,9 +536,10 @@ struct DeuflhardMonotonicity {
 };
 
 // ---- The Newton iteration. ----
-// Per iteration: F(x) (NotAdmissible if it cannot be evaluated), the residual test, J(x) when the reuse policy
-// asks (Singular if it cannot be factorised), dx = -J^{-1} F (Singular if not finite), the line search
-// (LineSearchFailed, unless the test's plateau rule accepts the stalled residual), the increment test. After
+// Per iteration: F(x) (NotAdmissible if it cannot be evaluated; not evaluated again when the line search handed
+// it back), the residual test (on the problem's residual_blocks if it has them; monitor() sees each residual), J(x)
+// when the reuse policy asks (Singular if it cannot be factorised), dx = -J^{-1} F (Singular if not finite), the line
+// search (LineSearchFailed, unless the test's plateau rule accepts the stalled residual), the increment test. After
 // max_iterations steps the residual is evaluated once more (MaxIterations unless the residual test is met).
 // The work vectors live in the solver: repeated solves of one size do not allocate.
 template <class LineSearch = FullStep, class Reuse = EveryIteration, class Test = RelativeIncrement>
@@ -414,21 +557,22 @@ class NewtonSolver {
     search_.start(p, x);
     reuse_.start();
     test_.start();
+    bool known = false;  // F_ holds F(x) already: the line search evaluated it at the accepted trial
     for (int it = 0; it < control_.max_iterations; ++it) {
-      if (!p.residual(x, F_) || !F_.allFinite()) return finish(res, Status::NotAdmissible);
-      res.residual = p.norm(F_);
-      if (test_.residual_met(res.residual)) return finish(res, Status::Converged);
+      if (!known && (!p.residual(x, F_) || !F_.allFinite())) return finish(res, Status::NotAdmissible);
+      if (residual_met(p, res)) return finish(res, Status::Converged);
       if (reuse_.refresh(it)) {
         ++res.jacobian_updates;
         if (!p.update_jacobian(x)) return finish(res, Status::Singular);
       }
       p.solve(F_, dx_);
       if (!dx_.allFinite()) return finish(res, Status::Singular);
-      const SearchOutcome s = search_.search(p, x, dx_, test_);
+      const SearchOutcome s = search_.search(p, x, F_, dx_, test_);
       res.step_length = s.alpha;
       res.merit = s.merit;
       if (!s.accepted)
         return finish(res, test_.stalled_met(res.residual) ? Status::Converged : Status::LineSearchFailed);
+      known = s.residual_known;
       ++res.iterations;
       if (!x.allFinite()) return finish(res, Status::NotAdmissible);
       res.increment = s.alpha * p.norm(dx_);
@@ -436,9 +580,8 @@ class NewtonSolver {
       if (test_.step_met(p, s.alpha, dx_, x)) return finish(res, Status::Converged);
     }
     // The residual after the last step (a residual test may be met there; increment tests are not).
-    if (!p.residual(x, F_) || !F_.allFinite()) return finish(res, Status::NotAdmissible);
-    res.residual = p.norm(F_);
-    return finish(res, test_.residual_met(res.residual) ? Status::Converged : Status::MaxIterations);
+    if (!known && (!p.residual(x, F_) || !F_.allFinite())) return finish(res, Status::NotAdmissible);
+    return finish(res, residual_met(p, res) ? Status::Converged : Status::MaxIterations);
   }
 
   Control& control() { return control_; }
@@ -450,6 +593,14 @@ class NewtonSolver {
   static const Result& finish(Result& r, Status s) {
     r.status = s;
     return r;
+  }
+  // The residual test at F_ = F(x): its norm (the strict one of a TwoBlockNorm) into res, the monitor, the test.
+  template <class P>
+  bool residual_met(P& p, Result& res) {
+    const auto n = detail::residual_measure(p, F_);
+    res.residual = detail::scalar_norm(n);
+    detail::monitor(p, res.residual);
+    return test_.residual_met(n);
   }
   Control control_;
   LineSearch search_;

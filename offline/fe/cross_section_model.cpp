@@ -11,6 +11,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include "common/errors.h"
+#include "common/newton.h"
 #include "common/tone_maps.h"
 #include "offline/fe/element.h"
 #include "offline/fe/q1.h"
@@ -124,7 +125,7 @@ struct CrossSectionModel::Impl {
   std::vector<char> is_fixed;
   double force_scale = 1.0;                  // ||f_ext|| of 1 kPa on the reference intima, N/m
   double length_scale = 1.0;                 // mean inner radius, m
-  double merit_weight = 1e-4;                // mu / kappa of the media (line-search merit, see Norms)
+  double merit_weight = 1e-4;                // mu / kappa of the media (line-search merit: MixedProblem)
 
   // Sparse tangent with a fixed pattern; scatter maps into its value array (-1: constrained, skipped).
   Eigen::SparseMatrix<double> K;
@@ -262,7 +263,7 @@ struct CrossSectionModel::Impl {
   }
 
   // Element dof values of a global vector.
-  Vec8 gather(const Eigen::VectorXd& v, int e) const {
+  Vec8 gather(const Eigen::Ref<const Eigen::VectorXd>& v, int e) const {
     Vec8 ue;
     for (int a = 0; a < 4; ++a) ue.segment<2>(2 * a) = v.segment<2>(2 * mesh.elements(a, e));
     return ue;
@@ -271,10 +272,10 @@ struct CrossSectionModel::Impl {
   // Assembles, at displacement uv and element pressures pv (the mixed unknowns of Eq. 5), the raw
   // u-residual r (internal - external, all dofs), the pressure mismatch m_e = kappa (Jbar_e - 1) - p_e,
   // the element volume gradients G_e, the potential (exact when p_e = kappa (Jbar_e - 1)) and
-  // optionally the Newton matrix into K (constrained rows/columns replaced by the identity). With pv ==
-  // nullptr the pressure is condensed (m = 0). Returns false if an element is inverted or a value is
-  // not finite.
-  bool assemble(const Eigen::VectorXd& uv, const Eigen::VectorXd* pv, double p, double lz,
+  // optionally the Newton matrix into K (constrained rows/columns replaced by the identity). pv points to
+  // the element pressures; with pv == nullptr the pressure is condensed (m = 0). Returns false if an element
+  // is inverted or a value is not finite.
+  bool assemble(const Eigen::Ref<const Eigen::VectorXd>& uv, const double* pv, double p, double lz,
                 const std::vector<InelasticState>& s, Eigen::VectorXd& r, double& potential, bool with_tangent) {
     const auto t0 = Clock::now();
     r.setZero(n_dofs);
@@ -285,7 +286,7 @@ struct CrossSectionModel::Impl {
     bool ok = true;
     for (int e = 0; e < mesh.num_elements() && ok; ++e) {
       const Vec8 ue = gather(uv, e);
-      const double* pe_ptr = pv ? &(*pv)[e] : nullptr;
+      const double* pe_ptr = pv ? pv + e : nullptr;
       if (!q1p0_element(geo[e], *law[e], s[e], kappa[e], lz, ue, with_tangent, out, pe_ptr)) {
         ok = false;
         break;
@@ -332,27 +333,6 @@ struct CrossSectionModel::Impl {
     return ok;
   }
 
-  // Norms of the mixed residual over the free dofs: the u-equation and the pressure equations, the
-  // latter as forces (||G_e|| m_e) so both have the same unit (N/m). The line-search merit weighs the
-  // pressure equations by mu/kappa, i.e. measures their volume error with the deviatoric stiffness: a
-  // linearised step of strain eps leaves a volume error O(eps^2), which the next Newton step removes;
-  // weighed by kappa it would make every large but good step look like a failure.
-  struct Norms {
-    double u = 0, p = 0, weight = 1;
-    double merit() const { return std::sqrt(u * u + weight * weight * p * p); }
-    double strict() const { return std::sqrt(u * u + p * p); }
-  };
-  Norms norms(const Eigen::VectorXd& r) const {
-    Norms n;
-    for (int d = 0; d < n_dofs; ++d)
-      if (!is_fixed[d]) n.u += r[d] * r[d];
-    for (int e = 0; e < mesh.num_elements(); ++e) n.p += G[e].squaredNorm() * mismatch[e] * mismatch[e];
-    n.u = std::sqrt(n.u);
-    n.p = std::sqrt(n.p);
-    n.weight = merit_weight;
-    return n;
-  }
-
   double residual_tolerance(double p) const {
     // Scale: the external force at this pressure, but at least that of 1 kPa (p = 0 is a valid target).
     return options.residual_tolerance * force_scale * std::max(1.0, std::abs(p) / 1e3);
@@ -369,110 +349,146 @@ struct CrossSectionModel::Impl {
     return pv;
   }
 
-  // The Newton increment (du, dp) for residual r with factorization f, from the scratch G, mismatch of the
-  // assembly at the current iterate: condensed right-hand side -(r_u + sum_e G_e m_e) (element.h), then
-  // the element pressures recovered from du.
-  void condensed_step(const TangentFactor& f, const Eigen::VectorXd& r, Eigen::VectorXd& rhs, Eigen::VectorXd& du,
-                      Eigen::VectorXd& dp) {
+  // The Newton increment dx = (du, dp) for F = (r, m) with factorization f, from the scratch G of the assembly
+  // at the current iterate: condensed right-hand side -(r_u + sum_e G_e m_e) (element.h), then the element
+  // pressures recovered from du.
+  void condensed_step(const TangentFactor& f, const Eigen::VectorXd& F, Eigen::VectorXd& rhs, Eigen::VectorXd& dx) {
     const auto t0 = Clock::now();
     const int ne = mesh.num_elements();
-    rhs = -r;
+    rhs = -F.head(n_dofs);
     for (int e = 0; e < ne; ++e)
-      for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * mismatch[e];
+      for (int a = 0; a < 4; ++a) rhs.segment<2>(2 * mesh.elements(a, e)) -= G[e].segment<2>(2 * a) * F[n_dofs + e];
     for (int d : fixed) rhs[d] = 0.0;
-    du = f.solve(rhs);
-    for (int e = 0; e < ne; ++e) dp[e] = mismatch[e] + kappa[e] / geo[e].volume * G[e].dot(gather(du, e));
+    dx.resize(n_dofs + ne);
+    dx.head(n_dofs) = f.solve(rhs);
+    for (int e = 0; e < ne; ++e)
+      dx[n_dofs + e] = F[n_dofs + e] + kappa[e] / geo[e].volume * G[e].dot(gather(dx.head(n_dofs), e));
     stats.solve_seconds += seconds_since(t0);
   }
 
-  // Mixed Newton (u and the element pressures) with backtracking line search on the residual norm, for
-  // the target (p, lz, s), starting from (uv, pv), updated in place. Returns true on convergence; `why`
-  // and `last_residual` describe a failure. Factorizes into `tf` (default: the model's own solver).
+  // The mixed equations (u and the element pressures of Eq. 5) at one target (p, lz, s) as a nonlinear:: problem
+  // (common/newton.h): x = (u, p_e) and F = (r_u, m_e) stacked, n_dofs + elements long. The assembly has side
+  // effects the solver's order relies on: residual() assembles, at x, K (with_tangent) and the scratch G and
+  // mismatch, so update_jacobian() factorizes the K of the last residual (NewtonSolver evaluates F(x), or takes it
+  // from the line search, right before), and solve() and residual_blocks() read the G of the last assembly (they
+  // are called at the iterate just evaluated; after a failed line search, restore_scratch() puts the iterate's G
+  // and mismatch back).
+  struct MixedProblem {
+    Impl& m;
+    double p, lz;
+    const std::vector<InelasticState>& s;
+    TangentFactor& f;
+    bool with_tangent = true;    // false: chord iterations on a stored factorization
+    bool record_history = true;  // the residual of every iterate into stats.last_residual_history
+    bool factor_failed = false;  // the last factorization failed (as opposed to a non-finite step)
+    Eigen::VectorXd r, rhs, m_lin;
+    std::vector<Vec8> G_lin;  // G, mismatch at the last factorization (the iterate of the line search)
+
+    MixedProblem(Impl& model, double p_lumen, double lambda_z_, const std::vector<InelasticState>& state,
+                 TangentFactor& factor_)
+        : m(model), p(p_lumen), lz(lambda_z_), s(state), f(factor_) {}
+
+    bool residual(const Eigen::VectorXd& x, Eigen::VectorXd& F) {
+      ++m.stats.residual_evaluations;
+      double pot = 0.0;
+      const bool ok = m.assemble(x.head(m.n_dofs), x.data() + m.n_dofs, p, lz, s, r, pot, with_tangent);
+      F.resize(x.size());
+      F.head(m.n_dofs) = r;
+      F.tail(x.size() - m.n_dofs) = m.mismatch;
+      return ok;
+    }
+    bool update_jacobian(const Eigen::VectorXd&) {
+      ++m.stats.newton_iterations;
+      const auto t0 = Clock::now();
+      bool lu_fallback = false;
+      const bool factored = f.factorize(m.K, m.options.cholesky, lu_fallback);
+      if (lu_fallback) ++m.stats.lu_fallbacks;
+      ++m.stats.factorizations;
+      m.stats.factor_seconds += seconds_since(t0);
+      factor_failed = !factored;
+      G_lin = m.G;
+      m_lin = m.mismatch;
+      return factored;
+    }
+    void solve(const Eigen::VectorXd& F, Eigen::VectorXd& dx) { m.condensed_step(f, F, rhs, dx); }
+    // Increments: the largest displacement component (the round-off test is on the geometry).
+    double norm(const Eigen::VectorXd& dx) const { return dx.head(m.n_dofs).lpNorm<Eigen::Infinity>(); }
+    // The u-equation over the free dofs and the pressure equations as forces (||G_e|| m_e), both N/m; the merit
+    // weight mu/kappa (see TwoBlockNorm, WeightedMerit).
+    nonlinear::TwoBlockNorm residual_blocks(const Eigen::VectorXd& F) const {
+      nonlinear::TwoBlockNorm n;
+      for (int d = 0; d < m.n_dofs; ++d)
+        if (!m.is_fixed[d]) n.first += F[d] * F[d];
+      for (int e = 0; e < m.mesh.num_elements(); ++e)
+        n.second += m.G[e].squaredNorm() * F[m.n_dofs + e] * F[m.n_dofs + e];
+      n.first = std::sqrt(n.first);
+      n.second = std::sqrt(n.second);
+      n.weight = m.merit_weight;
+      return n;
+    }
+    void monitor(double residual) {
+      if (record_history) m.stats.last_residual_history.push_back(residual);
+    }
+    void restore_scratch() {
+      m.G = G_lin;
+      m.mismatch = m_lin;
+    }
+  };
+
+  static Eigen::VectorXd stacked(const Eigen::VectorXd& uv, const Eigen::VectorXd& pv) {
+    Eigen::VectorXd x(uv.size() + pv.size());
+    x << uv, pv;
+    return x;
+  }
+  void unstack(const Eigen::VectorXd& x, Eigen::VectorXd& uv, Eigen::VectorXd& pv) const {
+    uv = x.head(n_dofs);
+    pv = x.tail(mesh.num_elements());
+  }
+
+  // Mixed Newton (u and the element pressures) with the strict-decrease line search on the weighted merit, for
+  // the target (p, lz, s), starting from (uv, pv), updated in place (to the last accepted iterate). Returns true on
+  // convergence; `why` and `last_residual` describe a failure. Factorizes into `tf` (default: the model's own
+  // solver). Policies: nonlinear::WeightedMerit (max_line_search halvings), EveryIteration, ResidualTest on both
+  // blocks with the round-off plateau (PlateauRule: 1e3 tol, increment floor increment_tolerance * length_scale;
+  // the floor grows with kappa and the number of dofs, on fine meshes it can exceed tol).
   bool newton(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
               std::string& why, double& last_residual, TangentFactor* tf = nullptr) {
-    TangentFactor& f = tf ? *tf : factor;
-    const int ne = mesh.num_elements();
-    Eigen::VectorXd r(n_dofs), r_try(n_dofs), u_try(n_dofs), p_try(ne), du(n_dofs), dp(ne), rhs(n_dofs);
-    std::vector<Vec8> G_keep(ne);
-    Eigen::VectorXd m_keep(ne);
-    double pot = 0.0;
+    using Solver =
+        nonlinear::NewtonSolver<nonlinear::WeightedMerit, nonlinear::EveryIteration, nonlinear::ResidualTest>;
+    MixedProblem prob{*this, p, lz, s, tf ? *tf : factor};
+    Solver solver({options.max_iterations}, nonlinear::WeightedMerit(options.max_line_search), {},
+                  {residual_tolerance(p), {1e3, options.increment_tolerance * length_scale}});
+    Eigen::VectorXd x = stacked(uv, pv);
     stats.last_residual_history.clear();
-    ++stats.residual_evaluations;
-    if (!assemble(uv, &pv, p, lz, s, r, pot, true)) {
-      why = "inverted element at the start point";
-      last_residual = NAN;
-      return false;
-    }
-    const double tol = residual_tolerance(p);
-    Norms nr = norms(r);
-    for (int it = 0; it <= options.max_iterations; ++it) {
-      stats.last_residual_history.push_back(nr.strict());
-      last_residual = nr.strict();
-      if (nr.u <= tol && nr.p <= tol) return true;
-      if (it == options.max_iterations) break;
-      ++stats.newton_iterations;
-      auto t0 = Clock::now();
-      bool lu_fallback = false;
-      const bool factored = f.factorize(K, options.cholesky, lu_fallback);
-      if (lu_fallback) ++stats.lu_fallbacks;
-      ++stats.factorizations;
-      stats.factor_seconds += seconds_since(t0);
-      if (!factored) {
-        why = "singular tangent (UMFPACK factorization failed)";
-        return false;
-      }
-      condensed_step(f, r, rhs, du, dp);
-      if (!du.allFinite() || !dp.allFinite()) {
-        why = "non-finite Newton increment";
-        return false;
-      }
-      G_keep = G;
-      m_keep = mismatch;
-      double alpha = 1.0;
-      bool accepted = false;
-      Norms n_try;
-      for (int ls = 0; ls <= options.max_line_search; ++ls, alpha *= 0.5) {
-        u_try = uv + alpha * du;
-        p_try = pv + alpha * dp;
-        ++stats.residual_evaluations;
-        if (!assemble(u_try, &p_try, p, lz, s, r_try, pot, true)) continue;
-        n_try = norms(r_try);
-        if (n_try.merit() < nr.merit()) {
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted) {
-        G = G_keep;
-        mismatch = m_keep;
-        // Round-off plateau: no step lowers a residual that is already within 1e3 of the tolerance
-        // (the floor grows with kappa and the number of dofs; on fine meshes it can exceed tol).
-        if (nr.strict() <= 1e3 * tol) return true;
-        why = "line search found no decrease";
-        return false;
-      }
-      const double step = alpha * du.lpNorm<Eigen::Infinity>();
-      uv.swap(u_try);
-      pv.swap(p_try);
-      r.swap(r_try);
-      nr = n_try;
-      // Round-off plateau: the increment is at machine precision of the geometry and the residual is
-      // within a factor 1e3 of the tolerance.
-      if (step <= options.increment_tolerance * length_scale && nr.strict() <= 1e3 * tol) {
-        stats.last_residual_history.push_back(nr.strict());
+    const nonlinear::Result res = solver.solve(prob, x);
+    unstack(x, uv, pv);
+    if (!solver.line_search().accepted) prob.restore_scratch();
+    last_residual = res.residual;
+    switch (res.status) {
+      case nonlinear::Status::Converged:
         return true;
-      }
+      case nonlinear::Status::NotAdmissible:
+        why = "inverted element at the start point";
+        break;
+      case nonlinear::Status::Singular:
+        why = prob.factor_failed ? "singular tangent (UMFPACK factorization failed)" : "non-finite Newton increment";
+        break;
+      case nonlinear::Status::LineSearchFailed:
+        why = "line search found no decrease";
+        break;
+      case nonlinear::Status::MaxIterations:
+        why = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
+        break;
     }
-    why = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
     return false;
   }
 
   // ---- Warm starts (solve_warm / store_warm_start); nothing below is called by solve(). ----
   using WarmData = WarmStart::Data;
   static constexpr int chord_max_iterations = 8;
-  static constexpr double chord_max_rate = 0.5;     // merit ratio per chord iteration above which it stalls
-  static constexpr double chord_refresh_rate = 0.2; // slower than this: refactorize at the solution
-  static constexpr int chord_refresh_iterations = 4;
+  static constexpr double chord_max_rate = 0.5;  // merit ratio per chord iteration above which it stalls
+  // Refactorize at the solution of a chord solve that took more than 4 iterations or a merit ratio above 0.2.
+  static constexpr nonlinear::ChordRefreshRule chord_refresh{4, 0.2};
 
   // Tangent at (uv, pv, p, s) factorized into w. False (w.factored = false) if it cannot be.
   bool factor_into(WarmData& w, const Eigen::VectorXd& uv, const Eigen::VectorXd& pv, double p,
@@ -481,7 +497,7 @@ struct CrossSectionModel::Impl {
     Eigen::VectorXd r(n_dofs);
     double pot = 0.0;
     ++stats.residual_evaluations;
-    if (!assemble(uv, &pv, p, lambda_z, s, r, pot, true)) return false;
+    if (!assemble(uv, pv.data(), p, lambda_z, s, r, pot, true)) return false;
     const auto t0 = Clock::now();
     bool lu_fallback = false;
     w.factored = w.factor.factorize(K, options.cholesky, lu_fallback);
@@ -494,39 +510,26 @@ struct CrossSectionModel::Impl {
 
   // Chord iterations for (p, lambda_z, s) from (uv, pv) with w's factorization: the Newton step of
   // newton() with the stored matrix in place of the current tangent, full steps, stopping when a step
-  // lowers the merit by less than chord_max_rate. (uv, pv) end at the last accepted iterate. True when the
-  // residual test of newton() is met; `rate` is the largest merit ratio of an accepted step.
+  // lowers the merit by less than chord_max_rate (nonlinear::MeritRatioStep, CallerFactored, the two-block
+  // ResidualTest without plateau). (uv, pv) end at the last accepted iterate. True when the residual test of
+  // newton() is met; `iterations` counts the trial steps, `rate` is the largest merit ratio of an accepted step.
   bool chord(WarmData& w, Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, const std::vector<InelasticState>& s,
              int& iterations, double& rate) {
-    const int ne = mesh.num_elements();
-    Eigen::VectorXd r(n_dofs), r_try(n_dofs), u_try(n_dofs), p_try(ne), du(n_dofs), dp(ne), rhs(n_dofs);
-    double pot = 0.0;
-    ++stats.residual_evaluations;
-    if (!assemble(uv, &pv, p, lambda_z, s, r, pot, false)) return false;
-    const double tol = residual_tolerance(p);
-    Norms nr = norms(r);
-    iterations = 0;
-    rate = 0.0;
-    for (int it = 0;; ++it) {
-      if (nr.u <= tol && nr.p <= tol) return true;
-      if (it == chord_max_iterations) return false;
-      condensed_step(w.factor, r, rhs, du, dp);
-      if (!du.allFinite() || !dp.allFinite()) return false;
-      u_try = uv + du;
-      p_try = pv + dp;
-      ++stats.residual_evaluations;
-      ++warm.chord_iterations;
-      ++iterations;
-      if (!assemble(u_try, &p_try, p, lambda_z, s, r_try, pot, false)) return false;
-      const Norms n_try = norms(r_try);
-      const double q = n_try.merit() / nr.merit();
-      if (!(q < chord_max_rate)) return false;
-      rate = std::max(rate, q);
-      uv.swap(u_try);
-      pv.swap(p_try);
-      r.swap(r_try);
-      nr = n_try;
-    }
+    using Solver =
+        nonlinear::NewtonSolver<nonlinear::MeritRatioStep, nonlinear::CallerFactored, nonlinear::ResidualTest>;
+    MixedProblem prob{*this, p, lambda_z, s, w.factor};
+    prob.with_tangent = false;
+    prob.record_history = false;
+    Solver solver({chord_max_iterations}, nonlinear::MeritRatioStep(chord_max_rate), {},
+                  {residual_tolerance(p), {0.0, 0.0}});
+    Eigen::VectorXd x = stacked(uv, pv);
+    const nonlinear::Result res = solver.solve(prob, x);
+    unstack(x, uv, pv);
+    if (res.status == nonlinear::Status::NotAdmissible) return false;  // at the start point: nothing counted
+    iterations = solver.line_search().trials;
+    rate = solver.line_search().worst;
+    warm.chord_iterations += iterations;
+    return res.converged();
   }
 
   bool solve_warm(double p1, const std::vector<InelasticState>& s1, WarmData* w, bool newton_fallback) {
@@ -538,7 +541,7 @@ struct CrossSectionModel::Impl {
     int iterations = 0;
     double rate = 0.0;
     bool ok = w->factored && chord(*w, uv, pv, p1, s1, iterations, rate);
-    const bool refresh = !ok || iterations > chord_refresh_iterations || rate > chord_refresh_rate;
+    const bool refresh = !ok || chord_refresh.refresh(iterations, rate);
     if (ok) {
       ++warm.chord_solves;
     } else if (!newton_fallback) {
@@ -589,8 +592,25 @@ struct CrossSectionModel::Impl {
     for (int k = 0; k < 3; ++k) reactions[k] = -r[fixed[k]];
   }
 
+  // Same problem at new parameters (set_parameters): one Newton from the old solution, no homotopy
+  // (every load step would be the same problem).
+  void resolve_at_new_parameters(double p1, const std::vector<InelasticState>& s1) {
+    std::string why;
+    double res = 0.0;
+    Eigen::VectorXd u_try = u, p_try = pe;
+    if (!newton(u_try, p_try, p1, lambda_z, s1, why, res))
+      throw SolverError("CrossSectionModel: Newton from the solution at the previous parameters failed (" + why +
+                        ") at lumen pressure " + fmt("%.4g", p1 / units::mmHg) + " mmHg, residual " + fmt("%.3e", res) +
+                        " N/m");
+    u = u_try;
+    pe = p_try;
+    stale = false;
+    ++stats.load_steps;
+  }
+
   // Homotopy from the current (pressure, lz_current, state; u, pe) to the target: t in [0, 1],
-  // pressure, lambda_z and the state linear in t, step doubling after success, halving after failure.
+  // pressure, lambda_z and the state linear in t, on nonlinear::continuation (step doubling after success,
+  // halving after failure).
   void homotopy(double p1, const std::vector<InelasticState>& s1) {
     const double p0 = pressure, lz0 = lz_current;
     const std::vector<InelasticState> s0 = state;
@@ -604,7 +624,7 @@ struct CrossSectionModel::Impl {
         st[e].lambda_s = s0[e].lambda_s + t * (s1[e].lambda_s - s0[e].lambda_s);
       }
     };
-    double t = 0.0, dt = 1.0, dt_prev = 0.0;
+    double dt_prev = 0.0;
     Eigen::VectorXd u_prev = u, p_prev = pe, u_trial, p_trial;
     // Pressure continuation at a fixed state (a sweep): the secant through the previous call's start
     // and end predicts the first step of this one.
@@ -612,22 +632,7 @@ struct CrossSectionModel::Impl {
       return a.lambda_a == b.lambda_a && a.lambda_s == b.lambda_s;
     });
     if (!stale && same_state && lz0 == lambda_z && p1 == p0) return;  // already there
-    if (stale && same_state && lz0 == lambda_z && p1 == p0) {
-      // Same problem at new parameters (set_parameters): one Newton from the old solution, no homotopy
-      // (every load step would be the same problem).
-      std::string why;
-      double res = 0.0;
-      Eigen::VectorXd u_try = u, p_try = pe;
-      if (!newton(u_try, p_try, p1, lambda_z, s1, why, res))
-        throw SolverError("CrossSectionModel: Newton from the solution at the previous parameters failed (" + why +
-                          ") at lumen pressure " + fmt("%.4g", p1 / units::mmHg) + " mmHg, residual " +
-                          fmt("%.3e", res) + " N/m");
-      u = u_try;
-      pe = p_try;
-      stale = false;
-      ++stats.load_steps;
-      return;
-    }
+    if (stale && same_state && lz0 == lambda_z && p1 == p0) return resolve_at_new_parameters(p1, s1);
     if (same_state && secant.valid && lz0 == lambda_z && p1 != p0) {
       const double ratio = (p0 - secant.pressure) / (p1 - p0);  // previous increment in this call's t units
       if (ratio > 0.2 && ratio < 5.0) {
@@ -636,9 +641,10 @@ struct CrossSectionModel::Impl {
         dt_prev = ratio;
       }
     }
-    int cuts = 0, step = 0;
-    while (t < 1.0) {
-      const double t_new = std::min(1.0, t + dt);
+    // One load step t -> t_new: Newton from the secant prediction, then from the last solution.
+    std::string why;
+    double res = 0.0, p_failed = 0.0;
+    auto load_step = [&](double t, double t_new) {
       double p, lz;
       at(t_new, p, lz);
       // Secant predictor from the previous accepted step of this homotopy.
@@ -648,39 +654,36 @@ struct CrossSectionModel::Impl {
         u_trial += (u - u_prev) * ((t_new - t) / dt_prev);
         p_trial += (pe - p_prev) * ((t_new - t) / dt_prev);
       }
-      std::string why;
-      double res = 0.0;
       bool ok = newton(u_trial, p_trial, p, lz, st, why, res);
       if (!ok && dt_prev > 0.0) {  // retry without the predictor before cutting
         u_trial = u;
         p_trial = pe;
         ok = newton(u_trial, p_trial, p, lz, st, why, res);
       }
-      if (ok) {
-        u_prev = u;
-        p_prev = pe;
-        u = u_trial;
-        pe = p_trial;
-        dt_prev = t_new - t;
-        t = t_new;
-        ++step;
-        ++stats.load_steps;
-        dt = std::min(2.0 * dt, 1.0);
-        continue;
+      if (!ok) {
+        ++stats.step_cuts;
+        p_failed = p;
+        return false;
       }
-      ++cuts;
-      ++stats.step_cuts;
-      if (cuts > options.max_step_cuts) {
-        u = u_start;  // leave the model at its last converged solution
-        pe = p_start;
-        throw SolverError("CrossSectionModel: Newton failed (" + why + ") at load step " + std::to_string(step + 1) +
-                          " (homotopy t = " + fmt("%.4g", t) + " -> " + fmt("%.4g", t_new) + ", lumen pressure " +
-                          fmt("%.4g", p / units::mmHg) + " mmHg, target " + fmt("%.4g", p1 / units::mmHg) +
-                          " mmHg), residual " + fmt("%.3e", res) + " N/m (tolerance " +
-                          fmt("%.3e", residual_tolerance(p)) + "), after " + std::to_string(cuts - 1) +
-                          " step cuts");
-      }
-      dt *= 0.5;
+      u_prev = u;
+      p_prev = pe;
+      u = u_trial;
+      pe = p_trial;
+      dt_prev = t_new - t;
+      ++stats.load_steps;
+      return true;
+    };
+    // Step doubling after success (up to the whole homotopy), halving after failure, max_step_cuts cuts.
+    const nonlinear::ContinuationResult c = nonlinear::continuation(load_step, {1.0, 1.0, options.max_step_cuts});
+    if (!c.converged) {
+      u = u_start;  // leave the model at its last converged solution
+      pe = p_start;
+      throw SolverError("CrossSectionModel: Newton failed (" + why + ") at load step " + std::to_string(c.steps + 1) +
+                        " (homotopy t = " + fmt("%.4g", c.t) + " -> " + fmt("%.4g", c.t_failed) + ", lumen pressure " +
+                        fmt("%.4g", p_failed / units::mmHg) + " mmHg, target " + fmt("%.4g", p1 / units::mmHg) +
+                        " mmHg), residual " + fmt("%.3e", res) + " N/m (tolerance " +
+                        fmt("%.3e", residual_tolerance(p_failed)) + "), after " + std::to_string(c.cuts - 1) +
+                        " step cuts");
     }
     secant.valid = same_state && lz0 == lambda_z && !stale;
     stale = false;

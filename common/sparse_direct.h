@@ -2,9 +2,9 @@
 // One sparse-direct wrapper for the Newton matrices (issue 16, item 5): the symbolic analysis once per sparsity
 // pattern, a numeric factorization per refresh with its info() checked, solves on the last factorization, and
 // counts. A template on the Eigen solver: Eigen::SparseLU (the default, header-only, what common/ can link) and,
-// in offline/ where SuiteSparse is linked, Eigen::UmfPackLU or Eigen::CholmodSimplicialLDLT (the chemistry's and
-// the FE's solvers today). A nonlinear::NewtonSolver problem calls factorize() in update_jacobian() and solve() in
-// its solve().
+// in offline/ where SuiteSparse is linked, Eigen::UmfPackLU or Eigen::CholmodSimplicialLDLT (the FE cross-section's
+// TangentFactor holds one of each: LDL^T, and the LU when the LDL^T finds the tangent indefinite). A
+// nonlinear::NewtonSolver problem calls factorize() in update_jacobian() and solve() in its solve().
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 

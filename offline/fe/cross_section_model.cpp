@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <Eigen/Sparse>
@@ -12,6 +13,7 @@
 
 #include "common/errors.h"
 #include "common/newton.h"
+#include "common/sparse_direct.h"
 #include "common/tone_maps.h"
 #include "offline/fe/element.h"
 #include "offline/fe/q1.h"
@@ -49,48 +51,40 @@ std::vector<InelasticState> uniform_active_state(const Parameters& p, const Mesh
 }
 
 namespace {
-// One factorization of the Newton matrix, symbolic analysis once per object. The tangent is symmetric
-// (hyperelastic elements; the follower pressure is conservative on the closed intima loop,
-// tests/offline/fe). CHOLMOD's simplicial LDL^T is used whenever it proves the matrix positive definite
-// (all pivots D_kk > 0, i.e. a finite log-determinant); otherwise (an unstable iterate) UMFPACK's LU.
-// With accept_indefinite (the warm starts only, never solve()), an LDL^T with negative but nonzero pivots
-// is used as it is (CHOLMOD's LDL^T fails only on a zero pivot): the Newton step is the same, every
+// One factorization of the Newton matrix on the sparse-direct wrapper (common/sparse_direct.h: symbolic
+// analysis once per pattern, info() checked). The tangent is symmetric (hyperelastic elements; the follower
+// pressure is conservative on the closed intima loop, tests/offline/fe). CHOLMOD's simplicial LDL^T is used whenever it
+// proves the matrix positive definite (all pivots D_kk > 0, i.e. a finite log-determinant); otherwise (an unstable
+// iterate) UMFPACK's LU. With accept_indefinite (the warm starts only, never solve()), an LDL^T with negative but
+// nonzero pivots is used as it is (CHOLMOD's LDL^T fails only on a zero pivot): the Newton step is the same, every
 // solution still has to pass the residual test, and a failed warm solve falls back to solve()'s path. An
 // UMFPACK LU costs about seven LDL^T factorizations here.
 struct TangentFactor {
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
-  bool analysed = false, lu_analysed = false;
+  using Matrix = Eigen::SparseMatrix<double>;
+  nonlinear::SparseDirect<Eigen::CholmodSimplicialLDLT<Matrix, Eigen::Lower>> ldlt;
+  nonlinear::SparseDirect<Eigen::UmfPackLU<Matrix>> lu;
   bool use_lu = false;
   bool accept_indefinite = false;
   // The tangent is structurally symmetric (and numerically symmetric): AMD on A + A^T with diagonal
   // pivoting preference is several times faster than UMFPACK's default unsymmetric COLAMD strategy here.
-  TangentFactor() { lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
+  TangentFactor() { lu.solver().umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
   // False if the LU is singular; lu_fallback says the LDL^T was tried and found the matrix indefinite.
-  bool factorize(const Eigen::SparseMatrix<double>& K, bool cholesky, bool& lu_fallback) {
+  bool factorize(const Matrix& K, bool cholesky, bool& lu_fallback) {
     use_lu = !cholesky;
     lu_fallback = false;
     if (!use_lu) {
-      if (!analysed) {
-        ldlt.analyzePattern(K);
-        analysed = true;
-      }
-      ldlt.factorize(K);
-      use_lu = ldlt.info() != Eigen::Success || (!accept_indefinite && !std::isfinite(ldlt.logDeterminant()));
+      const bool ok = ldlt.factorize(K);
+      use_lu = !ok || (!accept_indefinite && !std::isfinite(ldlt.solver().logDeterminant()));
       lu_fallback = use_lu;
     }
-    if (use_lu) {
-      if (!lu_analysed) {
-        lu.analyzePattern(K);
-        lu_analysed = true;
-      }
-      lu.factorize(K);
-      return lu.info() == Eigen::Success;
-    }
-    return true;
+    return use_lu ? lu.factorize(K) : true;
   }
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const {
-    return use_lu ? Eigen::VectorXd(lu.solve(rhs)) : Eigen::VectorXd(ldlt.solve(rhs));
+  // A solve that fails (no valid factorization) gives a NaN step, which the Newton reports as singular.
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
+    Eigen::VectorXd x;
+    const bool ok = use_lu ? lu.solve(rhs, x) : ldlt.solve(rhs, x);
+    if (!ok) x.setConstant(rhs.size(), std::numeric_limits<double>::quiet_NaN());
+    return x;
   }
 };
 }  // namespace
@@ -352,7 +346,7 @@ struct CrossSectionModel::Impl {
   // The Newton increment dx = (du, dp) for F = (r, m) with factorization f, from the scratch G of the assembly
   // at the current iterate: condensed right-hand side -(r_u + sum_e G_e m_e) (element.h), then the element
   // pressures recovered from du.
-  void condensed_step(const TangentFactor& f, const Eigen::VectorXd& F, Eigen::VectorXd& rhs, Eigen::VectorXd& dx) {
+  void condensed_step(TangentFactor& f, const Eigen::VectorXd& F, Eigen::VectorXd& rhs, Eigen::VectorXd& dx) {
     const auto t0 = Clock::now();
     const int ne = mesh.num_elements();
     rhs = -F.head(n_dofs);

@@ -70,6 +70,9 @@ function(vasotone_precompile_headers target)
   endif()
 endfunction()
 
+# Debian nlohmann-json3-dev: common/json.cpp writes the --json output with it (only that source includes it);
+# the tests parse the JSON they check with it.
+find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(common)
 add_subdirectory(runtime)
 if(VASOTONE_WITH_FE)
@@ -83,7 +86,6 @@ endif()
 if(VASOTONE_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev: the tests parse the JSON they check
   add_subdirectory(tests)
 endif()
 if(VASOTONE_BUILD_BENCH)

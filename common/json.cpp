@@ -1,117 +1,154 @@
 #include "common/json.h"
 
-#include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
 
 namespace vasotone {
 
-Json::Json(const std::vector<double>& v) : type_(Type::Array) {
-  items_.reserve(v.size());
-  for (double x : v) items_.emplace_back(x);
+using nlohmann::ordered_json;
+
+struct Json::Value {
+  ordered_json j;
+};
+
+Json::Json() : v_(std::make_unique<Value>()) {}
+Json::Json(bool b) : v_(std::make_unique<Value>(Value{b})) {}
+Json::Json(double x) : v_(std::make_unique<Value>(Value{x})) {}
+Json::Json(int x) : v_(std::make_unique<Value>(Value{x})) {}
+Json::Json(long x) : v_(std::make_unique<Value>(Value{x})) {}
+Json::Json(std::size_t x) : v_(std::make_unique<Value>(Value{x})) {}
+Json::Json(const char* s) : v_(std::make_unique<Value>(Value{s})) {}
+Json::Json(std::string s) : v_(std::make_unique<Value>(Value{std::move(s)})) {}
+Json::Json(const std::vector<double>& v) : v_(std::make_unique<Value>(Value{ordered_json::array()})) {
+  for (double x : v) v_->j.push_back(x);
 }
+Json::Json(const Json& other) : v_(std::make_unique<Value>(other.value())) {}
+Json::Json(Json&& other) noexcept = default;
+Json& Json::operator=(const Json& other) {
+  if (this != &other) value() = other.value();
+  return *this;
+}
+Json& Json::operator=(Json&& other) noexcept = default;
+Json::~Json() = default;
+
 Json Json::array() {
-  Json j;
-  j.type_ = Type::Array;
-  return j;
+  Json a;
+  a.v_->j = ordered_json::array();
+  return a;
 }
 Json Json::object() {
-  Json j;
-  j.type_ = Type::Object;
-  return j;
+  Json o;
+  o.v_->j = ordered_json::object();
+  return o;
 }
-Json& Json::operator[](const std::string& key) {
-  if (type_ == Type::Null) type_ = Type::Object;
-  for (auto& [k, v] : members_)
-    if (k == key) return v;
-  members_.emplace_back(key, Json());
-  return members_.back().second;
+
+Json::Value& Json::value() {
+  if (!v_) v_ = std::make_unique<Value>();
+  return *v_;
 }
-void Json::push_back(Json v) {
-  if (type_ == Type::Null) type_ = Type::Array;
-  items_.push_back(std::move(v));
+const Json::Value& Json::value() const {
+  static const Value null;
+  return v_ ? *v_ : null;
 }
 
 namespace {
-void escape(std::string& out, const std::string& s) {
-  out += '"';
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
+// The member at `path` from `root`, created (null) where missing, as Json::operator[] always did.
+ordered_json& at(ordered_json& root, const std::vector<std::string>& path) {
+  ordered_json* v = &root;
+  for (const auto& key : path) v = &(*v)[key];
+  return *v;
 }
 }  // namespace
 
-void Json::write(std::string& out, int indent, int level) const {
-  const std::string pad = indent > 0 ? "\n" + std::string(static_cast<size_t>(indent * (level + 1)), ' ') : "";
-  const std::string pad_end = indent > 0 ? "\n" + std::string(static_cast<size_t>(indent * level), ' ') : "";
-  switch (type_) {
-    case Type::Null: out += "null"; break;
-    case Type::Bool: out += bool_ ? "true" : "false"; break;
-    case Type::Number: {
-      if (!std::isfinite(num_)) {
-        out += "null";
-      } else if (num_ == std::floor(num_) && std::fabs(num_) < 1e15) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.0f", num_);
-        out += buf;
-      } else {
-        // The shortest text that reads back to the same double (std::to_chars without a precision): every
-        // number printed by --json round-trips bit for bit.
-        char buf[32];
-        const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, num_);
-        out.append(buf, r.ptr);
-      }
-      break;
+Json::Member Json::operator[](const std::string& key) {
+  value().j[key];  // inserted now, so that the document keeps the order of first access
+  return Member(this, {key});
+}
+void Json::push_back(Json v) { value().j.push_back(std::move(v.value().j)); }
+
+Json::Json(const Member& m) : v_(std::make_unique<Value>(Value{at(m.root_->value().j, m.path_)})) {}
+Json::Member& Json::Member::operator=(const Json& v) {
+  at(root_->value().j, path_) = v.value().j;
+  return *this;
+}
+Json::Member& Json::Member::operator=(const Member& other) {
+  if (this != &other) *this = Json(other);
+  return *this;
+}
+Json::Member Json::Member::operator[](const std::string& key) {
+  std::vector<std::string> path = path_;
+  path.push_back(key);
+  at(root_->value().j, path);
+  return Member(root_, std::move(path));
+}
+void Json::Member::push_back(Json v) { at(root_->value().j, path_).push_back(std::move(v.value().j)); }
+
+Json::Type Json::type() const {
+  const ordered_json& j = value().j;
+  if (j.is_boolean()) return Type::Bool;
+  if (j.is_number()) return Type::Number;
+  if (j.is_string()) return Type::String;
+  if (j.is_array()) return Type::Array;
+  if (j.is_object()) return Type::Object;
+  return Type::Null;
+}
+
+namespace {
+
+// One scalar as nlohmann writes it (escaping, UTF-8 with invalid bytes replaced, doubles in the shortest text that
+// reads back to the same bits, NaN and infinities as null), except integral doubles: "60" as before, not "60.0".
+void write_scalar(std::string& out, const ordered_json& v) {
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 1e15 && !(x == 0 && std::signbit(x))) {
+      out += std::to_string(static_cast<std::int64_t>(x));
+      return;
     }
-    case Type::String: escape(out, str_); break;
-    case Type::Array: {
-      out += '[';
-      // Arrays of numbers stay on one line: easier to read and diff.
-      bool flat = true;
-      for (const auto& v : items_) flat = flat && (v.type_ != Type::Array && v.type_ != Type::Object);
-      for (size_t i = 0; i < items_.size(); ++i) {
-        if (i) out += flat ? ", " : ",";
-        if (!flat) out += pad;
-        items_[i].write(out, indent, level + 1);
-      }
-      if (!flat && !items_.empty()) out += pad_end;
-      out += ']';
-      break;
+  }
+  out += v.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+}
+
+// The layout of vasotone's JSON since its first version (nlohmann's dump(2) would put each number of an array on
+// its own line): objects one member per line, arrays of scalars on one line, other arrays one element per line.
+void write(std::string& out, const ordered_json& v, int indent, int level) {
+  const std::string pad = indent > 0 ? "\n" + std::string(static_cast<std::size_t>(indent * (level + 1)), ' ') : "";
+  const std::string pad_end = indent > 0 ? "\n" + std::string(static_cast<std::size_t>(indent * level), ' ') : "";
+  if (v.is_array()) {
+    bool flat = true;
+    for (const auto& e : v) flat = flat && !e.is_structured();
+    out += '[';
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) out += flat ? ", " : ",";
+      if (!flat) out += pad;
+      write(out, v[i], indent, level + 1);
     }
-    case Type::Object: {
-      out += '{';
-      for (size_t i = 0; i < members_.size(); ++i) {
-        if (i) out += ',';
-        out += pad;
-        escape(out, members_[i].first);
-        out += indent > 0 ? ": " : ":";
-        members_[i].second.write(out, indent, level + 1);
-      }
-      if (!members_.empty()) out += pad_end;
-      out += '}';
-      break;
+    if (!flat && !v.empty()) out += pad_end;
+    out += ']';
+  } else if (v.is_object()) {
+    out += '{';
+    bool first = true;
+    for (const auto& [key, member] : v.items()) {
+      if (!first) out += ',';
+      first = false;
+      out += pad;
+      write_scalar(out, ordered_json(key));
+      out += indent > 0 ? ": " : ":";
+      write(out, member, indent, level + 1);
     }
+    if (!v.empty()) out += pad_end;
+    out += '}';
+  } else {
+    write_scalar(out, v);
   }
 }
 
+}  // namespace
+
 std::string Json::dump(int indent) const {
   std::string out;
-  write(out, indent, 0);
+  write(out, value().j, indent, 0);
   return out;
 }
 

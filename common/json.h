@@ -1,6 +1,8 @@
 #pragma once
-// A small JSON value with ordered object keys, enough for vasotone's --json output.
-#include <map>
+// A JSON value with ordered object keys, for vasotone's --json output: an nlohmann::ordered_json held behind a
+// pointer. Only common/json.cpp includes nlohmann-json's header (~25k lines, 3.3 s per including source at -O3;
+// docs/development.md, "CI time"), not the ~20 sources that build JSON through this header.
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
@@ -11,31 +13,56 @@ namespace vasotone {
 class Json {
  public:
   enum class Type { Null, Bool, Number, String, Array, Object };
-  Json() = default;
-  Json(bool b) : type_(Type::Bool), bool_(b) {}
-  Json(double x) : type_(Type::Number), num_(x) {}
-  Json(int x) : type_(Type::Number), num_(x) {}
-  Json(long x) : type_(Type::Number), num_(static_cast<double>(x)) {}
-  Json(std::size_t x) : type_(Type::Number), num_(static_cast<double>(x)) {}
-  Json(const char* s) : type_(Type::String), str_(s) {}
-  Json(std::string s) : type_(Type::String), str_(std::move(s)) {}
+  class Member;
+  Json();
+  Json(bool b);
+  Json(double x);
+  Json(int x);
+  Json(long x);
+  Json(std::size_t x);
+  Json(const char* s);
+  Json(std::string s);
   Json(const std::vector<double>& v);
+  Json(const Member& m);  // a copy of the member's value
+  Json(const Json& other);
+  Json(Json&& other) noexcept;
+  Json& operator=(const Json& other);
+  Json& operator=(Json&& other) noexcept;
+  ~Json();
   static Json array();
   static Json object();
 
-  Json& operator[](const std::string& key);  // object: insert or access (keeps insertion order)
-  void push_back(Json v);                    // array
-  Type type() const { return type_; }
-  std::string dump(int indent = 2) const;    // non-finite numbers are written as null
+  Member operator[](const std::string& key);  // object: insert (keeps insertion order) or access
+  void push_back(Json v);                     // array
+  Type type() const;
+  // indent > 0: one object member per line; arrays of scalars on one line ("[1, 2.5, null]"), other arrays one
+  // element per line. Scalars as nlohmann writes them (doubles: shortest text that reads back to the same bits;
+  // non-finite: null; strings: UTF-8, invalid bytes replaced by U+FFFD), except integral doubles below 1e15 in
+  // magnitude, written as integers ("60", not "60.0"; -0.0 stays "-0.0").
+  std::string dump(int indent = 2) const;
 
  private:
-  void write(std::string& out, int indent, int level) const;
-  Type type_ = Type::Null;
-  bool bool_ = false;
-  double num_ = 0;
-  std::string str_;
-  std::vector<Json> items_;
-  std::vector<std::pair<std::string, Json>> members_;
+  struct Value;  // the nlohmann::ordered_json (common/json.cpp)
+  Value& value();
+  const Value& value() const;
+  std::unique_ptr<Value> v_;  // null only after a move: reads as JSON null
+};
+
+// j["key"]: the member `key` of j, resolved from j by its key path on every use (an insertion elsewhere in the
+// document may move the member in memory). Assigning to it sets the member's value.
+class Json::Member {
+ public:
+  Member(const Member&) = default;
+  Member& operator=(const Json& v);
+  Member& operator=(const Member& other);  // j["a"] = k["b"]: copies the value (not the reference)
+  Member operator[](const std::string& key);
+  void push_back(Json v);
+
+ private:
+  friend class Json;
+  Member(Json* root, std::vector<std::string> path) : root_(root), path_(std::move(path)) {}
+  Json* root_;
+  std::vector<std::string> path_;
 };
 
 }  // namespace vasotone

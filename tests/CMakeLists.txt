@@ -25,7 +25,7 @@ function(vasotone_add_test_folder name folder)
   endif()
 endfunction()
 
-vasotone_add_test_folder(tests_common common vasotone::common)
+vasotone_add_test_folder(tests_common common vasotone::common nlohmann_json::nlohmann_json)  # json_test parses
 vasotone_add_test_folder(tests_runtime runtime vasotone::commands vasotone::runtime vasotone::common
                          nlohmann_json::nlohmann_json)  # commands_test parses the JSON it checks
 # tests_cli parses the JSON it checks with nlohmann-json (json_roundtrip_test recomputes a solve: runtime).

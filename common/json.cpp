@@ -9,6 +9,7 @@ namespace vasotone {
 
 using nlohmann::ordered_json;
 
+// NOLINTNEXTLINE(bugprone-exception-escape): its implicit move is ordered_json's, declared noexcept by nlohmann
 struct Json::Value {
   ordered_json j;
 };

@@ -35,13 +35,14 @@ static Surrogate law_of(const Surrogate& fit, bool pchip) {
     p.push_back(sweep.pressure(k));
     A.push_back(fit.area(p.back()));
   }
-  return make_area_law(fit, p, A, "pchip", "bench");
+  return make_area_law(fit, p, A, SurrogateLaw::Pchip, "bench");
 }
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 50;
   for (bool pchip : {false, true})
-  for (const char* method : {"cvode", "backward-euler", "sdirk3"}) {
+  for (const IntegrationMethod method :
+       {IntegrationMethod::Cvode, IntegrationMethod::BackwardEuler, IntegrationMethod::Sdirk3}) {
     Parameters p;
     p.integration.method = method;
     Network net(p);
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
       warm.push_back(cpu_ms() - t0);
     }
     std::printf("%-5s %-15s cold: %8.3f ms (%d beats + %d physical, %ld steps) | warm (1%% change): %8.3f ms (%d beats, %ld steps) | TAWSS %.5f Pa\n",
-                pchip ? "pchip" : "eq27", method, median_ms(cold), cold_beats, p.integration.physical_beats, cold_steps, median_ms(warm),
+                pchip ? "pchip" : "eq27", to_string(method), median_ms(cold), cold_beats, p.integration.physical_beats, cold_steps, median_ms(warm),
                 w.beats_to_periodic, w.steps, sol.segments[net.active_segments()[0]].tawss);
   }
   return 0;

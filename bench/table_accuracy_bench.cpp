@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < R.grid.num_points(); ++i) {
       if (!R.done[i]) continue;
       const table::Variant& var = R.grid.variants[R.grid.variant_of(i)];
-      const int v = I.variant(var.pathology == "healthy" ? Pathology::Healthy : Pathology::Calcified, var.regulation);
+      const int v = I.variant(var.pathology, var.regulation);
       if (v < 0) continue;
       const double N = R.grid.no_ratio[R.grid.no_of(i)], pm = R.grid.mean_pressure[R.grid.pressure_of(i)];
       if (!I.covers_no(N) || !I.covers_pressure(pm)) continue;

@@ -41,12 +41,12 @@ int main(int argc, char** argv) {
         }
       }
     }
-    for (const char* law : {"eq27", "pchip"}) {
+    for (const SurrogateLaw law : {SurrogateLaw::Eq27, SurrogateLaw::Pchip}) {
     p.surrogate.law = law;
     auto model = make_table_local_model(p, o);
     const double n0 = t.grid.no_ratio.front(), n1 = t.grid.no_ratio.back();
     const double p0 = t.grid.mean_pressure.front(), p1 = t.grid.mean_pressure.back();
-    const Pathology path_kind = t.grid.variants[0].pathology == "healthy" ? Pathology::Healthy : Pathology::Calcified;
+    const Pathology path_kind = t.grid.variants[0].pathology;
     const int n = 2000000;
     double best = 1e300, sink = 0;
     std::uint64_t s = 12345;
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     std::printf("one steady query (LocalModel::steady, random N and p_mean): %.1f ns (best of 5 x %d)   [checksum %.3g]\n",
                 best, n, sink);
     std::printf("one transient step (LocalModel::advance, 60 s, random N and p_mean): %.1f us (best of 3 x %d)\n", best_t, m);
-    std::printf("  (surrogate.law = %s)\n", law);
+    std::printf("  (surrogate.law = %s)\n", to_string(law));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "table_query_bench: %s\n", e.what());

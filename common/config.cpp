@@ -96,17 +96,13 @@ void set_value(const KeySpec& s, const toml::node& node, const std::string& wher
     case KeySpec::Kind::Text: {
       auto t = node.as_string();
       if (!t) throw InputError(where + ": expected a string");
-      const std::string v = t->get();
-      if (!s.choices.empty()) {
-        bool ok = false;
-        std::string list;
-        for (const auto& c : s.choices) {
-          ok = ok || c == v;
-          list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
-        }
-        if (!ok) throw InputError(where + ": must be one of " + list + ", got \"" + v + "\"");
-      }
-      *s.text = v;
+      *s.text = t->get();
+      break;
+    }
+    case KeySpec::Kind::Choice: {  // parsed here, once: the code sees the enum
+      auto t = node.as_string();
+      if (!t) throw InputError(where + ": expected a string");
+      if (!s.choice_set(t->get())) throw_choice_error(where, s.choices, t->get());
       break;
     }
   }
@@ -291,6 +287,7 @@ Json key_value(const KeySpec& s) {
     case KeySpec::Kind::Integer: return Json(*s.integer);
     case KeySpec::Kind::Boolean: return Json(*s.boolean);
     case KeySpec::Kind::Text: return Json(*s.text);
+    case KeySpec::Kind::Choice: return Json(s.choice_get());  // the name, as the text keys printed it
     case KeySpec::Kind::RealList: {
       Json a = Json::array();
       for (double v : *s.list) a.push_back(Json(v / s.to_si));
@@ -309,6 +306,7 @@ std::string key_text(const KeySpec& s) {
     case KeySpec::Kind::Integer: return std::to_string(*s.integer);
     case KeySpec::Kind::Boolean: return *s.boolean ? "true" : "false";
     case KeySpec::Kind::Text: return "\"" + *s.text + "\"";
+    case KeySpec::Kind::Choice: return "\"" + s.choice_get() + "\"";  // same text as a Text key: the hash holds
     case KeySpec::Kind::RealList: {
       std::string out = "[";
       for (std::size_t i = 0; i < s.list->size(); ++i) {
@@ -384,10 +382,10 @@ std::string parameters_markdown() {
       std::string allowed = describe_bounds(k);
       if (k.kind == KeySpec::Kind::Boolean) allowed = "true, false";
       if (k.kind == KeySpec::Kind::RealList) allowed = "list, each " + describe_bounds(k);
-      if (k.kind == KeySpec::Kind::Text) {
+      if (k.kind == KeySpec::Kind::Text) allowed = "text";
+      if (k.kind == KeySpec::Kind::Choice) {
         allowed.clear();
         for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");
-        if (allowed.empty()) allowed = "text";
       }
       std::string def = key_text(k);
       if (k.kind == KeySpec::Kind::Real) def = fmt(*k.real / k.to_si);

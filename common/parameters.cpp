@@ -55,13 +55,12 @@ KeyList& KeyList::boolean(const std::string& name, bool& field, const std::strin
   keys_.push_back(s);
   return *this;
 }
-KeyList& KeyList::text(const std::string& name, std::string& field, std::vector<std::string> choices,
-                       const std::string& doc, const std::string& source) {
+KeyList& KeyList::text(const std::string& name, std::string& field, const std::string& doc,
+                       const std::string& source) {
   KeySpec s;
   s.name = name;
   s.kind = KeySpec::Kind::Text;
   s.text = &field;
-  s.choices = std::move(choices);
   s.doc = doc;
   s.source = source;
   keys_.push_back(s);
@@ -108,25 +107,25 @@ void HeartParams::describe(KeyList& k) {
   k.real("stroke_volume_mL", stroke_volume, units::mL,
          "stroke volume V_h, held constant when the rate changes (Eq. 31b)",
          "Table 3 cardiac output 5.6 L/min at 60 bpm (MODEL.md §1)").positive();
-  k.text("waveform_csv", waveform_csv, {},
+  k.text("waveform_csv", waveform_csv,
          "optional CSV file of one period of inflow (columns t_s, Q_mL_per_s); empty = Eq. 31 cosine pulse",
          "vasotone");
-  k.text("held_constant", held_constant, {"stroke_volume", "cardiac_output"},
+  k.choice("held_constant", held_constant,
          "what a heart-rate schedule holds: 'stroke_volume' V_h (Eq. 31b, Q_a = 4 f_h V_h: the mean flow follows the "
          "rate) or 'cardiac_output' V_h f_h at rate_bpm (the stroke volume falls as the rate rises)",
          "Eq. 31b / Table 3 (docs/results.md 0.2)");
 }
 
 void SegmentParams::describe(KeyList& k) {
-  k.text("from", from, {}, "upstream node name", "vasotone");
-  k.text("to", to, {}, "downstream node name", "vasotone");
+  k.text("from", from, "upstream node name", "vasotone");
+  k.text("to", to, "downstream node name", "vasotone");
   k.real("resistance_mmHg_s_per_mL", resistance, units::mmHg_s_per_mL, "constant resistance R_s (passive)", kT3)
       .non_negative();
   k.real("compliance_mL_per_mmHg", compliance, units::mL_per_mmHg, "constant compliance C_s (passive)", kT3)
       .non_negative();
   k.boolean("active", active, "A(p) from the local model (Eq. 1, 27) instead of constant R, C", "paper Sect. 2.4.2");
   k.real("length_cm", length, units::cm, "segment length l_s (active segments)", kT2).positive();
-  k.text("pathology", pathology, {"healthy", "calcified"}, "local-model pathology of an active segment",
+  k.choice("pathology", pathology, "local-model pathology of an active segment",
          "paper Sect. 2.4.1");
 }
 
@@ -157,13 +156,13 @@ std::map<std::string, SegmentParams> NetworkParams::default_segments() {
 }
 
 void NetworkParams::describe(KeyList& k) {
-  k.text("inlet_node", inlet_node, {}, "node that receives the heart inflow Q_h", "vasotone");
-  k.text("outlet_node", outlet_node, {}, "node held at the outlet pressure P_out", "vasotone");
+  k.text("inlet_node", inlet_node, "node that receives the heart inflow Q_h", "vasotone");
+  k.text("outlet_node", outlet_node, "node held at the outlet pressure P_out", "vasotone");
   k.real("outlet_pressure_mmHg", outlet_pressure, units::mmHg, "outlet pressure P_out", "MODEL.md §2");
 }
 
 void IntegrationParams::describe(KeyList& k) {
-  k.text("method", method, {"cvode", "backward-euler", "sdirk3"},
+  k.choice("method", method,
          "fast-time integrator: SUNDIALS CVODE BDF, backward Euler (the paper's) or fixed-step L-stable SDIRK3",
          "vasotone / paper Sect. 2.4.2");
   k.integer("steps_per_beat", steps_per_beat, "backward Euler steps per heartbeat", "vasotone").range(10, 1e7);
@@ -178,7 +177,7 @@ void IntegrationParams::describe(KeyList& k) {
   k.real("periodic_tolerance", periodic_tolerance, 1.0,
          "periodic steady state: max cycle-to-cycle change of node pressures, relative to the largest node pressure (floor 1 mmHg); >= 1e-12 (round-off of the beat map); with cvode not below relative_tolerance nor 1e-2 absolute_tolerance_mmHg",
          "MODEL.md §2").range(1e-12, 1e-1);
-  k.text("periodic_acceleration", periodic_acceleration, {"anderson", "none"},
+  k.choice("periodic_acceleration", periodic_acceleration,
          "start of each preliminary beat: Anderson mixing of earlier beats, or the previous beat's end (paper)",
          "vasotone");
   k.integer("max_beats", max_beats, "preliminary beats allowed before the periodic solve fails", "vasotone")
@@ -188,7 +187,7 @@ void IntegrationParams::describe(KeyList& k) {
 }
 
 void GeometryParams::describe(KeyList& k) {
-  k.text("shape", shape, {"lobed", "circular"}, "cross-section: Appendix A lobed or perfectly circular", kAppA);
+  k.choice("shape", shape, "cross-section: Appendix A lobed or perfectly circular", kAppA);
   k.real("inner_radius_mm", inner_radius, units::mm, "unloaded mean internal radius R_{s,0}^i", kT2).positive();
   k.real("intima_media_thickness_mm", intima_media_thickness, units::mm, "unloaded mean intima-media thickness", kT2)
       .positive();
@@ -234,11 +233,11 @@ LayerParams Parameters::adventitia_defaults() {
 }
 
 void MechanicsParams::describe(KeyList& k) {
-  k.text("elastin_energy", elastin_energy, {"c10", "half"},
+  k.choice("elastin_energy", elastin_energy,
          "elastin energy: 'c10' W = mu (Ibar1 - 3) (the C10 convention of the paper's own Yeoh solid; reproduces "
          "Table 4) or 'half' W = mu/2 (Ibar1 - 3) (Eq. 11 as printed)",
          "docs/model.md (Table 4 reading)");
-  k.text("lumen_load", lumen_load, {"unit_thickness", "current_thickness"},
+  k.choice("lumen_load", lumen_load,
          "lumen pressure on the 2-D section: 'unit_thickness' p per unit current length (reproduces Table 4; "
          "equivalent to every modulus x lambda_z) or 'current_thickness' p on a wall of current thickness lambda_z",
          "docs/model.md (Table 4 reading)");
@@ -266,10 +265,10 @@ void ChemistryParams::describe(KeyList& k) {
       .positive();
   k.real("rns_rate_per_nM_per_s", rns_rate, units::per_nM_per_s, "NO-ROS reaction constant K_RNS",
          "Table 2 (unit corrected, MODEL.md §1)").positive();
-  k.text("ros_basal", ros_basal, {"derived", "printed"},
+  k.choice("ros_basal", ros_basal,
          "C_ROS^b, P_ROS^b: 'derived' by Eq. 28 (default) or the 'printed' Table 2 pair (1.74 nM, 69.9 nM/s)",
          "MODEL.md §1");
-  k.text("diffusion_configuration", diffusion_configuration, {"current", "reference"},
+  k.choice("diffusion_configuration", diffusion_configuration,
          "diffusion in the current (J C^-1, Eq. 22) or reference configuration", "MODEL.md §2");
   k.real("time_step_s", time_step, 1.0, "internal time step of slow-time chemistry transients", "vasotone").positive();
   k.integer("intima_sublayers", intima_sublayers,
@@ -291,7 +290,7 @@ void EndotheliumParams::describe(KeyList& k) {
   k.real("oxygen_partial_pressure_mmHg", oxygen_partial_pressure, units::mmHg, "P_O2 (Eq. 24b)", kT2).positive();
   k.real("michaelis_menten_mmHg", michaelis_menten, units::mmHg, "K_m (Eq. 24b)", kT2).positive();
   k.real("alpha_dys", alpha_dys, 1.0, "endothelial dysfunction alpha_dys (Eq. 29)", "paper Sect. 2.4.1").range(0, 1);
-  k.text("dysfunction", dysfunction, {"shear_response", "total_production"},
+  k.choice("dysfunction", dysfunction,
          "where alpha_dys acts: 'shear_response' P_NO,e = P_NO^b + (1 - alpha_dys) s (tau - tau_b) (Eq. 29 as printed) "
          "or 'total_production' P_NO,e = (1 - alpha_dys) (P_NO^b + s (tau - tau_b)) (reduced NO bioavailability; "
          "the dysfunctional endothelium is below basal NO at tau_b)",
@@ -332,11 +331,11 @@ double SweepParams::pressure(int k) const {
 }
 
 void SurrogateParams::describe(KeyList& k) {
-  k.text("law", law, {"pchip", "eq27"},
+  k.choice("law", law,
          "runtime lumen law A(p): 'pchip' the monotone C^1 interpolant of the FE sweep points, 'eq27' the paper's "
          "Eq. 27 fit (always fitted and reported)",
          "vasotone (docs/model.md, pressure-area law)");
-  k.text("out_of_range", out_of_range, {"error", "note"},
+  k.choice("out_of_range", out_of_range,
          "a segment's beat pressure outside its law's sweep range: 'error' stops the run naming segment, pressure "
          "and range; 'note' goes on extrapolating and records it (progress line, run --json notes, results.h5); "
          "--fallback error always stops",
@@ -369,8 +368,8 @@ void CouplingParams::describe(KeyList& k) {
 }
 
 void ScenarioParams::describe(KeyList& k) {
-  k.text("name", name, {}, "study name (written into the outputs)", "vasotone");
-  k.text("mode", mode, {"coupled", "local"},
+  k.text("name", name, "study name (written into the outputs)", "vasotone");
+  k.choice("mode", mode,
          "coupled: global-local fixed point each slow step; local: TAWSS prescribed (Sect. 3.1)", "paper Sect. 3");
   k.real("duration_min", duration, units::minute, "length of the slow-time run (0: the equilibrium at t = 0)",
          "paper Sect. 3").non_negative();
@@ -419,12 +418,15 @@ std::vector<KeySpec> describe_segment(SegmentParams& s) {
 DerivedParams Parameters::derived() const {
   DerivedParams d{};
   const auto& c = chemistry;
-  if (c.ros_basal == "printed") {
-    d.ros_basal_concentration = 1.74 * units::nM;
-    d.ros_basal_production = 69.9 * units::nM_per_s;
-  } else {
-    d.ros_basal_concentration = (c.no_basal_production / c.no_basal_concentration - c.no_decay_rate) / c.rns_rate;
-    d.ros_basal_production = c.rns_rate * d.ros_basal_concentration * c.no_basal_concentration;
+  switch (c.ros_basal) {
+    case RosBasal::Printed:
+      d.ros_basal_concentration = 1.74 * units::nM;
+      d.ros_basal_production = 69.9 * units::nM_per_s;
+      break;
+    case RosBasal::Derived:
+      d.ros_basal_concentration = (c.no_basal_production / c.no_basal_concentration - c.no_decay_rate) / c.rns_rate;
+      d.ros_basal_production = c.rns_rate * d.ros_basal_concentration * c.no_basal_concentration;
+      break;
   }
   const double lm = tone.lambda_min, lb = tone.lambda_basal, lp = tone.lambda_max;
   d.a_lambda = (lb * (lp - 3 * lm) + lm * (lp + lm)) / (2 * (lp - lb));  // docs/model.md §1 correction
@@ -468,7 +470,7 @@ void check_scenario(const Parameters& p) {
     throw InputError("scenario.duration_min (" + format_number(sc.duration / 60) +
                      ") is not a whole number of coupling.slow_time_step_min (" +
                      format_number(p.coupling.slow_time_step / 60) + "): the last step would be partial");
-  if (sc.mode == "coupled" && !sc.tawss_ratio_times.empty())
+  if (sc.mode == ScenarioMode::Coupled && !sc.tawss_ratio_times.empty())
     throw InputError("scenario.tawss_ratio_times_min: a TAWSS schedule needs mode = \"local\" (a coupled run "
                      "computes the TAWSS from the network)");
 }
@@ -496,7 +498,8 @@ void validate(const Parameters& p) {
   // CVODE's beat map is only accurate to about its relative tolerance: a periodic tolerance below it makes the
   // cycle-to-cycle change stall at the integrator's noise (measured: rtol 1e-6 with periodic_tolerance 1e-7 never
   // converges, 1e-6 needs 38 beats instead of 5). The fixed-step integrators have a smooth beat map.
-  if (p.integration.method == "cvode" && p.integration.periodic_tolerance < p.integration.relative_tolerance)
+  const bool cvode = p.integration.method == IntegrationMethod::Cvode;
+  if (cvode && p.integration.periodic_tolerance < p.integration.relative_tolerance)
     throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
                      ") must not be below integration.relative_tolerance (" +
                      format_number(p.integration.relative_tolerance) +
@@ -505,7 +508,7 @@ void validate(const Parameters& p) {
   // relative to 1 mmHg (measured on the default network, docs/robustness.md: with 1e-6 mmHg the change
   // reaches 1e-8 and stalls above 1e-9 whatever relative_tolerance; with 1e-8 mmHg it reaches 1e-10).
   const double atol_floor = 1e-2 * p.integration.absolute_tolerance / units::mmHg;
-  if (p.integration.method == "cvode" && p.integration.periodic_tolerance < atol_floor * (1 - 1e-9))  // unit round-off
+  if (cvode && p.integration.periodic_tolerance < atol_floor * (1 - 1e-9))  // unit round-off
     throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
                      ") cannot be reached by \"cvode\" with integration.absolute_tolerance_mmHg " +
                      format_number(p.integration.absolute_tolerance / units::mmHg) + ": the reachable range is " +

@@ -3,18 +3,20 @@
 // (Tables 2-3) with the corrections of docs/model.md. Each struct lists its config keys in
 // describe(): the key name carries the unit the config uses, and the registry converts to SI once.
 // docs/parameters.md is generated from these descriptions (`vasotone params --markdown`).
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "common/choices.h"
 #include "common/units.h"
 
 namespace vasotone {
 
 // One config key bound to a field of a section struct.
 struct KeySpec {
-  enum class Kind { Real, Integer, Boolean, Text, RealList };
+  enum class Kind { Real, Integer, Boolean, Text, RealList, Choice };
   std::string name;
   Kind kind = Kind::Real;
   double* real = nullptr;
@@ -26,7 +28,9 @@ struct KeySpec {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
-  std::vector<std::string> choices;  // for Text keys; empty = free text
+  std::vector<std::string> choices;  // Choice: the names, in order (Choice<E>::names)
+  std::function<std::string()> choice_get;             // Choice: the name of the field's value
+  std::function<bool(const std::string&)> choice_set;  // Choice: set the field from a name; false if none of them
   std::string doc;
   std::string source;
 };
@@ -38,8 +42,10 @@ class KeyList {
                 const std::string& source);
   KeyList& integer(const std::string& name, int& field, const std::string& doc, const std::string& source);
   KeyList& boolean(const std::string& name, bool& field, const std::string& doc, const std::string& source);
-  KeyList& text(const std::string& name, std::string& field, std::vector<std::string> choices,
-                const std::string& doc, const std::string& source);
+  KeyList& text(const std::string& name, std::string& field, const std::string& doc, const std::string& source);
+  // An enum key: parsed once from its name (common/choices.h), printed as its name.
+  template <class E>
+  KeyList& choice(const std::string& name, E& field, const std::string& doc, const std::string& source);
   KeyList& real_list(const std::string& name, std::vector<double>& field, double to_si, const std::string& doc,
                      const std::string& source);
   KeyList& positive();              // > 0
@@ -50,6 +56,24 @@ class KeyList {
  private:
   std::vector<KeySpec> keys_;
 };
+
+template <class E>
+KeyList& KeyList::choice(const std::string& name, E& field, const std::string& doc, const std::string& source) {
+  KeySpec s;
+  s.name = name;
+  s.kind = KeySpec::Kind::Choice;
+  s.choices = choice_names<E>();
+  s.choice_get = [&field] { return std::string(to_string(field)); };
+  s.choice_set = [&field](const std::string& v) {
+    const std::optional<E> e = parse_choice<E>(v);
+    if (e) field = *e;
+    return e.has_value();
+  };
+  s.doc = doc;
+  s.source = source;
+  keys_.push_back(std::move(s));
+  return *this;
+}
 
 struct BloodParams {
   double viscosity = 4.0 * units::mPa_s;  // mu_b, dynamic (docs/model.md §1, §2)
@@ -63,9 +87,15 @@ struct HeartParams {
   std::string waveform_csv;                              // optional periodic inflow Q(t) from a CSV file
   // What a heart-rate schedule holds (Eq. 31b): "stroke_volume" (default, Q_a = 4 f_h V_h: the mean flow
   // follows the rate) | "cardiac_output" (V_h f_h held at its value at rate_bpm: the stroke volume falls).
-  std::string held_constant = "stroke_volume";
+  HeldConstant held_constant = HeldConstant::StrokeVolume;
   // Stroke volume at heart rate f (Hz) under held_constant.
-  double stroke_volume_at(double f) const { return held_constant == "cardiac_output" ? stroke_volume * rate / f : stroke_volume; }
+  double stroke_volume_at(double f) const {
+    switch (held_constant) {
+      case HeldConstant::StrokeVolume: return stroke_volume;
+      case HeldConstant::CardiacOutput: return stroke_volume * rate / f;
+    }
+    return stroke_volume;
+  }
   void describe(KeyList& k);
 };
 
@@ -78,7 +108,7 @@ struct SegmentParams {
   double compliance = 0.0;   // m^3/Pa (passive segments)
   bool active = false;       // A(p) from the local model (Eq. 27 surrogate or tables)
   double length = 0.30;      // l_s, m (active segments)
-  std::string pathology = "healthy";  // "healthy" | "calcified" (active segments)
+  Pathology pathology = Pathology::Healthy;  // "healthy" | "calcified" (active segments)
   void describe(KeyList& k);
 };
 
@@ -92,21 +122,22 @@ struct NetworkParams {
 };
 
 struct IntegrationParams {
-  std::string method = "cvode";           // "cvode" (SUNDIALS BDF) | "backward-euler" (paper) | "sdirk3"
+  IntegrationMethod method = IntegrationMethod::Cvode;  // "cvode" (SUNDIALS BDF) | "backward-euler" (paper) | "sdirk3"
   int steps_per_beat = 2000;              // backward Euler steps per heartbeat
   int sdirk_steps_per_beat = 100;         // SDIRK3 steps per heartbeat
   int samples_per_beat = 100;             // output/quadrature samples per beat (both methods)
   double relative_tolerance = 1e-6;       // CVODE
   double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures
   double periodic_tolerance = 1e-5;       // max cycle-to-cycle change of node pressures / max node pressure
-  std::string periodic_acceleration = "anderson";  // "anderson" | "none" (plain beat-after-beat, the paper's)
+  PeriodicAcceleration periodic_acceleration = PeriodicAcceleration::Anderson;  // "anderson" | "none" (plain
+                                                                               // beat-after-beat, the paper's)
   int max_beats = 200;                    // preliminary beats allowed before giving up
   int physical_beats = 3;                 // n_h (Sect. 2.4.2)
   void describe(KeyList& k);
 };
 
 struct GeometryParams {
-  std::string shape = "lobed";                      // "lobed" (Appendix A) | "circular"
+  SectionShape shape = SectionShape::Lobed;         // "lobed" (Appendix A) | "circular"
   double inner_radius = 5.55 * units::mm;           // R_{s,0}^i
   double intima_media_thickness = 0.8 * units::mm;  // Delta^IM
   double adventitia_thickness = 0.4 * units::mm;    // Delta^A
@@ -139,10 +170,18 @@ struct LayerParams {
 // the paper's Table 4 and basal TAWSS; the literal reading of the printed text is the preset
 // pipelines/presets/literal.toml (elastin_energy = "half", lumen_load = "current_thickness").
 struct MechanicsParams {
-  std::string elastin_energy = "c10";         // "c10": W = mu (Ibar1 - 3) | "half": W = mu/2 (Ibar1 - 3) (Eq. 11 as printed)
-  std::string lumen_load = "unit_thickness";  // "unit_thickness": p per unit current length of the 2-D section |
-                                              // "current_thickness": p on a wall of current thickness lambda_z
-  double elastin_factor() const { return elastin_energy == "c10" ? 2.0 : 1.0; }  // multiplies mu/2 (Ibar1 - 3)
+  ElastinEnergy elastin_energy = ElastinEnergy::C10;  // "c10": W = mu (Ibar1 - 3) | "half": W = mu/2 (Ibar1 - 3)
+                                                      // (Eq. 11 as printed)
+  LumenLoad lumen_load = LumenLoad::UnitThickness;    // "unit_thickness": p per unit current length of the 2-D
+                                                      // section | "current_thickness": p on a wall of current
+                                                      // thickness lambda_z
+  double elastin_factor() const {  // multiplies mu/2 (Ibar1 - 3)
+    switch (elastin_energy) {
+      case ElastinEnergy::C10: return 2.0;
+      case ElastinEnergy::Half: return 1.0;
+    }
+    return 2.0;
+  }
   void describe(KeyList& k);
 };
 
@@ -163,8 +202,8 @@ struct ChemistryParams {
   double no_basal_production = 80.0 * units::nM_per_s;  // P_NO^b
   double no_basal_concentration = 10.0 * units::nM;     // C_NO^b
   double rns_rate = 4.0 * units::per_nM_per_s;          // K_RNS
-  std::string ros_basal = "derived";                    // "derived" (Eq. 28) | "printed" (Table 2 pair)
-  std::string diffusion_configuration = "current";      // "current" | "reference"
+  RosBasal ros_basal = RosBasal::Derived;               // "derived" (Eq. 28) | "printed" (Table 2 pair)
+  DiffusionConfiguration diffusion_configuration = DiffusionConfiguration::Current;  // "current" | "reference"
   double time_step = 10.0;                              // s, internal step of slow-time transients
   int intima_sublayers = 8;            // the chemistry splits the first media element row into this many
   double intima_sublayer_ratio = 1.4;  //   graded layers (growth ratio) to resolve the ~4 um NO-ROS layer
@@ -181,7 +220,7 @@ struct EndotheliumParams {
   // Where alpha_dys acts: "shear_response" (Eq. 29 as printed, default: P_NO,e = P_NO^b + (1 - alpha) s
   // (tau - tau_b)) | "total_production" (P_NO,e = (1 - alpha) (P_NO^b + s (tau - tau_b)): the whole
   // endothelial production reduced, so a dysfunctional endothelium sits below basal NO even at tau_b).
-  std::string dysfunction = "shear_response";
+  Dysfunction dysfunction = Dysfunction::ShearResponse;
   void describe(KeyList& k);
 };
 
@@ -210,9 +249,10 @@ struct SweepParams {
 // The runtime pressure-area law of active segments (common/surrogate.h) and what happens when a segment's
 // pressure over a beat leaves the range the law was built on (runtime only: not in the table hash).
 struct SurrogateParams {
-  std::string law = "pchip";          // "pchip" (interpolant of the FE sweep points) | "eq27" (the paper's fit)
-  std::string out_of_range = "error"; // "error": the run stops naming segment, pressure, range | "note": it
-                                      // goes on with the extrapolated law and records a note per segment
+  SurrogateLaw law = SurrogateLaw::Pchip;       // "pchip" (interpolant of the FE sweep points) | "eq27" (the
+                                                // paper's fit)
+  OutOfRange out_of_range = OutOfRange::Error;  // "error": the run stops naming segment, pressure, range | "note": it
+                                                // goes on with the extrapolated law and records a note per segment
   void describe(KeyList& k);
 };
 
@@ -235,7 +275,8 @@ struct CouplingParams {
 // given as parallel lists of times and values; the value is held constant outside the listed times.
 struct ScenarioParams {
   std::string name = "basal";
-  std::string mode = "coupled";            // "coupled" (global-local, Sect. 3.2-3.3) | "local" (prescribed TAWSS, Sect. 3.1)
+  ScenarioMode mode = ScenarioMode::Coupled;  // "coupled" (global-local, Sect. 3.2-3.3) | "local" (prescribed TAWSS,
+                                              // Sect. 3.1)
   double duration = 0.0;                   // s; 0 = the equilibrium at t = 0 only
   std::vector<double> heart_rate_times;    // s
   std::vector<double> heart_rate_values;   // Hz; empty = heart.rate_bpm throughout

@@ -55,14 +55,17 @@ void PchipArea::evaluate(double x, double& A, double& dA, double& d2A) const {
 }
 
 Surrogate make_area_law(const Surrogate& fit, const std::vector<double>& p, const std::vector<double>& A,
-                        const std::string& law, const char* what) {
+                        SurrogateLaw law, const char* what) {
   Surrogate s = fit;
   s.pchip.reset();
   if (!p.empty()) {
     s.p_lo = p.front();
     s.p_hi = p.back();
   }
-  if (law == "pchip") s.pchip = PchipArea::make(p, A, what);
+  switch (law) {
+    case SurrogateLaw::Pchip: s.pchip = PchipArea::make(p, A, what); break;
+    case SurrogateLaw::Eq27: break;
+  }
   return s;
 }
 

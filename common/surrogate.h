@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "common/choices.h"
+
 #include "common/units.h"
 
 namespace vasotone {
@@ -100,7 +102,7 @@ struct Eq27 {
 struct Surrogate : Eq27 {
   std::shared_ptr<const PchipArea> pchip;  // the runtime law when set ("pchip"), else Eq. 27
   double p_lo = 0.0, p_hi = std::numeric_limits<double>::infinity();  // range the law was built on, Pa
-  const char* law_name() const { return pchip ? "pchip" : "eq27"; }
+  const char* law_name() const { return to_string(pchip ? SurrogateLaw::Pchip : SurrogateLaw::Eq27); }
 
   Surrogate() = default;
   explicit Surrogate(const Eq27& e) : Eq27(e) {}
@@ -135,9 +137,10 @@ struct Surrogate : Eq27 {
 };
 
 // The runtime law of a sweep (p_k, A_k) whose Eq. 27 fit is `fit`: the fit, with the PCHIP interpolant of the
-// points when law == "pchip", and the range [p_0, p_n] either way. InputError naming `what` on bad points.
+// points when law is SurrogateLaw::Pchip, and the range [p_0, p_n] either way. InputError naming `what` on bad
+// points.
 Surrogate make_area_law(const Surrogate& fit, const std::vector<double>& p, const std::vector<double>& A,
-                        const std::string& law, const char* what);
+                        SurrogateLaw law, const char* what);
 
 // Eq. 1 with rho_b K_R = 8 pi mu_b (docs/model.md §1): R = 8 pi mu l / A^2, C = l dA/dp.
 inline double segment_resistance(double mu, double length, double area) {

@@ -53,6 +53,7 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
   for (double p : real_list(root, "mean_pressure_mmHg", origin)) g.grid.mean_pressure.push_back(p * units::mmHg);
 
   std::vector<std::string> pathologies = {"healthy"};
+  std::vector<std::pair<std::string, bool>> named;  // (pathology name, regulation) of each variant
   if (const toml::node* n = root.get("pathology")) {
     const toml::array* arr = n->as_array();
     if (!arr) throw InputError(origin + ": pathology must be a list of strings");
@@ -83,18 +84,17 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
       auto s = arr->get(i)->as_string();
       if (!s) throw InputError(origin + ": variants[" + std::to_string(i) + "] is not a string");
       std::string name = s->get();
-      Variant v;
+      bool reg = true;
       const std::string suffix = "/no-regulation";
       if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        v.regulation = false;
+        reg = false;
         name.resize(name.size() - suffix.size());
       }
-      v.pathology = name;
-      g.grid.variants.push_back(v);
+      named.emplace_back(name, reg);
     }
   } else {
     for (const auto& path : pathologies)
-      for (bool reg : regulation) g.grid.variants.push_back({path, reg});
+      for (bool reg : regulation) named.emplace_back(path, reg);
   }
   if (const toml::node* n = root.get("set")) {
     const toml::array* arr = n->as_array();
@@ -106,6 +106,7 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
     }
   }
   try {
+    for (const auto& [path, reg] : named) g.grid.variants.push_back({grid_pathology(path), reg});
     g.grid.validate();
   } catch (const InputError& e) {
     throw InputError(origin + ": " + e.what());

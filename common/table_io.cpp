@@ -50,7 +50,15 @@ std::string fnv1a_hex(const std::string& text) {
 std::string parameter_hash(const Parameters& p) { return fnv1a_hex(hashed_canonical(p)); }
 
 // ---- grid -----------------------------------------------------------------------------------------
-std::string Variant::name() const { return pathology + (regulation ? "" : "/no-regulation"); }
+std::string Variant::name() const { return to_string(pathology) + std::string(regulation ? "" : "/no-regulation"); }
+
+Pathology grid_pathology(const std::string& name) {
+  try {
+    return parse_pathology(name);
+  } catch (const InputError& e) {
+    throw InputError(std::string("grid: ") + e.what());
+  }
+}
 
 void Grid::validate() const {
   auto increasing = [](const std::vector<double>& v, const std::string& what) {
@@ -72,8 +80,6 @@ void Grid::validate() const {
                      " points (variants x mean_pressure x no_ratio), more than 1e6: at ~3 s of FE work each that is "
                      "over 800 CPU hours, and the table would not fit in memory");
   for (std::size_t i = 0; i < variants.size(); ++i) {
-    if (variants[i].pathology != "healthy" && variants[i].pathology != "calcified")
-      throw InputError("grid: pathology must be \"healthy\" or \"calcified\", got \"" + variants[i].pathology + "\"");
     for (std::size_t j = 0; j < i; ++j)
       if (variants[i] == variants[j]) throw InputError("grid: variant " + variants[i].name() + " listed twice");
   }
@@ -232,7 +238,7 @@ void write_grid_group(Writer& w, const Grid& G) {
   std::vector<std::string> path_names, names;
   std::vector<std::uint8_t> reg;
   for (const auto& v : G.variants) {
-    path_names.push_back(v.pathology);
+    path_names.push_back(to_string(v.pathology));
     reg.push_back(v.regulation ? 1 : 0);
     names.push_back(v.name());
   }
@@ -463,8 +469,8 @@ void read_grid(const Reader& r, Grid& G) {
   const auto path_names = r.strings("/grid/variant_pathology");
   const hsize_t nv = path_names.size();
   const auto reg = r.read<std::uint8_t>("/grid/variant_regulation", nv, 0);
-  for (hsize_t v = 0; v < nv; ++v) G.variants.push_back({path_names[v], reg[v] != 0});
   try {
+    for (hsize_t v = 0; v < nv; ++v) G.variants.push_back({grid_pathology(path_names[v]), reg[v] != 0});
     G.validate();
   } catch (const InputError& e) {
     r.fail(std::string("invalid axes: ") + e.what());

@@ -54,11 +54,14 @@ bool accept_table_without_checksum();
 
 // ---- grid -----------------------------------------------------------------------------------------
 struct Variant {
-  std::string pathology = "healthy";  // "healthy" | "calcified"
-  bool regulation = true;             // tone.regulation
+  Pathology pathology = Pathology::Healthy;  // /grid/variant_pathology: "healthy" | "calcified"
+  bool regulation = true;                    // tone.regulation
   std::string name() const;           // "healthy", "calcified", "calcified/no-regulation"
   bool operator==(const Variant& o) const { return pathology == o.pathology && regulation == o.regulation; }
 };
+
+// A grid's pathology name: InputError "grid: pathology must be "healthy" or "calcified", got "x"" otherwise.
+Pathology grid_pathology(const std::string& name);
 
 struct Grid {
   std::vector<double> no_ratio;       // N, strictly increasing, >= 0

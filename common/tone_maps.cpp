@@ -8,8 +8,10 @@ namespace vasotone {
 double endothelial_no_production(const Parameters& p, double tau, double tau_basal, double alpha_dys) {
   const double slope = p.derived().endothelial_slope;
   const double basal = p.chemistry.no_basal_production;
-  if (p.endothelium.dysfunction == "total_production")
-    return std::max(0.0, (1.0 - alpha_dys) * (basal + slope * (tau - tau_basal)));
+  switch (p.endothelium.dysfunction) {
+    case Dysfunction::TotalProduction: return std::max(0.0, (1.0 - alpha_dys) * (basal + slope * (tau - tau_basal)));
+    case Dysfunction::ShearResponse: break;
+  }
   return std::max(0.0, basal + (1.0 - alpha_dys) * slope * (tau - tau_basal));
 }
 

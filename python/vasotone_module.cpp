@@ -59,10 +59,11 @@ std::string module_table_path(const std::string& given) {
 }
 
 LocalModelOptions local_options(const std::string& table, const std::string& fallback) {
-  if (fallback != "full" && fallback != "error") throw InputError("fallback: must be full or error, got '" + fallback + "'");
+  const std::optional<Fallback> fb = parse_choice<Fallback>(fallback);
+  if (!fb) throw InputError("fallback: must be full or error, got '" + fallback + "'");
   LocalModelOptions lo;
   lo.table_path = module_table_path(table);
-  lo.fallback = fallback == "error" ? Fallback::Error : Fallback::Full;
+  lo.fallback = *fb;
 #ifdef VASOTONE_WITH_FE
   lo.full_factory = [](const Parameters& p) { return offline::make_full_local_model(p); };
 #endif

@@ -98,9 +98,12 @@ void TimeStepper::advance_sampled(double t_end, const std::vector<double>& at, s
 }
 
 std::unique_ptr<TimeStepper> make_time_stepper(const Network& net, const Inflow& inflow, const IntegrationParams& ip) {
-  if (ip.method == "backward-euler") return make_backward_euler(net, inflow, ip.steps_per_beat);
-  if (ip.method == "sdirk3") return make_sdirk3(net, inflow, ip.sdirk_steps_per_beat);
-  return make_cvode(net, inflow, ip.relative_tolerance, ip.absolute_tolerance);
+  switch (ip.method) {
+    case IntegrationMethod::BackwardEuler: return make_backward_euler(net, inflow, ip.steps_per_beat);
+    case IntegrationMethod::Sdirk3: return make_sdirk3(net, inflow, ip.sdirk_steps_per_beat);
+    case IntegrationMethod::Cvode: return make_cvode(net, inflow, ip.relative_tolerance, ip.absolute_tolerance);
+  }
+  throw InternalError("make_time_stepper: integration.method " + std::to_string(static_cast<int>(ip.method)));
 }
 
 }  // namespace vasotone

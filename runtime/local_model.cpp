@@ -1,4 +1,4 @@
-// Pathology names and the default table's location (runtime/local_model.h). The table-interpolating
+// The default table's location (runtime/local_model.h). The table-interpolating
 // LocalModel itself is composed in runtime/composite_local_model.cpp.
 #include "runtime/local_model.h"
 
@@ -11,14 +11,6 @@
 #include "common/errors.h"
 
 namespace vasotone {
-
-Pathology parse_pathology(const std::string& name) {
-  if (name == "healthy") return Pathology::Healthy;
-  if (name == "calcified") return Pathology::Calcified;
-  throw InputError("pathology must be \"healthy\" or \"calcified\", got \"" + name + "\"");
-}
-
-const char* pathology_name(Pathology p) { return p == Pathology::Healthy ? "healthy" : "calcified"; }
 
 namespace {
 bool readable(const std::string& path) { return std::ifstream(path).good(); }

@@ -45,10 +45,7 @@
 
 namespace vasotone {
 
-enum class Pathology : int { Healthy = 0, Calcified = 1 };
-// "healthy" | "calcified" (SegmentParams::pathology); InputError otherwise.
-Pathology parse_pathology(const std::string& name);
-const char* pathology_name(Pathology p);
+// Pathology, parse_pathology: common/choices.h (the segment key network.segments.NAME.pathology).
 
 struct LocalQuery {
   double no_ratio = 1.0;        // N = C_NO,e / C_NO^b, >= 0
@@ -109,7 +106,7 @@ class LocalModel {
 
 using LocalModelFactory = std::function<std::unique_ptr<LocalModel>(const Parameters&)>;
 
-enum class Fallback : int { Full = 0, Error = 1 };
+// Fallback (--fallback full | error): common/choices.h.
 
 struct LocalModelOptions {
   std::string table_path;            // empty: default_table_path()

@@ -227,7 +227,7 @@ void TableInterpolator::coefficients(int v, double p_mean, double N, double out[
 
 int TableInterpolator::variant(Pathology pathology, bool regulation) const {
   for (std::size_t v = 0; v < variants_.size(); ++v)
-    if (variants_[v].pathology == pathology_name(pathology) && variants_[v].regulation == regulation)
+    if (variants_[v].pathology == pathology && variants_[v].regulation == regulation)
       return static_cast<int>(v);
   return -1;
 }
@@ -667,7 +667,7 @@ std::string differing_keys(const std::string& a, const std::string& b) {
 }  // namespace
 
 TableSteadyModel::TableSteadyModel(const Parameters& p, const LocalModelOptions& o, ModelNotes& notes)
-    : p_(p), o_(o), notes_(notes), pchip_law_(p.surrogate.law == "pchip") {
+    : p_(p), o_(o), notes_(notes), pchip_law_(p.surrogate.law == SurrogateLaw::Pchip) {
   path_ = o.table_path.empty() ? default_table_path() : o.table_path;
   try {
     const CachedTable cached = cached_table(path_);  // read once per process (runtime/table_cache.h)
@@ -702,7 +702,7 @@ bool TableSteadyModel::usable(const LocalQuery& q, int& v) {
   v = interp_->variant(q.pathology, p_.tone.regulation);
   if (v < 0) {
     kind = "variant";
-    reason = std::string("variant ") + pathology_name(q.pathology) + (p_.tone.regulation ? "" : "/no-regulation") +
+    reason = std::string("variant ") + to_string(q.pathology) + (p_.tone.regulation ? "" : "/no-regulation") +
              " is not in table " + path_;
   } else if (!(q.no_ratio >= 0) || !interp_->covers_no(q.no_ratio)) {
     kind = "no";

@@ -90,7 +90,7 @@ void fill_slopes(const Network& net, const Inflow& inflow, const std::vector<dou
 Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, TimeStepper& stepper,
                                       const IntegrationParams& ip, const Eigen::VectorXd& y, PeriodicSolution& sol) {
   const double T = inflow.period();
-  const bool anderson = ip.periodic_acceleration == "anderson";
+  const bool anderson = ip.periodic_acceleration == PeriodicAcceleration::Anderson;
   AndersonMixer mixer(std::max(1, std::min(net.num_states(), 6)));
   const std::vector<double> at = beat_sample_times(T, ip.samples_per_beat);
   Eigen::VectorXd x = y, phi;

@@ -160,7 +160,9 @@ double ReducedTransientModel::configuration_no_ratio(const Part& P, int v, doubl
                                                      const std::vector<double>& areas) const {
   (void)P;
   const TableInterpolator& T = table_.interpolator();
-  const double target = make_area_law(Surrogate::eq27(1, 1, 1, 0), T.sweep_pressures(), areas, "pchip", "reduced transient model").area(p_mean);
+  const double target = make_area_law(Surrogate::eq27(1, 1, 1, 0), T.sweep_pressures(), areas, SurrogateLaw::Pchip,
+                                      "reduced transient model")
+                            .area(p_mean);
   auto f = [&](double N) { return T.response(v, p_mean, N, true).surrogate.area(p_mean) - target; };
   double lo = T.no_axis().front(), hi = T.no_axis().back();
   double f_lo = f(lo), f_hi = f(hi);
@@ -262,7 +264,9 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   TransientStep out;
   out.response = T.response(v, q.mean_pressure, no_for_lambda_mean(v, q.mean_pressure, m_end), false);
   const std::vector<double> A = monotone_sweep_areas(a);
-  if (table_.pchip_law()) out.response.surrogate = make_area_law(out.response.surrogate, T.sweep_pressures(), A, "pchip", "reduced transient model");
+  if (table_.pchip_law())
+    out.response.surrogate =
+        make_area_law(out.response.surrogate, T.sweep_pressures(), A, SurrogateLaw::Pchip, "reduced transient model");
   out.response.unloaded_radius = std::sqrt(std::max(0.0, a.values[0]) / units::pi);
   out.response.no_media_mean = P->chem->media_no_ratio(s);
   out.response.ros_media_mean = P->chem->media_ros_ratio(s);

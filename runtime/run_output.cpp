@@ -224,7 +224,7 @@ void write_h5(const std::string& tmp, const std::string& final_path, const Scena
   std::string notes;
   for (const auto& n : r.notes) notes += (notes.empty() ? "" : "\n") + n;
   file.write_attribute("notes", notes, ascii);
-  file.write_attribute("surrogate_law", p.surrogate.law, ascii);
+  file.write_attribute("surrogate_law", std::string(to_string(p.surrogate.law)), ascii);
   file.write_attribute("tau_b_Pa", r.tau_b);
   // The parameter texts as datasets /parameters/canonical and /parameters/json, and as root attributes when
   // they fit the 64 KiB of an attribute (a network of a few hundred segments does not).

@@ -147,13 +147,13 @@ ScenarioResult run_scenario(const Parameters& p, const std::function<std::unique
   std::vector<Pathology> pathology;
   for (int s : active) {
     models.push_back(make_local());
-    pathology.push_back(parse_pathology(p.network.segments.at(net.segment_names()[s]).pathology));
+    pathology.push_back(p.network.segments.at(net.segment_names()[s]).pathology);
   }
 
   // tau_b: the basal state, healthy cross-sections at N = 1 (Sect. 2.4.2).
   const double rate0 = schedule_value(sc.heart_rate_times, sc.heart_rate_values, 0.0, p.heart.rate);
   const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, rate0));
-  const RangePolicy range_policy{p.surrogate.out_of_range == "error", strict_range};
+  const RangePolicy range_policy{p.surrogate.out_of_range == OutOfRange::Error, strict_range};
   std::vector<bool> range_noted(na, false);
   try {
     check_law_ranges(net, active, basal, 0.0, range_policy, res.notes, range_noted);

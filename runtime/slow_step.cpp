@@ -37,7 +37,7 @@ SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol,
 
 SlowStepSolver::SlowStepSolver(const Parameters& p, Network& net, std::vector<CoupledSegment> segments,
                                const PeriodicSolution& basal)
-    : p_(p), net_(net), segments_(std::move(segments)), local_mode_(p.scenario.mode == "local"),
+    : p_(p), net_(net), segments_(std::move(segments)), local_mode_(p.scenario.mode == ScenarioMode::Local),
       dt_(p.coupling.slow_time_step) {
   fixed_point_.tolerance = p.coupling.tolerance;
   fixed_point_.max_iterations = p.coupling.max_iterations;

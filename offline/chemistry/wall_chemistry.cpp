@@ -50,10 +50,7 @@ struct WallChemistry::Impl {
   Impl(const Parameters& p_in, CrossSectionModel* m, const Mesh& mesh_in, double pm)
       : p(p_in), mech(m), mesh(mesh_in), p_mean(pm) {
     const auto& c = p.chemistry;
-    current = c.diffusion_configuration == "current";
-    if (!current && c.diffusion_configuration != "reference")
-      throw InputError("chemistry.diffusion_configuration must be \"current\" or \"reference\", got \"" +
-                       c.diffusion_configuration + "\"");
+    current = c.diffusion_configuration == DiffusionConfiguration::Current;
     if (current && !mech)
       throw InputError("chemistry: diffusion_configuration = \"current\" needs the mechanics model (the wall "
                        "deformation at the cycle-mean pressure)");

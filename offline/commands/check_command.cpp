@@ -117,7 +117,7 @@ ScenarioReport check_scenario(const ConsistencyOptions& co, const CheckedTable& 
   rep.file = file;
   LocalModelOptions lo;
   lo.table_path = ct.path;
-  lo.fallback = co.fallback == "error" ? Fallback::Error : Fallback::Full;
+  lo.fallback = parse<Fallback>(co.fallback, "--fallback");
   lo.full_factory = co.full_factory;
   lo.notify = [&rep, &co](const std::string& s) {
     rep.notes.push_back(s);
@@ -170,7 +170,7 @@ std::vector<PointReport> check_points(const ConsistencyOptions& co, const Checke
       models[var.regulation] = {make_table_local_model(pv[var.regulation], lo), co.full_factory(pv[var.regulation])};
     }
     auto& m = models[var.regulation];
-    const LocalQuery lq{q.no_ratio, q.mean_pressure, parse_pathology(var.pathology)};
+    const LocalQuery lq{q.no_ratio, q.mean_pressure, var.pathology};
     PointReport pr;
     pr.q = q;
     pr.variant = var.name();

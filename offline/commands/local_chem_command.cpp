@@ -104,8 +104,8 @@ std::string chem_description(const Parameters& p, const LocalChemOptions& co, co
   std::string s = fmt::format(
       "local chem: {} wall{}, {} elements (chemistry mesh {}), diffusion in the {} configuration{}; endothelial NO "
       "ratio -> {:g}",
-      p.geometry.shape, p.calcification.enabled ? " with calcification" : "", wc.mesh().num_elements(),
-      wc.chemistry_mesh().mesh.num_elements(), p.chemistry.diffusion_configuration,
+      to_string(p.geometry.shape), p.calcification.enabled ? " with calcification" : "", wc.mesh().num_elements(),
+      wc.chemistry_mesh().mesh.num_elements(), to_string(p.chemistry.diffusion_configuration),
       current ? fmt::format(" at {:g} mmHg", co.mean_pressure_mmHg) : "", target.no_ratio);
   if (std::isnan(co.no_ratio)) s += fmt::format(" (tau_b = {:g} Pa from {})", tau_b_from.value, tau_b_from.source);
   return s;
@@ -233,7 +233,7 @@ LocalChemResult run_local_chem(const LocalChemOptions& co) {
   const Parameters& p = R.parameters;
   check_chem_options(co, p);
   const double p_mean = co.mean_pressure_mmHg * units::mmHg;
-  const bool current = p.chemistry.diffusion_configuration == "current";
+  const bool current = p.chemistry.diffusion_configuration == DiffusionConfiguration::Current;
   R.target = chem_target(p, co, R.target_json, R.tau_b);
   R.wall = make_chem_wall(p, co, p_mean, current);
   offline::WallChemistry& wc = *R.wall.wc;
@@ -272,7 +272,7 @@ Json local_chem_json(const LocalChemResult& R) {
     j["time_step_s"] = p.chemistry.time_step;
     j["deformation_update_min"] = p.coupling.slow_time_step / units::minute;
   }
-  j["diffusion_configuration"] = p.chemistry.diffusion_configuration;
+  j["diffusion_configuration"] = to_string(p.chemistry.diffusion_configuration);
   j["mean_pressure_mmHg"] = co.mean_pressure_mmHg;
   j["mean_pressure_source"] = "--mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean)";
   j["means"] = "area-weighted over the healthy media elements in the reference configuration";

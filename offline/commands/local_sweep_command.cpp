@@ -47,7 +47,7 @@ SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionMod
   s.description["endothelial_ros_ratio"] = e.ros_ratio;
   s.description["mean_pressure_mmHg"] = o.mean_pressure_mmHg;
   s.description["mean_pressure_source"] = "--mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean)";
-  s.description["diffusion_configuration"] = p.chemistry.diffusion_configuration;
+  s.description["diffusion_configuration"] = to_string(p.chemistry.diffusion_configuration);
   s.description["media_mean_no_ratio"] = sm.media_mean_no_ratio;
   s.description["media_mean_ros_ratio"] = sm.media_mean_ros_ratio;
   s.description["media_mean_lambda_a"] = sm.media_mean_lambda_a;
@@ -159,7 +159,7 @@ Json local_sweep_json(const LocalSweepResult& R) {
   fit["starts"] = r.fit.starts;
   j["fit"] = fit;
   j["state"] = R.state.description;
-  j["shape"] = p.geometry.shape;
+  j["shape"] = to_string(p.geometry.shape);
   j["calcified"] = p.calcification.enabled;
   j["elements"] = R.elements;
   j["newton_iterations"] = r.newton_iterations;
@@ -182,7 +182,7 @@ std::string local_sweep_text(const LocalSweepResult& R) {
   const Parameters& p = R.parameters;
   const offline::SweepResult& r = R.sweep;
   const Surrogate& s = r.fit.surrogate;
-  std::string h = fmt::format("local sweep: {} geometry{}, {} elements, {}\n", p.geometry.shape,
+  std::string h = fmt::format("local sweep: {} geometry{}, {} elements, {}\n", to_string(p.geometry.shape),
                               p.calcification.enabled ? " with calcification" : "", R.elements, R.state.summary);
   h += "  p [mmHg]   A [cm^2]   r [mm]   Eq.27 A [cm^2]\n";
   for (std::size_t k = 0; k < r.area.size(); ++k)

@@ -134,7 +134,7 @@ class FullLocalModel final : public LocalModel {
                    "p_mean solves warm %d / continuation %d (fallbacks %d); warm solves: chord %d (%d iterations), "
                    "Newton %d, failed %d; Newton iterations %d, factorizations %d (LU %d), residual assemblies %d "
                    "(assembly %.2f s, factorization %.2f s)\n",
-                   k == 0 ? "healthy" : "calcified", t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
+                   to_string(static_cast<Pathology>(k)), t.advances, t.mechanics, t.chemistry, t.sweeps, t.sweep_fe, t.fit,
                    t.steady_reused,
                    sw.warm_points, sw.cold_points + sw.fallbacks, sw.fallbacks,
                    s.mean_warm_solves, s.mean_cold_solves + s.mean_fallbacks, s.mean_fallbacks, w.chord_solves,

@@ -32,7 +32,7 @@ LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& 
   return S;
 }
 
-LocalResponse steady_response(const LocalSteadyState& s, const std::string& law, const char* what) {
+LocalResponse steady_response(const LocalSteadyState& s, SurrogateLaw law, const char* what) {
   LocalResponse r;
   r.surrogate = make_area_law(Surrogate(s.fit), s.sweep_pressure, s.sweep_area, law, what);
   r.no_media_mean = s.no_media_mean;

@@ -26,7 +26,7 @@ struct WallSummary;
 LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& sw);
 // The runtime's response to that state when the full model computed it: the lumen law (Eq. 27 fit, or the PCHIP
 // of the sweep with law == "pchip", over the sweep's range), the media means and the unloaded radius.
-LocalResponse steady_response(const LocalSteadyState& s, const std::string& law, const char* what);
+LocalResponse steady_response(const LocalSteadyState& s, SurrogateLaw law, const char* what);
 
 // The steady state at (N, p_mean), fields and solver statistics included. Throws SolverError (what failed, at
 // which N and p_mean) when the chemistry, the mechanics or the fit fails; InputError for N < 0 or p_mean < 0.

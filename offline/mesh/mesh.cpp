@@ -34,9 +34,11 @@ double Mesh::element_area(int e) const {
 
 namespace {
 bool circular(const GeometryParams& g) {
-  if (g.shape == "circular") return true;
-  if (g.shape == "lobed") return false;
-  throw InputError("geometry.shape must be \"lobed\" or \"circular\", got \"" + g.shape + "\"");
+  switch (g.shape) {
+    case SectionShape::Circular: return true;
+    case SectionShape::Lobed: return false;
+  }
+  throw InternalError("geometry.shape " + std::to_string(static_cast<int>(g.shape)));
 }
 }  // namespace
 

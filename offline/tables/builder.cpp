@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 Parameters variant_parameters(const Parameters& p, const table::Variant& v) {
   Parameters q = p;
-  q.calcification.enabled = v.pathology == "calcified";
+  q.calcification.enabled = v.pathology == Pathology::Calcified;
   q.tone.regulation = v.regulation;
   return q;
 }

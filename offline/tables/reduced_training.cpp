@@ -117,7 +117,7 @@ ChemJob chemistry_job(const Parameters& vp, double pm, const std::vector<double>
 MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const TrainingSchedule& s, double dt, double hold) {
   Parameters q = vp;
   q.coupling.full_model_threads = 1;
-  q.surrogate.law = "pchip";  // the law through the sweep points: the areas themselves
+  q.surrogate.law = SurrogateLaw::Pchip;  // the law through the sweep points: the areas themselves
   auto full = make_full_local_model(q);
   MechJob J;
   ChemistryState st = full->steady_state({s.at(0), pm, path});
@@ -272,7 +272,7 @@ std::vector<std::function<void()>> training_jobs(const Parameters& p, const tabl
   }
   for (VariantJobs& J : out) {
     const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
-    const Pathology path = parse_pathology(g.variants[static_cast<std::size_t>(J.variant)].pathology);
+    const Pathology path = g.variants[static_cast<std::size_t>(J.variant)].pathology;
     J.mech.resize(mech_nodes.size() * o.schedules.size());
     for (std::size_t m = 0; m < mech_nodes.size(); ++m)
       for (std::size_t s = 0; s < o.schedules.size(); ++s) {

@@ -24,7 +24,7 @@ struct GlobalResult {
   int report = -1;                    // the reported segment, -1 if the network has no active one
   Surrogate law;                      // of every active segment
   PeriodicSolution solution;
-  std::string method;                 // integration.method
+  IntegrationMethod method = IntegrationMethod::Cvode;  // integration.method
   int physical_beats = 0;
   std::string waveform;               // the CSV written, or empty
   double seconds = 0;                 // wall time: parameters, solve and CSV

@@ -69,7 +69,7 @@ RunResult run_study(const RunOptions& o) {
 
   LocalModelOptions lo;
   lo.table_path = o.table;
-  lo.fallback = o.fallback == "error" ? Fallback::Error : Fallback::Full;
+  lo.fallback = parse<Fallback>(o.fallback, "--fallback");
   lo.full_factory = o.full_factory;
   lo.notify = [&o](const std::string& line) { say(o.notify, line); };
   std::function<std::unique_ptr<LocalModel>()> make_local;
@@ -85,7 +85,7 @@ RunResult run_study(const RunOptions& o) {
   // is a one-line input error; run_scenario gets it back on its first call.
   std::unique_ptr<LocalModel> first = make_local();
   auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
-  say(o.note, fmt::format("run: scenario '{}' ({}, {:g} min), {}", p.scenario.name, p.scenario.mode,
+  say(o.note, fmt::format("run: scenario '{}' ({}, {:g} min), {}", p.scenario.name, to_string(p.scenario.mode),
                           p.scenario.duration / units::minute, o.full ? "full FE" : "table"));
   const InterruptGuard interrupt;
   auto last_checkpoint = std::chrono::steady_clock::now();

@@ -39,7 +39,7 @@ sensitivity::SampleModel scenario_sample_model(const SensitivityOptions& so, sen
   sensitivity::ScenarioModelOptions mo;
   mo.full = so.full;
   mo.local.table_path = so.table;
-  mo.local.fallback = so.fallback == "error" ? Fallback::Error : Fallback::Full;
+  mo.local.fallback = parse<Fallback>(so.fallback, "--fallback");
   mo.local.full_factory = so.full_factory;
   static std::mutex notify_mutex;
   mo.local.notify = [notify = so.notify](const std::string& line) {

@@ -151,7 +151,7 @@ TablesQueryResult run_tables_query(const TablesQueryOptions& o) {
   };
   LocalModelOptions lo;
   lo.table_path = o.file;
-  lo.fallback = o.fallback == "error" ? Fallback::Error : Fallback::Full;
+  lo.fallback = parse<Fallback>(o.fallback, "--fallback");
   lo.full_factory = o.full_factory;
   lo.notify = add_note;
   const double N = o.no_ratio, p_mmHg = o.mean_pressure_mmHg;

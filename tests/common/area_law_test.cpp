@@ -121,12 +121,12 @@ TEST_CASE("pchip law: refuses data no monotone law passes through, naming the so
 TEST_CASE("make_area_law: Eq. 27 is kept and the range is the sweep's whichever law runs") {
   const Sweep w = table4_sweep(8, 1.0);
   const Surrogate fit = Surrogate::table4_basal();
-  const Surrogate e = make_area_law(fit, w.p, w.A, "eq27", "t");
+  const Surrogate e = make_area_law(fit, w.p, w.A, SurrogateLaw::Eq27, "t");
   CHECK(!e.pchip);
   CHECK(std::string(e.law_name()) == "eq27");
   CHECK(e.p_hi == w.p.back());
   CHECK(e.area(123.0) == fit.area(123.0));
-  const Surrogate q = make_area_law(fit, w.p, w.A, "pchip", "t");
+  const Surrogate q = make_area_law(fit, w.p, w.A, SurrogateLaw::Pchip, "t");
   REQUIRE(q.pchip);
   CHECK(q.a == fit.a);
   CHECK(q.area(w.p[3]) == Approx(w.A[3]).epsilon(1e-14));

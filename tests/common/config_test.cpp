@@ -44,7 +44,7 @@ TEST_CASE("config: values are converted to SI once", "[config]") {
   apply_override(p, "network.segments.upstream.resistance_mmHg_s_per_mL=0.2");
   REQUIRE(p.network.segments.at("upstream").resistance == Approx(0.2 * 133.322387415e6));
   apply_override(p, "integration.method=backward-euler");
-  REQUIRE(p.integration.method == "backward-euler");
+  REQUIRE(p.integration.method == IntegrationMethod::BackwardEuler);
 }
 
 TEST_CASE("config: each class of mistake names the key", "[config][errors]") {

@@ -78,13 +78,13 @@ TEST_CASE("Eq. 24a: endothelial levels solve the intima steady state, ROS stays 
 TEST_CASE("Eq. 29: endothelium.dysfunction chooses where alpha_dys acts", "[chemistry]") {
   Parameters p;
   const double tau_b = 1.74, slope = p.derived().endothelial_slope, Pb = p.chemistry.no_basal_production;
-  REQUIRE(p.endothelium.dysfunction == "shear_response");  // the default is the printed Eq. 29
+  REQUIRE(p.endothelium.dysfunction == Dysfunction::ShearResponse);  // the default is the printed Eq. 29
   for (double tau : {1.0, 1.74, 3.0}) {
     for (double alpha : {0.0, 0.5, 0.9}) {
       // Default: only the shear term is reduced (the numbers of every run before the switch).
       REQUIRE(endothelial_no_production(p, tau, tau_b, alpha) == Approx(Pb + (1 - alpha) * slope * (tau - tau_b)));
       Parameters q = p;
-      q.endothelium.dysfunction = "total_production";
+      q.endothelium.dysfunction = Dysfunction::TotalProduction;
       // Alternative: the whole production is reduced, so N_e = (1 - alpha) N_e(healthy).
       REQUIRE(endothelial_no_production(q, tau, tau_b, alpha) == Approx((1 - alpha) * (Pb + slope * (tau - tau_b))));
       REQUIRE(endothelial_no_ratio(q, tau, tau_b, alpha) ==
@@ -93,7 +93,7 @@ TEST_CASE("Eq. 29: endothelium.dysfunction chooses where alpha_dys acts", "[chem
   }
   // The two readings differ at the basal TAWSS unless the endothelium is sound.
   Parameters q = p;
-  q.endothelium.dysfunction = "total_production";
+  q.endothelium.dysfunction = Dysfunction::TotalProduction;
   REQUIRE(endothelial_no_ratio(q, tau_b, tau_b, 0.0) == Approx(1.0).epsilon(1e-12));
   REQUIRE(endothelial_no_ratio(q, tau_b, tau_b, 0.9) == Approx(0.1).epsilon(1e-9));
   REQUIRE(endothelial_no_ratio(p, tau_b, tau_b, 0.9) == Approx(1.0).epsilon(1e-12));
@@ -101,10 +101,10 @@ TEST_CASE("Eq. 29: endothelium.dysfunction chooses where alpha_dys acts", "[chem
 
 TEST_CASE("Eq. 31b: heart.held_constant chooses the stroke volume at another heart rate", "[heart]") {
   Parameters p;
-  REQUIRE(p.heart.held_constant == "stroke_volume");  // the default: V_h held, the mean flow follows the rate
+  REQUIRE(p.heart.held_constant == HeldConstant::StrokeVolume);  // the default: V_h held, the mean flow follows the rate
   const double V = p.heart.stroke_volume, f0 = p.heart.rate;
   REQUIRE(p.heart.stroke_volume_at(3 * f0) == V);
-  p.heart.held_constant = "cardiac_output";  // V_h f_h held at its value at rate_bpm
+  p.heart.held_constant = HeldConstant::CardiacOutput;  // V_h f_h held at its value at rate_bpm
   REQUIRE(p.heart.stroke_volume_at(f0) == Approx(V).epsilon(1e-15));
   REQUIRE(p.heart.stroke_volume_at(3 * f0) == Approx(V / 3).epsilon(1e-15));
   REQUIRE(p.heart.stroke_volume_at(2 * f0) * 2 * f0 == Approx(V * f0).epsilon(1e-15));

@@ -12,7 +12,7 @@ using namespace vasotone;
 namespace {
 double basal_tawss(const std::string& method, int steps_per_beat) {
   Parameters p;
-  p.integration.method = method;
+  p.integration.method = parse<IntegrationMethod>(method, "test");
   p.integration.steps_per_beat = steps_per_beat;
   Network net(p);
   const int s = net.segment_index("active");

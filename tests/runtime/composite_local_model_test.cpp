@@ -191,7 +191,7 @@ struct Fixture {
   Fixture() {
     std::vector<double> w(table::kTransientRates, 0.0);  // one lag
     w[2] = 1.0;
-    table::write_table(path, testing::synthetic_table(kN, kP, {{"healthy", true}}, p, w));
+    table::write_table(path, testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, w));
   }
   ~Fixture() { std::remove(path.c_str()); }
   std::unique_ptr<CompositeLocalModel> model(const Parameters& q, Fallback fallback = Fallback::Full) {

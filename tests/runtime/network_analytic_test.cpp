@@ -66,7 +66,7 @@ TEST_CASE("network: steady inflow through a passive chain gives P = P_out + Q su
   const double Q = 90 * units::mL_per_s;
   TabulatedInflow steady({0.0, 1.0}, {Q, Q});
   for (const std::string method : {"cvode", "backward-euler", "sdirk3"}) {
-    p.integration.method = method;
+    p.integration.method = parse<IntegrationMethod>(method, "test");
     const PeriodicSolution sol = solve_periodic(net, steady, p.integration);
     const double p_in = sol.y.back()[0];
     const double expected = p.network.outlet_pressure + Q * (R1 + R2);
@@ -95,7 +95,7 @@ TEST_CASE("network: sinusoidal inflow into one RC compartment has the analytic a
   const double R = s.resistance, C = s.compliance;
   const double amp = R * Q1 / std::sqrt(1 + w * R * C * w * R * C), phi = std::atan(w * R * C);
   for (const std::string method : {"cvode", "backward-euler", "sdirk3"}) {
-    p.integration.method = method;
+    p.integration.method = parse<IntegrationMethod>(method, "test");
     p.integration.steps_per_beat = 20000;  // BE phase error ~ w dt / 2
     p.integration.samples_per_beat = 400;
     const PeriodicSolution sol = solve_periodic(net, inflow, p.integration);
@@ -168,7 +168,7 @@ Surrogate pchip_basal_law() {
     p.push_back(sw.pressure(k));
     A.push_back(fit.area(p.back()));
   }
-  return make_area_law(fit, p, A, "pchip", "test");
+  return make_area_law(fit, p, A, SurrogateLaw::Pchip, "test");
 }
 }  // namespace
 
@@ -218,7 +218,7 @@ TEST_CASE("network: the periodic solve with the PCHIP law through a sigmoid conv
   // Nodes sampled from Table 4's basal Eq. 27 row; the periodic mean pressure and TAWSS of the active segment
   // approach those of the Eq. 27 law itself as the nodes double (observed order > 2.5).
   Parameters p;
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.integration.sdirk_steps_per_beat = 400;
   p.integration.periodic_tolerance = 1e-10;
   const Surrogate fit = Surrogate::table4_basal();
@@ -239,7 +239,7 @@ TEST_CASE("network: the periodic solve with the PCHIP law through a sigmoid conv
       pk.push_back(sw.pressure(k));
       Ak.push_back(fit.area(pk.back()));
     }
-    err.push_back(std::fabs(tawss_with(make_area_law(fit, pk, Ak, "pchip", "test")) - ref) / ref);
+    err.push_back(std::fabs(tawss_with(make_area_law(fit, pk, Ak, SurrogateLaw::Pchip, "test")) - ref) / ref);
   }
   INFO("relative TAWSS errors " << err[0] << " " << err[1] << " " << err[2]);
   CHECK(err[2] < err[1]);

@@ -63,7 +63,7 @@ std::vector<double> read_dataset(const h5::File& file, const std::string& path) 
 
 Parameters heart_rate_study(double alpha) {
   Parameters p;
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.scenario.duration = 20 * 60.0;
   p.scenario.heart_rate_times = {0, 300, 600};
   p.scenario.heart_rate_values = {1.0, 1.0, 2.0};
@@ -83,7 +83,7 @@ TEST_CASE("scenario: schedules are piecewise linear and held outside", "[scenari
 
 TEST_CASE("scenario: the basal state is an exact equilibrium of the coupled model", "[scenario]") {
   Parameters p;
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.scenario.duration = 3 * 60.0;
   const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
   REQUIRE(r.complete);
@@ -135,7 +135,7 @@ namespace {
 // converged step must be a fixed point of the coupled problem, which is checked against an independent
 // global solve with the reported lumen-area laws.
 void check_two_active_segments(Parameters p, double gain_second) {
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.scenario.duration = 8 * 60.0;
   p.scenario.heart_rate_times = {0, 120, 360};
   p.scenario.heart_rate_values = {1.0, 1.0, 2.0};
@@ -311,7 +311,7 @@ TEST_CASE("scenario: a local model that changes source inside a step's fixed poi
   CHECK(switched_runs >= 10);
   // Local mode (TAWSS prescribed) has no fixed point: no estimate is asked for.
   Parameters local = p;
-  local.scenario.mode = "local";
+  local.scenario.mode = ScenarioMode::Local;
   local.scenario.tawss_ratio_times = {0, 300};
   local.scenario.tawss_ratio_values = {1.0, 1.2};
   SwitchingLocal::Counts counts;

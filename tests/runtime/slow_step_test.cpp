@@ -56,7 +56,7 @@ struct Estimating final : LocalModel {
 
 Parameters study() {
   Parameters p;
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.coupling.slow_time_step = 120.0;
   p.coupling.tolerance = 1e-6;
   return p;
@@ -155,7 +155,7 @@ TEST_CASE("slow step: a local model's estimates give the initial guess, the answ
 
 TEST_CASE("slow step: local mode evaluates the prescribed TAWSS once, asks for no estimate", "[scenario]") {
   Parameters p = study();
-  p.scenario.mode = "local";
+  p.scenario.mode = ScenarioMode::Local;
   p.scenario.tawss_ratio_times = {0, 600};
   p.scenario.tawss_ratio_values = {1.0, 1.5};
   auto m = std::make_unique<Estimating>(p);

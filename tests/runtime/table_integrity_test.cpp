@@ -51,7 +51,7 @@ template <class Edit>
 std::string edited(const std::string& name, Edit edit, bool reseal) {
   const std::string path = testing::temp_path(name);
   Parameters p;
-  table::write_table(path, testing::synthetic_table(kN, kP, {{"healthy", true}}, p, weights()));
+  table::write_table(path, testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, weights()));
   const h5::File f = h5::File::open(path, h5::File::Mode::read_write, {});
   edit(f);
   if (reseal) write_string_attr(f, table::kChecksumAttribute, table::data_checksum(f));

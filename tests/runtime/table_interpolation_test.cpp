@@ -70,7 +70,7 @@ TEST_CASE("Table interpolation: exact at nodes, third order in N and p_mean, C1 
   const testing::SyntheticTruth T;
   const std::vector<double> pm = {60 * units::mmHg, 90 * units::mmHg, 120 * units::mmHg, 160 * units::mmHg,
                                   200 * units::mmHg};
-  const std::vector<table::Variant> vars = {{"healthy", true}};
+  const std::vector<table::Variant> vars = {{Pathology::Healthy, true}};
   {
     const auto t = testing::synthetic_table(graded(21, 0, 5), pm, vars, p);
     const TableInterpolator I(t);
@@ -118,7 +118,7 @@ TEST_CASE("Cubic Hermite in p_mean with three-point slopes: third order for curv
   for (int n : {6, 11, 21, 41}) {
     std::vector<double> pm(n);
     for (int j = 0; j < n; ++j) pm[j] = (60 + 200.0 * std::pow(j / (n - 1.0), 1.3)) * units::mmHg;  // graded
-    auto t = testing::synthetic_table({0.0, 1.0, 2.0}, pm, {{"healthy", true}}, p);
+    auto t = testing::synthetic_table({0.0, 1.0, 2.0}, pm, {{Pathology::Healthy, true}}, p);
     for (int i = 0; i < t.grid.num_points(); ++i) t.points[i].fit.a = g(t.grid.mean_pressure[t.grid.pressure_of(i)]);
     t.lines = table::coarse_surrogate_lines(t);
     const TableInterpolator I(t);
@@ -156,7 +156,7 @@ TEST_CASE("Table PCHIP lumen law: the sweep areas, exact at grid points, third o
   Parameters p;
   const testing::SyntheticTruth T;
   const std::vector<double> pm = {60 * units::mmHg, 90 * units::mmHg, 120 * units::mmHg, 160 * units::mmHg};
-  const std::vector<table::Variant> vars = {{"healthy", true}};
+  const std::vector<table::Variant> vars = {{Pathology::Healthy, true}};
   const auto t = testing::synthetic_table(graded(21, 0, 5), pm, vars, p);
   const TableInterpolator I(t);
   // eq27: the coefficients only; pchip: the law through the sweep areas.

@@ -57,7 +57,7 @@ struct Fixture {
   std::string path = testing::temp_path("table.h5");
   int full_calls = 0;
   std::vector<std::string> notes;
-  Fixture() { table::write_table(path, testing::synthetic_table(kN, kP, {{"healthy", true}}, p, weights())); }
+  Fixture() { table::write_table(path, testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, weights())); }
   ~Fixture() { std::remove(path.c_str()); }
   LocalModelOptions options(Fallback f = Fallback::Full, bool with_full = true) {
     LocalModelOptions o;
@@ -190,7 +190,7 @@ TEST_CASE("Table files: truncated, wrong schema version, missing dataset, incomp
   // Wrong schema version, missing dataset: edit a copy with the HDF5 API.
   auto edited = [&](const std::string& name, auto edit) {
     const std::string path = testing::temp_path(name);
-    table::write_table(path, testing::synthetic_table(kN, kP, {{"healthy", true}}, p, weights()));
+    table::write_table(path, testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, weights()));
     edit(h5::File::open(path, h5::File::Mode::read_write, {}));
     return path;
   };
@@ -203,7 +203,7 @@ TEST_CASE("Table files: truncated, wrong schema version, missing dataset, incomp
   expect_error(missing, "/points/fit missing");
   // Incomplete: a table with a point not done (e.g. one shard).
   const std::string partial = testing::temp_path("partial.h5");
-  auto t = testing::synthetic_table(kN, kP, {{"healthy", true}}, p, weights());
+  auto t = testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, weights());
   t.done[3] = 0;
   t.shard = "1/2";
   table::write_table(partial, t);
@@ -216,7 +216,7 @@ TEST_CASE("Table files: truncated, wrong schema version, missing dataset, incomp
 TEST_CASE("Table files round-trip exactly through HDF5") {
   Parameters p;
   const std::string path = testing::temp_path("roundtrip.h5");
-  const auto t = testing::synthetic_table(kN, kP, {{"healthy", true}, {"calcified", false}}, p, weights());
+  const auto t = testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}, {Pathology::Calcified, false}}, p, weights());
   table::write_table(path, t);
   const auto r = table::read_table(path, true);
   std::remove(path.c_str());

@@ -103,7 +103,7 @@ TEST_CASE("steppers: sampling does not change the steps", "[stepper]") {
   Network net(rc.p);
   for (const std::string method : {"sdirk3", "cvode", "backward-euler"}) {
     IntegrationParams ip = rc.p.integration;
-    ip.method = method;
+    ip.method = parse<IntegrationMethod>(method, "test");
     auto stepper = make_time_stepper(net, rc.inflow, ip);
     const Eigen::VectorXd y0 = Eigen::VectorXd::Constant(1, rc.exact(0.0));
     Eigen::VectorXd plain, sampled;
@@ -139,7 +139,7 @@ TEST_CASE("periodic: the first physical beat is the preliminary beat that passed
   const RcCompartment rc;
   Network net(rc.p);
   IntegrationParams ip = rc.p.integration;
-  ip.method = "sdirk3";
+  ip.method = IntegrationMethod::Sdirk3;
   ip.sdirk_steps_per_beat = 40;
   ip.periodic_tolerance = 1e-8;
   for (int physical : {1, 3}) {
@@ -168,7 +168,7 @@ TEST_CASE("periodic: every sample is filled when T k / n rounds above the period
   Network net(rc.p);
   for (const std::string method : {"sdirk3", "cvode", "backward-euler"}) {
     IntegrationParams ip = rc.p.integration;
-    ip.method = method;
+    ip.method = parse<IntegrationMethod>(method, "test");
     const PeriodicSolution sol = solve_periodic(net, rc.inflow, ip);
     INFO(method);
     REQUIRE(sol.y.size() == std::size_t(ip.physical_beats * ip.samples_per_beat + 1));

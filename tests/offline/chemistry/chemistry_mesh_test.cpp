@@ -118,7 +118,7 @@ TEST_CASE("chemistry mesh: graded intima sub-layers partition the parents and ca
 TEST_CASE("wall chemistry: lambda_a is Eq. 25 of the element-mean C_NO in healthy media, 1 elsewhere",
           "[chemistry][tone]") {
   Parameters p;
-  p.chemistry.diffusion_configuration = "reference";
+  p.chemistry.diffusion_configuration = DiffusionConfiguration::Reference;
   const Mesh m = chem_test::annulus(16, 3, 2, true);
   WallChemistry wc(p, m);
   const Mesh& c = wc.chemistry_mesh().mesh;

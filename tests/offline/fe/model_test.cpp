@@ -19,7 +19,7 @@ using vasotone::offline::testing::TestLaw;
 namespace {
 Parameters small_params(const char* shape = "lobed") {
   Parameters p;
-  p.geometry.shape = shape;
+  p.geometry.shape = parse<SectionShape>(shape, "test");
   p.geometry.mesh_circumferential = 16;
   p.geometry.mesh_radial_media = 2;
   p.geometry.mesh_radial_adventitia = 1;

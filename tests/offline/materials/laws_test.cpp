@@ -22,8 +22,8 @@ namespace {
 // same law with 2 mu, tests/verification/mechanics/reading_test.cpp).
 MechanicsParams p_literal_mechanics() {
   MechanicsParams m;
-  m.elastin_energy = "half";
-  m.lumen_load = "current_thickness";
+  m.elastin_energy = ElastinEnergy::Half;
+  m.lumen_load = LumenLoad::CurrentThickness;
   return m;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "offline/fe/q1.h"
+#include "common/config.h"
 #include "common/errors.h"
 #include "offline/mesh/mesh.h"
 
@@ -72,7 +73,7 @@ TEST_CASE("mesh: default counts, numbering and boundary loops", "[mesh]") {
 TEST_CASE("mesh: all Gauss-point Jacobians positive (counter-clockwise elements)", "[mesh]") {
   for (const char* shape : {"lobed", "circular"}) {
     Parameters p;
-    p.geometry.shape = shape;
+    p.geometry.shape = parse<SectionShape>(shape, "test");
     const Mesh m = build_mesh(p.geometry, p.calcification);
     double min_det = 1e300;
     for (int e = 0; e < m.num_elements(); ++e) {
@@ -88,7 +89,7 @@ TEST_CASE("mesh: all Gauss-point Jacobians positive (counter-clockwise elements)
 TEST_CASE("mesh: layer areas converge to the analytic polar integrals at second order", "[mesh]") {
   for (const char* shape : {"lobed", "circular"}) {
     Parameters p;
-    p.geometry.shape = shape;
+    p.geometry.shape = parse<SectionShape>(shape, "test");
     GeometryParams g = p.geometry;
     if (std::string(shape) == "circular") g.eta_I = g.eta_M = g.eta_A = 0.0;  // the reference of the circle
     const Areas ex = analytic_areas(g);
@@ -154,8 +155,9 @@ TEST_CASE("mesh: tissue tags and the calcified sector (MODEL.md §2)", "[mesh]")
   CHECK(n_calc == 24 * 5);
 }
 
-TEST_CASE("mesh: bad shape is an input error", "[mesh]") {
+TEST_CASE("mesh: bad shape is an input error (parsed once, by the parameter registry)", "[mesh]") {
   Parameters p;
-  p.geometry.shape = "square";
-  CHECK_THROWS_AS(build_mesh(p.geometry, p.calcification), InputError);
+  CHECK_THROWS_WITH(apply_override(p, "geometry.shape=square"),
+                    "--set geometry.shape: must be one of \"lobed\", \"circular\", got \"square\"");
+  CHECK(p.geometry.shape == SectionShape::Lobed);  // unchanged
 }

@@ -19,7 +19,7 @@ table::Grid small_grid() {
   table::Grid g;
   g.no_ratio = {0.5, 0.9, 1.0, 1.2, 2.0};
   g.mean_pressure = {80 * units::mmHg, 120 * units::mmHg};
-  g.variants = {{"healthy", true}, {"calcified", true}};
+  g.variants = {{Pathology::Healthy, true}, {Pathology::Calcified, true}};
   return g;
 }
 offline::BuildOptions options(const std::string& out) {

@@ -43,8 +43,8 @@ TEST_CASE("local chem --steady --json equals the library result (circular, refer
   INFO(r.out.substr(0, 2000));
   REQUIRE(r.status == 0);
   Parameters p;
-  p.geometry.shape = "circular";
-  p.chemistry.diffusion_configuration = "reference";
+  p.geometry.shape = SectionShape::Circular;
+  p.chemistry.diffusion_configuration = DiffusionConfiguration::Reference;
   WallChemistry wc(p, build_mesh(p.geometry, p.calcification));
   wc.set_endothelium(endothelium_for_tawss(p, 1.5 * 1.74, 1.74));
   wc.solve_steady();

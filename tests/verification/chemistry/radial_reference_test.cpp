@@ -143,8 +143,8 @@ double interpolate(const std::vector<double>& r, const std::vector<double>& f, d
 TEST_CASE("chemistry vs 1D radial BVP: circular wall, reference configuration, steady +-50 % TAWSS",
           "[chemistry][reference]") {
   Parameters p;
-  p.geometry.shape = "circular";
-  p.chemistry.diffusion_configuration = "reference";
+  p.geometry.shape = SectionShape::Circular;
+  p.chemistry.diffusion_configuration = DiffusionConfiguration::Reference;
   const Mesh mesh = build_mesh(p.geometry, p.calcification);  // default counts: 96 x (10 + 6)
   const ChemistryConstants c = ChemistryConstants::from(p);
   const double r_i = p.geometry.inner_radius, r_m = r_i + p.geometry.intima_media_thickness,

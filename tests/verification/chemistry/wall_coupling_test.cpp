@@ -59,8 +59,8 @@ TEST_CASE("negative control: with Table 2's printed C_ROS^b, P_ROS^b the basal s
   // docs/model.md §1: the printed pair (1.74 nM, 69.9 nM/s) violates Eq. 28 with eta_NO = 0.01/s; the same
   // basal test must then see the fields move (it would need eta_NO ~ 1.01/s).
   Parameters p;
-  p.chemistry.ros_basal = "printed";
-  p.chemistry.diffusion_configuration = "reference";
+  p.chemistry.ros_basal = RosBasal::Printed;
+  p.chemistry.diffusion_configuration = DiffusionConfiguration::Reference;
   WallChemistry wc(p, build_mesh(p.geometry, p.calcification));
   wc.reset_to_basal();
   wc.advance(10 * units::minute);
@@ -99,7 +99,7 @@ TEST_CASE("chemistry <-> mechanics fixed point at p_mean is consistent (+50 % TA
   CHECK(d < 1e-6);
   // The reference-configuration answer differs: the deformation matters (thinner wall, J C^-1).
   Parameters pr = p;
-  pr.chemistry.diffusion_configuration = "reference";
+  pr.chemistry.diffusion_configuration = DiffusionConfiguration::Reference;
   WallChemistry wr(pr, model.mesh());
   wr.set_endothelium(endothelium_for_tawss(p, 1.5 * kTauB, kTauB));
   wr.solve_steady();

@@ -39,7 +39,7 @@ std::unique_ptr<vasotone_test::StandInLocal> stand_in(double scale, double gain,
 
 Parameters short_study() {
   Parameters p;
-  p.integration.method = "sdirk3";
+  p.integration.method = IntegrationMethod::Sdirk3;
   p.integration.samples_per_beat = 40;
   p.scenario.duration = 4 * 60.0;
   p.scenario.heart_rate_times = {0, 120};

@@ -14,7 +14,7 @@ inline void build_fe_line_table(const Parameters& p, const std::vector<double>& 
   table::Grid g;
   g.no_ratio = no_ratio;
   g.mean_pressure = {p_mean};
-  g.variants = {{"healthy", true}};
+  g.variants = {{Pathology::Healthy, true}};
   offline::BuildOptions bo;
   bo.out = out;
   auto comm = offline::serial_communicator();

@@ -21,8 +21,8 @@ namespace {
 // same law with 2 mu, tests/verification/mechanics/reading_test.cpp).
 MechanicsParams p_literal_mechanics() {
   MechanicsParams m;
-  m.elastin_energy = "half";
-  m.lumen_load = "current_thickness";
+  m.elastin_energy = ElastinEnergy::Half;
+  m.lumen_load = LumenLoad::CurrentThickness;
   return m;
 }
 
@@ -209,7 +209,7 @@ TEST_CASE("tube reference: rejects inconsistent layers and unreachable pressures
 
 TEST_CASE("tube reference: HGO 2000 rabbit carotid config loads with the published constants", "[tube][hgo]") {
   const Parameters p = load_parameters(hgo_config(), {});
-  CHECK(p.geometry.shape == "circular");
+  CHECK(p.geometry.shape == SectionShape::Circular);
   CHECK(p.geometry.inner_radius == Approx(0.71e-3).epsilon(1e-15));
   CHECK(p.geometry.intima_media_thickness == Approx(0.26e-3).epsilon(1e-15));
   CHECK(p.geometry.adventitia_thickness == Approx(0.13e-3).epsilon(1e-15));

@@ -111,7 +111,7 @@ template <class E, class = std::enable_if_t<is_choice<E>::value>>
 const char* to_string(E value) {
   for (const auto& [v, name] : Choice<E>::names)
     if (v == value) return name;
-  return "?";  // not reached: every enumerator is listed (tests/common/choices_test.cpp)
+  return "?";  // not reached when Choice<E>::names lists every enumerator (keep it complete when adding one)
 }
 
 // The value of a name; nullopt if it is none of them.
@@ -134,7 +134,7 @@ std::vector<std::string> choice_names() {
 [[noreturn]] void throw_choice_error(const std::string& where, const std::vector<std::string>& names,
                                      const std::string& got);
 
-// The value of a name, InputError(choice_error(where, ...)) otherwise.
+// The value of a name; throw_choice_error(where, ...) otherwise.
 template <class E>
 E parse(const std::string& name, const std::string& where) {
   if (auto v = parse_choice<E>(name)) return *v;

@@ -63,9 +63,10 @@ TEST_CASE("choices: the names and defaults the text keys had", "[config][choices
     CHECK_THAT(text, Catch::Contains(line));
   CHECK(choice_names<IntegrationMethod>() == std::vector<std::string>{"cvode", "backward-euler", "sdirk3"});
   CHECK(choice_names<LumenLoad>() == std::vector<std::string>{"unit_thickness", "current_thickness"});
-  Json j = parameters_to_json(p);  // strings, as the text keys gave them
-  CHECK(j["integration"]["method"].dump() == "\"cvode\"");
-  CHECK(j["network"]["segments"]["active"]["pathology"].dump() == "\"healthy\"");
+  // The JSON holds the same strings (dump(2) writes "key": value).
+  const std::string json = parameters_to_json(p).dump(2);
+  CHECK_THAT(json, Catch::Contains("\"method\": \"cvode\"") && Catch::Contains("\"pathology\": \"healthy\"") &&
+                       Catch::Contains("\"lumen_load\": \"unit_thickness\""));
 }
 
 TEST_CASE("choices: --set and TOML parse once into the enum, the canonical text prints the name", "[config][choices]") {

@@ -15,8 +15,4 @@ Pathology parse_pathology(const std::string& name) {
   throw InputError("pathology must be \"healthy\" or \"calcified\", got \"" + name + "\"");
 }
 
-bool operator==(LumenLoad value, const char* name) {
-  return value == parse<LumenLoad>(name, "mechanics.lumen_load (compared in the code)");
-}
-
 }  // namespace vasotone

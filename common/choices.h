@@ -145,9 +145,4 @@ E parse(const std::string& name, const std::string& where) {
 // InputError "pathology must be "healthy" or "calcified", got "x"" otherwise.
 Pathology parse_pathology(const std::string& name);
 
-// Transitional: offline/fe/cross_section_model.cpp (another branch's work at the time of the change) still
-// compares mechanics.lumen_load with a name. Compares by name; a name that is no LumenLoad is an InputError, not
-// a silent false. Remove once those two comparisons read `== LumenLoad::CurrentThickness`.
-[[deprecated("compare with a LumenLoad value")]] bool operator==(LumenLoad value, const char* name);
-
 }  // namespace vasotone

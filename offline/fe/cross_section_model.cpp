@@ -158,7 +158,7 @@ struct CrossSectionModel::Impl {
 
   Impl(const Parameters& p, Mesh m, TissueLaws l) : params(p), mesh(std::move(m)), laws(std::move(l)) {
     lambda_z = p.geometry.axial_stretch;
-    load_on_current_thickness = p.mechanics.lumen_load == "current_thickness";
+    load_on_current_thickness = p.mechanics.lumen_load == LumenLoad::CurrentThickness;
     const int ne = mesh.num_elements();
     n_dofs = 2 * mesh.num_nodes();
     geo.resize(ne);
@@ -753,7 +753,7 @@ void CrossSectionModel::set_parameters(const Parameters& p) {
   m.laws = std::move(laws);
   m.params = p;
   m.lambda_z = p.geometry.axial_stretch;
-  m.load_on_current_thickness = p.mechanics.lumen_load == "current_thickness";
+  m.load_on_current_thickness = p.mechanics.lumen_load == LumenLoad::CurrentThickness;
   m.compute_force_scale();
   m.merit_weight = std::min(1.0, p.media.elastin_shear_modulus / p.media.bulk_modulus);
   m.stale = true;

@@ -73,6 +73,21 @@ endfunction()
 # Debian nlohmann-json3-dev: common/json.cpp writes the --json output with it (only that source includes it);
 # the tests parse the JSON they check with it.
 find_package(nlohmann_json 3 REQUIRED)
+
+# Unity builds (CI time, docs/development.md "CI time"): each target's sources compiled in batches of 8, so that the
+# Eigen templates they share are instantiated and optimised once per batch instead of once per source: -20 % of
+# the CPU of a cold build of common + runtime (sanitizer flags, measured side by side 2026-12-20). An edit
+# recompiles its whole batch, so it is OFF by default; pipelines/setup.sh and pipelines/sanitize.sh (cold builds,
+# CI) turn it on. Names at namespace scope must then be unique across a target's sources, anonymous namespaces
+# included (a clash is a compile error, not a silent change). The generated code computes the same numbers
+# (SSE2 arithmetic, no -march so no fused multiply-add, no -ffast-math: inlining across sources reorders no
+# operation); the eight studies' slow.csv were compared byte for byte when it was turned on.
+option(VASOTONE_UNITY_BUILD "Compile each target's sources in batches of 8 (faster cold builds)" OFF)
+if(VASOTONE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 add_subdirectory(common)
 add_subdirectory(runtime)
 if(VASOTONE_WITH_FE)

@@ -10,9 +10,19 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$here/build-asan}
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DVASOTONE_SANITIZE=ON -DVASOTONE_WITH_FE=OFF \
-  -DVASOTONE_WITH_MPI=OFF -DVASOTONE_BUILD_BENCH=OFF "${launcher[@]}" >&2
-cmake --build "$build" -j2 --target vasotone tests_common tests_runtime vasotone_make_corpus >&2
+# The corpus inputs are written by the Release tree's generator when there is one (CI builds it first): it is
+# test infrastructure, not what this stage checks, and needs a third of the CPU uninstrumented (tests/CMakeLists.txt).
+generator=()
+targets=(vasotone tests_common tests_runtime)
+if [[ -x $here/build/tests/vasotone_make_corpus ]]; then
+  generator=(-DVASOTONE_CORPUS_GENERATOR="$here/build/tests/vasotone_make_corpus")
+else
+  generator=(-DVASOTONE_CORPUS_GENERATOR=)
+  targets+=(vasotone_make_corpus)
+fi
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DVASOTONE_SANITIZE=ON -DVASOTONE_UNITY_BUILD=ON -DVASOTONE_WITH_FE=OFF \
+  -DVASOTONE_WITH_MPI=OFF -DVASOTONE_BUILD_BENCH=OFF "${launcher[@]}" "${generator[@]}" >&2
+cmake --build "$build" -j2 --target "${targets[@]}" >&2
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
 start=$(date +%s)

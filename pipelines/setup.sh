@@ -18,7 +18,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
+# A unity build (CMakeLists.txt, VASOTONE_UNITY_BUILD): this is a cold build; -DVASOTONE_UNITY_BUILD=OFF for a tree
+# you edit and rebuild often.
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DVASOTONE_UNITY_BUILD=ON >&2
 cmake --build "$build" -j2 >&2
 echo "setup: built $build/vasotone" >&2
 # The Python module (build/python/vasotone*.so, docs/python.md): a .pth file in the first site-packages folder

@@ -29,6 +29,11 @@ done
 
 status=0
 if [ "$fast" = 0 ] && command -v clang-tidy > /dev/null && [ -f "$build/compile_commands.json" ]; then
+  if grep -q '/Unity/unity_' "$build/compile_commands.json"; then  # VASOTONE_UNITY_BUILD: batches, not sources
+    echo "tidy.sh: $build is a unity build (VASOTONE_UNITY_BUILD=ON), its database lists batches, not sources:" \
+         "configure another tree with -DVASOTONE_UNITY_BUILD=OFF and give it with --build" >&2
+    exit 2
+  fi
   if [ ${#files[@]} -eq 0 ]; then
     # every non-test source of the compilation database (tests/ may have long TEST_CASEs)
     mapfile -t files < <(/usr/bin/python3 -c '

@@ -44,6 +44,7 @@ class CompositeLocalModel final : public LocalModel {
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override;
   std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) override;
   std::string describe() const override { return table_.describe(); }
+  bool uses_table() const override { return table_.in_use(); }
 
  private:
   // The step when the table does not cover q or the transient model not its variant: on the full model.

@@ -91,6 +91,9 @@ class LocalModel {
   virtual LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) = 0;
   // One line for logs: "table tables/default.h5 (hash ...)" or "full FE (1536 elements)".
   virtual std::string describe() const = 0;
+  // Whether the table answers the queries it covers (false for the full FE model, and for the table path when the
+  // table is unusable or was built with other parameters, so that every query goes to the full FE model).
+  virtual bool uses_table() const { return false; }
   // A cheap estimate of advance(start, q, dt) for the coupling's initial guess (runtime/slow_step.h): offered
   // when this model will answer the step from `start` expensively (the composed table model while a step runs
   // on the full FE model: its transient model's answer, runtime/composite_local_model.h); std::nullopt (the

@@ -5,12 +5,12 @@
 #include <cstdio>
 
 #include "common/errors.h"
+#include "common/units.h"
 #include "runtime/sobol.h"
 
 namespace vasotone::sensitivity {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double x) {
   char b[32];
@@ -54,7 +54,7 @@ double normal_quantile(double u) {
         ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
   }
   const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - u;
-  const double g = e * std::sqrt(2 * kPi) * std::exp(x * x / 2);
+  const double g = e * std::sqrt(2 * units::pi) * std::exp(x * x / 2);
   return x - g / (1 + x * g / 2);
 }
 
@@ -207,7 +207,7 @@ double ishigami(const double* x, double a, double b) {
 }
 
 ExactIndices ishigami_exact(double a, double b) {
-  const double pi4 = std::pow(kPi, 4), pi8 = pi4 * pi4;
+  const double pi4 = std::pow(units::pi, 4), pi8 = pi4 * pi4;
   const double V1 = 0.5 * std::pow(1 + b * pi4 / 5, 2);
   const double V2 = a * a / 8;
   const double V13 = b * b * pi8 * (1.0 / 18 - 1.0 / 50);

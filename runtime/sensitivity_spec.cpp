@@ -9,6 +9,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/units.h"
 #include "common/table_io.h"
 #include "runtime/output_expression.h"
 #include "runtime/scenario_runner.h"
@@ -18,7 +19,6 @@ namespace vasotone::sensitivity {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string value_text(double v) {
   char b[40];
@@ -163,7 +163,7 @@ void read_outputs(Spec& s, const toml::table& root, const std::string& file) {
 void complete_analytic(Spec& s) {
   if (s.model == "ishigami") {
     if (s.parameters.empty())
-      for (int i = 1; i <= 3; ++i) s.parameters.push_back({"x" + std::to_string(i), make_distribution("uniform", -kPi, kPi, "ishigami"), ""});
+      for (int i = 1; i <= 3; ++i) s.parameters.push_back({"x" + std::to_string(i), make_distribution("uniform", -units::pi, units::pi, "ishigami"), ""});
     if (s.parameters.size() != 3) throw InputError(s.file + ": the ishigami model has 3 parameters, the spec lists " + std::to_string(s.parameters.size()));
   } else {
     if (s.coefficients.empty()) throw InputError(s.file + ": the linear model needs sensitivity.coefficients");

@@ -66,8 +66,16 @@ endif()
 add_executable(vasotone_make_corpus robustness/make_corpus.cpp)
 target_link_libraries(vasotone_make_corpus PRIVATE vasotone::common vasotone_warnings)
 set(VASOTONE_CORPUS_DIR ${CMAKE_CURRENT_BINARY_DIR}/robustness-corpus)
+# The generator only writes the inputs, so a tree may run another tree's: the sanitizer stage passes the Release
+# tree's (pipelines/sanitize.sh): the same files for 9 s of CPU instead of 28 s (measured 2026-12-20, two runs each;
+# instrumented, it recomputes each sealed table's checksum 10x slower). In CI's sanitizer stage it took 45 s.
+set(VASOTONE_CORPUS_GENERATOR "" CACHE FILEPATH "vasotone_make_corpus that writes the robustness corpus (empty: this tree's)")
+set(corpus_generator $<TARGET_FILE:vasotone_make_corpus>)
+if(VASOTONE_CORPUS_GENERATOR)
+  set(corpus_generator ${VASOTONE_CORPUS_GENERATOR})
+endif()
 add_test(NAME robustness:generate-corpus
-         COMMAND vasotone_make_corpus ${PROJECT_SOURCE_DIR}/tables/default.h5 ${VASOTONE_CORPUS_DIR})
+         COMMAND ${corpus_generator} ${PROJECT_SOURCE_DIR}/tables/default.h5 ${VASOTONE_CORPUS_DIR})
 set_tests_properties(robustness:generate-corpus PROPERTIES FIXTURES_SETUP robustness_corpus LABELS robustness)
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/robustness/cases.txt robustness_lines)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robustness/cases.txt)

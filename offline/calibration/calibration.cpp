@@ -10,6 +10,7 @@
 #include <nlopt.hpp>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/pchip.h"
 #include "common/units.h"
 #include "offline/fe/cross_section_model.h"
@@ -19,7 +20,6 @@ namespace vasotone::offline {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // PCHIP of (x, y) at xq (x strictly increasing, xq within [x0, x_last]).
 double pchip_at(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& d, double xq) {
@@ -255,7 +255,7 @@ Evaluation CalibrationProblem::evaluate(const std::vector<double>& v) {
   if (e.failed) {
     ++failures_;
     e.objective = failure_objective;
-    e.seconds = since(t0);
+    e.seconds = seconds_since(t0);
     return e;
   }
   double sw = 0.0, swr = 0.0;
@@ -274,7 +274,7 @@ Evaluation CalibrationProblem::evaluate(const std::vector<double>& v) {
     swr += cwr;
   }
   e.objective = swr / sw;
-  e.seconds = since(t0);
+  e.seconds = seconds_since(t0);
   return e;
 }
 

@@ -10,13 +10,13 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "offline/calibration/calibration.h"
 
 namespace vasotone::offline {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string result_name(nlopt::result r) {
   switch (r) {
@@ -58,7 +58,7 @@ struct Stage {
     info.evaluation = *evaluations_done;
     info.best_objective = std::min(info.best_objective, e.objective);
     info.last_objective = e.objective;
-    info.elapsed = since(t0);
+    info.elapsed = seconds_since(t0);
     const double mean = *total_seconds_of_evaluations / *evaluations_done;
     info.eta = mean * std::max(0, info.total_budget - info.evaluation);
     if (progress) progress(info);
@@ -143,7 +143,7 @@ Identifiability identifiability_at(CalibrationProblem& problem, const std::vecto
     }
   } catch (const std::exception& ex) {  // a stencil point outside a key's range, or a failed sweep
     id.note = std::string("not available: ") + ex.what();
-    id.seconds = since(t0);
+    id.seconds = seconds_since(t0);
     return id;
   }
   id.available = true;
@@ -165,7 +165,7 @@ Identifiability identifiability_at(CalibrationProblem& problem, const std::vecto
   } else {
     id.note += "; the Hessian is not positive definite: the optimum is not a strict minimum in every direction";
   }
-  id.seconds = since(t0);
+  id.seconds = seconds_since(t0);
   return id;
 }
 
@@ -194,7 +194,7 @@ void run_global(CalibrationProblem& problem, const ProgressCallback& progress, P
   std::vector<double> xg = best_x;
   res.global_status = g.run(opt, xg);
   res.global_evaluations = g.info.stage_evaluation;
-  res.global_seconds = since(tg);
+  res.global_seconds = seconds_since(tg);
   info = g.info;
   if (coarse) {  // its optimum, evaluated on the spec's own parameters
     res.global_coarse_objective = g.best;
@@ -258,7 +258,7 @@ CalibrationResult calibrate(CalibrationProblem& problem, const ProgressCallback&
     std::vector<double> xl = best_x;
     res.local_status = l.run(opt, xl);
     res.local_evaluations = l.info.stage_evaluation;
-    res.local_seconds = since(tl);
+    res.local_seconds = seconds_since(tl);
     info = l.info;
     if (l.best < best) {
       best = l.best;
@@ -277,11 +277,11 @@ CalibrationResult calibrate(CalibrationProblem& problem, const ProgressCallback&
     ++info.stage_evaluation;
     info.evaluation = done;
     info.last_objective = J;
-    info.elapsed = since(t0);
+    info.elapsed = seconds_since(t0);
     info.eta = info.elapsed / done * std::max(0, info.total_budget - done);
     if (progress) progress(info);
   });
-  res.total_seconds = since(t0);
+  res.total_seconds = seconds_since(t0);
   return res;
 }
 

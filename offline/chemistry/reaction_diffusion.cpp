@@ -11,6 +11,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/newton.h"
 
 namespace vasotone::offline {
@@ -35,7 +36,6 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Q1 on [-1, 1]^2, nodes counter-clockwise (-1,-1), (1,-1), (1,1), (-1,1); 2x2 Gauss, weights 1.
 constexpr std::array<double, 4> kXi = {-1.0, 1.0, 1.0, -1.0};

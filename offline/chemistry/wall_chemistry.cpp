@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/tone_maps.h"
 
 namespace vasotone::offline {
@@ -32,7 +33,6 @@ EndothelialSchedule linear_ramp(EndothelialState from, EndothelialState to, doub
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
 struct WallChemistry::Impl {

@@ -12,6 +12,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/network.h"
 #include "runtime/scenario_runner.h"
@@ -24,7 +25,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 std::string percent(double x) { return std::isfinite(x) ? fmt::format("{:.3f} %", 100 * x) : std::string("inf"); }
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 void say(const LineSink& sink, const std::string& line) {
   if (sink) sink(line);
 }

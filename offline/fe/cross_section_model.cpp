@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "common/newton.h"
 #include "common/sparse_direct.h"
+#include "common/stopwatch.h"
 #include "common/tone_maps.h"
 #include "offline/fe/element.h"
 #include "offline/fe/q1.h"
@@ -22,7 +23,6 @@ namespace vasotone::offline {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string fmt(const char* f, double x) {
   char buf[64];

@@ -51,6 +51,13 @@ void say(const LineSink& sink, const std::string& line) {
   if (sink) sink(line);
 }
 
+// The run's header names the path the queries take: a table path whose table is unusable runs on the full FE
+// model (the reason was noted just before).
+std::string path_label(bool full, const LocalModel& model) {
+  if (full) return "full FE";
+  return model.uses_table() ? "table" : "full FE (the table is not used: see above)";
+}
+
 }  // namespace
 
 int RunResult::exit_code() const {
@@ -86,7 +93,7 @@ RunResult run_study(const RunOptions& o) {
   std::unique_ptr<LocalModel> first = make_local();
   auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
   say(o.note, fmt::format("run: scenario '{}' ({}, {:g} min), {}", p.scenario.name, to_string(p.scenario.mode),
-                          p.scenario.duration / units::minute, o.full ? "full FE" : "table"));
+                          p.scenario.duration / units::minute, path_label(o.full, *first)));
   const InterruptGuard interrupt;
   auto last_checkpoint = std::chrono::steady_clock::now();
   // A killed run (SIGKILL, power loss) leaves results-incomplete.h5 as of its last checkpoint (one every

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 namespace h5 = vasotone::h5;
 
 using Run = vasotone_test::CliResult;
-Run run(const std::string& args, bool merge_stderr = true) {
+Run run_cli(const std::string& args, bool merge_stderr = true) {
   return vasotone_test::run_vasotone(args, merge_stderr ? vasotone_test::Stderr::IntoStdout
                                                          : vasotone_test::Stderr::Discard);
 }
@@ -48,7 +48,7 @@ void require_refused(const std::string& name, const std::string& text, const std
                      const std::string& more_args = "") {
   const fs::path out = test_dir() / ("out-" + name);
   fs::remove_all(out);
-  const Run r = run("run " + scenario_file(name, text) + " --out " + out.string() + " " + more_args);
+  const Run r = run_cli("run " + scenario_file(name, text) + " --out " + out.string() + " " + more_args);
   INFO(name << ": " << r.out);
   REQUIRE(r.status == 2);
   REQUIRE(r.out.find(needle) != std::string::npos);
@@ -78,19 +78,19 @@ TEST_CASE("cli run: bad scenario files are refused with the key named", "[cli][r
 }
 
 TEST_CASE("cli run: a missing scenario file, and --config as a preset before the scenario", "[cli][run][errors]") {
-  const Run missing = run("run /nonexistent/scenario.toml");
+  const Run missing = run_cli("run /nonexistent/scenario.toml");
   INFO(missing.out);
   REQUIRE(missing.status == 2);
   REQUIRE(missing.out.find("/nonexistent/scenario.toml") != std::string::npos);
   REQUIRE(std::count(missing.out.begin(), missing.out.end(), '\n') == 1);
   const std::string ok = scenario_file("ok", scenario(""));
   // A missing preset is refused naming it; an existing one is applied before the scenario.
-  const Run missing_preset = run("run " + ok + " --config /nonexistent/preset.toml");
+  const Run missing_preset = run_cli("run " + ok + " --config /nonexistent/preset.toml");
   INFO(missing_preset.out);
   REQUIRE(missing_preset.status == 2);
   REQUIRE(missing_preset.out.find("/nonexistent/preset.toml") != std::string::npos);
   const std::string preset = scenario_file("preset", "[coupling]\nslow_time_step_min = 0\n");
-  const Run bad_preset = run("run " + ok + " --config " + preset);
+  const Run bad_preset = run_cli("run " + ok + " --config " + preset);
   INFO(bad_preset.out);
   REQUIRE(bad_preset.status == 2);
   REQUIRE(bad_preset.out.find("slow_time_step_min") != std::string::npos);
@@ -138,7 +138,7 @@ TEST_CASE("cli run: two active segments (healthy and calcified branch) on the sh
   const fs::path out = test_dir() / "out-two-branches";
   fs::remove_all(out);
   // --fallback error: the table must answer every query of both segments (no silent FE time).
-  const Run r = run("run " + scenario_file("two-branches", toml) + " --fallback error --out " + out.string());
+  const Run r = run_cli("run " + scenario_file("two-branches", toml) + " --fallback error --out " + out.string());
   INFO(r.out);
   REQUIRE(r.status == 0);
   auto cols = read_csv(out / "slow.csv");
@@ -167,7 +167,7 @@ TEST_CASE("cli run: a fixed point that does not converge exits 1 and leaves only
           "[cli][run][errors]") {
   const fs::path out = test_dir() / "out-no-convergence";
   fs::remove_all(out);
-  const Run r = run("run " + std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/heart-rate-severe.toml --out " +
+  const Run r = run_cli("run " + std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/heart-rate-severe.toml --out " +
                     out.string() + " --set coupling.max_iterations=1 --set coupling.tolerance=1e-12");
   INFO(r.out);
   REQUIRE(r.status == 1);

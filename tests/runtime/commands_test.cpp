@@ -4,14 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "common/errors.h"
 #include "common/units.h"
 #include "runtime/commands/global_command.h"
 #include "runtime/commands/params_command.h"
+#include "runtime/commands/run_command.h"
 #include "runtime/commands/tables_command.h"
 #include "support/json_values.h"
+#include "support/stand_in_local_model.h"
 
 namespace {
 using namespace vasotone;
@@ -78,4 +81,34 @@ TEST_CASE("commands: tables info of the shipped table and of a missing file", "[
   CHECK(vasotone_test::has_value(commands::tables_info_json(r).dump(2), "complete", "true"));
   o.file = "/nonexistent/table.h5";
   CHECK_THROWS_WITH(commands::run_tables_info(o), Catch::Contains("/nonexistent/table.h5"));
+}
+
+// The run's header names the path the queries take: "table" only when the table answers them; a missing table
+// with the full fallback runs on the full FE model (here a stand-in for it) and the header says so.
+TEST_CASE("commands: run, the header says full FE when the table is not used", "[commands]") {
+  auto header_of = [](const std::string& table) {
+    commands::RunOptions o;
+    o.scenario = std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/basal.toml";
+    o.table = table;
+    o.out_dir = "commands-run-header";
+    o.full_factory = [](const Parameters&) {
+      auto response = [](double media_no) {
+        LocalResponse r;
+        r.surrogate = Surrogate::table4_basal();
+        r.no_media_mean = media_no;
+        r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
+        return r;
+      };
+      return std::make_unique<vasotone_test::StandInLocal>(response, 300.0);
+    };
+    std::string header;
+    o.note = [&header](const std::string& line) { header += line; };
+    const commands::RunResult r = commands::run_study(o);
+    CHECK(r.exit_code() == 0);
+    return header;
+  };
+  CHECK(header_of(kTable).find("), table") != std::string::npos);
+  const std::string missing = header_of("no-such-table.h5");
+  CHECK(missing.find("), full FE (the table is not used") != std::string::npos);
+  CHECK(missing.find("table") == missing.find("table is not used"));  // "table" only in the explanation
 }

@@ -20,10 +20,10 @@ using namespace vasotone;
 
 namespace {
 
-const std::vector<double> kN = {0.0, 0.5, 1.0, 1.5, 2.0};
-const std::vector<double> kP = {60 * units::mmHg, 100 * units::mmHg, 140 * units::mmHg};
+const std::vector<double> kIntegrityN = {0.0, 0.5, 1.0, 1.5, 2.0};
+const std::vector<double> kIntegrityP = {60 * units::mmHg, 100 * units::mmHg, 140 * units::mmHg};
 
-std::vector<double> weights() {
+std::vector<double> integrity_weights() {
   std::vector<double> w(table::kTransientRates, 0.0);
   w[2] = 0.4;
   w[6] = 0.6;
@@ -51,7 +51,8 @@ template <class Edit>
 std::string edited(const std::string& name, Edit edit, bool reseal) {
   const std::string path = testing::temp_path(name);
   Parameters p;
-  table::write_table(path, testing::synthetic_table(kN, kP, {{Pathology::Healthy, true}}, p, weights()));
+  table::write_table(path, testing::synthetic_table(kIntegrityN, kIntegrityP, {{Pathology::Healthy, true}}, p,
+                                                    integrity_weights()));
   const h5::File f = h5::File::open(path, h5::File::Mode::read_write, {});
   edit(f);
   if (reseal) write_string_attr(f, table::kChecksumAttribute, table::data_checksum(f));

@@ -38,7 +38,7 @@ std::vector<InelasticState> media_state(const Mesh& m, double la) {
     if (m.tissue[e] == Tissue::Media) s[e] = {la, 1.0 + 0.15 * (la - 1.0)};
   return s;
 }
-double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+double rel_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 }  // namespace
 
 TEST_CASE("model: residual = gradient of the potential, tangent = Jacobian (follower load included)", "[fe][model]") {
@@ -71,10 +71,10 @@ TEST_CASE("model: residual = gradient of the potential, tangent = Jacobian (foll
     K_fd.col(d) = (model.residual(um2, pressure, s) - 8 * model.residual(um, pressure, s) +
                    8 * model.residual(up, pressure, s) - model.residual(up2, pressure, s)) / (12 * h);
   }
-  CHECK(rel(r, r_fd) < 1e-6);
-  CHECK(rel(K, K_fd) < 1e-6);
+  CHECK(rel_error(r, r_fd) < 1e-6);
+  CHECK(rel_error(K, K_fd) < 1e-6);
   // Closed intima loop: the pressure load is conservative, the assembled tangent symmetric.
-  CHECK(rel(K, K.transpose()) < 1e-12);
+  CHECK(rel_error(K, K.transpose()) < 1e-12);
 }
 
 TEST_CASE("model: patch test, homogeneous deformation reproduced exactly on a distorted mesh", "[fe][model]") {

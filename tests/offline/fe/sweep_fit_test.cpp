@@ -115,14 +115,14 @@ TEST_CASE("Eq. 27 fit rejects bad input", "[sweep][fit]") {
 }
 
 namespace {
-Parameters small_params() {
+Parameters fit_params() {
   Parameters p;
   p.geometry.mesh_circumferential = 24;
   p.geometry.mesh_radial_media = 2;
   p.geometry.mesh_radial_adventitia = 1;
   return p;
 }
-TissueLaws test_laws() {
+TissueLaws fit_laws() {
   TissueLaws l;
   l.law[0] = std::make_shared<testing::TestLaw>(10e3, 40e3);
   l.law[1] = l.law[2] = std::make_shared<testing::TestLaw>(10e3, 0.0);
@@ -131,8 +131,8 @@ TissueLaws test_laws() {
 }  // namespace
 
 TEST_CASE("pressure sweep: n_p + 1 points, increasing area, model left unloaded", "[sweep]") {
-  const Parameters p = small_params();
-  CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), test_laws());
+  const Parameters p = fit_params();
+  CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), fit_laws());
   const auto state = uniform_active_state(p, model.mesh(), 0.8);
   SweepParams sp;
   sp.max_pressure = 100 * units::mmHg;
@@ -154,8 +154,8 @@ TEST_CASE("pressure sweep: n_p + 1 points, increasing area, model left unloaded"
 }
 
 TEST_CASE("VTU output: well-formed, current coordinates, fields and extra fields", "[sweep][vtu]") {
-  const Parameters p = small_params();
-  CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), test_laws());
+  const Parameters p = fit_params();
+  CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), fit_laws());
   const auto& m = model.mesh();
   model.solve(50 * units::mmHg, uniform_active_state(p, m, 0.8));
   const std::string path = "vtu_test_output.vtu";

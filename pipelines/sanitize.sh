@@ -20,7 +20,9 @@ else
   generator=(-DVASOTONE_CORPUS_GENERATOR=)
   targets+=(vasotone_make_corpus)
 fi
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DVASOTONE_SANITIZE=ON -DVASOTONE_UNITY_BUILD=ON -DVASOTONE_WITH_FE=OFF \
+cmake_generator=()  # Ninja for a new tree, as in pipelines/setup.sh
+if [[ ! -f $build/CMakeCache.txt ]] && command -v ninja > /dev/null; then cmake_generator=(-G Ninja); fi
+cmake -S "$here" -B "$build" "${cmake_generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DVASOTONE_SANITIZE=ON -DVASOTONE_UNITY_BUILD=ON -DVASOTONE_WITH_FE=OFF \
   -DVASOTONE_WITH_MPI=OFF -DVASOTONE_BUILD_BENCH=OFF "${launcher[@]}" "${generator[@]}" >&2
 cmake --build "$build" -j2 --target "${targets[@]}" >&2
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1

@@ -4,7 +4,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$here/build}
-packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev libhdf5-dev
+packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev libhdf5-dev
   hdf5-tools libsundials-dev libcli11-dev libfmt-dev catch2 libtomlplusplus-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
   python3-matplotlib python3-h5py python3-numpy python3-dev python3-pybind11)
 missing=()
@@ -19,8 +19,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 # A unity build (CMakeLists.txt, VASOTONE_UNITY_BUILD): this is a cold build; -DVASOTONE_UNITY_BUILD=OFF for a tree
-# you edit and rebuild often.
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DVASOTONE_UNITY_BUILD=ON >&2
+# you edit and rebuild often. A new tree uses Ninja: it compiles a target's sources while the libraries they link
+# are still being built, so both cores stay busy (the same cold build 15 % faster than with Make, docs/development.md
+# "CI time"); an existing tree keeps the generator it was configured with.
+generator=()
+if [[ ! -f $build/CMakeCache.txt ]] && command -v ninja > /dev/null; then generator=(-G Ninja); fi
+cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DVASOTONE_UNITY_BUILD=ON >&2
 cmake --build "$build" -j2 >&2
 echo "setup: built $build/vasotone" >&2
 # The Python module (build/python/vasotone*.so, docs/python.md): a .pth file in the first site-packages folder

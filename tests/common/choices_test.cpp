@@ -6,6 +6,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/table_io.h"
+#include "support/json_values.h"
 
 using namespace vasotone;
 
@@ -63,10 +64,11 @@ TEST_CASE("choices: the names and defaults the text keys had", "[config][choices
     CHECK_THAT(text, Catch::Contains(line));
   CHECK(choice_names<IntegrationMethod>() == std::vector<std::string>{"cvode", "backward-euler", "sdirk3"});
   CHECK(choice_names<LumenLoad>() == std::vector<std::string>{"unit_thickness", "current_thickness"});
-  // The JSON holds the same strings (dump(2) writes "key": value).
+  // The JSON holds the same strings (parsed, not searched as text).
   const std::string json = parameters_to_json(p).dump(2);
-  CHECK_THAT(json, Catch::Contains("\"method\": \"cvode\"") && Catch::Contains("\"pathology\": \"healthy\"") &&
-                       Catch::Contains("\"lumen_load\": \"unit_thickness\""));
+  CHECK(vasotone_test::has_value(json, "method", "\"cvode\""));
+  CHECK(vasotone_test::has_value(json, "pathology", "\"healthy\""));
+  CHECK(vasotone_test::has_value(json, "lumen_load", "\"unit_thickness\""));
 }
 
 TEST_CASE("choices: --set and TOML parse once into the enum, the canonical text prints the name", "[config][choices]") {

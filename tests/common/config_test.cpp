@@ -1,7 +1,6 @@
 // Config loading: every class of mistake is an InputError naming the key; good input lands in SI.
 #include <catch2/catch.hpp>
 
-#include <charconv>
 
 #include <cstdio>
 #include <fstream>
@@ -9,6 +8,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "support/json_values.h"
 
 using namespace vasotone;
 
@@ -101,9 +101,11 @@ TEST_CASE("docs/parameters.md is the generated key reference", "[config][docs]")
 TEST_CASE("params: derived values and the effective set round-trip through JSON", "[config]") {
   Parameters p;
   const std::string j = parameters_to_json(p).dump(0);
-  REQUIRE_THAT(j, Catch::Contains("\"ros_basal_concentration_nM\":1.9975"));
-  // Doubles are printed as their shortest round-trip text (common/json.cpp).
-  char number[32];
-  const auto end = std::to_chars(number, number + sizeof number, 75.0 * 90.0 / (5.5 + 90.0)).ptr;
-  REQUIRE_THAT(j, Catch::Contains("\"endothelial_slope_nM_per_s_per_Pa\":" + std::string(number, end)));
+  // Parsed back, each derived value is the same double (doubles are printed to round-trip, common/json.cpp).
+  const auto ros = vasotone_test::json_values(j, "ros_basal_concentration_nM");
+  REQUIRE(ros.size() == 1);
+  CHECK(ros[0].get<double>() == 1.9975);
+  const auto slope = vasotone_test::json_values(j, "endothelial_slope_nM_per_s_per_Pa");
+  REQUIRE(slope.size() == 1);
+  CHECK(slope[0].get<double>() == 75.0 * 90.0 / (5.5 + 90.0));
 }

@@ -1,6 +1,6 @@
 #pragma once
 // A JSON value with ordered object keys, for vasotone's --json output: an nlohmann::ordered_json held behind a
-// pointer. Only common/json.cpp includes nlohmann-json's header (~25k lines, 3.3 s per including source at -O3;
+// pointer. Only common/json.cpp includes nlohmann-json's header (~25k lines, 1.8 s of CPU per including source;
 // docs/development.md, "CI time"), not the ~20 sources that build JSON through this header.
 #include <cstddef>
 #include <memory>

@@ -17,6 +17,7 @@
 #include <filesystem>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/table_io.h"
 
 namespace vasotone::sensitivity {
@@ -307,7 +308,7 @@ Analysis run_analysis(const Spec& spec, const SampleModel& model, const Analysis
     for (int r = 0; r < a.runs(); ++r) yk[r] = a.use_row[r / (d + 2)] ? a.y[static_cast<std::size_t>(r) * K + k] : 0.0;
     a.indices.push_back(estimate(d, spec.base_samples, yk, a.use_row, spec.estimator));
   }
-  a.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  a.wall_seconds = seconds_since(t0);
   return a;
 }
 

@@ -14,6 +14,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/units.h"
 
 namespace vasotone::offline {
@@ -52,7 +53,7 @@ CalibrationResult evaluate_only(CalibrationProblem& pb) {
   r.start_objective = r.global_objective = r.at_best.objective;
   r.global_status = r.local_status = "not run (--evaluate)";
   r.identifiability.note = "not computed (--evaluate)";
-  r.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.total_seconds = seconds_since(t0);
   return r;
 }
 

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/units.h"
 #include "offline/mesh/mesh.h"
 #include "offline/sweep/vtu.h"
@@ -255,7 +256,7 @@ LocalChemResult run_local_chem(const LocalChemOptions& co) {
   R.summary = wc.summary();
   R.profile = wc.profile(theta);
   if (!co.vtu_dir.empty()) write_chem_vtu(p, co.vtu_dir, wc, *R.wall.model);
-  R.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  R.seconds = seconds_since(t_start);
   return R;
 }
 

@@ -9,6 +9,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/tone_maps.h"
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
@@ -125,7 +126,7 @@ LocalSweepResult run_local_sweep(const LocalSweepOptions& o) {
   R.sweep = offline::pressure_sweep(model, R.state.state, p.sweep, observer);
   R.state.state.clear();
   if (!vtu_files.empty()) write_sweep_pvd(o.vtu_dir, vtu_files);
-  R.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  R.seconds = seconds_since(t_start);
   const offline::SweepResult& r = R.sweep;
   for (std::size_t k = 0; k < r.area.size(); ++k) {
     R.radius.push_back(std::sqrt(r.area[k] / units::pi));  // Sect. 2.2.1: r = (A / pi)^(1/2)

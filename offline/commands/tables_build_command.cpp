@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/reduced_training.h"
@@ -75,7 +76,7 @@ TablesTrainResult run_tables_train(const TablesTrainOptions& o) {
   TablesTrainResult r;
   r.variants = offline::train_reduced(p, o.table, t, to);
   write_reduced(o.table, r.variants);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = seconds_since(t0);
   r.file = o.table;
   r.grid = t.grid;
   return r;

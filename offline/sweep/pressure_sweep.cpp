@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 
 namespace vasotone::offline {
 
@@ -17,27 +18,26 @@ void finish_sweep(CrossSectionModel& model, const CrossSectionModel::Snapshot& u
   out.factorizations = model.stats().factorizations - f0;
   const auto t = std::chrono::steady_clock::now();
   out.fit = fit_surrogate(out.pressure, out.area);
-  out.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  out.fit_seconds = seconds_since(t);
 }
 }  // namespace
 
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            const SweepObserver& observer) {
   using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   SweepResult out;
   const int it0 = model.stats().newton_iterations, f0 = model.stats().factorizations;
   // Sect. 2.3: p from 0 to p_max in n_p increments, starting from the unloaded state at this field.
   auto t = Clock::now();
   model.solve(0.0, state);
-  out.seconds += since(t);
+  out.seconds += seconds_since(t);
   const CrossSectionModel::Snapshot unloaded = model.snapshot();
   for (int k = 0; k <= sweep.steps; ++k) {
     const double p = sweep.pressure(k);
     if (k > 0) {
       t = Clock::now();
       model.solve(p, state);
-      out.seconds += since(t);
+      out.seconds += seconds_since(t);
     }
     out.pressure.push_back(p);
     out.area.push_back(model.lumen_area());
@@ -70,7 +70,6 @@ void warm_point(CrossSectionModel& model, const std::vector<InelasticState>& sta
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            SweepWarmStarts& warm, const SweepObserver& observer) {
   using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   SweepResult out;
   const int it0 = model.stats().newton_iterations, f0 = model.stats().factorizations;
   if (static_cast<int>(warm.points.size()) != sweep.steps + 1) {
@@ -82,7 +81,7 @@ SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<Inelastic
     const double p = sweep.pressure(k);
     const auto t = Clock::now();
     warm_point(model, state, k, p, warm);
-    out.seconds += since(t);
+    out.seconds += seconds_since(t);
     if (k == 0) unloaded = model.snapshot();
     out.pressure.push_back(p);
     out.area.push_back(model.lumen_area());
@@ -142,10 +141,10 @@ SweepResult pressure_sweep(const std::vector<CrossSectionModel*>& models, const 
     out.newton_iterations += models[m]->stats().newton_iterations - it0[m];
     out.factorizations += models[m]->stats().factorizations - f0[m];
   }
-  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.seconds = seconds_since(t0);
   const auto t = Clock::now();
   out.fit = fit_surrogate(out.pressure, out.area);
-  out.fit_seconds = std::chrono::duration<double>(Clock::now() - t).count();
+  out.fit_seconds = seconds_since(t);
   return out;
 }
 

@@ -11,6 +11,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "offline/mesh/mesh.h"
 #include "offline/tables/checkpoint.h"
 #include "offline/tables/surrogate_grid.h"
@@ -179,7 +180,6 @@ std::vector<std::pair<int, table::SurrogateLine>> read_lines(const std::string& 
 }
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Which points are done already: every rank reads every checkpoint (from any earlier rank count).
 void resume_from_checkpoints(table::TableData& t, const table::Grid& g, const BuildOptions& o,

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
 #include "offline/fe/cross_section_model.h"
@@ -151,7 +152,7 @@ void run_jobs(std::vector<std::function<void()>>& jobs, int threads, const std::
       }
       const std::size_t d = ++done;
       if (log) {
-        const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double el = seconds_since(t0);
         char buf[160];
         std::snprintf(buf, sizeof buf, "tables train: %zu/%zu training jobs, %.0f s, ETA %.0f s", d, jobs.size(), el,
                       el / static_cast<double>(d) * static_cast<double>(jobs.size() - d));
@@ -309,7 +310,7 @@ std::vector<ReducedVariant> train_reduced(const Parameters& p, const std::string
   for (std::size_t r = 0; r < variants.size(); ++r)
     finish.push_back([&, r] { out[r] = finish_variant(p, g, variants[r], la, sa, n_el, o); });
   run_jobs(finish, o.threads, {});
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double seconds = seconds_since(t0);
   for (ReducedVariant& r : out) r.training_seconds = seconds;
   return out;
 }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/commands/surrogate_json.h"
 #include "runtime/inflow.h"
@@ -71,7 +72,7 @@ GlobalResult run_global(const GlobalOptions& o) {
   const auto inflow = make_inflow(p);
   r.solution = solve_periodic(net, *inflow, p.integration);
   if (!o.waveform.empty()) write_waveform_csv(o.waveform, net, r.solution);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  r.seconds = seconds_since(t_start);
   r.segments = net.segment_names();
   for (std::size_t s = 0; s < r.segments.size(); ++s)
     r.active.push_back(std::find(active.begin(), active.end(), static_cast<int>(s)) != active.end());

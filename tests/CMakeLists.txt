@@ -68,7 +68,8 @@ target_link_libraries(vasotone_make_corpus PRIVATE vasotone::common vasotone_war
 set(VASOTONE_CORPUS_DIR ${CMAKE_CURRENT_BINARY_DIR}/robustness-corpus)
 # The generator only writes the inputs, so a tree may run another tree's: the sanitizer stage passes the Release
 # tree's (pipelines/sanitize.sh): the same files for 9 s of CPU instead of 28 s (measured 2026-12-20, two runs each;
-# instrumented, it recomputes each sealed table's checksum 10x slower). In CI's sanitizer stage it took 45 s.
+# instrumented, it recomputes each sealed table's checksum 10x slower). In the sanitizer stage of the cold .ci/run
+# rehearsals (2026-12-20) the fixture took 45 s with the instrumented generator and 24 s with the Release one.
 set(VASOTONE_CORPUS_GENERATOR "" CACHE FILEPATH "vasotone_make_corpus that writes the robustness corpus (empty: this tree's)")
 set(corpus_generator $<TARGET_FILE:vasotone_make_corpus>)
 if(VASOTONE_CORPUS_GENERATOR)

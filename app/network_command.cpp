@@ -18,8 +18,12 @@ void register_network(CLI::App& app) {
   sub->add_flag("--periodic", no.periodic,
                 "converge the periodic state and output its last beat instead of the "
                 "file's cycles");
+  sub->add_flag("--allow-long", no.allow_long, "run a file estimated at over an hour or 4 GiB anyway");
   set_callback(sub, c, commands::run_network, commands::network_json, commands::network_text,
-               [](commands::NetworkOptions& o, const CommonOptions& common) { o.json_results = common.json; });
+               [](commands::NetworkOptions& o, const CommonOptions& common) {
+                 o.json_results = common.json;
+                 o.note = note_sink(common);
+               });
 }
 
 }  // namespace vasotone::cli

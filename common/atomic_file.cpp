@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <random>
+#include <set>
 #include <utility>
 
 #include "common/errors.h"
@@ -48,6 +50,57 @@ void sync_folder(const std::string& dir) {
   ::close(fd);
 }
 
+// The folders this process holds through an OutputDirectory (canonical paths): its own files go in freely.
+std::mutex g_held_mutex;
+std::set<std::string>& held_folders() {
+  static std::set<std::string> held;
+  return held;
+}
+
+std::string canonical_folder(const std::string& dir) {
+  std::error_code ec;
+  const std::filesystem::path c = std::filesystem::weakly_canonical(dir, ec);
+  return ec ? dir : c.string();
+}
+
+bool held_by_this_process(const std::string& dir) {
+  const std::lock_guard<std::mutex> lock(g_held_mutex);
+  return held_folders().count(canonical_folder(dir)) > 0;
+}
+
+// The holder's "pid N, vasotone COMMAND" line of a lock file, printable.
+std::string lock_holder(int fd) {
+  char holder[96] = {0};
+  const ssize_t n = ::pread(fd, holder, sizeof holder - 1, 0);
+  std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
+  for (char& c : who)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = ' ';
+  while (!who.empty() && who.back() == ' ') who.pop_back();
+  return who;
+}
+
+// The shared lock of `dir`'s .vasotone.lock while one file is written into it: -1 when there is no lock file
+// (no folder command has used the folder) or the folder is this process's own; InputError when another process
+// holds the folder. The lock file is never created here (a single file leaves no lock file behind).
+int share_folder_lock(const std::string& dir, const std::string& what) {
+  if (held_by_this_process(dir)) return -1;
+  const std::string lock = dir + "/.vasotone.lock";
+  const int fd = ::open(lock.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return -1;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return -1;
+  }
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
+    const std::string who = lock_holder(fd);
+    ::close(fd);
+    throw InputError(what + ": the folder '" + dir + "' is in use by another vasotone" +
+                     (who.empty() ? "" : " (" + who + ")") + ": wait for it or write elsewhere");
+  }
+  return fd;
+}
+
 }  // namespace
 
 void require_regular_target(const std::string& path, const std::string& what) {
@@ -60,6 +113,16 @@ void require_regular_target(const std::string& path, const std::string& what) {
 
 AtomicFile::AtomicFile(const std::string& final_path, const std::string& what) : final_(final_path), what_(what) {
   require_regular_target(final_, what_);
+  folder_lock_ = share_folder_lock(folder_of(final_), what_);
+  try {
+    open_temporary();
+  } catch (...) {
+    if (folder_lock_ >= 0) ::close(folder_lock_);
+    throw;
+  }
+}
+
+void AtomicFile::open_temporary() {
   for (int attempt = 0; attempt < 16; ++attempt) {
     const std::string t = final_ + ".partial." + random_suffix();
     fd_ = ::open(t.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
@@ -76,6 +139,7 @@ AtomicFile::AtomicFile(const std::string& final_path, const std::string& what) :
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
   if (!committed_ && !temp_.empty()) std::remove(temp_.c_str());
+  if (folder_lock_ >= 0) ::close(folder_lock_);
 }
 
 void AtomicFile::write(const char* data, std::size_t size) {
@@ -189,14 +253,9 @@ OutputDirectory::OutputDirectory(const std::string& dir, const std::string& comm
     throw IoError("--out: the lock file '" + lock + "' is not a regular file");
   }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char holder[96] = {0};
-    ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+    const std::string who = lock_holder(fd_);
     ::close(fd_);
     fd_ = -1;
-    std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
-    for (char& c : who)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = ' ';
-    while (!who.empty() && who.back() == ' ') who.pop_back();
     throw InputError("--out: '" + dir + "' is in use by another vasotone" + (who.empty() ? "" : " (" + who + ")") +
                      ": wait for it or give another --out");
   }
@@ -204,10 +263,17 @@ OutputDirectory::OutputDirectory(const std::string& dir, const std::string& comm
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
     // the holder's name is only informative
   }
+  const std::lock_guard<std::mutex> guard(g_held_mutex);
+  held_folders().insert(canonical_folder(dir_));
 }
 
 OutputDirectory::~OutputDirectory() {
-  if (fd_ >= 0) ::close(fd_);  // releases the flock; the file stays (removing it would race another command)
+  if (fd_ < 0) return;
+  {
+    const std::lock_guard<std::mutex> lock(g_held_mutex);
+    held_folders().erase(canonical_folder(dir_));
+  }
+  ::close(fd_);  // releases the flock; the file stays (removing it would race another command)
 }
 
 }  // namespace vasotone

@@ -9,7 +9,10 @@
 //   the temporary, renames it onto the final name and fsyncs the folder. The temporary is removed if the
 //   writer fails (destructor): nothing under the final name changes before the new content is whole.
 // AppendFile adds records to an existing regular file of ours (checkpoints), never through a symlink.
-// OutputDirectory is the lock of an output folder (`run`, `sensitivity`, `calibrate`): one per folder.
+// OutputDirectory is the lock of an output folder (`run`, `sensitivity`, `calibrate`): one per folder. Every
+// AtomicFile into a folder that another process holds that way is refused (InputError naming the folder and the
+// holder): it takes the folder's lock shared while it writes, so single files (`network --csv`, `--waveform`,
+// tables) coexist with each other but never with a command that owns the folder.
 #include <cstddef>
 #include <string>
 
@@ -33,8 +36,10 @@ class AtomicFile {
   void commit();
 
  private:
+  void open_temporary();
   std::string final_, temp_, what_;
   int fd_ = -1;
+  int folder_lock_ = -1;  // DIR/.vasotone.lock held shared while the file is written (-1: none there, or ours)
   bool committed_ = false;
 };
 

@@ -226,6 +226,20 @@ void Dataset::write_element(hsize_t k, T value) const {
     fail("dataset " + path() + ": cannot write element " + std::to_string(k));
 }
 
+template <class T>
+void Dataset::append(const std::vector<T>& values) const {
+  const std::vector<hsize_t> d = dims();
+  if (d.size() != 1) fail("dataset " + path() + ": cannot append (not 1-D)");
+  if (values.empty()) return;
+  const hsize_t start = d[0], n = values.size(), total = start + n;
+  if (H5Dset_extent(id(), &total) < 0) fail("dataset " + path() + ": cannot append (not extendible?)");
+  const Handle file_space(H5Dget_space(id()), H5Sclose), mem_space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (!file_space.ok() || !mem_space.ok() ||
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &n, nullptr) < 0 ||
+      H5Dwrite(id(), Type<T>::native(), mem_space.get(), file_space.get(), H5P_DEFAULT, values.data()) < 0)
+    fail("dataset " + path() + ": cannot append " + std::to_string(n) + " values");
+}
+
 // ---- Group -----------------------------------------------------------------------------------------
 std::string Group::child_path(const std::string& name) const {
   if (!name.empty() && name[0] == '/') return name;
@@ -273,7 +287,10 @@ Dataset Group::create_dataset(const std::string& name, hid_t type, hid_t space, 
   const Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!dcpl.ok() || (!layout.timestamps && H5Pset_obj_track_times(dcpl.get(), 0) < 0)) fail(at);
   const bool filled = !dims.empty() && std::all_of(dims.begin(), dims.end(), [](hsize_t d) { return d > 0; });
-  if (layout.compress && filled) {
+  if (layout.extendible) {
+    const hsize_t chunk = 256;
+    if (dims.size() != 1 || H5Pset_chunk(dcpl.get(), 1, &chunk) < 0) fail(at + " (extendible: 1-D only)");
+  } else if (layout.compress && filled) {
     std::vector<hsize_t> chunk = dims;  // one row per chunk (a 1-D dataset: one chunk)
     if (chunk.size() > 1) chunk[0] = 1;
     if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 || H5Pset_shuffle(dcpl.get()) < 0 ||
@@ -293,7 +310,10 @@ Dataset Group::write(const std::string& name, const std::vector<T>& data, const 
   hsize_t n = 1;
   for (hsize_t d : dims) n *= d;
   VASOTONE_EXPECT(n == data.size() && !dims.empty());
-  const Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  const std::vector<hsize_t> unlimited(dims.size(), H5S_UNLIMITED);
+  const Handle space(
+      H5Screate_simple(static_cast<int>(dims.size()), dims.data(), layout.extendible ? unlimited.data() : nullptr),
+      H5Sclose);
   Dataset ds = create_dataset(name, Type<T>::file(), space.get(), layout, dims);
   if (n > 0 && H5Dwrite(ds.id(), Type<T>::native(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail("dataset " + ds.path());
@@ -381,6 +401,7 @@ template void Dataset::check_type<std::int32_t>() const;
 template void Dataset::check_type<std::int64_t>() const;
 template void Dataset::check_type<std::uint8_t>() const;
 template void Dataset::write_element<double>(hsize_t, double) const;
+template void Dataset::append<double>(const std::vector<double>&) const;
 template void Dataset::write_element<std::int32_t>(hsize_t, std::int32_t) const;
 template void Dataset::write_element<std::int64_t>(hsize_t, std::int64_t) const;
 template void Dataset::write_element<std::uint8_t>(hsize_t, std::uint8_t) const;

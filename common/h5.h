@@ -60,10 +60,12 @@ struct Report {
 
 enum class Charset { ascii, utf8 };  // of a string type
 // How a dataset is created. timestamps = false: equal data give equal files. compress: chunks of one row
-// (1-D: the whole vector), shuffle and deflate level 6.
+// (1-D: the whole vector), shuffle and deflate level 6. extendible (1-D only): chunks of 256 elements and no
+// maximum size, so Dataset::append adds to it (checkpoints that grow step by step).
 struct Layout {
   bool timestamps = true;
   bool compress = false;
+  bool extendible = false;
 };
 
 // The numeric element types: native (memory) and little-endian file type. double, int32, int64, uint8.
@@ -137,6 +139,9 @@ class Dataset : public Object {
   std::vector<std::string> read_strings() const;  // variable-length strings; a scalar gives one
   template <class T>
   void write_element(hsize_t k, T value) const;  // element k in row-major order (tests edit tables with it)
+  // Appends to a 1-D dataset created with Layout::extendible ("dataset P: cannot append" otherwise).
+  template <class T>
+  void append(const std::vector<T>& values) const;
 };
 
 class Group : public Object {

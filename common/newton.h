@@ -61,6 +61,8 @@
 
 #include <Eigen/Core>
 
+#include "common/interrupt.h"
+
 namespace vasotone::nonlinear {
 
 using Vector = Eigen::VectorXd;
@@ -559,6 +561,7 @@ class NewtonSolver {
     test_.start();
     bool known = false;  // F_ holds F(x) already: the line search evaluated it at the accepted trial
     for (int it = 0; it < control_.max_iterations; ++it) {
+      throw_if_interrupted("Newton iteration");
       if (!known && (!p.residual(x, F_) || !F_.allFinite())) return finish(res, Status::NotAdmissible);
       if (residual_met(p, res)) return finish(res, Status::Converged);
       if (reuse_.refresh(it)) {
@@ -692,6 +695,7 @@ class ErrorOrientedNewton {
     double inc = correction(p, F_, dx_);
     double theta_last = 1.0;  // contraction of the last accepted full step (1: unknown)
     for (int it = 0; it < control_.max_iterations; ++it) {
+      throw_if_interrupted("Newton iteration");
       ++res.iterations;
       if (!std::isfinite(inc)) {
         if (fresh || !refresh(p, x, res)) return finish(res, Status::Singular);

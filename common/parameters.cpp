@@ -88,6 +88,10 @@ KeyList& KeyList::non_negative() {
   keys_.back().min_exclusive = false;
   return *this;
 }
+KeyList& KeyList::at_most(double hi) {
+  keys_.back().max = hi;
+  return *this;
+}
 KeyList& KeyList::range(double lo, double hi) {
   keys_.back().min = lo;
   keys_.back().max = hi;
@@ -188,7 +192,11 @@ void IntegrationParams::describe(KeyList& k) {
 
 void GeometryParams::describe(KeyList& k) {
   k.choice("shape", shape, "cross-section: Appendix A lobed or perfectly circular", kAppA);
-  k.real("inner_radius_mm", inner_radius, units::mm, "unloaded mean internal radius R_{s,0}^i", kT2).positive();
+  // Upper bound: no artery is wider (the aortic root's radius is about 15 mm); the FE mesh and the 0D law are
+  // meaningless beyond it, and a typo of units (metres as mm) is caught.
+  k.real("inner_radius_mm", inner_radius, units::mm, "unloaded mean internal radius R_{s,0}^i", kT2)
+      .positive()
+      .at_most(50);
   k.real("intima_media_thickness_mm", intima_media_thickness, units::mm, "unloaded mean intima-media thickness", kT2)
       .positive();
   k.real("adventitia_thickness_mm", adventitia_thickness, units::mm, "unloaded mean adventitia thickness", kT2)
@@ -248,7 +256,9 @@ void ToneParams::describe(KeyList& k) {
       .positive();
   k.real("lambda_basal", lambda_basal, 1.0, "basal SMC active stretch lambda^{a,b}", kT2).positive();
   k.real("lambda_max", lambda_max, 1.0, "maximum SMC active stretch lambda^{a,+}", kT2).positive();
-  k.real("k_lambda", k_lambda, 1.0, "NO-stretch sensitivity k_lambda (Eq. 25a)", kT2).positive();
+  // Upper bound 1e4, a hundred times Table 2's 100: Eq. 25a then switches the tone between lambda^{a,-} and
+  // lambda^{a,+} within about 1e-4 of NO ratio 1, finer than any table's NO axis resolves; beyond it, a typo.
+  k.real("k_lambda", k_lambda, 1.0, "NO-stretch sensitivity k_lambda (Eq. 25a)", kT2).positive().at_most(1e4);
   k.real("xi_c", xi_c, 1.0, "fraction of active stretch transferred to collagen (Eq. 26)", kT2).range(0, 1);
   k.boolean("regulation", regulation, "NO controls lambda_a (false: held at lambda_basal, Sect. 3.2.2)", "paper Sect. 3.2.2");
 }

@@ -51,6 +51,7 @@ class KeyList {
   KeyList& positive();              // > 0
   KeyList& non_negative();          // >= 0
   KeyList& range(double lo, double hi);  // lo <= v <= hi (config units)
+  KeyList& at_most(double hi);           // v <= hi (config units), the lower bound kept
   std::vector<KeySpec>& keys() { return keys_; }
 
  private:

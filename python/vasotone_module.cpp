@@ -6,13 +6,17 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <exception>
+#include <future>
 #include <filesystem>
 #include <iostream>
 #include <map>
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/interrupt.h"
 #include "common/units.h"
 #include "runtime/commands/network_command.h"
 #include "runtime/inflow.h"
@@ -133,6 +137,33 @@ struct RunResult {
   py::dict parameters;  // effective parameters (config units), as `vasotone params --json`
 };
 
+// Ctrl-C during long work (issue 27): `work` runs on a thread of its own with the GIL released, while this
+// (the calling) thread checks Python's signals every 50 ms. Python's handler only sets a flag, which
+// PyErr_CheckSignals turns into the pending KeyboardInterrupt; the request then reaches the solvers' safe points
+// (common/interrupt.h: every Newton iteration, periodic-solve beat and slow step), the work ends within a slow
+// step, and KeyboardInterrupt is raised here. Other exceptions of the work are rethrown as they are.
+template <class Work>
+auto interruptibly(Work&& work) -> decltype(work()) {
+  const InterruptScope scope;
+  std::packaged_task<decltype(work())()> task(std::forward<Work>(work));
+  std::future<decltype(work())> done = task.get_future();
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker(std::move(task));
+    while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      py::gil_scoped_acquire gil;
+      if (!interrupted && PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        request_interrupt();
+      }
+    }
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  return done.get();
+}
+
 py::object json_to_python(const Json& j) {
   return py::module_::import("json").attr("loads")(j.dump(0));
 }
@@ -146,27 +177,16 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
   std::function<std::unique_ptr<LocalModel>()> make_local = [&]() -> std::unique_ptr<LocalModel> {
     return full ? lo.full_factory(p) : make_table_local_model(p, lo);
   };
-  ScenarioResult r;
-  bool interrupted = false;
-  {
-    py::gil_scoped_release release;
+  const ScenarioResult r = interruptibly([&] {
     std::unique_ptr<LocalModel> first = make_local();
     auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
-    // Ctrl-C: Python's handler only sets a flag; it is read after every slow step (with the GIL) and ends the
-    // run there, raising KeyboardInterrupt (the pending exception) instead of waiting for the last step.
-    auto after_step = [&interrupted](const ScenarioResult&) {
-      py::gil_scoped_acquire gil;
-      interrupted = PyErr_CheckSignals() != 0;
-      return !interrupted;
-    };
-    r = run_scenario(
+    return run_scenario(
         p, models,
         [quiet](const std::string& line) {
           if (!quiet) std::cerr << line << "\n";
         },
-        after_step);
-  }
-  if (interrupted) throw py::error_already_set();
+        [](const ScenarioResult&) { return !interrupt_requested(); });
+  });
   RunResult out;
   out.scenario = r.name;
   out.tau_b_Pa = r.tau_b;
@@ -217,11 +237,8 @@ py::dict global_solve(const std::string& config, const py::dict& set, const std:
   const auto active = net.active_segments();
   for (int s : active) net.set_surrogate(s, law);
   const auto inflow = make_inflow(p);
-  PeriodicSolution sol;
-  {
-    py::gil_scoped_release release;
-    sol = solve_periodic(net, *inflow, p.integration);
-  }
+  PeriodicSolution sol;  // assigned by the interruptible solve below
+  sol = interruptibly([&] { return solve_periodic(net, *inflow, p.integration); });
   py::dict j;
   j["heart_rate_bpm"] = 60.0 / sol.period;
   j["beats_to_periodic"] = sol.beats_to_periodic;
@@ -312,11 +329,7 @@ NetworkRun network_run(const py::object& source, bool periodic) {
   }
   o.periodic = periodic;
   o.json_results = false;
-  commands::NetworkResult r;
-  {
-    py::gil_scoped_release release;
-    r = commands::run_network(o);
-  }
+  const commands::NetworkResult r = interruptibly([&] { return commands::run_network(o); });
   NetworkRun out;
   out.layout = r.variable_based ? "variable" : "vessel";
   out.summary = json_to_python(commands::network_json(r))["summary"];
@@ -356,6 +369,8 @@ PYBIND11_MODULE(vasotone, m) {
       input_error(e.what());
     } catch (const SolverError& e) {
       solver_error(e.what());
+    } catch (const Interrupted& e) {  // another run's Ctrl-C reached this one's safe point
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
   py::class_<RunResult>(m, "RunResult", "the result of vasotone.run (the `vasotone run --json` quantities as numpy arrays)")

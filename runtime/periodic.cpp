@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "common/interrupt.h"
 #include "common/units.h"
 #include "runtime/time_stepper.h"
 
@@ -97,6 +98,7 @@ Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, 
   SampledBeat beat;
   int beats = 0;
   for (;;) {
+    throw_if_interrupted("periodic solve");
     sampled_beat(inflow, stepper, at, x, beat, phi);
     sol.steps += stepper.steps();
     ++beats;

@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "common/atomic_file.h"
 #include "common/config.h"
@@ -121,112 +124,139 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
 
 namespace {
 
-// slow.csv built in memory and written through the AtomicFile (checked writes).
-void write_csv(AtomicFile& out, const ScenarioResult& r) {
-  std::ostringstream f;
-  if (!r.complete) f << "# INCOMPLETE RUN: " << r.failure << "\n";
-  f << "t_min,heart_rate_bpm,iterations";
+// The header line of slow.csv (column names; segment-prefixed when there are several active segments).
+std::string csv_header(const ScenarioResult& r) {
+  std::string h = "t_min,heart_rate_bpm,iterations";
   const bool prefix = r.active.size() > 1;
   for (const auto& a : r.active)
-    for (const auto& c : kColumns) f << "," << (prefix ? a + "." : "") << c.key;
-  f << "\n";
-  f.precision(10);
-  for (const auto& s : r.steps) {
-    f << s.t / units::minute << "," << s.heart_rate / units::bpm << "," << s.iterations;
-    for (std::size_t i = 0; i < r.active.size(); ++i)
-      for (const auto& c : kColumns) {
-        f << ",";
-        if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
-      }
-    f << "\n";
-  }
-  out.write(f.str());
+    for (const auto& c : kColumns) h += "," + (prefix ? a + "." : std::string()) + c.key;
+  return h + "\n";
 }
 
-void write_slow_group(const h5::File& file, const ScenarioResult& r) {
-  const h5::Group slow = file.create_group("slow");
-  std::vector<double> t, hr, it, ev;
-  for (const auto& s : r.steps) {
-    t.push_back(s.t / units::minute);
-    hr.push_back(s.heart_rate / units::bpm);
-    it.push_back(s.iterations);
-    ev.push_back(s.evaluations);
+// One row of slow.csv (10 significant digits).
+std::string csv_row(const ScenarioResult& r, const SlowStep& s) {
+  std::ostringstream f;
+  f.precision(10);
+  f << s.t / units::minute << "," << s.heart_rate / units::bpm << "," << s.iterations;
+  for (std::size_t i = 0; i < r.active.size(); ++i)
+    for (const auto& c : kColumns) {
+      f << ",";
+      if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
+    }
+  f << "\n";
+  return f.str();
+}
+
+// slow.csv built in memory and written through the AtomicFile (checked writes).
+void write_csv(AtomicFile& out, const ScenarioResult& r) {
+  std::string f;
+  if (!r.complete) f += "# INCOMPLETE RUN: " + r.failure + "\n";
+  f += csv_header(r);
+  for (const auto& s : r.steps) f += csv_row(r, s);
+  out.write(f);
+}
+
+// One dataset of /slow, a value per slow step: its group below /slow ("" for /slow itself: the segment's name
+// otherwise), its name, and the value of a step. The one list behind results.h5 and its checkpoint.
+struct SlowSeries {
+  std::string group, name;
+  std::function<double(const SlowStep&)> value;
+};
+
+std::vector<SlowSeries> slow_series(const ScenarioResult& r) {
+  std::vector<SlowSeries> out = {
+      {"", "t_min", [](const SlowStep& s) { return s.t / units::minute; }},
+      {"", "heart_rate_bpm", [](const SlowStep& s) { return s.heart_rate / units::bpm; }},
+      {"", "iterations", [](const SlowStep& s) { return static_cast<double>(s.iterations); }},
+      {"", "evaluations", [](const SlowStep& s) { return static_cast<double>(s.evaluations); }}};
+  // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
+  const struct {
+    const char* key;
+    double scale;
+    double Surrogate::*field;
+  } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
+              {"surrogate_b", 1.0, &Surrogate::b},
+              {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
+              {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
+  for (std::size_t i = 0; i < r.active.size(); ++i) {
+    const std::string& g = r.active[i];
+    for (const auto& c : kColumns)
+      out.push_back({g, c.key, [i, c](const SlowStep& s) {
+                       return i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN;
+                     }});
+    for (const auto& c : coef)
+      out.push_back({g, c.key, [i, c](const SlowStep& s) {
+                       return i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN;
+                     }});
+    // 1 where the segment's beat pressure left its law's range (the law extrapolated: surrogate.out_of_range).
+    out.push_back({g, "out_of_range", [i](const SlowStep& s) {
+                     return i < s.segments.size() && s.segments[i].out_of_range ? 1.0 : 0.0;
+                   }});
   }
-  write_vector(slow, "t_min", t);
-  write_vector(slow, "heart_rate_bpm", hr);
-  write_vector(slow, "iterations", it);
-  write_vector(slow, "evaluations", ev);
+  return out;
+}
+
+std::vector<double> series_values(const SlowSeries& series, const ScenarioResult& r, std::size_t from) {
+  std::vector<double> v;
+  for (std::size_t k = from; k < r.steps.size(); ++k) v.push_back(series.value(r.steps[k]));
+  return v;
+}
+
+std::string slow_path(const SlowSeries& series) {
+  return "/slow/" + (series.group.empty() ? std::string() : series.group + "/") + series.name;
+}
+
+void write_slow_group(const h5::File& file, const ScenarioResult& r, h5::Layout layout) {
+  const h5::Group slow = file.create_group("slow");
   for (std::size_t i = 0; i < r.active.size(); ++i) {
     const h5::Group g = slow.create_group(r.active[i]);
     if (i < r.tau_b_segments.size()) g.write_attribute("tau_b_Pa", r.tau_b_segments[i]);
-    for (const auto& c : kColumns) {
-      std::vector<double> v;
-      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
-      write_vector(g, c.key, v);
-    }
-    // The Eq. 27 lumen-area law A(p) of every step (pressure-radius curves, Fig. 9 / 15 analogues).
-    const struct {
-      const char* key;
-      double scale;
-      double Surrogate::*field;
-    } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
-                {"surrogate_b", 1.0, &Surrogate::b},
-                {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
-                {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
-    for (const auto& c : coef) {
-      std::vector<double> v;
-      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN);
-      write_vector(g, c.key, v);
-    }
-    // 1 where the segment's beat pressure left its law's range (the law extrapolated: surrogate.out_of_range).
-    std::vector<double> outside;
-    for (const auto& s : r.steps) outside.push_back(i < s.segments.size() && s.segments[i].out_of_range ? 1.0 : 0.0);
-    write_vector(g, "out_of_range", outside);
+  }
+  for (const SlowSeries& series : slow_series(r)) {
+    const std::vector<double> v = series_values(series, r, 0);
+    file.write(slow_path(series), v, {v.size()}, layout)
+        .write_attribute("units", unit_of(series.name), h5::Charset::ascii);
   }
 }
 
-void write_fast_group(const h5::File& file, const ScenarioResult& r, const Network& net) {
-  const h5::Group fast = file.create_group("fast");
-  // The waveforms of a step need that step's lumen-area laws on the active segments.
+// /fast/step_KKKK: the waveforms of slow step k (every segment's p, q, r, tau, R, C over the beat), computed with
+// that step's lumen-area laws on the active segments (step_net is the caller's copy of the network).
+void write_fast_step(const h5::Group& fast, std::size_t k, const SlowStep& step, Network& step_net) {
+  const PeriodicSolution& sol = step.global;
+  const std::vector<int> active = step_net.active_segments();
+  if (sol.t.empty() || step.segments.size() != active.size()) return;
+  for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], step.segments[i].surrogate);
+  const h5::Group g = fast.create_group(fmt::format("step_{:04d}", k));  // closed at return (runs have thousands)
+  g.write_attribute("t_min", step.t / units::minute);
+  write_vector(g, "t_s", sol.t);
+  for (std::size_t s = 0; s < step_net.segment_names().size(); ++s) {
+    std::vector<double> pp, qq, rr, tt, RR, CC;
+    for (std::size_t n = 0; n < sol.t.size(); ++n) {
+      const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
+      pp.push_back(st.p / units::mmHg);
+      qq.push_back(st.q / units::mL_per_s);
+      rr.push_back(st.radius / units::mm);
+      tt.push_back(st.tau);
+      RR.push_back(st.resistance / units::mmHg_s_per_mL);
+      CC.push_back(st.compliance / units::mL_per_mmHg);
+    }
+    const h5::Group sg = g.create_group(step_net.segment_names()[s]);
+    write_vector(sg, "p_mmHg", pp);
+    write_vector(sg, "q_mL_per_s", qq);
+    write_vector(sg, "r_mm", rr);
+    write_vector(sg, "tau_Pa", tt);
+    write_vector(sg, "R_mmHg_s_per_mL", RR);
+    write_vector(sg, "C_mL_per_mmHg", CC);
+  }
+}
+
+void write_fast_steps(const h5::Group& fast, const ScenarioResult& r, std::size_t from, const Network& net) {
   Network step_net = net;
-  const std::vector<int> active = net.active_segments();
-  for (std::size_t k = 0; k < r.steps.size(); ++k) {
-    const PeriodicSolution& sol = r.steps[k].global;
-    if (sol.t.empty() || r.steps[k].segments.size() != active.size()) continue;
-    for (std::size_t i = 0; i < active.size(); ++i) step_net.set_surrogate(active[i], r.steps[k].segments[i].surrogate);
-    char name[32];
-    std::snprintf(name, sizeof name, "step_%04zu", k);
-    const h5::Group g = fast.create_group(name);  // closed at the end of the step (long runs have thousands)
-    g.write_attribute("t_min", r.steps[k].t / units::minute);
-    write_vector(g, "t_s", sol.t);
-    for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
-      std::vector<double> pp, qq, rr, tt, RR, CC;
-      for (std::size_t n = 0; n < sol.t.size(); ++n) {
-        const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
-        pp.push_back(st.p / units::mmHg);
-        qq.push_back(st.q / units::mL_per_s);
-        rr.push_back(st.radius / units::mm);
-        tt.push_back(st.tau);
-        RR.push_back(st.resistance / units::mmHg_s_per_mL);
-        CC.push_back(st.compliance / units::mL_per_mmHg);
-      }
-      const h5::Group sg = g.create_group(net.segment_names()[s]);
-      write_vector(sg, "p_mmHg", pp);
-      write_vector(sg, "q_mL_per_s", qq);
-      write_vector(sg, "r_mm", rr);
-      write_vector(sg, "tau_Pa", tt);
-      write_vector(sg, "R_mmHg_s_per_mL", RR);
-      write_vector(sg, "C_mL_per_mmHg", CC);
-    }
-  }
+  for (std::size_t k = from; k < r.steps.size(); ++k) write_fast_step(fast, k, r.steps[k], step_net);
 }
 
-void write_h5(const std::string& tmp, const std::string& final_path, const ScenarioResult& r, const Parameters& p,
-              const Network& net) {
-  h5::QuietErrors quiet;
-  const h5::Handle fapl = in_memory_fapl();
-  h5::File file =
-      h5::File::create(tmp, out_report(final_path), "--out: cannot create '" + final_path + "'", fapl.get());
+// The root attributes and /parameters of results.h5 (and of its checkpoint).
+void write_header(const h5::File& file, const ScenarioResult& r, const Parameters& p) {
   constexpr h5::Charset ascii = h5::Charset::ascii;
   file.write_attribute("scenario", r.name, ascii);
   file.write_attribute("vasotone_version", std::string(VASOTONE_VERSION), ascii);
@@ -250,8 +280,17 @@ void write_h5(const std::string& tmp, const std::string& final_path, const Scena
                        ascii);
   file.write_attribute("parameters_json", json.size() < kAttributeMax ? json : "{\"see\": \"/parameters/json\"}",
                        ascii);
-  write_slow_group(file, r);  // each group is closed when its function returns: only the file is open below
-  write_fast_group(file, r, net);
+}
+
+void write_h5(const std::string& tmp, const std::string& final_path, const ScenarioResult& r, const Parameters& p,
+              const Network& net) {
+  h5::QuietErrors quiet;
+  const h5::Handle fapl = in_memory_fapl();
+  h5::File file =
+      h5::File::create(tmp, out_report(final_path), "--out: cannot create '" + final_path + "'", fapl.get());
+  write_header(file, r, p);
+  write_slow_group(file, r, {});  // each group is closed when its function returns: only the file is open below
+  write_fast_steps(file.create_group("fast"), r, 0, net);
   save_h5_image(file, tmp, final_path);  // built in memory: the disk write is ours, checked byte for byte
   file.close();
 }
@@ -285,5 +324,96 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
 }
 
 RunDirectory::RunDirectory(const std::string& dir) : dir_(dir, "run") {}
+
+namespace {
+constexpr const char* kCheckpointFailure = "run still going or killed after slow step ";
+
+void replace_attribute(const h5::File& file, const std::string& name, const std::string& value) {
+  if (file.has_attribute(name)) file.remove_attribute(name);
+  file.write_attribute(name, value, h5::Charset::ascii);
+}
+
+// fsync of a file we hold open through HDF5 (any descriptor of the file syncs its pages).
+void sync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw IoError("--out: checkpoint '" + path + "' vanished: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw IoError("--out: writing checkpoint '" + path + "' failed at fsync: " + std::strerror(errno));
+}
+}  // namespace
+
+RunCheckpoint::RunCheckpoint(std::string dir, const Parameters& p, const Network& net)
+    : dir_(std::move(dir)), p_(p), net_(net) {}
+
+RunCheckpoint::~RunCheckpoint() {
+  try {
+    close();
+  } catch (const std::exception&) {
+    // a checkpoint that cannot be closed is what a killed run leaves: the final write replaces it
+  }
+}
+
+void RunCheckpoint::close() {
+  if (h5_) h5_->close();
+  h5_.reset();
+  csv_.close();
+}
+
+// The first checkpoint: both files whole under temporary names, renamed, the HDF5 file kept open (on its inode)
+// for the appends; an earlier run's complete pair goes only then, as in write_run_outputs.
+void RunCheckpoint::create(const ScenarioResult& so_far) {
+  const std::string h5_path = dir_ + "/results-incomplete.h5", csv_path = dir_ + "/slow-incomplete.csv";
+  ScenarioResult head = so_far;
+  head.complete = false;
+  head.failure = kCheckpointFailure + std::to_string(so_far.steps.size() - 1) + " (a checkpoint of a running vasotone)";
+  {
+    AtomicFile h5_file(h5_path, "--out");
+    h5::QuietErrors quiet;
+    h5::File file = h5::File::create(h5_file.temp_path(), out_report(h5_path), "--out: cannot create '" + h5_path + "'");
+    write_header(file, head, p_);
+    write_slow_group(file, head, h5::Layout{true, false, true});
+    write_fast_steps(file.create_group("fast"), head, 0, net_);
+    file.flush("--out: writing '" + h5_path + "' failed (disk full?)");
+    h5_file.commit();  // fsync of the temporary's inode, rename: the open HDF5 handle follows the inode
+    h5_ = std::move(file);
+  }
+  {
+    AtomicFile csv_file(csv_path, "--out");
+    std::string text =
+        "# INCOMPLETE RUN: run still going or killed after its last row (a checkpoint of a running vasotone)\n" +
+        csv_header(head);
+    for (const auto& s : head.steps) text += csv_row(head, s);
+    csv_file.write(text);
+    csv_file.commit();
+  }
+  csv_ = AppendFile(csv_path, "--out");
+  for (const std::string& f : {dir_ + "/results.h5", dir_ + "/slow.csv"}) {
+    struct stat st {};
+    if (::lstat(f.c_str(), &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) std::remove(f.c_str());
+  }
+  written_ = so_far.steps.size();
+}
+
+void RunCheckpoint::append(const ScenarioResult& so_far) {
+  if (so_far.steps.empty() || so_far.steps.size() == written_) return;
+  if (!h5_) return create(so_far);
+  const std::string h5_path = dir_ + "/results-incomplete.h5";
+  h5::QuietErrors quiet;
+  for (const SlowSeries& series : slow_series(so_far))
+    h5_->open(slow_path(series)).append(series_values(series, so_far, written_));
+  write_fast_steps(h5_->open_group("fast"), so_far, written_, net_);
+  replace_attribute(*h5_, "failure", kCheckpointFailure + std::to_string(so_far.steps.size() - 1) +
+                                         " (a checkpoint of a running vasotone)");
+  std::string notes;
+  for (const auto& n : so_far.notes) notes += (notes.empty() ? "" : "\n") + n;
+  replace_attribute(*h5_, "notes", notes);
+  h5_->flush("--out: writing '" + h5_path + "' failed (disk full?)");
+  sync_file(h5_path);
+  std::string rows;
+  for (std::size_t k = written_; k < so_far.steps.size(); ++k) rows += csv_row(so_far, so_far.steps[k]);
+  csv_.append(rows);
+  written_ = so_far.steps.size();
+}
 
 }  // namespace vasotone

@@ -7,6 +7,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/interrupt.h"
 #include "common/table_io.h"
 #include "common/units.h"
 #include "runtime/inflow.h"
@@ -238,6 +239,10 @@ ScenarioResult run_scenario(const Parameters& p, const SegmentModelFactory& make
       res.failure_is_input = true;
       step.converged = false;
       res.steps.push_back(std::move(step));
+      return res;
+    } catch (const Interrupted&) {  // an interruption requested in the step (InterruptScope): the steps before kept
+      res.failure = "interrupted during slow step " + std::to_string(k) + " of " + std::to_string(n_steps);
+      res.interrupted = true;
       return res;
     }
     if (progress) progress(progress_line(step, k, n_steps));

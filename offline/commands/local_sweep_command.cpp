@@ -71,6 +71,10 @@ SweepState sweep_element_state(const Parameters& p, offline::CrossSectionModel& 
   if (!std::isnan(o.tawss_ratio) || !std::isnan(o.no_ratio)) return chemistry_element_state(p, model, o);
   const double la = std::isnan(o.lambda_a) ? p.tone.lambda_basal : o.lambda_a;
   if (!(la > 0.0) || !std::isfinite(la)) throw InputError("--lambda-a must be a positive number");
+  if (la < p.tone.lambda_min || la > p.tone.lambda_max)
+    throw InputError(fmt::format("--lambda-a {:g} is outside the SMC's active stretch range [tone.lambda_min, "
+                                 "tone.lambda_max] = [{:g}, {:g}] (Eq. 25a)",
+                                 la, p.tone.lambda_min, p.tone.lambda_max));
   SweepState s;
   s.state = offline::uniform_active_state(p, model.mesh(), la);
   s.description["source"] = "uniform";

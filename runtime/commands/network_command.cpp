@@ -14,6 +14,42 @@
 
 namespace vasotone::commands {
 
+namespace {
+
+// Seconds per unknown and time step of a generalized-alpha step with KLU, measured on make_tree.py trees at 1000
+// steps per cycle (2026-12-25, 2 cores: 0.31 us at 1148 unknowns, 0.36 at 4604, 0.66 at 18428): the factor grows
+// with the size (cache misses of the larger factors), which (1 + n / 15000) follows within 10 %.
+double seconds_per_unknown_step(int unknowns) { return 0.3e-6 * (1.0 + unknowns / 15000.0); }
+
+// Beats the periodic mode is estimated at: Anderson mixing converges the shipped and peer files in 4 to 41 beats.
+constexpr double kEstimatedPeriodicBeats = 50;
+
+// Refused up front without --allow-long (the `run` pattern): over an hour or 4 GiB of stored states.
+void check_network_size(const NetworkOptions& o, int unknowns, const network::SimulationParameters& p) {
+  const NetworkEstimate e = estimate_network_run(o, unknowns, p);
+  if ((e.seconds > 3600 || e.bytes > 4.0 * (1 << 30)) && !o.allow_long)
+    throw InputError(fmt::format("network: '{}' asks for {:.3g} time steps of {} unknowns, estimated at {:.0f} min and "
+                                 "{:.3g} GiB of stored states; give --allow-long to run it anyway",
+                                 o.file, e.steps, unknowns, e.seconds / 60, e.bytes / (1 << 30)));
+  if (e.seconds > 10 && o.note)
+    o.note(fmt::format("network: {:.3g} time steps of {} unknowns, estimated at {:.0f} s", e.steps, unknowns,
+                       e.seconds));
+}
+
+}  // namespace
+
+NetworkEstimate estimate_network_run(const NetworkOptions& o, int unknowns, const network::SimulationParameters& p) {
+  const double per_cycle = p.points_per_cycle - 1.0;
+  const double cycles = o.periodic ? kEstimatedPeriodicBeats : p.cycles;
+  NetworkEstimate e;
+  e.steps = (p.steady_initial ? 31.0 : 0.0) + cycles * per_cycle;
+  e.seconds = e.steps * unknowns * seconds_per_unknown_step(unknowns);
+  const double stored = o.periodic || !p.output_all_cycles ? p.points_per_cycle
+                                                           : cycles * per_cycle / p.output_interval + 1.0;
+  e.bytes = stored * unknowns * 8.0 * 3.0;  // the states, their derivatives and the output table
+  return e;
+}
+
 NetworkResult run_network(const NetworkOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!o.input.config.empty() || !o.input.sets.empty())
@@ -22,6 +58,8 @@ NetworkResult run_network(const NetworkOptions& o) {
   network::NetworkFile f = o.text.empty() ? network::read_network_file(o.file)
                                           : network::read_network_text(o.text, o.file.empty() ? "network" : o.file);
   network::NetworkModel& m = *f.model;
+  check_network_size(o, m.size(), f.simulation);
+  if (!o.csv.empty()) require_writable_file(o.csv, "--csv");  // before the work, not after it
   const network::Trajectory t =
       o.periodic ? network::periodic_state(m, f.simulation, f.initial, o.periodic_tolerance, o.max_beats)
                  : network::simulate(m, f.simulation, f.initial);

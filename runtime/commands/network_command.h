@@ -6,6 +6,7 @@
 #include "common/json.h"
 #include "runtime/commands/command_input.h"
 #include "runtime/network/output.h"
+#include "runtime/network/simulation.h"
 
 namespace vasotone::commands {
 
@@ -17,6 +18,8 @@ struct NetworkOptions {
   bool periodic = false;  // the last beat of the converged periodic state instead of the file's cycles
   double periodic_tolerance = 1e-10;  // --periodic: the beat-start change that ends the beats
   int max_beats = 500;
+  bool allow_long = false;   // run a file estimated at over an hour or 4 GiB of stored states anyway
+  LineSink note;             // the estimate of a long run (stderr); may be empty
   bool json_results = true;  // the results table in network_json (the CLI sets it from --json: the text summary
                              // does not pay for a JSON copy of every row)
 };
@@ -33,7 +36,16 @@ struct NetworkResult {
   double seconds = 0;  // wall time: read, run, CSV
 };
 
-// InputError (bad file, --config/--set given), SolverError, IoError (the CSV).
+// The work a file asks for, estimated before it runs (docs/network.md "Limits").
+struct NetworkEstimate {
+  double steps = 0;    // time steps, the steady start's included (--periodic: for 50 beats)
+  double seconds = 0;  // from a cost per unknown and step measured on binary trees (docs/benchmarks.md)
+  double bytes = 0;    // the stored states and the output table
+};
+NetworkEstimate estimate_network_run(const NetworkOptions& o, int unknowns, const network::SimulationParameters& p);
+
+// InputError (bad file, --config/--set given, a run over an hour or 4 GiB without allow_long), SolverError,
+// IoError (the CSV; an unwritable --csv is found before the run).
 NetworkResult run_network(const NetworkOptions& o);
 Json network_json(const NetworkResult& r);
 std::string network_text(const NetworkResult& r);

@@ -24,11 +24,9 @@ namespace vasotone::commands {
 
 namespace {
 
+// A checkpoint appends the steps since the last one (RunCheckpoint), so its cost does not grow with the run; one
+// every kCheckpointSeconds of computing bounds what a killed run loses.
 constexpr double kCheckpointSeconds = 5;
-// A checkpoint rewrites the whole result, whose size grows with the steps done (a 10^4-step run spent most of
-// its time rewriting): the next one waits at least this many times the last one's cost, so checkpoints take
-// at most 1 / (1 + kCheckpointCostFactor) of the run's time, and the cost per step stays flat.
-constexpr double kCheckpointCostFactor = 20;
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_interrupt(int sig) {
@@ -191,21 +189,15 @@ RunResult run_study(const RunOptions& o) {
                           p.scenario.duration / units::minute, path_label(o.full, made)));
   const InterruptGuard interrupt;
   auto last_checkpoint = std::chrono::steady_clock::now();
-  double checkpoint_wait = kCheckpointSeconds;
-  // A killed run (SIGKILL, power loss) leaves results-incomplete.h5 as of its last checkpoint (one every
-  // kCheckpointSeconds of computing, or kCheckpointCostFactor times the last checkpoint's cost when that is
-  // longer); SIGINT / SIGTERM stop the run after the current slow step.
+  // A killed run (SIGKILL, power loss) leaves results-incomplete.h5 as of its last checkpoint, one every
+  // kCheckpointSeconds of computing; SIGINT / SIGTERM stop the run after the current slow step.
+  RunCheckpoint checkpoint(dir, p, net);
   auto after_step = [&](const ScenarioResult& so_far) {
     if (InterruptGuard::signal() != 0) return false;
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_checkpoint).count() > checkpoint_wait) {
-      ScenarioResult partial = so_far;
-      partial.failure = "run still going or killed after slow step " + std::to_string(so_far.steps.size() - 1) +
-                        " (a checkpoint of a running vasotone)";
-      write_run_outputs(dir, partial, p, net);
+    if (std::chrono::duration<double>(now - last_checkpoint).count() > kCheckpointSeconds) {
+      checkpoint.append(so_far);
       last_checkpoint = std::chrono::steady_clock::now();
-      checkpoint_wait = std::max(kCheckpointSeconds,
-                                 kCheckpointCostFactor * std::chrono::duration<double>(last_checkpoint - now).count());
     }
     return true;
   };
@@ -214,6 +206,7 @@ RunResult run_study(const RunOptions& o) {
   res.signal = InterruptGuard::signal();
   ScenarioResult& r = res.scenario;
   if (r.interrupted) r.failure += " (" + std::string(strsignal(res.signal)) + ")";
+  checkpoint.close();
   res.paths = write_run_outputs(dir, r, p, net);
   return res;
 }

@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -204,6 +205,35 @@ TEST_CASE("cli io: run and sensitivity into one folder: the second is refused na
   CHECK(s.out.find("'shared' is in use by another vasotone (pid " + std::to_string(first) + ", vasotone run)") !=
         std::string::npos);
   CHECK_FALSE(fs::exists(dir / "shared/results.h5"));  // the running run's folder is left alone
+}
+
+TEST_CASE("cli io: single-file outputs into a folder another command holds are refused", "[cli][io]") {
+  const auto dir = fresh_dir("held_folder");
+  fs::create_directories(dir / "held");
+  std::ofstream(dir / "net.json") << R"({"simulation_parameters": {"number_of_cardiac_cycles": 1,
+    "number_of_time_pts_per_cardiac_cycle": 11}, "vessels": [{"vessel_id": 0, "vessel_name": "v0",
+    "zero_d_element_type": "BloodVessel", "zero_d_element_values": {"R_poiseuille": 100.0, "C": 1e-4},
+    "boundary_conditions": {"inlet": "IN", "outlet": "OUT"}}], "boundary_conditions": [
+    {"bc_name": "IN", "bc_type": "FLOW", "bc_values": {"Q": [5.0, 5.0], "t": [0.0, 1.0]}},
+    {"bc_name": "OUT", "bc_type": "RESISTANCE", "bc_values": {"R": 10.0, "Pd": 0.0}}]})";
+  // The folder as a `run` holds it (this process is "another vasotone" to the child).
+  std::ofstream(dir / "held/.vasotone.lock") << "pid 7, vasotone run";
+  const int lock = ::open((dir / "held/.vasotone.lock").c_str(), O_RDONLY);
+  REQUIRE(lock >= 0);
+  REQUIRE(::flock(lock, LOCK_EX | LOCK_NB) == 0);
+  const Outcome n = run_argv(dir, {"network", "net.json", "--csv", "held/out.csv"});
+  const Outcome g = run_argv(dir, {"global", "--waveform", "held/wave.csv"});
+  ::close(lock);
+  INFO(n.out << g.out);
+  CHECK(n.status == 2);
+  CHECK(n.out.find("--csv: the folder 'held' is in use by another vasotone (pid 7, vasotone run)") != std::string::npos);
+  CHECK(g.status == 2);
+  CHECK(g.out.find("the folder 'held' is in use by another vasotone") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "held/out.csv"));
+  CHECK_FALSE(fs::exists(dir / "held/wave.csv"));
+  // Released: the same commands write there.
+  CHECK(run_argv(dir, {"network", "net.json", "--csv", "held/out.csv"}).status == 0);
+  CHECK(fs::exists(dir / "held/out.csv"));
 }
 
 TEST_CASE("cli io: run refused for a bad --table keeps the earlier results", "[cli][io]") {

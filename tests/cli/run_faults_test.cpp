@@ -5,6 +5,7 @@
 // final name that looks like a finished run.
 #include <catch2/catch.hpp>
 
+#include "common/h5.h"
 #include "tests/support/run_cli.h"
 
 #include <fcntl.h>
@@ -12,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +134,37 @@ TEST_CASE("cli run: SIGINT stops after the current slow step and leaves results-
   CHECK(no_final_outputs(out));
   CHECK(fs::exists(out / "results-incomplete.h5"));
   CHECK(slurp(out / "slow-incomplete.csv").find("# INCOMPLETE RUN: interrupted after slow step") == 0);
+}
+
+TEST_CASE("cli run: SIGKILL leaves the appended checkpoint, readable and as long as its CSV", "[cli][run][faults]") {
+  const auto out = fresh_dir("sigkill");
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    quiet_child();
+    ::execl(VASOTONE_BINARY, VASOTONE_BINARY, "run", kSevere.c_str(), "--set", "scenario.duration_min=10000", "--out",
+            out.c_str(), nullptr);
+    ::_exit(127);
+  }
+  // The first checkpoint after 5 s of computing, then one every 5 s: killed between two of them.
+  for (int i = 0; i < 400 && !fs::exists(out / "slow-incomplete.csv"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(7500));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+  CHECK(no_final_outputs(out));
+  const std::string csv = slurp(out / "slow-incomplete.csv");
+  CHECK(csv.find("# INCOMPLETE RUN: run still going or killed after its last row") == 0);
+  const auto rows = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 2;  // comment, header
+  const vasotone::h5::File f = vasotone::h5::File::open((out / "results-incomplete.h5").string(), vasotone::h5::File::Mode::read, {});
+  CHECK(f.attribute_double("complete") == 0.0);
+  const std::size_t steps = f.open("/slow/t_min").read<double>().size();
+  INFO("CSV rows " << rows << ", HDF5 steps " << steps);
+  CHECK(steps >= 2);  // at least two checkpoints: the first and an append
+  CHECK(rows == steps);
+  CHECK(f.exists("/fast/step_" + std::string(4 - std::to_string(steps - 1).size(), '0') + std::to_string(steps - 1)));
 }
 
 TEST_CASE("cli run: an unusable --out is found before computing", "[cli][run][faults]") {

@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -134,6 +135,37 @@ TEST_CASE("output layer: one lock per folder, naming the holder", "[common][io]"
   }
   const OutputDirectory again(dir.string(), "calibrate");  // released with its holder
   CHECK(slurp(dir / ".vasotone.lock").find("vasotone calibrate") != std::string::npos);
+}
+
+TEST_CASE("output layer: a single file into a folder another command holds is refused", "[common][io]") {
+  const auto dir = fresh_dir("held");
+  std::ofstream(dir / "out.csv") << "the holder's result";
+  // Another process's OutputDirectory, as far as this one can tell: an exclusive flock on the folder's lock file
+  // through a descriptor this process did not register.
+  std::ofstream(dir / ".vasotone.lock") << "pid 1, vasotone run";
+  const int other = ::open((dir / ".vasotone.lock").c_str(), O_RDONLY);
+  REQUIRE(other >= 0);
+  REQUIRE(::flock(other, LOCK_EX | LOCK_NB) == 0);
+  const std::string e = input_error_of([&] { write_file_atomically((dir / "out.csv").string(), "--csv", "x\n"); });
+  CHECK(e == "--csv: the folder '" + dir.string() + "' is in use by another vasotone (pid 1, vasotone run): wait for "
+                 "it or write elsewhere");
+  CHECK(slurp(dir / "out.csv") == "the holder's result");
+  CHECK(partials(dir) == 0);
+  ::close(other);  // released: single files go in again, and leave the lock file as it was
+  write_file_atomically((dir / "out.csv").string(), "--csv", "x\n");
+  CHECK(slurp(dir / "out.csv") == "x\n");
+  // Single files share the folder: two writers at once are both let in; a folder command is not.
+  {
+    AtomicFile a((dir / "a.csv").string(), "--csv"), b((dir / "b.csv").string(), "--csv");
+    const std::string held = input_error_of([&] { OutputDirectory d(dir.string(), "run"); });
+    CHECK(held.find("is in use by another vasotone") != std::string::npos);
+    a.commit();
+    b.commit();
+  }
+  // Its own folder: a command's files go into the folder it holds.
+  const OutputDirectory own(dir.string(), "run");
+  write_file_atomically((dir / "own.csv").string(), "--out", "y\n");
+  CHECK(slurp(dir / "own.csv") == "y\n");
 }
 
 TEST_CASE("output layer: appends never go through a symlink", "[common][io]") {

@@ -89,6 +89,35 @@ except subprocess.TimeoutExpired:
 waited = time.time() - t_signal
 check("KeyboardInterrupt" in out and waited < 3, f"run: Ctrl-C raises KeyboardInterrupt ({out.strip()!r}, {waited:.2f} s)")
 
+# Ctrl-C within a slow step (issue 27 item 6): a run of ONE slow step on the full model (the FE basal state and
+# step 0: 16 s of CPU at mesh_refinement 2, 2026-12-25), SIGINT once the child has started it. Stopping between slow
+# steps would raise KeyboardInterrupt only when the step is done, 15 s later; it must end inside the step, within
+# 5 s (one Newton iteration is well under a second even on a loaded machine). Skipped where the module has no FE
+# model (the run then raises InputError at once).
+child = subprocess.Popen([sys.executable, "-c", (
+    "import vasotone, sys\n"
+    "print('started', flush=True)\n"
+    "try:\n"
+    "    vasotone.run('pipelines/scenarios/basal.toml', set={'geometry.mesh_refinement': 2}, full=True)\n"
+    "    print('completed')\n"
+    "except KeyboardInterrupt as e:\n"
+    "    print('KeyboardInterrupt')\n"
+    "except vasotone.InputError as e:\n"
+    "    print('no FE: ' + str(e))\n")], stdout=subprocess.PIPE, text=True)
+check(child.stdout.readline().strip() == "started", "run --full: the child started")
+time.sleep(0.5)
+child.send_signal(signal.SIGINT)
+t_signal = time.time()
+try:
+    out, _ = child.communicate(timeout=120)
+except subprocess.TimeoutExpired:
+    child.kill()
+    out, _ = child.communicate()
+waited = time.time() - t_signal
+if "no FE" not in out:
+    check("KeyboardInterrupt" in out and waited < 5,
+          f"run --full: Ctrl-C within the one slow step raises KeyboardInterrupt ({out.strip()!r}, {waited:.2f} s)")
+
 # vasotone.network: the `vasotone network --json` table as numpy arrays, from a path or from the JSON as a dict.
 import json  # noqa: E402
 import os  # noqa: E402

@@ -213,6 +213,15 @@ case("store-build-with-full", 2, "has no effect with --full",
 case("store-build-with-table", 2, "has no effect with --table",
      "run @S@/pipelines/scenarios/basal.toml --table @C@/good.h5 --build-tables --out out/x")
 
+# The probe's open defects, closed (2026-12-25 session 2): D6, a network file asking for more work than an hour or
+# 4 GiB is refused up front with the estimate; D8, physical upper bounds of two keys and --lambda-a's range.
+case("network-long", 2, "give --allow-long to run it anyway", "network @C@/network_long.json --csv out.csv")
+case("network-long-periodic", 2, "give --allow-long to run it anyway", "network @C@/network_long_periodic.json --periodic")
+case("bound-k-lambda", 2, "tone.k_lambda: must be > 0 and <= 10000, got 100000", "params --set tone.k_lambda=1e5")
+case("bound-inner-radius", 2, "geometry.inner_radius_mm: must be > 0 and <= 50, got 5550",
+     "params --set geometry.inner_radius_mm=5550")
+case("bound-lambda-a-sweep", 2, "--lambda-a 2 is outside the SMC's active stretch range", "local sweep --lambda-a 2")
+
 # Issue 27 items 4-7 (crafted /reduced tables, checkpoints, numeric edges, size guards): written as lines.
 lines += [
     '# Sealed but implausible values (issue 27, item 4): /reduced of the shipped table edited and resealed, refused by name',

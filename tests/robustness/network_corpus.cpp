@@ -42,6 +42,28 @@ std::string network(std::map<std::string, std::string> edit = {}) {
          part("tail", "") + "}\n";
 }
 
+// A chain of n BloodVessels (R, C) joined by NORMAL_JUNCTIONs, FLOW in, RESISTANCE out: a valid file of about
+// 4 n unknowns with the given cycles and points per cycle.
+std::string chain(int n, int cycles, int points) {
+  std::string v, j;
+  for (int k = 0; k < n; ++k) {
+    std::string bc = k == 0 ? R"("inlet": "IN")" : "";
+    if (k == n - 1) bc += std::string(bc.empty() ? "" : ", ") + R"("outlet": "OUT")";
+    v += std::string(k ? ",\n" : "") + R"({"vessel_id": )" + std::to_string(k) + R"(, "vessel_name": "v)" +
+         std::to_string(k) + R"(", "zero_d_element_type": "BloodVessel", "zero_d_element_values": {"R_poiseuille": 1.0, "C": 1e-5}, "boundary_conditions": {)" +
+         bc + "}}";
+    if (k + 1 < n)
+      j += std::string(k ? ",\n" : "") + R"({"junction_name": "J)" + std::to_string(k) +
+           R"(", "junction_type": "NORMAL_JUNCTION", "inlet_vessels": [)" + std::to_string(k) +
+           "], \"outlet_vessels\": [" + std::to_string(k + 1) + "]}";
+  }
+  return R"({"simulation_parameters": {"number_of_cardiac_cycles": )" + std::to_string(cycles) +
+         R"(, "number_of_time_pts_per_cardiac_cycle": )" + std::to_string(points) + "},\n\"vessels\": [" + v +
+         "],\n\"junctions\": [" + j + R"(],
+"boundary_conditions": [{"bc_name": "IN", "bc_type": "FLOW", "bc_values": {"Q": [5.0, 7.0, 5.0], "t": [0.0, 0.5, 1.0]}},
+ {"bc_name": "OUT", "bc_type": "RESISTANCE", "bc_values": {"R": 100.0, "Pd": 0.0}}]})";
+}
+
 }  // namespace
 
 // Writes the files into `dir`; returns how many.
@@ -96,6 +118,9 @@ int write_network_corpus(const std::string& dir) {
  "boundary_conditions": [{"bc_name": "IN", "bc_type": "FLOW", "bc_values": {"Q": [5.0, 5.0], "t": [0.0, 1.0]}},
    {"bc_name": "OUT", "bc_type": "FLOW", "bc_values": {"Q": [0.0, 0.0], "t": [0.0, 1.0]}}]}
 )"},
+      // Within the reader's limits but estimated at far over an hour (a 2000-vessel chain): refused up front.
+      {"long", chain(2000, 1000, 100000)},
+      {"long_periodic", chain(2000, 1, 100000)},
       // A block type with terminal control sequences and 5000 characters: the error line shows them escaped and cut.
       {"escape_type", network({{"type", "\"\\u001b]0;title\\u0007" + std::string(5000, 'B') + "\""}})},
   };

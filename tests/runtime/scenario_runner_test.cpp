@@ -5,7 +5,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <optional>
 
 #include "common/h5.h"
@@ -241,6 +245,90 @@ TEST_CASE("scenario: results.h5 holds each step's waveforms with that step's lum
     REQUIRE(r_int / (t.back() - t.front()) == Approx(r_mean[k]).epsilon(1e-6));
     REQUIRE(tau_int / (t.back() - t.front()) == Approx(tawss[k]).epsilon(1e-6));
   }
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+std::string slurp_file(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+// Equal element by element, NaN equal to NaN (the /fast series of segments without a law hold NaN).
+bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!(a[k] == b[k] || (std::isnan(a[k]) && std::isnan(b[k])))) return false;
+  return true;
+}
+ino_t inode_of(const std::filesystem::path& f) {
+  struct stat st {};
+  REQUIRE(::stat(f.c_str(), &st) == 0);
+  return st.st_ino;
+}
+}  // namespace
+
+TEST_CASE("run checkpoint: appended step by step, equal to the whole result", "[runtime][scenario][output]") {
+  const Parameters p = heart_rate_study(0.9);
+  const Network net(p);
+  const ScenarioResult r = run_scenario(p, [&] { return stand_in(p, 2.0, 300.0); }, nullptr);
+  REQUIRE(r.complete);
+  REQUIRE(r.steps.size() > 6);
+  const auto dir = std::filesystem::temp_directory_path() / "vasotone_run_checkpoint_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto whole = write_run_outputs(dir.string(), r, p, net);  // the reference: written whole, complete
+  const auto first_rows = [&r](std::size_t n) {
+    ScenarioResult part = r;
+    part.steps.resize(n);
+    part.complete = false;
+    return part;
+  };
+  const auto h5_path = dir / "results-incomplete.h5", csv_path = dir / "slow-incomplete.csv";
+  {
+    RunCheckpoint cp(dir.string(), p, net);
+    cp.append(first_rows(2));
+    CHECK_FALSE(std::filesystem::exists(whole.h5));  // the earlier complete pair goes with the first checkpoint
+    const ino_t inode = inode_of(h5_path);
+    const std::string csv_then = slurp_file(csv_path);
+    cp.append(first_rows(5));
+    cp.append(first_rows(5));  // nothing new: nothing written
+    cp.append(r);
+    CHECK(cp.steps_written() == r.steps.size());
+    // Appended, never rewritten: the same file (inode) and the earlier CSV rows as they were.
+    CHECK(inode_of(h5_path) == inode);
+    CHECK(slurp_file(csv_path).compare(0, csv_then.size(), csv_then) == 0);
+  }
+  // Every /slow dataset and every /fast step equals the whole write's (written above, then replaced: write again).
+  ScenarioResult done = r;
+  const auto ref_dir = dir / "ref";
+  const auto ref = write_run_outputs(ref_dir.string(), done, p, net);
+  const h5::File a = h5::File::open(h5_path.string(), h5::File::Mode::read, {}),
+                 b = h5::File::open(ref.h5, h5::File::Mode::read, {});
+  CHECK(a.attribute_double("complete") == 0.0);
+  CHECK(a.attribute_string("failure") ==
+        "run still going or killed after slow step " + std::to_string(r.steps.size() - 1) +
+            " (a checkpoint of a running vasotone)");
+  std::size_t compared = 0;
+  const h5::QuietErrors quiet;  // the groups among the links fail to open as datasets
+  for (const std::string& name : b.link_names()) {
+    if (name.rfind("slow/", 0) != 0 && name.rfind("fast/", 0) != 0) continue;
+    std::vector<double> want;
+    try {
+      want = read_dataset(b, "/" + name);
+    } catch (const std::exception&) {
+      continue;  // a group, not a dataset
+    }
+    INFO(name);
+    CHECK(same_values(read_dataset(a, "/" + name), want));
+    ++compared;
+  }
+  CHECK(compared > 20);
+  // The CSV: the checkpoint's rows are the whole file's rows.
+  const std::string ref_csv = slurp_file(ref.csv), cp_csv = slurp_file(csv_path);
+  CHECK(cp_csv.substr(cp_csv.find('\n') + 1) == ref_csv);
+  CHECK(cp_csv.rfind("# INCOMPLETE RUN: run still going or killed after its last row", 0) == 0);
   std::filesystem::remove_all(dir);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -17,10 +18,19 @@
 
 namespace {
 
+// The test's files go to a folder of their own under the system's temporary folder (never the working folder).
+std::string network_command_scratch(const std::string& name) {
+  static const std::string dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / "vasotone_network_command_test";
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir + "/" + name;
+}
 
 // `tag` keeps the logs of test cases that ctest runs side by side apart.
 int run(const std::string& args, std::string& out, const std::string& tag) {
-  const std::string log = "network_command_test_" + tag + ".out";
+  const std::string log = network_command_scratch("network_command_test_" + tag + ".out");
   const int status = std::system((std::string(VASOTONE_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
   std::stringstream s;
@@ -49,12 +59,12 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 TEST_CASE("vasotone network: the CSV of a peer case meets the peer's rule; --json has the summary", "[network][cli]") {
   const std::string name = "pulsatileFlow_R_coronary_varres";
   std::string out;
-  REQUIRE(run("network " + vasotone_test::peer_case(name) + " --csv network_command_test.csv --json", out, "csv") == 0);
+  REQUIRE(run("network " + vasotone_test::peer_case(name) + " --csv " + network_command_scratch("network_command_test.csv") + " --json", out, "csv") == 0);
   const nlohmann::json j = nlohmann::json::parse(out);
   CHECK(j["layout"] == "vessel");
   CHECK(j["summary"]["cycles"] == 30);
   CHECK(j["summary"]["steps"] == 31 + 30 * 200);
-  const auto rows = read_csv("network_command_test.csv");
+  const auto rows = read_csv(network_command_scratch("network_command_test.csv"));
   std::ifstream in(vasotone_test::peer_result(name));
   const nlohmann::json ref = nlohmann::json::parse(in);
   REQUIRE(rows.size() == ref["name"].size() + 1);
@@ -84,7 +94,7 @@ TEST_CASE("vasotone network --periodic: the last beat of the periodic state, the
 }
 
 TEST_CASE("vasotone network: a bad file exits 2 naming the block and the key, and writes no CSV", "[network][cli]") {
-  const std::string bad = "network_command_test_bad.json";
+  const std::string bad = network_command_scratch("network_command_test_bad.json");
   std::ifstream in(vasotone_test::peer_case("steadyFlow_R_RCR"));
   std::stringstream s;
   s << in.rdbuf();
@@ -93,11 +103,11 @@ TEST_CASE("vasotone network: a bad file exits 2 naming the block and the key, an
   REQUIRE(at != std::string::npos);
   text.replace(at, 12, "\"Rd\": -1000.0");
   std::ofstream(bad) << text;
-  std::remove("network_command_test_bad.csv");
+  std::remove(network_command_scratch("network_command_test_bad.csv").c_str());
   std::string out;
-  CHECK(run("network " + bad + " --csv network_command_test_bad.csv", out, "bad") == 2);
+  CHECK(run("network " + bad + " --csv " + network_command_scratch("network_command_test_bad.csv"), out, "bad") == 2);
   CHECK(out.find("block 'OUT' (RCR): key 'Rd' must be >= 0") != std::string::npos);
-  CHECK(!std::ifstream("network_command_test_bad.csv").good());
+  CHECK(!std::ifstream(network_command_scratch("network_command_test_bad.csv")).good());
 }
 
 TEST_CASE("network CSV: names with a comma, a quote or a line break are quoted (RFC 4180)", "[network][csv]") {

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 
 #include "common/errors.h"
@@ -52,15 +53,19 @@ void sync_folder(const std::string& dir) {
 
 // The folders this process holds through an OutputDirectory (canonical paths): its own files go in freely.
 std::mutex g_held_mutex;
-std::set<std::string>& held_folders() {
-  static std::set<std::string> held;
+std::multiset<std::string>& held_folders() {
+  static std::multiset<std::string> held;
   return held;
 }
 
+// The one spelling of a folder: absolute, symlinks resolved, no "." / ".." and no trailing separator
+// ("out/x/", "./out/x" and "out/y/../x" are one folder).
 std::string canonical_folder(const std::string& dir) {
   std::error_code ec;
-  const std::filesystem::path c = std::filesystem::weakly_canonical(dir, ec);
-  return ec ? dir : c.string();
+  std::string c = std::filesystem::weakly_canonical(dir, ec).string();
+  if (ec) c = dir;
+  while (c.size() > 1 && c.back() == '/') c.pop_back();
+  return c;
 }
 
 bool held_by_this_process(const std::string& dir) {
@@ -271,9 +276,24 @@ OutputDirectory::~OutputDirectory() {
   if (fd_ < 0) return;
   {
     const std::lock_guard<std::mutex> lock(g_held_mutex);
-    held_folders().erase(canonical_folder(dir_));
+    auto& held = held_folders();
+    const auto it = held.find(canonical_folder(dir_));
+    if (it != held.end()) held.erase(it);
   }
   ::close(fd_);  // releases the flock; the file stays (removing it would race another command)
+}
+
+JoinedOutputDirectory::JoinedOutputDirectory(const std::string& dir) {
+  const std::lock_guard<std::mutex> guard(g_held_mutex);  // registered first: the probe below is then ours
+  key_ = canonical_folder(dir);
+  held_folders().insert(key_);
+}
+
+JoinedOutputDirectory::~JoinedOutputDirectory() {
+  const std::lock_guard<std::mutex> guard(g_held_mutex);
+  auto& held = held_folders();
+  const auto it = held.find(key_);
+  if (it != held.end()) held.erase(it);
 }
 
 }  // namespace vasotone

@@ -93,4 +93,18 @@ class OutputDirectory {
   int fd_ = -1;
 };
 
+// The output folder of a sibling process that holds it (an MPI rank other than 0, whose rank 0 holds the
+// OutputDirectory): checked writable and registered as this process's own, without a lock, so its files go in
+// while the folder stays locked against everyone else. Registered while the object lives.
+class JoinedOutputDirectory {
+ public:
+  explicit JoinedOutputDirectory(const std::string& dir);
+  ~JoinedOutputDirectory();
+  JoinedOutputDirectory(const JoinedOutputDirectory&) = delete;
+  JoinedOutputDirectory& operator=(const JoinedOutputDirectory&) = delete;
+
+ private:
+  std::string key_;
+};
+
 }  // namespace vasotone

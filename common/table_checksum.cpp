@@ -9,57 +9,9 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/hash.h"
 
 namespace vasotone::table {
-
-// ---- XXH64 (Yann Collet's xxHash, 64-bit variant; reference test values in tests/common/table_checksum_test.cpp)
-namespace {
-constexpr std::uint64_t kP1 = 11400714785074694791ULL, kP2 = 14029467366897019727ULL, kP3 = 1609587929392839161ULL,
-                        kP4 = 9650029242287828579ULL, kP5 = 2870177450012600261ULL;
-inline std::uint64_t rotl(std::uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
-inline std::uint64_t read64(const unsigned char* p) {  // little-endian load
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
-  return v;
-}
-inline std::uint32_t read32(const unsigned char* p) {
-  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
-}
-inline std::uint64_t lane_round(std::uint64_t acc, std::uint64_t input) { return rotl(acc + input * kP2, 31) * kP1; }
-inline std::uint64_t merge(std::uint64_t acc, std::uint64_t v) { return (acc ^ lane_round(0, v)) * kP1 + kP4; }
-}  // namespace
-
-std::uint64_t xxh64(const void* data, std::size_t len, std::uint64_t seed) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  const unsigned char* const end = p + len;
-  std::uint64_t h;
-  if (len >= 32) {
-    std::uint64_t v1 = seed + kP1 + kP2, v2 = seed + kP2, v3 = seed, v4 = seed - kP1;
-    for (; p + 32 <= end; p += 32) {
-      v1 = lane_round(v1, read64(p));
-      v2 = lane_round(v2, read64(p + 8));
-      v3 = lane_round(v3, read64(p + 16));
-      v4 = lane_round(v4, read64(p + 24));
-    }
-    h = rotl(v1, 1) + rotl(v2, 7) + rotl(v3, 12) + rotl(v4, 18);
-    h = merge(merge(merge(merge(h, v1), v2), v3), v4);
-  } else {
-    h = seed + kP5;
-  }
-  h += static_cast<std::uint64_t>(len);
-  for (; p + 8 <= end; p += 8) h = rotl(h ^ lane_round(0, read64(p)), 27) * kP1 + kP4;
-  if (p + 4 <= end) {
-    h = rotl(h ^ (std::uint64_t(read32(p)) * kP1), 23) * kP2 + kP3;
-    p += 4;
-  }
-  for (; p < end; ++p) h = rotl(h ^ (*p * kP5), 11) * kP1;
-  h ^= h >> 33;
-  h *= kP2;
-  h ^= h >> 29;
-  h *= kP3;
-  h ^= h >> 32;
-  return h;
-}
 
 namespace {
 
@@ -97,10 +49,10 @@ bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
       throw InputError("a chunk is unreadable (truncated file?)");
     char line[48];
     std::snprintf(line, sizeof line, "%llu:%u:%016llx,", static_cast<unsigned long long>(bytes), filters,
-                  static_cast<unsigned long long>(xxh64(buf.data(), buf.size())));
+                  static_cast<unsigned long long>(hash::xxh64(buf.data(), buf.size())));
     record += line;
   }
-  h = xxh64(record.data(), record.size());
+  h = hash::xxh64(record.data(), record.size());
   return true;
 }
 
@@ -134,7 +86,7 @@ bool dataset_record(hid_t file, const std::string& name, const std::string& path
       all += std::to_string(v.size()) + ":" + v;
     }
     if (fail.empty() && n > 0) H5Dvlen_reclaim(type, space, H5P_DEFAULT, s.data());
-    h = xxh64(all.data(), all.size());
+    h = hash::xxh64(all.data(), all.size());
   } else if (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tdetect_class(type, H5T_REFERENCE) > 0) {
     fail = "of a type vasotone does not write";
   } else {
@@ -147,7 +99,7 @@ bool dataset_record(hid_t file, const std::string& name, const std::string& path
       std::vector<unsigned char> bytes(static_cast<std::size_t>(n) * size);
       if (n > 0 && H5Dread(obj, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
         fail = "unreadable (truncated file?)";
-      h = xxh64(bytes.data(), bytes.size());
+      h = hash::xxh64(bytes.data(), bytes.size());
     }
   }
   if (!fail.empty()) throw InputError("table " + path + ": dataset " + name + " " + fail);
@@ -170,7 +122,7 @@ std::string data_checksum(const h5::File& file) {
   for (const auto& n : names) dataset_record(file.id(), "/" + n, path, record);
   char buf[32];
   std::snprintf(buf, sizeof buf, "xxh64:%016llx",
-                static_cast<unsigned long long>(xxh64(record.data(), record.size())));
+                static_cast<unsigned long long>(hash::xxh64(record.data(), record.size())));
   return buf;
 }
 

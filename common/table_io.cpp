@@ -12,6 +12,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/hash.h"
 #include "common/h5.h"
 #include "common/h5_image.h"
 #include "common/table_checksum.h"
@@ -33,22 +34,7 @@ std::string hashed_canonical(const Parameters& p_in) {
   return "vasotone-local-model\n" + parameters_canonical(p, hashed_sections());
 }
 
-std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t h) {
-  const auto* c = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) {
-    h ^= c[i];
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-std::string fnv1a_hex(const std::string& text) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text.data(), text.size())));
-  return buf;
-}
-
-std::string parameter_hash(const Parameters& p) { return fnv1a_hex(hashed_canonical(p)); }
+std::string parameter_hash(const Parameters& p) { return hash::fnv1a_hex(hashed_canonical(p)); }
 
 // ---- grid -----------------------------------------------------------------------------------------
 std::string Variant::name() const { return to_string(pathology) + std::string(regulation ? "" : "/no-regulation"); }
@@ -449,9 +435,9 @@ void verify_integrity(const Reader& r, const TableData& t) {
   } else if (!accept_table_without_checksum()) {
     r.fail(std::string("attribute /") + kChecksumAttribute + " missing (rebuild the table with this vasotone)");
   }
-  if (fnv1a_hex(t.hashed_canonical) != t.parameter_hash)
+  if (hash::fnv1a_hex(t.hashed_canonical) != t.parameter_hash)
     r.fail("attribute /parameter_hash " + t.parameter_hash + " is not the hash of /parameters/hashed (" +
-           fnv1a_hex(t.hashed_canonical) + "): forged or damaged");
+           hash::fnv1a_hex(t.hashed_canonical) + "): forged or damaged");
   // Every hashed line is a line of the build's full parameter text, except the two keys the variant axis sets.
   std::istringstream hashed(t.hashed_canonical);
   std::string line;

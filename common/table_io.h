@@ -39,8 +39,6 @@ inline constexpr int kSchemaVersion = 2;  // 2: /data_checksum required, sweep o
 const std::vector<std::string>& hashed_sections();
 std::string hashed_canonical(const Parameters& p);   // the text that is hashed
 std::string parameter_hash(const Parameters& p);     // FNV-1a 64 of hashed_canonical, 16 hex digits
-std::string fnv1a_hex(const std::string& text);
-std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 0xcbf29ce484222325ULL);
 
 // ---- integrity (common/table_checksum.cpp) ----------------------------------------------------------
 // Every table writer (write_table: the builder, its checkpoints and merge) stores data_checksum(file) as the
@@ -48,7 +46,6 @@ std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t seed = 0x
 // recompute it and refuse a mismatch. The stored /parameter_hash is recomputed from /parameters/hashed.
 inline constexpr const char* kChecksumAttribute = "data_checksum";
 inline constexpr unsigned long long kMaxDatasetBytes = 1ULL << 30;  // larger datasets are refused (crafted files)
-std::uint64_t xxh64(const void* data, std::size_t bytes, std::uint64_t seed = 0);
 // THE place where a table without /data_checksum would be accepted: false since schema 2 (it is required).
 bool accept_table_without_checksum();
 

@@ -118,8 +118,5 @@ struct PointResult {
 PointResult compare_point(const LocalResponse& table, const LocalResponse& full, const std::vector<double>& pressures,
                           const PointThresholds& t = {});
 
-// SHA-256 of a file, 64 hex digits (FIPS 180-4); InputError if it cannot be read.
-std::string sha256_file(const std::string& path);
-std::string sha256_hex(const std::string& bytes);
 
 }  // namespace vasotone::consistency

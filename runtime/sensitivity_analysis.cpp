@@ -20,6 +20,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/hash.h"
 #include "common/input_file.h"
 #include "common/stopwatch.h"
 #include "common/table_io.h"
@@ -49,7 +50,7 @@ std::string file_text(const std::string& path) {
 // parameters name and the table's data checksum), the rest by its canonical text.
 CheckpointInputs checkpoint_inputs(const Spec& s, const AnalysisOptions& o) {
   CheckpointInputs in;
-  auto add = [&in](const std::string& name, const std::string& text) { in.push_back({name, table::fnv1a_hex(text)}); };
+  auto add = [&in](const std::string& name, const std::string& text) { in.push_back({name, hash::fnv1a_hex(text)}); };
   add("model", s.model);
   if (s.model == "scenario")
     add("the scenario file " + s.scenario, file_text(s.scenario));
@@ -76,7 +77,7 @@ CheckpointInputs checkpoint_inputs(const Spec& s, const AnalysisOptions& o) {
 std::string checkpoint_key(const CheckpointInputs& in) {
   std::string k;
   for (const auto& x : in) k += x.first + "=" + x.second + "\n";
-  return table::fnv1a_hex(k);
+  return hash::fnv1a_hex(k);
 }
 
 // The header: the magic with the key, then one line "input HASH NAME" per input (what a refusal names).

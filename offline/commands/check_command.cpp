@@ -12,6 +12,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/hash.h"
 #include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/network.h"
@@ -93,7 +94,7 @@ CheckedTable checked_table(const ConsistencyOptions& co) {
   if (!c.t.complete())
     throw InputError(fmt::format("check consistency: table {} is incomplete ({} of {} points)", c.path,
                                  c.t.points_done(), c.t.grid.num_points()));
-  c.sha = consistency::sha256_file(c.path);
+  c.sha = hash::sha256_file(c.path);
   return c;
 }
 

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "common/errors.h"
+#include "common/hash.h"
 #include "common/input_file.h"
 
 namespace vasotone::offline {
@@ -43,7 +44,7 @@ std::uint64_t checkpoint_key(const std::string& hashed_canonical, const table::G
                              int n_sweep) {
   const std::string text = "schema " + std::to_string(table::kSchemaVersion) + "\n" + hashed_canonical + g.canonical() +
                            std::to_string(n_nodes) + " " + std::to_string(n_elements) + " " + std::to_string(n_sweep);
-  return table::fnv1a(text.data(), text.size());
+  return hash::fnv1a(text.data(), text.size());
 }
 
 std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const CheckpointLayout& L,
@@ -67,7 +68,7 @@ std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const Che
     std::memcpy(&magic, r, 4);
     std::uint64_t sum;
     std::memcpy(&sum, r + rb - 8, 8);
-    if (magic != kRecordMagic || table::fnv1a(r, rb - 8) != sum) break;  // torn or damaged: stop here
+    if (magic != kRecordMagic || hash::fnv1a(r, rb - 8) != sum) break;  // torn or damaged: stop here
     CheckpointRecord rec;
     std::int32_t index;
     std::memcpy(&index, r + 4, 4);
@@ -174,7 +175,7 @@ void CheckpointWriter::append(int index, const table::PointData& P, double secon
   const std::int32_t s[table::kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
                                                 P.stats.fit_evaluations};
   put(buf, s, sizeof s);
-  const std::uint64_t sum = table::fnv1a(buf.data(), buf.size());
+  const std::uint64_t sum = hash::fnv1a(buf.data(), buf.size());
   put(buf, &sum, 8);
   if (buf.size() != L.record_bytes()) throw std::logic_error("checkpoint: record size mismatch");
   std::size_t written = 0;

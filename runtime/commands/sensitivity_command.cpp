@@ -13,6 +13,7 @@
 #include "common/errors.h"
 #include "common/process.h"
 #include "common/h5.h"
+#include "common/hash.h"
 #include "common/input_file.h"
 #include "common/table_checksum.h"
 #include "common/table_io.h"
@@ -57,7 +58,7 @@ std::vector<std::pair<std::string, std::string>> content_inputs(const Sensitivit
       if (!std::filesystem::is_regular_file(*k.text, ec)) continue;
       // through the bounded reader (regular files only, a size cap): the files a spec names are inputs too
       const std::string bytes = read_bounded_file(*k.text, section + "." + k.name, std::size_t{256} << 20);
-      in.push_back({"the file " + section + "." + k.name + " = " + *k.text, table::fnv1a_hex(bytes)});
+      in.push_back({"the file " + section + "." + k.name + " = " + *k.text, hash::fnv1a_hex(bytes)});
     }
   return in;
 }
@@ -146,11 +147,15 @@ SensitivityResult run_sensitivity(const SensitivityOptions& so) {
   if (so.distribute) so.distribute(ao);  // MPI ranks (the same launcher detection as `tables build`)
   // The folder, before any run: created, writable, and (rank 0, the writer of results.h5) locked against
   // any other vasotone into it (common/atomic_file.h).
+  // The other ranks join rank 0's folder (their checkpoint.K.txt go in; everyone else stays out).
   std::unique_ptr<OutputDirectory> lock;
-  if (ao.rank == 0)
+  std::unique_ptr<JoinedOutputDirectory> joined;
+  if (ao.rank == 0) {
     lock = std::make_unique<OutputDirectory>(r.dir, "sensitivity");
-  else
-    require_writable_directory(r.dir, "--out");
+  } else {
+    joined = std::make_unique<JoinedOutputDirectory>(r.dir);
+    require_writable_directory(r.dir, "--out");  // created if rank 0 has not yet
+  }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ao.threads = so.threads > 0 ? so.threads : std::max(1, cores / ao.ranks);
   {

@@ -162,8 +162,8 @@ TEST_CASE("output layer: a single file into a folder another command holds is re
     a.commit();
     b.commit();
   }
-  // Its own folder: a command's files go into the folder it holds.
-  const OutputDirectory own(dir.string(), "run");
+  // Its own folder: a command's files go into the folder it holds, however the folder was spelled.
+  const OutputDirectory own(dir.string() + "//", "run");
   write_file_atomically((dir / "own.csv").string(), "--out", "y\n");
   CHECK(slurp(dir / "own.csv") == "y\n");
 }

@@ -5,8 +5,9 @@
 #include <string>
 
 #include "common/table_io.h"
+#include "common/hash.h"
 
-using vasotone::table::xxh64;
+using vasotone::hash::xxh64;
 
 TEST_CASE("xxh64 matches the reference implementation") {
   auto h = [](const std::string& s, std::uint64_t seed = 0) { return xxh64(s.data(), s.size(), seed); };

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/consistency.h"
+#include "common/hash.h"
 #include "runtime/network.h"
 #include "runtime/run_output.h"
 #include "runtime/scenario_runner.h"
@@ -287,18 +288,18 @@ TEST_CASE("consistency: point comparison of two local answers") {
 }
 
 TEST_CASE("consistency: SHA-256 matches the FIPS 180 test vectors and sha256sum") {
-  CHECK(cs::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  CHECK(cs::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  CHECK(cs::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+  CHECK(vasotone::hash::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(vasotone::hash::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(vasotone::hash::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
         "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  CHECK(cs::sha256_hex(std::string(1000000, 'a')) ==
+  CHECK(vasotone::hash::sha256_hex(std::string(1000000, 'a')) ==
         "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   const std::string file = "/tmp/vasotone_sha_" + std::to_string(::getpid());
   {
     std::ofstream f(file, std::ios::binary);
     for (int i = 0; i < 200000; ++i) f.put(static_cast<char>((i * 7919) & 0xff));
   }
-  const std::string ours = cs::sha256_file(file);
+  const std::string ours = vasotone::hash::sha256_file(file);
   if (FILE* pipe = ::popen(("sha256sum " + file).c_str(), "r")) {
     char buf[65] = {};
     const std::size_t n = std::fread(buf, 1, 64, pipe);
@@ -306,5 +307,5 @@ TEST_CASE("consistency: SHA-256 matches the FIPS 180 test vectors and sha256sum"
     if (n == 64) CHECK(ours == std::string(buf, 64));
   }
   std::remove(file.c_str());
-  CHECK_THROWS(cs::sha256_file(file));
+  CHECK_THROWS(vasotone::hash::sha256_file(file));
 }

@@ -21,6 +21,12 @@ NetworkResult run_network(const NetworkOptions& o) {
   if (o.file.empty() && o.text.empty()) throw InputError("network: FILE.json is required");
   network::NetworkFile f = o.text.empty() ? network::read_network_file(o.file)
                                           : network::read_network_text(o.text, o.file.empty() ? "network" : o.file);
+  if (!o.method.empty()) {
+    const auto method = network::parse_method(o.method);
+    if (!method)
+      throw InputError("network: --method: unknown integrator '" + o.method + "' (radau-iia or generalized-alpha)");
+    f.simulation.method = *method;
+  }
   network::NetworkModel& m = *f.model;
   const network::Trajectory t =
       o.periodic ? network::periodic_state(m, f.simulation, f.initial, o.periodic_tolerance, o.max_beats)
@@ -29,6 +35,7 @@ NetworkResult run_network(const NetworkOptions& o) {
   r.file = o.file;
   r.csv = o.csv;
   r.periodic = o.periodic;
+  r.method = network::method_name(f.simulation.method);
   r.json_results = o.json_results;
   r.variable_based = f.simulation.output_variable_based;
   r.mean_only = f.simulation.output_mean_only;
@@ -56,6 +63,7 @@ Json network_json(const NetworkResult& r) {
   j["mean_only"] = r.mean_only;
   Json s = Json::object();
   s["periodic"] = r.periodic;
+  s["method"] = r.method;
   s["cycles"] = r.cycles;
   s["steps"] = r.steps;
   s["newton_iterations"] = r.newton_iterations;
@@ -89,8 +97,8 @@ std::string network_text(const NetworkResult& r) {
     h += fmt::format("periodic after {} beats (change {:.1e}), ", r.cycles, r.cycle_change);
   else
     h += fmt::format("{} cycles, ", r.cycles);
-  h += fmt::format("{} steps of {:.6g} (period {:.6g}), {} Newton iterations, {:.2f} ms\n", r.steps, r.dt, r.period,
-                   r.newton_iterations, r.seconds * 1e3);
+  h += fmt::format("{} {} steps, output step {:.6g} (period {:.6g}), {} Newton iterations, {:.2f} ms\n", r.steps,
+                   r.method, r.dt, r.period, r.newton_iterations, r.seconds * 1e3);
   if (!r.csv.empty()) h += fmt::format("{} rows written to {}\n", r.table.names.size(), r.csv);
   return h;
 }

@@ -15,7 +15,10 @@ struct NetworkOptions {
   std::string text;       // or the JSON itself (the Python module's dict); `file` then only names it in messages
   std::string csv;        // OUT.csv in the peer's layout; empty: none
   bool periodic = false;  // the last beat of the converged periodic state instead of the file's cycles
-  double periodic_tolerance = 1e-10;  // --periodic: the beat-start change that ends the beats
+  std::string method;     // --method: "radau-iia" | "generalized-alpha"; empty: the default (radau-iia)
+  // --periodic-tolerance: the beat-start change that ends the beats (docs/network.md: 1e-6 leaves the default
+  // integrator's error on systemic-77 at 2.9e-7 / 1.5e-5 of the peaks; 1e-10 takes 53 beats instead of 6)
+  double periodic_tolerance = 1e-6;
   int max_beats = 500;
   bool json_results = true;  // the results table in network_json (the CLI sets it from --json: the text summary
                              // does not pay for a JSON copy of every row)
@@ -23,6 +26,7 @@ struct NetworkOptions {
 
 struct NetworkResult {
   std::string file, csv;
+  std::string method;  // the unsteady run's integrator
   bool periodic = false, variable_based = false, mean_only = false, json_results = true;
   int unknowns = 0, blocks = 0, vessels = 0;
   double period = 0, dt = 0;

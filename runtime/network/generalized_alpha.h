@@ -6,6 +6,7 @@
 // y'_n + alpha_m (y'_{n+1} - y'_n) and t_n + alpha_f dt; Newton on y'_{n+1} with
 //   J = alpha_m (E + D_yd) + alpha_f gamma dt (F + D_y),   y_{n+1} = y_pred + gamma dt (y'_{n+1} - y'_pred),
 // stopped when max |r| <= atol (the peer's test, common/newton.h ResidualTest), at most max_iterations solves.
+#include "runtime/network/integrator.h"
 #include "runtime/network/model.h"
 
 #include "common/sparse_direct.h"
@@ -13,15 +14,16 @@
 
 namespace vasotone::network {
 
-class GeneralizedAlpha {
+class GeneralizedAlpha : public Integrator {
  public:
   // Puts the model in the given mode (steady start or unsteady run); dt > 0, rho in [0, 1].
   GeneralizedAlpha(NetworkModel& model, double dt, double rho, double atol, int max_iterations, bool steady);
   // One step from `old` at time t to t + dt. SolverError naming t and the residual if Newton fails.
   State step(const State& old, double t);
-  double dt() const { return dt_; }
-  long steps() const { return steps_; }
-  long newton_iterations() const { return iterations_; }
+  State advance(const State& old, double t) override { return step(old, t); }
+  double dt() const override { return dt_; }
+  long steps() const override { return steps_; }
+  long newton_iterations() const override { return iterations_; }
 
  private:
   struct StepProblem;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "runtime/network/frequency_start.h"
 #include "runtime/network/generalized_alpha.h"
 #include "runtime/network/simulation.h"
 
@@ -25,14 +26,14 @@ State unstack(const Eigen::VectorXd& x) {
 }
 
 // One beat of pts - 1 steps from x at t = 0 (the inputs are T-periodic); the states when `keep` is given.
-Eigen::VectorXd beat(GeneralizedAlpha& ga, const Eigen::VectorXd& x, int pts, Trajectory* keep) {
+Eigen::VectorXd beat(Integrator& ga, const Eigen::VectorXd& x, int pts, Trajectory* keep) {
   State s = unstack(x);
   if (keep) {
     keep->times.assign(1, 0.0);
     keep->states.assign(1, s);
   }
   for (int j = 1; j < pts; ++j) {
-    s = ga.step(s, ga.dt() * (j - 1));
+    s = ga.advance(s, ga.dt() * (j - 1));
     if (keep) {
       keep->times.push_back(ga.dt() * j);
       keep->states.push_back(s);
@@ -89,8 +90,14 @@ Trajectory periodic_state(NetworkModel& m, const SimulationParameters& p, const 
   Trajectory out;
   const int pts = p.points_per_cycle;
   Eigen::VectorXd x = stack(steady_start(m, p, initial, out));
-  GeneralizedAlpha ga(m, m.period() / (pts - 1.0), p.rho_infty, p.absolute_tolerance, p.max_nonlinear_iterations,
-                      false);
+  const std::unique_ptr<Integrator> integ = make_integrator(p.method, m, m.period() / (pts - 1.0), p.rho_infty,
+                                                            p.absolute_tolerance, p.max_nonlinear_iterations);
+  Integrator& ga = *integ;
+  // The periodic state of the model linearised at the steady start, by harmonics up to the output grid's Nyquist
+  // frequency (runtime/network/frequency_start.h): the beats then only remove what the linearisation, the
+  // truncation and the integrator's own step error leave (systemic-77: a change of 7.7e-6 after the second beat instead
+  // of 0.6).
+  if (const auto start = frequency_start(m, unstack(x), std::max(1, (pts - 1) / 2))) x = stack(*start);
   const Eigen::Index n = x.size() / 2;
   Eigen::VectorXd g = beat(ga, x, pts, nullptr);
   // Scale: 1 / (1 + |value|) of the first beat's end, so flows and pressures weigh alike.

@@ -80,7 +80,9 @@ Trajectory simulate(NetworkModel& m, const SimulationParameters& p, const State&
                      " values (more than 2e8: 1.6 GB); use fewer cycles or points, output_interval, or "
                      "output_all_cycles = false");
   State state = steady_start(m, p, initial, out);
-  GeneralizedAlpha ga(m, dt, p.rho_infty, p.absolute_tolerance, p.max_nonlinear_iterations, false);
+  const std::unique_ptr<Integrator> integ =
+      make_integrator(p.method, m, dt, p.rho_infty, p.absolute_tolerance, p.max_nonlinear_iterations);
+  Integrator& ga = *integ;
   const long start_last = N - pts;
   auto keep = [&](double t, const State& s) {
     out.times.push_back(t);
@@ -93,7 +95,7 @@ Trajectory simulate(NetworkModel& m, const SimulationParameters& p, const State&
   long interval = 0, i = 1;
   double time = 0.0;
   auto advance = [&](bool output) {
-    state = ga.step(state, time);
+    state = ga.advance(state, time);
     time = dt * static_cast<double>(i);
     if (track) {
       last_two.push_back(state);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/network/integrator.h"
 #include "runtime/network/model.h"
 
 namespace vasotone::network {
@@ -18,6 +19,9 @@ struct SimulationParameters {
   int max_nonlinear_iterations = 30;
   bool steady_initial = true;
   double rho_infty = 0.5;
+  // The unsteady run's integrator (not a key of the file: `vasotone network --method`, docs/network.md
+  // "Integration"); the steady start is always the peer's generalized-alpha.
+  Method method = Method::RadauIIA;
   bool output_all_cycles = false, output_mean_only = false, output_variable_based = false, output_derivative = false;
   int output_interval = 1;
   double cardiac_period = -1.0;  // < 0: from the time series (1 without any)
@@ -45,11 +49,13 @@ State steady_start(NetworkModel& model, const SimulationParameters& p, const Sta
 // by less than eps from cycle to cycle. SolverError if a step fails.
 Trajectory simulate(NetworkModel& model, const SimulationParameters& p, const State& initial);
 
-// Periodic steady state: from the steady start (or `initial`), beats of the file's dt until the relative change of
-// the state at the beat start, max|y_k+1 - y_k| / (1 + max|y|), is below `tolerance`; the beat-start map is
-// accelerated by Anderson mixing (depth 5), so slow outlets (Rd C of many beats) converge in tens of beats, not
-// hundreds. Returns the last beat (pts points, times from 0), with the beats it took in `cycles`.
+// Periodic steady state: from the steady start, the model's periodic state in the frequency domain
+// (runtime/network/frequency_start.h; the steady start's state if that fails), then beats of the file's output step
+// with the method of `p` until the relative change of the state at the beat start,
+// max|y_k+1 - y_k| / (1 + max|y|), is below `tolerance`; the beat-start map is accelerated by Anderson mixing
+// (depth 5), so slow outlets (Rd C of many beats) converge in tens of beats, not hundreds. Returns the last beat
+// (pts points, times from 0), with the beats it took in `cycles`.
 Trajectory periodic_state(NetworkModel& model, const SimulationParameters& p, const State& initial,
-                          double tolerance = 1e-10, int max_beats = 500);
+                          double tolerance = 1e-6, int max_beats = 500);
 
 }  // namespace vasotone::network

@@ -1,5 +1,7 @@
 // Analytic solutions of the network equations (docs/network.md, "Verification"): the RCR's exact periodic response
-// to a sinusoidal inflow (with the observed order of generalized-alpha and the periodic mode on a slow outlet),
+// to a sinusoidal inflow (with the observed order of generalized-alpha and the periodic mode on a slow outlet), the
+// RCR's exact periodic response to a piecewise-linear inflow (the observed order 5 of Radau IIA, with the inflow's
+// kinks on and off the output points), Radau IIA's Newton matrix against central differences (stenosis),
 // the stenosis's steady pressure drop, the CRL case's exact solution (peer README, section 5).
 #include <cmath>
 #include <fstream>
@@ -12,6 +14,7 @@
 
 #include "runtime/network/json_reader.h"
 #include "runtime/network/output.h"
+#include "runtime/network/radau_iia.h"
 #include "runtime/network/simulation.h"
 #include "support/peer_cases.h"
 
@@ -54,8 +57,9 @@ double rcr_exact_pressure(double t, double tau) {
 }
 
 // Peak-normalised max error of pressure_in over the periodic beat.
-double rcr_error(int pts, double tau, int* beats = nullptr) {
+double rcr_error(int pts, double tau, int* beats = nullptr, Method method = Method::GeneralizedAlpha) {
   NetworkFile f = read_network_text(rcr_network(pts, tau), "rcr");
+  f.simulation.method = method;
   const Trajectory tr = periodic_state(*f.model, f.simulation, f.initial, 1e-12, 500);
   if (beats) *beats = tr.cycles;
   const OutputTable tab = output_table(*f.model, tr, OutputOptions{});
@@ -68,9 +72,121 @@ double rcr_error(int pts, double tau, int* beats = nullptr) {
   return err / peak;
 }
 
+// The RCR network with its inflow sampled at `samples` points (Q0 + Q1 sin 2 pi t, linear in between) and output
+// at `pts` points.
+std::string rcr_sampled_network(int samples, int pts, double tau) {
+  std::string s = rcr_network(samples, tau);
+  const std::string key = "\"number_of_time_pts_per_cardiac_cycle\": ";
+  const std::size_t at = s.find(key) + key.size();
+  return s.substr(0, at) + std::to_string(pts) + s.substr(s.find(',', at));
+}
+
+// The exact periodic capacitor pressure of the RCR for a piecewise-linear inflow: on a segment where
+// g = Rd Q + Pd = g0 + g1 s,  P_c(s) = g0 + g1 (s - tau) + (P_c(0) - g0 + g1 tau) e^{-s/tau}; P_c(0) periodic.
+struct PiecewiseRcr {
+  std::vector<double> t, g, pc;  // sample times, g there, and the exact P_c there
+  double tau;
+  PiecewiseRcr(int samples, double tau_) : tau(tau_) {
+    const double Q0 = 2.0, Q1 = 1.5, Rd = 1000.0, Pd = 10.0;
+    for (int k = 0; k < samples; ++k) {
+      t.push_back(k / (samples - 1.0));
+      g.push_back(Rd * (Q0 + Q1 * std::sin(2 * kPi * t.back())) + Pd);
+    }
+    double a = 1.0, b = 0.0;  // P_c(T) = a P_c(0) + b
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+      const double h = t[k + 1] - t[k], g1 = (g[k + 1] - g[k]) / h, e = std::exp(-h / tau);
+      a *= e;
+      b = (g[k] + g1 * (h - tau)) + (b - g[k] + g1 * tau) * e;
+    }
+    pc.push_back(b / (1.0 - a));
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) pc.push_back(at_segment(k, t[k + 1] - t[k]));
+  }
+  double at_segment(std::size_t k, double s) const {
+    const double g1 = (g[k + 1] - g[k]) / (t[k + 1] - t[k]);
+    return g[k] + g1 * (s - tau) + (pc[k] - g[k] + g1 * tau) * std::exp(-s / tau);
+  }
+  // P_in = (R + Rp) Q + P_c at time r in [0, 1].
+  double pressure_in(double r) const {
+    std::size_t k = 0;
+    while (k + 2 < t.size() && t[k + 1] <= r) ++k;
+    const double s = r - t[k], g_r = g[k] + (g[k + 1] - g[k]) / (t[k + 1] - t[k]) * s;
+    return 150.0 * (g_r - 10.0) / 1000.0 + at_segment(k, s);
+  }
+};
+
+// Radau IIA's periodic state (tight tolerance) against the exact one: peak-normalised max error of pressure_in.
+double radau_rcr_error(int samples, int pts, double tau) {
+  NetworkFile f = read_network_text(rcr_sampled_network(samples, pts, tau), "rcr");
+  REQUIRE(f.simulation.method == Method::RadauIIA);  // the default
+  const Trajectory tr = periodic_state(*f.model, f.simulation, f.initial, 1e-13, 500);
+  const OutputTable tab = output_table(*f.model, tr, OutputOptions{});
+  const PiecewiseRcr exact(samples, tau);
+  double err = 0, peak = 0;
+  for (std::size_t r = 0; r < tab.names.size(); ++r) {
+    const double e = exact.pressure_in(tab.times[r]);
+    err = std::max(err, std::abs(tab.values[r][2] - e));
+    peak = std::max(peak, std::abs(e));
+  }
+  return err / peak;
+}
+
 }  // namespace
 
-TEST_CASE("network: RCR periodic response to a sinusoidal inflow, second order in dt", "[network][analytic]") {
+TEST_CASE("network: Radau IIA, fifth order on a piecewise-linear inflow, kinks on or off the output points",
+          "[network][analytic][radau]") {
+  // 11 inflow samples (kinks every 0.1 T); tau = Rd C = 0.1 T. Output points 11, 21, 41: the kinks are output
+  // points; 14, 27, 53: most kinks fall inside an output interval, where the integrator splits its step.
+  for (const auto& pts : {std::vector<int>{11, 21, 41}, std::vector<int>{14, 27, 53}}) {
+    const double e1 = radau_rcr_error(11, pts[0], 0.1), e2 = radau_rcr_error(11, pts[1], 0.1),
+                 e3 = radau_rcr_error(11, pts[2], 0.1);
+    const double order = std::log(e1 / e2) / std::log((pts[1] - 1.0) / (pts[0] - 1.0));
+    INFO("pts " << pts[0] << ": errors " << e1 << " " << e2 << " " << e3 << ", observed order " << order);
+    CHECK(order > 4.5);
+    CHECK(order < 6.0);
+    CHECK(e3 < 5e-8);
+  }
+}
+
+TEST_CASE("network: Radau IIA's Newton matrix is the exact derivative of its stage residuals (stenosis, C, L)",
+          "[network][analytic][radau]") {
+  // A BloodVessel with R, C, L and S (its C term holds (R + 2 S |Q|) dQ/dt: derivatives in y and y'), between a
+  // pulsatile FLOW and an RCR outlet.
+  const std::string text = R"({"simulation_parameters": {"number_of_cardiac_cycles": 1,
+      "number_of_time_pts_per_cardiac_cycle": 11},
+    "vessels": [{"vessel_id": 0, "vessel_name": "v", "zero_d_element_type": "BloodVessel",
+      "zero_d_element_values": {"R_poiseuille": 50.0, "C": 1e-3, "L": 2.0, "stenosis_coefficient": 30.0},
+      "boundary_conditions": {"inlet": "IN", "outlet": "OUT"}}],
+    "boundary_conditions": [{"bc_name": "IN", "bc_type": "FLOW", "bc_values": {"Q": [1.0, 3.0, -0.5, 1.0],
+      "t": [0.0, 0.3, 0.6, 1.0]}},
+      {"bc_name": "OUT", "bc_type": "RCR", "bc_values": {"Rp": 100.0, "C": 1e-4, "Rd": 1000.0, "Pd": 10.0}}]})";
+  NetworkFile f = read_network_text(text, "stenosis");
+  RadauIIA radau(*f.model, 0.1, 1e-10, 30);
+  const int n = f.model->size();
+  State old{Eigen::VectorXd::Random(n) * 50.0, Eigen::VectorXd::Random(n)};
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(3 * n) * 20.0;
+  const double t = 0.25, h = 0.07;
+  const Eigen::MatrixXd K = Eigen::MatrixXd(radau.newton_matrix(old, t, h, x));
+  double worst = 0, scale = 0;
+  for (int j = 0; j < 3 * n; ++j) {
+    const double eps = 1e-6 * (1.0 + std::abs(x[j]));
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += eps;
+    xm[j] -= eps;
+    const Eigen::VectorXd fd = (radau.stage_residual(old, t, h, xp) - radau.stage_residual(old, t, h, xm)) / (2 * eps);
+    worst = std::max(worst, (fd - K.col(j)).cwiseAbs().maxCoeff());
+    scale = std::max(scale, K.col(j).cwiseAbs().maxCoeff());
+  }
+  INFO("max |K - central differences| = " << worst << " of max |K| = " << scale);
+  CHECK(worst <= 1e-6 * scale);
+  // And a run converges with few Newton iterations per step (the simplified Newton refreshes this exact matrix).
+  NetworkFile g = read_network_text(text, "stenosis");
+  const Trajectory tr = periodic_state(*g.model, g.simulation, g.initial, 1e-10, 200);
+  INFO(tr.newton_iterations << " Newton iterations in " << tr.steps << " steps");
+  CHECK(tr.newton_iterations <= 4 * tr.steps);
+}
+
+TEST_CASE("network: RCR periodic response to a sinusoidal inflow, generalized-alpha second order in dt",
+          "[network][analytic]") {
   const double e1 = rcr_error(101, 0.1), e2 = rcr_error(201, 0.1), e3 = rcr_error(401, 0.1);
   const double order = std::log2(e2 / e3);
   INFO("errors " << e1 << " " << e2 << " " << e3 << ", observed order " << order);
@@ -81,7 +197,7 @@ TEST_CASE("network: RCR periodic response to a sinusoidal inflow, second order i
 
 TEST_CASE("network: periodic mode converges a slow outlet (Rd C = 7 T) in few beats", "[network][analytic][periodic]") {
   int beats = 0;
-  const double e = rcr_error(401, 7.0, &beats);
+  const double e = rcr_error(401, 7.0, &beats, Method::RadauIIA);
   INFO("error " << e << " after " << beats << " beats");
   CHECK(e < 2e-5);
   CHECK(beats <= 40);  // plain beats would need about 7 ln(1e12) = 190 to reach the same change

@@ -49,7 +49,9 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 TEST_CASE("vasotone network: the CSV of a peer case meets the peer's rule; --json has the summary", "[network][cli]") {
   const std::string name = "pulsatileFlow_R_coronary_varres";
   std::string out;
-  REQUIRE(run("network " + vasotone_test::peer_case(name) + " --csv network_command_test.csv --json", out, "csv") == 0);
+  REQUIRE(run("network " + vasotone_test::peer_case(name) +
+                  " --method generalized-alpha --csv network_command_test.csv --json",
+              out, "csv") == 0);
   const nlohmann::json j = nlohmann::json::parse(out);
   CHECK(j["layout"] == "vessel");
   CHECK(j["summary"]["cycles"] == 30);
@@ -79,7 +81,8 @@ TEST_CASE("vasotone network --periodic: the last beat of the periodic state, the
   const nlohmann::json j = nlohmann::json::parse(out);
   CHECK(j["summary"]["periodic"] == true);
   CHECK(j["summary"]["cycles"].get<int>() <= 40);
-  CHECK(j["summary"]["cycle_change"].get<double>() <= 1e-10);
+  CHECK(j["summary"]["cycle_change"].get<double>() <= 1e-6);  // the default --periodic-tolerance
+  CHECK(j["summary"]["method"] == "radau-iia");
   CHECK(j["results"]["name"].size() == 3 * 5);  // three vessels, pts = 5
 }
 

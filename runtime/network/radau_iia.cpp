@@ -20,11 +20,12 @@ const double kC[3] = {(4.0 - kS6) / 10.0, (4.0 + kS6) / 10.0, 1.0};
 
 }  // namespace
 
-std::vector<std::pair<double, double>> series_kinks(const NetworkModel& m) {
+std::vector<std::pair<double, double>> series_kinks(const NetworkModel& m, double min_spacing) {
   std::vector<std::pair<double, double>> k;
   for (const auto& e : m.elements())
     for (const TimeSeries* s : e->series()) {
       if (s->constant() || !(s->span() > 0)) continue;
+      if (s->span() < min_spacing * (1.0 - 1e-9) * static_cast<double>(s->times().size() - 1)) continue;
       for (double t : s->times()) {
         double b = std::fmod(t, s->span());
         if (b < 0) b += s->span();
@@ -48,7 +49,7 @@ void stage_value(const Eigen::VectorXd& y, double h, const Eigen::VectorXd& x, i
 }  // namespace
 
 RadauIIA::RadauIIA(NetworkModel& model, double dt, double atol, int max_iterations)
-    : model_(model), dt_(dt), atol_(atol), max_iterations_(max_iterations), kinks_(series_kinks(model)) {
+    : model_(model), dt_(dt), atol_(atol), max_iterations_(max_iterations), kinks_(series_kinks(model, dt)) {
   model_.set_mode(false);
 }
 

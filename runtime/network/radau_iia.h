@@ -13,7 +13,8 @@
 //
 // Stepping: advance() covers one output interval [t, t + dt] and splits it at every sample time of the model's
 // time series that falls inside it (the kinks of the piecewise-linear inputs, mapped periodically with the
-// series' span), so the forcing is smooth within every step and the order is not lost to the kinks.
+// series' span), so the forcing is smooth within every step and the order is not lost to the kinks; a series
+// sampled more densely than the output step (paper.json: 8000 samples per beat at 1000 steps) is not split at.
 #include <vector>
 
 #include "common/sparse_direct.h"
@@ -23,7 +24,10 @@
 namespace vasotone::network {
 
 // Every sample time of the model's time series mapped into [0, span), with its span (sorted): the inputs' kinks.
-std::vector<std::pair<double, double>> series_kinks(const NetworkModel& model);
+// With min_spacing > 0, a series whose samples are on average closer than min_spacing is left out (its samples are
+// read as a resolved curve: at the output step its kinks are weak, and stepping on all of them would multiply the
+// steps; docs/network.md "Integration").
+std::vector<std::pair<double, double>> series_kinks(const NetworkModel& model, double min_spacing = 0.0);
 
 class RadauIIA : public Integrator {
  public:

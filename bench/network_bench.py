@@ -1,0 +1,137 @@
+#!/usr/bin/python3
+"""Cost of `vasotone network` (docs/benchmarks.md, "Networks"): per time step against the number of vessels, the
+paper network's periodic solve, and the files of pipelines/networks/ side by side with svZeroDSolver.
+
+Every figure is the median wall time of --repeats runs of the whole process (read the JSON, run, write the CSV: the
+peer always writes one, so vasotone is given --csv too), the runs of one comparison interleaved so that the load of
+this shared machine falls on all of them alike. The peer is an svZeroDSolver executable built outside the repository
+(--peer; docs/benchmarks.md says how); without it, its columns are left out.
+
+usage: bench/network_bench.py [--vasotone build/vasotone] [--peer /tmp/svzero/svzerodsolver] [--repeats 3]
+                              [--sizes 11,101,1001,10001] [--part sizes,paper,files]"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+NET = os.path.join(ROOT, "pipelines", "networks")
+
+
+def wall(cmd):
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise SystemExit(f"failed ({r.returncode}): {' '.join(cmd)}\n{r.stderr}")
+    return dt, r.stdout
+
+
+def medians(runs, repeats):
+    """runs: {label: cmd}; interleaved repeats; returns {label: (median seconds, last stdout)}."""
+    times = {k: [] for k in runs}
+    out = {}
+    for _ in range(repeats):
+        for k, cmd in runs.items():
+            dt, o = wall(cmd)
+            times[k].append(dt)
+            out[k] = o
+    return {k: (statistics.median(v), out[k]) for k, v in times.items()}
+
+
+def steps_of(stdout):
+    return json.loads(stdout)["summary"]["steps"]
+
+
+def vasotone_cmd(a, path, csv, *extra):
+    return [a.vasotone, "network", path, "--json", "--csv", csv, *extra]
+
+
+def part_sizes(a, tmp):
+    print("\n### Cost per time step against the number of vessels (binary trees of make_tree.py, RCR outlets; "
+          "1 cycle of 200 steps after the 31-step steady start)\n")
+    head = "| vessels | unknowns | vasotone generalized-alpha (ms/step) | vasotone radau-iia (ms/step) |"
+    if a.peer:
+        head += " svZeroDSolver (ms/step) | peer / vasotone GA |"
+    print(head)
+    print("|" + "---|" * (head.count("|") - 1))
+    for n in a.sizes:
+        path = os.path.join(tmp, f"tree-{n}.json")
+        subprocess.run([sys.executable, os.path.join(NET, "make_tree.py"), "-n", str(n), "--cycles", "1",
+                        "--points-per-cycle", "201", "--out", path], check=True, stdout=subprocess.DEVNULL)
+        runs = {"ga": vasotone_cmd(a, path, os.path.join(tmp, "ga.csv"), "--method", "generalized-alpha"),
+                "radau": vasotone_cmd(a, path, os.path.join(tmp, "radau.csv"))}
+        if a.peer:
+            runs["peer"] = [a.peer, path, os.path.join(tmp, "peer.csv")]
+        m = medians(runs, a.repeats)
+        s = json.loads(m["ga"][1])["summary"]
+        steps_ga, steps_radau = s["steps"], steps_of(m["radau"][1])
+        row = (f"| {n} | {s['unknowns']} | {1e3 * m['ga'][0] / steps_ga:.4g} | "
+               f"{1e3 * m['radau'][0] / steps_radau:.4g} |")
+        if a.peer:
+            row += f" {1e3 * m['peer'][0] / steps_ga:.4g} | {m['peer'][0] / m['ga'][0]:.2f} |"
+        print(row, flush=True)
+
+
+def part_paper(a, tmp):
+    path = os.path.join(NET, "paper.json")
+    runs = {"radau": vasotone_cmd(a, path, os.path.join(tmp, "p1.csv"), "--periodic"),
+            "ga": vasotone_cmd(a, path, os.path.join(tmp, "p2.csv"), "--periodic", "--method", "generalized-alpha")}
+    m = medians(runs, a.repeats)
+    print("\n### pipelines/networks/paper.json --periodic\n")
+    print("| method | beats | steps | run (summary, ms) | process wall (ms) |")
+    print("|---|---|---|---|---|")
+    for k in ("radau", "ga"):
+        s = json.loads(m[k][1])["summary"]
+        print(f"| {s['method']} | {s['cycles']} | {s['steps']} | {1e3 * s['seconds']:.3g} | {1e3 * m[k][0]:.3g} |")
+
+
+def part_files(a, tmp):
+    print("\n### The files of pipelines/networks/ side by side (whole process, median wall time)\n")
+    head = ("| file | vasotone GA, file's run (s) | vasotone radau-iia, file's run (s) | "
+            "vasotone default --periodic (s, beats) |")
+    if a.peer:
+        head += " svZeroDSolver, file's run (s) | peer / GA | peer / default --periodic |"
+    print(head)
+    print("|" + "---|" * (head.count("|") - 1))
+    for name in ("systemic-77", "tree-255"):
+        path = os.path.join(NET, name + ".json")
+        runs = {"ga": vasotone_cmd(a, path, os.path.join(tmp, "f1.csv"), "--method", "generalized-alpha"),
+                "radau": vasotone_cmd(a, path, os.path.join(tmp, "f2.csv")),
+                "periodic": vasotone_cmd(a, path, os.path.join(tmp, "f3.csv"), "--periodic")}
+        if a.peer:
+            runs["peer"] = [a.peer, path, os.path.join(tmp, "f4.csv")]
+        m = medians(runs, a.repeats)
+        beats = json.loads(m["periodic"][1])["summary"]["cycles"]
+        row = f"| {name} | {m['ga'][0]:.3g} | {m['radau'][0]:.3g} | {m['periodic'][0]:.3g} ({beats}) |"
+        if a.peer:
+            row += f" {m['peer'][0]:.3g} | {m['peer'][0] / m['ga'][0]:.2f} | {m['peer'][0] / m['periodic'][0]:.2f} |"
+        print(row, flush=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--vasotone", default=os.path.join(ROOT, "build", "vasotone"))
+    ap.add_argument("--peer", default="/tmp/svzero/svzerodsolver")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--sizes", default="11,101,1001,10001")
+    ap.add_argument("--part", default="sizes,paper,files")
+    a = ap.parse_args()
+    a.sizes = [int(s) for s in a.sizes.split(",")]
+    if a.peer and not os.path.exists(a.peer):
+        print(f"(no peer executable at {a.peer}: its columns are left out)")
+        a.peer = None
+    load = os.getloadavg()
+    print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {load[0]:.1f} {load[1]:.1f} "
+          f"{load[2]:.1f}, {os.cpu_count()} cores; {a.repeats} interleaved repeats, medians")
+    with tempfile.TemporaryDirectory(prefix="vasotone_network_bench_") as tmp:
+        for part in a.part.split(","):
+            {"sizes": part_sizes, "paper": part_paper, "files": part_files}[part](a, tmp)
+
+
+if __name__ == "__main__":
+    main()

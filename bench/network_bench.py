@@ -2,7 +2,7 @@
 """Cost of `vasotone network` (docs/benchmarks.md, "Networks"): per time step against the number of vessels, the
 paper network's periodic solve, and the files of pipelines/networks/ side by side with svZeroDSolver.
 
-Every figure is the median wall time of --repeats runs of the whole process (read the JSON, run, write the CSV: the
+Every figure is the median CPU time (user + system) of --repeats runs of the whole process (read the JSON, run, write the CSV: the
 peer always writes one, so vasotone is given --csv too), the runs of one comparison interleaved so that the load of
 this shared machine falls on all of them alike. The peer is an svZeroDSolver executable built outside the repository
 (--peer; docs/benchmarks.md says how); without it, its columns are left out.
@@ -12,6 +12,7 @@ usage: bench/network_bench.py [--vasotone build/vasotone] [--peer /tmp/svzero/sv
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -23,9 +24,12 @@ NET = os.path.join(ROOT, "pipelines", "networks")
 
 
 def wall(cmd):
-    t0 = time.perf_counter()
+    """CPU time (user + system) of the child process: on this shared machine the wall time of a run is up to 5x its
+    CPU time under load (both programs are single-threaded)."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    dt = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     if r.returncode != 0:
         raise SystemExit(f"failed ({r.returncode}): {' '.join(cmd)}\n{r.stderr}")
     return dt, r.stdout
@@ -52,28 +56,38 @@ def vasotone_cmd(a, path, csv, *extra):
 
 
 def part_sizes(a, tmp):
-    print("\n### Cost per time step against the number of vessels (binary trees of make_tree.py, RCR outlets; "
-          "1 cycle of 200 steps after the 31-step steady start)\n")
+    print("\n### Cost per time step against the number of vessels (binary trees of make_tree.py, RCR outlets, 201 "
+          "points per cycle)\n")
+    print("Per step: the difference of the CPU times of a 3-cycle and a 1-cycle run over the difference of their "
+          "steps (process start, reading and output cancel).\n")
     head = "| vessels | unknowns | vasotone generalized-alpha (ms/step) | vasotone radau-iia (ms/step) |"
     if a.peer:
         head += " svZeroDSolver (ms/step) | peer / vasotone GA |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     for n in a.sizes:
-        path = os.path.join(tmp, f"tree-{n}.json")
-        subprocess.run([sys.executable, os.path.join(NET, "make_tree.py"), "-n", str(n), "--cycles", "1",
-                        "--points-per-cycle", "201", "--out", path], check=True, stdout=subprocess.DEVNULL)
-        runs = {"ga": vasotone_cmd(a, path, os.path.join(tmp, "ga.csv"), "--method", "generalized-alpha"),
-                "radau": vasotone_cmd(a, path, os.path.join(tmp, "radau.csv"))}
-        if a.peer:
-            runs["peer"] = [a.peer, path, os.path.join(tmp, "peer.csv")]
+        runs, paths = {}, {}
+        for cycles in (1, 3):
+            path = os.path.join(tmp, f"tree-{n}-{cycles}.json")
+            subprocess.run([sys.executable, os.path.join(NET, "make_tree.py"), "-n", str(n), "--cycles", str(cycles),
+                            "--points-per-cycle", "201", "--out", path], check=True, stdout=subprocess.DEVNULL)
+            runs[("ga", cycles)] = vasotone_cmd(a, path, os.path.join(tmp, "ga.csv"), "--method", "generalized-alpha")
+            runs[("radau", cycles)] = vasotone_cmd(a, path, os.path.join(tmp, "radau.csv"))
+            if a.peer:
+                runs[("peer", cycles)] = [a.peer, path, os.path.join(tmp, "peer.csv")]
         m = medians(runs, a.repeats)
-        s = json.loads(m["ga"][1])["summary"]
-        steps_ga, steps_radau = s["steps"], steps_of(m["radau"][1])
-        row = (f"| {n} | {s['unknowns']} | {1e3 * m['ga'][0] / steps_ga:.4g} | "
-               f"{1e3 * m['radau'][0] / steps_radau:.4g} |")
+        s = json.loads(m[("ga", 1)][1])["summary"]
+
+        def per_step(label, steps_of_label):
+            d = steps_of_label(3) - steps_of_label(1)
+            return (m[(label, 3)][0] - m[(label, 1)][0]) / d
+
+        ga = per_step("ga", lambda c: steps_of(m[("ga", c)][1]))
+        radau = per_step("radau", lambda c: steps_of(m[("radau", c)][1]))
+        row = f"| {n} | {s['unknowns']} | {1e3 * ga:.4g} | {1e3 * radau:.4g} |"
         if a.peer:
-            row += f" {1e3 * m['peer'][0] / steps_ga:.4g} | {m['peer'][0] / m['ga'][0]:.2f} |"
+            peer = per_step("peer", lambda c: steps_of(m[("ga", c)][1]))  # the same steps as generalized-alpha
+            row += f" {1e3 * peer:.4g} | {peer / ga:.2f} |"
         print(row, flush=True)
 
 
@@ -83,7 +97,7 @@ def part_paper(a, tmp):
             "ga": vasotone_cmd(a, path, os.path.join(tmp, "p2.csv"), "--periodic", "--method", "generalized-alpha")}
     m = medians(runs, a.repeats)
     print("\n### pipelines/networks/paper.json --periodic\n")
-    print("| method | beats | steps | run (summary, ms) | process wall (ms) |")
+    print("| method | beats | steps | run (summary wall time, ms) | process CPU time (ms) |")
     print("|---|---|---|---|---|")
     for k in ("radau", "ga"):
         s = json.loads(m[k][1])["summary"]
@@ -91,7 +105,7 @@ def part_paper(a, tmp):
 
 
 def part_files(a, tmp):
-    print("\n### The files of pipelines/networks/ side by side (whole process, median wall time)\n")
+    print("\n### The files of pipelines/networks/ side by side (whole process, median CPU time)\n")
     head = ("| file | vasotone GA, file's run (s) | vasotone radau-iia, file's run (s) | "
             "vasotone default --periodic (s, beats) |")
     if a.peer:

@@ -8,7 +8,10 @@
   pressures;
 - reference_solve.py reproduces the 13 steady peer cases within the peer's 1e-7 (1 + |y_ref|), its
   generalized-alpha replica the stored pulsatileFlow_R_RCR within 1e-9 (1 + |y_ref|), and its exact periodic
-  solution lies within the README's measured gap (1.7e-5 of the peak pressure) of the stored values.
+  solution lies within the README's measured gap (1.7e-5 of the peak pressure) of the stored values;
+- `vasotone network systemic-77.json --periodic` with the default integrator (Radau IIA) lies within 1e-5 of the
+  exact periodic state's peak pressures and 1e-4 of its peak flows (worst vessel; docs/networks.md section 6
+  measures 2.9e-7 and 1.5e-5), where generalized-alpha at the same step is off by more than 1e-3 / 1e-2.
 Runs as a script (ctest, /usr/bin/python3 from the source root) or under pytest (test_* functions)."""
 import glob
 import json
@@ -182,6 +185,40 @@ def test_peer_pulsatile_R_RCR():
     e = rs.peak_errors(net, rs.stored_last_cycle(net, case, rs.PEER_DIR, len(times)), Y)
     # README section 6: the stored pressures carry the peer's step error, 1.7e-5 of the peak; flows are prescribed
     assert 1.0e-5 < e["pressure"][0] < 2.0e-5 and e["flow"][0] < 1e-9, e
+
+
+def read_vessel_csv(path, net, pts):
+    """The last pts rows of every vessel of a vessel-based CSV as a (pts x n) array of the vessel columns."""
+    import csv
+    rows = {}
+    with open(path) as fh:
+        for r in csv.DictReader(fh):
+            rows.setdefault(r["name"], []).append(r)
+    Y = np.zeros((pts, net.n))
+    for v in net.vessels:
+        for k, r in enumerate(rows[v.name][-pts:]):
+            Y[k, v.nin[0]], Y[k, v.nout[0]] = float(r["flow_in"]), float(r["flow_out"])
+            Y[k, v.nin[1]], Y[k, v.nout[1]] = float(r["pressure_in"]), float(r["pressure_out"])
+    return Y
+
+
+def test_default_integrator_vs_exact_periodic_state():
+    binary = os.environ.get("VASOTONE_BINARY", os.path.join(ROOT, "build", "vasotone"))
+    path = os.path.join(NET_DIR, "systemic-77.json")
+    net = rs.load(path)
+    times = rs.output_times(net)
+    exact = rs.ExactLinear(net).solve(times)
+    out = tempfile.mkdtemp(prefix="vasotone_networks_")
+    errors = {}
+    for method in ("radau-iia", "generalized-alpha"):
+        csv_path = os.path.join(out, method + ".csv")
+        subprocess.run([binary, "network", path, "--periodic", "--method", method, "--csv", csv_path], check=True,
+                       capture_output=True)
+        errors[method] = rs.peak_errors(net, read_vessel_csv(csv_path, net, len(times)), exact)
+    e = errors["radau-iia"]
+    assert e["pressure"][0] <= 1e-5 and e["flow"][0] <= 1e-4, e
+    g = errors["generalized-alpha"]
+    assert g["pressure"][0] > 1e-3 and g["flow"][0] > 1e-2, g  # the comparison can tell the integrators apart
 
 
 if __name__ == "__main__":

@@ -300,9 +300,9 @@ struct NetworkRun {
   std::string layout;  // "vessel" | "variable"
 };
 
-// vasotone.network(path_or_dict, periodic): `vasotone network FILE.json [--periodic]` in-process (the commands layer's
-// run_network); a dict is the file's JSON itself.
-NetworkRun network_run(const py::object& source, bool periodic) {
+// vasotone.network(path_or_dict, periodic, method): `vasotone network FILE.json [--periodic] [--method M]`
+// in-process (the commands layer's run_network); a dict is the file's JSON itself.
+NetworkRun network_run(const py::object& source, bool periodic, const std::string& method) {
   commands::NetworkOptions o;
   if (py::isinstance<py::dict>(source)) {
     o.text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
@@ -311,6 +311,7 @@ NetworkRun network_run(const py::object& source, bool periodic) {
     o.file = py::str(py::module_::import("os").attr("fspath")(source)).cast<std::string>();
   }
   o.periodic = periodic;
+  o.method = method;
   o.json_results = false;
   commands::NetworkResult r;
   {
@@ -384,9 +385,10 @@ PYBIND11_MODULE(vasotone, m) {
       .def("__repr__", [](const NetworkRun& r) {
         return "<vasotone.NetworkRun: " + std::to_string(py::len(r.results)) + " " + r.layout + " rows>";
       });
-  m.def("network", &network_run, py::arg("source"), py::arg("periodic") = false,
+  m.def("network", &network_run, py::arg("source"), py::arg("periodic") = false, py::arg("method") = "",
         "Run a network in svZeroDSolver's JSON format (a path or the JSON as a dict) as `vasotone network` does, "
-        "with the file's own simulation_parameters; periodic=True: the last beat of the converged periodic state.");
+        "with the file's own simulation_parameters; periodic=True: the last beat of the converged periodic state; "
+        "method: 'radau-iia' (the default when empty) or 'generalized-alpha' (the peer's scheme).");
   py::class_<Table>(m, "Table", "a local-model table (HDF5), as `vasotone tables query`")
       .def(py::init<const std::string&, const std::string&, const py::dict&, const std::string&>(), py::arg("path") = "",
            py::arg("config") = "", py::arg("set") = py::dict(), py::arg("fallback") = "full")

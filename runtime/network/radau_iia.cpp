@@ -157,11 +157,29 @@ bool RadauIIA::factorize(const State& old, double t, double h, const Eigen::Vect
   return f.lu.factorize(K_);
 }
 
+RadauIIA::Factor& RadauIIA::factor_for(double h) {
+  for (auto& f : cache_)
+    if (std::abs(f->h - h) <= 1e-12 * h) {
+      f->used = ++clock_;
+      return *f;
+    }
+  const long nnz = std::max<long>(1, K_.nonZeros());
+  const std::size_t capacity = static_cast<std::size_t>(std::clamp<long>(5000000 / nnz, 2, 64));
+  if (cache_.size() < capacity) {
+    cache_.push_back(std::make_unique<Factor>());
+  } else {  // the least recently used one is refactorised for h
+    std::sort(cache_.begin(), cache_.end(), [](const auto& a, const auto& b) { return a->used > b->used; });
+    cache_.back()->h = -1.0;
+  }
+  cache_.back()->used = ++clock_;
+  return *cache_.back();
+}
+
 State RadauIIA::step(const State& old, double t, double h) {
   const Eigen::Index n = old.y.size();
   Eigen::VectorXd x(3 * n), R;
   for (int j = 0; j < 3; ++j) x.segment(j * n, n) = old.yd;
-  Factor& f = std::abs(h - dt_) <= 1e-12 * dt_ ? main_ : other_;
+  Factor& f = factor_for(h);
   double prev = std::numeric_limits<double>::infinity(), norm = 0.0;
   int it = 0;
   const char* why = "";

@@ -6,15 +6,17 @@
 // by Newton on the 3n x 3n system with the exact Jacobian blocks
 //   dr_i/dY'_j = delta_ij (E + D_yd)(stage i) + h a_ij (F + D_y)(stage i),
 // factorised by KLU (runtime/network/klu_solver.h). Simplified Newton: a factorisation is kept across steps of
-// the same h (two are held: the output step and the last other one, the pieces of an interval split at a kink)
-// and refreshed with the exact Jacobian at the current iterate when an iteration reduces the residual by less
-// than a factor 10; a linear network with constant matrices therefore costs one solve and two residuals per step.
-// Converged when max |r| <= atol over the three stages (the peer's test), at most max_iterations solves.
+// the same h (a cache of them, least recently used out: the output step and the pieces of the intervals split at
+// a kink, which recur every beat; up to 64, fewer for large systems: 5e6 / nnz(K), at least 2) and refreshed with the
+// exact Jacobian at the current iterate when an iteration reduces the residual by less than a factor 10; a linear
+// network with constant matrices therefore costs one solve and two residuals per step. Converged when max |r| <= atol
+// over the three stages (the peer's test), at most max_iterations solves.
 //
 // Stepping: advance() covers one output interval [t, t + dt] and splits it at every sample time of the model's
 // time series that falls inside it (the kinks of the piecewise-linear inputs, mapped periodically with the
 // series' span), so the forcing is smooth within every step and the order is not lost to the kinks; a series
 // sampled more densely than the output step (paper.json: 8000 samples per beat at 1000 steps) is not split at.
+#include <memory>
 #include <vector>
 
 #include "common/sparse_direct.h"
@@ -50,8 +52,10 @@ class RadauIIA : public Integrator {
  private:
   struct Factor {
     nonlinear::SparseDirect<KluSolver> lu;
-    double h = -1.0;
+    double h = -1.0;  // the step the factorisation is for (-1: none)
+    long used = 0;
   };
+  Factor& factor_for(double h);
   void stage_residuals(const State& old, double t, double h, const Eigen::VectorXd& x, Eigen::VectorXd& r);
   bool factorize(const State& old, double t, double h, const Eigen::VectorXd& x, Factor& f);
   void build_matrix(const State& old, double t, double h, const Eigen::VectorXd& x);
@@ -60,7 +64,8 @@ class RadauIIA : public Integrator {
   double dt_, atol_;
   int max_iterations_;
   std::vector<std::pair<double, double>> kinks_;
-  Factor main_, other_;
+  std::vector<std::unique_ptr<Factor>> cache_;
+  long clock_ = 0;
   DaeSystem::Matrix J_[3][3], K_;
   Eigen::VectorXd Yi_, r_i_, rhs_, dx_;
   long steps_ = 0, iterations_ = 0, factorizations_ = 0;

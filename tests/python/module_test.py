@@ -106,6 +106,9 @@ check(all(same(col[k][j], net_cli["results"][k][i]) for k in ("flow_in", "pressu
 with open(case) as f:
     as_dict = vasotone.network(json.load(f), periodic=True)
 check(as_dict.summary["periodic"] and as_dict.summary["cycles"] >= 2, f"network: a dict, periodic ({as_dict.summary['cycles']} beats)")
+check(as_dict.summary["method"] == "radau-iia", "network: the default integrator is radau-iia")
+check(vasotone.network(case, method="generalized-alpha").summary["method"] == "generalized-alpha",
+      "network: method='generalized-alpha' is passed through")
 try:
     vasotone.network({"vessels": []})
     check(False, "network: a dict without simulation_parameters raises")

@@ -197,7 +197,7 @@ State RadauIIA::step(const State& old, double t, double h) {
     }
     // A factorisation for another h, none, or an iteration that reduced the residual by less than 10: the exact
     // Jacobian at the current iterate.
-    if (f.h != h || !f.lu.valid() || (it > 0 && norm > 0.1 * prev)) {
+    if (std::abs(f.h - h) > 1e-12 * h || !f.lu.valid() || (it > 0 && norm > 0.1 * prev)) {
       if (!factorize(old, t, h, x, f)) {
         why = "singular system (check the connections, boundary conditions and parameters)";
         break;

@@ -10,8 +10,8 @@ this shared machine falls on all of them alike. The peer is an svZeroDSolver exe
 usage: bench/network_bench.py [--vasotone build/vasotone] [--peer /tmp/svzero/svzerodsolver] [--repeats 3]
                               [--sizes 11,101,1001,10001] [--part sizes,paper,files]"""
 import argparse
-import json
 import os
+import re
 import resource
 import statistics
 import subprocess
@@ -47,12 +47,24 @@ def medians(runs, repeats):
     return {k: (statistics.median(v), out[k]) for k, v in times.items()}
 
 
+def summary(stdout):
+    """The text summary line of `vasotone network` (not --json, which would also print every result row)."""
+    line = stdout.splitlines()[0]
+    s = {"unknowns": int(re.search(r"(\d+) unknowns", line).group(1)),
+         "steps": int(re.search(r"(\d+) (radau-iia|generalized-alpha) steps", line).group(1)),
+         "method": re.search(r"\d+ (radau-iia|generalized-alpha) steps", line).group(1),
+         "seconds": float(re.search(r"([0-9.]+) ms$", line).group(1)) / 1e3}
+    beats = re.search(r"periodic after (\d+) beats", line)
+    s["cycles"] = int(beats.group(1)) if beats else None
+    return s
+
+
 def steps_of(stdout):
-    return json.loads(stdout)["summary"]["steps"]
+    return summary(stdout)["steps"]
 
 
 def vasotone_cmd(a, path, csv, *extra):
-    return [a.vasotone, "network", path, "--json", "--csv", csv, *extra]
+    return [a.vasotone, "network", path, "--csv", csv, *extra]
 
 
 def part_sizes(a, tmp):
@@ -76,7 +88,7 @@ def part_sizes(a, tmp):
             if a.peer:
                 runs[("peer", cycles)] = [a.peer, path, os.path.join(tmp, "peer.csv")]
         m = medians(runs, a.repeats)
-        s = json.loads(m[("ga", 1)][1])["summary"]
+        s = summary(m[("ga", 1)][1])
 
         def per_step(label, steps_of_label):
             d = steps_of_label(3) - steps_of_label(1)
@@ -100,7 +112,7 @@ def part_paper(a, tmp):
     print("| method | beats | steps | run (summary wall time, ms) | process CPU time (ms) |")
     print("|---|---|---|---|---|")
     for k in ("radau", "ga"):
-        s = json.loads(m[k][1])["summary"]
+        s = summary(m[k][1])
         print(f"| {s['method']} | {s['cycles']} | {s['steps']} | {1e3 * s['seconds']:.3g} | {1e3 * m[k][0]:.3g} |")
 
 
@@ -120,7 +132,7 @@ def part_files(a, tmp):
         if a.peer:
             runs["peer"] = [a.peer, path, os.path.join(tmp, "f4.csv")]
         m = medians(runs, a.repeats)
-        beats = json.loads(m["periodic"][1])["summary"]["cycles"]
+        beats = summary(m["periodic"][1])["cycles"]
         row = f"| {name} | {m['ga'][0]:.3g} | {m['radau'][0]:.3g} | {m['periodic'][0]:.3g} ({beats}) |"
         if a.peer:
             row += f" {m['peer'][0]:.3g} | {m['peer'][0] / m['ga'][0]:.2f} | {m['peer'][0] / m['periodic'][0]:.2f} |"

@@ -25,6 +25,7 @@ enum class Dysfunction { ShearResponse, TotalProduction };      // endothelium.d
 enum class SurrogateLaw { Pchip, Eq27 };                        // surrogate.law
 enum class OutOfRange { Error, Note };                          // surrogate.out_of_range
 enum class ScenarioMode { Coupled, Local };                     // scenario.mode
+enum class NetworkFileUnits { MmHgMlS, Cgs, Si };              // network.file_units
 enum class Fallback : int { Full = 0, Error = 1 };              // --fallback (not a parameter: a run option)
 
 // The one list of names per enum.
@@ -93,6 +94,12 @@ template <>
 struct Choice<ScenarioMode> {
   static constexpr ChoiceNames<ScenarioMode> names[] = {{ScenarioMode::Coupled, "coupled"},
                                                         {ScenarioMode::Local, "local"}};
+};
+
+template <>
+struct Choice<NetworkFileUnits> {
+  static constexpr ChoiceNames<NetworkFileUnits> names[] = {
+      {NetworkFileUnits::MmHgMlS, "mmHg-mL-s"}, {NetworkFileUnits::Cgs, "cgs"}, {NetworkFileUnits::Si, "SI"}};
 };
 
 template <>

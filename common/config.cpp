@@ -152,6 +152,12 @@ void apply_segment_section(SegmentParams& seg, const std::string& section, const
   }
 }
 
+// A network file replaces the TOML network: its segments (those with a `from` node, the defaults among them) go;
+// segments listed after it name the file's active vessels.
+void drop_toml_segments(NetworkParams& net) {
+  for (auto it = net.segments.begin(); it != net.segments.end();) it = it->second.from.empty() ? std::next(it) : net.segments.erase(it);
+}
+
 void apply_segment(SegmentParams& seg, const toml::table& t, const std::string& where) {
   auto keys = describe_segment(seg);
   for (const auto& [k, node] : t) {
@@ -217,6 +223,7 @@ void apply_table(Parameters& p, const toml::table& root, const std::string& orig
       KeySpec* s = find_key(*keys, key);
       if (!s) throw InputError(where + ": unknown key (known: " + key_names(*keys) + ")");
       set_value(*s, node, where);
+      if (section == "network" && key == "file") drop_toml_segments(p.network);
     }
   }
 }
@@ -306,6 +313,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
     KeySpec* s = find_key(keys, parts[1]);
     if (!s) throw InputError(where + ": unknown key '" + parts[1] + "' in [" + name + "] (known: " + key_names(keys) + ")");
     set_value(*s, node, "--set " + path);
+    if (name == "network" && parts[1] == "file") drop_toml_segments(p.network);
     return;
   }
   throw InputError(where + ": unknown section '" + parts[0] + "'");
@@ -320,12 +328,13 @@ std::string relative_to(const std::string& config_path, const std::string& name)
 }
 
 void apply_config_file(Parameters& p, const std::string& config_path) {
-  const std::string waveform_before = p.heart.waveform_csv;
+  const std::string waveform_before = p.heart.waveform_csv, network_file_before = p.network.file;
   std::map<std::string, std::string> local_before;
   for (const auto& [name, seg] : p.network.segments) local_before[name] = seg.local;
   apply_toml_text(p, read_bounded_file(config_path, "config file", kMaxTomlBytes), config_path);
-  // A waveform or artery file named in a config file is relative to that file.
+  // A waveform, network or artery file named in a config file is relative to that file.
   if (p.heart.waveform_csv != waveform_before) p.heart.waveform_csv = relative_to(config_path, p.heart.waveform_csv);
+  if (p.network.file != network_file_before) p.network.file = relative_to(config_path, p.network.file);
   for (auto& [name, seg] : p.network.segments) {
     const auto before = local_before.find(name);
     if (before == local_before.end() || before->second != seg.local) seg.local = relative_to(config_path, seg.local);

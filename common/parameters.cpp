@@ -159,6 +159,27 @@ void NetworkParams::describe(KeyList& k) {
   k.text("inlet_node", inlet_node, "node that receives the heart inflow Q_h", "vasotone");
   k.text("outlet_node", outlet_node, "node held at the outlet pressure P_out", "vasotone");
   k.real("outlet_pressure_mmHg", outlet_pressure, units::mmHg, "outlet pressure P_out", "MODEL.md §2");
+  k.text("file", file,
+         "network in svZeroDSolver's JSON format instead of the [network.segments] network (path relative to the "
+         "config file); [network.segments.NAME] then makes the file's vessel NAME active",
+         "docs/network.md");
+  k.choice("file_units", file_units,
+           "units of the network file's numbers: 'mmHg-mL-s' (mmHg, mL/s, s: vasotone's), 'cgs' (dyn/cm^2, mL/s, s) or "
+           "'SI' (Pa, m^3/s, s)",
+           "docs/network.md");
+}
+
+double NetworkParams::file_pressure_unit() const {
+  switch (file_units) {
+    case NetworkFileUnits::MmHgMlS: return units::mmHg;
+    case NetworkFileUnits::Cgs: return 0.1;  // 1 dyn/cm^2 = 0.1 Pa
+    case NetworkFileUnits::Si: return 1.0;
+  }
+  return units::mmHg;
+}
+
+double NetworkParams::file_flow_unit() const {
+  return file_units == NetworkFileUnits::Si ? 1.0 : units::mL_per_s;
 }
 
 void IntegrationParams::describe(KeyList& k) {
@@ -489,6 +510,28 @@ bool is_local_model_section(const std::string& section) {
   return false;
 }
 
+namespace {
+// The segments of a network read from a file (network.file): the file's vessels made active by name; their
+// connections, R and C come from the file (the names are checked against the file when it is read).
+void check_file_segments(const NetworkParams& net) {
+  for (const auto& [name, s] : net.segments) {
+    const std::string where = "network.segments." + name;
+    check_name(name, "network.segments.NAME", true);
+    const char* unused = !s.from.empty()        ? "from"
+                         : !s.to.empty()        ? "to"
+                         : s.resistance != 0.0  ? "resistance_mmHg_s_per_mL"
+                         : s.compliance != 0.0  ? "compliance_mL_per_mmHg"
+                                                : nullptr;
+    if (unused)
+      throw InputError(where + "." + unused + ": not used with network.file (the file gives the vessel's connections, R "
+                       "and C; a segment names an active vessel of the file: active, length_cm, pathology, local)");
+    if (!s.active)
+      throw InputError(where + ".active: with network.file a segment names a vessel of the file to make active (set "
+                       "active = true)");
+  }
+}
+}  // namespace
+
 void validate(const Parameters& p) {
   if (!(p.tone.lambda_min < p.tone.lambda_basal && p.tone.lambda_basal < p.tone.lambda_max))
     throw InputError("tone: need lambda_min < lambda_basal < lambda_max, got " + std::to_string(p.tone.lambda_min) +
@@ -533,6 +576,13 @@ void validate(const Parameters& p) {
 
   // Network topology: every segment named, nodes connected, compliance at every free node.
   const auto& net = p.network;
+  if (!net.file.empty()) {
+    if (!p.heart.waveform_csv.empty())
+      throw InputError("heart.waveform_csv: not used with network.file (the file's FLOW boundary conditions are the "
+                       "inflow)");
+    check_file_segments(net);
+    return;
+  }
   if (net.segments.empty()) throw InputError("network: no segments");
   if (net.inlet_node == net.outlet_node) throw InputError("network: inlet_node and outlet_node must differ");
   std::set<std::string> starts, ends;

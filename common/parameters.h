@@ -122,6 +122,14 @@ struct NetworkParams {
   std::string inlet_node = "heart";
   std::string outlet_node = "venous";
   double outlet_pressure = 0.0;  // P_out (docs/model.md §2)
+  // A network in svZeroDSolver's format instead of the segments' TOML network (docs/network.md "Studies on a
+  // network file"): the file's path (relative to the config file that names it), the units of its numbers; the
+  // segments then name the file's vessels that are active (active, length_cm, pathology, local only).
+  std::string file;
+  NetworkFileUnits file_units = NetworkFileUnits::MmHgMlS;
+  // Pa per file pressure unit and m^3/s per file flow unit (time is in s in every choice).
+  double file_pressure_unit() const;
+  double file_flow_unit() const;
   std::map<std::string, SegmentParams> segments = default_segments();
   static std::map<std::string, SegmentParams> default_segments();  // Table 3 / Sect. 2.4.2
   void describe(KeyList& k);   // scalar keys only; segments are [network.segments.NAME] tables

@@ -5,7 +5,7 @@ add_library(vasotone::runtime ALIAS vasotone_runtime)
 vasotone_precompile_headers(vasotone_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(vasotone_runtime PUBLIC vasotone::common
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  PRIVATE vasotone::network nlohmann_json::nlohmann_json SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared HDF5::HDF5 tomlplusplus::tomlplusplus Threads::Threads fmt::fmt vasotone_warnings)
 
 add_subdirectory(network)  # vasotone::network: the network as DAE elements, the peer's JSON format

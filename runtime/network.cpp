@@ -9,11 +9,25 @@
 
 #include "common/errors.h"
 #include "common/newton.h"
+#include "runtime/file_network.h"
 
 namespace vasotone {
 
 Network::Network(const Parameters& p) : p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
   validate(p);
+  if (!p.network.file.empty()) {
+    file_ = std::make_shared<const FileNetwork>(p);
+    for (std::size_t s = 0; s < file_->active().size(); ++s) {
+      Seg g;
+      g.from = g.to = -1;
+      g.active = true;
+      g.R = g.C = 0.0;
+      g.length = p.network.segments.at(file_->active()[s]).length;
+      seg_.push_back(g);
+      names_.push_back(file_->active()[s]);
+    }
+    return;
+  }
   std::map<std::string, int> index;
   auto node = [&](const std::string& n) {
     if (n == p.network.outlet_node) return -1;
@@ -192,7 +206,26 @@ void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd&
   }
 }
 
+SegmentState Network::file_segment_state(int s, const Eigen::VectorXd& sample) const {
+  const Seg& g = seg_[s];
+  const Eigen::Index i = static_cast<Eigen::Index>(FileNetwork::kSampleValues) * s;
+  SegmentState st{};
+  st.p_up = sample[i];
+  st.p_down = sample[i + 1];
+  st.q_up = sample[i + 2];
+  st.q_down = sample[i + 3];
+  st.p = 0.5 * (st.p_up + st.p_down);
+  st.q = 0.5 * (st.q_up + st.q_down);
+  st.area = g.law.area(st.p);
+  st.resistance = segment_resistance(mu_, g.length, st.area);
+  st.compliance = segment_compliance(g.length, g.law.darea_dp(st.p));
+  st.radius = std::sqrt(st.area / units::pi);
+  st.tau = wall_shear_stress(mu_, st.q, st.area);
+  return st;
+}
+
 SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen::VectorXd& f) const {
+  if (file_) return file_segment_state(s, y);
   const Seg& g = seg_[s];
   SegmentState st{};
   st.p_up = pressure(y, g.from);
@@ -293,6 +326,7 @@ Eigen::VectorXd Network::line_search_newton(double inflow) const {
 }
 
 Eigen::VectorXd Network::steady_state(double inflow) const {
+  if (file_) throw InternalError("Network::steady_state: a network file's steady state is the element engine's");
   require_laws();
   // dy/dt = 0 <=> N(y) = 0 (the node flow balances; f = N / cap has the same roots). Plain Newton from P_out
   // converges on physiological networks in about 7 iterations although its first step raises the residual

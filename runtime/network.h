@@ -13,6 +13,7 @@
 //   [network.segments.active]     from = "active_inlet" to = "active_outlet" active = true  length_cm = 30
 //   [network.segments.downstream] from = "active_outlet" to = "venous"       resistance_mmHg_s_per_mL = 1
 //                                 compliance_mL_per_mmHg = 0.001
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,9 +36,18 @@ struct SegmentState {
   double tau;             // Eq. 3 wall shear stress
 };
 
+class FileNetwork;
+
+// With network.file set the network is the file's (runtime/file_network.h): its segments are the active vessels
+// (p.network.segments order), solve_periodic runs on the element engine, and a sample y of a PeriodicSolution holds
+// P_in, P_out, Q_in, Q_out of every active segment (SI) instead of node pressures; rhs, jacobian and steady_state
+// are the TOML network's only.
 class Network {
  public:
   explicit Network(const Parameters& p);
+
+  bool from_file() const { return file_ != nullptr; }
+  const FileNetwork& file_network() const { return *file_; }
 
   int num_states() const { return static_cast<int>(free_nodes_.size()); }
   const std::vector<std::string>& node_names() const { return free_nodes_; }
@@ -76,8 +86,10 @@ class Network {
   void balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const;
   std::optional<Eigen::VectorXd> plain_newton(double inflow, int max_iterations) const;
   Eigen::VectorXd line_search_newton(double inflow) const;
+  SegmentState file_segment_state(int segment, const Eigen::VectorXd& sample) const;
   std::vector<std::string> free_nodes_, names_;
   std::vector<Seg> seg_;
+  std::shared_ptr<const FileNetwork> file_;  // the file's network (shared by copies; it holds no laws)
   int inlet_ = 0;
   double p_out_ = 0, mu_ = 0;
 };

@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/file_network.h"
 #include "runtime/time_stepper.h"
 
 namespace vasotone {
@@ -185,12 +186,16 @@ SegmentSummary segment_summary(const Network& net, int s, const PeriodicSolution
 PeriodicSolution solve_periodic(const Network& net, const Inflow& inflow, const IntegrationParams& ip,
                                 const Eigen::VectorXd& y0) {
   PeriodicSolution sol;
-  const double T = inflow.period();
-  sol.period = T;
-  const Eigen::VectorXd y = y0.size() == net.num_states() ? y0 : net.steady_state(inflow.mean_flow());
-  auto stepper = make_time_stepper(net, inflow, ip);
-  sol.y_start = run_preliminary_beats(net, inflow, *stepper, ip, y, sol);
-  sample_physical_beats(net, inflow, *stepper, ip, sol.y_start, sol);
+  if (net.from_file()) {  // the element engine (runtime/file_network.h)
+    sol = net.file_network().solve_periodic(net, inflow, ip, y0);
+  } else {
+    const double T = inflow.period();
+    sol.period = T;
+    const Eigen::VectorXd y = y0.size() == net.num_states() ? y0 : net.steady_state(inflow.mean_flow());
+    auto stepper = make_time_stepper(net, inflow, ip);
+    sol.y_start = run_preliminary_beats(net, inflow, *stepper, ip, y, sol);
+    sample_physical_beats(net, inflow, *stepper, ip, sol.y_start, sol);
+  }
   const int ns = static_cast<int>(net.segment_names().size());
   sol.segments.resize(ns);
   for (int s = 0; s < ns; ++s) sol.segments[s] = segment_summary(net, s, sol);

@@ -9,6 +9,7 @@
 #include "common/errors.h"
 #include "common/table_io.h"
 #include "common/units.h"
+#include "runtime/file_network.h"
 #include "runtime/inflow.h"
 #include "runtime/network.h"
 #include "runtime/slow_step.h"
@@ -27,7 +28,8 @@ double schedule_value(const std::vector<double>& times, const std::vector<double
 
 namespace {
 
-std::unique_ptr<Inflow> inflow_at(const Parameters& p, double rate) {
+std::unique_ptr<Inflow> inflow_at(const Parameters& p, const Network& net, double rate) {
+  if (net.from_file()) return net.file_network().inflow_at(rate, p.heart);  // the file's, time-scaled
   if (!p.heart.waveform_csv.empty()) return make_inflow(p);  // a measured waveform fixes its own period
   return std::make_unique<CosinePulse>(rate, p.heart.stroke_volume_at(rate));
 }
@@ -150,7 +152,7 @@ BasalTawss basal_tawss(const Parameters& p, const SegmentModelFactory& make_loca
   const auto& models = own.models;
   const auto& sc = p.scenario;
   const double rate0 = schedule_value(sc.heart_rate_times, sc.heart_rate_values, 0.0, p.heart.rate);
-  const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, rate0));
+  const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, net, rate0));
   BasalTawss b;
   for (int s : active) {
     b.active.push_back(net.segment_names()[s]);
@@ -198,7 +200,7 @@ ScenarioResult run_scenario(const Parameters& p, const SegmentModelFactory& make
 
   // tau_b: the basal state, healthy cross-sections at N = 1 (Sect. 2.4.2).
   const double rate0 = schedule_value(sc.heart_rate_times, sc.heart_rate_values, 0.0, p.heart.rate);
-  const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, rate0));
+  const PeriodicSolution basal = basal_equilibrium(p, net, active, models, *inflow_at(p, net, rate0));
   const RangePolicy range_policy{p.surrogate.out_of_range == OutOfRange::Error, strict_range};
   std::vector<bool> range_noted(na, false);
   try {
@@ -218,7 +220,7 @@ ScenarioResult run_scenario(const Parameters& p, const SegmentModelFactory& make
 
   for (int k = 0; k <= n_steps; ++k) {
     const double t = k * dt;
-    const auto inflow = inflow_at(p, schedule_value(sc.heart_rate_times, sc.heart_rate_values, t, p.heart.rate));
+    const auto inflow = inflow_at(p, net, schedule_value(sc.heart_rate_times, sc.heart_rate_values, t, p.heart.rate));
     SlowStep step;
     step.t = t;
     step.heart_rate = 1.0 / inflow->period();

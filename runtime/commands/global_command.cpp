@@ -13,6 +13,7 @@
 #include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/commands/surrogate_json.h"
+#include "runtime/file_network.h"
 #include "runtime/inflow.h"
 #include "runtime/network.h"
 #include "runtime/waveform_csv.h"
@@ -71,7 +72,8 @@ GlobalResult run_global(const GlobalOptions& o) {
   for (int s : active) net.set_surrogate(s, r.law);
   if (active.empty() && !o.segment.empty()) throw InputError("--segment: the network has no active segment");
   r.report = o.segment.empty() ? (active.empty() ? -1 : active.front()) : net.segment_index(o.segment);
-  const auto inflow = make_inflow(p);
+  const std::unique_ptr<Inflow> inflow =
+      net.from_file() ? net.file_network().inflow_at(p.heart.rate, p.heart) : make_inflow(p);
   r.solution = solve_periodic(net, *inflow, p.integration);
   if (!o.waveform.empty()) write_waveform_csv(o.waveform, net, r.solution);
   r.seconds = seconds_since(t_start);

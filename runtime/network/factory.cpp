@@ -3,6 +3,7 @@
 #include <map>
 
 #include "common/errors.h"
+#include "runtime/network/active_vessel.h"
 #include "runtime/network/blood_vessel.h"
 #include "runtime/network/blood_vessel_crl.h"
 #include "runtime/network/blood_vessel_junction.h"
@@ -36,6 +37,7 @@ const std::map<std::string, Maker>& table() {
       {"RCR", make<RcrBC>},
       {"CORONARY", make<CoronaryBC>},
       {"CORONARY_VAR_RES", make<CoronaryVarResBC>},
+      {"ActiveVessel", make<ActiveVessel>},
   };
   return kinds;
 }

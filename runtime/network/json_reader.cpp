@@ -95,9 +95,14 @@ BlockValues block_values(const json* obj, const std::string& name, const std::st
 }
 
 std::unique_ptr<Element> make_block(const json* values, const std::string& name, const std::string& kind,
-                                    const std::string& where, Category want, const char* section) {
+                                    const std::string& where, Category want, const char* section,
+                                    const BlockMaker& maker) {
   BlockValues v = block_values(values, name, kind, where);
-  std::unique_ptr<Element> e = make_element(v);
+  std::unique_ptr<Element> e = maker ? maker(v) : nullptr;
+  if (e)
+    v.finish();
+  else
+    e = make_element(v);
   if (e->category() != want)
     throw InputError("block '" + name + "': type '" + kind + "' cannot be used in '" + section + "'");
   return e;
@@ -158,7 +163,7 @@ std::string block_name(const json& item, const char* key, const std::string& sec
   return text(member(item, key, where), where, key);
 }
 
-void read_vessels(const json& vessels, NetworkModel& m, std::map<long, std::string>& ids) {
+void read_vessels(const json& vessels, NetworkModel& m, std::map<long, std::string>& ids, const BlockMaker& maker) {
   require_array(vessels, "vessels");
   for (std::size_t i = 0; i < vessels.size(); ++i) {
     const json& v = vessels[i];
@@ -174,7 +179,7 @@ void read_vessels(const json& vessels, NetworkModel& m, std::map<long, std::stri
     ids[id] = name;
     if (v.contains("vessel_length")) number(v["vessel_length"], w, "vessel_length");
     const std::string kind = text(member(v, "zero_d_element_type", w), w, "zero_d_element_type");
-    m.add(make_block(&member(v, "zero_d_element_values", w), name, kind, w, Category::Vessel, "vessels"));
+    m.add(make_block(&member(v, "zero_d_element_values", w), name, kind, w, Category::Vessel, "vessels", maker));
     if (!v.contains("boundary_conditions")) continue;
     const json& bc = v["boundary_conditions"];
     require_object(bc, w + ": boundary_conditions");
@@ -184,7 +189,7 @@ void read_vessels(const json& vessels, NetworkModel& m, std::map<long, std::stri
   }
 }
 
-void read_boundary_conditions(const json& bcs, NetworkModel& m) {
+void read_boundary_conditions(const json& bcs, NetworkModel& m, const BlockMaker& maker) {
   require_array(bcs, "boundary_conditions");
   for (std::size_t i = 0; i < bcs.size(); ++i) {
     const json& b = bcs[i];
@@ -192,7 +197,7 @@ void read_boundary_conditions(const json& bcs, NetworkModel& m) {
     const std::string w = "boundary condition '" + name + "'";
     check_keys(b, {"bc_name", "bc_type", "bc_values"}, w);
     const std::string kind = text(member(b, "bc_type", w), w, "bc_type");
-    m.add(make_block(&member(b, "bc_values", w), name, kind, w, Category::Boundary, "boundary_conditions"));
+    m.add(make_block(&member(b, "bc_values", w), name, kind, w, Category::Boundary, "boundary_conditions", maker));
   }
 }
 
@@ -230,7 +235,7 @@ void read_junctions(const json& junctions, NetworkModel& m, const std::map<long,
                w);
     const std::string kind = text(member(j, "junction_type", w), w, "junction_type");
     const json* values = j.contains("junction_values") ? &j["junction_values"] : nullptr;
-    m.add(make_block(values, name, kind, w, Category::Junction, "junctions"));
+    m.add(make_block(values, name, kind, w, Category::Junction, "junctions", BlockMaker()));
     for (const std::string& up : junction_ends(j, w, "inlet_vessels", "inlet_blocks", ids)) m.connect(up, name);
     for (const std::string& down : junction_ends(j, w, "outlet_vessels", "outlet_blocks", ids)) m.connect(name, down);
   }
@@ -292,7 +297,7 @@ std::size_t count_blocks(const json& root) {
   return n;
 }
 
-NetworkFile build(const json& root) {
+NetworkFile build(const json& root, const BlockMaker& maker) {
   require_object(root, "the file");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string& k = it.key();
@@ -315,8 +320,8 @@ NetworkFile build(const json& root) {
   f.simulation = read_simulation(member(root, "simulation_parameters", "the file"));
   f.model = std::make_unique<NetworkModel>();
   std::map<long, std::string> ids;
-  if (root.contains("vessels")) read_vessels(root["vessels"], *f.model, ids);
-  read_boundary_conditions(member(root, "boundary_conditions", "the file"), *f.model);
+  if (root.contains("vessels")) read_vessels(root["vessels"], *f.model, ids, maker);
+  read_boundary_conditions(member(root, "boundary_conditions", "the file"), *f.model, maker);
   if (root.contains("junctions")) read_junctions(root["junctions"], *f.model, ids);
   if (f.model->elements().empty()) throw InputError("the network has no blocks");
   f.model->finalize();
@@ -382,6 +387,10 @@ std::string overflow_message(const std::string& text, const std::string& what) {
 }  // namespace
 
 NetworkFile read_network_text(const std::string& text, const std::string& source) {
+  return read_network_text(text, source, BlockMaker());
+}
+
+NetworkFile read_network_text(const std::string& text, const std::string& source, const BlockMaker& maker) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(source + ": empty file");
   if (nesting_depth(text) > kMaxDepth)
     throw InputError(source + ": JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
@@ -394,7 +403,7 @@ NetworkFile read_network_text(const std::string& text, const std::string& source
     throw InputError(source + ": not valid JSON: " + e.what());
   }
   try {
-    return build(root);
+    return build(root, maker);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   } catch (const json::exception& e) {

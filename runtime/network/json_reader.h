@@ -5,9 +5,11 @@
 // Every error is an InputError of one line naming the file, the block and the key. Limits: files up to
 // kMaxFileBytes, networks up to kMaxBlocks blocks (larger inputs are refused before they are parsed or built).
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 
+#include "runtime/network/block_values.h"
 #include "runtime/network/model.h"
 #include "runtime/network/simulation.h"
 
@@ -26,5 +28,11 @@ struct NetworkFile {
 NetworkFile read_network_file(const std::string& path);
 // `source` names the input in messages.
 NetworkFile read_network_text(const std::string& text, const std::string& source);
+
+// A block the caller builds instead of the factory (a study's active vessel, its inflow scaled to the heart rate;
+// runtime/file_network.h): called with every vessel's and boundary condition's values before the factory; returns
+// null to leave the block to the factory. Values it does not take are refused as usual.
+using BlockMaker = std::function<std::unique_ptr<Element>(BlockValues&)>;
+NetworkFile read_network_text(const std::string& text, const std::string& source, const BlockMaker& maker);
 
 }  // namespace vasotone::network

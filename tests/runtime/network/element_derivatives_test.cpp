@@ -63,6 +63,17 @@ std::vector<std::string> networks() {
              {"bc_name": "VR", "bc_type": "CORONARY_VAR_RES", "bc_values": {"Ra1": 1.0, "Ra2_min": 0.5, "Ra2_max": 3.0, "T_vc": 0.3,
               "T_vr": 0.4, "Rv1": 3.0, "Ca": 0.1, "Cc": 0.2, "Pim": [1.0, 1.0], "t": [0.0, 1.0], "P_v": 0.2}},
              {"bc_name": "P", "bc_type": "PRESSURE", "bc_values": {"P": [0.3, 0.3], "t": [0.0, 1.0]}}]})",
+      // FLOW -> ActiveVessel -> BloodVesselCRL -> RCR: units and law chosen so that R(p), C(p) and their slopes
+      // are of order 1 over the random pressures (A from 0.5 to 1.5 m^2 over p = -2 .. 2 Pa)
+      "{" + kSim + "\"vessels\": [" +
+          vessel(0, "act", "ActiveVessel",
+                 R"({"length_m": 1.0, "viscosity_Pa_s": 0.05, "a_m2": 1.0, "b": 3.0, "c_Pa": 1.0, "d_m2": 0.5,
+                     "L": 0.7, "stenosis_coefficient": 1.5, "pressure_unit_Pa": 1.0, "flow_unit_m3_per_s": 1.0})",
+                 R"({"inlet": "IN"})") +
+          ", " + vessel(1, "v1", "BloodVesselCRL", full, R"({"outlet": "OUT"})") +
+          R"(], "junctions": [{"junction_name": "J", "junction_type": "NORMAL_JUNCTION", "inlet_vessels": [0], "outlet_vessels": [1]}],
+             "boundary_conditions": [)" +
+          kInflow + R"(, {"bc_name": "OUT", "bc_type": "RCR", "bc_values": {"Rp": 2.0, "C": 0.3, "Rd": 5.0}}]})",
   };
 }
 

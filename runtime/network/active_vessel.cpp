@@ -1,0 +1,59 @@
+#include "runtime/network/active_vessel.h"
+
+#include <cmath>
+
+namespace vasotone::network {
+
+namespace {
+Surrogate eq27_law(BlockValues& v) {
+  const Eq27 basal = Eq27::table4_basal();
+  const double a = v.scalar("a_m2", basal.a), b = v.scalar("b", basal.b), c = v.scalar("c_Pa", basal.c, Sign::Positive),
+               d = v.scalar("d_m2", basal.d);
+  return Surrogate::eq27(a, b, c, d);
+}
+}  // namespace
+
+ActiveVessel::ActiveVessel(BlockValues& v)
+    : Element(v.block(), v.kind()), length_(v.scalar("length_m", Sign::Positive)),
+      mu_(v.scalar("viscosity_Pa_s", Sign::Positive)), L_(v.scalar("L", 0.0, Sign::NonNegative)),
+      S_(v.scalar("stenosis_coefficient", 0.0)), u_p_(v.scalar("pressure_unit_Pa", units::mmHg, Sign::Positive)),
+      u_q_(v.scalar("flow_unit_m3_per_s", units::mL_per_s, Sign::Positive)), law_(eq27_law(v)) {}
+
+void ActiveVessel::laws(double p, double& R, double& dR, double& C, double& dC) const {
+  const double ps = p * u_p_;
+  double A, dA;
+  law_.area_and_slope(ps, A, dA);
+  const double d2A = law_.d2area_dp2(ps);
+  const double R_si = segment_resistance(mu_, length_, A), C_si = segment_compliance(length_, dA);
+  R = R_si * u_q_ / u_p_;
+  dR = -2.0 * R_si * dA / A * u_q_;  // dR_file/dp_file = dR_si/dp_si u_p u_q / u_p
+  C = C_si * u_p_ / u_q_;
+  dC = length_ * d2A * u_p_ * u_p_ / u_q_;
+}
+
+void ActiveVessel::update_constant(DaeSystem& s, const Context&) const {
+  const Node &a = *in_[0], &b = *out_[0];
+  set(s.F, row(0), a.pressure, 1.0);
+  set(s.F, row(0), b.pressure, -1.0);
+  set(s.E, row(0), b.flow, -L_);
+  set(s.F, row(1), a.flow, 1.0);
+  set(s.F, row(1), b.flow, -1.0);
+}
+
+void ActiveVessel::update_solution(DaeSystem& s, const Context&, const Eigen::VectorXd& y,
+                                   const Eigen::VectorXd& yd) const {
+  const Node &a = *in_[0], &b = *out_[0];
+  const double p = 0.5 * (y[a.pressure] + y[b.pressure]), Q = y[b.flow], dP = yd[a.pressure];
+  double R, dR, C, dC;
+  laws(p, R, dR, C, dC);
+  s.c_y[row(0)] = -R * Q - S_ * std::abs(Q) * Q;
+  set(s.D_y, row(0), a.pressure, -0.5 * dR * Q);
+  set(s.D_y, row(0), b.pressure, -0.5 * dR * Q);
+  set(s.D_y, row(0), b.flow, -R - 2.0 * S_ * std::abs(Q));
+  s.c_y[row(1)] = -C * dP;
+  set(s.D_y, row(1), a.pressure, -0.5 * dC * dP);
+  set(s.D_y, row(1), b.pressure, -0.5 * dC * dP);
+  set(s.D_yd, row(1), a.pressure, -C);
+}
+
+}  // namespace vasotone::network

@@ -315,7 +315,7 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
     const std::string key = "network.segments." + v.block();
     if (v.kind() != "BloodVessel" && v.kind() != "BloodVesselCRL")
       throw InputError(key + ": block '" + v.block() + "' of " + path_ + " is a " + v.kind() +
-                       "; only a vessel (BloodVessel or BloodVesselCRL) can be active");
+                       " block; only a vessel (BloodVessel or BloodVesselCRL) can be active");
     (void)v.scalar("R_poiseuille", nw::Sign::NonNegative);  // replaced by R(p), C(p)
     (void)v.scalar("C", 0.0, nw::Sign::NonNegative);
     std::map<std::string, nw::BlockValue> values = {

@@ -1,0 +1,135 @@
+// Studies on a network file (runtime/file_network.h, docs/network.md "Studies on a network file"): the ActiveVessel
+// law against Eq. 1 in SI, pipelines/networks/paper.json against the TOML default network (the same model: basal
+// TAWSS and tau_b within 1e-9 with backward Euler on both), the inflow's heart-rate scaling, and bad keys.
+#include <cmath>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "common/config.h"
+#include "common/errors.h"
+#include "runtime/file_network.h"
+#include "runtime/inflow.h"
+#include "runtime/local_model.h"
+#include "runtime/network.h"
+#include "runtime/network/active_vessel.h"
+#include "runtime/network/factory.h"
+#include "runtime/periodic.h"
+#include "runtime/scenario_runner.h"
+
+using namespace vasotone;
+
+namespace {
+
+const std::string kPaper = std::string(VASOTONE_SOURCE_DIR) + "/pipelines/networks/paper.json";
+const std::string kTable = std::string(VASOTONE_SOURCE_DIR) + "/tables/default.h5";
+
+// The default parameters with backward Euler (its steps on the file's inflow samples: T/2000 is every fourth of
+// the 8001 samples) and a periodic tolerance at round-off, so that both networks converge to the same beat.
+Parameters fixed_step(const std::string& toml) {
+  Parameters p;
+  apply_toml_text(p, "[integration]\nmethod = \"backward-euler\"\nperiodic_tolerance = 1e-12\n" + toml, "test");
+  validate(p);
+  return p;
+}
+
+Parameters paper_file() {
+  return fixed_step("[network]\nfile = \"" + kPaper + "\"\n[network.segments.active]\nactive = true\n");
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+std::unique_ptr<Inflow> inflow_of(const Parameters& p, const Network& net) {
+  return net.from_file() ? std::unique_ptr<Inflow>(net.file_network().inflow_at(p.heart.rate, p.heart))
+                         : make_inflow(p);
+}
+
+SegmentSummary global_active(const Parameters& p) {
+  Network net(p);
+  const int s = net.segment_index("active");
+  net.set_surrogate(s, Surrogate::table4_basal());
+  return solve_periodic(net, *inflow_of(p, net), p.integration).segments[s];
+}
+
+}  // namespace
+
+TEST_CASE("network file: ActiveVessel's R(p), C(p) are Eq. 1 of the lumen law, converted to the file's units",
+          "[network][file]") {
+  network::BlockValues v("act", "ActiveVessel",
+                         {{"length_m", {{0.3}}}, {"viscosity_Pa_s", {{4e-3}}}});  // units: mmHg, mL/s (defaults)
+  const auto e = network::make_element(v);
+  auto& act = dynamic_cast<network::ActiveVessel&>(*e);
+  const Surrogate law = Surrogate::table4_basal();
+  act.set_law(law);
+  for (double p_mmHg : {40.0, 93.9, 150.0}) {
+    double R, dR, C, dC;
+    act.laws(p_mmHg, R, dR, C, dC);
+    const double p = p_mmHg * units::mmHg, A = law.area(p);
+    CHECK(relative(R, segment_resistance(4e-3, 0.3, A) / units::mmHg_s_per_mL) < 1e-14);
+    CHECK(relative(C, segment_compliance(0.3, law.darea_dp(p)) / units::mL_per_mmHg) < 1e-14);
+    // the slopes against central differences in the file's pressure unit
+    const double h = 1e-3;
+    double Rp, Rm, Cp, Cm, x;
+    act.laws(p_mmHg + h, Rp, x, Cp, x);
+    act.laws(p_mmHg - h, Rm, x, Cm, x);
+    CHECK(std::abs(dR - (Rp - Rm) / (2 * h)) < 1e-6 * std::abs(dR));
+    CHECK(std::abs(dC - (Cp - Cm) / (2 * h)) < 1e-6 * std::abs(dC));
+  }
+}
+
+TEST_CASE("network file: paper.json gives the TOML default network's basal TAWSS within 1e-9", "[network][file]") {
+  const SegmentSummary file = global_active(paper_file()), toml = global_active(fixed_step(""));
+  INFO("TAWSS file " << file.tawss << " Pa, TOML " << toml.tawss << " Pa");
+  CHECK(relative(file.tawss, toml.tawss) < 1e-9);
+  CHECK(relative(file.p_mean, toml.p_mean) < 1e-9);
+  CHECK(relative(file.p_max, toml.p_max) < 1e-9);
+  CHECK(relative(file.r_mean, toml.r_mean) < 1e-9);
+  CHECK(relative(file.R_mean, toml.R_mean) < 1e-9);
+  CHECK(relative(file.C_mean, toml.C_mean) < 1e-9);
+  CHECK(relative(file.q_mean, toml.q_mean) < 1e-9);
+}
+
+TEST_CASE("network file: paper.json gives the TOML default's tau_b (run's basal state, table path) within 1e-9",
+          "[network][file]") {
+  LocalModelOptions o;
+  o.table_path = kTable;
+  o.fallback = Fallback::Error;
+  const auto tau_b = [&](const Parameters& p) {
+    return basal_tawss(p, [&]() { return make_table_local_model(p, o); }).tau_b;
+  };
+  const double file = tau_b(paper_file()), toml = tau_b(fixed_step(""));
+  INFO("tau_b file " << file << " Pa, TOML " << toml << " Pa");
+  CHECK(relative(file, toml) < 1e-9);
+}
+
+TEST_CASE("network file: the heart rate time-scales the file's inflow, stroke volume or cardiac output held",
+          "[network][file]") {
+  Parameters p = paper_file();
+  const FileNetwork net(p);
+  const auto base = net.inflow_at(1.0, p.heart);
+  const double volume = base->mean_flow() * base->period();
+  CHECK(std::abs(volume / (5.6e-3 / 60.0) - 1) < 1e-6);  // Eq. 31's V_h, sampled at 8001 points
+  const auto fast = net.inflow_at(2.0, p.heart);
+  CHECK(fast->period() == Approx(0.5).epsilon(1e-15));
+  CHECK(relative(fast->mean_flow() * fast->period(), volume) < 1e-12);  // stroke volume held
+  CHECK(fast->flow(0.1) == Approx(2.0 * base->flow(0.2)).epsilon(1e-14));
+  p.heart.held_constant = HeldConstant::CardiacOutput;
+  const auto co = net.inflow_at(2.0, p.heart);
+  CHECK(relative(co->mean_flow(), base->mean_flow()) < 1e-12);  // cardiac output held
+}
+
+TEST_CASE("network file: a segment that is no vessel of the file is refused naming its key", "[network][file]") {
+  const auto refused = [](const std::string& segment) {
+    Parameters p = fixed_step("[network]\nfile = \"" + kPaper + "\"\n[network.segments." + segment +
+                              "]\nactive = true\n");
+    try {
+      Network net(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(refused("nosuch"), Catch::Contains("network.segments.nosuch") && Catch::Contains("has no vessel"));
+  CHECK_THAT(refused("heart"), Catch::Contains("network.segments.heart") && Catch::Contains("FLOW block"));
+  CHECK_THAT(refused("active_inlet"), Catch::Contains("NORMAL_JUNCTION"));
+}

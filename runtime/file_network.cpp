@@ -27,6 +27,10 @@ namespace vasotone {
 namespace nw = network;
 namespace nl = nonlinear;
 
+const char* file_network_integrator(IntegrationMethod method) {
+  return method == IntegrationMethod::BackwardEuler ? "backward-euler" : "generalized-alpha";
+}
+
 FileInflow::FileInflow(std::vector<nw::TimeSeries> flows, double flow_unit, double period0, double time_scale,
                        double amplitude)
     : flows_(std::move(flows)), u_q_(flow_unit), period0_(period0), k_(time_scale), a_(amplitude) {}
@@ -314,8 +318,8 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
     if (it == wanted.end()) return nullptr;
     const std::string key = "network.segments." + v.block();
     if (v.kind() != "BloodVessel" && v.kind() != "BloodVesselCRL")
-      throw InputError(key + ": block '" + v.block() + "' of " + path_ + " is a " + v.kind() +
-                       " block; only a vessel (BloodVessel or BloodVesselCRL) can be active");
+      throw InputError(key + ": block '" + v.block() + "' is of type " + v.kind() +
+                       "; only a vessel of type BloodVessel or BloodVesselCRL can be active");
     (void)v.scalar("R_poiseuille", nw::Sign::NonNegative);  // replaced by R(p), C(p)
     (void)v.scalar("C", 0.0, nw::Sign::NonNegative);
     std::map<std::string, nw::BlockValue> values = {
@@ -332,7 +336,7 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
     if (!found[i]) {
       const nw::Element* e = b->file.model->find(active_[i]);
       throw InputError(key + ": " + path_ + " has no vessel named '" + active_[i] + "'" +
-                       (e ? " (it is a " + e->kind() + " block)" : ""));
+                       (e ? " (it is a block of type " + e->kind() + ")" : ""));
     }
     for (const auto& e : b->file.model->elements())
       if (e->name() == active_[i]) b->active.push_back(dynamic_cast<nw::ActiveVessel*>(e.get()));

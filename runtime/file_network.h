@@ -40,6 +40,9 @@ class ActiveVessel;
 struct SimulationParameters;
 }  // namespace network
 
+// The integrator a network file runs with integration.method: "backward-euler", else "generalized-alpha".
+const char* file_network_integrator(IntegrationMethod method);
+
 // The file's inflow at a heart rate: the sum of its FLOW boundary conditions, time-scaled by k and scaled by a.
 class FileInflow : public Inflow {
  public:

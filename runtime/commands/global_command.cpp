@@ -81,6 +81,7 @@ GlobalResult run_global(const GlobalOptions& o) {
   for (std::size_t s = 0; s < r.segments.size(); ++s)
     r.active.push_back(std::find(active.begin(), active.end(), static_cast<int>(s)) != active.end());
   r.method = p.integration.method;
+  r.integrator = net.from_file() ? file_network_integrator(r.method) : to_string(r.method);
   r.physical_beats = p.integration.physical_beats;
   r.waveform = o.waveform;
   return r;
@@ -102,6 +103,7 @@ Json global_json(const GlobalResult& r) {
   j["physical_beats"] = r.physical_beats;
   j["heart_rate_bpm"] = 60.0 / sol.period;
   j["method"] = to_string(r.method);
+  j["integrator"] = r.integrator;
   j["steps"] = sol.steps;
   j["surrogate"] = eq27_json(r.law);
   Json segs = Json::object();
@@ -123,7 +125,7 @@ std::string global_text(const GlobalResult& r) {
         m.q_mean / units::mL_per_s, m.r_mean / units::mm, m.r_min / units::mm, m.r_max / units::mm);
   }
   h += fmt::format("{}: periodic after {} beats (change {:.1e}), {} physical beats, {} steps, {:.2f} ms\n",
-                   to_string(r.method), sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps,
+                   r.integrator, sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps,
                    r.seconds * 1e3);
   if (!r.waveform.empty()) h += "waveforms written to " + r.waveform + "\n";
   return h;

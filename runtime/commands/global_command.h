@@ -25,6 +25,7 @@ struct GlobalResult {
   Surrogate law;                      // of every active segment
   PeriodicSolution solution;
   IntegrationMethod method = IntegrationMethod::Cvode;  // integration.method
+  std::string integrator;  // what ran: integration.method's name, or a network file's (file_network_integrator)
   int physical_beats = 0;
   std::string waveform;               // the CSV written, or empty
   double seconds = 0;                 // wall time: parameters, solve and CSV

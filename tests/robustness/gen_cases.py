@@ -263,5 +263,32 @@ lines += [
     'guard-cal-curves | 2 | --allow-long | calibrate @C@/cal_curves.toml',
     'guard-run-steps | 2 | --allow-long | run @C@/scenario_million_steps.toml --out out/x',
 ]
+# ---- Studies on a network file (issue 25 item 4, helper netscen): [network] file and the segments that make its
+# vessels active; the configs are tests/robustness/network_file/*.toml (relative paths to pipelines/networks/).
+NF = "@S@/tests/robustness/network_file"
+lines.append("# Network files in studies: a segment that is no vessel of the file, a key a file vessel does not take, a")
+lines.append("# missing or broken file, a file without inflow; the good file and a two-vessel study on the table path.")
+case("netfile-good-global", 0, "TAWSS", f"global --config {NF}/paper-active.toml")
+case("netfile-good-run", 0, "tau_b", f"run @S@/pipelines/scenarios/basal.toml --config {NF}/paper-active.toml --out out/x")
+case("netfile-two-active-run", 0, "tau_b", "run @S@/pipelines/studies/two-active-file.toml --fallback error --out out/x")
+case("netfile-unknown-vessel", 2, "network.segments.nosuch: ", f"global --config {NF}/unknown-vessel.toml")
+case("netfile-unknown-vessel-run", 2, "network.segments.nosuch: ",
+     f"run @S@/pipelines/scenarios/basal.toml --config {NF}/unknown-vessel.toml --out out/x")
+case("netfile-boundary-condition", 2, "network.segments.heart: block 'heart' is of type FLOW",
+     f"global --config {NF}/boundary-condition.toml")
+case("netfile-junction", 2, "network.segments.active_inlet: ", f"global --config {NF}/junction.toml")
+case("netfile-active-kind", 2, "network.segments.a: block 'a' is of type ActiveVessel", f"global --config {NF}/active-kind.toml")
+case("netfile-from-key", 2, "network.segments.active.from: not used with network.file", f"global --config {NF}/from-key.toml")
+case("netfile-inactive", 2, "network.segments.active.active: ", f"global --config {NF}/inactive.toml")
+case("netfile-missing-file", 2, "does not exist", f"global --config {NF}/missing-file.toml")
+case("netfile-broken-json", 2, "not valid JSON", f"global --config {NF}/broken-json.toml")
+case("netfile-no-flow", 2, "has no FLOW boundary condition", f"global --config {NF}/no-flow.toml")
+case("netfile-waveform", 2, "heart.waveform_csv: not used with network.file", f"global --config {NF}/waveform.toml")
+case("netfile-units", 2, "network.file_units: must be one of", f"global --config {NF}/units.toml")
+case("netfile-set-unknown", 2, "network.segments.nosuch: ",
+     "global --set network.file=@S@/pipelines/networks/paper.json --set network.segments.nosuch.active=true")
+case("netfile-set-default-dropped", 0, "TAWSS",
+     "global --set network.file=@S@/pipelines/networks/paper.json --set network.segments.active.active=true")
+# ---- end of the network-file block
 open(__import__("os").path.join(__import__("os").path.dirname(__file__), "cases.txt"), "w").write("\n".join(lines) + "\n")
 print(sum(1 for l in lines if l and not l.startswith("#")), "cases")

@@ -130,6 +130,6 @@ TEST_CASE("network file: a segment that is no vessel of the file is refused nami
     return std::string("accepted");
   };
   CHECK_THAT(refused("nosuch"), Catch::Contains("network.segments.nosuch") && Catch::Contains("has no vessel"));
-  CHECK_THAT(refused("heart"), Catch::Contains("network.segments.heart") && Catch::Contains("FLOW block"));
-  CHECK_THAT(refused("active_inlet"), Catch::Contains("NORMAL_JUNCTION"));
+  CHECK_THAT(refused("heart"), Catch::Contains("network.segments.heart") && Catch::Contains("of type FLOW"));
+  CHECK_THAT(refused("active_inlet"), Catch::Contains("network.segments.active_inlet") && Catch::Contains("NORMAL_JUNCTION"));
 }

@@ -289,6 +289,8 @@ case("netfile-set-unknown", 2, "network.segments.nosuch: ",
      "global --set network.file=@S@/pipelines/networks/paper.json --set network.segments.nosuch.active=true")
 case("netfile-set-default-dropped", 0, "TAWSS",
      "global --set network.file=@S@/pipelines/networks/paper.json --set network.segments.active.active=true")
+case("netfile-systemic-no-tables", 2, "segment 'carotid_common_left' (artery common-carotid): no table",
+     "run @S@/pipelines/studies/systemic.toml --fallback error --out out/x")
 # ---- end of the network-file block
 open(__import__("os").path.join(__import__("os").path.dirname(__file__), "cases.txt"), "w").write("\n".join(lines) + "\n")
 print(sum(1 for l in lines if l and not l.startswith("#")), "cases")

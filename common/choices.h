@@ -25,7 +25,7 @@ enum class Dysfunction { ShearResponse, TotalProduction };      // endothelium.d
 enum class SurrogateLaw { Pchip, Eq27 };                        // surrogate.law
 enum class OutOfRange { Error, Note };                          // surrogate.out_of_range
 enum class ScenarioMode { Coupled, Local };                     // scenario.mode
-enum class NetworkFileUnits { MmHgMlS, Cgs, Si };              // network.file_units
+enum class NetworkFileUnits { MmHgMlS, Cgs, Si };               // network.file_units
 enum class Fallback : int { Full = 0, Error = 1 };              // --fallback (not a parameter: a run option)
 
 // The one list of names per enum.

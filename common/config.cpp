@@ -567,13 +567,13 @@ std::string parameters_markdown() {
             "(docs/arteries.md) | vasotone |\n"
             "| `[network.segments.NAME.SECTION]` | inline overrides of the segment's own artery, applied after "
             "`local` (`--set network.segments.NAME.SECTION.key=value`) | vasotone |\n";
-      md += "\nWith `file` (a network in svZeroDSolver's JSON format, docs/network.md \"Studies on a network file\") the\n"
-            "file is the network and drops the segments above; `[network.segments.NAME]` then makes the file's vessel\n"
-            "NAME (a `BloodVessel` or `BloodVesselCRL`) active, with the keys `active = true` (required), `length_cm`,\n"
-            "`pathology`, `local` and the `[network.segments.NAME.SECTION]` tables; `from`, `to`, the resistance and\n"
-            "the compliance come from the file and are refused. `inlet_node`, `outlet_node`, `outlet_pressure_mmHg`\n"
-            "and `heart.stroke_volume_mL` are not used; the heart rate time-scales the file's FLOW inflow\n"
-            "(`heart.held_constant` as for the TOML heart); `heart.waveform_csv` is refused.\n";
+      md += "\nWith `file` (a network in svZeroDSolver's JSON format, docs/network.md \"Studies on a network file\")\n"
+            "the file is the network and drops the segments above; `[network.segments.NAME]` then makes the file's\n"
+            "vessel NAME (a `BloodVessel` or `BloodVesselCRL`) active, with the keys `active = true` (required),\n"
+            "`length_cm`, `pathology`, `local` and the `[network.segments.NAME.SECTION]` tables; `from`, `to`, the\n"
+            "resistance and the compliance come from the file and are refused. `inlet_node`, `outlet_node`,\n"
+            "`outlet_pressure_mmHg` and `heart.stroke_volume_mL` are not used; the heart rate time-scales the file's\n"
+            "FLOW inflow (`heart.held_constant` as for the TOML heart); `heart.waveform_csv` is refused.\n";
     }
     md += "\n";
   }

@@ -171,16 +171,17 @@ void NetworkParams::describe(KeyList& k) {
 
 double NetworkParams::file_pressure_unit() const {
   switch (file_units) {
-    case NetworkFileUnits::MmHgMlS: return units::mmHg;
-    case NetworkFileUnits::Cgs: return 0.1;  // 1 dyn/cm^2 = 0.1 Pa
-    case NetworkFileUnits::Si: return 1.0;
+    case NetworkFileUnits::MmHgMlS:
+      return units::mmHg;
+    case NetworkFileUnits::Cgs:
+      return 0.1;  // 1 dyn/cm^2 = 0.1 Pa
+    case NetworkFileUnits::Si:
+      return 1.0;
   }
   return units::mmHg;
 }
 
-double NetworkParams::file_flow_unit() const {
-  return file_units == NetworkFileUnits::Si ? 1.0 : units::mL_per_s;
-}
+double NetworkParams::file_flow_unit() const { return file_units == NetworkFileUnits::Si ? 1.0 : units::mL_per_s; }
 
 void IntegrationParams::describe(KeyList& k) {
   k.choice("method", method,
@@ -517,16 +518,18 @@ void check_file_segments(const NetworkParams& net) {
   for (const auto& [name, s] : net.segments) {
     const std::string where = "network.segments." + name;
     check_name(name, "network.segments.NAME", true);
-    const char* unused = !s.from.empty()        ? "from"
-                         : !s.to.empty()        ? "to"
-                         : s.resistance != 0.0  ? "resistance_mmHg_s_per_mL"
-                         : s.compliance != 0.0  ? "compliance_mL_per_mmHg"
-                                                : nullptr;
+    const char* unused = !s.from.empty()       ? "from"
+                         : !s.to.empty()       ? "to"
+                         : s.resistance != 0.0 ? "resistance_mmHg_s_per_mL"
+                         : s.compliance != 0.0 ? "compliance_mL_per_mmHg"
+                                               : nullptr;
     if (unused)
-      throw InputError(where + "." + unused + ": not used with network.file (the file gives the vessel's connections, R "
+      throw InputError(where + "." + unused +
+                       ": not used with network.file (the file gives the vessel's connections, R "
                        "and C; a segment names an active vessel of the file: active, length_cm, pathology, local)");
     if (!s.active)
-      throw InputError(where + ".active: with network.file a segment names a vessel of the file to make active (set "
+      throw InputError(where +
+                       ".active: with network.file a segment names a vessel of the file to make active (set "
                        "active = true)");
   }
 }
@@ -578,8 +581,9 @@ void validate(const Parameters& p) {
   const auto& net = p.network;
   if (!net.file.empty()) {
     if (!p.heart.waveform_csv.empty())
-      throw InputError("heart.waveform_csv: not used with network.file (the file's FLOW boundary conditions are the "
-                       "inflow)");
+      throw InputError(
+          "heart.waveform_csv: not used with network.file (the file's FLOW boundary conditions are the "
+          "inflow)");
     check_file_segments(net);
     return;
   }

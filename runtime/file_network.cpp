@@ -136,7 +136,7 @@ nw::State steady_state(nw::NetworkModel& m) {
   if (!plain.solve(p, y).converged()) {
     y.setZero();
     nl::NewtonSolver<nl::ArmijoBacktracking, nl::EveryIteration, nl::RelativeIncrement> searched({100}, {}, {},
-                                                                                                  {1e-12});
+                                                                                                 {1e-12});
     const nl::Result r = searched.solve(p, y);
     if (!r.converged()) throw SolverError("network file: the steady state did not converge: " + r.message());
   }
@@ -161,8 +161,7 @@ class BeatRunner {
   BeatRunner(nw::NetworkModel& m, const std::vector<nw::ActiveVessel*>& active, const nw::SimulationParameters& sim,
              const IntegrationParams& ip, double T, double u_p, double u_q)
       : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(beat_sample_times(T, ip.samples_per_beat)),
-        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat),
-        be_(m) {
+        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m) {
     if (!backward_euler_)
       ga_ = std::make_unique<nw::GeneralizedAlpha>(m, dt_nominal_, sim.rho_infty, sim.absolute_tolerance,
                                                    sim.max_nonlinear_iterations, false);
@@ -322,10 +321,12 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
                        "; only a vessel of type BloodVessel or BloodVesselCRL can be active");
     (void)v.scalar("R_poiseuille", nw::Sign::NonNegative);  // replaced by R(p), C(p)
     (void)v.scalar("C", 0.0, nw::Sign::NonNegative);
-    std::map<std::string, nw::BlockValue> values = {
-        {"length_m", {{length_[it->second]}}},     {"viscosity_Pa_s", {{viscosity_}}},
-        {"L", {{v.scalar("L", 0.0, nw::Sign::NonNegative)}}}, {"stenosis_coefficient", {{v.scalar("stenosis_coefficient", 0.0)}}},
-        {"pressure_unit_Pa", {{u_p_}}},            {"flow_unit_m3_per_s", {{u_q_}}}};
+    std::map<std::string, nw::BlockValue> values = {{"length_m", {{length_[it->second]}}},
+                                                    {"viscosity_Pa_s", {{viscosity_}}},
+                                                    {"L", {{v.scalar("L", 0.0, nw::Sign::NonNegative)}}},
+                                                    {"stenosis_coefficient", {{v.scalar("stenosis_coefficient", 0.0)}}},
+                                                    {"pressure_unit_Pa", {{u_p_}}},
+                                                    {"flow_unit_m3_per_s", {{u_q_}}}};
     nw::BlockValues av(v.block(), "ActiveVessel", std::move(values));
     found[it->second] = true;
     return nw::make_element(av);
@@ -380,7 +381,8 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
       change = std::max(change, std::abs(phi[i] - x[i]));
       scale = std::max(scale, std::abs(phi[i]));
     }
-    if (!phi.allFinite()) throw SolverError("periodic steady state: non-finite state after beat " + std::to_string(beats));
+    if (!phi.allFinite())
+      throw SolverError("periodic steady state: non-finite state after beat " + std::to_string(beats));
     sol.periodic_change = change / scale;
     sol.beats_to_periodic = beats;
     if (sol.periodic_change < ip.periodic_tolerance) break;

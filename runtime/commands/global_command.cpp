@@ -124,9 +124,9 @@ std::string global_text(const GlobalResult& r) {
         r.segments[r.report], m.tawss, m.p_mean / units::mmHg, m.p_min / units::mmHg, m.p_max / units::mmHg,
         m.q_mean / units::mL_per_s, m.r_mean / units::mm, m.r_min / units::mm, m.r_max / units::mm);
   }
-  h += fmt::format("{}: periodic after {} beats (change {:.1e}), {} physical beats, {} steps, {:.2f} ms\n",
-                   r.integrator, sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps,
-                   r.seconds * 1e3);
+  h +=
+      fmt::format("{}: periodic after {} beats (change {:.1e}), {} physical beats, {} steps, {:.2f} ms\n", r.integrator,
+                  sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps, r.seconds * 1e3);
   if (!r.waveform.empty()) h += "waveforms written to " + r.waveform + "\n";
   return h;
 }

@@ -120,8 +120,8 @@ TEST_CASE("network file: the heart rate time-scales the file's inflow, stroke vo
 
 TEST_CASE("network file: a segment that is no vessel of the file is refused naming its key", "[network][file]") {
   const auto refused = [](const std::string& segment) {
-    Parameters p = fixed_step("[network]\nfile = \"" + kPaper + "\"\n[network.segments." + segment +
-                              "]\nactive = true\n");
+    Parameters p =
+        fixed_step("[network]\nfile = \"" + kPaper + "\"\n[network.segments." + segment + "]\nactive = true\n");
     try {
       Network net(p);
     } catch (const InputError& e) {
@@ -131,5 +131,6 @@ TEST_CASE("network file: a segment that is no vessel of the file is refused nami
   };
   CHECK_THAT(refused("nosuch"), Catch::Contains("network.segments.nosuch") && Catch::Contains("has no vessel"));
   CHECK_THAT(refused("heart"), Catch::Contains("network.segments.heart") && Catch::Contains("of type FLOW"));
-  CHECK_THAT(refused("active_inlet"), Catch::Contains("network.segments.active_inlet") && Catch::Contains("NORMAL_JUNCTION"));
+  CHECK_THAT(refused("active_inlet"),
+             Catch::Contains("network.segments.active_inlet") && Catch::Contains("NORMAL_JUNCTION"));
 }

@@ -361,6 +361,7 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
                                              const Eigen::VectorXd& y0) const {
   const auto* fi = dynamic_cast<const FileInflow*>(&inflow);
   if (!fi) throw InternalError("FileNetwork::solve_periodic: the inflow is not the file's (FileNetwork::inflow_at)");
+  net.require_laws();
   const std::lock_guard<std::mutex> lock(mutex_);
   Built& b = model_for(fi->time_scale(), fi->amplitude());
   nw::NetworkModel& m = *b.file.model;

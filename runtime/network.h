@@ -59,6 +59,7 @@ class Network {
   // Active segment law (Eq. 27). Every active segment needs one before the network is evaluated.
   void set_surrogate(int segment, const Surrogate& s);
   const Surrogate& surrogate(int segment) const { return seg_[segment].law; }
+  void require_laws() const;  // InputError naming the first active segment without a law
 
   // dy/dt = f(y; Q_h) and its Jacobian df/dy (analytic), y = free-node pressures (Pa).
   void rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const;
@@ -81,7 +82,6 @@ class Network {
     bool has_law = false;
   };
   double pressure(const Eigen::VectorXd& y, int node) const { return node < 0 ? p_out_ : y[node]; }
-  void require_laws() const;
   // N and the node capacitances cap at y (arrays of num_states()); rhs is N / cap.
   void balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const;
   std::optional<Eigen::VectorXd> plain_newton(double inflow, int max_iterations) const;

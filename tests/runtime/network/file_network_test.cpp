@@ -2,12 +2,17 @@
 // law against Eq. 1 in SI, pipelines/networks/paper.json against the TOML default network (the same model: basal
 // TAWSS and tau_b within 1e-9 with backward Euler on both), the inflow's heart-rate scaling, and bad keys.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include <catch2/catch.hpp>
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "runtime/file_network.h"
 #include "runtime/inflow.h"
 #include "runtime/local_model.h"
@@ -133,4 +138,70 @@ TEST_CASE("network file: a segment that is no vessel of the file is refused nami
   CHECK_THAT(refused("heart"), Catch::Contains("network.segments.heart") && Catch::Contains("of type FLOW"));
   CHECK_THAT(refused("active_inlet"),
              Catch::Contains("network.segments.active_inlet") && Catch::Contains("NORMAL_JUNCTION"));
+}
+
+TEST_CASE("network file: paper.json written in SI and in cgs units gives the same TAWSS (file_units)", "[network][file]") {
+  // R, L in pressure s (s^2) per volume, C in volume per pressure, Q in volume per s, P in pressure: SI (Pa, m^3) and
+  // cgs (dyn/cm^2 = 0.1 Pa, mL), from the file's mmHg and mL.
+  const auto rewrite = [](double pressure_unit_Pa, double volume_unit_m3, const std::string& name) {
+    nlohmann::json j = nlohmann::json::parse(read_bounded_file(kPaper, "test", 64u << 20));
+    const double P = units::mmHg / pressure_unit_Pa, V = 1e-6 / volume_unit_m3;  // file units per mmHg, per mL
+    for (auto& v : j["vessels"]) {
+      auto& e = v["zero_d_element_values"];
+      e["R_poiseuille"] = e["R_poiseuille"].get<double>() * P / V;
+      e["C"] = e["C"].get<double>() * V / P;
+    }
+    for (auto& bc : j["boundary_conditions"]) {
+      auto& values = bc["bc_values"];
+      for (const char* k : {"Q", "P"})
+        if (values.contains(k))
+          for (auto& x : values[k]) x = x.get<double>() * (k[0] == 'Q' ? V : P);
+    }
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    std::ofstream(path) << j.dump();
+    return path;
+  };
+  const double mmHg_file = global_active(paper_file()).tawss;
+  for (const auto& [units_name, p_unit, v_unit] :
+       {std::tuple<std::string, double, double>{"SI", 1.0, 1.0}, {"cgs", 0.1, 1e-6}}) {
+    const std::string path = rewrite(p_unit, v_unit, "vasotone-paper-" + units_name + ".json");
+    const Parameters p = fixed_step("[network]\nfile = \"" + path + "\"\nfile_units = \"" + units_name +
+                                    "\"\n[network.segments.active]\nactive = true\n");
+    const double tawss = global_active(p).tawss;
+    std::filesystem::remove(path);
+    INFO(units_name << ": TAWSS " << tawss << " Pa, mmHg-mL-s file " << mmHg_file << " Pa");
+    CHECK(relative(tawss, mmHg_file) < 1e-9);
+  }
+}
+
+TEST_CASE("network file: a heart-rate schedule on paper.json follows the TOML default's, stroke volume or cardiac "
+          "output held", "[network][file]") {
+  // 60 -> 90 -> 120 bpm: the file's inflow time-scaled and scaled against Eq. 31 at each rate (backward Euler steps
+  // stay on the samples: T/2000 is every fourth of the 8001 samples whatever T).
+  LocalModelOptions o;
+  o.table_path = kTable;
+  o.fallback = Fallback::Error;
+  for (const std::string held : {"stroke_volume", "cardiac_output"}) {
+    const std::string schedule = "[scenario]\nduration_min = 2\nheart_rate_times_min = [0, 1, 2]\n"
+                                 "heart_rate_bpm = [60, 90, 120]\n[heart]\nheld_constant = \"" + held + "\"\n";
+    const auto run = [&](const std::string& network) {
+      const Parameters p = fixed_step(schedule + network);
+      return run_scenario(p, [&]() { return make_table_local_model(p, o); }, {});
+    };
+    const ScenarioResult file = run("[network]\nfile = \"" + kPaper + "\"\n[network.segments.active]\nactive = true\n");
+    const ScenarioResult toml = run("");
+    REQUIRE(file.complete);
+    REQUIRE(toml.complete);
+    REQUIRE(file.steps.size() == 3);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SegmentStep &a = file.steps[k].segments.at(0), &b = toml.steps[k].segments.at(0);
+      INFO(held << ", step " << k << ": TAWSS " << a.tawss << " / " << b.tawss << " Pa, p " << a.p_mean << " / "
+                << b.p_mean << " Pa");
+      CHECK(file.steps[k].heart_rate == Approx(toml.steps[k].heart_rate).epsilon(1e-14));
+      CHECK(relative(a.tawss, b.tawss) < 1e-9);
+      CHECK(relative(a.p_mean, b.p_mean) < 1e-9);
+      CHECK(relative(a.pulse_pressure, b.pulse_pressure) < 1e-9);
+      CHECK(relative(a.lambda_a_media_mean, b.lambda_a_media_mean) < 1e-9);
+    }
+  }
 }

@@ -79,13 +79,13 @@ std::vector<int> pressure_entries(const nw::NetworkModel& m) {
   return out;
 }
 
-Eigen::VectorXd stack(const nw::State& s) {
+Eigen::VectorXd stack_state(const nw::State& s) {
   Eigen::VectorXd x(2 * s.y.size());
   x << s.y, s.yd;
   return x;
 }
 
-nw::State unstack(const Eigen::VectorXd& x) {
+nw::State unstack_state(const Eigen::VectorXd& x) {
   const Eigen::Index n = x.size() / 2;
   return nw::State{x.head(n), x.tail(n)};
 }
@@ -127,7 +127,7 @@ struct DaeNewtonProblem {
 
 // The steady state under the time series' means (the steady mode's rows), from zero: Newton, and Newton with an
 // Armijo search on |r| where plain Newton does not converge in 25 iterations.
-nw::State steady_state(nw::NetworkModel& m) {
+nw::State dae_steady_state(nw::NetworkModel& m) {
   m.set_mode(true);
   m.update_time(0.0);
   DaeNewtonProblem p(m);
@@ -147,7 +147,7 @@ nw::State steady_state(nw::NetworkModel& m) {
 }
 
 // The sample times of one beat after its start (runtime/periodic.cpp): T k / n, k = 1 .. n, the last one T.
-std::vector<double> beat_sample_times(double T, int n) {
+std::vector<double> file_beat_sample_times(double T, int n) {
   std::vector<double> at(static_cast<std::size_t>(n));
   for (int k = 1; k <= n; ++k) at[static_cast<std::size_t>(k - 1)] = T * k / n;
   at.back() = T;
@@ -160,7 +160,7 @@ class BeatRunner {
  public:
   BeatRunner(nw::NetworkModel& m, const std::vector<nw::ActiveVessel*>& active, const nw::SimulationParameters& sim,
              const IntegrationParams& ip, double T, double u_p, double u_q)
-      : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(beat_sample_times(T, ip.samples_per_beat)),
+      : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(file_beat_sample_times(T, ip.samples_per_beat)),
         backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m) {
     if (!backward_euler_)
       ga_ = std::make_unique<nw::GeneralizedAlpha>(m, dt_nominal_, sim.rho_infty, sim.absolute_tolerance,
@@ -170,12 +170,12 @@ class BeatRunner {
 
   // The end state of a beat from x; samples at 0 and at at_ (SI sample vectors) when `samples` is given.
   Eigen::VectorXd beat(const Eigen::VectorXd& x, std::vector<Eigen::VectorXd>* samples) {
-    nw::State s = unstack(x);
+    nw::State s = unstack_state(x);
     if (samples) {
       samples->clear();
       samples->push_back(sample(s.y));
     }
-    return stack(backward_euler_ ? be_beat(s, samples) : ga_beat(s, samples));
+    return stack_state(backward_euler_ ? be_beat(s, samples) : ga_beat(s, samples));
   }
   long steps() const { return steps_ + (ga_ ? ga_->steps() : 0); }
 
@@ -369,7 +369,7 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
   PeriodicSolution sol;
   const double T = m.period();
   sol.period = T;
-  Eigen::VectorXd x = y0.size() == 2 * m.size() ? y0 : stack(steady_state(m));
+  Eigen::VectorXd x = y0.size() == 2 * m.size() ? y0 : stack_state(dae_steady_state(m));
   BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_);
   const std::vector<int> pressures = pressure_entries(m);
   BeatMixer mixer(5);

@@ -13,6 +13,7 @@
 //   [network.segments.active]     from = "active_inlet" to = "active_outlet" active = true  length_cm = 30
 //   [network.segments.downstream] from = "active_outlet" to = "venous"       resistance_mmHg_s_per_mL = 1
 //                                 compliance_mL_per_mmHg = 0.001
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,9 +36,18 @@ struct SegmentState {
   double tau;             // Eq. 3 wall shear stress
 };
 
+class FileNetwork;
+
+// With network.file set the network is the file's (runtime/file_network.h): its segments are the active vessels
+// (p.network.segments order), solve_periodic runs on the element engine, and a sample y of a PeriodicSolution holds
+// P_in, P_out, Q_in, Q_out of every active segment (SI) instead of node pressures; rhs, jacobian and steady_state
+// are the TOML network's only.
 class Network {
  public:
   explicit Network(const Parameters& p);
+
+  bool from_file() const { return file_ != nullptr; }
+  const FileNetwork& file_network() const { return *file_; }
 
   int num_states() const { return static_cast<int>(free_nodes_.size()); }
   const std::vector<std::string>& node_names() const { return free_nodes_; }
@@ -49,6 +59,7 @@ class Network {
   // Active segment law (Eq. 27). Every active segment needs one before the network is evaluated.
   void set_surrogate(int segment, const Surrogate& s);
   const Surrogate& surrogate(int segment) const { return seg_[segment].law; }
+  void require_laws() const;  // InputError naming the first active segment without a law
 
   // dy/dt = f(y; Q_h) and its Jacobian df/dy (analytic), y = free-node pressures (Pa).
   void rhs(double inflow, const Eigen::VectorXd& y, Eigen::VectorXd& f) const;
@@ -71,13 +82,14 @@ class Network {
     bool has_law = false;
   };
   double pressure(const Eigen::VectorXd& y, int node) const { return node < 0 ? p_out_ : y[node]; }
-  void require_laws() const;
   // N and the node capacitances cap at y (arrays of num_states()); rhs is N / cap.
   void balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const;
   std::optional<Eigen::VectorXd> plain_newton(double inflow, int max_iterations) const;
   Eigen::VectorXd line_search_newton(double inflow) const;
+  SegmentState file_segment_state(int segment, const Eigen::VectorXd& sample) const;
   std::vector<std::string> free_nodes_, names_;
   std::vector<Seg> seg_;
+  std::shared_ptr<const FileNetwork> file_;  // the file's network (shared by copies; it holds no laws)
   int inlet_ = 0;
   double p_out_ = 0, mu_ = 0;
 };

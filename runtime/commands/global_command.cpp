@@ -13,6 +13,7 @@
 #include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/commands/surrogate_json.h"
+#include "runtime/file_network.h"
 #include "runtime/inflow.h"
 #include "runtime/network.h"
 #include "runtime/waveform_csv.h"
@@ -71,7 +72,8 @@ GlobalResult run_global(const GlobalOptions& o) {
   for (int s : active) net.set_surrogate(s, r.law);
   if (active.empty() && !o.segment.empty()) throw InputError("--segment: the network has no active segment");
   r.report = o.segment.empty() ? (active.empty() ? -1 : active.front()) : net.segment_index(o.segment);
-  const auto inflow = make_inflow(p);
+  const std::unique_ptr<Inflow> inflow =
+      net.from_file() ? net.file_network().inflow_at(p.heart.rate, p.heart) : make_inflow(p);
   r.solution = solve_periodic(net, *inflow, p.integration);
   if (!o.waveform.empty()) write_waveform_csv(o.waveform, net, r.solution);
   r.seconds = seconds_since(t_start);
@@ -79,6 +81,7 @@ GlobalResult run_global(const GlobalOptions& o) {
   for (std::size_t s = 0; s < r.segments.size(); ++s)
     r.active.push_back(std::find(active.begin(), active.end(), static_cast<int>(s)) != active.end());
   r.method = p.integration.method;
+  r.integrator = net.from_file() ? file_network_integrator(r.method) : to_string(r.method);
   r.physical_beats = p.integration.physical_beats;
   r.waveform = o.waveform;
   return r;
@@ -100,6 +103,7 @@ Json global_json(const GlobalResult& r) {
   j["physical_beats"] = r.physical_beats;
   j["heart_rate_bpm"] = 60.0 / sol.period;
   j["method"] = to_string(r.method);
+  j["integrator"] = r.integrator;
   j["steps"] = sol.steps;
   j["surrogate"] = eq27_json(r.law);
   Json segs = Json::object();
@@ -120,9 +124,9 @@ std::string global_text(const GlobalResult& r) {
         r.segments[r.report], m.tawss, m.p_mean / units::mmHg, m.p_min / units::mmHg, m.p_max / units::mmHg,
         m.q_mean / units::mL_per_s, m.r_mean / units::mm, m.r_min / units::mm, m.r_max / units::mm);
   }
-  h += fmt::format("{}: periodic after {} beats (change {:.1e}), {} physical beats, {} steps, {:.2f} ms\n",
-                   to_string(r.method), sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps,
-                   r.seconds * 1e3);
+  h +=
+      fmt::format("{}: periodic after {} beats (change {:.1e}), {} physical beats, {} steps, {:.2f} ms\n", r.integrator,
+                  sol.beats_to_periodic, sol.periodic_change, r.physical_beats, sol.steps, r.seconds * 1e3);
   if (!r.waveform.empty()) h += "waveforms written to " + r.waveform + "\n";
   return h;
 }

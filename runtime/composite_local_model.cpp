@@ -39,7 +39,8 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
   if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + note_number(dt) + " s");
   int v = -1;
   if (!table_.usable(q, v) || !transient_covers(v)) return advance_off_table(start, q, dt, end);
-  table_.load_fields();
+  // The element lambda_a fields: for a transient model that reads them, and for judging a full-model start.
+  if (transient_->uses_lambda_fields(v) || start.owner == LocalSource::Full) table_.load_fields();
   // While the tone switches the slow steps run on the full model; the decision is kept per start state, so all
   // Aitken iterates of a slow step take the same model once it is made.
   const bool hand_over = hand_over_enabled(v);
@@ -85,7 +86,7 @@ std::optional<LocalResponse> CompositeLocalModel::advance_estimate(const Chemist
   if (start.owner != LocalSource::Full || !table_.in_use()) return std::nullopt;
   const int v = table_.variant(start.pathology);
   if (v < 0 || !transient_->coverage_gap(v).empty()) return std::nullopt;
-  table_.load_fields();
+  table_.load_fields();  // a full-model start is judged against the tabulated fields
   if (!hand_over_enabled(v)) return std::nullopt;
   HandOverPolicy::Decision& d = policy_.decision_for(start);
   if (!d.judged) policy_.judge_full_start(d, start, compare_with_table(start, v), dt);
@@ -113,7 +114,7 @@ LocalResponse CompositeLocalModel::transient_only(const ChemistryState& start, c
   if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + note_number(dt) + " s");
   int v = -1;
   if (!table_.usable(q, v) || !transient_covers(v)) return advance_off_table(start, q, dt, nullptr);
-  table_.load_fields();
+  if (transient_->uses_lambda_fields(v)) table_.load_fields();
   return transient_step(start, v, q, dt, false, false).response;
 }
 

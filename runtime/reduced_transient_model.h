@@ -47,6 +47,8 @@ class ReducedTransientModel final : public TransientModel {
                         bool with_indicator) const override;
   std::string indicator_text(double indicator) const override;
   std::string approximation(int v) const override { return part(v) ? std::string() : lag_.approximation(v); }
+  // The reduced model of a variant computes its own lambda_a field; the lag model it delegates to reads the table's.
+  bool uses_lambda_fields(int v) const override { return part(v) == nullptr; }
 
  private:
   struct Part {  // one variant's reduced model

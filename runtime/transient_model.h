@@ -53,6 +53,12 @@ class TransientModel {
     (void)v;
     return {};
   }
+  // Whether steps of variant v read the table's element lambda_a fields (TableSteadyModel::load_fields): the
+  // composed model reads them (about a third of a table path run's start-up) only for the variants that do.
+  virtual bool uses_lambda_fields(int v) const {
+    (void)v;
+    return true;
+  }
 };
 
 }  // namespace vasotone

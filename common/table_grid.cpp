@@ -29,6 +29,38 @@ std::vector<double> real_list(const toml::table& root, const std::string& key, c
   }
   return v;
 }
+
+// The [training] table of a grid file (common/table_io.h).
+TrainingGrid training_grid(const toml::node& n, const std::string& origin) {
+  const toml::table* t = n.as_table();
+  if (!t) throw InputError(origin + ": training must be a table ([training])");
+  TrainingGrid out;
+  for (const auto& [key, node] : *t) {
+    const std::string k(key.str());
+    if (k != "chemistry_pressures_mmHg" && k != "mechanics_pressures_mmHg" && k != "schedules")
+      throw InputError(origin + ": unknown key 'training." + k +
+                       "' (allowed: chemistry_pressures_mmHg, mechanics_pressures_mmHg, schedules)");
+  }
+  for (const char* k : {"chemistry_pressures_mmHg", "mechanics_pressures_mmHg"}) {
+    if (!t->get(k)) continue;
+    const std::vector<double> v = real_list(*t, k, origin + ": training");
+    if (v.empty()) throw InputError(origin + ": training." + k + " must not be empty (omit it for the default)");
+    for (double x : v) {
+      if (!(x > 0)) throw InputError(origin + ": training." + k + " must be > 0 mmHg");
+      (k[0] == 'c' ? out.chemistry_pressures : out.mechanics_pressures).push_back(x * units::mmHg);
+    }
+  }
+  if (t->get("schedules")) {
+    const std::vector<double> v = real_list(*t, "schedules", origin + ": training");
+    if (v.empty()) throw InputError(origin + ": training.schedules must not be empty (omit it for every schedule)");
+    for (double x : v) {
+      if (!(x >= 0 && x < 1000 && x == static_cast<int>(x)))
+        throw InputError(origin + ": training.schedules must be indices 0, 1, ... of the default schedules");
+      out.schedules.push_back(static_cast<int>(x));
+    }
+  }
+  return out;
+}
 }  // namespace
 
 GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
@@ -44,9 +76,10 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
     if (k != "no_ratio" && k != "mean_pressure_mmHg" && k != "pathology" && k != "regulation" && k != "variants" &&
-        k != "set")
+        k != "set" && k != "regulated_step_responses" && k != "training")
       throw InputError(origin + ": unknown key '" + k +
-                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, variants, set)");
+                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, variants, set, "
+                       "regulated_step_responses, training)");
   }
   GridFile g;
   g.grid.no_ratio = real_list(root, "no_ratio", origin);
@@ -105,6 +138,12 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
       g.overrides.push_back(s->get());
     }
   }
+  if (const toml::node* n = root.get("regulated_step_responses")) {
+    auto b = n->as_boolean();
+    if (!b) throw InputError(origin + ": regulated_step_responses must be true or false");
+    g.regulated_step_responses = b->get();
+  }
+  if (const toml::node* n = root.get("training")) g.training = training_grid(*n, origin);
   try {
     for (const auto& [path, reg] : named) g.grid.variants.push_back({grid_pathology(path), reg});
     g.grid.validate();

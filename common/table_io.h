@@ -85,10 +85,23 @@ struct Grid {
 //   regulation = [true, false]                   # default [true]; variants = pathology x regulation
 //   variants = ["healthy", "calcified/no-regulation"]   # instead of pathology/regulation: an explicit list
 //   set = ["sweep.max_pressure_mmHg=350", ...]   # parameter overrides applied before the CLI's --set
+//   regulated_step_responses = false             # default true: skip the lag fits of the regulated variants
+//                                                # (only the lag model uses them; `tables train` replaces it)
+//   [training]                                   # `tables train` of this grid (docs/tables.md section 7.1)
+//   chemistry_pressures_mmHg = [100, 200]        # p_mean nodes (nearest) with schedule snapshots; default all
+//   mechanics_pressures_mmHg = [150]             # p_mean nodes (nearest) of the mechanics runs; default 100, 200
+//   schedules = [0, 1, 2]                        # indices into the default training schedules; default all
 // Unknown keys are errors.
+struct TrainingGrid {
+  std::vector<double> chemistry_pressures;  // Pa; empty: every p_mean node
+  std::vector<double> mechanics_pressures;  // Pa; empty: the trainer's default
+  std::vector<int> schedules;               // empty: every default schedule
+};
 struct GridFile {
   Grid grid;
   std::vector<std::string> overrides;
+  bool regulated_step_responses = true;
+  TrainingGrid training;
 };
 GridFile parse_grid_toml(const std::string& text, const std::string& origin);
 GridFile read_grid_file(const std::string& path);

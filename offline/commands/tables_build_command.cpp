@@ -7,6 +7,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/stopwatch.h"
+#include "common/units.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/reduced_training.h"
@@ -28,6 +29,23 @@ std::string store_file(const std::string& given, const std::string& store, const
   if (!given.empty()) return given;
   return TableStore(store.empty() ? default_table_store() : store).path_for(table::parameter_hash(p));
 }
+// The grid file's [training] table over the trainer's defaults (schedules by index into the default list).
+void apply_training_grid(const table::TrainingGrid& tg, offline::ReducedTrainingOptions& to) {
+  for (double p : tg.chemistry_pressures) to.chemistry_pressures_mmHg.push_back(p / units::mmHg);
+  if (!tg.mechanics_pressures.empty()) {
+    to.mechanics_pressures_mmHg.clear();
+    for (double p : tg.mechanics_pressures) to.mechanics_pressures_mmHg.push_back(p / units::mmHg);
+  }
+  if (tg.schedules.empty()) return;
+  const std::vector<offline::TrainingSchedule> all = offline::default_training_schedules();
+  to.schedules.clear();
+  for (int k : tg.schedules) {
+    if (k >= static_cast<int>(all.size()))
+      throw InputError("grid file: training.schedules: index " + std::to_string(k) + " beyond the " +
+                       std::to_string(all.size()) + " default schedules (0.." + std::to_string(all.size() - 1) + ")");
+    to.schedules.push_back(all[static_cast<std::size_t>(k)]);
+  }
+}
 }  // namespace
 
 TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
@@ -41,6 +59,7 @@ TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
   bo.fresh = o.fresh;
   if (!o.shard.empty()) std::tie(bo.shard, bo.shards) = offline::parse_shard(o.shard);
   bo.log = o.log;
+  bo.regulated_step_responses = g.regulated_step_responses;
   TablesBuildResult r;
   r.summary = offline::build_table(
       p, g.grid, [](const Parameters& vp, const offline::PointSpec& s) { return offline::solve_table_point(vp, s); },
@@ -89,6 +108,7 @@ TablesTrainResult run_tables_train(const TablesTrainOptions& o_in) {
   to.threads = o.threads;
   to.chemistry_modes = o.chemistry_modes;
   to.log = o.log;
+  apply_training_grid(g.training, to);
   const auto t0 = std::chrono::steady_clock::now();
   TablesTrainResult r;
   r.variants = offline::train_reduced(p, o.table, t, to);

@@ -114,6 +114,12 @@ int closest_no_node(const table::Grid& g, double target) {
 bool transient_node(const table::Grid& g, int jn) {
   return jn == closest_no_node(g, kMechanicsStepNoRatio) || jn == closest_no_node(g, kChemistryStepNoRatio);
 }
+// Point i fits a step response: at those nodes, of every variant unless the regulated ones are skipped
+// (BuildOptions::regulated_step_responses: their lags serve only the lag model, which `tables train` replaces).
+bool transient_point(const table::Grid& g, int i, const BuildOptions& o) {
+  if (!o.regulated_step_responses && g.variants[static_cast<std::size_t>(g.variant_of(i))].regulation) return false;
+  return transient_node(g, g.no_of(i));
+}
 
 table::TableData table_skeleton(const Parameters& p, const table::Grid& g) {
   table::TableData t;
@@ -206,25 +212,25 @@ void resume_from_checkpoints(table::TableData& t, const table::Grid& g, const Bu
 // its result, so the table does not depend on the rank count or the timing. Costs relative to a regulated
 // point, measured on the default table (/build/point_seconds, 2026-12-14): points without tone regulation
 // reuse their sweep (0.3-0.4), step-response points cost 2.2-3.1 times their kind.
-std::vector<int> schedule_order(const table::Grid& g, const std::vector<int>& todo) {
+std::vector<int> schedule_order(const table::Grid& g, const std::vector<int>& todo, const BuildOptions& o) {
   std::vector<int> order = todo;
   auto cost = [&](int i) {
     double c = g.variants[g.variant_of(i)].regulation ? 1.0 : 0.35;
-    if (transient_node(g, g.no_of(i))) c *= 2.5;
+    if (transient_point(g, i, o)) c *= 2.5;
     return c;
   };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
   return order;
 }
 
-PointSpec point_spec(const table::Grid& g, int i) {
+PointSpec point_spec(const table::Grid& g, int i, const BuildOptions& o) {
   PointSpec spec;
   spec.index = i;
   spec.variant_index = g.variant_of(i);
   spec.variant = g.variants[spec.variant_index];
   spec.no_ratio = g.no_ratio[g.no_of(i)];
   spec.mean_pressure = g.mean_pressure[g.pressure_of(i)];
-  spec.transient = transient_node(g, g.no_of(i));
+  spec.transient = transient_point(g, i, o);
   return spec;
 }
 
@@ -241,7 +247,7 @@ std::string compute_points(const Parameters& p, const table::Grid& g, const Poin
   char line[256];
   for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
     const int i = order[static_cast<std::size_t>(k)];
-    const PointSpec spec = point_spec(g, i);
+    const PointSpec spec = point_spec(g, i, o);
     const auto ts = Clock::now();
     table::PointData d;
     try {
@@ -350,6 +356,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   layout.n_elements = t.mesh.num_elements();
   layout.n_sweep = t.n_sweep;
   layout.key = checkpoint_key(t.hashed_canonical, g, layout.n_nodes, layout.n_elements, layout.n_sweep);
+  if (!o.regulated_step_responses) layout.key ^= 0x5eb0e5f0a11c0de1ULL;  // other points: not resumable across
 
   if (o.fresh) {
     if (root)
@@ -369,7 +376,7 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     else
       todo.push_back(i);
   }
-  const std::vector<int> order = schedule_order(g, todo);
+  const std::vector<int> order = schedule_order(g, todo, o);
 
   char line[256];
   std::snprintf(line, sizeof line, "tables: %d grid points%s, %d to compute (%d from checkpoints), %s", S.shard_points,

@@ -46,6 +46,7 @@ struct BuildOptions {
   bool fresh = false;                           // discard existing checkpoints first
   std::function<void(const std::string&)> log;  // progress lines and notes (rank 0 only); empty: silent
   double progress_interval = 2.0;               // s between progress lines (0: after every point)
+  bool regulated_step_responses = true;         // false: step responses of the unregulated variants only
 };
 
 struct BuildSummary {

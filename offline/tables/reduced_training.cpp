@@ -267,14 +267,22 @@ ReducedVariant finish_variant(const Parameters& p, const table::Grid& g, const V
 std::vector<std::function<void()>> training_jobs(const Parameters& p, const table::Grid& g, const std::vector<int>& mech_nodes,
                                                  const ReducedTrainingOptions& o, std::vector<VariantJobs>& out) {
   std::vector<std::function<void()>> jobs;
-  for (VariantJobs& J : out) {
-    const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
-    J.chem.resize(g.mean_pressure.size());
-    for (std::size_t jp = 0; jp < g.mean_pressure.size(); ++jp)
-      jobs.push_back([&g, &o, &J, vp, jp] {
-        J.chem[jp] = chemistry_job(vp, g.mean_pressure[jp], g.no_ratio, o.schedules, o.chemistry_step, o.chemistry_hold);
-      });
-  }
+  std::vector<bool> with_schedules(g.mean_pressure.size(), o.chemistry_pressures_mmHg.empty());
+  for (double pm : o.chemistry_pressures_mmHg)
+    with_schedules[static_cast<std::size_t>(nearest_node(g.mean_pressure, pm * units::mmHg))] = true;
+  static const std::vector<TrainingSchedule> kNone;
+  for (bool schedules : {true, false})  // the nodes with schedules (long jobs) first
+    for (VariantJobs& J : out) {
+      const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
+      J.chem.resize(g.mean_pressure.size());
+      for (std::size_t jp = 0; jp < g.mean_pressure.size(); ++jp) {
+        if (with_schedules[jp] != schedules) continue;
+        const std::vector<TrainingSchedule>& S = schedules ? o.schedules : kNone;
+        jobs.push_back([&g, &o, &J, &S, vp, jp] {
+          J.chem[jp] = chemistry_job(vp, g.mean_pressure[jp], g.no_ratio, S, o.chemistry_step, o.chemistry_hold);
+        });
+      }
+    }
   for (VariantJobs& J : out) {
     const Parameters vp = variant_parameters(p, g.variants[static_cast<std::size_t>(J.variant)]);
     const Pathology path = g.variants[static_cast<std::size_t>(J.variant)].pathology;

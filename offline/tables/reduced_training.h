@@ -44,6 +44,8 @@ struct ReducedTrainingOptions {
   double chemistry_hold = 480.0;         // s after the last change: the chemistry runs at least this long (its
                                          // slow relaxation; the steady states stand for its end)
   std::vector<double> mechanics_pressures_mmHg = {100.0, 200.0};  // nearest p_mean nodes are used
+  std::vector<double> chemistry_pressures_mmHg;  // nearest p_mean nodes run the schedules (the POD snapshots);
+                                                 // the others only their steady states; empty: every node
   int threads = 2;
   std::vector<TrainingSchedule> schedules = default_training_schedules();
   std::function<void(const std::string&)> log;  // progress lines with ETA; empty: silent

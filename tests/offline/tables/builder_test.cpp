@@ -152,3 +152,30 @@ TEST_CASE("builder: shards K/N merged equal one build, merging different builds 
   CHECK(!testing::exists(dir + "/bad.h5"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("builder: regulated_step_responses = false fits the step responses of the unregulated variants only") {
+  const Parameters p = testing::coarse_parameters();
+  table::Grid g = small_grid();
+  g.variants.push_back({Pathology::Healthy, false});
+  const std::string dir = testing::temp_dir("no-regulated-steps");
+  auto comm = offline::serial_communicator();
+  std::vector<offline::PointSpec> asked;
+  auto recording = [&](const Parameters& vp, const offline::PointSpec& s) {
+    asked.push_back(s);
+    return testing::stand_in_point(vp, s);
+  };
+  offline::BuildOptions all = options(dir + "/all.h5"), some = options(dir + "/some.h5");
+  some.regulated_step_responses = false;
+  offline::build_table(p, g, recording, all, *comm);
+  int with_all = 0;
+  for (const auto& s : asked) with_all += s.transient ? 1 : 0;
+  CHECK(with_all == 2 * 3 * 2);  // N = 1 and 1.2 on every (variant, p_mean) line
+  asked.clear();
+  offline::build_table(p, g, recording, some, *comm);
+  int with_some = 0;
+  for (const auto& s : asked) {
+    with_some += s.transient ? 1 : 0;
+    if (s.transient) CHECK_FALSE(s.variant.regulation);
+  }
+  CHECK(with_some == 2 * 2);  // the unregulated variant's two lines only
+}

@@ -281,6 +281,11 @@ void Group::remove(const std::string& name) const {
   if (H5Ldelete(id(), name.c_str(), H5P_DEFAULT) < 0) fail("cannot remove " + child_path(name));
 }
 
+void Group::link_external(const std::string& name, const std::string& file, const std::string& object) const {
+  if (H5Lcreate_external(file.c_str(), object.c_str(), id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+    fail("cannot link " + child_path(name) + " to " + file + ":" + object);
+}
+
 Dataset Group::create_dataset(const std::string& name, hid_t type, hid_t space, Layout layout,
                               const std::vector<hsize_t>& dims) const {
   const std::string at = "dataset " + child_path(name);

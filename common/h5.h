@@ -155,6 +155,8 @@ class Group : public Object {
   Group open_group(const std::string& name) const;
   Dataset open(const std::string& name) const;  // "dataset P missing", "cannot open dataset P"
   void remove(const std::string& name) const;   // unlinks
+  // An external link `name` to `object` in `file` (a path relative to this file's folder is resolved from there).
+  void link_external(const std::string& name, const std::string& file, const std::string& object) const;
 
   // A numeric dataset of shape dims (row-major data, dims' product elements) in the little-endian file type.
   template <class T>

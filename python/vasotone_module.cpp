@@ -361,6 +361,11 @@ NetworkRun network_run(const py::object& source, bool periodic, const std::strin
 PYBIND11_MODULE(vasotone, m) {
   m.doc() = "vasotone: multiscale simulator of vascular tone regulation (docs/python.md)";
   m.attr("__version__") = VASOTONE_VERSION;
+  // numpy and pybind11's numpy API (a function-local static) initialised here, under the import lock: initialised
+  // lazily by the first array of a result, two threads returning at once deadlocked (one in the static's guard
+  // holding the GIL, the other importing numpy without it; probe 2026-12-25).
+  py::module_::import("numpy");
+  (void)py::array_t<double>(0);
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -320,6 +320,13 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
     struct stat st {};
     if (::lstat(f.c_str(), &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) std::remove(f.c_str());
   }
+  // The checkpoint's part files: the pair just written holds every waveform itself.
+  const std::string parts = dir + "/results-incomplete.parts";
+  struct stat st {};
+  if (::lstat(parts.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    std::error_code ec;
+    std::filesystem::remove_all(parts, ec);  // links inside are removed, never followed
+  }
   return out;
 }
 
@@ -327,93 +334,96 @@ RunDirectory::RunDirectory(const std::string& dir) : dir_(dir, "run") {}
 
 namespace {
 constexpr const char* kCheckpointFailure = "run still going or killed after slow step ";
+constexpr const char* kPartsFolder = "results-incomplete.parts";
 
-void replace_attribute(const h5::File& file, const std::string& name, const std::string& value) {
-  if (file.has_attribute(name)) file.remove_attribute(name);
-  file.write_attribute(name, value, h5::Charset::ascii);
-}
+std::string step_name(std::size_t k) { return fmt::format("step_{:04d}", k); }
 
-// fsync of a file we hold open through HDF5 (any descriptor of the file syncs its pages).
-void sync_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) throw IoError("--out: checkpoint '" + path + "' vanished: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) throw IoError("--out: writing checkpoint '" + path + "' failed at fsync: " + std::strerror(errno));
+// A folder of ours at `path`: missing (created) or a directory, never a symlink or anything else.
+void require_parts_folder(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    throw IoError("--out: '" + path + "' is not a folder of this run's checkpoint (a file or link is there)");
 }
 }  // namespace
 
 RunCheckpoint::RunCheckpoint(std::string dir, const Parameters& p, const Network& net)
-    : dir_(std::move(dir)), p_(p), net_(net) {}
-
-RunCheckpoint::~RunCheckpoint() {
-  try {
-    close();
-  } catch (const std::exception&) {
-    // a checkpoint that cannot be closed is what a killed run leaves: the final write replaces it
-  }
+    : dir_(std::move(dir)), p_(p), net_(net) {
+  // Found before the work starts: something other than a regular file at the names, or than a folder at parts.
+  require_regular_target(dir_ + "/results-incomplete.h5", "--out");
+  require_regular_target(dir_ + "/slow-incomplete.csv", "--out");
+  require_parts_folder(dir_ + "/" + kPartsFolder);
 }
 
-void RunCheckpoint::close() {
-  if (h5_) h5_->close();
-  h5_.reset();
-  csv_.close();
-}
+void RunCheckpoint::close() { csv_.close(); }
 
-// The first checkpoint: both files whole under temporary names, renamed, the HDF5 file kept open (on its inode)
-// for the appends; an earlier run's complete pair goes only then, as in write_run_outputs.
-void RunCheckpoint::create(const ScenarioResult& so_far) {
-  const std::string h5_path = dir_ + "/results-incomplete.h5", csv_path = dir_ + "/slow-incomplete.csv";
-  ScenarioResult head = so_far;
-  head.complete = false;
-  head.failure = kCheckpointFailure + std::to_string(so_far.steps.size() - 1) + " (a checkpoint of a running vasotone)";
+// The new steps' waveforms as one part file, written whole under a temporary name and renamed (never changed
+// afterwards): parts/part_NNNN.h5 with a group step_KKKK per new step.
+std::string RunCheckpoint::write_part(const ScenarioResult& so_far) {
+  const std::string folder = dir_ + "/" + kPartsFolder;
+  require_parts_folder(folder);
+  std::error_code ec;
+  std::filesystem::create_directory(folder, ec);
+  const std::string name = fmt::format("part_{:04d}.h5", parts_++);
+  const std::string path = folder + "/" + name;
+  AtomicFile out(path, "--out");
   {
-    AtomicFile h5_file(h5_path, "--out");
     h5::QuietErrors quiet;
-    h5::File file = h5::File::create(h5_file.temp_path(), out_report(h5_path), "--out: cannot create '" + h5_path + "'");
-    write_header(file, head, p_);
-    write_slow_group(file, head, h5::Layout{true, false, true});
-    write_fast_steps(file.create_group("fast"), head, 0, net_);
-    file.flush("--out: writing '" + h5_path + "' failed (disk full?)");
-    h5_file.commit();  // fsync of the temporary's inode, rename: the open HDF5 handle follows the inode
-    h5_ = std::move(file);
+    const h5::Handle fapl = in_memory_fapl();
+    h5::File file = h5::File::create(out.temp_path(), out_report(path), "--out: cannot create '" + path + "'", fapl.get());
+    write_fast_steps(file, so_far, written_, net_);
+    save_h5_image(file, out.temp_path(), path);
+    file.close();
   }
+  out.commit();
+  return std::string(kPartsFolder) + "/" + name;
+}
+
+// results-incomplete.h5, written whole (in memory, then renamed): the header, /slow of every step so far
+// (small: about 200 bytes a step) and /fast/step_KKKK as external links into the part files.
+void RunCheckpoint::write_master(const ScenarioResult& head) {
+  const std::string path = dir_ + "/results-incomplete.h5";
+  AtomicFile out(path, "--out");
   {
-    AtomicFile csv_file(csv_path, "--out");
-    std::string text =
-        "# INCOMPLETE RUN: run still going or killed after its last row (a checkpoint of a running vasotone)\n" +
-        csv_header(head);
-    for (const auto& s : head.steps) text += csv_row(head, s);
-    csv_file.write(text);
-    csv_file.commit();
+    h5::QuietErrors quiet;
+    const h5::Handle fapl = in_memory_fapl();
+    h5::File file = h5::File::create(out.temp_path(), out_report(path), "--out: cannot create '" + path + "'", fapl.get());
+    write_header(file, head, p_);
+    write_slow_group(file, head, {});
+    const h5::Group fast = file.create_group("fast");
+    for (std::size_t k = 0; k < part_of_step_.size(); ++k)
+      if (!part_of_step_[k].empty()) fast.link_external(step_name(k), part_of_step_[k], "/" + step_name(k));
+    save_h5_image(file, out.temp_path(), path);
+    file.close();
   }
-  csv_ = AppendFile(csv_path, "--out");
-  for (const std::string& f : {dir_ + "/results.h5", dir_ + "/slow.csv"}) {
-    struct stat st {};
-    if (::lstat(f.c_str(), &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) std::remove(f.c_str());
-  }
-  written_ = so_far.steps.size();
+  out.commit();
 }
 
 void RunCheckpoint::append(const ScenarioResult& so_far) {
   if (so_far.steps.empty() || so_far.steps.size() == written_) return;
-  if (!h5_) return create(so_far);
-  const std::string h5_path = dir_ + "/results-incomplete.h5";
-  h5::QuietErrors quiet;
-  for (const SlowSeries& series : slow_series(so_far))
-    h5_->open(slow_path(series)).append(series_values(series, so_far, written_));
-  write_fast_steps(h5_->open_group("fast"), so_far, written_, net_);
-  replace_attribute(*h5_, "failure", kCheckpointFailure + std::to_string(so_far.steps.size() - 1) +
-                                         " (a checkpoint of a running vasotone)");
-  std::string notes;
-  for (const auto& n : so_far.notes) notes += (notes.empty() ? "" : "\n") + n;
-  replace_attribute(*h5_, "notes", notes);
-  h5_->flush("--out: writing '" + h5_path + "' failed (disk full?)");
-  sync_file(h5_path);
+  ScenarioResult head = so_far;
+  head.complete = false;
+  head.failure = kCheckpointFailure + std::to_string(so_far.steps.size() - 1) + " (a checkpoint of a running vasotone)";
+  // The part first, then the master that links it: a kill between the two leaves the previous master whole.
+  const std::string part = write_part(head);
+  for (std::size_t k = written_; k < head.steps.size(); ++k)
+    part_of_step_.push_back(head.steps[k].global.t.empty() ? std::string() : part);
+  write_master(head);
   std::string rows;
-  for (std::size_t k = written_; k < so_far.steps.size(); ++k) rows += csv_row(so_far, so_far.steps[k]);
-  csv_.append(rows);
-  written_ = so_far.steps.size();
+  for (std::size_t k = written_; k < head.steps.size(); ++k) rows += csv_row(head, head.steps[k]);
+  if (!csv_.is_open()) {
+    // The first checkpoint: the CSV whole under its name (then only appended), the earlier complete pair gone.
+    write_file_atomically(dir_ + "/slow-incomplete.csv", "--out",
+                          "# INCOMPLETE RUN: run still going or killed after its last row (a checkpoint of a running "
+                          "vasotone)\n" + csv_header(head) + rows);
+    csv_ = AppendFile(dir_ + "/slow-incomplete.csv", "--out");
+    for (const std::string& f : {dir_ + "/results.h5", dir_ + "/slow.csv"}) {
+      struct stat st {};
+      if (::lstat(f.c_str(), &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) std::remove(f.c_str());
+    }
+  } else {
+    csv_.append(rows);
+  }
+  written_ = head.steps.size();
 }
 
 }  // namespace vasotone

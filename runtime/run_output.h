@@ -3,7 +3,7 @@
 // the effective parameters embedded) and a CSV of the slow-time series. Both are written under a
 // temporary name and renamed when complete; a run that failed part-way is written as
 // results-incomplete.h5 / slow-incomplete.csv with complete = 0, so it never looks like a finished run.
-#include <optional>
+#include <vector>
 #include <string>
 
 #include "common/atomic_file.h"
@@ -42,16 +42,21 @@ RunOutputPaths write_run_outputs(const std::string& dir, const ScenarioResult& r
                                  const Network& net);
 
 // The checkpoint of a running `vasotone run` (issue 27 item 6): results-incomplete.h5 and slow-incomplete.csv
-// (complete = 0, failure "run still going or killed after slow step K"), written at the first append and then
-// appended to: each append adds only the steps since the last one (the /slow datasets are extendible, a
-// /fast/step_KKKK group per new step, a CSV row per new step), flushes and fsyncs, so a checkpoint costs what
-// its new steps cost whatever the length of the run. A killed run leaves the pair as of its last append (the
-// CSV always; the HDF5 file as of its last flush). write_run_outputs replaces the pair when the run ends; close
-// the checkpoint first. IoError naming the file on any failure.
+// (complete = 0, failure "run still going or killed after slow step K"), added to at every append with only the
+// steps since the last one:
+// - their waveforms go into a new part file, results-incomplete.parts/part_NNNN.h5 (a group step_KKKK per step),
+//   written whole under a temporary name and renamed, never changed afterwards;
+// - results-incomplete.h5 is rewritten whole (in memory, then renamed): the header, /slow of every step (about
+//   200 bytes a step) and /fast/step_KKKK as external links into the parts (HDF5 readers such as h5py follow
+//   them), so it has the layout of results.h5;
+// - the CSV gets the new rows appended.
+// Every file is whole at every moment (temporaries and renames; HDF5 is only ever written as an in-memory image,
+// common/h5_image.h), so a run killed at any time leaves the steps up to its last append, readable.
+// The names are checked at construction (before the run): a link, FIFO or device there is an IoError.
+// write_run_outputs replaces the pair and removes the parts when the run ends; close the checkpoint first.
 class RunCheckpoint {
  public:
   RunCheckpoint(std::string dir, const Parameters& p, const Network& net);
-  ~RunCheckpoint();
   RunCheckpoint(const RunCheckpoint&) = delete;
   RunCheckpoint& operator=(const RunCheckpoint&) = delete;
   void append(const ScenarioResult& so_far);
@@ -59,13 +64,15 @@ class RunCheckpoint {
   std::size_t steps_written() const { return written_; }
 
  private:
-  void create(const ScenarioResult& so_far);
+  std::string write_part(const ScenarioResult& so_far);
+  void write_master(const ScenarioResult& head);
   std::string dir_;
   const Parameters& p_;
   const Network& net_;
-  std::optional<h5::File> h5_;
   AppendFile csv_;
+  std::vector<std::string> part_of_step_;  // the part file (relative to dir_) of each step; empty: no waveforms
   std::size_t written_ = 0;
+  int parts_ = 0;
 };
 
 }  // namespace vasotone

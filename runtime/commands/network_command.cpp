@@ -64,7 +64,9 @@ NetworkResult run_network(const NetworkOptions& o) {
     f.simulation.method = *method;
   }
   network::NetworkModel& m = *f.model;
-  check_network_size(o, m.size(), f.simulation);
+  network::SimulationParameters planned = f.simulation;
+  planned.cycles = static_cast<int>(network::cycles_to_run(m, f.simulation));  // the derived count, checked
+  check_network_size(o, m.size(), planned);
   if (!o.csv.empty()) require_writable_file(o.csv, "--csv");  // before the work, not after it
   const network::Trajectory t =
       o.periodic ? network::periodic_state(m, f.simulation, f.initial, o.periodic_tolerance, o.max_beats)

@@ -1,7 +1,10 @@
 #include "runtime/network/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/interrupt.h"
@@ -64,15 +67,25 @@ double cycle_change(const std::vector<State>& prev, const std::vector<State>& la
 
 }  // namespace
 
+double cycles_to_run(const NetworkModel& m, const SimulationParameters& p) {
+  if (!(p.use_cycle_to_cycle_error && m.has_windkessel())) return p.cycles;
+  const double eps = p.cycle_to_cycle_percent_error / 100.0;
+  const double tau = m.largest_windkessel_time_constant(), c = std::ceil(-tau / m.period() * std::log(eps));
+  // In a double first: Rd C = 1e9 s made the int wrap to -2^31 (no cycle ran, exit 0; probe 2026-12-25).
+  if (!(c * (p.points_per_cycle - 1.0) <= 1e8))
+    throw InputError(fmt::format("simulation_parameters: use_cycle_to_cycle_error: the slowest Windkessel (Rd C = {:.3g}) "
+                                 "needs {:.3g} cycles of {} steps, more than the limit of 1e8 steps",
+                                 tau, c, p.points_per_cycle - 1));
+  return std::max(1.0, c);
+}
+
 Trajectory simulate(NetworkModel& m, const SimulationParameters& p, const State& initial) {
   Trajectory out;
   const double T = m.period();
   const int pts = p.points_per_cycle;
   const double dt = T / (pts - 1.0);
-  int cycles = p.cycles;
+  const int cycles = static_cast<int>(cycles_to_run(m, p));
   const double eps = p.cycle_to_cycle_percent_error / 100.0;
-  if (p.use_cycle_to_cycle_error && m.has_windkessel())
-    cycles = static_cast<int>(std::ceil(-m.largest_windkessel_time_constant() / T * std::log(eps)));
   const long N = static_cast<long>(pts - 1) * cycles + 1;
   // The states kept for the output (y and y' of every unknown): refused before the run if they would not fit.
   const double kept = (p.output_all_cycles ? static_cast<double>(N) / p.output_interval + 1 : pts) * 2.0 * m.size();

@@ -49,6 +49,10 @@ State steady_start(NetworkModel& model, const SimulationParameters& p, const Sta
 // by less than eps from cycle to cycle. SolverError if a step fails.
 Trajectory simulate(NetworkModel& model, const SimulationParameters& p, const State& initial);
 
+// The cycles simulate() runs: the file's, or with use_cycle_to_cycle_error and RCR outlets the count from the
+// slowest Windkessel time constant; InputError when that count exceeds the 1e8-step limit.
+double cycles_to_run(const NetworkModel& model, const SimulationParameters& p);
+
 // Periodic steady state: from the steady start, the model's periodic state in the frequency domain
 // (runtime/network/frequency_start.h; the steady start's state if that fails), then beats of the file's output step
 // with the method of `p` until the relative change of the state at the beat start,

@@ -236,6 +236,23 @@ TEST_CASE("cli io: single-file outputs into a folder another command holds are r
   CHECK(fs::exists(dir / "held/out.csv"));
 }
 
+TEST_CASE("cli io: a link or FIFO at the checkpoint's names is refused before the run computes", "[cli][io]") {
+  const auto dir = fresh_dir("checkpoint_names");
+  fs::create_directories(dir / "a");
+  std::ofstream(dir / "victim") << "keep me";
+  fs::create_symlink(dir / "victim", dir / "a/results-incomplete.h5");
+  const Outcome a = run_argv(dir, {"run", kSevere, "--out", "a"});
+  INFO(a.out);
+  CHECK(a.status == 1);
+  CHECK(a.out.find("results-incomplete.h5' is a symbolic link") != std::string::npos);
+  CHECK(slurp(dir / "victim") == "keep me");
+  fs::create_directories(dir / "b");
+  REQUIRE(::mkfifo((dir / "b/slow-incomplete.csv").c_str(), 0644) == 0);
+  const Outcome b = run_argv(dir, {"run", kSevere, "--out", "b"});
+  CHECK(b.status == 1);
+  CHECK(b.out.find("slow-incomplete.csv' is a FIFO") != std::string::npos);
+}
+
 TEST_CASE("cli io: run refused for a bad --table keeps the earlier results", "[cli][io]") {
   const auto dir = fresh_dir("keep_results");
   REQUIRE(run_vasotone("run " + kSevere + " --out " + (dir / "out").string() + kFast, Stderr::Discard).status == 0);

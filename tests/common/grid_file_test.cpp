@@ -10,7 +10,7 @@ using namespace vasotone;
 
 namespace {
 const std::string kAxes = "no_ratio = [0.5, 1.0, 2.0]\nmean_pressure_mmHg = [80, 120]\n";
-std::string error_of(const std::string& text) {
+std::string grid_error_of(const std::string& text) {
   try {
     table::parse_grid_toml(text, "g.toml");
   } catch (const InputError& e) {
@@ -43,14 +43,14 @@ TEST_CASE("grid file: regulated_step_responses and [training] are read, pressure
 }
 
 TEST_CASE("grid file: bad build and training keys are refused with the key named") {
-  CHECK_THAT(error_of(kAxes + "regulated_step_responses = 1\n"), Catch::Contains("regulated_step_responses"));
-  CHECK_THAT(error_of(kAxes + "[training]\nfoo = 1\n"), Catch::Contains("training.foo"));
-  CHECK_THAT(error_of(kAxes + "training = 3\n"), Catch::Contains("training must be a table"));
-  CHECK_THAT(error_of(kAxes + "[training]\nschedules = [1.5]\n"), Catch::Contains("training.schedules"));
-  CHECK_THAT(error_of(kAxes + "[training]\nschedules = [-1]\n"), Catch::Contains("training.schedules"));
-  CHECK_THAT(error_of(kAxes + "[training]\nschedules = []\n"), Catch::Contains("must not be empty"));
-  CHECK_THAT(error_of(kAxes + "[training]\nmechanics_pressures_mmHg = [0]\n"), Catch::Contains("> 0 mmHg"));
-  CHECK_THAT(error_of(kAxes + "[training]\nchemistry_pressures_mmHg = \"x\"\n"),
+  CHECK_THAT(grid_error_of(kAxes + "regulated_step_responses = 1\n"), Catch::Contains("regulated_step_responses"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nfoo = 1\n"), Catch::Contains("training.foo"));
+  CHECK_THAT(grid_error_of(kAxes + "training = 3\n"), Catch::Contains("training must be a table"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = [1.5]\n"), Catch::Contains("training.schedules"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = [-1]\n"), Catch::Contains("training.schedules"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = []\n"), Catch::Contains("must not be empty"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nmechanics_pressures_mmHg = [0]\n"), Catch::Contains("> 0 mmHg"));
+  CHECK_THAT(grid_error_of(kAxes + "[training]\nchemistry_pressures_mmHg = \"x\"\n"),
              Catch::Contains("chemistry_pressures_mmHg"));
-  CHECK_THAT(error_of(kAxes + "bogus = 1\n"), Catch::Contains("regulated_step_responses, training"));
+  CHECK_THAT(grid_error_of(kAxes + "bogus = 1\n"), Catch::Contains("regulated_step_responses, training"));
 }

@@ -89,6 +89,19 @@ except subprocess.TimeoutExpired:
 waited = time.time() - t_signal
 check("KeyboardInterrupt" in out and waited < 3, f"run: Ctrl-C raises KeyboardInterrupt ({out.strip()!r}, {waited:.2f} s)")
 
+# Two threads running at once right after the import (probe 2026-12-25: they deadlocked in the lazy numpy
+# initialisation of the first result's arrays): both finish, with equal answers.
+child = subprocess.run([sys.executable, "-c", (
+    "import threading, vasotone\n"
+    "out = {}\n"
+    "def work(k): out[k] = vasotone.run('pipelines/scenarios/basal.toml').tau_b_Pa\n"
+    "ts = [threading.Thread(target=work, args=(k,)) for k in range(2)]\n"
+    "[t.start() for t in ts]\n"
+    "[t.join(120) for t in ts]\n"
+    "print('done' if len(out) == 2 and out[0] == out[1] else 'hung or differ', out)\n")],
+    stdout=subprocess.PIPE, text=True, timeout=300)
+check(child.stdout.startswith("done"), f"two threads right after import: both finish ({child.stdout.strip()})")
+
 # Ctrl-C within a slow step (issue 27 item 6): a run of ONE slow step on the full model (the FE basal state and
 # step 0: 16 s of CPU at mesh_refinement 2, 2026-12-25), SIGINT once the child has started it. Stopping between slow
 # steps would raise KeyboardInterrupt only when the step is done, 15 s later; it must end inside the step, within

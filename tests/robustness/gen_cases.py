@@ -216,6 +216,8 @@ case("store-build-with-table", 2, "has no effect with --table",
 # The probe's open defects, closed (2026-12-25 session 2): D6, a network file asking for more work than an hour or
 # 4 GiB is refused up front with the estimate; D8, physical upper bounds of two keys and --lambda-a's range.
 case("network-long", 2, "give --allow-long to run it anyway", "network @C@/network_long.json --csv out.csv")
+case("network-slow-windkessel", 2, "needs 4.61e+09 cycles of 10 steps, more than the limit of 1e8 steps",
+     "network @C@/network_slow_windkessel.json --csv out.csv")
 case("network-long-periodic", 2, "give --allow-long to run it anyway", "network @C@/network_long_periodic.json --periodic")
 case("bound-k-lambda", 2, "tone.k_lambda: must be > 0 and <= 10000, got 100000", "params --set tone.k_lambda=1e5")
 case("bound-inner-radius", 2, "geometry.inner_radius_mm: must be > 0 and <= 50, got 5550",

@@ -290,14 +290,19 @@ TEST_CASE("run checkpoint: appended step by step, equal to the whole result", "[
     RunCheckpoint cp(dir.string(), p, net);
     cp.append(first_rows(2));
     CHECK_FALSE(std::filesystem::exists(whole.h5));  // the earlier complete pair goes with the first checkpoint
-    const ino_t inode = inode_of(h5_path);
-    const std::string csv_then = slurp_file(csv_path);
+    const auto part0 = dir / "results-incomplete.parts/part_0000.h5";
+    const ino_t inode = inode_of(part0);
+    const std::string part0_bytes = slurp_file(part0), csv_then = slurp_file(csv_path);
     cp.append(first_rows(5));
     cp.append(first_rows(5));  // nothing new: nothing written
     cp.append(r);
     CHECK(cp.steps_written() == r.steps.size());
-    // Appended, never rewritten: the same file (inode) and the earlier CSV rows as they were.
-    CHECK(inode_of(h5_path) == inode);
+    // Appended, never rewritten: the first part file as it was (same inode, same bytes), two more parts, and the
+    // earlier CSV rows as they were.
+    CHECK(inode_of(part0) == inode);
+    CHECK(slurp_file(part0) == part0_bytes);
+    CHECK(std::filesystem::exists(dir / "results-incomplete.parts/part_0002.h5"));
+    CHECK_FALSE(std::filesystem::exists(dir / "results-incomplete.parts/part_0003.h5"));
     CHECK(slurp_file(csv_path).compare(0, csv_then.size(), csv_then) == 0);
   }
   // Every /slow dataset and every /fast step equals the whole write's (written above, then replaced: write again).
@@ -329,6 +334,10 @@ TEST_CASE("run checkpoint: appended step by step, equal to the whole result", "[
   const std::string ref_csv = slurp_file(ref.csv), cp_csv = slurp_file(csv_path);
   CHECK(cp_csv.substr(cp_csv.find('\n') + 1) == ref_csv);
   CHECK(cp_csv.rfind("# INCOMPLETE RUN: run still going or killed after its last row", 0) == 0);
+  // The run's end replaces the checkpoint: the pair written whole, the parts gone.
+  write_run_outputs(dir.string(), done, p, net);
+  CHECK_FALSE(std::filesystem::exists(h5_path));
+  CHECK_FALSE(std::filesystem::exists(dir / "results-incomplete.parts"));
   std::filesystem::remove_all(dir);
 }
 

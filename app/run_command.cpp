@@ -19,7 +19,8 @@ void register_run(CLI::App& app) {
   sub->add_option("--table", ro.table,
                   "one local-model table for every active segment (default: each segment's "
                   "table from the table store, found by its parameter hash)");
-  sub->add_option("--tables", ro.tables, "the table store folder (default: $VASOTONE_TABLES, else tables/)");
+  sub->add_option("--tables", ro.tables, "the table store folder (default: $VASOTONE_TABLES, else tables/)")
+      ->check([](const std::string& v) { return v.empty() ? std::string("an empty folder name") : std::string(); });
   sub->add_flag("--build-tables", ro.build_tables,
                 "build the missing tables of the active segments into the store first (minutes each)");
   sub->add_option("--fallback", ro.fallback, "when the table does not cover a query: full (solve it) or error")

@@ -67,6 +67,9 @@ TimeSeries BlockValues::series(const std::string& key, Sign sign) {
   for (std::size_t k = 1; k < t.size(); ++k)
     if (!(t[k] > t[k - 1]))
       fail("t", "must be strictly increasing (t[" + std::to_string(k) + "] = " + number(t[k]) + ")");
+  // The span is the period: finite samples can still span more than a double holds ([-1e308, 1e308]).
+  if (!std::isfinite(t.back() - t.front()))
+    fail("t", "spans more than a double holds (" + number(t.front()) + " to " + number(t.back()) + ")");
   return TimeSeries(t, v);
 }
 

@@ -5,10 +5,14 @@
 namespace vasotone::network {
 
 void DaeSystem::resize(int n) {
-  E.resize(n, n);
-  F.resize(n, n);
-  D_y.resize(n, n);
-  D_yd.resize(n, n);
+  // Room for a few entries per column before the elements write the pattern (finalize): without it every insertion
+  // into a full column moved the whole matrix, quadratic in the size (30 001 vessels: over a minute; probe
+  // 2026-12-25). A column (an unknown) appears in a handful of equations; a fuller one only costs a reallocation.
+  const Eigen::VectorXi room = Eigen::VectorXi::Constant(n, 8);
+  for (Matrix* A : {&E, &F, &D_y, &D_yd}) {
+    A->resize(n, n);
+    A->reserve(room);
+  }
   c = Eigen::VectorXd::Zero(n);
   c_y = Eigen::VectorXd::Zero(n);
 }

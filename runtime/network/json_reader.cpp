@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
@@ -133,6 +134,11 @@ SimulationParameters read_simulation(const json& sp) {
     if (!(out > 0)) throw InputError(w + ": key '" + std::string(k) + "' must be > 0");
   };
   opt_positive("absolute_tolerance", p.absolute_tolerance);
+  // Newton stops when max |residual| <= it: above 1e-2 (in the file's flow and pressure units) the first iterate
+  // passes and the run answers zeros with exit 0 (1e300, probe 2026-12-25). The peer's files use 1e-9.
+  if (p.absolute_tolerance > 1e-2)
+    throw InputError(fmt::format("{}: key 'absolute_tolerance' must be <= 1e-2 (Newton's residual tolerance), got {:g}",
+                                 w, p.absolute_tolerance));
   if (sp.contains("maximum_nonlinear_iterations"))
     p.max_nonlinear_iterations =
         static_cast<int>(integer(sp["maximum_nonlinear_iterations"], w, "maximum_nonlinear_iterations", 1, 1000));

@@ -218,6 +218,8 @@ case("store-build-with-table", 2, "has no effect with --table",
 case("network-long", 2, "give --allow-long to run it anyway", "network @C@/network_long.json --csv out.csv")
 case("network-slow-windkessel", 2, "needs 4.61e+09 cycles of 10 steps, more than the limit of 1e8 steps",
      "network @C@/network_slow_windkessel.json --csv out.csv")
+case("network-huge-tolerance", 2, "key 'absolute_tolerance' must be <= 1e-2", "network @C@/network_huge_tolerance.json")
+case("network-span-overflow", 2, "key 't' spans more than a double holds", "network @C@/network_span_overflow.json")
 case("network-long-periodic", 2, "give --allow-long to run it anyway", "network @C@/network_long_periodic.json --periodic")
 case("bound-k-lambda", 2, "tone.k_lambda: must be > 0 and <= 10000, got 100000", "params --set tone.k_lambda=1e5")
 case("bound-inner-radius", 2, "geometry.inner_radius_mm: must be > 0 and <= 50, got 5550",

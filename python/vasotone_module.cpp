@@ -319,7 +319,7 @@ struct NetworkRun {
 
 // vasotone.network(path_or_dict, periodic, method): `vasotone network FILE.json [--periodic] [--method M]`
 // in-process (the commands layer's run_network); a dict is the file's JSON itself.
-NetworkRun network_run(const py::object& source, bool periodic, const std::string& method) {
+NetworkRun network_run(const py::object& source, bool periodic, const std::string& method, bool allow_long) {
   commands::NetworkOptions o;
   if (py::isinstance<py::dict>(source)) {
     o.text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
@@ -329,6 +329,7 @@ NetworkRun network_run(const py::object& source, bool periodic, const std::strin
   }
   o.periodic = periodic;
   o.method = method;
+  o.allow_long = allow_long;
   o.json_results = false;
   const commands::NetworkResult r = interruptibly([&] { return commands::run_network(o); });
   NetworkRun out;
@@ -364,8 +365,12 @@ PYBIND11_MODULE(vasotone, m) {
   // numpy and pybind11's numpy API (a function-local static) initialised here, under the import lock: initialised
   // lazily by the first array of a result, two threads returning at once deadlocked (one in the static's guard
   // holding the GIL, the other importing numpy without it; probe 2026-12-25).
-  py::module_::import("numpy");
-  (void)py::array_t<double>(0);
+  try {
+    py::module_::import("numpy");
+    (void)py::array_t<double>(0);
+  } catch (const py::error_already_set&) {
+    // no numpy in this interpreter: the module imports, and the first result that needs an array raises
+  }
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -406,9 +411,11 @@ PYBIND11_MODULE(vasotone, m) {
         return "<vasotone.NetworkRun: " + std::to_string(py::len(r.results)) + " " + r.layout + " rows>";
       });
   m.def("network", &network_run, py::arg("source"), py::arg("periodic") = false, py::arg("method") = "",
+        py::arg("allow_long") = false,
         "Run a network in svZeroDSolver's JSON format (a path or the JSON as a dict) as `vasotone network` does, "
         "with the file's own simulation_parameters; periodic=True: the last beat of the converged periodic state; "
-        "method: 'radau-iia' (the default when empty) or 'generalized-alpha' (the peer's scheme).");
+        "method: 'radau-iia' (the default when empty) or 'generalized-alpha' (the peer's scheme); allow_long: "
+        "run a file estimated at over an hour or 4 GiB (as --allow-long).");
   py::class_<Table>(m, "Table", "a local-model table (HDF5), as `vasotone tables query`")
       .def(py::init<const std::string&, const std::string&, const py::dict&, const std::string&>(), py::arg("path") = "",
            py::arg("config") = "", py::arg("set") = py::dict(), py::arg("fallback") = "full")

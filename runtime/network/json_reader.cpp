@@ -401,30 +401,13 @@ NetworkFile read_network_text(const std::string& text, const std::string& source
   if (nesting_depth(text) > kMaxDepth)
     throw InputError(source + ": JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
   json root;
-  // A key given twice in one object: JSON keeps the last silently (R_poiseuille 100 then 300 ran with 300; probe
-  // 2026-12-25). The parser's callback sees every key with its object's depth: refused naming the key.
-  std::vector<std::set<std::string>> keys_at;
-  std::string duplicate;
-  const json::parser_callback_t no_duplicates = [&](int depth, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) {
-      keys_at.resize(static_cast<std::size_t>(depth) + 1);
-      keys_at[static_cast<std::size_t>(depth)].clear();
-    } else if (event == json::parse_event_t::key && duplicate.empty() && depth > 0) {
-      std::set<std::string>& seen = keys_at[static_cast<std::size_t>(depth) - 1];
-      if (!seen.insert(parsed.get<std::string>()).second) duplicate = parsed.get<std::string>();
-    }
-    return true;
-  };
   try {
-    root = json::parse(text, no_duplicates);
+    root = json::parse(text);
   } catch (const json::out_of_range& e) {
     throw InputError(source + ": " + overflow_message(text, e.what()));
   } catch (const json::exception& e) {
     throw InputError(source + ": not valid JSON: " + e.what());
   }
-  if (!duplicate.empty())
-    throw InputError(source + ": key '" + printable_message(duplicate) + "' given twice in one object (JSON would keep "
-                     "the last silently)");
   try {
     return build(root, maker);
   } catch (const InputError& e) {

@@ -218,7 +218,6 @@ case("store-build-with-table", 2, "has no effect with --table",
 case("network-long", 2, "give --allow-long to run it anyway", "network @C@/network_long.json --csv out.csv")
 case("network-slow-windkessel", 2, "needs 4.61e+09 cycles of 10 steps, more than the limit of 1e8 steps",
      "network @C@/network_slow_windkessel.json --csv out.csv")
-case("network-duplicate-key", 2, "key 'R_poiseuille' given twice in one object", "network @C@/network_duplicate_key.json")
 case("network-huge-tolerance", 2, "key 'absolute_tolerance' must be <= 1e-2", "network @C@/network_huge_tolerance.json")
 case("network-span-overflow", 2, "key 't' spans more than a double holds", "network @C@/network_span_overflow.json")
 case("network-long-periodic", 2, "give --allow-long to run it anyway", "network @C@/network_long_periodic.json --periodic")

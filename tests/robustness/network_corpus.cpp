@@ -120,8 +120,6 @@ int write_network_corpus(const std::string& dir) {
 )"},
       // Within the reader's limits but estimated at far over an hour (a 2000-vessel chain): refused up front.
       {"long", chain(2000, 1000, 100000)},
-      // A key twice in one object (JSON keeps the last silently).
-      {"duplicate_key", network({{"values", R"({"R_poiseuille": 100.0, "R_poiseuille": 300.0, "C": 1e-4})"}})},
       // A tolerance every first iterate meets (exit 0 with zeros once), and a time series spanning past a double.
       {"huge_tolerance", network({{"sim", R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "absolute_tolerance": 1e300)"}})},
       {"span_overflow", network({{"flow", R"({"Q": [5.0, 5.0], "t": [-1e308, 1e308]})"}})},

@@ -21,6 +21,7 @@
 #include "runtime/network/json_reader.h"
 #include "runtime/network/klu_solver.h"
 #include "runtime/periodic.h"
+#include "runtime/anderson_mixer.h"
 
 namespace vasotone {
 
@@ -250,39 +251,6 @@ class BeatRunner {
   long steps_ = 0;
 };
 
-// Anderson mixing of the beat starts (runtime/periodic.cpp AndersonMixer, depth m).
-class BeatMixer {
- public:
-  explicit BeatMixer(int m) : m_(m) {}
-  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& phi) {
-    X_.push_back(x);
-    G_.push_back(phi - x);
-    if (static_cast<int>(X_.size()) > m_ + 1) {
-      X_.erase(X_.begin());
-      G_.erase(G_.begin());
-    }
-    const int k = static_cast<int>(X_.size()) - 1;
-    if (k == 0) return phi;
-    Eigen::MatrixXd dG(x.size(), k), dX(x.size(), k);
-    for (int j = 0; j < k; ++j) {
-      dG.col(j) = G_[j + 1] - G_[j];
-      dX.col(j) = X_[j + 1] - X_[j];
-    }
-    const Eigen::VectorXd gamma = dG.colPivHouseholderQr().solve(G_.back());
-    Eigen::VectorXd out = x + G_.back() - (dX + dG) * gamma;
-    if (!out.allFinite()) {
-      X_.clear();
-      G_.clear();
-      out = phi;
-    }
-    return out;
-  }
-
- private:
-  int m_;
-  std::vector<Eigen::VectorXd> X_, G_;
-};
-
 }  // namespace
 
 FileNetwork::FileNetwork(const Parameters& p)
@@ -372,7 +340,7 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
   Eigen::VectorXd x = y0.size() == 2 * m.size() ? y0 : stack_state(dae_steady_state(m));
   BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_);
   const std::vector<int> pressures = pressure_entries(m);
-  BeatMixer mixer(5);
+  AndersonMixer mixer(5);
   std::vector<Eigen::VectorXd> samples;
   Eigen::VectorXd phi;
   for (int beats = 1;; ++beats) {
@@ -393,7 +361,7 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
                     sol.periodic_change, ip.periodic_tolerance);
       throw SolverError("periodic steady state not reached after " + std::to_string(beats) + detail);
     }
-    x = ip.periodic_acceleration == PeriodicAcceleration::Anderson ? mixer.next(x, phi) : phi;
+    x = ip.periodic_acceleration == PeriodicAcceleration::Anderson ? mixer.next(x, phi, phi - x) : phi;
   }
   sol.y_start = phi;
   samples.front() = samples.back();  // the periodic orbit's state at t = 0 is its end state (runtime/periodic.cpp)

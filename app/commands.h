@@ -11,8 +11,8 @@
 #include "common/json.h"
 #include "common/parameters.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/local_model.h"
-#include "runtime/table_store.h"
+#include "runtime/local/local_model.h"
+#include "runtime/local/table_store.h"
 
 namespace vasotone::table {
 struct TableData;

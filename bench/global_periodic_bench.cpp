@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
 
 using namespace vasotone;
 

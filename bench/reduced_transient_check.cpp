@@ -1,8 +1,8 @@
 // Development check (issue 14): the reduced transient model's two parts chained, on the DEFAULT mesh, against
 // the full model on N schedules it was not trained on (healthy wall, p_mean = 100 mmHg, slow steps of 30 s):
-//   chemistry: POD-Galerkin (runtime/reduced_chemistry.h), configuration interpolated between steady states
+//   chemistry: POD-Galerkin (runtime/reduced/reduced_chemistry.h), configuration interpolated between steady states
 //              with the same lambda_a mean;
-//   mechanics: lambda_a field -> sweep areas (runtime/reduced_mechanics.h).
+//   mechanics: lambda_a field -> sweep areas (runtime/reduced/reduced_mechanics.h).
 // Prints the errors in A(p) over the sweep, A(0), the lambda_a mean and the media means, per schedule.
 //   reduced_transient_check [NO_MODES] [MAP_MODES]
 #include <chrono>
@@ -18,8 +18,8 @@
 #include "offline/fe/cross_section_model.h"
 #include "offline/local/chemistry_rom.h"
 #include "offline/local/full_local_model.h"
-#include "runtime/local_model.h"
-#include "runtime/reduced_mechanics.h"
+#include "runtime/local/local_model.h"
+#include "runtime/reduced/reduced_mechanics.h"
 
 using namespace vasotone;
 using namespace vasotone::offline;

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "common/surrogate.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
-#include "runtime/local_model_table.h"
+#include "runtime/local/local_model_table.h"
 
 using namespace vasotone;
 

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "common/config.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 using namespace vasotone;
 

@@ -16,7 +16,7 @@
 #include "common/units.h"
 #include "offline/local/full_local_model.h"
 #include "offline/mesh/mesh.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 using namespace vasotone;
 

@@ -1,6 +1,6 @@
 #pragma once
 // Eigen's BDCSVD, instantiated once (common/dense_svd.cpp). Its template instantiation costs about 50 s of CPU at
-// -O3 in every source that uses it (measured 2026-12-20: runtime/reduced_mechanics.cpp 104 s, of which ~50 s are
+// -O3 in every source that uses it (measured 2026-12-20: runtime/reduced/reduced_mechanics.cpp 104 s, of which ~50 s are
 // the SVD; offline/local/chemistry_rom.cpp 123 s), so the two callers share this one object instead
 // (docs/development.md, "CI time"). Same call, same compile flags: the same bits as an inline BDCSVD.
 

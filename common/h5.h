@@ -4,7 +4,7 @@
 // 2-D numbers, strings, string and number attributes). Every failure throws one of the project's error types
 // (common/errors.h) with a message naming the file and the object path, worded by the file's Report:
 // InputError for a malformed input file (a table), IoError for a write that failed (run outputs, tables).
-// Used by the tables (common/table_io.cpp, common/table_checksum.cpp), the run outputs, the reduced transient
+// Used by the tables (common/table/table_io.cpp, common/table/table_checksum.cpp), the run outputs, the reduced transient
 // model, the sensitivity results and the tests; no other file includes the HDF5 C header itself.
 #include <hdf5.h>
 

@@ -1,9 +1,9 @@
 #pragma once
 // The project's hash functions, in one place (issue 28 item 6). Each has one use and one reason:
-// - FNV-1a 64: short texts (the parameter hash of a table, common/table_io.h; the sensitivity checkpoint's
+// - FNV-1a 64: short texts (the parameter hash of a table, common/table/table_io.h; the sensitivity checkpoint's
 //   input keys; the table builder's checkpoint records). Fast, simple, and stable across versions: the hashes
 //   are stored in files and compared.
-// - XXH64: the data checksum of table files (common/table_checksum.h), gigabytes of datasets.
+// - XXH64: the data checksum of table files (common/table/table_checksum.h), gigabytes of datasets.
 // - SHA-256 (FIPS 180-4): the identity of a table file in `check consistency` reports, comparable with
 //   `sha256sum`.
 // Reference values of all three are tested (tests/common/table_checksum_test.cpp,

@@ -2,10 +2,10 @@
 // The steady state of the local model at one (variant, p_mean, N): the one value type for it across the three
 // places that hold it (paper Sect. 2.3, Fig. 6 "local model" box):
 //   the offline solver that computes it (offline/local/local_steady.h solve_local_steady),
-//   the table that stores one per grid point (common/table_io.h PointData adds the step-response fit; written
-//     and read by common/table_io.cpp and the builder's checkpoints, offline/tables/checkpoint.cpp),
-//   the runtime, which turns it into its LocalResponse (runtime/local_model.h steady_response) or interpolates
-//     the table's (runtime/local_model_table.h).
+//   the table that stores one per grid point (common/table/table_io.h PointData adds the step-response fit; written
+//     and read by common/table/table_io.cpp and the builder's checkpoints, offline/tables/checkpoint.cpp),
+//   the runtime, which turns it into its LocalResponse (runtime/local/local_model.h steady_response) or interpolates
+//     the table's (runtime/local/local_model_table.h).
 // SI throughout.
 #include <algorithm>
 #include <cmath>

@@ -20,18 +20,18 @@
 //   void monitor(double residual)               called with the residual norm of every iterate tested (a history)
 //
 // The loops of vasotone this layer describes (status: ported = uses this layer; not yet = same policies, own loop):
-//  - Network cold start (runtime/network.cpp, ported): plain Newton (Jacobian every iteration, FiniteBacktracking:
+//  - Network cold start (runtime/global/network.cpp, ported): plain Newton (Jacobian every iteration, FiniteBacktracking:
 //    a step whose residual is not finite is halved, up to 30 times), StepIncrement test alpha |dx|_inf < 1e-10
 //    max(1, |x|_inf), 25 iterations; if that fails, from the start again with ArmijoBacktracking on the flow
 //    balance ||N||_2 (c = 1e-4, halving down to 1/1024, a full step that meets the increment test is taken),
 //    100 iterations. Failure: std::nullopt (plain), SolverError naming iteration, residual, pressure (Armijo).
-//  - Backward Euler (runtime/backward_euler.cpp, ported): FullStep, PeriodicRefresh (I - dt J refactorised at
+//  - Backward Euler (runtime/global/backward_euler.cpp, ported): FullStep, PeriodicRefresh (I - dt J refactorised at
 //    iterations 0, 3, 7, ...), RelativeIncrement |dx|_inf <= 1e-12 (1 + |x|_inf), 30 iterations; SolverError
 //    naming t.
-//  - SDIRK3 stages (runtime/sdirk_stepper.cpp, ported): FullStep, CallerFactored (one LU of I - h gamma J per
+//  - SDIRK3 stages (runtime/global/sdirk_stepper.cpp, ported): FullStep, CallerFactored (one LU of I - h gamma J per
 //    step, at the step's start state, shared by the three stages), RelativeIncrement 1e-9, 25 iterations;
 //    SolverError naming the stage time.
-//  - Reduced chemistry (runtime/reduced_chemistry.cpp, ported): FullStep, Chord (refresh when the increment
+//  - Reduced chemistry (runtime/reduced/reduced_chemistry.cpp, ported): FullStep, Chord (refresh when the increment
 //    falls by less than 0.3; a factorisation carried from an earlier substep that fails is retried fresh),
 //    IncrementPlateau (1e-10 of max(1e-8, |x|), or after 2 iterations increments <= 1e-7 that stop halving),
 //    40 iterations; SolverError naming the substep or N.
@@ -50,7 +50,7 @@
 //    two-block ResidualTest without plateau, 8 iterations, and ChordRefreshRule (refactorize after more than 4
 //    iterations or a merit ratio above 0.2). The homotopy in (p, lambda_z, state) runs on continuation() (step
 //    doubling/halving, max_step_cuts; offline/sweep/pressure_sweep.cpp drives it).
-//  - Not Newton loops, left as they are: runtime/reduced_transient_model.cpp (bisection and Illinois regula falsi
+//  - Not Newton loops, left as they are: runtime/local/reduced_transient_model.cpp (bisection and Illinois regula falsi
 //    on bracketed scalar equations), offline/local/local_steady.cpp (a driver of the chemistry and FE solves).
 #include <algorithm>
 #include <cmath>

@@ -10,6 +10,10 @@
   check_sources.py self-test
       Both checks on snippets with known answers (a 101-line function, constructor initializer braces, lambdas,
       raw strings, templates; references that exist and that do not).
+  check_sources.py layers
+      Every #include "FOLDER/file.h" of the non-test sources goes to the including file's own folder or to a
+      folder of a lower floor of LAYERS (the house of docs/development.md, "The source tree"): no arrow runs
+      back up or sideways. A source folder not in LAYERS is a finding (declare its floor).
   check_sources.py references [FILE...]
       Every file-like name in a comment (C++ comments; '#' comments of TOML, shell, Python and CMake files) (`docs/model.md`, `table_io.cpp`, `scenario_runner.h`) must name a file
       of the repository: a path relative to the root, to the commenting file's folder or to the shared folder
@@ -36,6 +40,52 @@ def list_sources(dirs):
             subdirs.sort()
             files += [os.path.join(base, n) for n in sorted(names) if n.endswith(EXTENSIONS)]
     return files
+
+
+# The floors of the source tree, lowest first: a folder includes only from itself and lower floors.
+LAYERS = [
+    ["common"],
+    ["common/table"],
+    ["runtime/network", "offline/materials", "offline/mesh"],
+    ["runtime/global", "runtime/reduced", "offline/fe"],
+    ["runtime/local", "offline/sweep", "offline/chemistry"],
+    ["runtime/coupling", "offline/local"],
+    ["runtime/output", "offline/tables"],
+    ["runtime/analysis"],
+    ["runtime/commands"],
+    ["offline/calibration", "offline/commands"],
+    ["app", "python", "bench"],
+    ["app/fe", "app/no_fe"],
+]
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([\w./-]+)/[\w.-]+"', re.M)
+
+
+def check_layers(files):
+    findings = []
+    for path in files:
+        text = open(path, encoding="utf-8", errors="replace").read()
+        findings += layer_findings(path, text)
+    return findings
+
+
+def layer_findings(path, text):
+    """The includes of one file (its path, its text) that go up or sideways, as finding lines."""
+    floor = {folder: k for k, row in enumerate(LAYERS) for folder in row}
+    rel = os.path.relpath(path, ROOT)
+    own = os.path.dirname(rel)
+    if own not in floor:
+        return ["%s: folder '%s' has no floor in check_sources.py LAYERS" % (rel, own)]
+    findings = []
+    for m in INCLUDE.finditer(text):
+        target = m.group(1)
+        if target == own or target not in floor and not os.path.isdir(os.path.join(ROOT, target)):
+            continue  # its own folder, or a system or third-party header
+        if target not in floor:
+            findings.append("%s: includes from '%s', which has no floor in LAYERS" % (rel, target))
+        elif floor[target] >= floor[own]:
+            findings.append("%s:%d: includes '%s/...' (floor %d) from floor %d: an arrow up or sideways"
+                            % (rel, text.count("\n", 0, m.start()) + 1, target, floor[target], floor[own]))
+    return findings
 
 
 # --- lexer: code tokens and comments, each with its line number -------------------------------------------
@@ -375,12 +425,18 @@ def self_test():
     if not reference_exists("docs/model.md", os.path.join(ROOT, "x.cpp"), names, paths) or \
             reference_exists("no_such_file.cpp", os.path.join(ROOT, "x.cpp"), names, paths):
         failures.append("references self-test: existence test wrong")
+    layer_code = '#include "runtime/local/local_model.h"\n#include "runtime/global/network.h"\n#include <vector>\n'
+    probe = os.path.join(ROOT, "runtime", "global", "layers_self_test.h")
+    down = layer_findings(probe, '#include "runtime/network/model.h"\n#include "common/units.h"\n')
+    up = layer_findings(probe, layer_code)
+    if down or len(up) != 1 or "'runtime/local/...'" not in up[0]:
+        failures.append("layers self-test: down %s, up %s" % (down, up))
     return failures
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("check", choices=("function-size", "references", "self-test"))
+    p.add_argument("check", choices=("function-size", "layers", "references", "self-test"))
     p.add_argument("--max-lines", type=int, default=100)
     p.add_argument("files", nargs="*")
     a = p.parse_args()
@@ -394,6 +450,10 @@ def main():
         files = a.files or list_sources(SOURCE_DIRS)
         findings = check_function_size(files, a.max_lines)
         what = "function(s) over %d lines" % a.max_lines
+    elif a.check == "layers":
+        files = a.files or list_sources(SOURCE_DIRS)
+        findings = check_layers(files)
+        what = "include(s) against the floors"
     else:
         files = a.files or list_sources(SOURCE_DIRS + ("tests",)) + script_files()
         findings = check_references(files)

@@ -19,11 +19,11 @@
 #include "common/interrupt.h"
 #include "common/units.h"
 #include "runtime/commands/network_command.h"
-#include "runtime/inflow.h"
-#include "runtime/local_model.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/global/inflow.h"
+#include "runtime/local/local_model.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
+#include "runtime/coupling/scenario_runner.h"
 #ifdef VASOTONE_WITH_FE
 #include "offline/local/full_local_model.h"
 #endif

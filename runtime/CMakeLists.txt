@@ -1,5 +1,14 @@
-# vasotone::runtime — 0D network, inflow, time integration, periodic steady state (no FE code).
-file(GLOB VASOTONE_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# vasotone::runtime — the runtime without FE code, one folder per role (docs/development.md, "The source tree"),
+# lowest floor first: global/ (the study's network, inflow, integrators, periodic beat), reduced/ (reduced-order
+# chemistry and mechanics data), local/ (local models: table, composite, transient), coupling/ (slow step, fixed
+# point, scenario runner), output/ (results files, output expressions), analysis/ (sensitivity, Sobol',
+# consistency). A folder includes only from its own and lower floors (ctest source-checks:layers).
+set(VASOTONE_RUNTIME_ROLES global reduced local coupling output analysis)
+set(VASOTONE_RUNTIME_SOURCES)
+foreach(role ${VASOTONE_RUNTIME_ROLES})
+  file(GLOB role_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${role}/*.cpp)
+  list(APPEND VASOTONE_RUNTIME_SOURCES ${role_sources})
+endforeach()
 add_library(vasotone_runtime ${VASOTONE_RUNTIME_SOURCES})
 add_library(vasotone::runtime ALIAS vasotone_runtime)
 vasotone_precompile_headers(vasotone_runtime)

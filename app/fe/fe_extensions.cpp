@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/commands/tables_build_command.h"
 #include "offline/local/full_local_model.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/surrogate_grid.h"
-#include "runtime/sensitivity_analysis.h"
+#include "runtime/analysis/sensitivity_analysis.h"
 
 namespace vasotone::cli {
 

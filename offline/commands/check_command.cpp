@@ -15,8 +15,8 @@
 #include "common/hash.h"
 #include "common/stopwatch.h"
 #include "common/units.h"
-#include "runtime/network.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/global/network.h"
+#include "runtime/coupling/scenario_runner.h"
 
 namespace vasotone::commands {
 

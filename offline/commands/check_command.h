@@ -2,7 +2,7 @@
 // `vasotone check consistency [--table FILE] [--scenario FILE ...] [--points K] [--seed S] [--json|--markdown]`
 // (issue 7): runs each scenario on the table path and on the full FE path (the scenario runner with the two
 // LocalModel implementations, as `vasotone run` and `vasotone run --full` do), compares the runs
-// (runtime/consistency.h) and, with --points, the table against full FE solves at random off-grid points.
+// (runtime/analysis/consistency.h) and, with --points, the table against full FE solves at random off-grid points.
 // Exit 0 when every comparison passes, 1 otherwise, 2 when it refuses (InputError: a table built with other
 // parameters, an unreadable or incomplete table, bad input). app/fe/check_command.cpp binds and prints.
 #include <cstdint>
@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "common/json.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/consistency.h"
-#include "runtime/local_model.h"
+#include "runtime/analysis/consistency.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone::commands {
 

@@ -12,7 +12,7 @@
 #include "offline/tables/point_solver.h"
 #include "offline/tables/reduced_training.h"
 #include "runtime/commands/tables_command.h"
-#include "runtime/table_store.h"
+#include "runtime/local/table_store.h"
 
 namespace vasotone::commands {
 

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/json.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/tables/builder.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/reduced_transient_data.h"
+#include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone::commands {
 
@@ -20,7 +20,7 @@ Parameters load_with_grid(const ConfigInput& input, const table::GridFile& g);
 struct TablesBuildOptions {
   ConfigInput input;
   std::string grid_file, out;  // empty grid: the store's (default_store_grid); empty out: the store's file for the
-                               // build's parameter hash (runtime/table_store.h)
+                               // build's parameter hash (runtime/local/table_store.h)
   std::string tables;          // the store folder for an empty out (empty: default_table_store)
   std::string shard;   // K/N; empty: every point
   bool fresh = false;  // discard checkpoints of an earlier run instead of resuming

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/coupling/scenario_runner.h"
 
 namespace vasotone::commands {
 

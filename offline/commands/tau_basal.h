@@ -1,13 +1,13 @@
 #pragma once
 // tau_b (Eq. 24b) of `local chem` and `local sweep`: by default the global model's basal TAWSS, computed as `run`
-// computes it (basal_tawss, runtime/scenario_runner.h: the basal periodic solve with the table path's local model,
+// computes it (basal_tawss, runtime/coupling/scenario_runner.h: the basal periodic solve with the table path's local model,
 // the full FE model where the table does not cover the parameters); --tau-basal-Pa T overrides it.
 #include <limits>
 #include <string>
 
 #include "common/parameters.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone::commands {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Offline construction of the POD-Galerkin reduced chemistry (runtime/reduced_chemistry.h, issue 14):
+// Offline construction of the POD-Galerkin reduced chemistry (runtime/reduced/reduced_chemistry.h, issue 14):
 // snapshots of the full chemistry (offline/chemistry/wall_chemistry.h) -> lumped-mass POD of the
 // homogeneous parts (u - (N - 1) g and v) -> the exact reduced tensors of the quadratic reaction, the
 // output maps, and per configuration of the wall the reduced diffusion (Phi' S Phi, Psi' S Psi, Phi' S g).
@@ -8,7 +8,7 @@
 #include <Eigen/Dense>
 
 #include "offline/chemistry/wall_chemistry.h"
-#include "runtime/reduced_chemistry.h"
+#include "runtime/reduced/reduced_chemistry.h"
 
 namespace vasotone::offline {
 

@@ -33,7 +33,7 @@ class FullLocalModel final : public LocalModel {
     return respond(s);
   }
 
-  // The slow step asks steady(q), then steady_state(q) with the same query (runtime/slow_step.cpp, step 0):
+  // The slow step asks steady(q), then steady_state(q) with the same query (runtime/coupling/slow_step.cpp, step 0):
   // the chemistry that steady() solved is that state (the sweep after it does not touch the fields). Solving
   // again would run the mechanics back from the sweep's last point (sweep.max_pressure_mmHg) to p_mean and
   // the chemistry Newton from its own solution, for the same answer within the chemistry's tolerances.

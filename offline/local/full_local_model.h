@@ -1,5 +1,5 @@
 #pragma once
-// The full FE implementation of the runtime's LocalModel (runtime/local_model.h): chemistry + tone
+// The full FE implementation of the runtime's LocalModel (runtime/local/local_model.h): chemistry + tone
 // iteration + pressure sweep + Eq. 27 fit at every call, on one CrossSectionModel and WallChemistry per
 // pathology kept between calls (warm starts: the next solve continues from the last converged one).
 // Used by `vasotone run --full`, by the table model's fallback, and by the table-versus-full checks.
@@ -22,7 +22,7 @@
 #include <memory>
 
 #include "common/parameters.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone::offline {
 

@@ -15,7 +15,7 @@
 #include "common/local_state.h"
 #include "common/parameters.h"
 #include "offline/sweep/pressure_sweep.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone::offline {
 

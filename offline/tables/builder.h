@@ -1,6 +1,6 @@
 #pragma once
 // The offline table builder (issue 5): runs a point solver over every grid point of a table::Grid and
-// writes the HDF5 table (common/table_io.h, docs/tables.md).
+// writes the HDF5 table (common/table/table_io.h, docs/tables.md).
 //
 //  - Checkpoints: every finished point is appended to <out>.ckpt.<rank> (offline/tables/checkpoint.h);
 //    the same command started again skips the points found there, so a killed build resumes and ends
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "common/parameters.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/tables/parallel.h"
 
 namespace vasotone::offline {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 
 namespace vasotone::offline {
 

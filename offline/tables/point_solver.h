@@ -2,7 +2,7 @@
 // The builder's point solver for real tables: solve_local_steady at (N, p_mean) with the variant's
 // parameters, converted to a table::PointData; at the transient points (PointSpec::transient) also the
 // chemistry's step response and its lag fit (offline/local/step_response.h).
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/tables/builder.h"
 
 namespace vasotone::offline {

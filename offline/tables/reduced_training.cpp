@@ -19,7 +19,7 @@
 #include "offline/local/full_local_model.h"
 #include "offline/mesh/mesh.h"
 #include "offline/tables/builder.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone::offline {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Training of a table's reduced transient model (runtime/reduced_transient_data.h, docs/tables.md section 7.1),
+// Training of a table's reduced transient model (runtime/reduced/reduced_transient_data.h, docs/tables.md section 7.1),
 // the stage `vasotone tables train` runs on a complete table.
 //
 // For every variant with tone regulation:
@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "common/parameters.h"
-#include "common/table_io.h"
-#include "runtime/reduced_transient_data.h"
+#include "common/table/table_io.h"
+#include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone::offline {
 

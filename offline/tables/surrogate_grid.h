@@ -1,5 +1,5 @@
 #pragma once
-// The Eq. 27 coefficient lines of a complete table (common/table_io.h SurrogateLine), refined offline
+// The Eq. 27 coefficient lines of a complete table (common/table/table_io.h SurrogateLine), refined offline
 // from the FE data so the runtime's interpolation of the coefficients matches the full model.
 //
 // Why: the full model's fit (offline/sweep fit_surrogate, c > 0 enforced) is continuous in N but kinked
@@ -16,7 +16,7 @@
 //      pressures) differs from the refit there by more than `tolerance` gets that midpoint as a node,
 //      repeated up to max_rounds.
 // Deterministic (fixed order, no randomness): independent of the order or ranks of the build.
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 
 namespace vasotone::offline {
 

@@ -13,10 +13,10 @@
 #include "common/stopwatch.h"
 #include "common/units.h"
 #include "runtime/commands/surrogate_json.h"
-#include "runtime/file_network.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/waveform_csv.h"
+#include "runtime/global/file_network.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/waveform_csv.h"
 
 namespace vasotone::commands {
 

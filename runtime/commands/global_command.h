@@ -7,7 +7,7 @@
 #include "common/json.h"
 #include "common/surrogate.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/periodic.h"
+#include "runtime/global/periodic.h"
 
 namespace vasotone::commands {
 

@@ -15,10 +15,10 @@
 
 #include "common/config.h"
 #include "common/errors.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
-#include "runtime/network.h"
-#include "runtime/table_store.h"
+#include "runtime/global/network.h"
+#include "runtime/local/table_store.h"
 
 namespace vasotone::commands {
 

@@ -7,10 +7,10 @@
 #include "common/json.h"
 #include "common/parameters.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/local_model.h"
-#include "runtime/run_output.h"
-#include "runtime/scenario_runner.h"
-#include "runtime/table_store.h"
+#include "runtime/local/local_model.h"
+#include "runtime/output/run_output.h"
+#include "runtime/coupling/scenario_runner.h"
+#include "runtime/local/table_store.h"
 
 namespace vasotone::commands {
 

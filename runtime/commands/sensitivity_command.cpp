@@ -15,10 +15,10 @@
 #include "common/h5.h"
 #include "common/hash.h"
 #include "common/input_file.h"
-#include "common/table_checksum.h"
-#include "common/table_io.h"
+#include "common/table/table_checksum.h"
+#include "common/table/table_io.h"
 #include "common/worker_threads.h"
-#include "runtime/network.h"
+#include "runtime/global/network.h"
 
 namespace vasotone::commands {
 

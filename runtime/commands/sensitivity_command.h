@@ -1,14 +1,14 @@
 #pragma once
 // `vasotone sensitivity SPEC.toml [--out DIR] [--threads N] [--full] [--table FILE] [--fallback ...] [--no-plot]`:
-// variance-based global sensitivity analysis (issue 17; runtime/sensitivity_analysis.h, docs/sensitivity.md);
+// variance-based global sensitivity analysis (issue 17; runtime/analysis/sensitivity_analysis.h, docs/sensitivity.md);
 // app/sensitivity_command.cpp binds the options and prints.
 #include <functional>
 #include <string>
 
 #include "common/json.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/local_model.h"
-#include "runtime/sensitivity_analysis.h"
+#include "runtime/local/local_model.h"
+#include "runtime/analysis/sensitivity_analysis.h"
 
 namespace vasotone::commands {
 

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/json.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "runtime/commands/command_input.h"
-#include "runtime/local_model.h"
-#include "runtime/reduced_transient_data.h"
+#include "runtime/local/local_model.h"
+#include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone::commands {
 

@@ -1,5 +1,5 @@
 #pragma once
-// ActiveVessel: the paper's active segment as an element (Eq. 1, 27; runtime/network.h is the same law on the TOML
+// ActiveVessel: the paper's active segment as an element (Eq. 1, 27; runtime/global/network.h is the same law on the TOML
 // networks). A vessel with its capacitance at the inlet, then R, S and L (the BloodVesselCRL circuit), whose R and C
 // follow the segment's lumen law A(p) at the mean pressure of its ends, p = (P_in + P_out)/2:
 //   R(p) = 8 pi mu_b l / A(p)^2,   C(p) = l dA/dp   (common/surrogate.h segment_resistance, segment_compliance).

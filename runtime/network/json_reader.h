@@ -30,7 +30,7 @@ NetworkFile read_network_file(const std::string& path);
 NetworkFile read_network_text(const std::string& text, const std::string& source);
 
 // A block the caller builds instead of the factory (a study's active vessel, its inflow scaled to the heart rate;
-// runtime/file_network.h): called with every vessel's and boundary condition's values before the factory; returns
+// runtime/global/file_network.h): called with every vessel's and boundary condition's values before the factory; returns
 // null to leave the block to the factory. Values it does not take are refused as usual.
 using BlockMaker = std::function<std::unique_ptr<Element>(BlockValues&)>;
 NetworkFile read_network_text(const std::string& text, const std::string& source, const BlockMaker& maker);

@@ -17,9 +17,9 @@
 #include "common/h5.h"
 #include "common/parameters.h"
 #include "common/units.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
 #include "tests/support/run_cli.h"
 
 using namespace vasotone;

@@ -5,7 +5,7 @@
 #include "common/choices.h"
 #include "common/config.h"
 #include "common/errors.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "support/json_values.h"
 
 using namespace vasotone;

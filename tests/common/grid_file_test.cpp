@@ -1,9 +1,9 @@
-// Grid files (common/table_io.h, parse_grid_toml): the keys that steer the build and the training beyond the
+// Grid files (common/table/table_io.h, parse_grid_toml): the keys that steer the build and the training beyond the
 // axes (regulated_step_responses, [training]), their defaults and their refusals.
 #include <catch2/catch.hpp>
 
 #include "common/errors.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
 
 using namespace vasotone;

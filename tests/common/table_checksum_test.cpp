@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/hash.h"
 
 using vasotone::hash::xxh64;

@@ -70,15 +70,18 @@ try:
 except vasotone.InputError as e:
     check("/no/such/table.h5" in str(e), f"Table: missing file: {e}")
 # Ctrl-C ends a long run after the current slow step and raises KeyboardInterrupt (issue 27 item 6): a child
-# Python runs 3000 slow steps (tens of seconds), SIGINT after 2 s, it must end within 3 s more.
+# Python runs 3000 slow steps (tens of seconds), SIGINT 1 s after it has started them (a SIGINT during the import,
+# on a loaded machine, would be Python's own), it must end within 3 s more.
 child = subprocess.Popen([sys.executable, "-c", (
     "import vasotone, sys\n"
+    "print('started', flush=True)\n"
     "try:\n"
     "    vasotone.run('pipelines/scenarios/heart-rate-severe.toml', set={'scenario.duration_min': 3000}, quiet=True)\n"
     "    print('completed')\n"
     "except KeyboardInterrupt:\n"
     "    print('KeyboardInterrupt')\n")], stdout=subprocess.PIPE, text=True)
-time.sleep(2)
+check(child.stdout.readline().strip() == "started", "run: the child started")
+time.sleep(1)
 child.send_signal(signal.SIGINT)
 t_signal = time.time()
 try:

@@ -229,7 +229,7 @@ case("bound-lambda-a-sweep", 2, "--lambda-a 2 is outside the SMC's active stretc
 # Issue 27 items 4-7 (crafted /reduced tables, checkpoints, numeric edges, size guards): written as lines.
 lines += [
     '# Sealed but implausible values (issue 27, item 4): /reduced of the shipped table edited and resealed, refused by name',
-    '# at load (validate_reduced, runtime/reduced_transient_data.h) in `tables info`, `run` and `tables merge`.',
+    '# at load (validate_reduced, runtime/reduced/reduced_transient_data.h) in `tables info`, `run` and `tables merge`.',
     'reduced-good-info | 0 | (complete) | tables info @C@/reduced_good.h5',
     'reduced-zero_weights-info | 2 | /reduced/v0/media_weight | tables info @C@/reduced_zero_weights.h5',
     'reduced-zero_weights-run | 2 | /reduced/v0/media_weight | run @S@/pipelines/scenarios/tawss-ramp-up.toml --table @C@/reduced_zero_weights.h5 --out out/x',

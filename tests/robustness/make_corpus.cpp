@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "common/h5.h"
-#include "common/table_checksum.h"
-#include "common/table_io.h"
-#include "runtime/sensitivity_analysis.h"
+#include "common/table/table_checksum.h"
+#include "common/table/table_io.h"
+#include "runtime/analysis/sensitivity_analysis.h"
 
 namespace fs = std::filesystem;
 using namespace vasotone;

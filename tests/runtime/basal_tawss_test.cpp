@@ -3,9 +3,9 @@
 // integrator must not matter.
 #include <catch2/catch.hpp>
 
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
 
 using namespace vasotone;
 

@@ -1,5 +1,5 @@
-// The composed table model (runtime/composite_local_model.h) and its hand-over policy
-// (runtime/hand_over_policy.h): the rules of docs/tables.md section 7 on their own, and the composed model
+// The composed table model (runtime/local/composite_local_model.h) and its hand-over policy
+// (runtime/local/hand_over_policy.h): the rules of docs/tables.md section 7 on their own, and the composed model
 // with a transient model whose indicator the test sets (the plug-in point of another transient model), on a
 // synthetic table and a recognisable stand-in for the full model.
 #include <catch2/catch.hpp>
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/composite_local_model.h"
+#include "runtime/local/composite_local_model.h"
 #include "table_test_util.h"
 
 using namespace vasotone;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "runtime/fixed_point.h"
+#include "runtime/coupling/fixed_point.h"
 
 using namespace vasotone;
 

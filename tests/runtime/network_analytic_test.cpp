@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "common/units.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
 
 using namespace vasotone;
 

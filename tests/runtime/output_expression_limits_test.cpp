@@ -1,4 +1,4 @@
-// The sensitivity output grammar (runtime/output_expression.h) is recursive: its depth and length are bounded
+// The sensitivity output grammar (runtime/output/output_expression.h) is recursive: its depth and length are bounded
 // (issue 27 item 3: 10^5 nested parentheses and 10^6 unary minus / sum / product terms overflowed the stack).
 // Expressions within the limits still parse and evaluate to the value written out by hand.
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "runtime/output_expression.h"
+#include "runtime/output/output_expression.h"
 
 using namespace vasotone;
 

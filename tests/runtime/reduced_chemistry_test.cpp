@@ -1,11 +1,11 @@
-// The reduced chemistry's bilinear term (runtime/reduced_chemistry.h) against an independent triple loop and
+// The reduced chemistry's bilinear term (runtime/reduced/reduced_chemistry.h) against an independent triple loop and
 // finite differences, and a chord step that reuses its factorization against one that refactors every step.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 
-#include "runtime/reduced_chemistry.h"
+#include "runtime/reduced/reduced_chemistry.h"
 
 using namespace vasotone;
 

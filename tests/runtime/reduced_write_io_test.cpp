@@ -1,4 +1,4 @@
-// `tables train` rewrites its table through the output layer (runtime/reduced_transient_io.cpp,
+// `tables train` rewrites its table through the output layer (runtime/reduced/reduced_transient_io.cpp,
 // common/atomic_file.h): a fresh temporary renamed onto the table, never through a symlink (issue 27 item 2).
 #include <catch2/catch.hpp>
 
@@ -10,7 +10,7 @@
 
 #include "common/errors.h"
 #include "common/h5.h"
-#include "runtime/reduced_transient_data.h"
+#include "runtime/reduced/reduced_transient_data.h"
 
 using namespace vasotone;
 namespace fs = std::filesystem;

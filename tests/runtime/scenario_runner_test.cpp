@@ -15,11 +15,11 @@
 #include "common/h5.h"
 #include "common/tone_maps.h"
 #include "common/units.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
-#include "runtime/run_output.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
+#include "runtime/output/run_output.h"
+#include "runtime/coupling/scenario_runner.h"
 #include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;

@@ -12,10 +12,10 @@
 
 #include "common/config.h"
 #include "common/errors.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
 #include "runtime/commands/run_command.h"
-#include "runtime/table_store.h"
+#include "runtime/local/table_store.h"
 #include "support/json_values.h"
 #include "support/stand_in_local_model.h"
 

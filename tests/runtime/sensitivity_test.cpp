@@ -1,4 +1,4 @@
-// Sobol' indices by Saltelli sampling (runtime/sensitivity.h, runtime/sensitivity_analysis.h) against the
+// Sobol' indices by Saltelli sampling (runtime/analysis/sensitivity.h, runtime/analysis/sensitivity_analysis.h) against the
 // exact indices of the Ishigami function and of linear models; bootstrap intervals; the driver's threads,
 // checkpoint and failure policy.
 #include <atomic>
@@ -13,8 +13,8 @@
 #include <catch2/catch.hpp>
 
 #include "common/errors.h"
-#include "runtime/sensitivity.h"
-#include "runtime/sensitivity_analysis.h"
+#include "runtime/analysis/sensitivity.h"
+#include "runtime/analysis/sensitivity_analysis.h"
 
 namespace sa = vasotone::sensitivity;
 

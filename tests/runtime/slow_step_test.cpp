@@ -1,4 +1,4 @@
-// One slow step as an object (runtime/slow_step.h): solve() iterates and commits nothing, commit() carries the
+// One slow step as an object (runtime/coupling/slow_step.h): solve() iterates and commits nothing, commit() carries the
 // accepted evaluation, the estimates' fixed point is the initial guess, local mode evaluates the prescribed
 // TAWSS. With a stand-in local model whose chemistry relaxes with a known time constant.
 #include <catch2/catch.hpp>
@@ -9,10 +9,10 @@
 
 #include "common/tone_maps.h"
 #include "common/units.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
-#include "runtime/slow_step.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
+#include "runtime/coupling/slow_step.h"
 #include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;

@@ -1,4 +1,4 @@
-// Sobol' sequence (runtime/sobol.h): the published first points, the net property of base-2 digital
+// Sobol' sequence (runtime/analysis/sobol.h): the published first points, the net property of base-2 digital
 // sequences, and the L2-star discrepancy against random points.
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "common/errors.h"
-#include "runtime/sobol.h"
+#include "runtime/analysis/sobol.h"
 
 using vasotone::SobolSequence;
 

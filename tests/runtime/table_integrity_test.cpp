@@ -1,4 +1,4 @@
-// Table integrity (common/table_io.h, docs/tables.md "Integrity"): the data checksum written by every writer
+// Table integrity (common/table/table_io.h, docs/tables.md "Integrity"): the data checksum written by every writer
 // and verified by every read, the parameter hash recomputed from the stored text, and the reader's checks of
 // every shape, index and value before use. Each case edits a valid file with the HDF5 API; cases that test a
 // value check recompute the checksum afterwards (a consistently crafted file), so the value check itself is
@@ -13,7 +13,7 @@
 
 #include "common/errors.h"
 #include "common/h5.h"
-#include "common/table_checksum.h"
+#include "common/table/table_checksum.h"
 #include "table_test_util.h"
 
 using namespace vasotone;

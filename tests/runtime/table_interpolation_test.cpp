@@ -1,11 +1,11 @@
-// Interpolation kernels of the table model (runtime/local_model_table.h): PCHIP shape preservation and
+// Interpolation kernels of the table model (runtime/local/local_model_table.h): PCHIP shape preservation and
 // order, C^1 continuity in N, p_mean interpolation order, the exact lag update.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
-#include "runtime/local_model_table.h"
+#include "runtime/local/local_model_table.h"
 #include "table_test_util.h"
 
 using namespace vasotone;

@@ -1,4 +1,4 @@
-// The table LocalModel (runtime/local_model.h): responses from a table file, the transient lag filter,
+// The table LocalModel (runtime/local/local_model.h): responses from a table file, the transient lag filter,
 // and every refusal / fallback path: truncated file, wrong schema version, missing dataset,
 // incomplete table, parameter-hash mismatch, variant / N / p_mean outside the table.
 #include <catch2/catch.hpp>
@@ -10,7 +10,7 @@
 
 #include "common/errors.h"
 #include "common/h5.h"
-#include "runtime/local_model_table.h"
+#include "runtime/local/local_model_table.h"
 #include "table_test_util.h"
 
 using namespace vasotone;

@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "common/config.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
 
 namespace vasotone::testing {

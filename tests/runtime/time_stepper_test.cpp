@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/units.h"
-#include "runtime/inflow.h"
-#include "runtime/network.h"
-#include "runtime/periodic.h"
-#include "runtime/time_stepper.h"
+#include "runtime/global/inflow.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
+#include "runtime/global/time_stepper.h"
 
 using namespace vasotone;
 

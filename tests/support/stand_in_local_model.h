@@ -8,7 +8,7 @@
 #include <string>
 #include <utility>
 
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone_test {
 

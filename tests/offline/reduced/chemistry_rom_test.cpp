@@ -1,4 +1,4 @@
-// The POD-Galerkin reduced chemistry (runtime/reduced_chemistry.h, offline/local/chemistry_rom.h) against the
+// The POD-Galerkin reduced chemistry (runtime/reduced/reduced_chemistry.h, offline/local/chemistry_rom.h) against the
 // full chemistry it was built from (offline/chemistry/wall_chemistry.h), on the coarse test mesh at p_mean =
 // 100 mmHg, healthy wall with tone regulation. Trained on three N ramps (up across the tone switch, down,
 // slow up); checked on a schedule it has not seen (up, down, up again within the switching time), stepped as

@@ -1,4 +1,4 @@
-// The reduced lambda_a-field -> sweep-area map (runtime/reduced_mechanics.h) against FE sweeps of the full
+// The reduced lambda_a-field -> sweep-area map (runtime/reduced/reduced_mechanics.h) against FE sweeps of the full
 // model's own transient fields (offline/local/full_local_model.h), coarse test mesh, healthy wall, p_mean =
 // 100 mmHg, slow steps of 30 s. Trained on ten N schedules, checked on three it has not seen (up-down-up,
 // up-then-back, a fast up-down) against the FE, and against the mapping onto the steady state with the same
@@ -15,8 +15,8 @@
 #include "common/units.h"
 #include "offline/local/full_local_model.h"
 #include "offline/mesh/mesh.h"
-#include "runtime/local_model.h"
-#include "runtime/reduced_mechanics.h"
+#include "runtime/local/local_model.h"
+#include "runtime/reduced/reduced_mechanics.h"
 
 using namespace vasotone;
 

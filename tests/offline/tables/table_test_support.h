@@ -10,7 +10,7 @@
 
 #include "common/config.h"
 #include "common/surrogate.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/mesh/mesh.h"
 #include "offline/tables/builder.h"
 

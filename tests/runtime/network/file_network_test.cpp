@@ -1,4 +1,4 @@
-// Studies on a network file (runtime/file_network.h, docs/network.md "Studies on a network file"): the ActiveVessel
+// Studies on a network file (runtime/global/file_network.h, docs/network.md "Studies on a network file"): the ActiveVessel
 // law against Eq. 1 in SI, pipelines/networks/paper.json against the TOML default network (the same model: basal
 // TAWSS and tau_b within 1e-9 with backward Euler on both), the inflow's heart-rate scaling, and bad keys.
 #include <cmath>
@@ -13,14 +13,14 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/input_file.h"
-#include "runtime/file_network.h"
-#include "runtime/inflow.h"
-#include "runtime/local_model.h"
-#include "runtime/network.h"
+#include "runtime/global/file_network.h"
+#include "runtime/global/inflow.h"
+#include "runtime/local/local_model.h"
+#include "runtime/global/network.h"
 #include "runtime/network/active_vessel.h"
 #include "runtime/network/factory.h"
-#include "runtime/periodic.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/global/periodic.h"
+#include "runtime/coupling/scenario_runner.h"
 
 using namespace vasotone;
 

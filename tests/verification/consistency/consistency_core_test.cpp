@@ -1,4 +1,4 @@
-// The comparison core of `vasotone check consistency` (runtime/consistency.h), without FE: runs of the real scenario
+// The comparison core of `vasotone check consistency` (runtime/analysis/consistency.h), without FE: runs of the real scenario
 // runner and global model with a stand-in local model whose answer is known in closed form. Identical runs pass; a
 // perturbed waveform fails on that quantity only; a perturbed surrogate fails on the radii by the amount the surrogate
 // predicts; near-zero handling; the compared keys are the run's; point draws are reproducible and off the grid;
@@ -12,11 +12,11 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
-#include "runtime/consistency.h"
+#include "runtime/analysis/consistency.h"
 #include "common/hash.h"
-#include "runtime/network.h"
-#include "runtime/run_output.h"
-#include "runtime/scenario_runner.h"
+#include "runtime/global/network.h"
+#include "runtime/output/run_output.h"
+#include "runtime/coupling/scenario_runner.h"
 #include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;

@@ -23,7 +23,7 @@
 #include "offline/chemistry/chemistry_mesh.h"
 #include "offline/local/full_local_model.h"
 #include "offline/mesh/mesh.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 #include "tests/support/run_cli.h"
 #include "support/json_values.h"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "offline/local/local_steady.h"
-#include "runtime/local_model_table.h"
+#include "runtime/local/local_model_table.h"
 #include "tests/verification/tables/fe_line_table.h"
 
 using namespace vasotone;

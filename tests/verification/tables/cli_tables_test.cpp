@@ -20,7 +20,7 @@
 #include <thread>
 
 #include "../../offline/tables/table_test_support.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/config.h"
 #include "offline/tables/builder.h"
 #include "offline/tables/checkpoint.h"

@@ -8,12 +8,12 @@
 #include <string>
 
 #include "common/config.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "offline/fe/cross_section_model.h"
 #include "offline/sweep/pressure_sweep.h"
 #include "offline/tables/point_solver.h"
 #include "offline/tables/builder.h"
-#include "runtime/local_model.h"
+#include "runtime/local/local_model.h"
 
 using namespace vasotone;
 

@@ -16,12 +16,12 @@
 #include <string>
 
 #include "common/config.h"
-#include "common/table_io.h"
+#include "common/table/table_io.h"
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
 #include "offline/fe/cross_section_model.h"
 #include "offline/sweep/pressure_sweep.h"
-#include "runtime/local_model_table.h"
+#include "runtime/local/local_model_table.h"
 
 using namespace vasotone;
 using namespace vasotone::offline;
@@ -65,7 +65,7 @@ Split ramp_split(const Parameters& p, const table::TableData& t, const TableInte
     chem.update_mechanics();
     chem.advance(dt);
     const std::vector<double> full = chem.element_lambda_a();
-    // the table model's step (LagTransientModel::advance, runtime/lag_transient_model.cpp)
+    // the table model's step (LagTransientModel::advance, runtime/local/lag_transient_model.cpp)
     for (int q = 0; q < table::kTransientRates; ++q) x[q] = lag_update(x[q], table::transient_rates()[q], n0, N, dt);
     n0 = N;
     std::vector<double> rebuilt = full;  // elements without SMC: lambda_a is not used

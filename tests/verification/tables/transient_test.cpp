@@ -1,4 +1,4 @@
-// Slow-time transients from a table (the lag filter of runtime/lag_transient_model.h) against the full
+// Slow-time transients from a table (the lag filter of runtime/local/lag_transient_model.h) against the full
 // model's transient (offline/local/full_local_model.h) for the paper's Sect. 3.1 inputs: the TAWSS ramped
 // by +50 % and -50 % over 2 min, i.e. N = 1 -> 1.44 and 1 -> 0.56 (Eq. 24, basal parameters), then held.
 // Coarse mesh, one p_mean; the measured errors are written to the log for docs/tables.md.

@@ -1,0 +1,197 @@
+// One slow step of a study: what is iterated, carried and committed (runtime/coupling/slow_step.h).
+#include "runtime/coupling/slow_step.h"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "common/errors.h"
+#include "common/tone_maps.h"
+
+namespace vasotone {
+
+namespace {
+
+SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol, const LocalResponse& r, double N) {
+  SegmentStep st;
+  st.segment = net.segment_names()[s];
+  const SegmentSummary& m = sol.segments[s];
+  st.p_mean = m.p_mean;
+  st.pulse_pressure = m.p_max - m.p_min;
+  st.tawss = m.tawss;
+  st.r_mean = m.r_mean;
+  st.R_mean = m.R_mean;
+  st.C_mean = m.C_mean;
+  st.r_unloaded = r.unloaded_radius;
+  st.no_endothelial_ratio = N;
+  st.no_media_mean_ratio = r.no_media_mean;
+  st.ros_media_mean_ratio = r.ros_media_mean;
+  st.lambda_a_media_mean = r.lambda_a_media_mean;
+  st.surrogate = r.surrogate;
+  st.local_source = r.source;
+  return st;
+}
+
+}  // namespace
+
+SlowStepSolver::SlowStepSolver(const Parameters& p, Network& net, std::vector<CoupledSegment> segments,
+                               const PeriodicSolution& basal)
+    : p_(p), net_(net), segments_(std::move(segments)), local_mode_(p.scenario.mode == ScenarioMode::Local),
+      dt_(p.coupling.slow_time_step) {
+  fixed_point_.tolerance = p.coupling.tolerance;
+  fixed_point_.max_iterations = p.coupling.max_iterations;
+  const std::size_t n = segments_.size();
+  carried_.chemistry.resize(n);
+  carried_.tawss.resize(n);
+  carried_.p_mean.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    carried_.tawss[i] = segments_[i].tau_b;
+    carried_.p_mean[i] = basal.segments[segments_[i].index].p_mean;
+  }
+  carried_.y_warm = basal.y_start;
+}
+
+double SlowStepSolver::no_ratio(int i, double tau) const {
+  const CoupledSegment& seg = segments_[static_cast<std::size_t>(i)];
+  const Parameters& sp = seg.params ? *seg.params : p_;
+  return seg.tau_b > 0 ? endothelial_no_ratio(sp, tau, seg.tau_b, sp.endothelium.alpha_dys) : 1.0;
+}
+
+SlowStepSolver::Evaluation SlowStepSolver::solve(int k, double t, const Inflow& inflow, SlowStep& record) {
+  iter_ = Iteration{};
+  iter_.k = k;
+  iter_.t = t;
+  iter_.inflow = &inflow;
+  iter_.p_mean = carried_.p_mean;
+  iter_.sources.assign(segments_.size(), {});
+  if (local_mode_) return evaluate(prescribed_tawss(t));
+  const std::vector<double> tau_start = k > 0 ? initial_guess(record) : carried_.tawss;
+  return solve_fixed_point(tau_start, record);
+}
+
+void SlowStepSolver::commit(Evaluation accepted, const std::vector<bool>& out_of_range, SlowStep& record) {
+  carried_.y_warm = accepted.global.y_start;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const double N = no_ratio(static_cast<int>(i), accepted.tawss[i]);
+    record.segments.push_back(segment_step(net_, segments_[i].index, accepted.global, accepted.local[i], N));
+    record.segments.back().out_of_range = out_of_range[i];
+    if (local_mode_) record.segments.back().tawss = accepted.tawss[i];  // prescribed, not the network's
+  }
+  carried_.chemistry = std::move(accepted.end_state);
+  carried_.tawss = accepted.tawss;
+  carried_.p_mean = iter_.p_mean;
+  record.global = std::move(accepted.global);
+}
+
+SlowStepSolver::Evaluation SlowStepSolver::evaluate(const std::vector<double>& tau) {
+  const std::size_t n = segments_.size();
+  Evaluation e;
+  e.tawss = tau;
+  e.local.resize(n);
+  e.end_state.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    LocalModel& model = *segments_[i].model;
+    const LocalQuery q = query(i, tau[i]);
+    if (iter_.k == 0) {
+      e.local[i] = model.steady(q);
+      e.end_state[i] = model.steady_state(q);
+    } else {
+      e.local[i] = model.advance(carried_.chemistry[i], q, dt_, &e.end_state[i]);
+    }
+    net_.set_surrogate(segments_[i].index, e.local[i].surrogate);
+  }
+  e.global = solve_periodic(net_, *iter_.inflow, p_.integration, carried_.y_warm);
+  return e;
+}
+
+std::vector<double> SlowStepSolver::transfer(const std::vector<double>& tau) {
+  iter_.latest = evaluate(tau);
+  for (std::size_t i = 0; i < segments_.size(); ++i) iter_.sources[i].push_back(iter_.latest.local[i].source);
+  follow_flow(iter_.latest.global);
+  return tawss_of(iter_.latest.global);
+}
+
+std::vector<double> SlowStepSolver::estimated_transfer(const std::vector<double>& tau) {
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    LocalModel& model = *segments_[i].model;
+    const LocalQuery q = query(i, tau[i]);
+    std::optional<LocalResponse> r = model.advance_estimate(carried_.chemistry[i], q, dt_);
+    if (!r) r = model.advance(carried_.chemistry[i], q, dt_, nullptr);
+    net_.set_surrogate(segments_[i].index, r->surrogate);
+  }
+  const PeriodicSolution sol = solve_periodic(net_, *iter_.inflow, p_.integration, carried_.y_warm);
+  follow_flow(sol);
+  return tawss_of(sol);
+}
+
+std::vector<double> SlowStepSolver::initial_guess(SlowStep& record) {
+  bool offered = false;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const LocalQuery q = query(i, carried_.tawss[i]);
+    offered = segments_[i].model->advance_estimate(carried_.chemistry[i], q, dt_).has_value() || offered;
+  }
+  if (!offered) return carried_.tawss;
+  const std::vector<double> p_mean_before = iter_.p_mean;
+  try {
+    const VectorFixedPointResult guess = solve_tawss_fixed_point(
+        [this](const std::vector<double>& tau) { return estimated_transfer(tau); },
+        [this](int i, double tau) { return no_ratio(i, tau); }, carried_.tawss, fixed_point_);
+    record.evaluations += guess.evaluations;
+    if (guess.converged) return guess.tau;
+  } catch (const SolverError&) {
+    // only a guess: the previous step's TAWSS instead
+  }
+  iter_.p_mean = p_mean_before;
+  return carried_.tawss;
+}
+
+SlowStepSolver::Evaluation SlowStepSolver::solve_fixed_point(std::vector<double> tau_start, SlowStep& record) {
+  for (std::size_t solve = 0; solve <= segments_.size(); ++solve) {
+    for (auto& s : iter_.sources) s.clear();
+    const VectorFixedPointResult fp = solve_tawss_fixed_point(
+        [this](const std::vector<double>& tau) { return transfer(tau); },
+        [this](int i, double tau) { return no_ratio(i, tau); }, tau_start, fixed_point_);
+    record.iterations += fp.iterations;
+    record.evaluations += fp.evaluations;
+    record.converged = fp.converged;
+    if (!fp.converged) throw SolverError("slow step t = " + std::to_string(iter_.t / 60.0) + " min: " + fp.message);
+    transfer(fp.tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
+    if (!last_update_mixes_models()) break;
+    tau_start = fp.tau;  // one model changed during the iteration: solve again on the one that answers now
+  }
+  return std::move(iter_.latest);
+}
+
+bool SlowStepSolver::last_update_mixes_models() const {
+  for (const auto& s : iter_.sources) {
+    const std::size_t n = s.size(), last = std::min<std::size_t>(n, 3);
+    for (std::size_t e = n - last; e < n; ++e)
+      if (s[e] != s.back()) return true;
+  }
+  return false;
+}
+
+LocalQuery SlowStepSolver::query(std::size_t i, double tau) const {
+  return {no_ratio(static_cast<int>(i), tau), iter_.p_mean[i], segments_[i].pathology};
+}
+
+std::vector<double> SlowStepSolver::tawss_of(const PeriodicSolution& sol) const {
+  std::vector<double> out(segments_.size());
+  for (std::size_t i = 0; i < segments_.size(); ++i) out[i] = sol.segments[segments_[i].index].tawss;
+  return out;
+}
+
+void SlowStepSolver::follow_flow(const PeriodicSolution& sol) {
+  for (std::size_t i = 0; i < segments_.size(); ++i) iter_.p_mean[i] = sol.segments[segments_[i].index].p_mean;
+}
+
+std::vector<double> SlowStepSolver::prescribed_tawss(double t) const {
+  const auto& sc = p_.scenario;
+  std::vector<double> tau(segments_.size());
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    tau[i] = segments_[i].tau_b * schedule_value(sc.tawss_ratio_times, sc.tawss_ratio_values, t, 1.0);
+  return tau;
+}
+
+}  // namespace vasotone

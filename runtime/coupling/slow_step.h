@@ -1,0 +1,116 @@
+#pragma once
+// One slow step of a study (paper Sect. 2.3, 2.4.3, Fig. 6) as an object with explicit state; run_scenario
+// (runtime/coupling/scenario_runner.h, reading guide there) makes one and calls solve() and commit() per step.
+//
+//   Carried   what one step hands to the next (set by commit() only): the local models' chemistry states, the
+//             accepted TAWSS (the next step's first iterate), the cycle-mean pressures in which the chemistry
+//             diffuses, the global model's periodic start.
+//   Iteration what solve() iterates within a step: the TAWSS of the Aitken-Steffensen fixed point
+//             (runtime/coupling/fixed_point.h; the solver keeps the iterates), the cycle-mean pressures (each evaluation's
+//             local queries take those of the previous global solve: the chemistry's configuration follows the
+//             flow), the latest Evaluation and which model answered each evaluation.
+//   Evaluation one value of the transfer function g (Eq. 32) at a TAWSS vector: local responses and end states,
+//             the global solution; solve() returns the accepted one, commit() takes it.
+//
+// Coupled mode, step k > 0: where a local model answers the step expensively and offers a cheap estimate
+// (LocalModel::advance_estimate; the table path while a step runs on the full model), the fixed point with the
+// estimates gives the initial guess (else the previous step's TAWSS). The fixed point proper starts there. Its
+// accepted state must be a fixed point of one model per segment: while the last Aitken update (its two
+// evaluations and the closing one at the fixed point) mixes the models that answered, the step is solved again
+// from the result (decisions to hand over stick for the rest of a step, so each segment changes at most once;
+// at most one solve more than active segments). Step 0: steady local models (LocalModel::steady). Local mode
+// (Sect. 3.1): the TAWSS is prescribed (scenario.tawss_ratio_*), one evaluation, no fixed point.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "common/parameters.h"
+#include "runtime/coupling/fixed_point.h"
+#include "runtime/global/inflow.h"
+#include "runtime/local/local_model.h"
+#include "runtime/global/network.h"
+#include "runtime/global/periodic.h"
+#include "runtime/coupling/scenario_runner.h"
+
+namespace vasotone {
+
+// An active segment as the slow step sees it.
+struct CoupledSegment {
+  int index = 0;                            // the network's segment index
+  LocalModel* model = nullptr;              // its local model (owned by the caller)
+  Pathology pathology = Pathology::Healthy;
+  double tau_b = 0;                         // Pa, the basal TAWSS of Eq. 24b
+  const Parameters* params = nullptr;       // the segment's own parameters (its endothelium: Eq. 24a, 29); null:
+                                            // the run's (owned by the caller, like the model)
+};
+
+class SlowStepSolver {
+ public:
+  struct Carried {
+    std::vector<ChemistryState> chemistry;  // per active segment: the local model's state at the end of the last step
+    std::vector<double> tawss;              // Pa: the last accepted TAWSS (initially tau_b)
+    std::vector<double> p_mean;             // Pa: the cycle-mean pressures of the latest global solve
+    Eigen::VectorXd y_warm;                 // the global model's periodic start (the last accepted solution's)
+  };
+  struct Evaluation {
+    std::vector<double> tawss;               // where g was evaluated, Pa
+    std::vector<LocalResponse> local;        // per active segment, at N(tawss)
+    std::vector<ChemistryState> end_state;   // the local models' states at the end of the step
+    PeriodicSolution global;                 // the global model with these lumen laws: g(tawss) is its TAWSS
+  };
+
+  // `basal`: the basal equilibrium (its cycle-mean pressures and periodic start begin the carried state).
+  SlowStepSolver(const Parameters& p, Network& net, std::vector<CoupledSegment> segments, const PeriodicSolution& basal);
+
+  // Solves slow step k at time t (s) with the inflow of its heart rate and returns the accepted evaluation; adds
+  // its Aitken updates and global solves to record.iterations / record.evaluations, sets record.converged.
+  // Commits nothing. Throws SolverError (no convergence, a global solve failed) or InputError (a local query
+  // refused, e.g. --fallback=error).
+  Evaluation solve(int k, double t, const Inflow& inflow, SlowStep& record);
+  // Makes `accepted` (solve()'s result) the carried state and fills record.segments (out_of_range per active
+  // segment, from the caller's law-range check) and record.global.
+  void commit(Evaluation accepted, const std::vector<bool>& out_of_range, SlowStep& record);
+
+  const Carried& carried() const { return carried_; }
+  // N = C_NO,e / C_NO^b of active segment i at TAWSS tau (Eq. 24a-b, 29).
+  double no_ratio(int i, double tau) const;
+
+ private:
+  struct Iteration {
+    int k = 0;                                      // the step
+    double t = 0;                                   // its time, s
+    const Inflow* inflow = nullptr;                 // its inflow
+    std::vector<double> p_mean;                     // Pa: the next local queries' cycle-mean pressures
+    Evaluation latest;                              // the last evaluation of the local models
+    std::vector<std::vector<LocalSource>> sources;  // per segment: which model answered each evaluation of this solve
+  };
+
+  // The local models at N(tau) (steady at k = 0, else a transient step from the carried state), then the global
+  // model. Sets the network's active lumen laws; reads the iteration's cycle-mean pressures.
+  Evaluation evaluate(const std::vector<double>& tau);
+  // g(tau) for the fixed point: evaluate(), then remember it and let the cycle-mean pressures follow the flow.
+  std::vector<double> transfer(const std::vector<double>& tau);
+  // g(tau) with every local model's estimate where it offers one (its transient step otherwise), for the guess.
+  std::vector<double> estimated_transfer(const std::vector<double>& tau);
+  // The fixed point with the estimates if any local model offers one at the carried TAWSS, else that TAWSS.
+  std::vector<double> initial_guess(SlowStep& record);
+  // The fixed point from tau_start, solved again while its last update mixes models; the accepted evaluation.
+  Evaluation solve_fixed_point(std::vector<double> tau_start, SlowStep& record);
+  bool last_update_mixes_models() const;
+  LocalQuery query(std::size_t i, double tau) const;
+  std::vector<double> tawss_of(const PeriodicSolution& sol) const;
+  void follow_flow(const PeriodicSolution& sol);
+  std::vector<double> prescribed_tawss(double t) const;  // local mode
+
+  const Parameters& p_;
+  Network& net_;
+  std::vector<CoupledSegment> segments_;
+  bool local_mode_ = false;
+  double dt_ = 0;  // s, coupling.slow_time_step
+  FixedPointOptions fixed_point_;
+  Carried carried_;
+  Iteration iter_;
+};
+
+}  // namespace vasotone

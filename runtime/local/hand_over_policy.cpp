@@ -1,0 +1,67 @@
+// The hand-over rules of the composed local model (runtime/local/hand_over_policy.h, docs/tables.md section 7).
+#include "runtime/local/hand_over_policy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/units.h"
+
+namespace vasotone {
+
+bool HandOverPolicy::enabled(bool has_indicator, bool full_model_allowed) const {
+  return tolerance_ < 1.0 && has_indicator && full_model_allowed;
+}
+
+HandOverPolicy::Decision& HandOverPolicy::decision_for(const ChemistryState& s) {
+  Decision& d = decision_;
+  if (d.judged && d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
+    return d;
+  d = Decision{};
+  d.owner = s.owner;
+  d.no_ratio = s.no_ratio;
+  d.mean_pressure = s.mean_pressure;
+  d.data = s.data;
+  return d;
+}
+
+void HandOverPolicy::judge_full_start(Decision& d, const ChemistryState& start, const SteadyComparison& c, double dt) {
+  if (d.judged) return;
+  d.judged = true;
+  d.full = !settled(start, c, dt);
+  if (d.full) {
+    d.full_start = start;
+    last_full_lambda_ = start.lambda_a;
+  } else {
+    notes_.say("settled", "the transient has settled: back on the table (said once)");
+    last_full_lambda_.clear();
+  }
+}
+
+bool HandOverPolicy::switch_in(Decision& d, double indicator, const TransientModel& model) {
+  // Judged at every iterate until one departs too far (also the first step after a hand-back).
+  d.judged = true;
+  if (!(indicator > tolerance_)) return false;
+  notes_.say("switching", "the tone is switching (" + model.indicator_text(indicator) + ", coupling.table_transient_tolerance = " +
+                              note_number(tolerance_) +
+                              "): slow steps on the full FE model until the state settles (said once)");
+  d.full = true;
+  last_full_lambda_.clear();  // a new switching episode: no previous full field to compare with
+  return true;
+}
+
+bool HandOverPolicy::settled(const ChemistryState& s, const SteadyComparison& c, double dt) {
+  if (!c.has_field) {
+    notes_.say("no-field", "a state of the full model without its lambda_a field: mapped back onto the table at once");
+    return true;
+  }
+  if (last_full_lambda_.size() == s.lambda_a.size() && c.departure <= tolerance_) {
+    double change = 0;
+    for (std::size_t e = 0; e < s.lambda_a.size(); ++e)
+      change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
+    if (change * units::minute / dt <= 0.1 * tolerance_) return true;
+  }
+  if (c.departure > 0.5 * tolerance_) return false;
+  return c.ros_mismatch <= 0.5 * tolerance_;
+}
+
+}  // namespace vasotone

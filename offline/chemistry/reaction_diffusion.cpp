@@ -11,6 +11,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include "common/errors.h"
+#include "common/polygon.h"
 #include "common/stopwatch.h"
 #include "common/newton.h"
 
@@ -258,12 +259,7 @@ void WallReactionDiffusion::Impl::init_free_dofs() {
 void WallReactionDiffusion::Impl::init_outer_edges() {
   const auto& ob = mesh.outer_nodes;
   if (ob.size() >= 3) {
-    double area2 = 0;  // twice the signed area of the outer polygon
-    for (std::size_t k = 0; k < ob.size(); ++k) {
-      const auto p = mesh.nodes.col(ob[k]);
-      const auto q = mesh.nodes.col(ob[(k + 1) % ob.size()]);
-      area2 += p.x() * q.y() - q.x() * p.y();
-    }
+    const double area2 = 2 * signed_area(mesh.nodes, ob);  // > 0: the outer polygon runs counter-clockwise
     for (std::size_t k = 0; k < ob.size(); ++k) {
       const int a = ob[k], b = ob[(k + 1) % ob.size()];
       outer_edges.push_back(area2 > 0 ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/polygon.h"
 #include "common/tone_maps.h"
 #include "offline/fe/cross_section_solver.h"
 #include "offline/fe/cross_section_system.h"
@@ -76,21 +77,8 @@ Eigen::Matrix2Xd CrossSectionModel::displacement() const {
 }
 Eigen::Matrix2Xd CrossSectionModel::current_nodes() const { return mesh().nodes + displacement(); }
 
-namespace {
-double polygon_area(const Eigen::Matrix2Xd& x, const std::vector<int>& ring) {
-  double a2 = 0.0;
-  const std::size_t n = ring.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto p = x.col(ring[k]);
-    const auto q = x.col(ring[(k + 1) % n]);
-    a2 += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * a2;
-}
-}  // namespace
-
-double CrossSectionModel::lumen_area() const { return polygon_area(current_nodes(), mesh().intima_nodes); }
-double CrossSectionModel::reference_lumen_area() const { return polygon_area(mesh().nodes, mesh().intima_nodes); }
+double CrossSectionModel::lumen_area() const { return signed_area(current_nodes(), mesh().intima_nodes); }
+double CrossSectionModel::reference_lumen_area() const { return signed_area(mesh().nodes, mesh().intima_nodes); }
 
 Eigen::Matrix2d CrossSectionModel::deformation_gradient(int e, int q) const {
   const Discretization& d = solver_->system().dofs();

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "common/polygon.h"
 #include "common/stopwatch.h"
 
 namespace vasotone::offline {
@@ -112,7 +113,7 @@ void CrossSectionSystem::add_lumen_load(const AssemblyPoint& x, AssemblyScratch&
     const int a = d.edges[k][0], b = d.edges[k][1];
     const Eigen::Vector2d xa = d.mesh.nodes.col(a) + x.u.segment<2>(2 * a);
     const Eigen::Vector2d xb = d.mesh.nodes.col(b) + x.u.segment<2>(2 * b);
-    area2 += xa.x() * xb.y() - xb.x() * xa.y();
+    area2 += shoelace_term(xa, xb);  // the lumen polygon's area (common/polygon.h), summed along its edges
     Eigen::Vector4d fe;
     Eigen::Matrix4d Ke;
     follower_edge(xa, xb, p, t_load, fe, Ke);

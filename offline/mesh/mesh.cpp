@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/polygon.h"
 
 namespace vasotone::offline {
 
@@ -22,14 +23,8 @@ int Mesh::node_index(int i, int j) const {
 }
 
 double Mesh::element_area(int e) const {
-  // Shoelace formula: exact for the straight-sided bilinear quadrilateral.
-  double a = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const auto p = nodes.col(elements(k, e));
-    const auto q = nodes.col(elements((k + 1) % 4, e));
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * a;
+  // Shoelace formula (common/polygon.h): exact for the straight-sided bilinear quadrilateral.
+  return 0.5 * twice_signed_area(4, [&](std::size_t k) { return nodes.col(elements(static_cast<int>(k), e)); });
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/polygon.h"
 #include "common/units.h"
 
 namespace vasotone {
@@ -327,12 +328,8 @@ std::vector<double> element_areas(const table::TableMesh& m) {
   const int ne = m.num_elements();
   std::vector<double> area(ne);
   for (int e = 0; e < ne; ++e) {
-    double a = 0;
-    for (int k = 0; k < 4; ++k) {
-      const int i = m.elements(k, e), j = m.elements((k + 1) % 4, e);
-      a += m.nodes(0, i) * m.nodes(1, j) - m.nodes(0, j) * m.nodes(1, i);
-    }
-    area[e] = 0.5 * std::abs(a);
+    auto vertex = [&](std::size_t k) { return m.nodes.col(m.elements(static_cast<int>(k), e)); };
+    area[e] = 0.5 * std::abs(twice_signed_area(4, vertex));
   }
   return area;
 }

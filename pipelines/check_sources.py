@@ -55,7 +55,7 @@ LAYERS = [
     ["runtime/commands"],
     ["offline/calibration", "offline/commands"],
     ["app", "python", "bench"],
-    ["app/fe", "app/no_fe"],
+    ["app/fe", "app/no_fe", "python/fe", "python/no_fe"],
 ]
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([\w./-]+)/[\w.-]+"', re.M)
 

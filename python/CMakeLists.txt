@@ -9,11 +9,15 @@ endif()
 # NO_EXTRAS: no link-time optimisation and no strip (CI time, docs/development.md: the LTO link recompiled the
 # module's one source at link time, ~24 s serial). The module's own source only converts arguments and results; the
 # numbers are computed in the static libraries, which are not LTO objects either way.
-pybind11_add_module(vasotone_python NO_EXTRAS vasotone_module.cpp)
+# model_hooks.cpp: the FE model's hooks (fe/) or none (no_fe/), python/model_hooks.h.
+if(VASOTONE_WITH_FE)
+  set(vasotone_python_hooks fe/model_hooks.cpp)
+else()
+  set(vasotone_python_hooks no_fe/model_hooks.cpp)
+endif()
+pybind11_add_module(vasotone_python NO_EXTRAS vasotone_module.cpp ${vasotone_python_hooks})
 set_target_properties(vasotone_python PROPERTIES OUTPUT_NAME vasotone LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(vasotone_python PRIVATE vasotone::commands vasotone::network vasotone::runtime vasotone::common)
-target_compile_definitions(vasotone_python PRIVATE VASOTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(vasotone_python PRIVATE vasotone::commands vasotone::network vasotone::runtime vasotone::common fmt::fmt)
 if(VASOTONE_WITH_FE)
   target_link_libraries(vasotone_python PRIVATE vasotone::offline)
-  target_compile_definitions(vasotone_python PRIVATE VASOTONE_WITH_FE=1)
 endif()

@@ -13,20 +13,22 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+
+#include <fmt/format.h>
 
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/units.h"
+#include "python/model_hooks.h"
+#include "runtime/commands/global_command.h"
 #include "runtime/commands/network_command.h"
-#include "runtime/global/inflow.h"
-#include "runtime/local/local_model.h"
+#include "runtime/commands/run_command.h"
 #include "runtime/global/network.h"
 #include "runtime/global/periodic.h"
-#include "runtime/coupling/scenario_runner.h"
-#ifdef VASOTONE_WITH_FE
-#include "offline/local/full_local_model.h"
-#endif
+#include "runtime/local/local_model.h"
+#include "runtime/output/columns.h"
 
 namespace py = pybind11;
 using namespace vasotone;
@@ -54,48 +56,21 @@ std::vector<std::string> overrides(const py::dict& set) {
   return out;
 }
 
-// The shipped table: $VASOTONE_TABLE, else this source tree's tables/default.h5 (the module is not next to
-// a build/vasotone, so default_table_path() would look at the working directory only).
-std::string module_table_path(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("VASOTONE_TABLE"); env && *env) return env;
-  const std::string src = std::string(VASOTONE_SOURCE_DIR) + "/tables/default.h5";
-  return std::filesystem::exists(src) ? src : default_table_path();
-}
-
+// A table's local model as `vasotone tables query` makes it: the table given, else the shipped one
+// (default_table_path, the executable's rule), with the FE model as the fallback where the module has it.
 LocalModelOptions local_options(const std::string& table, const std::string& fallback) {
   const std::optional<Fallback> fb = parse_choice<Fallback>(fallback);
   if (!fb) throw InputError("fallback: must be full or error, got '" + fallback + "'");
   LocalModelOptions lo;
-  lo.table_path = module_table_path(table);
+  lo.table_path = table.empty() ? default_table_path() : table;
   lo.fallback = *fb;
-#ifdef VASOTONE_WITH_FE
-  lo.full_factory = [](const Parameters& p) { return offline::make_full_local_model(p); };
-#endif
+  lo.full_factory = python::model_hooks().full_factory;
   lo.notify = [](const std::string& line) { std::cerr << "vasotone: " << line << "\n"; };
   return lo;
 }
 
-struct SegmentColumn {
-  const char* key;
-  double scale;
-  double SegmentStep::*field;
-};
-const SegmentColumn kColumns[] = {
-    {"p_mean_mmHg", 1 / units::mmHg, &SegmentStep::p_mean},
-    {"pulse_pressure_mmHg", 1 / units::mmHg, &SegmentStep::pulse_pressure},
-    {"tawss_Pa", 1.0, &SegmentStep::tawss},
-    {"r_mean_mm", 1 / units::mm, &SegmentStep::r_mean},
-    {"r_unloaded_mm", 1 / units::mm, &SegmentStep::r_unloaded},
-    {"no_endothelial_ratio", 1.0, &SegmentStep::no_endothelial_ratio},
-    {"no_media_mean_ratio", 1.0, &SegmentStep::no_media_mean_ratio},
-    {"ros_media_mean_ratio", 1.0, &SegmentStep::ros_media_mean_ratio},
-    {"lambda_a_media_mean", 1.0, &SegmentStep::lambda_a_media_mean},
-    {"R_mmHg_s_per_mL", 1 / units::mmHg_s_per_mL, &SegmentStep::R_mean},
-    {"C_mL_per_mmHg", 1 / units::mL_per_mmHg, &SegmentStep::C_mean},
-};
-
-// The fast-time waveforms of one periodic solution: t_s and per segment p, q, r, tau, R, C.
+// The fast-time waveforms of one periodic solution: t_s and per segment the columns of runtime/output/columns.h
+// (p_mmHg, q_mL_per_s, r_mm, tau_Pa, R, C), computed with the active segments' laws of that solution.
 py::dict waveforms(const Network& net_in, const PeriodicSolution& sol, const std::vector<int>& active,
                    const std::vector<Surrogate>& laws) {
   Network net = net_in;
@@ -103,23 +78,9 @@ py::dict waveforms(const Network& net_in, const PeriodicSolution& sol, const std
   py::dict w;
   w["t_s"] = array(sol.t);
   for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
-    std::vector<double> pp, qq, rr, tt, RR, CC;
-    for (std::size_t n = 0; n < sol.t.size(); ++n) {
-      const SegmentState st = net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
-      pp.push_back(st.p / units::mmHg);
-      qq.push_back(st.q / units::mL_per_s);
-      rr.push_back(st.radius / units::mm);
-      tt.push_back(st.tau);
-      RR.push_back(st.resistance / units::mmHg_s_per_mL);
-      CC.push_back(st.compliance / units::mL_per_mmHg);
-    }
+    const WaveColumns columns = waveform_columns(net, sol, static_cast<int>(s));
     py::dict g;
-    g["p_mmHg"] = array(pp);
-    g["q_mL_per_s"] = array(qq);
-    g["r_mm"] = array(rr);
-    g["tau_Pa"] = array(tt);
-    g["R_mmHg_s_per_mL"] = array(RR);
-    g["C_mL_per_mmHg"] = array(CC);
+    for (std::size_t c = 0; c < columns.size(); ++c) g[kWaveColumns[c].key] = array(columns[c]);
     w[py::str(net.segment_names()[s])] = g;
   }
   return w;
@@ -168,31 +129,8 @@ py::object json_to_python(const Json& j) {
   return py::module_::import("json").attr("loads")(j.dump(0));
 }
 
-RunResult run(const std::string& scenario, const py::dict& set, bool full, const std::string& table,
-              const std::string& fallback, bool quiet) {
-  const Parameters p = load_parameters(scenario, overrides(set));
-  Network net(p);
-  const LocalModelOptions lo = local_options(table, fallback);
-  if (full && !lo.full_factory) throw InputError("--full: this vasotone was built without the FE model (VASOTONE_WITH_FE=OFF)");
-  std::function<std::unique_ptr<LocalModel>()> make_local = [&]() -> std::unique_ptr<LocalModel> {
-    return full ? lo.full_factory(p) : make_table_local_model(p, lo);
-  };
-  const ScenarioResult r = interruptibly([&] {
-    std::unique_ptr<LocalModel> first = make_local();
-    auto models = [&]() -> std::unique_ptr<LocalModel> { return first ? std::move(first) : make_local(); };
-    return run_scenario(
-        p, models,
-        [quiet](const std::string& line) {
-          if (!quiet) std::cerr << line << "\n";
-        },
-        [](const ScenarioResult&) { return !interrupt_requested(); });
-  });
-  RunResult out;
-  out.scenario = r.name;
-  out.tau_b_Pa = r.tau_b;
-  out.complete = r.complete;
-  out.failure = r.failure;
-  out.active_segments = r.active;
+// The slow-step columns (runtime/output/columns.h) of every active segment, and the first one's in `slow`.
+void add_slow_columns(const ScenarioResult& r, RunResult& out) {
   std::vector<double> t, hr, it;
   for (const auto& s : r.steps) {
     t.push_back(s.t / units::minute);
@@ -204,7 +142,7 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
   out.slow["iterations"] = array(it);
   for (std::size_t i = 0; i < r.active.size(); ++i) {
     py::dict seg;
-    for (const auto& c : kColumns) {
+    for (const auto& c : kSlowColumns) {
       std::vector<double> v;
       for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
       seg[c.key] = array(v);
@@ -212,6 +150,38 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
     }
     out.segments[py::str(r.active[i])] = seg;
   }
+}
+
+// vasotone.run: `vasotone run` in-process (the commands layer's run_study, with the executable's table store,
+// fallback and FE hooks), without the results files and with Ctrl-C through `interruptibly`.
+RunResult run(const std::string& scenario, const py::dict& set, bool full, const std::string& table,
+              const std::string& fallback, bool quiet, const std::string& tables, bool build_tables, bool allow_long) {
+  commands::RunOptions o;
+  o.scenario = scenario;
+  o.input.sets = overrides(set);
+  o.table = table;
+  o.tables = tables;
+  o.fallback = fallback;
+  o.full = full;
+  o.build_tables = build_tables;
+  o.allow_long = allow_long;
+  o.write_outputs = false;
+  o.own_signals = false;
+  const python::ModelHooks hooks = python::model_hooks();
+  o.full_factory = hooks.full_factory;
+  if (build_tables) o.build_table = hooks.build_table;
+  o.notify = [](const std::string& line) { std::cerr << "vasotone: " << line << "\n"; };
+  if (!quiet) o.progress = o.note = [](const std::string& line) { std::cerr << line << "\n"; };
+  const commands::RunResult res = interruptibly([&] { return commands::run_study(o); });
+  const ScenarioResult& r = res.scenario;
+  RunResult out;
+  out.scenario = r.name;
+  out.tau_b_Pa = r.tau_b;
+  out.complete = r.complete;
+  out.failure = r.failure;
+  out.active_segments = r.active;
+  add_slow_columns(r, out);
+  const Network net(res.parameters);
   const std::vector<int> active = net.active_segments();
   for (const auto& s : r.steps) {
     std::vector<Surrogate> laws;
@@ -220,50 +190,32 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
     w["t_min"] = s.t / units::minute;
     out.waveforms.append(w);
   }
-  out.parameters = json_to_python(parameters_to_json(p));
+  out.parameters = json_to_python(parameters_to_json(res.parameters));
   if (!r.complete) throw SolverError("run incomplete: " + r.failure);
   return out;
 }
 
+// vasotone.global_solve: `vasotone global --json` in-process (the commands layer's run_global), with the
+// waveforms as numpy arrays.
 py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate) {
-  const Parameters p = load_parameters(config, overrides(set));
-  Network net(p);
-  Surrogate law = Surrogate::table4_basal();
+  commands::GlobalOptions o;
+  o.input.config = config;
+  o.input.sets = overrides(set);
   if (!surrogate.empty()) {
     if (surrogate.size() != 4) throw InputError("surrogate: expected four numbers a,b,c,d (cm^2, -, mmHg, cm^2)");
-    if (!(surrogate[2] > 0)) throw InputError("surrogate: c must be > 0 mmHg");
-    law = Surrogate::from_paper_units(surrogate[0], surrogate[1], surrogate[2], surrogate[3]);
+    o.surrogate = fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}", surrogate[0], surrogate[1], surrogate[2], surrogate[3]);
   }
-  const auto active = net.active_segments();
-  for (int s : active) net.set_surrogate(s, law);
-  const auto inflow = make_inflow(p);
-  PeriodicSolution sol;  // assigned by the interruptible solve below
-  sol = interruptibly([&] { return solve_periodic(net, *inflow, p.integration); });
-  py::dict j;
-  j["heart_rate_bpm"] = 60.0 / sol.period;
-  j["beats_to_periodic"] = sol.beats_to_periodic;
-  j["periodic_change"] = sol.periodic_change;
-  py::dict segs;
-  for (std::size_t s = 0; s < net.segment_names().size(); ++s) {
-    const SegmentSummary& m = sol.segments[s];
-    py::dict g;
-    g["tawss_Pa"] = m.tawss;
-    g["p_mean_mmHg"] = m.p_mean / units::mmHg;
-    g["p_min_mmHg"] = m.p_min / units::mmHg;
-    g["p_max_mmHg"] = m.p_max / units::mmHg;
-    g["pulse_pressure_mmHg"] = (m.p_max - m.p_min) / units::mmHg;
-    g["q_mean_mL_per_s"] = m.q_mean / units::mL_per_s;
-    g["r_mean_mm"] = m.r_mean / units::mm;
-    g["R_mean_mmHg_s_per_mL"] = m.R_mean / units::mmHg_s_per_mL;
-    g["C_mean_mL_per_mmHg"] = m.C_mean / units::mL_per_mmHg;
-    segs[py::str(net.segment_names()[s])] = g;
+  const commands::GlobalResult r = interruptibly([&] { return commands::run_global(o); });
+  py::dict j = json_to_python(commands::global_json(r));
+  // Every segment's dict has tawss_Pa and r_mean_mm (zero on the passive ones), as before the commands layer.
+  for (std::size_t s = 0; s < r.segments.size(); ++s) {
+    py::dict g = j["segments"][py::str(r.segments[s])];
+    if (!g.contains("tawss_Pa")) g["tawss_Pa"] = r.solution.segments[s].tawss;
+    if (!g.contains("r_mean_mm")) g["r_mean_mm"] = r.solution.segments[s].r_mean / units::mm;
   }
-  j["segments"] = segs;
-  if (!active.empty()) {
-    j["segment"] = net.segment_names()[static_cast<std::size_t>(active.front())];
-    j["tawss_Pa"] = sol.segments[static_cast<std::size_t>(active.front())].tawss;
-  }
-  j["waveforms"] = waveforms(net, sol, {}, {});
+  Network net(o.input.load());
+  for (int s : net.active_segments()) net.set_surrogate(s, r.law);
+  j["waveforms"] = waveforms(net, r.solution, {}, {});
   return j;
 }
 
@@ -398,8 +350,12 @@ PYBIND11_MODULE(vasotone, m) {
                std::to_string(py::len(r.waveforms)) + " slow steps>";
       });
   m.def("run", &run, py::arg("scenario"), py::arg("set") = py::dict(), py::arg("full") = false, py::arg("table") = "",
-        py::arg("fallback") = "full", py::arg("quiet") = true,
-        "Run a study (scenario TOML) as `vasotone run` does; set = {'section.key': value} as --set.");
+        py::arg("fallback") = "full", py::arg("quiet") = true, py::arg("tables") = "", py::arg("build_tables") = false,
+        py::arg("allow_long") = false,
+        "Run a study (scenario TOML) as `vasotone run` does, without writing its results files; set = "
+        "{'section.key': value} as --set; table: one table for every segment (as --table), else each segment's "
+        "table from the store `tables` (as --tables; default $VASOTONE_TABLES or the shipped table's folder); "
+        "build_tables, allow_long: as --build-tables, --allow-long.");
   m.def("global_solve", &global_solve, py::arg("config") = "", py::arg("set") = py::dict(),
         py::arg("surrogate") = std::vector<double>{},
         "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2).");

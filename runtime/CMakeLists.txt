@@ -15,7 +15,8 @@ vasotone_precompile_headers(vasotone_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(vasotone_runtime PUBLIC vasotone::common
   PRIVATE vasotone::network nlohmann_json::nlohmann_json SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
-          SUNDIALS::sunlinsoldense_shared HDF5::HDF5 tomlplusplus::tomlplusplus Threads::Threads fmt::fmt vasotone_warnings)
+          SUNDIALS::sunlinsoldense_shared HDF5::HDF5 tomlplusplus::tomlplusplus Threads::Threads fmt::fmt ${CMAKE_DL_LIBS}
+          vasotone_warnings)  # CMAKE_DL_LIBS: dladdr (runtime/local/local_model.cpp default_table_path)
 
 add_subdirectory(network)  # vasotone::network: the network as DAE elements, the peer's JSON format
 

@@ -6,8 +6,7 @@
 
 #include "app/commands.h"
 #include "common/table/table_io.h"
-#include "offline/commands/tables_build_command.h"
-#include "offline/local/full_local_model.h"
+#include "offline/commands/fe_hooks.h"
 #include "offline/tables/parallel.h"
 #include "offline/tables/surrogate_grid.h"
 #include "runtime/analysis/sensitivity_analysis.h"
@@ -23,22 +22,9 @@ void register_tables_train(CLI::App* tables);  // tables_build_command.cpp
 void add_fe_extensions(FeExtensions& x) {
   x.commands = {register_local, register_calibrate, register_check};  // the --help order
   x.tables_commands = {register_tables_build, register_tables_train};
-  x.full_factory = [](const Parameters& p) { return offline::make_full_local_model(p); };
+  x.full_factory = offline::full_local_model_factory();
   x.finish_merged_table = [](table::TableData& t) { offline::refine_surrogate_lines(t); };
-  x.build_table = [](const std::vector<std::string>& sets, const std::string& grid, const std::string& out) {
-    commands::TablesBuildOptions b;
-    b.input.sets = sets;
-    b.grid_file = grid;
-    b.out = out;
-    b.log = stderr_line;
-    commands::run_tables_build(b);
-    commands::TablesTrainOptions t;
-    t.input.sets = sets;
-    t.grid_file = grid;
-    t.table = out;
-    t.log = stderr_line;
-    commands::run_tables_train(t);
-  };
+  x.build_table = offline::store_table_builder(stderr_line);
   x.distribute = [](sensitivity::AnalysisOptions& ao) {
     std::shared_ptr<offline::Communicator> comm = offline::world_communicator();  // serial unless under mpirun
     ao.rank = comm->rank();

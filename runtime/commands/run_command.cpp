@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <optional>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "common/interrupt.h"
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/table/table_io.h"
@@ -177,7 +179,8 @@ RunResult run_study(const RunOptions& o) {
     return o.full ? lo.full_factory(sp) : segment_table_model(segment, sp, lo, store, o);
   };
   const std::string dir = o.out_dir.empty() ? "out/" + p.scenario.name : o.out_dir;
-  const RunDirectory out(dir);  // writable, locked, earlier outputs removed: before anything is computed
+  std::optional<RunDirectory> out;  // writable, locked, earlier outputs removed: before anything is computed
+  if (o.write_outputs) out.emplace(dir);
   // The local models are made before anything is printed, so an unusable table (--fallback error) is a
   // one-line input error; run_scenario gets them back, segment by segment.
   std::vector<std::unique_ptr<LocalModel>> made = first_local_models(p, net, make_local);
@@ -187,16 +190,18 @@ RunResult run_study(const RunOptions& o) {
   };
   say(o.note, fmt::format("run: scenario '{}' ({}, {:g} min), {}", p.scenario.name, to_string(p.scenario.mode),
                           p.scenario.duration / units::minute, path_label(o.full, made)));
-  const InterruptGuard interrupt;
+  std::optional<InterruptGuard> interrupt;
+  if (o.own_signals) interrupt.emplace();
   auto last_checkpoint = std::chrono::steady_clock::now();
   // A killed run (SIGKILL, power loss) leaves results-incomplete.h5 as of its last checkpoint, one every
   // kCheckpointSeconds of computing; SIGINT / SIGTERM stop the run after the current slow step.
-  RunCheckpoint checkpoint(dir, p, net);
+  std::optional<RunCheckpoint> checkpoint;
+  if (o.write_outputs) checkpoint.emplace(dir, p, net);
   auto after_step = [&](const ScenarioResult& so_far) {
-    if (InterruptGuard::signal() != 0) return false;
+    if (InterruptGuard::signal() != 0 || interrupt_requested()) return false;
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_checkpoint).count() > kCheckpointSeconds) {
-      checkpoint.append(so_far);
+    if (checkpoint && std::chrono::duration<double>(now - last_checkpoint).count() > kCheckpointSeconds) {
+      checkpoint->append(so_far);
       last_checkpoint = std::chrono::steady_clock::now();
     }
     return true;
@@ -205,9 +210,9 @@ RunResult run_study(const RunOptions& o) {
                               lo.fallback == Fallback::Error);
   res.signal = InterruptGuard::signal();
   ScenarioResult& r = res.scenario;
-  if (r.interrupted) r.failure += " (" + std::string(strsignal(res.signal)) + ")";
-  checkpoint.close();
-  res.paths = write_run_outputs(dir, r, p, net);
+  if (r.interrupted && res.signal != 0) r.failure += " (" + std::string(strsignal(res.signal)) + ")";
+  if (checkpoint) checkpoint->close();
+  if (o.write_outputs) res.paths = write_run_outputs(dir, r, p, net);
   return res;
 }
 

@@ -25,6 +25,9 @@ struct RunOptions {
   bool build_tables = false;     // build a missing table of a segment into the store first (needs build_table)
   TableBuilder build_table;      // empty without the FE model
   bool allow_long = false;       // run a study estimated at over an hour or 4 GiB anyway
+  bool write_outputs = true;     // false: no out/ folder, checkpoints or results files (the Python module)
+  bool own_signals = true;       // SIGINT / SIGTERM handlers for the run; false: stop on interrupt_requested()
+                                 // (common/interrupt.h) alone (the Python module)
   LocalModelFactory full_factory;  // empty without the FE model
   LineSink note;                 // the one-line summary before the run
   LineSink notify;               // the local model's notes (a fallback taken, ...)
@@ -40,8 +43,9 @@ struct RunResult {
   int exit_code() const;
 };
 
-// SIGINT / SIGTERM during the slow steps stop the run after the current step (handlers restored on return); a
-// checkpoint (results-incomplete.h5) every few seconds of computing. Throws InputError / IoError before the run.
+// SIGINT / SIGTERM during the slow steps stop the run after the current step (handlers restored on return; with
+// own_signals), as does interrupt_requested(); a checkpoint (results-incomplete.h5) every few seconds of computing
+// (with write_outputs). Throws InputError / IoError before the run.
 RunResult run_study(const RunOptions& o);
 Json run_json(const RunResult& r);
 std::string run_text(const RunResult& r);

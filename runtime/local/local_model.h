@@ -131,8 +131,10 @@ struct LocalModelOptions {
 // full_factory; otherwise notes the reason and answers every query with the full model.
 std::unique_ptr<LocalModel> make_table_local_model(const Parameters& p, const LocalModelOptions& o);
 
-// The shipped table: $VASOTONE_TABLE if set, else tables/default.h5 next to the executable's build
-// directory (<exe dir>/../tables/default.h5), else the source tree's tables/default.h5.
+// The shipped table, the one rule of the executable, the tests and the Python module: $VASOTONE_TABLE if set, else
+// tables/default.h5 in the executable's folder or up to three levels above it (build/vasotone -> tables/), else the
+// same above the binary that holds this code (the Python module's build/python/vasotone*.so), else
+// tables/default.h5 of the working directory (which the error message then names).
 std::string default_table_path();
 
 }  // namespace vasotone

@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "common/input_file.h"
 #include "common/units.h"
+#include "runtime/output/columns.h"
 
 namespace vasotone {
 
@@ -16,23 +17,19 @@ namespace {
 struct Column {
   const char* name;
   const char* unit;
-  double scale;  // SI -> column unit
+  double scale;                // SI -> column unit
   double SegmentStep::*field;  // nullptr: heart_rate of the step
 };
-const Column kColumns[] = {
-    {"p_mean_mmHg", "mmHg", 1 / units::mmHg, &SegmentStep::p_mean},
-    {"pulse_pressure_mmHg", "mmHg", 1 / units::mmHg, &SegmentStep::pulse_pressure},
-    {"tawss_Pa", "Pa", 1.0, &SegmentStep::tawss},
-    {"r_mean_mm", "mm", 1 / units::mm, &SegmentStep::r_mean},
-    {"r_unloaded_mm", "mm", 1 / units::mm, &SegmentStep::r_unloaded},
-    {"no_endothelial_ratio", "1", 1.0, &SegmentStep::no_endothelial_ratio},
-    {"no_media_mean_ratio", "1", 1.0, &SegmentStep::no_media_mean_ratio},
-    {"ros_media_mean_ratio", "1", 1.0, &SegmentStep::ros_media_mean_ratio},
-    {"lambda_a_media_mean", "1", 1.0, &SegmentStep::lambda_a_media_mean},
-    {"R_mmHg_s_per_mL", "mmHg s/mL", 1 / units::mmHg_s_per_mL, &SegmentStep::R_mean},
-    {"C_mL_per_mmHg", "mL/mmHg", 1 / units::mL_per_mmHg, &SegmentStep::C_mean},
-    {"heart_rate_bpm", "bpm", 1 / units::bpm, nullptr},
-};
+// The slow.csv columns (runtime/output/columns.h) and the heart rate.
+const std::vector<Column>& columns() {
+  static const std::vector<Column> all = [] {
+    std::vector<Column> v;
+    for (const SlowColumn& c : kSlowColumns) v.push_back({c.key, c.unit, c.scale, c.field});
+    v.push_back({"heart_rate_bpm", "bpm", 1 / units::bpm, nullptr});
+    return v;
+  }();
+  return all;
+}
 
 }  // namespace
 
@@ -148,8 +145,8 @@ class Parser {
   void series(Node& n) {
     const std::size_t at = i_;
     const std::string c = name();
-    for (int k = 0; k < static_cast<int>(std::size(kColumns)); ++k)
-      if (c == kColumns[k].name) n.column = k;
+    for (int k = 0; k < static_cast<int>(columns().size()); ++k)
+      if (c == columns()[k].name) n.column = k;
     if (n.column < 0) {
       i_ = at;
       fail("unknown quantity '" + sanitised_excerpt(c) + "' (one of the slow.csv columns, docs/sensitivity.md)");
@@ -213,7 +210,7 @@ int segment_index(const ScenarioResult& r, const std::string& name) {
 }
 
 double series_value(const ScenarioResult& r, const Node& n, std::size_t k, int seg) {
-  const Column& c = kColumns[n.column];
+  const Column& c = columns()[n.column];
   const SlowStep& s = r.steps[k];
   if (!c.field) return s.heart_rate * c.scale;
   if (seg >= static_cast<int>(s.segments.size())) throw SolverError("output: step without segment data");
@@ -269,7 +266,7 @@ OutputExpression::OutputExpression(const std::string& text, const std::string& w
     : text_(text) {
   root_ = Parser(text_, where, duration_s).parse();
   if (root_->op == Op::TauB) units_ = "Pa";
-  if (root_->column >= 0) units_ = kColumns[root_->column].unit;
+  if (root_->column >= 0) units_ = columns()[root_->column].unit;
 }
 OutputExpression::~OutputExpression() = default;
 OutputExpression::OutputExpression(OutputExpression&&) noexcept = default;
@@ -283,7 +280,7 @@ double OutputExpression::evaluate(const ScenarioResult& r) const {
 const std::vector<std::string>& output_columns() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
-    for (const auto& c : kColumns) v.push_back(c.name);
+    for (const auto& c : columns()) v.push_back(c.name);
     return v;
   }();
   return names;

@@ -21,29 +21,11 @@
 #include "common/h5.h"
 #include "common/h5_image.h"
 #include "common/units.h"
+#include "runtime/output/columns.h"
 
 namespace vasotone {
 
 namespace {
-
-struct Column {
-  const char* key;
-  double scale;  // SI -> output unit
-  double SegmentStep::*field;
-};
-const Column kColumns[] = {
-    {"p_mean_mmHg", 1 / units::mmHg, &SegmentStep::p_mean},
-    {"pulse_pressure_mmHg", 1 / units::mmHg, &SegmentStep::pulse_pressure},
-    {"tawss_Pa", 1.0, &SegmentStep::tawss},
-    {"r_mean_mm", 1 / units::mm, &SegmentStep::r_mean},
-    {"r_unloaded_mm", 1 / units::mm, &SegmentStep::r_unloaded},
-    {"no_endothelial_ratio", 1.0, &SegmentStep::no_endothelial_ratio},
-    {"no_media_mean_ratio", 1.0, &SegmentStep::no_media_mean_ratio},
-    {"ros_media_mean_ratio", 1.0, &SegmentStep::ros_media_mean_ratio},
-    {"lambda_a_media_mean", 1.0, &SegmentStep::lambda_a_media_mean},
-    {"R_mmHg_s_per_mL", 1 / units::mmHg_s_per_mL, &SegmentStep::R_mean},
-    {"C_mL_per_mmHg", 1 / units::mL_per_mmHg, &SegmentStep::C_mean},
-};
 
 std::string unit_of(const std::string& key) {
   for (const char* suffix :
@@ -98,7 +80,7 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
     js["t_min"] = s.t / units::minute;
     js["heart_rate_bpm"] = s.heart_rate / units::bpm;
     const SegmentStep& a = s.segments.empty() ? SegmentStep{} : s.segments.front();
-    for (const auto& c : kColumns) js[c.key] = a.*(c.field) * c.scale;
+    for (const auto& c : kSlowColumns) js[c.key] = a.*(c.field) * c.scale;
     js["iterations"] = s.iterations;
     js["converged"] = s.converged;
     js["local_model"] = local_source_name(a.local_source);
@@ -108,7 +90,7 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
       Json segs = Json::object();
       for (const auto& seg : s.segments) {
         Json o = Json::object();
-        for (const auto& c : kColumns) o[c.key] = seg.*(c.field) * c.scale;
+        for (const auto& c : kSlowColumns) o[c.key] = seg.*(c.field) * c.scale;
         o["local_model"] = local_source_name(seg.local_source);
         o["out_of_range"] = seg.out_of_range;
         segs[seg.segment] = o;
@@ -129,7 +111,7 @@ std::string csv_header(const ScenarioResult& r) {
   std::string h = "t_min,heart_rate_bpm,iterations";
   const bool prefix = r.active.size() > 1;
   for (const auto& a : r.active)
-    for (const auto& c : kColumns) h += "," + (prefix ? a + "." : std::string()) + c.key;
+    for (const auto& c : kSlowColumns) h += "," + (prefix ? a + "." : std::string()) + c.key;
   return h + "\n";
 }
 
@@ -139,7 +121,7 @@ std::string csv_row(const ScenarioResult& r, const SlowStep& s) {
   f.precision(10);
   f << s.t / units::minute << "," << s.heart_rate / units::bpm << "," << s.iterations;
   for (std::size_t i = 0; i < r.active.size(); ++i)
-    for (const auto& c : kColumns) {
+    for (const auto& c : kSlowColumns) {
       f << ",";
       if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
     }
@@ -180,7 +162,7 @@ std::vector<SlowSeries> slow_series(const ScenarioResult& r) {
               {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
   for (std::size_t i = 0; i < r.active.size(); ++i) {
     const std::string& g = r.active[i];
-    for (const auto& c : kColumns)
+    for (const auto& c : kSlowColumns)
       out.push_back({g, c.key, [i, c](const SlowStep& s) {
                        return i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN;
                      }});
@@ -230,24 +212,11 @@ void write_fast_step(const h5::Group& fast, std::size_t k, const SlowStep& step,
   g.write_attribute("t_min", step.t / units::minute);
   write_vector(g, "t_s", sol.t);
   for (std::size_t s = 0; s < step_net.segment_names().size(); ++s) {
-    std::vector<double> pp, qq, rr, tt, RR, CC;
-    for (std::size_t n = 0; n < sol.t.size(); ++n) {
-      const SegmentState st = step_net.segment_state(static_cast<int>(s), sol.y[n], sol.f[n]);
-      pp.push_back(st.p / units::mmHg);
-      qq.push_back(st.q / units::mL_per_s);
-      rr.push_back(st.radius / units::mm);
-      tt.push_back(st.tau);
-      RR.push_back(st.resistance / units::mmHg_s_per_mL);
-      CC.push_back(st.compliance / units::mL_per_mmHg);
-    }
+    const WaveColumns w = waveform_columns(step_net, sol, static_cast<int>(s));
     const h5::Group sg = g.create_group(step_net.segment_names()[s]);
-    write_vector(sg, "p_mmHg", pp);
-    write_vector(sg, "q_mL_per_s", qq);
-    write_vector(sg, "r_mm", rr);
-    write_vector(sg, "tau_Pa", tt);
-    write_vector(sg, "R_mmHg_s_per_mL", RR);
-    write_vector(sg, "C_mL_per_mmHg", CC);
+    for (std::size_t c = 0; c < w.size(); ++c) write_vector(sg, kWaveColumns[c].key, w[c]);
   }
+
 }
 
 void write_fast_steps(const h5::Group& fast, const ScenarioResult& r, std::size_t from, const Network& net) {

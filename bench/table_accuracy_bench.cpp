@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "common/surrogate.h"
+#include <fmt/format.h>
+
 #include "common/table/table_io.h"
 #include "common/units.h"
 #include "runtime/local/local_model_table.h"
@@ -65,8 +67,7 @@ int main(int argc, char** argv) {
       const table::PointData& P = R.points[i];
       const LocalResponse r = I.response(v, pm, N);
       const Eq27 ref = P.fit;
-      char where[96];
-      std::snprintf(where, sizeof where, "N = %.5g, p_mean = %.4g mmHg", N, pm / units::mmHg);
+      const std::string where = fmt::format("N = {:.5g}, p_mean = {:.4g} mmHg", N, pm / units::mmHg);
       double ef = 0, efe = 0, eref = 0;
       for (std::size_t k = 0; k < P.sweep_pressure.size(); ++k) {
         const double p = P.sweep_pressure[k], A = r.surrogate.area(p);
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
       const std::string key = var.name();
       if (verbose)
         std::printf("%s %s: vs full Eq. 27 %.4f %%, vs FE %.3f %%, full fit vs FE %.3f %%, lambda_a %.4f (table %.4f)\n",
-                    key.c_str(), where, 100 * ef, 100 * efe, 100 * eref, P.lambda_a_media_mean, r.lambda_a_media_mean);
+                    key.c_str(), where.c_str(), 100 * ef, 100 * efe, 100 * eref, P.lambda_a_media_mean, r.lambda_a_media_mean);
       fit_err[key].add(ef, where);
       fe_err[key].add(efe, where);
       ref_fit_err[key].add(eref, where);

@@ -16,6 +16,8 @@
 #include <string>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 
 namespace vasotone {
@@ -24,9 +26,7 @@ namespace {
 
 std::string random_suffix() {
   static std::mt19937_64 gen(std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32));
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "%012llx", static_cast<unsigned long long>(gen() & 0xffffffffffffULL));
-  return buf;
+  return fmt::format("{:012x}", gen() & 0xffffffffffffULL);
 }
 
 const char* kind_of(mode_t m) {

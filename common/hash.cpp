@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 
 namespace vasotone::hash {
@@ -21,9 +23,7 @@ std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t h) {
 }
 
 std::string fnv1a_hex(const std::string& text) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text.data(), text.size())));
-  return buf;
+  return fmt::format("{:016x}", fnv1a(text.data(), text.size()));
 }
 
 // ---- XXH64 (Yann Collet's xxHash, 64-bit variant; reference test values in tests/common/table_checksum_test.cpp)
@@ -97,9 +97,9 @@ class Sha256 {
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(bits >> (56 - 8 * i));
     update(len, 8);
-    char out[65];
-    for (int i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h_[i]);
-    return std::string(out, 64);
+    std::string out;
+    for (int i = 0; i < 8; ++i) out += fmt::format("{:08x}", h_[i]);
+    return out;
   }
 
  private:

@@ -1,6 +1,6 @@
 #include "common/newton.h"
 
-#include <cstdio>
+#include <fmt/format.h>
 
 namespace vasotone::nonlinear {
 
@@ -21,10 +21,8 @@ const char* to_string(Status s) {
 }
 
 std::string Result::message() const {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "%s after %d iterations (residual %.3e, last step length %g)", to_string(status),
-                iterations, residual, step_length);
-  return buf;
+  return fmt::format("{} after {} iterations (residual {:.3e}, last step length {:g})", to_string(status), iterations,
+                     residual, step_length);
 }
 
 }  // namespace vasotone::nonlinear

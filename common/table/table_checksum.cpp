@@ -8,6 +8,8 @@
 #include <cstring>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/hash.h"
 
@@ -47,10 +49,8 @@ bool hash_chunks(hid_t ds, const std::vector<hsize_t>& dims, std::uint64_t& h) {
     buf.resize(static_cast<std::size_t>(bytes));
     if (bytes > 0 && H5Dread_chunk(ds, H5P_DEFAULT, offset.data(), &filters, buf.data()) < 0)
       throw InputError("a chunk is unreadable (truncated file?)");
-    char line[48];
-    std::snprintf(line, sizeof line, "%llu:%u:%016llx,", static_cast<unsigned long long>(bytes), filters,
-                  static_cast<unsigned long long>(hash::xxh64(buf.data(), buf.size())));
-    record += line;
+    record += fmt::format("{}:{}:{:016x},", static_cast<unsigned long long>(bytes), filters,
+                          hash::xxh64(buf.data(), buf.size()));
   }
   h = hash::xxh64(record.data(), record.size());
   return true;
@@ -103,10 +103,7 @@ bool dataset_record(hid_t file, const std::string& name, const std::string& path
     }
   }
   if (!fail.empty()) throw InputError("table " + path + ": dataset " + name + " " + fail);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "|%zu|%d|%s%016llx|", size, rank, chunked ? "chunks:" : "",
-                static_cast<unsigned long long>(h));
-  record += name + buf;
+  record += name + fmt::format("|{}|{}|{}{:016x}|", size, rank, chunked ? "chunks:" : "", h);
   for (hsize_t d : dims) record += std::to_string(d) + ",";
   record += "\n";
   return true;
@@ -120,10 +117,7 @@ std::string data_checksum(const h5::File& file) {
   std::sort(names.begin(), names.end());
   std::string record;
   for (const auto& n : names) dataset_record(file.id(), "/" + n, path, record);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "xxh64:%016llx",
-                static_cast<unsigned long long>(hash::xxh64(record.data(), record.size())));
-  return buf;
+  return fmt::format("xxh64:{:016x}", hash::xxh64(record.data(), record.size()));
 }
 
 bool accept_table_without_checksum() {

@@ -16,6 +16,7 @@
 #include "common/h5.h"
 #include "common/h5_image.h"
 #include "common/table/table_checksum.h"
+#include "common/text.h"
 #include "common/units.h"
 
 namespace vasotone::table {
@@ -74,16 +75,9 @@ void Grid::validate() const {
 
 std::string Grid::canonical() const {
   std::string s = "no_ratio=";
-  char buf[40];
-  for (double x : no_ratio) {
-    std::snprintf(buf, sizeof buf, "%.17g,", x);
-    s += buf;
-  }
+  for (double x : no_ratio) s += text::exact(x) + ",";
   s += "\nmean_pressure=";
-  for (double x : mean_pressure) {
-    std::snprintf(buf, sizeof buf, "%.17g,", x);
-    s += buf;
-  }
+  for (double x : mean_pressure) s += text::exact(x) + ",";
   s += "\nvariants=";
   for (const auto& v : variants) s += v.name() + ",";
   return s + "\n";

@@ -228,22 +228,19 @@ Evaluation CalibrationProblem::evaluate(const std::vector<double>& v) {
   e.grid_pressure.resize(nc);
   e.grid_value.resize(nc);
   std::vector<std::string> failure(nc);
-  std::vector<std::exception_ptr> error(nc);
   const int threads = std::max(1, std::min(spec_.optimizer.threads, nc));
   auto run = [&](int t) {
     for (int c = t; c < nc; c += threads) {
       try {
         solve_curve(c, p, e);
-      } catch (const SolverError& ex) {
+      } catch (const SolverError& ex) {  // a curve the model cannot follow: a failed evaluation, not an error
         failure[c] = "curve '" + data_.curves[c].id + "': " + ex.what();
-      } catch (...) {
-        error[c] = std::current_exception();
       }
     }
   };
-  run_on_threads(threads, run, {});  // a share whose thread cannot be made runs here
-  for (const auto& x : error)
-    if (x) std::rethrow_exception(x);
+  // Any other exception ends its share and is rethrown here once every share has stopped (run_on_threads); a
+  // share whose thread cannot be made runs on this thread.
+  run_on_threads(threads, run, {});
   ++evaluations_;
   for (const auto& f : failure)
     if (!f.empty() && !e.failed) {

@@ -4,19 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/newton.h"
 #include "common/tone_maps.h"
 
 namespace vasotone::offline {
-
-namespace {
-std::string solver_number(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-}  // namespace
 
 CrossSectionSolver::CrossSectionSolver(std::shared_ptr<const CrossSectionSystem> system) : sys_(std::move(system)) {
   const Discretization& d = sys_->dofs();
@@ -130,8 +124,8 @@ void CrossSectionSolver::resolve_at_new_parameters(double p1, const std::vector<
   Eigen::VectorXd u_try = u_, p_try = pe_;
   if (!newton(u_try, p_try, p1, sys_->lambda_z(), s1, why, res))
     throw SolverError("CrossSectionModel: Newton from the solution at the previous parameters failed (" + why +
-                      ") at lumen pressure " + solver_number("%.4g", p1 / units::mmHg) + " mmHg, residual " +
-                      solver_number("%.3e", res) + " N/m");
+                      ") at lumen pressure " + fmt::format("{:.4g}", p1 / units::mmHg) + " mmHg, residual " +
+                      fmt::format("{:.3e}", res) + " N/m");
   u_ = u_try;
   pe_ = p_try;
   stale_ = false;
@@ -210,10 +204,10 @@ void CrossSectionSolver::homotopy(double p1, const std::vector<InelasticState>& 
     u_ = u_start;  // leave the model at its last converged solution
     pe_ = p_start;
     throw SolverError("CrossSectionModel: Newton failed (" + why + ") at load step " + std::to_string(c.steps + 1) +
-                      " (homotopy t = " + solver_number("%.4g", c.t) + " -> " + solver_number("%.4g", c.t_failed) +
-                      ", lumen pressure " + solver_number("%.4g", p_failed / units::mmHg) + " mmHg, target " +
-                      solver_number("%.4g", p1 / units::mmHg) + " mmHg), residual " + solver_number("%.3e", res) +
-                      " N/m (tolerance " + solver_number("%.3e", residual_tolerance(p_failed)) + "), after " +
+                      " (homotopy t = " + fmt::format("{:.4g}", c.t) + " -> " + fmt::format("{:.4g}", c.t_failed) +
+                      ", lumen pressure " + fmt::format("{:.4g}", p_failed / units::mmHg) + " mmHg, target " +
+                      fmt::format("{:.4g}", p1 / units::mmHg) + " mmHg), residual " + fmt::format("{:.3e}", res) +
+                      " N/m (tolerance " + fmt::format("{:.3e}", residual_tolerance(p_failed)) + "), after " +
                       std::to_string(c.cuts - 1) + " step cuts");
   }
   secant_.valid = same_state && lz0 == lambda_z && !stale_;

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
@@ -185,10 +187,8 @@ class FullLocalModel final : public LocalModel {
       try {
         s.chem->solve_steady();
       } catch (const SolverError&) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "full local model, steady state at N = %.6g, p_mean = %.6g mmHg: ", q.no_ratio,
-                      q.mean_pressure / units::mmHg);
-        throw SolverError(buf + std::string(e.what()));
+        throw SolverError(fmt::format("full local model, steady state at N = {:.6g}, p_mean = {:.6g} mmHg: {}",
+                                      q.no_ratio, q.mean_pressure / units::mmHg, e.what()));
       }
     }
   }

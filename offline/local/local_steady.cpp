@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/units.h"
 #include "offline/chemistry/wall_chemistry.h"
@@ -49,8 +51,7 @@ LocalSteadyState solve_local_steady(const Parameters& p, double no_ratio, double
                                     const SweepResult* given_sweep) {
   if (!(no_ratio >= 0)) throw InputError("local model: N = C_NO,e / C_NO^b must be >= 0");
   if (!(mean_pressure >= 0)) throw InputError("local model: the mean pressure must be >= 0");
-  char where[96];
-  std::snprintf(where, sizeof where, " (N = %.6g, p_mean = %.6g mmHg)", no_ratio, mean_pressure / units::mmHg);
+  const std::string where = fmt::format(" (N = {:.6g}, p_mean = {:.6g} mmHg)", no_ratio, mean_pressure / units::mmHg);
 
   CrossSectionModel model(p);
   WallChemistry chem(p, model, mean_pressure);

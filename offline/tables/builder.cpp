@@ -9,10 +9,13 @@
 #include <fstream>
 #include <memory>
 
+#include <fmt/format.h>
+
 #include "common/atomic_file.h"
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/stopwatch.h"
+#include "common/text.h"
 #include "offline/mesh/mesh.h"
 #include "offline/tables/checkpoint.h"
 #include "offline/tables/surrogate_grid.h"
@@ -68,18 +71,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 
 namespace {
-
-std::string duration_text(double s) {
-  char buf[64];
-  if (!std::isfinite(s)) return "?";
-  if (s < 60)
-    std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 3600)
-    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(std::fmod(s, 60)));
-  else
-    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(std::fmod(s, 3600) / 60));
-  return buf;
-}
 
 std::vector<std::string> checkpoint_files(const std::string& out) {
   std::vector<std::string> files;
@@ -244,7 +235,6 @@ std::string compute_points(const Parameters& p, const table::Grid& g, const Poin
   CheckpointWriter writer(o.out + ".ckpt." + std::to_string(comm.rank()), layout);
   computed_here = 0;
   double last_report = -1e300;
-  char line[256];
   for (long k = counter->next(); k < static_cast<long>(order.size()); k = counter->next()) {
     const int i = order[static_cast<std::size_t>(k)];
     const PointSpec spec = point_spec(g, i, o);
@@ -253,10 +243,9 @@ std::string compute_points(const Parameters& p, const table::Grid& g, const Poin
     try {
       d = solve(variant_parameters(p, spec.variant), spec);
     } catch (const std::exception& e) {
-      char where[160];
-      std::snprintf(where, sizeof where, "point %d (%s, p_mean = %.6g mmHg, N = %.6g): ", i, spec.variant.name().c_str(),
-                    spec.mean_pressure / units::mmHg, spec.no_ratio);
-      return where + std::string(e.what());
+      return fmt::format("point {} ({}, p_mean = {:.6g} mmHg, N = {:.6g}): ", i, spec.variant.name(),
+                         spec.mean_pressure / units::mmHg, spec.no_ratio) +
+             e.what();
     }
     writer.append(i, d, seconds_since(ts));
     ++computed_here;
@@ -270,10 +259,9 @@ std::string compute_points(const Parameters& p, const table::Grid& g, const Poin
         const int now = done_all - S.resumed;
         const double per = now > 0 ? elapsed / now : NAN;
         const double eta = per * (S.shard_points - done_all);
-        std::snprintf(line, sizeof line, "tables: %d/%d points (%.0f %%), %.2f s/point over %d rank%s, ETA %s",
-                      done_all, S.shard_points, 100.0 * done_all / std::max(1, S.shard_points),
-                      per * comm.size(), comm.size(), comm.size() > 1 ? "s" : "", duration_text(eta).c_str());
-        o.log(line);
+        o.log(fmt::format("tables: {}/{} points ({:.0f} %), {:.2f} s/point over {} rank{}, ETA {}", done_all,
+                          S.shard_points, 100.0 * done_all / std::max(1, S.shard_points), per * comm.size(),
+                          comm.size(), comm.size() > 1 ? "s" : "", text::duration(eta)));
       }
     }
   }
@@ -329,12 +317,10 @@ void refine_lines(table::TableData& t, const table::Grid& g, const BuildOptions&
     total.max_midpoint_error = std::max(total.max_midpoint_error, rr.max_midpoint_error);
     fs::remove(f);
   }
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "tables: surrogate lines: %d kinks, %d nodes added by %d fits of interpolated FE areas (midpoint "
-                "error %.2g) in %.1f s",
-                total.kinks, total.nodes_added, total.refits, total.max_midpoint_error, seconds_since(t_lines));
-  if (o.log) o.log(line);
+  if (o.log)
+    o.log(fmt::format("tables: surrogate lines: {} kinks, {} nodes added by {} fits of interpolated FE areas (midpoint "
+                      "error {:.2g}) in {:.1f} s",
+                      total.kinks, total.nodes_added, total.refits, total.max_midpoint_error, seconds_since(t_lines)));
 }
 
 }  // namespace
@@ -378,11 +364,9 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
   }
   const std::vector<int> order = schedule_order(g, todo, o);
 
-  char line[256];
-  std::snprintf(line, sizeof line, "tables: %d grid points%s, %d to compute (%d from checkpoints), %s", S.shard_points,
-                o.shards > 1 ? (" in shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards)).c_str() : "",
-                static_cast<int>(todo.size()), S.resumed, comm.describe().c_str());
-  log(line);
+  log(fmt::format("tables: {} grid points{}, {} to compute ({} from checkpoints), {}", S.shard_points,
+                  o.shards > 1 ? fmt::format(" in shard {}/{}", o.shard, o.shards) : "", todo.size(), S.resumed,
+                  comm.describe()));
   comm.barrier();  // everybody has read the checkpoints before anybody truncates its own
 
   int computed_here = 0;  // points this rank took from the counter
@@ -392,10 +376,8 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     throw SolverError("tables build: a point failed on another rank (finished points are checkpointed)");
   }
   comm.barrier();
-  std::snprintf(line, sizeof line, "tables: %d points computed in %s%s", static_cast<int>(todo.size()),
-                duration_text(seconds_since(t0)).c_str(),
-                comm.size() > 1 ? (" (rank 0 computed " + std::to_string(computed_here) + ")").c_str() : "");
-  log(line);
+  log(fmt::format("tables: {} points computed in {}{}", todo.size(), text::duration(seconds_since(t0)),
+                  comm.size() > 1 ? fmt::format(" (rank 0 computed {})", computed_here) : ""));
 
   S.computed = static_cast<int>(todo.size());
   gather_points(t, o, layout, S.total);
@@ -410,9 +392,8 @@ BuildSummary build_table(const Parameters& p, const table::Grid& g, const PointS
     table::write_table_atomic(o.out, t);
     for (const auto& f : checkpoint_files(o.out)) fs::remove(f);
     S.complete = t.complete();
-    std::snprintf(line, sizeof line, "tables: wrote %s (%d/%d points%s) in %s", o.out.c_str(), t.points_done(), S.total,
-                  S.complete ? "" : ", incomplete: merge the shards", duration_text(S.seconds).c_str());
-    log(line);
+    log(fmt::format("tables: wrote {} ({}/{} points{}) in {}", o.out, t.points_done(), S.total,
+                    S.complete ? "" : ", incomplete: merge the shards", text::duration(S.seconds)));
   }
   comm.barrier();
   S.complete = o.shards == 1;

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/stopwatch.h"
 #include "common/units.h"
@@ -136,29 +138,26 @@ MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const Tra
   return J;
 }
 
-// Runs jobs on `threads` threads; rethrows the first failure after all have stopped.
+// Runs jobs on `threads` threads; a failure ends the queue, and run_on_threads rethrows it once all have stopped.
 void run_jobs(std::vector<std::function<void()>>& jobs, int threads, const std::function<void(const std::string&)>& log) {
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex m;
-  std::exception_ptr error;
   const auto t0 = Clock::now();
   auto worker = [&] {
     for (std::size_t k; (k = next++) < jobs.size();) {
       try {
         jobs[k]();
       } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        next = jobs.size();
+        next = jobs.size();  // the other threads take no new job
+        throw;
       }
       const std::size_t d = ++done;
       if (log) {
         const double el = seconds_since(t0);
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "tables train: %zu/%zu training jobs, %.0f s, ETA %.0f s", d, jobs.size(), el,
-                      el / static_cast<double>(d) * static_cast<double>(jobs.size() - d));
+        const std::string line = fmt::format("tables train: {}/{} training jobs, {:.0f} s, ETA {:.0f} s", d, jobs.size(),
+                                             el, el / static_cast<double>(d) * static_cast<double>(jobs.size() - d));
         std::lock_guard<std::mutex> lock(m);
-        log(buf);
+        log(line);
       }
     }
   };
@@ -168,7 +167,6 @@ void run_jobs(std::vector<std::function<void()>>& jobs, int threads, const std::
         std::lock_guard<std::mutex> lock(m);
         if (log) log("tables train: " + line);
       });
-  if (error) std::rethrow_exception(error);
 }
 
 int nearest_node(const std::vector<double>& axis, double x) {

@@ -6,17 +6,12 @@
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "common/text.h"
 #include "runtime/analysis/sobol.h"
 
 namespace vasotone::sensitivity {
 
 namespace {
-
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", x);
-  return b;
-}
 
 // Type-7 quantile (linear between order statistics) of sorted values.
 double quantile_sorted(const std::vector<double>& s, double q) {
@@ -69,9 +64,9 @@ double Distribution::from_unit(double u) const {
 
 std::string Distribution::describe() const {
   switch (kind) {
-    case Kind::Uniform: return "uniform(" + num(a) + ", " + num(b) + ")";
-    case Kind::Normal: return "normal(mean " + num(a) + ", sd " + num(b) + ")";
-    case Kind::LogUniform: return "log-uniform(" + num(a) + ", " + num(b) + ")";
+    case Kind::Uniform: return "uniform(" + text::short_number(a) + ", " + text::short_number(b) + ")";
+    case Kind::Normal: return "normal(mean " + text::short_number(a) + ", sd " + text::short_number(b) + ")";
+    case Kind::LogUniform: return "log-uniform(" + text::short_number(a) + ", " + text::short_number(b) + ")";
   }
   return "";
 }
@@ -83,13 +78,13 @@ Distribution make_distribution(const std::string& kind, double a, double b, cons
   if (!std::isfinite(a) || !std::isfinite(b)) throw InputError(where + ": distribution bounds must be finite");
   if (kind == "uniform") {
     D.kind = Distribution::Kind::Uniform;
-    if (!(b > a)) throw InputError(where + ": uniform needs low < high, got " + num(a) + ", " + num(b));
+    if (!(b > a)) throw InputError(where + ": uniform needs low < high, got " + text::short_number(a) + ", " + text::short_number(b));
   } else if (kind == "log-uniform") {
     D.kind = Distribution::Kind::LogUniform;
-    if (!(a > 0 && b > a)) throw InputError(where + ": log-uniform needs 0 < low < high, got " + num(a) + ", " + num(b));
+    if (!(a > 0 && b > a)) throw InputError(where + ": log-uniform needs 0 < low < high, got " + text::short_number(a) + ", " + text::short_number(b));
   } else if (kind == "normal") {
     D.kind = Distribution::Kind::Normal;
-    if (!(b > 0)) throw InputError(where + ": normal needs sd > 0, got " + num(b));
+    if (!(b > 0)) throw InputError(where + ": normal needs sd > 0, got " + text::short_number(b));
   } else {
     throw InputError(where + ": distribution must be uniform, normal or log-uniform, got '" + kind + "'");
   }
@@ -179,7 +174,7 @@ Indices estimate(int d, int N, const std::vector<double>& y, const std::vector<c
     double big = 0;
     for (int j : rows)
       for (int k = 0; k < d + 2; ++k) big = std::max(big, std::abs(y[static_cast<std::size_t>(j) * (d + 2) + k]));
-    throw SolverError("the mean or variance overflows (values up to " + num(big) + ", variance " + num(I.variance) +
+    throw SolverError("the mean or variance overflows (values up to " + text::short_number(big) + ", variance " + text::short_number(I.variance) +
                       "): rescale the output (e.g. other units)");
   }
   I.S1_low = I.S1_high = I.S1;

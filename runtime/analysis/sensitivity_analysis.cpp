@@ -18,6 +18,8 @@
 
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/hash.h"
@@ -25,6 +27,7 @@
 #include "common/stopwatch.h"
 #include "common/table/table_io.h"
 #include "common/worker_threads.h"
+#include "common/text.h"
 
 namespace vasotone::sensitivity {
 
@@ -33,12 +36,6 @@ namespace {
 constexpr const char* kCheckpointMagic = "vasotone-sensitivity-checkpoint 2";  // 2: named inputs, content hashes
 constexpr const char* kCheckpointMagicV1 = "vasotone-sensitivity-checkpoint 1 ";
 using CheckpointInputs = std::vector<std::pair<std::string, std::string>>;  // (what, its hash)
-
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 
 std::string file_text(const std::string& path) {
   return read_bounded_file(path, "checkpoint", kMaxCheckpointBytes);  // regular, bounded
@@ -55,16 +52,16 @@ CheckpointInputs checkpoint_inputs(const Spec& s, const AnalysisOptions& o) {
   if (s.model == "scenario")
     add("the scenario file " + s.scenario, file_text(s.scenario));
   else
-    add("the Ishigami a, b", g17(s.ishigami_a) + " " + g17(s.ishigami_b));
+    add("the Ishigami a, b", text::exact(s.ishigami_a) + " " + text::exact(s.ishigami_b));
   std::string c;
-  for (double x : s.coefficients) c += g17(x) + "\n";
+  for (double x : s.coefficients) c += text::exact(x) + "\n";
   add("coefficients", c);
   std::string sets;
   for (const auto& v : s.set) sets += v + "\n";
   add("sensitivity.set", sets);
   for (const auto& p : s.parameters)
     add("parameter " + p.key,
-        p.set + " " + std::to_string(static_cast<int>(p.dist.kind)) + " " + g17(p.dist.a) + " " + g17(p.dist.b));
+        p.set + " " + std::to_string(static_cast<int>(p.dist.kind)) + " " + text::exact(p.dist.a) + " " + text::exact(p.dist.b));
   for (const auto& out : s.outputs) add("output " + out.name, out.expression);
   for (const auto& x : o.inputs) in.push_back(x);
   add("the model's context", o.context);
@@ -140,14 +137,6 @@ std::string describe_run(int run, int d) {
   const int j = run / (d + 2), k = run % (d + 2);
   return "run " + std::to_string(run) + " (base row " + std::to_string(j) + ", " +
          (k == 0 ? std::string("A") : k == 1 ? std::string("B") : "A_B^" + std::to_string(k - 1)) + ")";
-}
-
-std::string duration_text(double s) {
-  char b[64];
-  if (s < 90) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 5400) std::snprintf(b, sizeof b, "%d min %02d s", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-  return b;
 }
 
 // Reads the records of one checkpoint file into a (a partial last line is dropped; runs already known are kept as
@@ -254,11 +243,9 @@ struct Progress {
     last = now;
     const double el = std::chrono::duration<double>(now - start).count();
     const double rate = el > 0 ? done / el : 0;
-    char b[200];
-    std::snprintf(b, sizeof b, "%s%d/%d runs (%.1f %%), %.2f runs/s, elapsed %s, ETA %s", label.c_str(), already + done, total,
-                  100.0 * (already + done) / total, rate, duration_text(el).c_str(),
-                  rate > 0 ? duration_text((todo - done) / rate).c_str() : "?");
-    out(b);
+    out(fmt::format("{}{}/{} runs ({:.1f} %), {:.2f} runs/s, elapsed {}, ETA {}", label, already + done, total,
+                    100.0 * (already + done) / total, rate, text::duration(el),
+                    rate > 0 ? text::duration((todo - done) / rate) : "?"));
   }
 };
 
@@ -300,7 +287,7 @@ int run_all(Analysis& a, const SampleModel& model, const AnalysisOptions& o, App
       try {
         y = model(x);
         for (double v : y)
-          if (!std::isfinite(v)) err = "an output is not finite (" + g17(v) + ")";
+          if (!std::isfinite(v)) err = "an output is not finite (" + text::exact(v) + ")";
         if (err.empty() && static_cast<int>(y.size()) != K) err = "wrong number of outputs";
       } catch (const std::exception& e) {
         err = e.what();
@@ -314,7 +301,7 @@ int run_all(Analysis& a, const SampleModel& model, const AnalysisOptions& o, App
         for (int k = 0; k < K; ++k) a.y[static_cast<std::size_t>(r) * K + k] = y[k];
         a.status[r] = 1;
         record += " ok";
-        for (double v : y) record += " " + g17(v);
+        for (double v : y) record += " " + text::exact(v);
       } else {
         a.status[r] = 2;
         a.failure[r] = err;

@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "common/atomic_file.h"
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/h5.h"
 #include "common/h5_image.h"
@@ -122,24 +124,18 @@ Json analysis_json(const Analysis& a) {
 }
 
 std::string analysis_text(const Analysis& a) {
-  std::string s;
-  char b[256];
-  std::snprintf(b, sizeof b, "sensitivity: %s, %d parameters, N = %d, %d runs (%d resumed, %d failed, %d base rows excluded), %.1f s\n",
-                a.spec.model.c_str(), a.design.d, a.spec.base_samples, a.runs(), a.resumed, a.failed, a.excluded_rows,
-                a.wall_seconds);
-  s += b;
+  std::string s = fmt::format(
+      "sensitivity: {}, {} parameters, N = {}, {} runs ({} resumed, {} failed, {} base rows excluded), {:.1f} s\n",
+      a.spec.model, a.design.d, a.spec.base_samples, a.runs(), a.resumed, a.failed, a.excluded_rows, a.wall_seconds);
   const int ci = static_cast<int>(a.spec.estimator.confidence * 100 + 0.5);
   for (std::size_t k = 0; k < a.spec.outputs.size(); ++k) {
     const Indices& I = a.indices[k];
     s += "output '" + a.spec.outputs[k].name + "' = " + a.spec.outputs[k].expression + " [" + a.spec.outputs[k].units + "]\n";
-    std::snprintf(b, sizeof b, "  %-40s %8s %19s %8s %19s\n", "parameter", "S1", "", "ST", "");
-    s += b;
-    for (int i = 0; i < a.design.d; ++i) {
-      std::snprintf(b, sizeof b, "  %-40s %8.4f [%7.4f, %7.4f] %8.4f [%7.4f, %7.4f]  (%d %% CI)\n",
-                    a.spec.parameters[i].key.c_str(), I.S1[i], I.S1_low[i], I.S1_high[i], I.ST[i], I.ST_low[i],
-                    I.ST_high[i], ci);
-      s += b;
-    }
+    s += fmt::format("  {:<40} {:>8} {:>19} {:>8} {:>19}\n", "parameter", "S1", "", "ST", "");
+    for (int i = 0; i < a.design.d; ++i)
+      s += fmt::format("  {:<40} {:8.4f} [{:7.4f}, {:7.4f}] {:8.4f} [{:7.4f}, {:7.4f}]  ({} % CI)\n",
+                       a.spec.parameters[i].key, I.S1[i], I.S1_low[i], I.S1_high[i], I.ST[i], I.ST_low[i],
+                       I.ST_high[i], ci);
   }
   return s;
 }

@@ -13,7 +13,7 @@
 #include "common/errors.h"
 #include "common/polygon.h"
 #include "common/stopwatch.h"
-#include "common/newton.h"
+#include "offline/chemistry/error_oriented_newton.h"
 
 namespace vasotone::offline {
 

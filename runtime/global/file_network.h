@@ -67,6 +67,7 @@ class FileNetwork {
   ~FileNetwork();
 
   const std::vector<std::string>& active() const { return active_; }  // p.network.segments order
+  const std::vector<double>& lengths() const { return length_; }      // their lengths l (m), same order
   const std::string& path() const { return path_; }
   double period() const { return period0_; }  // the file's cardiac period T_0
   // The file's inflow at heart rate f (Hz), held as heart.held_constant says.

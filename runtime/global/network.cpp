@@ -6,31 +6,120 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "common/errors.h"
 #include "common/newton.h"
 #include "runtime/global/file_network.h"
+#include "runtime/network/active_vessel.h"
+#include "runtime/network/factory.h"
+#include "runtime/network/model.h"
 
 namespace vasotone {
 
-Network::Network(const Parameters& p) : p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
+namespace nw = network;
+
+namespace {
+
+std::unique_ptr<nw::Element> element(const std::string& name, const std::string& kind,
+                                     std::map<std::string, nw::BlockValue> values) {
+  nw::BlockValues v(name, kind, std::move(values));
+  return nw::make_element(v);
+}
+
+// A segment as an element in SI units: an ActiveVessel (its law until set_surrogate: Table 4's basal Eq. 27) or a
+// BloodVesselCRL (R, C; the capacitance at the upstream node, as Eq. 2).
+std::unique_ptr<nw::Element> segment_element(const std::string& name, const SegmentParams& s, double mu) {
+  if (s.active)
+    return element(name, "ActiveVessel",
+                   {{"length_m", {{s.length}}},
+                    {"viscosity_Pa_s", {{mu}}},
+                    {"pressure_unit_Pa", {{1.0}}},
+                    {"flow_unit_m3_per_s", {{1.0}}}});
+  return element(name, "BloodVesselCRL", {{"R_poiseuille", {{s.resistance}}}, {"C", {{s.compliance}}}});
+}
+
+std::string junction_name(const std::string& node) { return "node/" + node; }
+
+// The TOML network as a NetworkModel (docs/network.md "TOML networks"): the segments by name, a NORMAL_JUNCTION
+// "node/NAME" at every node, the FLOW boundary condition "bc/inflow" into the inlet node's junction (Q = 0 here:
+// the node ODE takes Q_h(t) as its argument) and the PRESSURE boundary condition "bc/outlet" at P_out after the
+// outlet node's junction. Segment names hold no '/' (validate), so the names cannot clash.
+std::unique_ptr<nw::NetworkModel> translate(const NetworkParams& net, double mu) {
+  auto m = std::make_unique<nw::NetworkModel>();
+  std::set<std::string> nodes;
+  for (const auto& [name, s] : net.segments) {
+    m->add(segment_element(name, s, mu));
+    nodes.insert(s.from);
+    nodes.insert(s.to);
+  }
+  for (const std::string& n : nodes) m->add(element(junction_name(n), "NORMAL_JUNCTION", {}));
+  m->add(element("bc/inflow", "FLOW", {{"Q", {{0.0}}}}));
+  m->add(element("bc/outlet", "PRESSURE", {{"P", {{net.outlet_pressure}}}}));
+  m->connect("bc/inflow", junction_name(net.inlet_node));
+  for (const auto& [name, s] : net.segments) {
+    m->connect(junction_name(s.from), name);
+    m->connect(name, junction_name(s.to));
+  }
+  m->connect(junction_name(net.outlet_node), "bc/outlet");
+  m->finalize();
+  return m;
+}
+
+}  // namespace
+
+Network::Network(const Parameters& p)
+    : spec_(p.network), p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
   validate(p);
   if (!p.network.file.empty()) {
     file_ = std::make_shared<const FileNetwork>(p);
-    for (std::size_t s = 0; s < file_->active().size(); ++s) {
-      Seg g;
-      g.from = g.to = -1;
-      g.active = true;
-      g.R = g.C = 0.0;
-      g.length = p.network.segments.at(file_->active()[s]).length;
-      seg_.push_back(g);
-      names_.push_back(file_->active()[s]);
-    }
-    return;
+    build_file_segments();
+  } else {
+    build();
   }
+}
+
+Network::Network(const Network& o) : spec_(o.spec_), file_(o.file_), p_out_(o.p_out_), mu_(o.mu_) {
+  if (file_)
+    build_file_segments();
+  else
+    build();
+  for (std::size_t s = 0; s < seg_.size(); ++s) {
+    seg_[s].has_law = o.seg_[s].has_law;
+    if (seg_[s].law_holder) seg_[s].law_holder->set_law(o.seg_[s].law_holder->law());
+  }
+}
+
+Network& Network::operator=(const Network& o) {
+  if (this != &o) *this = Network(o);
+  return *this;
+}
+
+Network::Network(Network&&) noexcept = default;
+Network& Network::operator=(Network&&) noexcept = default;
+Network::~Network() = default;
+
+// A network file's active segments: their own ActiveVessel elements in SI (the lumen law; the file's model is
+// FileNetwork's), so that segment_state evaluates the same element law.
+void Network::build_file_segments() {
+  for (std::size_t s = 0; s < file_->active().size(); ++s) {
+    const std::string& name = file_->active()[s];
+    SegmentParams sp = spec_.segments.at(name);
+    sp.length = file_->lengths()[s];
+    file_vessels_.emplace_back(static_cast<nw::ActiveVessel*>(segment_element(name, sp, mu_).release()));
+    Seg g;
+    g.active = true;
+    g.element = g.law_holder = file_vessels_.back().get();
+    seg_.push_back(g);
+    names_.push_back(name);
+  }
+}
+
+void Network::build() {
+  model_ = translate(spec_, mu_);
   std::map<std::string, int> index;
   auto node = [&](const std::string& n) {
-    if (n == p.network.outlet_node) return -1;
+    if (n == spec_.outlet_node) return -1;
     auto it = index.find(n);
     if (it != index.end()) return it->second;
     const int k = static_cast<int>(free_nodes_.size());
@@ -38,15 +127,16 @@ Network::Network(const Parameters& p) : p_out_(p.network.outlet_pressure), mu_(p
     index[n] = k;
     return k;
   };
-  node(p.network.inlet_node);  // the inlet is state 0
-  for (const auto& [name, s] : p.network.segments) {
+  node(spec_.inlet_node);  // the inlet is state 0
+  for (const auto& [name, s] : spec_.segments) {
     Seg g;
     g.from = node(s.from);
     g.to = node(s.to);
     g.active = s.active;
-    g.R = s.resistance;
-    g.C = s.compliance;
-    g.length = s.length;
+    nw::Element* e = model_->find(name);
+    VASOTONE_EXPECT(e && e->eliminable());  // the node ODE needs every segment's rows solved by its element
+    g.element = e;
+    if (s.active) g.law_holder = dynamic_cast<nw::ActiveVessel*>(e);
     seg_.push_back(g);
     names_.push_back(name);
   }
@@ -68,6 +158,15 @@ Network::Network(const Parameters& p) : p_out_(p.network.outlet_pressure), mu_(p
     if (!seen[n]) throw InputError("network: node '" + free_nodes_[n] + "' is not reachable from the inlet node");
 }
 
+std::unique_ptr<nw::NetworkModel> Network::element_model() const {
+  if (file_) throw InternalError("Network::element_model: a network file's model is FileNetwork's");
+  auto m = translate(spec_, mu_);
+  for (std::size_t s = 0; s < seg_.size(); ++s)
+    if (seg_[s].law_holder)
+      dynamic_cast<nw::ActiveVessel&>(*m->find(names_[s])).set_law(seg_[s].law_holder->law());
+  return m;
+}
+
 std::vector<int> Network::active_segments() const {
   std::vector<int> out;
   for (std::size_t s = 0; s < seg_.size(); ++s)
@@ -79,6 +178,12 @@ int Network::segment_index(const std::string& name) const {
   for (std::size_t s = 0; s < names_.size(); ++s)
     if (names_[s] == name) return static_cast<int>(s);
   throw InputError("network: no segment named '" + name + "'");
+}
+
+const Surrogate& Network::surrogate(int segment) const {
+  static const Surrogate none;  // a passive segment has no lumen law
+  const nw::ActiveVessel* a = seg_[segment].law_holder;
+  return a ? a->law() : none;
 }
 
 void Network::set_surrogate(int segment, const Surrogate& s) {
@@ -95,7 +200,8 @@ void Network::set_surrogate(int segment, const Surrogate& s) {
                         (std::isfinite(A) ? "not positive" : "not finite") + " (" + std::to_string(A / units::cm2) +
                         " cm^2): no radius or TAWSS can follow from it");
   }
-  seg_[segment].law = s;
+  if (!seg_[segment].law_holder) throw InputError("segment '" + names_[segment] + "' is passive: it has no A(p) law");
+  seg_[segment].law_holder->set_law(s);
   seg_[segment].has_law = true;
 }
 
@@ -105,24 +211,19 @@ void Network::require_laws() const {
       throw InputError("segment '" + names_[s] + "' is active but has no A(p) law");
 }
 
+// The junctions' flow rows with every segment's rows solved by its element (Element::eliminate): at node n,
+// sum of the segments' Q_in leaving n = sum of their Q_out arriving + [n = inlet] Q_h, with Q_in = Q_out + C dP_n/dt.
 void Network::balance(double inflow, const Eigen::VectorXd& y, double* N, double* cap) const {
   const int n = num_states();
   std::fill(N, N + n, 0.0);
   std::fill(cap, cap + n, 0.0);
   N[inlet_] += inflow;
+  nw::Elimination e;
   for (const auto& g : seg_) {
-    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
-    double R = g.R, C = g.C;
-    if (g.active) {
-      double A, dA;
-      g.law.area_and_slope(0.5 * (pa + pb), A, dA);
-      R = segment_resistance(mu_, g.length, A);
-      C = segment_compliance(g.length, dA);
-    }
-    const double q = (pa - pb) / R;
-    N[g.from] -= q;
-    if (g.to >= 0) N[g.to] += q;
-    cap[g.from] += C;
+    g.element->eliminate(pressure(y, g.from), pressure(y, g.to), false, e);
+    N[g.from] -= e.flow_out;
+    if (g.to >= 0) N[g.to] += e.flow_out;
+    cap[g.from] += e.capacitance;
   }
 }
 
@@ -147,59 +248,51 @@ void Network::flow_balance(double inflow, const Eigen::VectorXd& y, Eigen::Vecto
 }
 
 void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const {
-  // f_r = N_r / cap_r  =>  df_r/dy_c = dN_r/dy_c / cap_r - N_r dcap_r/dy_c / cap_r^2.
-  // First pass: N and cap; second pass: add each segment's sparse derivative entries. No allocation
-  // beyond J itself (this runs every Newton iteration of the implicit steppers).
-  const int n = num_states();
+  // f_r = N_r / cap_r  =>  df_r/dy_c = dN_r/dy_c / cap_r - N_r dcap_r/dy_c / cap_r^2, with the segments' eliminated
+  // rows and their derivatives (Element::eliminate). First pass: N, cap and every segment's elimination; second
+  // pass: its entries. No allocation beyond J itself for up to 64 nodes and segments (this runs every Newton
+  // iteration of the implicit steppers).
+  const int n = num_states(), m = static_cast<int>(seg_.size());
   J.setZero(n, n);
   double N_small[64], cap_small[64];
+  nw::Elimination el_small[64];
   std::vector<double> N_big, cap_big;
+  std::vector<nw::Elimination> el_big;
   double* N = N_small;
   double* cap = cap_small;
+  nw::Elimination* el = el_small;
   if (n > 64) {
     N_big.assign(static_cast<std::size_t>(n), 0.0);
     cap_big.assign(static_cast<std::size_t>(n), 0.0);
     N = N_big.data();
     cap = cap_big.data();
   }
+  if (m > 64) {
+    el_big.resize(static_cast<std::size_t>(m));
+    el = el_big.data();
+  }
   std::fill(N, N + n, 0.0);
   std::fill(cap, cap + n, 0.0);
   N[inlet_] += inflow;
-  for (const auto& g : seg_) {
-    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
-    double G = 1.0 / g.R, C = g.C;
-    if (g.active) {
-      const double ps = 0.5 * (pa + pb);
-      const double A = g.law.area(ps);
-      G = A * A / (8.0 * units::pi * mu_ * g.length);
-      C = g.length * g.law.darea_dp(ps);
-    }
-    const double q = (pa - pb) * G;
-    N[g.from] -= q;
-    if (g.to >= 0) N[g.to] += q;
-    cap[g.from] += C;
+  for (int s = 0; s < m; ++s) {
+    const Seg& g = seg_[s];
+    g.element->eliminate(pressure(y, g.from), pressure(y, g.to), true, el[s]);
+    N[g.from] -= el[s].flow_out;
+    if (g.to >= 0) N[g.to] += el[s].flow_out;
+    cap[g.from] += el[s].capacitance;
   }
-  for (const auto& g : seg_) {
-    const double pa = pressure(y, g.from), pb = pressure(y, g.to);
-    double G = 1.0 / g.R, dG = 0.0, dC = 0.0;  // conductance and derivatives in p_s
-    if (g.active) {
-      const double ps = 0.5 * (pa + pb);
-      const double A = g.law.area(ps), Ap = g.law.darea_dp(ps);
-      const double k = 8.0 * units::pi * mu_ * g.length;
-      G = A * A / k;
-      dG = 2.0 * A * Ap / k;
-      dC = g.length * g.law.d2area_dp2(ps);
-    }
-    const double dq_da = G + 0.5 * (pa - pb) * dG, dq_db = -G + 0.5 * (pa - pb) * dG;
+  for (int s = 0; s < m; ++s) {
+    const Seg& g = seg_[s];
+    const nw::Elimination& e = el[s];
     const int a = g.from, b = g.to;
-    J(a, a) -= dq_da / cap[a];
+    J(a, a) -= e.dflow_dp_in / cap[a];
     if (b >= 0) {
-      J(a, b) -= dq_db / cap[a];
-      J(b, a) += dq_da / cap[b];
-      J(b, b) += dq_db / cap[b];
+      J(a, b) -= e.dflow_dp_out / cap[a];
+      J(b, a) += e.dflow_dp_in / cap[b];
+      J(b, b) += e.dflow_dp_out / cap[b];
     }
-    if (dC != 0.0) {  // the upstream node's capacitance depends on p_s = (P_a + P_b)/2
-      const double w = -N[a] / (cap[a] * cap[a]) * 0.5 * dC;
+    if (e.dcapacitance_dp != 0.0) {  // the upstream node's capacitance depends on p_s = (P_a + P_b)/2
+      const double w = -N[a] / (cap[a] * cap[a]) * 0.5 * e.dcapacitance_dp;
       J(a, a) += w;
       if (b >= 0) J(a, b) += w;
     }
@@ -207,7 +300,6 @@ void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd&
 }
 
 SegmentState Network::file_segment_state(int s, const Eigen::VectorXd& sample) const {
-  const Seg& g = seg_[s];
   const Eigen::Index i = static_cast<Eigen::Index>(FileNetwork::kSampleValues) * s;
   SegmentState st{};
   st.p_up = sample[i];
@@ -216,9 +308,11 @@ SegmentState Network::file_segment_state(int s, const Eigen::VectorXd& sample) c
   st.q_down = sample[i + 3];
   st.p = 0.5 * (st.p_up + st.p_down);
   st.q = 0.5 * (st.q_up + st.q_down);
-  st.area = g.law.area(st.p);
-  st.resistance = segment_resistance(mu_, g.length, st.area);
-  st.compliance = segment_compliance(g.length, g.law.darea_dp(st.p));
+  nw::Elimination e;
+  seg_[s].element->eliminate(st.p_up, st.p_down, false, e);
+  st.area = e.area;
+  st.resistance = e.resistance;
+  st.compliance = e.capacitance;
   st.radius = std::sqrt(st.area / units::pi);
   st.tau = wall_shear_stress(mu_, st.q, st.area);
   return st;
@@ -231,16 +325,13 @@ SegmentState Network::segment_state(int s, const Eigen::VectorXd& y, const Eigen
   st.p_up = pressure(y, g.from);
   st.p_down = pressure(y, g.to);
   st.p = 0.5 * (st.p_up + st.p_down);
-  st.resistance = g.R;
-  st.compliance = g.C;
-  st.area = std::numeric_limits<double>::quiet_NaN();
-  if (g.active) {
-    st.area = g.law.area(st.p);
-    st.resistance = segment_resistance(mu_, g.length, st.area);
-    st.compliance = segment_compliance(g.length, g.law.darea_dp(st.p));
-  }
-  st.q_down = (st.p_up - st.p_down) / st.resistance;
-  st.q_up = st.q_down + st.compliance * f[g.from];
+  nw::Elimination e;
+  g.element->eliminate(st.p_up, st.p_down, false, e);
+  st.area = e.area;  // NaN for a passive segment
+  st.resistance = e.resistance;
+  st.compliance = e.capacitance;
+  st.q_down = e.flow_out;
+  st.q_up = e.flow_in(f[g.from]);
   st.q = 0.5 * (st.q_up + st.q_down);
   st.radius = g.active ? std::sqrt(st.area / units::pi) : std::numeric_limits<double>::quiet_NaN();
   st.tau = g.active ? wall_shear_stress(mu_, st.q, st.area) : std::numeric_limits<double>::quiet_NaN();

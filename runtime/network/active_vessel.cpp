@@ -31,6 +31,25 @@ void ActiveVessel::laws(double p, double& R, double& dR, double& C, double& dC) 
   dC = length_ * d2A * u_p_ * u_p_ / u_q_;
 }
 
+void ActiveVessel::eliminate(double p_in, double p_out, bool derivatives, Elimination& e) const {
+  const double ps = 0.5 * (p_in + p_out) * u_p_;
+  double A, dA, d2A = 0.0;
+  if (derivatives)
+    law_.area_slope_curvature(ps, A, dA, d2A);
+  else
+    law_.area_and_slope(ps, A, dA);
+  e.area = A;
+  const double R = segment_resistance(mu_, length_, A) * u_q_ / u_p_, C = segment_compliance(length_, dA) * u_p_ / u_q_;
+  if (!derivatives) {
+    eliminate_vessel(p_in, p_out, R, C, 0.0, 0.0, 0.0, false, e);
+    return;
+  }
+  // The conductance G = 1/R = A^2 / (8 pi mu l) and G'(p) = 2 A A' / (8 pi mu l) (file units).
+  const double k = 8.0 * units::pi * mu_ * length_;
+  const double G = A * A / k * u_p_ / u_q_, dG = 2.0 * A * dA / k * u_p_ * u_p_ / u_q_;
+  eliminate_vessel(p_in, p_out, R, C, G, dG, length_ * d2A * u_p_ * u_p_ / u_q_, true, e);
+}
+
 void ActiveVessel::update_constant(DaeSystem& s, const Context&) const {
   const Node &a = *in_[0], &b = *out_[0];
   set(s.F, row(0), a.pressure, 1.0);

@@ -1,6 +1,7 @@
 #pragma once
-// ActiveVessel: the paper's active segment as an element (Eq. 1, 27; runtime/global/network.h is the same law on the TOML
-// networks). A vessel with its capacitance at the inlet, then R, S and L (the BloodVesselCRL circuit), whose R and C
+// ActiveVessel: the paper's active segment as an element (Eq. 1, 27; the active segments of the TOML networks,
+// runtime/global/network.h, and of the network files, runtime/global/file_network.h). A vessel with its
+// capacitance at the inlet, then R, S and L (the BloodVesselCRL circuit), whose R and C
 // follow the segment's lumen law A(p) at the mean pressure of its ends, p = (P_in + P_out)/2:
 //   R(p) = 8 pi mu_b l / A(p)^2,   C(p) = l dA/dp   (common/surrogate.h segment_resistance, segment_compliance).
 // Unknowns: P_in, Q_in, P_out, Q_out. Rows:
@@ -30,6 +31,9 @@ class ActiveVessel : public Element {
   std::string check_ends(int inlets, int outlets) const override { return expect_ends(inlets, outlets, 1, 1); }
   int equations() const override { return 2; }
   bool nonlinear() const override { return true; }
+  // Without L and S the rows have the per-element elimination (element.h), with R(p), C(p) of laws().
+  bool eliminable() const override { return L_ == 0 && S_ == 0; }
+  void eliminate(double p_in, double p_out, bool derivatives, Elimination& e) const override;
   void update_constant(DaeSystem& s, const Context& ctx) const override;
   void update_solution(DaeSystem& s, const Context& ctx, const Eigen::VectorXd& y,
                        const Eigen::VectorXd& yd) const override;

@@ -22,6 +22,11 @@ class BloodVesselCRL : public Element {
     if (R_ == 0 && L_ == 0 && S_ == 0) return {{in_[0], out_[0], "R_poiseuille"}};
     return {};
   }
+  // Without L and S (and with R > 0) the rows have the per-element elimination (element.h): R and C constant.
+  bool eliminable() const override { return L_ == 0 && S_ == 0 && R_ > 0; }
+  void eliminate(double p_in, double p_out, bool derivatives, Elimination& e) const override {
+    eliminate_vessel(p_in, p_out, R_, C_, 1.0 / R_, 0.0, 0.0, derivatives, e);
+  }
   void update_constant(DaeSystem& s, const Context& ctx) const override;
   void update_solution(DaeSystem& s, const Context& ctx, const Eigen::VectorXd& y,
                        const Eigen::VectorXd& yd) const override;

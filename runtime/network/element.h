@@ -7,6 +7,7 @@
 //   update_time      once per time step, at the time the residual is taken: time-dependent entries and sources;
 //   update_solution  once per Newton iterate, for nonlinear elements: c_y and its derivatives D_y, D_yd.
 // The assembler never knows which kinds exist; the factory (runtime/network/factory.h) maps kinds to classes.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,28 @@ struct Context {
 };
 
 enum class Category { Vessel, Junction, Boundary };
+
+// The per-element elimination behind the node-pressure ODE (runtime/global/network.h: the TOML networks, docs/network.md
+// "TOML networks"). A vessel with its capacitance at the inlet and no inductance or stenosis has, at given end
+// pressures, rows linear in its flows and in dP_in/dt:
+//   r0 = P_in - P_out - R(p) Q_out = 0,   r1 = Q_in - Q_out - C(p) dP_in/dt = 0,   p = (P_in + P_out)/2,
+// solved by the element: Q_out = (P_in - P_out)/R and Q_in = Q_out + C dP_in/dt. With derivatives, in the
+// conductance G = 1/R: Q_out = G (P_in - P_out), dQ_out/dP_in = G + (P_in - P_out) G'(p)/2, dQ_out/dP_out =
+// -G + (P_in - P_out) G'(p)/2, dC/dP_in = dC/dP_out = C'(p)/2 (the two forms of Q_out agree to round-off; the
+// conductance form is the arithmetic of the node ODE's Jacobian, which CVODE's step choices are sensitive to:
+// docs/network.md "TOML networks"). The node ODE sums these over the junctions' flow rows.
+struct Elimination {
+  double resistance = 0, capacitance = 0;    // R(p), C(p) (the element's units)
+  double flow_out = 0;                       // Q_out
+  double conductance = 0, dconductance_dp = 0;  // G(p), G'(p) (with derivatives)
+  double dflow_dp_in = 0, dflow_dp_out = 0;  // of Q_out (with derivatives)
+  double dcapacitance_dp = 0;                // C'(p) (with derivatives)
+  double area = std::numeric_limits<double>::quiet_NaN();  // the lumen area A(p) (m^2) where the kind has one
+  double flow_in(double dp_in_dt) const { return flow_out + capacitance * dp_in_dt; }  // Q_in from r1
+};
+// The elimination of a vessel of that form from R(p), C(p) and, with `derivatives`, G(p) = 1/R(p), G'(p), C'(p).
+void eliminate_vessel(double p_in, double p_out, double R, double C, double G, double dG, double dC, bool derivatives,
+                      Elimination& e);
 
 // Two ends an element holds at one pressure with no resistance, inductance or stenosis between them (a lossless
 // junction, a vessel with R = L = S = 0); `key` names the parameter that would make it lossy. A loop of such
@@ -71,6 +94,10 @@ class Element {
   virtual std::vector<const TimeSeries*> series() const { return {}; }
   virtual double windkessel_time_constant() const { return 0.0; }
   virtual std::vector<Short> shorts() const { return {}; }
+  // The elimination above: whether the kind's rows have that form (with its parameters), and the solved rows at
+  // end pressures P_in, P_out (InternalError for a kind without it); the derivatives only with `derivatives`.
+  virtual bool eliminable() const { return false; }
+  virtual void eliminate(double p_in, double p_out, bool derivatives, Elimination& e) const;
 
   // Set by the Network when it is finalised.
   void attach(std::vector<const Node*> inlets, std::vector<const Node*> outlets, int first_row, int first_internal) {

@@ -25,6 +25,11 @@ const Element* NetworkModel::find(const std::string& name) const {
   return it == index_.end() ? nullptr : elements_[it->second].get();
 }
 
+Element* NetworkModel::find(const std::string& name) {
+  auto it = index_.find(name);
+  return it == index_.end() ? nullptr : elements_[it->second].get();
+}
+
 int NetworkModel::variable(const std::string& name) const {
   auto it = variable_index_.find(name);
   return it == variable_index_.end() ? -1 : it->second;

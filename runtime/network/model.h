@@ -30,6 +30,7 @@ class NetworkModel {
   const std::vector<std::string>& variables() const { return variables_; }
   const std::vector<std::unique_ptr<Element>>& elements() const { return elements_; }
   const Element* find(const std::string& name) const;
+  Element* find(const std::string& name);
   int variable(const std::string& name) const;  // -1 if none
   const std::vector<Node>& nodes() const { return nodes_; }
 

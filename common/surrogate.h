@@ -125,16 +125,6 @@ struct Surrogate : Eq27 {
     Eq27::area_and_slope(p, A, dA);
   }
   double d2area_dp2(double p) const { return pchip ? pchip_eval(p, 2) : Eq27::d2area_dp2(p); }
-  // area(p), darea_dp(p) and d2area_dp2(p): one PCHIP evaluation, or Eq. 27's three closed forms.
-  void area_slope_curvature(double p, double& A, double& dA, double& d2A) const {
-    if (pchip) {
-      pchip->evaluate(p, A, dA, d2A);
-      return;
-    }
-    A = Eq27::area(p);
-    dA = Eq27::darea_dp(p);
-    d2A = Eq27::d2area_dp2(p);
-  }
   // The Eq. 27 area alone (whatever the runtime law).
   double eq27_area(double p) const { return Eq27::area(p); }
 

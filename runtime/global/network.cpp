@@ -68,8 +68,7 @@ std::unique_ptr<nw::NetworkModel> translate(const NetworkParams& net, double mu)
 
 }  // namespace
 
-Network::Network(const Parameters& p)
-    : spec_(p.network), p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
+Network::Network(const Parameters& p) : spec_(p.network), p_out_(p.network.outlet_pressure), mu_(p.blood.viscosity) {
   validate(p);
   if (!p.network.file.empty()) {
     file_ = std::make_shared<const FileNetwork>(p);
@@ -162,8 +161,7 @@ std::unique_ptr<nw::NetworkModel> Network::element_model() const {
   if (file_) throw InternalError("Network::element_model: a network file's model is FileNetwork's");
   auto m = translate(spec_, mu_);
   for (std::size_t s = 0; s < seg_.size(); ++s)
-    if (seg_[s].law_holder)
-      dynamic_cast<nw::ActiveVessel&>(*m->find(names_[s])).set_law(seg_[s].law_holder->law());
+    if (seg_[s].law_holder) dynamic_cast<nw::ActiveVessel&>(*m->find(names_[s])).set_law(seg_[s].law_holder->law());
   return m;
 }
 

@@ -100,7 +100,7 @@ class Network {
   struct Seg {
     int from = -1, to = -1;  // node indices; -1 = outlet (TOML networks)
     bool active = false, has_law = false;
-    const network::Element* element = nullptr;  // its element (the model's; a network file's: its own)
+    const network::Element* element = nullptr;    // its element (the model's; a network file's: its own)
     network::ActiveVessel* law_holder = nullptr;  // the same element where it holds a law (active segments)
   };
   double pressure(const Eigen::VectorXd& y, int node) const { return node < 0 ? p_out_ : y[node]; }
@@ -114,7 +114,7 @@ class Network {
   NetworkParams spec_;  // what the elements are built from (copies rebuild them)
   std::vector<std::string> free_nodes_, names_;
   std::vector<Seg> seg_;
-  std::unique_ptr<network::NetworkModel> model_;  // TOML networks
+  std::unique_ptr<network::NetworkModel> model_;                      // TOML networks
   std::vector<std::unique_ptr<network::ActiveVessel>> file_vessels_;  // a network file's active segments (SI)
   std::shared_ptr<const FileNetwork> file_;  // the file's network (shared by copies; it holds no laws)
   int inlet_ = 0;

@@ -5,6 +5,17 @@
 namespace vasotone::network {
 
 namespace {
+// area(p), darea_dp(p) and d2area_dp2(p): one PCHIP evaluation, or Eq. 27's three closed forms.
+void area_slope_curvature(const Surrogate& law, double p, double& A, double& dA, double& d2A) {
+  if (law.pchip) {
+    law.pchip->evaluate(p, A, dA, d2A);
+    return;
+  }
+  A = law.area(p);
+  dA = law.darea_dp(p);
+  d2A = law.d2area_dp2(p);
+}
+
 Surrogate eq27_law(BlockValues& v) {
   const Eq27 basal = Eq27::table4_basal();
   const double a = v.scalar("a_m2", basal.a), b = v.scalar("b", basal.b), c = v.scalar("c_Pa", basal.c, Sign::Positive),
@@ -35,7 +46,7 @@ void ActiveVessel::eliminate(double p_in, double p_out, bool derivatives, Elimin
   const double ps = 0.5 * (p_in + p_out) * u_p_;
   double A, dA, d2A = 0.0;
   if (derivatives)
-    law_.area_slope_curvature(ps, A, dA, d2A);
+    area_slope_curvature(law_, ps, A, dA, d2A);
   else
     law_.area_and_slope(ps, A, dA);
   e.area = A;

@@ -35,9 +35,9 @@ struct Context {
 
 enum class Category { Vessel, Junction, Boundary };
 
-// The per-element elimination behind the node-pressure ODE (runtime/global/network.h: the TOML networks, docs/network.md
-// "TOML networks"). A vessel with its capacitance at the inlet and no inductance or stenosis has, at given end
-// pressures, rows linear in its flows and in dP_in/dt:
+// The per-element elimination behind the node-pressure ODE (runtime/global/network.h: the TOML networks,
+// docs/network.md "TOML networks"). A vessel with its capacitance at the inlet and no inductance or stenosis has, at
+// given end pressures, rows linear in its flows and in dP_in/dt:
 //   r0 = P_in - P_out - R(p) Q_out = 0,   r1 = Q_in - Q_out - C(p) dP_in/dt = 0,   p = (P_in + P_out)/2,
 // solved by the element: Q_out = (P_in - P_out)/R and Q_in = Q_out + C dP_in/dt. With derivatives, in the
 // conductance G = 1/R: Q_out = G (P_in - P_out), dQ_out/dP_in = G + (P_in - P_out) G'(p)/2, dQ_out/dP_out =
@@ -45,11 +45,11 @@ enum class Category { Vessel, Junction, Boundary };
 // conductance form is the arithmetic of the node ODE's Jacobian, which CVODE's step choices are sensitive to:
 // docs/network.md "TOML networks"). The node ODE sums these over the junctions' flow rows.
 struct Elimination {
-  double resistance = 0, capacitance = 0;    // R(p), C(p) (the element's units)
-  double flow_out = 0;                       // Q_out
-  double conductance = 0, dconductance_dp = 0;  // G(p), G'(p) (with derivatives)
-  double dflow_dp_in = 0, dflow_dp_out = 0;  // of Q_out (with derivatives)
-  double dcapacitance_dp = 0;                // C'(p) (with derivatives)
+  double resistance = 0, capacitance = 0;                  // R(p), C(p) (the element's units)
+  double flow_out = 0;                                     // Q_out
+  double conductance = 0, dconductance_dp = 0;             // G(p), G'(p) (with derivatives)
+  double dflow_dp_in = 0, dflow_dp_out = 0;                // of Q_out (with derivatives)
+  double dcapacitance_dp = 0;                              // C'(p) (with derivatives)
   double area = std::numeric_limits<double>::quiet_NaN();  // the lumen area A(p) (m^2) where the kind has one
   double flow_in(double dp_in_dt) const { return flow_out + capacitance * dp_in_dt; }  // Q_in from r1
 };

@@ -28,7 +28,8 @@ ActiveVessel::ActiveVessel(BlockValues& v)
     : Element(v.block(), v.kind()), length_(v.scalar("length_m", Sign::Positive)),
       mu_(v.scalar("viscosity_Pa_s", Sign::Positive)), L_(v.scalar("L", 0.0, Sign::NonNegative)),
       S_(v.scalar("stenosis_coefficient", 0.0)), u_p_(v.scalar("pressure_unit_Pa", units::mmHg, Sign::Positive)),
-      u_q_(v.scalar("flow_unit_m3_per_s", units::mL_per_s, Sign::Positive)), law_(eq27_law(v)) {}
+      u_q_(v.scalar("flow_unit_m3_per_s", units::mL_per_s, Sign::Positive)), law_(eq27_law(v)),
+      k_(8.0 * units::pi * mu_ * length_), to_R_(u_q_ / u_p_), to_G_(u_p_ / u_q_), to_dG_(u_p_ * u_p_ / u_q_) {}
 
 void ActiveVessel::laws(double p, double& R, double& dR, double& C, double& dC) const {
   const double ps = p * u_p_;
@@ -50,15 +51,14 @@ void ActiveVessel::eliminate(double p_in, double p_out, bool derivatives, Elimin
   else
     law_.area_and_slope(ps, A, dA);
   e.area = A;
-  const double R = segment_resistance(mu_, length_, A) * u_q_ / u_p_, C = segment_compliance(length_, dA) * u_p_ / u_q_;
+  const double R = k_ / (A * A) * to_R_, C = segment_compliance(length_, dA) * to_G_;  // R = segment_resistance(A)
   if (!derivatives) {
     eliminate_vessel(p_in, p_out, R, C, 0.0, 0.0, 0.0, false, e);
     return;
   }
   // The conductance G = 1/R = A^2 / (8 pi mu l) and G'(p) = 2 A A' / (8 pi mu l) (file units).
-  const double k = 8.0 * units::pi * mu_ * length_;
-  const double G = A * A / k * u_p_ / u_q_, dG = 2.0 * A * dA / k * u_p_ * u_p_ / u_q_;
-  eliminate_vessel(p_in, p_out, R, C, G, dG, length_ * d2A * u_p_ * u_p_ / u_q_, true, e);
+  const double G = A * A / k_ * to_G_, dG = 2.0 * A * dA / k_ * to_dG_;
+  eliminate_vessel(p_in, p_out, R, C, G, dG, length_ * d2A * to_dG_, true, e);
 }
 
 void ActiveVessel::update_constant(DaeSystem& s, const Context&) const {

@@ -50,6 +50,8 @@ class ActiveVessel : public Element {
  private:
   double length_, mu_, L_, S_, u_p_, u_q_;
   Surrogate law_;
+  // eliminate()'s constants: 8 pi mu l, and SI to file units of R, of C and G, of C' and G' (1 for SI).
+  double k_, to_R_, to_G_, to_dG_;
 };
 
 }  // namespace vasotone::network

@@ -25,7 +25,8 @@ class BloodVesselCRL : public Element {
   // Without L and S (and with R > 0) the rows have the per-element elimination (element.h): R and C constant.
   bool eliminable() const override { return L_ == 0 && S_ == 0 && R_ > 0; }
   void eliminate(double p_in, double p_out, bool derivatives, Elimination& e) const override {
-    eliminate_vessel(p_in, p_out, R_, C_, 1.0 / R_, 0.0, 0.0, derivatives, e);
+    eliminate_vessel(p_in, p_out, R_, C_, G_, 0.0, 0.0, derivatives, e);
+    e.area = std::numeric_limits<double>::quiet_NaN();
   }
   void update_constant(DaeSystem& s, const Context& ctx) const override;
   void update_solution(DaeSystem& s, const Context& ctx, const Eigen::VectorXd& y,
@@ -33,6 +34,7 @@ class BloodVesselCRL : public Element {
 
  private:
   double R_, C_, L_, S_;
+  double G_ = 1.0 / R_;  // the conductance (eliminate)
 };
 
 }  // namespace vasotone::network

@@ -10,22 +10,6 @@ std::string expect_ends(int inlets, int outlets, int want_in, int want_out) {
          std::to_string(want_in) + " and " + std::to_string(want_out);
 }
 
-void eliminate_vessel(double p_in, double p_out, double R, double C, double G, double dG, double dC, bool derivatives,
-                      Elimination& e) {
-  e.resistance = R;
-  e.capacitance = C;
-  if (!derivatives) {
-    e.flow_out = (p_in - p_out) / R;
-    return;
-  }
-  e.conductance = G;
-  e.dconductance_dp = dG;
-  e.flow_out = (p_in - p_out) * G;
-  e.dflow_dp_in = G + 0.5 * (p_in - p_out) * dG;
-  e.dflow_dp_out = -G + 0.5 * (p_in - p_out) * dG;
-  e.dcapacitance_dp = dC;
-}
-
 void Element::eliminate(double, double, bool, Elimination&) const {
   throw InternalError("block '" + name_ + "' (" + kind_ + "): its rows have no per-element elimination");
 }

@@ -44,18 +44,33 @@ enum class Category { Vessel, Junction, Boundary };
 // -G + (P_in - P_out) G'(p)/2, dC/dP_in = dC/dP_out = C'(p)/2 (the two forms of Q_out agree to round-off; the
 // conductance form is the arithmetic of the node ODE's Jacobian, which CVODE's step choices are sensitive to:
 // docs/network.md "TOML networks"). The node ODE sums these over the junctions' flow rows.
-struct Elimination {
-  double resistance = 0, capacitance = 0;                  // R(p), C(p) (the element's units)
-  double flow_out = 0;                                     // Q_out
-  double conductance = 0, dconductance_dp = 0;             // G(p), G'(p) (with derivatives)
-  double dflow_dp_in = 0, dflow_dp_out = 0;                // of Q_out (with derivatives)
-  double dcapacitance_dp = 0;                              // C'(p) (with derivatives)
-  double area = std::numeric_limits<double>::quiet_NaN();  // the lumen area A(p) (m^2) where the kind has one
+struct Elimination {  // every field set by Element::eliminate (no initialisers: a scratch array costs nothing)
+  double resistance, capacitance;    // R(p), C(p) (the element's units)
+  double flow_out;                   // Q_out
+  double conductance, dconductance_dp;  // G(p), G'(p) (with derivatives, else 0)
+  double dflow_dp_in, dflow_dp_out;  // of Q_out (with derivatives, else 0)
+  double dcapacitance_dp;            // C'(p) (with derivatives, else 0)
+  double area;                       // the lumen area A(p) (m^2) where the kind has one, else NaN
   double flow_in(double dp_in_dt) const { return flow_out + capacitance * dp_in_dt; }  // Q_in from r1
 };
-// The elimination of a vessel of that form from R(p), C(p) and, with `derivatives`, G(p) = 1/R(p), G'(p), C'(p).
-void eliminate_vessel(double p_in, double p_out, double R, double C, double G, double dG, double dC, bool derivatives,
-                      Elimination& e);
+// The elimination of a vessel of that form from R(p), C(p) and, with `derivatives`, G(p) = 1/R(p), G'(p), C'(p)
+// (all fields but area).
+inline void eliminate_vessel(double p_in, double p_out, double R, double C, double G, double dG, double dC,
+                             bool derivatives, Elimination& e) {
+  e.resistance = R;
+  e.capacitance = C;
+  if (!derivatives) {
+    e.flow_out = (p_in - p_out) / R;
+    e.conductance = e.dconductance_dp = e.dflow_dp_in = e.dflow_dp_out = e.dcapacitance_dp = 0.0;
+    return;
+  }
+  e.conductance = G;
+  e.dconductance_dp = dG;
+  e.flow_out = (p_in - p_out) * G;
+  e.dflow_dp_in = G + 0.5 * (p_in - p_out) * dG;
+  e.dflow_dp_out = -G + 0.5 * (p_in - p_out) * dG;
+  e.dcapacitance_dp = dC;
+}
 
 // Two ends an element holds at one pressure with no resistance, inductance or stenosis between them (a lossless
 // junction, a vessel with R = L = S = 0); `key` names the parameter that would make it lossy. A loop of such

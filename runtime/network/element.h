@@ -45,12 +45,12 @@ enum class Category { Vessel, Junction, Boundary };
 // conductance form is the arithmetic of the node ODE's Jacobian, which CVODE's step choices are sensitive to:
 // docs/network.md "TOML networks"). The node ODE sums these over the junctions' flow rows.
 struct Elimination {  // every field set by Element::eliminate (no initialisers: a scratch array costs nothing)
-  double resistance, capacitance;    // R(p), C(p) (the element's units)
-  double flow_out;                   // Q_out
+  double resistance, capacitance;       // R(p), C(p) (the element's units)
+  double flow_out;                      // Q_out
   double conductance, dconductance_dp;  // G(p), G'(p) (with derivatives, else 0)
-  double dflow_dp_in, dflow_dp_out;  // of Q_out (with derivatives, else 0)
-  double dcapacitance_dp;            // C'(p) (with derivatives, else 0)
-  double area;                       // the lumen area A(p) (m^2) where the kind has one, else NaN
+  double dflow_dp_in, dflow_dp_out;     // of Q_out (with derivatives, else 0)
+  double dcapacitance_dp;               // C'(p) (with derivatives, else 0)
+  double area;                          // the lumen area A(p) (m^2) where the kind has one, else NaN
   double flow_in(double dp_in_dt) const { return flow_out + capacitance * dp_in_dt; }  // Q_in from r1
 };
 // The elimination of a vessel of that form from R(p), C(p) and, with `derivatives`, G(p) = 1/R(p), G'(p), C'(p)

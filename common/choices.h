@@ -14,7 +14,7 @@ namespace vasotone {
 
 enum class HeldConstant { StrokeVolume, CardiacOutput };        // heart.held_constant (Eq. 31b)
 enum class Pathology : int { Healthy = 0, Calcified = 1 };      // network.segments.NAME.pathology, table variants
-enum class IntegrationMethod { Cvode, BackwardEuler, Sdirk3 };  // integration.method
+enum class IntegrationMethod { Cvode, BackwardEuler, Sdirk3, RadauIIA };  // integration.method
 enum class PeriodicAcceleration { Anderson, None };             // integration.periodic_acceleration
 enum class SectionShape { Lobed, Circular };                    // geometry.shape (Appendix A)
 enum class ElastinEnergy { C10, Half };                         // mechanics.elastin_energy
@@ -47,7 +47,8 @@ template <>
 struct Choice<IntegrationMethod> {
   static constexpr ChoiceNames<IntegrationMethod> names[] = {{IntegrationMethod::Cvode, "cvode"},
                                                              {IntegrationMethod::BackwardEuler, "backward-euler"},
-                                                             {IntegrationMethod::Sdirk3, "sdirk3"}};
+                                                             {IntegrationMethod::Sdirk3, "sdirk3"},
+                                                             {IntegrationMethod::RadauIIA, "radau-iia"}};
 };
 template <>
 struct Choice<PeriodicAcceleration> {

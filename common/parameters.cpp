@@ -189,10 +189,12 @@ double NetworkParams::file_flow_unit() const { return file_units == NetworkFileU
 
 void IntegrationParams::describe(KeyList& k) {
   k.choice("method", method,
-         "fast-time integrator: SUNDIALS CVODE BDF, backward Euler (the paper's) or fixed-step L-stable SDIRK3",
+         "fast-time integrator: SUNDIALS CVODE BDF, backward Euler (the paper's), fixed-step L-stable SDIRK3, or "
+         "(network files only) fixed-step 3-stage Radau IIA of order 5",
          "vasotone / paper Sect. 2.4.2");
   k.integer("steps_per_beat", steps_per_beat, "backward Euler steps per heartbeat", "vasotone").range(10, 1e7);
   k.integer("sdirk_steps_per_beat", sdirk_steps_per_beat, "SDIRK3 steps per heartbeat (samples between steps from its cubic Hermite dense output)", "vasotone").range(4, 1e7);
+  k.integer("radau_steps_per_beat", radau_steps_per_beat, "Radau IIA steps per heartbeat on a network file (rounded up to a multiple of samples_per_beat; the steps are also split at the kinks of the file's inflow)", "vasotone").range(10, 1e7);
   k.integer("samples_per_beat", samples_per_beat, "output and TAWSS quadrature samples per beat", "vasotone")
       .range(10, 1e7);
   k.real("relative_tolerance", relative_tolerance, 1.0, "CVODE relative tolerance", "vasotone").range(1e-14, 1e-2);
@@ -589,6 +591,9 @@ void validate(const Parameters& p) {
 
   // Network topology: every segment named, nodes connected, compliance at every free node.
   const auto& net = p.network;
+  if (net.file.empty() && p.integration.method == IntegrationMethod::RadauIIA)
+    throw InputError("integration.method \"radau-iia\" runs only on a network file (network.file); the TOML "
+                     "networks take cvode, backward-euler or sdirk3");
   if (!net.file.empty()) {
     if (!p.heart.waveform_csv.empty())
       throw InputError(

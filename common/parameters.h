@@ -138,8 +138,10 @@ struct NetworkParams {
 
 struct IntegrationParams {
   IntegrationMethod method = IntegrationMethod::Cvode;  // "cvode" (SUNDIALS BDF) | "backward-euler" (paper) | "sdirk3"
+                                                        // | "radau-iia" (network files only)
   int steps_per_beat = 2000;              // backward Euler steps per heartbeat
   int sdirk_steps_per_beat = 100;         // SDIRK3 steps per heartbeat
+  int radau_steps_per_beat = 100;         // Radau IIA steps per heartbeat on a network file (plus the inputs' kinks)
   int samples_per_beat = 100;             // output/quadrature samples per beat (both methods)
   double relative_tolerance = 1e-6;       // CVODE
   double absolute_tolerance = 1e-6 * units::mmHg;  // CVODE, on pressures

@@ -102,6 +102,9 @@ std::unique_ptr<TimeStepper> make_time_stepper(const Network& net, const Inflow&
     case IntegrationMethod::BackwardEuler: return make_backward_euler(net, inflow, ip.steps_per_beat);
     case IntegrationMethod::Sdirk3: return make_sdirk3(net, inflow, ip.sdirk_steps_per_beat);
     case IntegrationMethod::Cvode: return make_cvode(net, inflow, ip.relative_tolerance, ip.absolute_tolerance);
+    case IntegrationMethod::RadauIIA:
+      throw InputError("integration.method \"radau-iia\" runs only on a network file (network.file, the element "
+                       "engine); the TOML networks take cvode, backward-euler or sdirk3");
   }
   throw InternalError("make_time_stepper: integration.method " + std::to_string(static_cast<int>(ip.method)));
 }

@@ -20,6 +20,7 @@
 #include "runtime/network/generalized_alpha.h"
 #include "runtime/network/json_reader.h"
 #include "runtime/network/klu_solver.h"
+#include "runtime/network/radau_iia.h"
 #include "runtime/global/periodic.h"
 #include "runtime/global/anderson_mixer.h"
 
@@ -29,6 +30,7 @@ namespace nw = network;
 namespace nl = nonlinear;
 
 const char* file_network_integrator(IntegrationMethod method) {
+  if (method == IntegrationMethod::RadauIIA) return "radau-iia";
   return method == IntegrationMethod::BackwardEuler ? "backward-euler" : "generalized-alpha";
 }
 
@@ -155,17 +157,30 @@ std::vector<double> file_beat_sample_times(double T, int n) {
   return at;
 }
 
+// Radau IIA output intervals per beat: radau_steps_per_beat rounded up to a multiple of samples_per_beat, so that
+// every sample is a step end (the steps are split further at the inflow's kinks, runtime/network/radau_iia.h).
+int radau_intervals_per_beat(const IntegrationParams& ip) {
+  const int per_sample = (ip.radau_steps_per_beat + ip.samples_per_beat - 1) / ip.samples_per_beat;
+  return std::max(1, per_sample) * ip.samples_per_beat;
+}
+
 // One beat of the file's model from a state (y, y'), sampled: backward Euler on the DAE (its steps aligned with
-// the samples, as runtime/global/backward_euler.cpp) or generalized-alpha with fixed steps (samples interpolated).
+// the samples, as runtime/global/backward_euler.cpp), Radau IIA (every sample a step end) or generalized-alpha
+// with fixed steps (samples interpolated).
 class BeatRunner {
  public:
   BeatRunner(nw::NetworkModel& m, const std::vector<nw::ActiveVessel*>& active, const nw::SimulationParameters& sim,
              const IntegrationParams& ip, double T, double u_p, double u_q)
       : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(file_beat_sample_times(T, ip.samples_per_beat)),
         backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m) {
-    if (!backward_euler_)
+    if (ip.method == IntegrationMethod::RadauIIA) {
+      radau_intervals_ = radau_intervals_per_beat(ip);
+      radau_ = std::make_unique<nw::RadauIIA>(m, T / radau_intervals_, sim.absolute_tolerance,
+                                              sim.max_nonlinear_iterations);
+    } else if (!backward_euler_) {
       ga_ = std::make_unique<nw::GeneralizedAlpha>(m, dt_nominal_, sim.rho_infty, sim.absolute_tolerance,
                                                    sim.max_nonlinear_iterations, false);
+    }
     m_.set_mode(false);
   }
 
@@ -176,9 +191,10 @@ class BeatRunner {
       samples->clear();
       samples->push_back(sample(s.y));
     }
+    if (radau_) return stack_state(radau_beat(s, samples));
     return stack_state(backward_euler_ ? be_beat(s, samples) : ga_beat(s, samples));
   }
-  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0); }
+  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0) + (radau_ ? radau_->steps() : 0); }
 
  private:
   Eigen::VectorXd sample(const Eigen::VectorXd& y) const {
@@ -220,6 +236,16 @@ class BeatRunner {
     return nw::State{y, (y - old.y) / dt};
   }
 
+  nw::State radau_beat(nw::State s, std::vector<Eigen::VectorXd>* samples) {
+    const int per_sample = radau_intervals_ / static_cast<int>(at_.size());
+    const double dt = radau_->dt();
+    for (int j = 0; j < radau_intervals_; ++j) {
+      s = radau_->advance(s, dt * static_cast<double>(j));
+      if (samples && (j + 1) % per_sample == 0) samples->push_back(sample(s.y));
+    }
+    return s;
+  }
+
   nw::State ga_beat(nw::State s, std::vector<Eigen::VectorXd>* samples) {
     const double dt = ga_->dt();
     const long n = std::lround(T_ / dt);
@@ -248,6 +274,8 @@ class BeatRunner {
   // test with a simplified Newton).
   nl::NewtonSolver<nl::FullStep, nl::EveryIteration, nl::RelativeIncrement> be_newton_{{30}, {}, {}, {1e-12}};
   std::unique_ptr<nw::GeneralizedAlpha> ga_;
+  std::unique_ptr<nw::RadauIIA> radau_;
+  int radau_intervals_ = 0;
   long steps_ = 0;
 };
 

@@ -13,7 +13,7 @@ void register_tables_build(CLI::App* tables) {
   commands::TablesBuildOptions& bo = c->options;
   sub->add_option("GRID", bo.grid_file,
                   "grid file (TOML: no_ratio, mean_pressure_mmHg, pathology, regulation, set; default: the table "
-                  "store's pipelines/grids/default.toml)");
+                  "store's pipelines/grids/fast.toml)");
   sub->add_option("--out", bo.out, "table to write (FILE.h5; default: the table store's HASH.h5 of these parameters)");
   sub->add_option("--tables", bo.tables, "the table store folder without --out (default: $VASOTONE_TABLES, else tables/)");
   sub->add_option("--shard", bo.shard, "K/N: build only the points with index % N == K (merge the shards afterwards)");
@@ -33,7 +33,7 @@ void register_tables_train(CLI::App* tables) {
   auto c = add_command<commands::TablesTrainOptions>(sub);
   commands::TablesTrainOptions& to = c->options;
   sub->add_option("GRID", to.grid_file, "the grid file the table was built from (its `set` overrides apply; default: "
-                  "the table store's pipelines/grids/default.toml)");
+                  "the table store's pipelines/grids/fast.toml)");
   sub->add_option("--chemistry-modes", to.chemistry_modes, "POD modes per species (default 30; runs may use fewer: "
                   "coupling.reduced_chemistry_modes)")->check(CLI::Range(1, 100));
   sub->add_option("--table", to.table, "the complete table to add the model to (replaced atomically; default: the "

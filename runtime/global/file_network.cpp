@@ -48,6 +48,9 @@ struct FileNetwork::Built {
   nw::NetworkFile file;
   std::vector<nw::ActiveVessel*> active;  // FileNetwork::active_ order
   double k = 1.0, a = 1.0;
+  // Radau IIA on this model, kept across periodic solves with its factorisations (one per step size: the output
+  // step and the pieces split at the inflow's kinks, which recur every beat); remade when the step changes.
+  std::unique_ptr<nw::RadauIIA> radau;
 };
 
 namespace {
@@ -169,14 +172,15 @@ int radau_intervals_per_beat(const IntegrationParams& ip) {
 // with fixed steps (samples interpolated).
 class BeatRunner {
  public:
+  // radau: the model's Radau IIA integrator at the step T / radau_intervals_per_beat(ip) when integration.method
+  // is radau-iia (FileNetwork::Built::radau), else null.
   BeatRunner(nw::NetworkModel& m, const std::vector<nw::ActiveVessel*>& active, const nw::SimulationParameters& sim,
-             const IntegrationParams& ip, double T, double u_p, double u_q)
+             const IntegrationParams& ip, double T, double u_p, double u_q, nw::RadauIIA* radau)
       : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(file_beat_sample_times(T, ip.samples_per_beat)),
-        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m) {
-    if (ip.method == IntegrationMethod::RadauIIA) {
+        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m),
+        radau_(radau), radau_steps_before_(radau ? radau->steps() : 0) {
+    if (radau_) {
       radau_intervals_ = radau_intervals_per_beat(ip);
-      radau_ = std::make_unique<nw::RadauIIA>(m, T / radau_intervals_, sim.absolute_tolerance,
-                                              sim.max_nonlinear_iterations);
     } else if (!backward_euler_) {
       ga_ = std::make_unique<nw::GeneralizedAlpha>(m, dt_nominal_, sim.rho_infty, sim.absolute_tolerance,
                                                    sim.max_nonlinear_iterations, false);
@@ -194,7 +198,7 @@ class BeatRunner {
     if (radau_) return stack_state(radau_beat(s, samples));
     return stack_state(backward_euler_ ? be_beat(s, samples) : ga_beat(s, samples));
   }
-  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0) + (radau_ ? radau_->steps() : 0); }
+  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0) + (radau_ ? radau_->steps() - radau_steps_before_ : 0); }
 
  private:
   Eigen::VectorXd sample(const Eigen::VectorXd& y) const {
@@ -274,7 +278,8 @@ class BeatRunner {
   // test with a simplified Newton).
   nl::NewtonSolver<nl::FullStep, nl::EveryIteration, nl::RelativeIncrement> be_newton_{{30}, {}, {}, {1e-12}};
   std::unique_ptr<nw::GeneralizedAlpha> ga_;
-  std::unique_ptr<nw::RadauIIA> radau_;
+  nw::RadauIIA* radau_;
+  long radau_steps_before_;
   int radau_intervals_ = 0;
   long steps_ = 0;
 };
@@ -366,7 +371,14 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
   const double T = m.period();
   sol.period = T;
   Eigen::VectorXd x = y0.size() == 2 * m.size() ? y0 : stack_state(dae_steady_state(m));
-  BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_);
+  if (ip.method == IntegrationMethod::RadauIIA) {
+    const double dt = T / radau_intervals_per_beat(ip);
+    if (!b.radau || b.radau->dt() != dt)
+      b.radau = std::make_unique<nw::RadauIIA>(m, dt, b.file.simulation.absolute_tolerance,
+                                               b.file.simulation.max_nonlinear_iterations);
+  }
+  BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_,
+                    ip.method == IntegrationMethod::RadauIIA ? b.radau.get() : nullptr);
   const std::vector<int> pressures = pressure_entries(m);
   AndersonMixer mixer(5);
   std::vector<Eigen::VectorXd> samples;

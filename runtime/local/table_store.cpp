@@ -79,18 +79,26 @@ std::string TableStore::find(const std::string& hash) const {
 
 std::string default_store_grid() {
   const std::string tables = folder_of(default_table_path());
-  const std::string grid = folder_of(tables) + "/pipelines/grids/default.toml";
+  const std::string grid = folder_of(tables) + "/pipelines/grids/fast.toml";
   struct stat st {};
-  return ::stat(grid.c_str(), &st) == 0 ? grid : std::string("pipelines/grids/default.toml");
+  return ::stat(grid.c_str(), &st) == 0 ? grid : std::string("pipelines/grids/fast.toml");
 }
 
 double estimated_build_minutes(const std::string& grid, int ranks) {
   try {
-    const int points = table::read_grid_file(grid).grid.num_points();
-    // The shipped table (docs/tables.md, issue 26): 720 points in 242 s on 2 ranks (about 2 x 242 s serial), the
-    // training 406 s on 2 threads, on an idle 2-core machine.
-    const double seconds = points * (242.0 * 2.0 / std::max(1, std::min(ranks, 2)) + 406.0) / 720.0;
-    return seconds / 60.0;
+    const table::GridFile g = table::read_grid_file(grid);
+    const double points = g.grid.num_points();
+    // Training runs: the schedules (16 by default) at the chemistry nodes (default every p_mean node) and at the
+    // mechanics nodes (default 2).
+    const double schedules = g.training.schedules.empty() ? 16.0 : static_cast<double>(g.training.schedules.size());
+    const double chem = g.training.chemistry_pressures.empty() ? static_cast<double>(g.grid.mean_pressure.size())
+                                                               : static_cast<double>(g.training.chemistry_pressures.size());
+    const double mech = g.training.mechanics_pressures.empty() ? 2.0 : static_cast<double>(g.training.mechanics_pressures.size());
+    // CPU seconds on the 2-core machine (docs/tables.md sections 10, 10.1): a steady point 0.67 s (default grid 720
+    // points in 2 x 242 s, the fast grid 540 in 361 s); the training 98 s + 5.58 s per schedule run (a line
+    // through the default grid's 812 s for 128 runs and the fast grid's 282 s for 33), on 2 threads.
+    const double point_cpu = 0.67 * points, train_cpu = 98.0 + 5.58 * schedules * (chem + mech);
+    return (point_cpu / std::max(1, std::min(ranks, 2)) + train_cpu / 2.0) / 60.0;
   } catch (const std::exception&) {
     return 0.0;
   }

@@ -33,7 +33,7 @@ class TableStore {
 // The commands that build the table of a segment's parameters into the store (steady points, then the
 // reduced transient model: docs/tables.md), as one shell line: `vasotone tables build GRID --set ... --out
 // FILE && vasotone tables train GRID --set ... --table FILE`, with every local-model key that differs from the
-// grid's defaults as a --set (table_build_sets). grid is the grid file (pipelines/grids/default.toml of the source
+// grid's defaults as a --set (table_build_sets). grid is the grid file (pipelines/grids/fast.toml of the source
 // tree).
 std::string table_build_command(const Parameters& segment_params, const std::string& grid, const std::string& out);
 // Those --set assignments ("section.key=value", config units): every hashed key whose value differs from what a
@@ -44,11 +44,12 @@ std::vector<std::string> table_build_sets(const Parameters& segment_params, cons
 // the FE executable's hook (`run --build-tables`), empty without the FE model.
 using TableBuilder =
     std::function<void(const std::vector<std::string>& sets, const std::string& grid, const std::string& out)>;
-// The grid the store's tables are built on: pipelines/grids/default.toml beside the shipped table's folder.
+// The grid the store's tables are built on: pipelines/grids/fast.toml beside the shipped table's folder (issue 26
+// item 3: about 5 min a table on 2 cores; tables/default.h5 itself is built on pipelines/grids/default.toml).
 std::string default_store_grid();
 // The minutes a build of `grid` (points on `ranks` MPI ranks, then the training on 2 threads) takes on an idle
-// 2-core machine, from the measured cost of the shipped table's build (docs/tables.md: 720 points in 242 s on 2
-// ranks, training 406 s); 0 when the grid cannot be read.
+// 2-core machine, from the measured costs of the default and the fast grid's builds (docs/tables.md sections 10,
+// 10.1: per steady point, per training schedule run); 0 when the grid cannot be read.
 double estimated_build_minutes(const std::string& grid, int ranks);
 
 }  // namespace vasotone

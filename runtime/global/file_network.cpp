@@ -240,11 +240,33 @@ class BeatRunner {
     return nw::State{y, (y - old.y) / dt};
   }
 
+  // One output interval from t. A step whose simplified Newton does not converge (measured: 8 active vessels of
+  // systemic-77 on the aorta's preset at 120 bpm, max |r| 3.2 after 30 iterations at h = T/100) is retaken as 4,
+  // then 16 equal steps (not split at the kinks inside: order 1 at a kink, for that interval only); the error of
+  // the interval as one is reported if those fail too.
+  nw::State radau_interval(const nw::State& s, double t) {
+    try {
+      return radau_->advance(s, t);
+    } catch (const SolverError&) {
+    }
+    for (int m : {4, 16}) {
+      try {
+        nw::State x = s;
+        const double h = radau_->dt() / m;
+        for (int k = 0; k < m; ++k) x = radau_->step(x, t + h * k, h);
+        ++radau_retries_;
+        return x;
+      } catch (const SolverError&) {
+      }
+    }
+    return radau_->advance(s, t);
+  }
+
   nw::State radau_beat(nw::State s, std::vector<Eigen::VectorXd>* samples) {
     const int per_sample = radau_intervals_ / static_cast<int>(at_.size());
     const double dt = radau_->dt();
     for (int j = 0; j < radau_intervals_; ++j) {
-      s = radau_->advance(s, dt * static_cast<double>(j));
+      s = radau_interval(s, dt * static_cast<double>(j));
       if (samples && (j + 1) % per_sample == 0) samples->push_back(sample(s.y));
     }
     return s;
@@ -281,6 +303,7 @@ class BeatRunner {
   nw::RadauIIA* radau_;
   long radau_steps_before_;
   int radau_intervals_ = 0;
+  long radau_retries_ = 0;  // intervals retaken in smaller steps
   long steps_ = 0;
 };
 

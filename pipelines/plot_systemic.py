@@ -2,7 +2,7 @@
 """Figures of the systemic study (issue 26 item 5, docs/results.md section 8): TAWSS, lumen radius at mean
 pressure and media mean lambda_a of every active vessel over time, with the heart rate, from a run's slow.csv.
 
-  /usr/bin/python3 pipelines/plot_systemic.py out/systemic/slow.csv docs/figures/results-systemic.png
+  /usr/bin/python3 pipelines/plot_systemic.py out/systemic/slow.csv docs/figures/results-systemic.png [TITLE]
 """
 import csv
 import sys
@@ -25,7 +25,7 @@ def read(path):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     cols, segments = read(sys.argv[1])
     t = cols["t_min"]
@@ -40,7 +40,8 @@ def main():
         ax.grid(alpha=0.3)
     axes[1].legend(fontsize=7, ncol=2)
     axes[-1].set_xlabel("t [min]")
-    fig.suptitle("systemic-77 with six active vessels, 60 -> 120 bpm (pipelines/studies/systemic.toml)")
+    fig.suptitle(sys.argv[3] if len(sys.argv) > 3 else "systemic-77 with six active vessels, 60 -> 120 bpm "
+                 "(pipelines/studies/systemic.toml)")
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=110)
 

@@ -23,12 +23,13 @@ STUDY = os.path.join(ROOT, "pipelines", "studies", "systemic.toml")
 PRESET = os.path.join(ROOT, "pipelines", "arteries", "abdominal-aorta.toml")
 # The six vessels of the systemic study first, then the large arteries of the file from the heart outwards.
 ORDER = ["aorta_abdominal_4", "carotid_common_left", "carotid_common_right", "femoral_left_1", "femoral_right_1",
-         "iliac_external_left", "aorta_ascending", "aorta_arch_3", "aorta_thoracic_5", "aorta_abdominal_5",
+         "iliac_external_left", "aorta_arch_3", "aorta_thoracic_5", "aorta_abdominal_5",
          "iliac_common_left", "iliac_common_right", "iliac_external_right", "brachiocephalic",
          "subclavian_left_2", "subclavian_right_2", "axillary_left", "axillary_right", "brachial_left",
          "brachial_right", "carotid_internal_left", "carotid_internal_right", "carotid_external_left",
          "carotid_external_right", "vertebral_left", "vertebral_right", "renal_left", "renal_right",
-         "mesenteric_superior", "celiac", "hepatic_common", "splenic_2", "popliteal_left_1", "popliteal_right_1"]
+         "mesenteric_superior", "celiac", "hepatic_common", "splenic_2", "popliteal_left_1", "popliteal_right_1",
+         "aorta_ascending"]  # last: with it among 8 vessels the periodic solve did not converge at 120 bpm
 
 
 def study_text(count, lengths):

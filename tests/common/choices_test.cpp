@@ -62,7 +62,7 @@ TEST_CASE("choices: the names and defaults the text keys had", "[config][choices
                            "surrogate.out_of_range=\"error\"\n", "scenario.mode=\"coupled\"\n",
                            "network.segments.active.pathology=\"healthy\"\n"})
     CHECK_THAT(text, Catch::Contains(line));
-  CHECK(choice_names<IntegrationMethod>() == std::vector<std::string>{"cvode", "backward-euler", "sdirk3"});
+  CHECK(choice_names<IntegrationMethod>() == std::vector<std::string>{"cvode", "backward-euler", "sdirk3", "radau-iia"});
   CHECK(choice_names<LumenLoad>() == std::vector<std::string>{"unit_thickness", "current_thickness"});
   // The JSON holds the same strings (parsed, not searched as text).
   const std::string json = parameters_to_json(p).dump(2);
@@ -89,7 +89,7 @@ TEST_CASE("choices: --set and TOML parse once into the enum, the canonical text 
 
 TEST_CASE("choices: a wrong name keeps the text keys' message", "[config][choices][errors]") {
   CHECK(override_error("integration.method=rk4") ==
-        "--set integration.method: must be one of \"cvode\", \"backward-euler\", \"sdirk3\", got \"rk4\"");
+        "--set integration.method: must be one of \"cvode\", \"backward-euler\", \"sdirk3\", \"radau-iia\", got \"rk4\"");
   CHECK(override_error("network.segments.active.pathology=stenosed") ==
         "--set network.segments.active.pathology: must be one of \"healthy\", \"calcified\", got \"stenosed\"");
   Parameters p;

@@ -69,6 +69,8 @@ TEST_CASE("config: each class of mistake names the key", "[config][errors]") {
                  Catch::Contains("integration.relative_tolerance (1e-06)"));
   CHECK(error_of("[integration]\nperiodic_tolerance = 1e-7\nrelative_tolerance = 1e-8\n").empty());
   CHECK(error_of("[integration]\nmethod = \"sdirk3\"\nperiodic_tolerance = 1e-9\n").empty());
+  // Radau IIA integrates the element engine of a network file only; a TOML network refuses it (exit 2).
+  CHECK_THAT(error_of("[integration]\nmethod = \"radau-iia\"\n"), Catch::Contains("runs only on a network file"));
   CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa"), Catch::Contains("section.key=value"));
   CHECK_THAT(error_of_set("media.elastin_shear_modulus_kPa=abc"), Catch::Contains("number"));
   CHECK_THAT(error_of_set("nosuch.key=1"), Catch::Contains("unknown section"));

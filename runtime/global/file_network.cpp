@@ -20,6 +20,7 @@
 #include "runtime/network/generalized_alpha.h"
 #include "runtime/network/json_reader.h"
 #include "runtime/network/klu_solver.h"
+#include "runtime/network/radau_iia.h"
 #include "runtime/global/periodic.h"
 #include "runtime/global/anderson_mixer.h"
 
@@ -29,6 +30,7 @@ namespace nw = network;
 namespace nl = nonlinear;
 
 const char* file_network_integrator(IntegrationMethod method) {
+  if (method == IntegrationMethod::RadauIIA) return "radau-iia";
   return method == IntegrationMethod::BackwardEuler ? "backward-euler" : "generalized-alpha";
 }
 
@@ -46,6 +48,9 @@ struct FileNetwork::Built {
   nw::NetworkFile file;
   std::vector<nw::ActiveVessel*> active;  // FileNetwork::active_ order
   double k = 1.0, a = 1.0;
+  // Radau IIA on this model, kept across periodic solves with its factorisations (one per step size: the output
+  // step and the pieces split at the inflow's kinks, which recur every beat); remade when the step changes.
+  std::unique_ptr<nw::RadauIIA> radau;
 };
 
 namespace {
@@ -155,17 +160,31 @@ std::vector<double> file_beat_sample_times(double T, int n) {
   return at;
 }
 
+// Radau IIA output intervals per beat: radau_steps_per_beat rounded up to a multiple of samples_per_beat, so that
+// every sample is a step end (the steps are split further at the inflow's kinks, runtime/network/radau_iia.h).
+int radau_intervals_per_beat(const IntegrationParams& ip) {
+  const int per_sample = (ip.radau_steps_per_beat + ip.samples_per_beat - 1) / ip.samples_per_beat;
+  return std::max(1, per_sample) * ip.samples_per_beat;
+}
+
 // One beat of the file's model from a state (y, y'), sampled: backward Euler on the DAE (its steps aligned with
-// the samples, as runtime/global/backward_euler.cpp) or generalized-alpha with fixed steps (samples interpolated).
+// the samples, as runtime/global/backward_euler.cpp), Radau IIA (every sample a step end) or generalized-alpha
+// with fixed steps (samples interpolated).
 class BeatRunner {
  public:
+  // radau: the model's Radau IIA integrator at the step T / radau_intervals_per_beat(ip) when integration.method
+  // is radau-iia (FileNetwork::Built::radau), else null.
   BeatRunner(nw::NetworkModel& m, const std::vector<nw::ActiveVessel*>& active, const nw::SimulationParameters& sim,
-             const IntegrationParams& ip, double T, double u_p, double u_q)
+             const IntegrationParams& ip, double T, double u_p, double u_q, nw::RadauIIA* radau)
       : m_(m), active_(active), T_(T), u_p_(u_p), u_q_(u_q), at_(file_beat_sample_times(T, ip.samples_per_beat)),
-        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m) {
-    if (!backward_euler_)
+        backward_euler_(ip.method == IntegrationMethod::BackwardEuler), dt_nominal_(T / ip.steps_per_beat), be_(m),
+        radau_(radau), radau_steps_before_(radau ? radau->steps() : 0) {
+    if (radau_) {
+      radau_intervals_ = radau_intervals_per_beat(ip);
+    } else if (!backward_euler_) {
       ga_ = std::make_unique<nw::GeneralizedAlpha>(m, dt_nominal_, sim.rho_infty, sim.absolute_tolerance,
                                                    sim.max_nonlinear_iterations, false);
+    }
     m_.set_mode(false);
   }
 
@@ -176,9 +195,10 @@ class BeatRunner {
       samples->clear();
       samples->push_back(sample(s.y));
     }
+    if (radau_) return stack_state(radau_beat(s, samples));
     return stack_state(backward_euler_ ? be_beat(s, samples) : ga_beat(s, samples));
   }
-  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0); }
+  long steps() const { return steps_ + (ga_ ? ga_->steps() : 0) + (radau_ ? radau_->steps() - radau_steps_before_ : 0); }
 
  private:
   Eigen::VectorXd sample(const Eigen::VectorXd& y) const {
@@ -220,6 +240,38 @@ class BeatRunner {
     return nw::State{y, (y - old.y) / dt};
   }
 
+  // One output interval from t. A step whose simplified Newton does not converge (measured: 8 active vessels of
+  // systemic-77 on the aorta's preset at 120 bpm, max |r| 3.2 after 30 iterations at h = T/100) is retaken as 4,
+  // then 16 equal steps (not split at the kinks inside: order 1 at a kink, for that interval only); the error of
+  // the interval as one is reported if those fail too.
+  nw::State radau_interval(const nw::State& s, double t) {
+    try {
+      return radau_->advance(s, t);
+    } catch (const SolverError&) {
+    }
+    for (int m : {4, 16}) {
+      try {
+        nw::State x = s;
+        const double h = radau_->dt() / m;
+        for (int k = 0; k < m; ++k) x = radau_->step(x, t + h * k, h);
+        ++radau_retries_;
+        return x;
+      } catch (const SolverError&) {
+      }
+    }
+    return radau_->advance(s, t);
+  }
+
+  nw::State radau_beat(nw::State s, std::vector<Eigen::VectorXd>* samples) {
+    const int per_sample = radau_intervals_ / static_cast<int>(at_.size());
+    const double dt = radau_->dt();
+    for (int j = 0; j < radau_intervals_; ++j) {
+      s = radau_interval(s, dt * static_cast<double>(j));
+      if (samples && (j + 1) % per_sample == 0) samples->push_back(sample(s.y));
+    }
+    return s;
+  }
+
   nw::State ga_beat(nw::State s, std::vector<Eigen::VectorXd>* samples) {
     const double dt = ga_->dt();
     const long n = std::lround(T_ / dt);
@@ -248,6 +300,10 @@ class BeatRunner {
   // test with a simplified Newton).
   nl::NewtonSolver<nl::FullStep, nl::EveryIteration, nl::RelativeIncrement> be_newton_{{30}, {}, {}, {1e-12}};
   std::unique_ptr<nw::GeneralizedAlpha> ga_;
+  nw::RadauIIA* radau_;
+  long radau_steps_before_;
+  int radau_intervals_ = 0;
+  long radau_retries_ = 0;  // intervals retaken in smaller steps
   long steps_ = 0;
 };
 
@@ -338,7 +394,14 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
   const double T = m.period();
   sol.period = T;
   Eigen::VectorXd x = y0.size() == 2 * m.size() ? y0 : stack_state(dae_steady_state(m));
-  BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_);
+  if (ip.method == IntegrationMethod::RadauIIA) {
+    const double dt = T / radau_intervals_per_beat(ip);
+    if (!b.radau || b.radau->dt() != dt)
+      b.radau = std::make_unique<nw::RadauIIA>(m, dt, b.file.simulation.absolute_tolerance,
+                                               b.file.simulation.max_nonlinear_iterations);
+  }
+  BeatRunner runner(m, b.active, b.file.simulation, ip, T, u_p_, u_q_,
+                    ip.method == IntegrationMethod::RadauIIA ? b.radau.get() : nullptr);
   const std::vector<int> pressures = pressure_entries(m);
   AndersonMixer mixer(5);
   std::vector<Eigen::VectorXd> samples;

@@ -16,6 +16,8 @@ enum class HeldConstant { StrokeVolume, CardiacOutput };        // heart.held_co
 enum class Pathology : int { Healthy = 0, Calcified = 1 };      // network.segments.NAME.pathology, table variants
 enum class IntegrationMethod { Cvode, BackwardEuler, Sdirk3 };  // integration.method
 enum class PeriodicAcceleration { Anderson, None };             // integration.periodic_acceleration
+enum class FixedPointMethod { Aitken, Secant };                 // coupling.fixed_point
+enum class PeriodicWarmStart { Step, Evaluation };              // coupling.periodic_warm_start
 enum class SectionShape { Lobed, Circular };                    // geometry.shape (Appendix A)
 enum class ElastinEnergy { C10, Half };                         // mechanics.elastin_energy
 enum class LumenLoad { UnitThickness, CurrentThickness };       // mechanics.lumen_load
@@ -53,6 +55,16 @@ template <>
 struct Choice<PeriodicAcceleration> {
   static constexpr ChoiceNames<PeriodicAcceleration> names[] = {{PeriodicAcceleration::Anderson, "anderson"},
                                                                 {PeriodicAcceleration::None, "none"}};
+};
+template <>
+struct Choice<FixedPointMethod> {
+  static constexpr ChoiceNames<FixedPointMethod> names[] = {{FixedPointMethod::Aitken, "aitken"},
+                                                            {FixedPointMethod::Secant, "secant"}};
+};
+template <>
+struct Choice<PeriodicWarmStart> {
+  static constexpr ChoiceNames<PeriodicWarmStart> names[] = {{PeriodicWarmStart::Step, "step"},
+                                                             {PeriodicWarmStart::Evaluation, "evaluation"}};
 };
 template <>
 struct Choice<SectionShape> {

@@ -397,6 +397,25 @@ void CouplingParams::describe(KeyList& k) {
             "/reduced; 0: all of them)",
             "vasotone (docs/tables.md section 7.1)")
       .range(0, 1000);
+  k.choice("fixed_point", fixed_point,
+           "update of the TAWSS fixed point: 'aitken' (Aitken-Steffensen, Eq. 32: two evaluations an update) or "
+           "'secant' (one evaluation an update, the slope dg/dtau carried from update to update and from slow step to "
+           "slow step; Aitken where no usable slope is known); same stopping rule (Eq. 33)",
+           "paper Sect. 2.4.3 / vasotone (docs/benchmarks.md)");
+  k.choice("periodic_warm_start", periodic_warm_start,
+           "start of each evaluation's periodic solve: 'step' the previous slow step's accepted orbit, 'evaluation' "
+           "the latest evaluation's of the same slow step (fewer preliminary beats)",
+           "vasotone (docs/benchmarks.md)");
+  k.integer("iterate_physical_beats", iterate_physical_beats,
+            "physical beats of the fixed point's iterates (only their TAWSS and p_mean are used); the accepted "
+            "evaluation has integration.physical_beats; 0: integration.physical_beats for all",
+            "vasotone (docs/benchmarks.md)")
+      .range(0, 1000);
+  k.real("reduced_chemistry_time_step_s", reduced_chemistry_time_step, 1.0,
+         "table path: largest substep of the reduced transient chemistry (backward Euler, then BDF2); 0: "
+         "chemistry.time_step_s",
+         "vasotone (docs/benchmarks.md)")
+      .non_negative();
 }
 
 void ScenarioParams::describe(KeyList& k) {

@@ -283,6 +283,17 @@ struct CouplingParams {
   // Table path: POD modes per species of the reduced chemistry a run uses (the leading ones of the table's;
   // 0: all). Runtime only: not in the table hash (docs/tables.md section 7.1).
   int reduced_chemistry_modes = 0;
+  // The fixed point's update (runtime/fixed_point.h): Aitken-Steffensen (two evaluations an update) or the
+  // secant with the slope carried from update to update and from step to step (one evaluation an update).
+  FixedPointMethod fixed_point = FixedPointMethod::Aitken;
+  // Where each evaluation's periodic solve starts: the previous slow step's accepted orbit (step) or the latest
+  // evaluation's of this step (evaluation: same heart rate, nearby lumen laws, so fewer preliminary beats).
+  PeriodicWarmStart periodic_warm_start = PeriodicWarmStart::Step;
+  // Physical beats of the fixed point's iterates (their TAWSS and p_mean only); the accepted evaluation has
+  // integration.physical_beats. 0: integration.physical_beats for all.
+  int iterate_physical_beats = 0;
+  // Table path: the reduced chemistry's substep, s (runtime only: not in the table hash). 0: chemistry.time_step_s.
+  double reduced_chemistry_time_step = 0;
   void describe(KeyList& k);
 };
 

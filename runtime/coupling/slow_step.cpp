@@ -2,6 +2,7 @@
 #include "runtime/coupling/slow_step.h"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -41,6 +42,7 @@ SlowStepSolver::SlowStepSolver(const Parameters& p, Network& net, std::vector<Co
       dt_(p.coupling.slow_time_step) {
   fixed_point_.tolerance = p.coupling.tolerance;
   fixed_point_.max_iterations = p.coupling.max_iterations;
+  fixed_point_.method = p.coupling.fixed_point;
   const std::size_t n = segments_.size();
   carried_.chemistry.resize(n);
   carried_.tawss.resize(n);
@@ -50,6 +52,7 @@ SlowStepSolver::SlowStepSolver(const Parameters& p, Network& net, std::vector<Co
     carried_.p_mean[i] = basal.segments[segments_[i].index].p_mean;
   }
   carried_.y_warm = basal.y_start;
+  carried_.slope.assign(n, std::numeric_limits<double>::quiet_NaN());
 }
 
 double SlowStepSolver::no_ratio(int i, double tau) const {
@@ -65,7 +68,8 @@ SlowStepSolver::Evaluation SlowStepSolver::solve(int k, double t, const Inflow& 
   iter_.inflow = &inflow;
   iter_.p_mean = carried_.p_mean;
   iter_.sources.assign(segments_.size(), {});
-  if (local_mode_) return evaluate(prescribed_tawss(t));
+  iter_.slope = carried_.slope;
+  if (local_mode_) return evaluate(prescribed_tawss(t), true);
   const std::vector<double> tau_start = k > 0 ? initial_guess(record) : carried_.tawss;
   return solve_fixed_point(tau_start, record);
 }
@@ -81,10 +85,11 @@ void SlowStepSolver::commit(Evaluation accepted, const std::vector<bool>& out_of
   carried_.chemistry = std::move(accepted.end_state);
   carried_.tawss = accepted.tawss;
   carried_.p_mean = iter_.p_mean;
+  carried_.slope = iter_.slope;
   record.global = std::move(accepted.global);
 }
 
-SlowStepSolver::Evaluation SlowStepSolver::evaluate(const std::vector<double>& tau) {
+SlowStepSolver::Evaluation SlowStepSolver::evaluate(const std::vector<double>& tau, bool accepted) {
   const std::size_t n = segments_.size();
   Evaluation e;
   e.tawss = tau;
@@ -101,12 +106,21 @@ SlowStepSolver::Evaluation SlowStepSolver::evaluate(const std::vector<double>& t
     }
     net_.set_surrogate(segments_[i].index, e.local[i].surrogate);
   }
-  e.global = solve_periodic(net_, *iter_.inflow, p_.integration, carried_.y_warm);
+  e.global = global_solve(accepted);
   return e;
 }
 
-std::vector<double> SlowStepSolver::transfer(const std::vector<double>& tau) {
-  iter_.latest = evaluate(tau);
+PeriodicSolution SlowStepSolver::global_solve(bool accepted) {
+  IntegrationParams ip = p_.integration;
+  if (!accepted && p_.coupling.iterate_physical_beats > 0) ip.physical_beats = p_.coupling.iterate_physical_beats;
+  const bool latest = p_.coupling.periodic_warm_start == PeriodicWarmStart::Evaluation && iter_.y_latest.size() > 0;
+  PeriodicSolution sol = solve_periodic(net_, *iter_.inflow, ip, latest ? iter_.y_latest : carried_.y_warm);
+  iter_.y_latest = sol.y_start;
+  return sol;
+}
+
+std::vector<double> SlowStepSolver::transfer(const std::vector<double>& tau, bool accepted) {
+  iter_.latest = evaluate(tau, accepted);
   for (std::size_t i = 0; i < segments_.size(); ++i) iter_.sources[i].push_back(iter_.latest.local[i].source);
   follow_flow(iter_.latest.global);
   return tawss_of(iter_.latest.global);
@@ -120,7 +134,7 @@ std::vector<double> SlowStepSolver::estimated_transfer(const std::vector<double>
     if (!r) r = model.advance(carried_.chemistry[i], q, dt_, nullptr);
     net_.set_surrogate(segments_[i].index, r->surrogate);
   }
-  const PeriodicSolution sol = solve_periodic(net_, *iter_.inflow, p_.integration, carried_.y_warm);
+  const PeriodicSolution sol = global_solve(false);
   follow_flow(sol);
   return tawss_of(sol);
 }
@@ -151,12 +165,16 @@ SlowStepSolver::Evaluation SlowStepSolver::solve_fixed_point(std::vector<double>
     for (auto& s : iter_.sources) s.clear();
     const VectorFixedPointResult fp = solve_tawss_fixed_point(
         [this](const std::vector<double>& tau) { return transfer(tau); },
-        [this](int i, double tau) { return no_ratio(i, tau); }, tau_start, fixed_point_);
+        [this](int i, double tau) { return no_ratio(i, tau); }, tau_start, fixed_point_, iter_.slope);
     record.iterations += fp.iterations;
     record.evaluations += fp.evaluations;
     record.converged = fp.converged;
     if (!fp.converged) throw SolverError("slow step t = " + std::to_string(iter_.t / 60.0) + " min: " + fp.message);
-    transfer(fp.tau);  // the state at the fixed point itself (the last evaluation was g(g(tau_j)))
+    // The state at the fixed point itself (the last evaluation was g(g(tau_j)), or g(tau_j) for the secant), and
+    // with it one more secant slope, the nearest to the fixed point.
+    const std::vector<double> g_star = transfer(fp.tau, true);
+    iter_.slope = fp.slope;
+    update_secant_slopes(iter_.slope, fp.last_tau, fp.last_g, fp.tau, g_star);
     if (!last_update_mixes_models()) break;
     tau_start = fp.tau;  // one model changed during the iteration: solve again on the one that answers now
   }

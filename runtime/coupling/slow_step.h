@@ -4,7 +4,7 @@
 //
 //   Carried   what one step hands to the next (set by commit() only): the local models' chemistry states, the
 //             accepted TAWSS (the next step's first iterate), the cycle-mean pressures in which the chemistry
-//             diffuses, the global model's periodic start.
+//             diffuses, the global model's periodic start, the secant slopes (coupling.fixed_point = "secant").
 //   Iteration what solve() iterates within a step: the TAWSS of the Aitken-Steffensen fixed point
 //             (runtime/coupling/fixed_point.h; the solver keeps the iterates), the cycle-mean pressures (each evaluation's
 //             local queries take those of the previous global solve: the chemistry's configuration follows the
@@ -52,6 +52,7 @@ class SlowStepSolver {
     std::vector<double> tawss;              // Pa: the last accepted TAWSS (initially tau_b)
     std::vector<double> p_mean;             // Pa: the cycle-mean pressures of the latest global solve
     Eigen::VectorXd y_warm;                 // the global model's periodic start (the last accepted solution's)
+    std::vector<double> slope;              // coupling.fixed_point = "secant": dg/dtau per segment (NaN: unknown)
   };
   struct Evaluation {
     std::vector<double> tawss;               // where g was evaluated, Pa
@@ -84,13 +85,18 @@ class SlowStepSolver {
     std::vector<double> p_mean;                     // Pa: the next local queries' cycle-mean pressures
     Evaluation latest;                              // the last evaluation of the local models
     std::vector<std::vector<LocalSource>> sources;  // per segment: which model answered each evaluation of this solve
+    Eigen::VectorXd y_latest;                       // the latest global solve's periodic start (empty: none yet)
+    std::vector<double> slope;                      // the secant slopes (from the carried ones)
   };
 
   // The local models at N(tau) (steady at k = 0, else a transient step from the carried state), then the global
-  // model. Sets the network's active lumen laws; reads the iteration's cycle-mean pressures.
-  Evaluation evaluate(const std::vector<double>& tau);
+  // model. Sets the network's active lumen laws; reads the iteration's cycle-mean pressures. `accepted`: the
+  // evaluation a step returns (integration.physical_beats), else an iterate (coupling.iterate_physical_beats).
+  Evaluation evaluate(const std::vector<double>& tau, bool accepted);
   // g(tau) for the fixed point: evaluate(), then remember it and let the cycle-mean pressures follow the flow.
-  std::vector<double> transfer(const std::vector<double>& tau);
+  std::vector<double> transfer(const std::vector<double>& tau, bool accepted = false);
+  // The global model's periodic solution with the network's current lumen laws (coupling.periodic_warm_start).
+  PeriodicSolution global_solve(bool accepted);
   // g(tau) with every local model's estimate where it offers one (its transient step otherwise), for the guess.
   std::vector<double> estimated_transfer(const std::vector<double>& tau);
   // The fixed point with the estimates if any local model offers one at the carried TAWSS, else that TAWSS.

@@ -146,6 +146,20 @@ void Network::flow_balance(double inflow, const Eigen::VectorXd& y, Eigen::Vecto
   balance(inflow, y, N.data(), cap.data());
 }
 
+namespace {
+// A(p), A'(p), A''(p) of a lumen law: the values of area(), darea_dp() and d2area_dp2(), with one evaluation of a
+// PCHIP law instead of three.
+void law_values(const Surrogate& law, double p, double& A, double& dA, double& d2A) {
+  if (law.pchip) {
+    law.pchip->evaluate(p, A, dA, d2A);
+    return;
+  }
+  A = law.area(p);
+  dA = law.darea_dp(p);
+  d2A = law.d2area_dp2(p);
+}
+}  // namespace
+
 void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd& J) const {
   // f_r = N_r / cap_r  =>  df_r/dy_c = dN_r/dy_c / cap_r - N_r dcap_r/dy_c / cap_r^2.
   // First pass: N and cap; second pass: add each segment's sparse derivative entries. No allocation
@@ -170,9 +184,10 @@ void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd&
     double G = 1.0 / g.R, C = g.C;
     if (g.active) {
       const double ps = 0.5 * (pa + pb);
-      const double A = g.law.area(ps);
+      double A, Ap, App;
+      law_values(g.law, ps, A, Ap, App);
       G = A * A / (8.0 * units::pi * mu_ * g.length);
-      C = g.length * g.law.darea_dp(ps);
+      C = g.length * Ap;
     }
     const double q = (pa - pb) * G;
     N[g.from] -= q;
@@ -184,11 +199,12 @@ void Network::jacobian(double inflow, const Eigen::VectorXd& y, Eigen::MatrixXd&
     double G = 1.0 / g.R, dG = 0.0, dC = 0.0;  // conductance and derivatives in p_s
     if (g.active) {
       const double ps = 0.5 * (pa + pb);
-      const double A = g.law.area(ps), Ap = g.law.darea_dp(ps);
+      double A, Ap, App;
+      law_values(g.law, ps, A, Ap, App);
       const double k = 8.0 * units::pi * mu_ * g.length;
       G = A * A / k;
       dG = 2.0 * A * Ap / k;
-      dC = g.length * g.law.d2area_dp2(ps);
+      dC = g.length * App;
     }
     const double dq_da = G + 0.5 * (pa - pb) * dG, dq_db = -G + 0.5 * (pa - pb) * dG;
     const int a = g.from, b = g.to;

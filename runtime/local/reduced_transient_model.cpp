@@ -245,7 +245,9 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
   const double n_config = configuration_no_ratio(*P, v, q.mean_pressure, *start_areas);
   const ReducedDiffusion D = diffusion_at(*P, v, q.mean_pressure, n_config);
   try {
-    P->chem->advance(s, q.no_ratio, dt, p_.chemistry.time_step, D);
+    const double h_max =
+        p_.coupling.reduced_chemistry_time_step > 0 ? p_.coupling.reduced_chemistry_time_step : p_.chemistry.time_step;
+    P->chem->advance(s, q.no_ratio, dt, h_max, D);
   } catch (const SolverError& e) {
     // A state the reduced chemistry cannot step (far outside what it was trained on): outside the envelope, the
     // policy hands the step to the full model. Without the indicator (no hand-over possible) it is an error.

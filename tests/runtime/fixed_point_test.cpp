@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "runtime/coupling/fixed_point.h"
 
@@ -100,4 +102,118 @@ TEST_CASE("fixed point: two segments coupled through g converge componentwise", 
                                          [](int, double t) { return t; }, {1.2}, o);
   REQUIRE(a.iterations == b.iterations);
   REQUIRE(a.tau == b.tau[0]);
+}
+
+// ---- coupling.fixed_point = "secant" ----
+
+namespace {
+FixedPointOptions secant_options(double tolerance) {
+  FixedPointOptions o;
+  o.tolerance = tolerance;
+  o.method = FixedPointMethod::Secant;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("fixed point (secant): without a slope the first update is Aitken's, then one evaluation an update",
+          "[coupling]") {
+  const double tau_star = 1.9;
+  int calls = 0;
+  auto g = [&](const std::vector<double>& t) {
+    ++calls;
+    const double e = t[0] - tau_star;
+    return std::vector<double>{tau_star - 3.0 * e + 0.4 * e * e};  // a slope like the heart-rate studies' (< 0)
+  };
+  const auto ratio = [](int, double t) { return t; };
+  const auto r = solve_tawss_fixed_point(g, ratio, {1.7}, secant_options(1e-12));
+  INFO(r.message);
+  REQUIRE(r.converged);
+  REQUIRE(r.tau[0] == Approx(tau_star).epsilon(1e-12));
+  REQUIRE(!r.history[0].gg.empty());  // no slope known: Aitken's two evaluations
+  for (std::size_t j = 1; j < r.history.size(); ++j) REQUIRE(r.history[j].gg.empty());
+  REQUIRE(r.evaluations == static_cast<int>(r.history.size()) + 1);
+  REQUIRE(calls == r.evaluations);
+  // The slope it ends with is g'(tau*) = -3 (a secant through two points near tau*).
+  REQUIRE(r.slope[0] == Approx(-3.0).epsilon(1e-3));
+  // The same fixed point as Aitken-Steffensen, with fewer evaluations.
+  FixedPointOptions a;
+  a.tolerance = 1e-12;
+  const auto ra = solve_tawss_fixed_point(g, ratio, {1.7}, a);
+  REQUIRE(ra.converged);
+  REQUIRE(r.tau[0] == Approx(ra.tau[0]).epsilon(1e-12));
+  REQUIRE(r.evaluations < ra.evaluations);
+}
+
+TEST_CASE("fixed point (secant): a carried exact slope solves an affine g in one evaluation", "[coupling]") {
+  const double tau_star = 2.2;
+  auto g = [&](const std::vector<double>& t) { return std::vector<double>{tau_star - 5.0 * (t[0] - tau_star)}; };
+  const auto r = solve_tawss_fixed_point(g, [](int, double t) { return t; }, {1.74}, secant_options(1e-12), {-5.0});
+  REQUIRE(r.converged);
+  REQUIRE(r.tau[0] == Approx(tau_star).epsilon(1e-14));
+  REQUIRE(r.history[0].gg.empty());
+  REQUIRE(r.iterations <= 2);  // the first update lands on tau*, the second confirms it
+  REQUIRE(r.evaluations == r.iterations);
+}
+
+TEST_CASE("fixed point (secant): an unusable carried slope falls back to Aitken", "[coupling]") {
+  const double tau_star = 2.2;
+  auto g = [&](const std::vector<double>& t) { return std::vector<double>{tau_star + 0.5 * (t[0] - tau_star)}; };
+  const auto ratio = [](int, double t) { return t; };
+  for (double s : {std::numeric_limits<double>::quiet_NaN(), kMaxSlope, 3.0}) {
+    const auto r = solve_tawss_fixed_point(g, ratio, {1.74}, secant_options(1e-12), {s});
+    INFO("carried slope " << s);
+    REQUIRE(r.converged);
+    REQUIRE(!r.history[0].gg.empty());
+    REQUIRE(r.tau[0] == Approx(tau_star).epsilon(1e-14));
+    REQUIRE(r.slope[0] == Approx(0.5).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("fixed point (secant): converges to Aitken's fixed point as the tolerance is tightened", "[coupling]") {
+  // A strongly curved g (its slope runs from -8 to -2 over the start interval, as in a heart-rate ramp's slow
+  // step) and a wrong carried slope: the two methods stop at different points within the tolerance, and their
+  // difference falls with it.
+  const double tau_star = 1.70273;
+  auto g = [&](const std::vector<double>& t) {
+    const double e = t[0] - tau_star;
+    return std::vector<double>{tau_star - 5.0 * e + 30.0 * e * e};
+  };
+  const auto ratio = [](int, double t) { return t / 1.66; };  // N-like: tau relative to a basal TAWSS
+  double previous = std::numeric_limits<double>::infinity();
+  for (double tol : {1e-3, 1e-5, 1e-7, 1e-9}) {
+    FixedPointOptions a;
+    a.tolerance = tol;
+    const auto ra = solve_tawss_fixed_point(g, ratio, {1.6886}, a);
+    const auto rs = solve_tawss_fixed_point(g, ratio, {1.6886}, secant_options(tol), {-7.0});
+    REQUIRE(ra.converged);
+    REQUIRE(rs.converged);
+    const double d = std::fabs(rs.tau[0] - ra.tau[0]);
+    INFO("tolerance " << tol << ": |secant - aitken| " << d << ", evaluations " << rs.evaluations << " / "
+                      << ra.evaluations);
+    REQUIRE(d <= 1.66 * tol);
+    REQUIRE(std::fabs(rs.tau[0] - tau_star) <= 1.66 * tol);
+    REQUIRE(d <= previous);
+    previous = d;
+  }
+  REQUIRE(previous < 1e-10);
+}
+
+TEST_CASE("fixed point (secant): two segments, componentwise slopes", "[coupling]") {
+  auto g = [](const std::vector<double>& t) {
+    const double e0 = t[0] - 1.5, e1 = t[1] - 2.5;
+    return std::vector<double>{1.5 - 2.0 * e0 + 0.05 * e1 + 0.1 * e0 * e0, 2.5 + 0.03 * e0 - 0.6 * e1};
+  };
+  const auto r = solve_tawss_fixed_point(g, [](int, double t) { return t; }, {1.74, 2.3}, secant_options(1e-12));
+  INFO(r.message);
+  REQUIRE(r.converged);
+  REQUIRE(r.tau[0] == Approx(1.5).epsilon(1e-10));
+  REQUIRE(r.tau[1] == Approx(2.5).epsilon(1e-10));
+}
+
+TEST_CASE("fixed point (secant): slopes from evaluations too close together are not taken", "[coupling]") {
+  std::vector<double> s{-2.0};
+  update_secant_slopes(s, {1.0}, {1.5}, {1.0 + 0.1 * kSlopeSeparation}, {1.0});
+  REQUIRE(s[0] == -2.0);
+  update_secant_slopes(s, {1.0}, {1.5}, {1.1}, {1.2});
+  REQUIRE(s[0] == Approx(-3.0));
 }

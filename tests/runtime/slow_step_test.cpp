@@ -3,9 +3,13 @@
 // TAWSS. With a stand-in local model whose chemistry relaxes with a known time constant.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "common/tone_maps.h"
 #include "common/units.h"
@@ -69,12 +73,14 @@ PeriodicSolution basal_of(const Parameters& p, Network& net, LocalModel& m, int 
 }
 
 struct Setup {
-  Parameters p = study();
+  Parameters p;
   Network net{p};
   int segment = net.active_segments().front();
   std::unique_ptr<LocalModel> model;
   PeriodicSolution basal;
-  explicit Setup(std::unique_ptr<LocalModel> m) : model(std::move(m)) { basal = basal_of(p, net, *model, segment); }
+  explicit Setup(std::unique_ptr<LocalModel> m, const Parameters& params = study()) : p(params), model(std::move(m)) {
+    basal = basal_of(p, net, *model, segment);
+  }
   SlowStepSolver solver() {
     return SlowStepSolver(p, net, {{segment, model.get(), Pathology::Healthy, basal.segments[segment].tawss}}, basal);
   }
@@ -175,4 +181,52 @@ TEST_CASE("slow step: local mode evaluates the prescribed TAWSS once, asks for n
   slow.commit(std::move(a), {false}, r1);
   CHECK(r1.segments.front().tawss == Approx(1.25 * tau_b).epsilon(1e-12));  // the prescribed TAWSS is reported
   CHECK(slow.carried().p_mean.front() == basal.segments[segment].p_mean);  // local mode: the basal configuration
+}
+
+TEST_CASE("slow step: the fast fixed point (secant, warm starts, 1-beat iterates) converges to Aitken's", "[scenario]") {
+  // Six slow steps of a heart-rate ramp, once with the paper's fixed point (Aitken, every periodic solve from the
+  // last step's orbit, n_h beats throughout) and once with coupling.fixed_point = "secant",
+  // periodic_warm_start = "evaluation", iterate_physical_beats = 1; both tolerances (coupling.tolerance and
+  // integration.periodic_tolerance) tightened together: the accepted TAWSS and N of the two agree to within the
+  // tolerance and closer with it, and the fast one needs fewer global solves.
+  auto run = [](bool fast, double tol, double periodic_tol, int* solves) {
+    Parameters p = study();
+    p.coupling.tolerance = tol;
+    p.integration.periodic_tolerance = periodic_tol;
+    if (fast) {
+      p.coupling.fixed_point = FixedPointMethod::Secant;
+      p.coupling.periodic_warm_start = PeriodicWarmStart::Evaluation;
+      p.coupling.iterate_physical_beats = 1;
+    }
+    Setup S(stand_in(p), p);
+    SlowStepSolver slow = S.solver();
+    std::vector<double> out;
+    *solves = 0;
+    for (int k = 0; k <= 6; ++k) {
+      const double rate = p.heart.rate * (1.0 + 0.25 * std::min(k, 4));
+      const CosinePulse inflow(rate, p.heart.stroke_volume);
+      SlowStep r;
+      SlowStepSolver::Evaluation e = slow.solve(k, 120.0 * k, inflow, r);
+      *solves += r.evaluations + 1;  // + the accepted evaluation at the fixed point
+      out.push_back(e.global.segments[S.segment].tawss);
+      out.push_back(slow.no_ratio(0, e.tawss.front()));
+      slow.commit(std::move(e), {false}, r);
+    }
+    return out;
+  };
+  double previous = std::numeric_limits<double>::infinity();
+  for (const auto& [tol, periodic_tol] : {std::pair{1e-3, 1e-5}, std::pair{1e-6, 1e-8}, std::pair{1e-9, 1e-11}}) {
+    int solves_old = 0, solves_new = 0;
+    const std::vector<double> a = run(false, tol, periodic_tol, &solves_old);
+    const std::vector<double> b = run(true, tol, periodic_tol, &solves_new);
+    double d = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(b[i] - a[i]) / std::fabs(a[i]));
+    INFO("tolerance " << tol << " / " << periodic_tol << ": largest relative difference " << d << ", global solves "
+                      << solves_new << " / " << solves_old);
+    CHECK(d <= 10 * tol);
+    CHECK(d < previous);
+    CHECK(solves_new < solves_old);
+    previous = d;
+  }
+  CHECK(previous < 1e-8);
 }

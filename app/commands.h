@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/choices.h"
 #include "common/json.h"
 #include "common/parameters.h"
 #include "runtime/commands/command_input.h"
@@ -70,6 +71,16 @@ template <class Options, class Result>
 void set_callback(CLI::App* sub, std::shared_ptr<Command<Options>> c, Result (*run)(const Options&),
                   Json (*to_json)(const Result&), std::string (*to_text)(const Result&)) {
   set_callback(sub, c, run, to_json, to_text, [](Options&, const CommonOptions&) {});
+}
+
+// A choice option (common/choices.h): its names checked by CLI11 (IsMember, CLI11's message, exit 2), then the
+// field (E, or std::optional<E>) set to the enum: the options structs hold enums, not names.
+template <class E, class Field>
+CLI::Option* add_choice_option(CLI::App* sub, const std::string& name, Field& field, const std::string& doc) {
+  return sub
+      ->add_option_function<std::string>(
+          name, [&field](const std::string& v) { field = *parse_choice<E>(v); }, doc)
+      ->check(CLI::IsMember(choice_names<E>()));
 }
 
 void register_all(CLI::App& app);

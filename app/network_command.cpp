@@ -22,9 +22,10 @@ void register_network(CLI::App& app) {
   sub->add_option("--periodic-tolerance", no.periodic_tolerance,
                   "--periodic: end the beats when the beat-start change max|dy|/(1+|y|) is below it (default 1e-6)")
       ->check(CLI::Range(1e-15, 1.0));
-  sub->add_option("--method", no.method,
-                  "the unsteady run's integrator: radau-iia (the default; order 5, steps at the inputs' sample "
-                  "times) or generalized-alpha (the peer's scheme at the file's step)");
+  add_choice_option<network::Method>(
+      sub, "--method", no.method,
+      "the unsteady run's integrator: radau-iia (the default; order 5, steps at the inputs' sample "
+      "times) or generalized-alpha (the peer's scheme at the file's step)");
   set_callback(sub, c, commands::run_network, commands::network_json, commands::network_text,
                [](commands::NetworkOptions& o, const CommonOptions& common) {
                  o.json_results = common.json;

@@ -23,8 +23,8 @@ void register_run(CLI::App& app) {
       ->check([](const std::string& v) { return v.empty() ? std::string("an empty folder name") : std::string(); });
   sub->add_flag("--build-tables", ro.build_tables,
                 "build the missing tables of the active segments into the store first (minutes each)");
-  sub->add_option("--fallback", ro.fallback, "when the table does not cover a query: full (solve it) or error")
-      ->check(CLI::IsMember({"full", "error"}));
+  add_choice_option<Fallback>(sub, "--fallback", ro.fallback,
+                              "when the table does not cover a query: full (solve it) or error");
   sub->add_option("--out", ro.out_dir, "output directory (default: out/<scenario name>)");
   sub->callback([c] {
     // --config is a preset applied before the scenario file (e.g. pipelines/presets/literal.toml).

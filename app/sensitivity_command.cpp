@@ -38,8 +38,8 @@ void register_sensitivity(CLI::App& app) {
   sub->add_flag("--full", so.full, "the full FE local model in every run (any key may vary)");
   sub->add_flag("--allow-long", so.allow_long, "run an analysis estimated at over an hour or 4 GiB anyway");
   sub->add_option("--table", so.table, "local-model table (default: the shipped tables/default.h5)");
-  sub->add_option("--fallback", so.fallback, "when the table does not cover a query: full (solve it) or error")
-      ->check(CLI::IsMember({"full", "error"}));
+  add_choice_option<Fallback>(sub, "--fallback", so.fallback,
+                              "when the table does not cover a query: full (solve it) or error");
   sub->add_flag("--no-plot", *no_plot, "do not draw indices.png");
   sub->callback([c, no_plot] {
     commands::SensitivityOptions& o = c->options;

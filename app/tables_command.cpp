@@ -31,10 +31,10 @@ void register_query(CLI::App* tables) {
                   "pressures at which to evaluate the runtime lumen law (comma-separated; default: the sweep pressures)")
       ->delimiter(',');
   sub->add_option("--no-ratio", qo.no_ratio, "endothelial NO ratio N = C_NO,e / C_NO^b")->required();
-  sub->add_option("--pathology", qo.pathology, "healthy | calcified")->check(CLI::IsMember({"healthy", "calcified"}));
+  add_choice_option<Pathology>(sub, "--pathology", qo.pathology, "healthy | calcified");
   sub->add_option("--mean-pressure-mmHg", qo.mean_pressure_mmHg, "cycle-mean segment pressure (default 100 mmHg)");
-  sub->add_option("--fallback", qo.fallback, "when the table cannot answer: full (solve with the FE model) or error")
-      ->check(CLI::IsMember({"full", "error"}));
+  add_choice_option<Fallback>(sub, "--fallback", qo.fallback,
+                              "when the table cannot answer: full (solve with the FE model) or error");
   set_callback(sub, c, commands::run_tables_query, commands::tables_query_json, commands::tables_query_text,
                [](commands::TablesQueryOptions& o, const CommonOptions& common) {
                  o.full_factory = full_model_factory();

@@ -1,9 +1,11 @@
 #pragma once
 // The choice parameters (deal.II Patterns::Selection, svZeroDSolver's enums): each is an enum class whose
 // names are listed once, in Choice<E>::names, in the order the messages and docs/parameters.md give them.
-// The parameter registry (common/parameters.h, KeyList::choice) parses a config or --set value once, with
-// the message "KEY: must be one of "a", "b", got "x"", and prints to_string(value) into the canonical text and
-// the JSON: the same strings the text keys printed, so the parameter hash of a table does not move.
+// The parameter registry (common/schema.h, KeyList::choice) and the spec readers (TomlFields::choice,
+// common/schema_toml.h) parse a config or --set value once, with the message "KEY: must be one of "a", "b",
+// got "x""; the CLI binds its choice options to the same names (app/commands.h, choice_option). The registry
+// prints to_string(value) into the canonical text and the JSON: the same strings the text keys printed, so the
+// parameter hash of a table does not move.
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -27,6 +29,14 @@ enum class OutOfRange { Error, Note };                          // surrogate.out
 enum class ScenarioMode { Coupled, Local };                     // scenario.mode
 enum class NetworkFileUnits { MmHgMlS, Cgs, Si };               // network.file_units
 enum class Fallback : int { Full = 0, Error = 1 };              // --fallback (not a parameter: a run option)
+// The choices of the spec files (runtime/analysis/sensitivity_analysis.h, offline/calibration/calibration_spec.h), read by
+// TomlFields::choice (common/schema_toml.h) with the registry's message.
+enum class SensitivityModel { Scenario, Ishigami, Linear };   // [sensitivity] model
+enum class OnFailure { Stop, Exclude };                       // [sensitivity] on_failure
+enum class DistributionKind { Uniform, Normal, LogUniform };  // [[parameters]] distribution
+enum class CalibrationResidual { Relative, Absolute };        // residual
+enum class GlobalOptimizer { Crs2Lm, DirectL, Isres, None };  // [optimizer] global (NLopt's names)
+enum class CurveToneState { Basal, Min, Max };                // [curves.ID] tone
 
 // The one list of names per enum.
 template <class E>
@@ -105,6 +115,40 @@ struct Choice<NetworkFileUnits> {
 template <>
 struct Choice<Fallback> {
   static constexpr ChoiceNames<Fallback> names[] = {{Fallback::Full, "full"}, {Fallback::Error, "error"}};
+};
+
+template <>
+struct Choice<SensitivityModel> {
+  static constexpr ChoiceNames<SensitivityModel> names[] = {{SensitivityModel::Scenario, "scenario"},
+                                                            {SensitivityModel::Ishigami, "ishigami"},
+                                                            {SensitivityModel::Linear, "linear"}};
+};
+template <>
+struct Choice<OnFailure> {
+  static constexpr ChoiceNames<OnFailure> names[] = {{OnFailure::Stop, "stop"}, {OnFailure::Exclude, "exclude"}};
+};
+template <>
+struct Choice<DistributionKind> {
+  static constexpr ChoiceNames<DistributionKind> names[] = {{DistributionKind::Uniform, "uniform"},
+                                                            {DistributionKind::Normal, "normal"},
+                                                            {DistributionKind::LogUniform, "log-uniform"}};
+};
+template <>
+struct Choice<CalibrationResidual> {
+  static constexpr ChoiceNames<CalibrationResidual> names[] = {{CalibrationResidual::Relative, "relative"},
+                                                               {CalibrationResidual::Absolute, "absolute"}};
+};
+template <>
+struct Choice<GlobalOptimizer> {
+  static constexpr ChoiceNames<GlobalOptimizer> names[] = {{GlobalOptimizer::Crs2Lm, "GN_CRS2_LM"},
+                                                           {GlobalOptimizer::DirectL, "GN_DIRECT_L"},
+                                                           {GlobalOptimizer::Isres, "GN_ISRES"},
+                                                           {GlobalOptimizer::None, "none"}};
+};
+template <>
+struct Choice<CurveToneState> {
+  static constexpr ChoiceNames<CurveToneState> names[] = {
+      {CurveToneState::Basal, "basal"}, {CurveToneState::Min, "min"}, {CurveToneState::Max, "max"}};
 };
 
 // A type with a Choice<E> list.

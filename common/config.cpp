@@ -6,119 +6,13 @@
 #include <fstream>
 #include <sstream>
 
-#include <toml++/toml.h>
-
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/schema_toml.h"
 
 namespace vasotone {
 
 namespace {
-
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string describe_bounds(const KeySpec& s) {
-  std::string out;
-  if (std::isfinite(s.min)) out += (s.min_exclusive ? "> " : ">= ") + fmt(s.min);
-  if (std::isfinite(s.max)) out += (out.empty() ? "" : " and ") + std::string("<= ") + fmt(s.max);
-  return out;
-}
-
-// The SI value of a range-checked config value: it must stay finite (and non-zero if it was) after the unit
-// conversion, e.g. 1e308 min is inf s.
-double checked_si(double v, const KeySpec& s, const std::string& where) {
-  const double si = v * s.to_si;
-  if (!std::isfinite(si) || (si == 0 && v != 0))
-    throw InputError(where + ": " + fmt(v) + " is out of range once converted to SI units (x " + fmt(s.to_si) + ")");
-  return si;
-}
-
-// Set one key from a TOML node, with all checks. `where` is "origin: section.key".
-void set_value(const KeySpec& s, const toml::node& node, const std::string& where) {
-  switch (s.kind) {
-    case KeySpec::Kind::Real: {
-      double v;
-      if (auto i = node.as_integer()) {
-        v = static_cast<double>(i->get());
-      } else if (auto f = node.as_floating_point()) {
-        v = f->get();
-      } else {
-        throw InputError(where + ": expected a number");
-      }
-      if (!std::isfinite(v)) throw InputError(where + ": must be finite, got " + fmt(v));
-      const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
-      if (low || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
-      *s.real = checked_si(v, s, where);
-      break;
-    }
-    case KeySpec::Kind::Integer: {
-      auto i = node.as_integer();
-      if (!i) throw InputError(where + ": expected an integer");
-      const double v = static_cast<double>(i->get());
-      if (v < s.min || v > s.max) throw InputError(where + ": must be " + describe_bounds(s) + ", got " + fmt(v));
-      if (v < -2147483648.0 || v > 2147483647.0) throw InputError(where + ": " + fmt(v) + " does not fit an int");
-      *s.integer = static_cast<int>(i->get());
-      break;
-    }
-    case KeySpec::Kind::Boolean: {
-      auto b = node.as_boolean();
-      if (!b) throw InputError(where + ": expected true or false");
-      *s.boolean = b->get();
-      break;
-    }
-    case KeySpec::Kind::RealList: {
-      auto arr = node.as_array();
-      if (!arr) throw InputError(where + ": expected a list of numbers, e.g. [0, 5, 10]");
-      std::vector<double> out;
-      for (std::size_t i = 0; i < arr->size(); ++i) {
-        const toml::node& item = *arr->get(i);
-        double v;
-        if (auto ii = item.as_integer()) {
-          v = static_cast<double>(ii->get());
-        } else if (auto f = item.as_floating_point()) {
-          v = f->get();
-        } else {
-          throw InputError(where + "[" + std::to_string(i) + "]: expected a number");
-        }
-        if (!std::isfinite(v)) throw InputError(where + "[" + std::to_string(i) + "]: must be finite");
-        const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
-        if (low || v > s.max)
-          throw InputError(where + "[" + std::to_string(i) + "]: must be " + describe_bounds(s) + ", got " + fmt(v));
-        out.push_back(checked_si(v, s, where + "[" + std::to_string(i) + "]"));
-      }
-      *s.list = out;
-      break;
-    }
-    case KeySpec::Kind::Text: {
-      auto t = node.as_string();
-      if (!t) throw InputError(where + ": expected a string");
-      *s.text = t->get();
-      break;
-    }
-    case KeySpec::Kind::Choice: {  // parsed here, once: the code sees the enum
-      auto t = node.as_string();
-      if (!t) throw InputError(where + ": expected a string");
-      if (!s.choice_set(t->get())) throw_choice_error(where, s.choices, t->get());
-      break;
-    }
-  }
-}
-
-KeySpec* find_key(std::vector<KeySpec>& keys, const std::string& name) {
-  for (auto& k : keys)
-    if (k.name == name) return &k;
-  return nullptr;
-}
-
-std::string key_names(const std::vector<KeySpec>& keys) {
-  std::string out;
-  for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k.name;
-  return out;
-}
 
 std::string local_sections_text() {
   std::string out;
@@ -175,11 +69,11 @@ void apply_segment(SegmentParams& seg, const toml::table& t, const std::string& 
       apply_segment_section(seg, key, *sub, where + "." + key);
       continue;
     }
-    KeySpec* s = find_key(keys, key);
+    const KeySpec* s = find_key(keys, key);
     if (!s)
       throw InputError(where + "." + sanitised_excerpt(key) + ": unknown key (known: " + key_names(keys) +
                        ", local, and tables of the local-model sections " + local_sections_text() + ")");
-    set_value(*s, node, where + "." + key);
+    set_key(*s, node, where + "." + key);
   }
 }
 
@@ -220,9 +114,9 @@ void apply_table(Parameters& p, const toml::table& root, const std::string& orig
         }
         continue;
       }
-      KeySpec* s = find_key(*keys, key);
+      const KeySpec* s = find_key(*keys, key);
       if (!s) throw InputError(where + ": unknown key (known: " + key_names(*keys) + ")");
-      set_value(*s, node, where);
+      set_key(*s, node, where);
       if (section == "network" && key == "file") drop_toml_segments(p.network);
     }
   }
@@ -237,16 +131,7 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 void apply_toml_text(Parameters& p, const std::string& text, const std::string& origin) {
-  toml::table root;
-  check_toml_depth(text, origin);  // before toml++, which recurses per level
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(origin + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": TOML parse error: " + std::string(e.description()));
-  }
-  apply_table(p, root, origin);
+  apply_table(p, parse_toml_document(text, origin), origin);
 }
 
 void apply_override(Parameters& p, const std::string& assignment) {
@@ -262,17 +147,9 @@ void apply_override(Parameters& p, const std::string& assignment) {
   for (const auto& part : parts)
     if (part.empty()) throw InputError(where + ": empty name in '" + path + "'");
 
-  // Parse the value as TOML; a bare word is taken as a string.
-  toml::table parsed;
-  try {
-    check_toml_depth("v = " + value, where);
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    const bool bare = value.find_first_of("\"'[]{}=") == std::string::npos;
-    if (!bare) throw InputError(where + ": cannot parse value '" + value + "'");
-    parsed = toml::table{{"v", value}};
-  }
-  const toml::node& node = *parsed.get("v");
+  // The value as TOML; a bare word is taken as a string.
+  const toml::table parsed = parse_toml_value(value, where);
+  const toml::node& node = toml_value_node(parsed);
 
   const bool segment_local = parts.size() == 5 && is_local_model_section(parts[3]);
   if (parts[0] == "network" && (parts.size() == 4 || segment_local) && parts[1] == "segments") {
@@ -301,18 +178,18 @@ void apply_override(Parameters& p, const std::string& assignment) {
       return;
     }
     auto keys = describe_segment(it->second);
-    KeySpec* s = find_key(keys, parts[3]);
+    const KeySpec* s = find_key(keys, parts[3]);
     if (!s) throw InputError(where + ": unknown key '" + parts[3] + "' (known: " + key_names(keys) + ")");
-    set_value(*s, node, "--set " + path);
+    set_key(*s, node, "--set " + path);
     return;
   }
   if (parts.size() != 2) throw InputError(where + ": expected section.key=value");
   auto sections = describe_sections(p);
   for (auto& [name, keys] : sections) {
     if (name != parts[0]) continue;
-    KeySpec* s = find_key(keys, parts[1]);
+    const KeySpec* s = find_key(keys, parts[1]);
     if (!s) throw InputError(where + ": unknown key '" + parts[1] + "' in [" + name + "] (known: " + key_names(keys) + ")");
-    set_value(*s, node, "--set " + path);
+    set_key(*s, node, "--set " + path);
     if (name == "network" && parts[1] == "file") drop_toml_segments(p.network);
     return;
   }
@@ -331,7 +208,7 @@ void apply_config_file(Parameters& p, const std::string& config_path) {
   const std::string waveform_before = p.heart.waveform_csv, network_file_before = p.network.file;
   std::map<std::string, std::string> local_before;
   for (const auto& [name, seg] : p.network.segments) local_before[name] = seg.local;
-  apply_toml_text(p, read_bounded_file(config_path, "config file", kMaxTomlBytes), config_path);
+  apply_table(p, read_toml_document(config_path, "config file"), config_path);
   // A waveform, network or artery file named in a config file is relative to that file.
   if (p.heart.waveform_csv != waveform_before) p.heart.waveform_csv = relative_to(config_path, p.heart.waveform_csv);
   if (p.network.file != network_file_before) p.network.file = relative_to(config_path, p.network.file);
@@ -345,16 +222,7 @@ void apply_config_file(Parameters& p, const std::string& config_path) {
 namespace {
 // An artery file: local-model sections only (an artery cannot change the network, the heart or the coupling).
 void apply_artery_file(Parameters& q, const std::string& path, const std::string& where) {
-  const std::string text = read_bounded_file(path, where, kMaxTomlBytes);
-  toml::table root;
-  check_toml_depth(text, path);
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": TOML parse error: " + std::string(e.description()));
-  }
+  const toml::table root = read_toml_document(path, where);
   for (const auto& [sk, node] : root) {
     const std::string section(sk.str());
     if (!is_local_model_section(section))
@@ -428,58 +296,17 @@ Parameters load_parameters(const std::vector<std::string>& config_paths, const s
   return p;
 }
 
-namespace {
-Json key_value(const KeySpec& s) {
-  switch (s.kind) {
-    case KeySpec::Kind::Real: return Json(*s.real / s.to_si);
-    case KeySpec::Kind::Integer: return Json(*s.integer);
-    case KeySpec::Kind::Boolean: return Json(*s.boolean);
-    case KeySpec::Kind::Text: return Json(*s.text);
-    case KeySpec::Kind::Choice: return Json(s.choice_get());  // the name, as the text keys printed it
-    case KeySpec::Kind::RealList: {
-      Json a = Json::array();
-      for (double v : *s.list) a.push_back(Json(v / s.to_si));
-      return a;
-    }
-  }
-  return Json();
-}
-std::string key_text(const KeySpec& s) {
-  switch (s.kind) {
-    case KeySpec::Kind::Real: {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", *s.real / s.to_si);
-      return buf;
-    }
-    case KeySpec::Kind::Integer: return std::to_string(*s.integer);
-    case KeySpec::Kind::Boolean: return *s.boolean ? "true" : "false";
-    case KeySpec::Kind::Text: return "\"" + *s.text + "\"";
-    case KeySpec::Kind::Choice: return "\"" + s.choice_get() + "\"";  // same text as a Text key: the hash holds
-    case KeySpec::Kind::RealList: {
-      std::string out = "[";
-      for (std::size_t i = 0; i < s.list->size(); ++i) {
-        char buf[40];
-        std::snprintf(buf, sizeof buf, "%.17g", (*s.list)[i] / s.to_si);
-        out += (i ? ", " : "") + std::string(buf);
-      }
-      return out + "]";
-    }
-  }
-  return "";
-}
-}  // namespace
-
 Json parameters_to_json(const Parameters& p_in) {
   Parameters p = p_in;  // describe() binds pointers to a mutable instance
   Json out = Json::object();
   for (auto& [name, keys] : describe_sections(p)) {
     Json sec = Json::object();
-    for (const auto& k : keys) sec[k.name] = key_value(k);
+    for (const auto& k : keys) sec[k.name] = key_json(k);
     if (name == "network") {
       Json segs = Json::object();
       for (auto& [sname, seg] : p.network.segments) {
         Json js = Json::object();
-        for (const auto& k : describe_segment(seg)) js[k.name] = key_value(k);
+        for (const auto& k : describe_segment(seg)) js[k.name] = key_json(k);
         if (!seg.local.empty()) js["local"] = Json(seg.local);
         if (!seg.local_overrides.empty()) {
           Json ov = Json::array();
@@ -536,16 +363,8 @@ std::string parameters_markdown() {
   for (auto& [name, keys] : describe_sections(p)) {
     md += "## [" + name + "]\n\n| key | default | allowed | meaning | source |\n|---|---|---|---|---|\n";
     for (const auto& k : keys) {
-      std::string allowed = describe_bounds(k);
-      if (k.kind == KeySpec::Kind::Boolean) allowed = "true, false";
-      if (k.kind == KeySpec::Kind::RealList) allowed = "list, each " + describe_bounds(k);
-      if (k.kind == KeySpec::Kind::Text) allowed = "text";
-      if (k.kind == KeySpec::Kind::Choice) {
-        allowed.clear();
-        for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`\"" + c + "\"`");
-      }
-      std::string def = key_text(k);
-      if (k.kind == KeySpec::Kind::Real) def = fmt(*k.real / k.to_si);
+      const std::string allowed = key_allowed(k);
+      const std::string def = k.kind() == KeySpec::Kind::Real ? key_number(*k.real() / k.to_si()) : key_text(k);
       md += "| `" + k.name + "` | " + def + " | " + allowed + " | " + k.doc + " | " + k.source + " |\n";
     }
     if (name == "network") {
@@ -555,9 +374,9 @@ std::string parameters_markdown() {
           "resistance between its two nodes (paper Eq. 2). Default network (paper Sect. 2.4.2, Table 3):\n\n"
           "| segment | from | to | R (mmHg s/mL) | C (mL/mmHg) | active | length (cm) |\n|---|---|---|---|---|---|---|\n";
       for (auto& [sname, s] : p.network.segments)
-        md += "| " + sname + " | " + s.from + " | " + s.to + " | " + fmt(s.resistance / units::mmHg_s_per_mL) + " | " +
-              fmt(s.compliance / units::mL_per_mmHg) + " | " + (s.active ? "yes" : "no") + " | " +
-              fmt(s.length / units::cm) + " |\n";
+        md += "| " + sname + " | " + s.from + " | " + s.to + " | " + key_number(s.resistance / units::mmHg_s_per_mL) +
+              " | " + key_number(s.compliance / units::mL_per_mmHg) + " | " + (s.active ? "yes" : "no") + " | " +
+              key_number(s.length / units::cm) + " |\n";
       md += "\nSegment keys:\n\n| key | meaning | source |\n|---|---|---|\n";
       SegmentParams s;
       for (const auto& k : describe_segment(s)) md += "| `" + k.name + "` | " + k.doc + " | " + k.source + " |\n";
@@ -579,12 +398,12 @@ std::string parameters_markdown() {
   }
   const DerivedParams d = p.derived();
   md += "## Derived values (not settable)\n\n| quantity | value | from |\n|---|---|---|\n";
-  md += "| C_ROS^b | " + fmt(d.ros_basal_concentration / units::nM) + " nM | Eq. 28 |\n";
-  md += "| P_ROS^b | " + fmt(d.ros_basal_production / units::nM_per_s) + " nM/s | Eq. 28 |\n";
-  md += "| a_lambda | " + fmt(d.a_lambda) + " | Eq. 25b, corrected denominator 2(λ+ − λb) |\n";
-  md += "| b_lambda | " + fmt(d.b_lambda) + " | Eq. 25b |\n";
-  md += "| c_lambda | " + fmt(d.c_lambda) + " | Eq. 25b |\n";
-  md += "| endothelial slope R_NO^max P_O2/(K_m+P_O2) | " + fmt(d.endothelial_slope / units::nM_per_s_per_Pa) +
+  md += "| C_ROS^b | " + key_number(d.ros_basal_concentration / units::nM) + " nM | Eq. 28 |\n";
+  md += "| P_ROS^b | " + key_number(d.ros_basal_production / units::nM_per_s) + " nM/s | Eq. 28 |\n";
+  md += "| a_lambda | " + key_number(d.a_lambda) + " | Eq. 25b, corrected denominator 2(λ+ − λb) |\n";
+  md += "| b_lambda | " + key_number(d.b_lambda) + " | Eq. 25b |\n";
+  md += "| c_lambda | " + key_number(d.c_lambda) + " | Eq. 25b |\n";
+  md += "| endothelial slope R_NO^max P_O2/(K_m+P_O2) | " + key_number(d.endothelial_slope / units::nM_per_s_per_Pa) +
         " nM/(s Pa) | Eq. 24b |\n";
   md += "| basal TAWSS τ̄_b | computed by the global model at uniform λa = λb | Sect. 2.4.2 |\n";
   return md;

@@ -2,8 +2,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/input_file.h"
 
 namespace vasotone {
 
@@ -151,6 +156,88 @@ std::string Json::dump(int indent) const {
   std::string out;
   write(out, value().j, indent, 0);
   return out;
+}
+
+namespace {
+// The SAX handler of check_unique_json_keys: one frame per open object or array (reused by depth, so a file of
+// 10^6 small blocks allocates nothing per block); an object's keys in a short list, in a hash set beyond 32.
+class UniqueKeys : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::string duplicate, path;  // set when a key repeats
+
+  bool null() override { return element(); }
+  bool boolean(bool) override { return element(); }
+  bool number_integer(number_integer_t) override { return element(); }
+  bool number_unsigned(number_unsigned_t) override { return element(); }
+  bool number_float(number_float_t, const string_t&) override { return element(); }
+  bool string(string_t&) override { return element(); }
+  bool binary(binary_t&) override { return element(); }
+  bool start_object(std::size_t) override { return open(true); }
+  bool start_array(std::size_t) override { return open(false); }
+  bool end_object() override { return --depth_, true; }
+  bool end_array() override { return --depth_, true; }
+  bool key(string_t& k) override {
+    Frame& f = frames_[depth_ - 1];
+    if (f.count < kShort) {
+      for (std::size_t i = 0; i < f.count; ++i)
+        if (f.keys[i] == k) return repeated(k);
+      if (f.keys.size() == f.count) f.keys.emplace_back();
+      f.keys[f.count] = k;
+    } else {
+      if (!f.many) f.many = std::make_unique<std::unordered_set<std::string>>(f.keys.begin(), f.keys.end());
+      if (!f.many->insert(k).second) return repeated(k);
+    }
+    ++f.count;
+    f.key = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;  // not JSON: the reader's own parse says so
+  }
+
+ private:
+  static constexpr std::size_t kShort = 32;
+  struct Frame {
+    bool object = false;
+    std::vector<std::string> keys;  // the first `count` are this object's
+    std::size_t count = 0;
+    std::unique_ptr<std::unordered_set<std::string>> many;  // all keys, once there are kShort
+    std::string key;                                        // the current member's
+    long index = -1;                                        // arrays: the current element's
+  };
+  bool element() {
+    if (depth_ > 0 && !frames_[depth_ - 1].object) ++frames_[depth_ - 1].index;
+    return true;
+  }
+  bool open(bool object) {
+    element();
+    if (frames_.size() == depth_) frames_.emplace_back();
+    Frame& f = frames_[depth_++];
+    f.object = object;
+    f.count = 0;
+    f.many.reset();
+    f.index = -1;
+    return true;
+  }
+  bool repeated(const std::string& k) {
+    duplicate = k;
+    for (std::size_t i = 0; i + 1 < depth_; ++i)
+      path +=
+          frames_[i].object ? (path.empty() ? "" : ".") + frames_[i].key : "[" + std::to_string(frames_[i].index) + "]";
+    if (path.empty()) path = "the top-level object";
+    return false;
+  }
+  std::vector<Frame> frames_;
+  std::size_t depth_ = 0;
+};
+}  // namespace
+
+void check_unique_json_keys(const std::string& text, const std::string& source) {
+  UniqueKeys keys;
+  nlohmann::json::sax_parse(text, &keys, nlohmann::json::input_format_t::json);
+  if (!keys.duplicate.empty())
+    throw InputError(source + ": key '" + printable_message(keys.duplicate, 200) + "' given twice in " +
+                     printable_message(keys.path, 400) + " (JSON would keep the last silently)");
 }
 
 }  // namespace vasotone

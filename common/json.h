@@ -65,4 +65,11 @@ class Json::Member {
   std::vector<std::string> path_;
 };
 
+// JSON inputs (network files, the Python module's dict): InputError "SOURCE: key 'K' given twice in PATH" when
+// an object of `text` holds a key twice (a JSON parser keeps the last silently), PATH the object's place
+// ("vessels[0].zero_d_element_values", "the top-level object"). A key-only SAX pass (nlohmann::json::sax_parse
+// with a stack of key sets, one per open object): no DOM, about as fast as the parse itself. Text that is not
+// valid JSON passes (the parser that reads it reports that).
+void check_unique_json_keys(const std::string& text, const std::string& source);
+
 }  // namespace vasotone

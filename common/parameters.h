@@ -1,7 +1,8 @@
 #pragma once
 // The model's parameters: one struct per config section, SI values inside, defaults from the paper
 // (Tables 2-3) with the corrections of docs/model.md. Each struct lists its config keys in
-// describe(): the key name carries the unit the config uses, and the registry converts to SI once.
+// describe(): the key name carries the unit the config uses, and the registry converts to SI once (the key
+// types and their operations: common/schema.h).
 // docs/parameters.md is generated from these descriptions (`vasotone params --markdown`).
 #include <functional>
 #include <limits>
@@ -10,71 +11,10 @@
 #include <vector>
 
 #include "common/choices.h"
+#include "common/schema.h"
 #include "common/units.h"
 
 namespace vasotone {
-
-// One config key bound to a field of a section struct.
-struct KeySpec {
-  enum class Kind { Real, Integer, Boolean, Text, RealList, Choice };
-  std::string name;
-  Kind kind = Kind::Real;
-  double* real = nullptr;
-  int* integer = nullptr;
-  bool* boolean = nullptr;
-  std::string* text = nullptr;
-  std::vector<double>* list = nullptr;  // RealList: each entry converted with to_si and range-checked
-  double to_si = 1.0;  // SI value = config value * to_si
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool min_exclusive = false;
-  std::vector<std::string> choices;  // Choice: the names, in order (Choice<E>::names)
-  std::function<std::string()> choice_get;             // Choice: the name of the field's value
-  std::function<bool(const std::string&)> choice_set;  // Choice: set the field from a name; false if none of them
-  std::string doc;
-  std::string source;
-};
-
-// Collects the KeySpecs of one section; the fluent setters refine the last key added.
-class KeyList {
- public:
-  KeyList& real(const std::string& name, double& field, double to_si, const std::string& doc,
-                const std::string& source);
-  KeyList& integer(const std::string& name, int& field, const std::string& doc, const std::string& source);
-  KeyList& boolean(const std::string& name, bool& field, const std::string& doc, const std::string& source);
-  KeyList& text(const std::string& name, std::string& field, const std::string& doc, const std::string& source);
-  // An enum key: parsed once from its name (common/choices.h), printed as its name.
-  template <class E>
-  KeyList& choice(const std::string& name, E& field, const std::string& doc, const std::string& source);
-  KeyList& real_list(const std::string& name, std::vector<double>& field, double to_si, const std::string& doc,
-                     const std::string& source);
-  KeyList& positive();              // > 0
-  KeyList& non_negative();          // >= 0
-  KeyList& range(double lo, double hi);  // lo <= v <= hi (config units)
-  KeyList& at_most(double hi);           // v <= hi (config units), the lower bound kept
-  std::vector<KeySpec>& keys() { return keys_; }
-
- private:
-  std::vector<KeySpec> keys_;
-};
-
-template <class E>
-KeyList& KeyList::choice(const std::string& name, E& field, const std::string& doc, const std::string& source) {
-  KeySpec s;
-  s.name = name;
-  s.kind = KeySpec::Kind::Choice;
-  s.choices = choice_names<E>();
-  s.choice_get = [&field] { return std::string(to_string(field)); };
-  s.choice_set = [&field](const std::string& v) {
-    const std::optional<E> e = parse_choice<E>(v);
-    if (e) field = *e;
-    return e.has_value();
-  };
-  s.doc = doc;
-  s.source = source;
-  keys_.push_back(std::move(s));
-  return *this;
-}
 
 struct BloodParams {
   double viscosity = 4.0 * units::mPa_s;  // mu_b, dynamic (docs/model.md §1, §2)

@@ -280,7 +280,11 @@ NetworkRun network_run(const py::object& source, bool periodic, const std::strin
     o.file = py::str(py::module_::import("os").attr("fspath")(source)).cast<std::string>();
   }
   o.periodic = periodic;
-  o.method = method;
+  if (!method.empty()) {  // the boundary: the options hold the enum
+    o.method = network::parse_method(method);
+    if (!o.method)
+      throw InputError("network: method: unknown integrator '" + method + "' (radau-iia or generalized-alpha)");
+  }
   o.allow_long = allow_long;
   o.json_results = false;
   const commands::NetworkResult r = interruptibly([&] { return commands::run_network(o); });

@@ -26,9 +26,8 @@ void register_consistency(CLI::App* check) {
   sub->add_option("--seed", co.seed, "seed of the point checks (default 1)");
   sub->add_flag("--points-only", co.points_only, "run the point checks only (no scenarios)");
   sub->add_flag("--allow-long", co.allow_long, "run more than 2000 point checks (over an hour) anyway");
-  sub->add_option("--fallback", co.fallback,
-                  "table path: full (solve uncovered queries with the FE model, noted) or error")
-      ->check(CLI::IsMember({"full", "error"}));
+  add_choice_option<Fallback>(sub, "--fallback", co.fallback,
+                              "table path: full (solve uncovered queries with the FE model, noted) or error");
   sub->add_flag("--markdown", *markdown, "print the report as Markdown tables (docs/consistency.md)");
   sub->callback([c, markdown] {
     commands::ConsistencyOptions& o = c->options;

@@ -1,149 +1,88 @@
 // Grid files of `vasotone tables build` (common/table/table_io.h): TOML with the axes and parameter overrides.
-#include <fstream>
-#include <sstream>
-
-#include <toml++/toml.h>
-
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/schema_toml.h"
 #include "common/table/table_io.h"
 #include "common/units.h"
 
 namespace vasotone::table {
 
 namespace {
-std::vector<double> real_list(const toml::table& root, const std::string& key, const std::string& origin) {
-  const toml::node* n = root.get(key);
-  if (!n) throw InputError(origin + ": " + key + " is required (a list of numbers)");
-  const toml::array* arr = n->as_array();
-  if (!arr) throw InputError(origin + ": " + key + " must be a list of numbers");
-  std::vector<double> v;
-  for (std::size_t i = 0; i < arr->size(); ++i) {
-    const toml::node& item = *arr->get(i);
-    if (auto x = item.as_integer())
-      v.push_back(static_cast<double>(x->get()));
-    else if (auto f = item.as_floating_point())
-      v.push_back(f->get());
-    else
-      throw InputError(origin + ": " + key + "[" + std::to_string(i) + "] is not a number");
+// The pressures of a [training] key: each > 0 mmHg, in Pa.
+std::vector<double> training_pressures(const TomlFields& t, const std::string& key) {
+  std::vector<double> out;
+  for (double x : *t.numbers(key)) {
+    if (!(x > 0)) throw InputError(t.at(key) + " must be > 0 mmHg");
+    out.push_back(x * units::mmHg);
   }
-  return v;
+  if (out.empty()) throw InputError(t.at(key) + " must not be empty (omit it for the default)");
+  return out;
 }
 
 // The [training] table of a grid file (common/table/table_io.h).
-TrainingGrid training_grid(const toml::node& n, const std::string& origin) {
-  const toml::table* t = n.as_table();
-  if (!t) throw InputError(origin + ": training must be a table ([training])");
+TrainingGrid training_grid(const toml::table& table, const std::string& origin) {
+  const TomlFields t(table, origin, "training", {"chemistry_pressures_mmHg", "mechanics_pressures_mmHg", "schedules"});
   TrainingGrid out;
-  for (const auto& [key, node] : *t) {
-    const std::string k(key.str());
-    if (k != "chemistry_pressures_mmHg" && k != "mechanics_pressures_mmHg" && k != "schedules")
-      throw InputError(origin + ": unknown key 'training." + k +
-                       "' (allowed: chemistry_pressures_mmHg, mechanics_pressures_mmHg, schedules)");
-  }
-  for (const char* k : {"chemistry_pressures_mmHg", "mechanics_pressures_mmHg"}) {
-    if (!t->get(k)) continue;
-    const std::vector<double> v = real_list(*t, k, origin + ": training");
-    if (v.empty()) throw InputError(origin + ": training." + k + " must not be empty (omit it for the default)");
-    for (double x : v) {
-      if (!(x > 0)) throw InputError(origin + ": training." + k + " must be > 0 mmHg");
-      (k[0] == 'c' ? out.chemistry_pressures : out.mechanics_pressures).push_back(x * units::mmHg);
-    }
-  }
-  if (t->get("schedules")) {
-    const std::vector<double> v = real_list(*t, "schedules", origin + ": training");
-    if (v.empty()) throw InputError(origin + ": training.schedules must not be empty (omit it for every schedule)");
-    for (double x : v) {
+  if (t.has("chemistry_pressures_mmHg")) out.chemistry_pressures = training_pressures(t, "chemistry_pressures_mmHg");
+  if (t.has("mechanics_pressures_mmHg")) out.mechanics_pressures = training_pressures(t, "mechanics_pressures_mmHg");
+  if (const auto v = t.numbers("schedules")) {
+    if (v->empty()) throw InputError(t.at("schedules") + " must not be empty (omit it for every schedule)");
+    for (double x : *v) {
       if (!(x >= 0 && x < 1000 && x == static_cast<int>(x)))
-        throw InputError(origin + ": training.schedules must be indices 0, 1, ... of the default schedules");
+        throw InputError(t.at("schedules") + " must be indices 0, 1, ... of the default schedules");
       out.schedules.push_back(static_cast<int>(x));
     }
   }
   return out;
 }
-}  // namespace
 
-GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
-  toml::table root;
-  try {
-    check_toml_depth(text, origin);
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << origin << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(msg.str());
-  }
-  for (const auto& [key, node] : root) {
-    const std::string k(key.str());
-    if (k != "no_ratio" && k != "mean_pressure_mmHg" && k != "pathology" && k != "regulation" && k != "variants" &&
-        k != "set" && k != "regulated_step_responses" && k != "training")
-      throw InputError(origin + ": unknown key '" + k +
-                       "' (allowed: no_ratio, mean_pressure_mmHg, pathology, regulation, variants, set, "
-                       "regulated_step_responses, training)");
-  }
-  GridFile g;
-  g.grid.no_ratio = real_list(root, "no_ratio", origin);
-  for (double p : real_list(root, "mean_pressure_mmHg", origin)) g.grid.mean_pressure.push_back(p * units::mmHg);
-
-  std::vector<std::string> pathologies = {"healthy"};
+// The variants of a grid file: `variants` (names, "/no-regulation" suffixed), or every pathology x regulation.
+std::vector<std::pair<std::string, bool>> grid_variants(const TomlFields& f) {
   std::vector<std::pair<std::string, bool>> named;  // (pathology name, regulation) of each variant
-  if (const toml::node* n = root.get("pathology")) {
-    const toml::array* arr = n->as_array();
-    if (!arr) throw InputError(origin + ": pathology must be a list of strings");
-    pathologies.clear();
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      auto s = arr->get(i)->as_string();
-      if (!s) throw InputError(origin + ": pathology[" + std::to_string(i) + "] is not a string");
-      pathologies.push_back(s->get());
-    }
-  }
-  std::vector<bool> regulation = {true};
-  if (const toml::node* n = root.get("regulation")) {
-    const toml::array* arr = n->as_array();
-    if (!arr) throw InputError(origin + ": regulation must be a list of booleans, e.g. [true, false]");
-    regulation.clear();
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      auto b = arr->get(i)->as_boolean();
-      if (!b) throw InputError(origin + ": regulation[" + std::to_string(i) + "] is not true/false");
-      regulation.push_back(b->get());
-    }
-  }
-  if (const toml::node* n = root.get("variants")) {
-    if (root.get("pathology") || root.get("regulation"))
-      throw InputError(origin + ": give either variants or pathology/regulation, not both");
-    const toml::array* arr = n->as_array();
-    if (!arr) throw InputError(origin + ": variants must be a list like [\"healthy\", \"calcified/no-regulation\"]");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      auto s = arr->get(i)->as_string();
-      if (!s) throw InputError(origin + ": variants[" + std::to_string(i) + "] is not a string");
-      std::string name = s->get();
+  if (const auto variants = f.strings("variants")) {
+    if (f.has("pathology") || f.has("regulation"))
+      throw InputError(f.where() + ": give either variants or pathology/regulation, not both");
+    const std::string suffix = "/no-regulation";
+    for (std::string name : *variants) {
       bool reg = true;
-      const std::string suffix = "/no-regulation";
       if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
         reg = false;
         name.resize(name.size() - suffix.size());
       }
       named.emplace_back(name, reg);
     }
-  } else {
-    for (const auto& path : pathologies)
-      for (bool reg : regulation) named.emplace_back(path, reg);
+    return named;
   }
-  if (const toml::node* n = root.get("set")) {
-    const toml::array* arr = n->as_array();
-    if (!arr) throw InputError(origin + ": set must be a list of \"section.key=value\" strings");
+  const std::vector<std::string> pathologies = f.strings("pathology").value_or(std::vector<std::string>{"healthy"});
+  std::vector<bool> regulation = {true};
+  if (const toml::array* arr = f.array("regulation")) {
+    regulation.clear();
     for (std::size_t i = 0; i < arr->size(); ++i) {
-      auto s = arr->get(i)->as_string();
-      if (!s) throw InputError(origin + ": set[" + std::to_string(i) + "] is not a string");
-      g.overrides.push_back(s->get());
+      auto b = arr->get(i)->as_boolean();
+      if (!b) throw InputError(f.at("regulation") + "[" + std::to_string(i) + "]: expected true or false");
+      regulation.push_back(b->get());
     }
   }
-  if (const toml::node* n = root.get("regulated_step_responses")) {
-    auto b = n->as_boolean();
-    if (!b) throw InputError(origin + ": regulated_step_responses must be true or false");
-    g.regulated_step_responses = b->get();
-  }
-  if (const toml::node* n = root.get("training")) g.training = training_grid(*n, origin);
+  for (const auto& path : pathologies)
+    for (bool reg : regulation) named.emplace_back(path, reg);
+  return named;
+}
+}  // namespace
+
+GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
+  const toml::table root = parse_toml_document(text, origin);
+  const TomlFields f(root, origin, "",
+                     {"no_ratio", "mean_pressure_mmHg", "pathology", "regulation", "variants", "set",
+                      "regulated_step_responses", "training"});
+  GridFile g;
+  for (const char* key : {"no_ratio", "mean_pressure_mmHg"})
+    if (!f.has(key)) throw InputError(f.at(key) + " is required (a list of numbers)");
+  g.grid.no_ratio = *f.numbers("no_ratio");
+  for (double p : *f.numbers("mean_pressure_mmHg")) g.grid.mean_pressure.push_back(p * units::mmHg);
+  const std::vector<std::pair<std::string, bool>> named = grid_variants(f);
+  g.overrides = f.strings("set").value_or(std::vector<std::string>{});
+  g.regulated_step_responses = f.boolean("regulated_step_responses").value_or(true);
+  if (const toml::table* t = f.table("training")) g.training = training_grid(*t, origin);
   try {
     for (const auto& [path, reg] : named) g.grid.variants.push_back({grid_pathology(path), reg});
     g.grid.validate();
@@ -154,7 +93,7 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
 }
 
 GridFile read_grid_file(const std::string& path) {
-  return parse_grid_toml(read_bounded_file(path, "grid file", kMaxTomlBytes), path);
+  return parse_grid_toml(read_bounded_file(path, "grid file", kMaxTomlBytes), path);  // then parse_toml_document
 }
 
 }  // namespace vasotone::table

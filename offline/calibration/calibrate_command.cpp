@@ -99,9 +99,11 @@ std::string config_fragment(const CalibrationProblem& pb, const CalibrationResul
     put(trim(s.substr(0, eq)), bare ? "\"" + v + "\"" : v);
   }
   for (const auto& [k, v] : pb.key_values(r.best)) put(k, fmt::format("{:.8g}", v));
-  std::string t = "# vasotone calibrate " + pb.spec().path + ": best fit to " + pb.data().path + ", RMS " +
-                  fmt::format("{:.4g}", std::sqrt(r.at_best.objective) * (pb.spec().residual == "relative" ? 100.0 : 1.0)) +
-                  (pb.spec().residual == "relative" ? " %" : " (absolute, relative to the data's RMS)") + ".\n";
+  std::string t =
+      "# vasotone calibrate " + pb.spec().path + ": best fit to " + pb.data().path + ", RMS " +
+      fmt::format("{:.4g}", std::sqrt(r.at_best.objective) *
+                                (pb.spec().residual == CalibrationResidual::Relative ? 100.0 : 1.0)) +
+      (pb.spec().residual == CalibrationResidual::Relative ? " %" : " (absolute, relative to the data's RMS)") + ".\n";
   t += "# The spec's fixed overrides and the fitted keys; use with --config";
   t += base_config.empty() ? ".\n" : " (on top of the base config " + base_config + ": merge the two).\n";
   for (const auto& [sec, keys] : sections) {
@@ -161,13 +163,13 @@ Json parameters_json(const CalibrationProblem& pb, const CalibrationResult& r) {
 
 Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
   const auto& d = pb.data();
-  const bool rel = pb.spec().residual == "relative";
+  const bool rel = pb.spec().residual == CalibrationResidual::Relative;
   const Parameters p = pb.parameters_at(r.best);
   Json j = Json::object();
   j["spec"] = pb.spec().path;
   j["data"] = d.path;
   j["observable"] = d.observable == Observable::Area ? "area" : "radius";
-  j["residual"] = pb.spec().residual;
+  j["residual"] = to_string(pb.spec().residual);
   j["parameters"] = parameters_json(pb, r);
   Json kv = Json::object();
   for (const auto& [k, v] : pb.key_values(r.best)) kv[k] = v;
@@ -222,7 +224,7 @@ Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
   ev["warm_sweep_points"] = pb.warm_points();
   j["evaluations"] = ev;
   Json st = Json::object();
-  st["global_algorithm"] = pb.spec().optimizer.global;
+  st["global_algorithm"] = to_string(pb.spec().optimizer.global);
   st["global"] = r.global_status;
   st["local"] = r.local_status;
   st["seed"] = static_cast<int>(pb.spec().optimizer.seed);
@@ -238,7 +240,7 @@ Json result_json(const CalibrationProblem& pb, const CalibrationResult& r) {
 }
 
 std::string human_summary(const CalibrationProblem& pb, const CalibrationResult& r) {
-  const bool rel = pb.spec().residual == "relative";
+  const bool rel = pb.spec().residual == CalibrationResidual::Relative;
   auto rms = [rel](double J) { return rms_text(J, rel); };
   std::string h = fmt::format("calibrate {}: {} points in {} curves, {} free parameters\n", pb.spec().path,
                               pb.data().num_points(), pb.data().curves.size(), pb.dimension());
@@ -329,7 +331,8 @@ CalibrateResult run_calibrate(const CalibrateOptions& co) {
   CalibrateResult res;
   res.problem = std::make_shared<CalibrationProblem>(base, spec, data);
   CalibrationProblem& pb = *res.problem;
-  res.result = co.evaluate ? evaluate_only(pb) : calibrate(pb, progress_lines(co, spec.residual == "relative"));
+  res.result = co.evaluate ? evaluate_only(pb)
+                           : calibrate(pb, progress_lines(co, spec.residual == CalibrationResidual::Relative));
   res.json = result_json(pb, res.result);
   res.fragment = config_fragment(pb, res.result, sets, config);
   res.json["config_fragment"] = res.fragment;

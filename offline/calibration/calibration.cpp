@@ -134,7 +134,9 @@ double CalibrationProblem::lambda_a(int curve, const Parameters& p) const {
   if (!std::isnan(c.lambda_a)) return c.lambda_a;
   const CurveTone& t = spec_.curves.at(c.id);
   if (!std::isnan(t.lambda_a)) return t.lambda_a;
-  return t.tone == "min" ? p.tone.lambda_min : t.tone == "max" ? p.tone.lambda_max : p.tone.lambda_basal;
+  return t.tone == CurveToneState::Min   ? p.tone.lambda_min
+         : t.tone == CurveToneState::Max ? p.tone.lambda_max
+                                         : p.tone.lambda_basal;
 }
 
 double CalibrationProblem::to_unit(int i, double v) const {
@@ -258,7 +260,7 @@ Evaluation CalibrationProblem::evaluate(const std::vector<double>& v) {
     double cw = 0.0, cwr = 0.0;
     const auto& pts = data_.curves[c].points;
     for (std::size_t k = 0; k < pts.size(); ++k) {
-      const double den = spec_.residual == "relative" ? pts[k].value : scale_;
+      const double den = spec_.residual == CalibrationResidual::Relative ? pts[k].value : scale_;
       const double r = (e.model[c][k] - pts[k].value) / den;
       e.residual.push_back(r);
       cw += pts[k].weight;

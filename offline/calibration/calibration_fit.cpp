@@ -105,9 +105,9 @@ std::vector<double> value_of(const CalibrationProblem& p, const std::vector<doub
   return v;
 }
 
-nlopt::algorithm global_algorithm(const std::string& name) {
-  if (name == "GN_DIRECT_L") return nlopt::GN_DIRECT_L;
-  if (name == "GN_ISRES") return nlopt::GN_ISRES;
+nlopt::algorithm global_algorithm(GlobalOptimizer name) {
+  if (name == GlobalOptimizer::DirectL) return nlopt::GN_DIRECT_L;
+  if (name == GlobalOptimizer::Isres) return nlopt::GN_ISRES;
   return nlopt::GN_CRS2_LM;
 }
 }  // namespace
@@ -216,7 +216,7 @@ CalibrationResult calibrate(CalibrationProblem& problem, const ProgressCallback&
   const auto t0 = Clock::now();
   const int n = problem.dimension();
   const OptimizerSpec& o = problem.spec().optimizer;
-  const bool global = o.global != "none";
+  const bool global = o.global != GlobalOptimizer::None;
   const int global_budget = global ? (o.global_evaluations > 0 ? o.global_evaluations : 20 * (n + 1)) : 0;
   const int local_budget = o.local_evaluations > 0 ? o.local_evaluations : 30 * (n + 1);
   const int hessian_budget = 2 * n * n;

@@ -28,6 +28,7 @@
 //   tone = "basal"                             # tone.lambda_basal | "min" | "max" (may be free keys)
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,11 +47,11 @@ struct FreeParameter {
 
 struct CurveTone {
   double lambda_a = std::numeric_limits<double>::quiet_NaN();
-  std::string tone;  // "", "basal", "min", "max"
+  std::optional<CurveToneState> tone;  // "basal", "min", "max"; none: lambda_a is given
 };
 
 struct OptimizerSpec {
-  std::string global = "GN_CRS2_LM";
+  GlobalOptimizer global = GlobalOptimizer::Crs2Lm;  // "GN_CRS2_LM" | "GN_DIRECT_L" | "GN_ISRES" | "none"
   int global_evaluations = 0;
   int local_evaluations = 0;
   double x_tolerance = 1e-4;
@@ -67,7 +68,7 @@ struct CalibrationSpec {
   std::string data_path;    // resolved against the spec's folder
   std::string config_path;  // resolved; empty: none
   std::vector<std::string> sets;
-  std::string residual = "relative";
+  CalibrationResidual residual = CalibrationResidual::Relative;  // "relative" | "absolute"
   OptimizerSpec optimizer;
   std::vector<FreeParameter> parameters;
   std::map<std::string, CurveTone> curves;

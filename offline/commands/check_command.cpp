@@ -118,7 +118,7 @@ ScenarioReport check_scenario(const ConsistencyOptions& co, const CheckedTable& 
   rep.file = file;
   LocalModelOptions lo;
   lo.table_path = ct.path;
-  lo.fallback = parse<Fallback>(co.fallback, "--fallback");
+  lo.fallback = co.fallback;
   lo.full_factory = co.full_factory;
   lo.notify = [&rep, &co](const std::string& s) {
     rep.notes.push_back(s);

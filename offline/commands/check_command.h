@@ -20,7 +20,7 @@ namespace vasotone::commands {
 struct ConsistencyOptions {
   ConfigInput input;  // input.config must be empty (scenarios come with --scenario); input.sets apply to all
   std::string table_file;          // empty: the shipped tables/default.h5
-  std::string fallback = "full";   // table path: full | error
+  Fallback fallback = Fallback::Full;  // table path: "full" | "error"
   std::vector<std::string> scenarios;  // empty: every pipelines/scenarios/*.toml
   int points = 0;                  // random off-grid point checks
   std::uint64_t seed = 1;

@@ -71,22 +71,23 @@ std::string Distribution::describe() const {
   return "";
 }
 
-Distribution make_distribution(const std::string& kind, double a, double b, const std::string& where) {
+Distribution make_distribution(DistributionKind kind, double a, double b, const std::string& where) {
   Distribution D;
+  D.kind = kind;
   D.a = a;
   D.b = b;
   if (!std::isfinite(a) || !std::isfinite(b)) throw InputError(where + ": distribution bounds must be finite");
-  if (kind == "uniform") {
-    D.kind = Distribution::Kind::Uniform;
-    if (!(b > a)) throw InputError(where + ": uniform needs low < high, got " + text::short_number(a) + ", " + text::short_number(b));
-  } else if (kind == "log-uniform") {
-    D.kind = Distribution::Kind::LogUniform;
-    if (!(a > 0 && b > a)) throw InputError(where + ": log-uniform needs 0 < low < high, got " + text::short_number(a) + ", " + text::short_number(b));
-  } else if (kind == "normal") {
-    D.kind = Distribution::Kind::Normal;
-    if (!(b > 0)) throw InputError(where + ": normal needs sd > 0, got " + text::short_number(b));
-  } else {
-    throw InputError(where + ": distribution must be uniform, normal or log-uniform, got '" + kind + "'");
+  switch (kind) {
+    case DistributionKind::Uniform:
+      if (!(b > a)) throw InputError(where + ": uniform needs low < high, got " + text::short_number(a) + ", " + text::short_number(b));
+      break;
+    case DistributionKind::LogUniform:
+      if (!(a > 0 && b > a))
+        throw InputError(where + ": log-uniform needs 0 < low < high, got " + text::short_number(a) + ", " + text::short_number(b));
+      break;
+    case DistributionKind::Normal:
+      if (!(b > 0)) throw InputError(where + ": normal needs sd > 0, got " + text::short_number(b));
+      break;
   }
   return D;
 }

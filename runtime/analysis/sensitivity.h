@@ -18,18 +18,20 @@
 #include <string>
 #include <vector>
 
+#include "common/choices.h"
+
 namespace vasotone::sensitivity {
 
 // A parameter's distribution; u in (0, 1) is mapped by the inverse CDF.
 struct Distribution {
-  enum class Kind { Uniform, Normal, LogUniform };
+  using Kind = DistributionKind;  // "uniform" | "normal" | "log-uniform" (common/choices.h)
   Kind kind = Kind::Uniform;
   double a = 0, b = 1;  // uniform / log-uniform: low, high (log-uniform: 0 < low < high); normal: mean, sd > 0
   double from_unit(double u) const;
   std::string describe() const;  // "uniform(0, 1)"
 };
-// "uniform" | "normal" | "log-uniform"; InputError naming `where` otherwise, or for bad bounds.
-Distribution make_distribution(const std::string& kind, double a, double b, const std::string& where);
+// InputError naming `where` for bad bounds.
+Distribution make_distribution(DistributionKind kind, double a, double b, const std::string& where);
 
 // Inverse of the standard normal CDF (Acklam's rational approximation refined by one Halley step: |error|
 // below 1e-15 relative), u in (0, 1).

@@ -48,8 +48,8 @@ std::string file_text(const std::string& path) {
 CheckpointInputs checkpoint_inputs(const Spec& s, const AnalysisOptions& o) {
   CheckpointInputs in;
   auto add = [&in](const std::string& name, const std::string& text) { in.push_back({name, hash::fnv1a_hex(text)}); };
-  add("model", s.model);
-  if (s.model == "scenario")
+  add("model", to_string(s.model));  // the name: the hash of a checkpoint written when it was a string
+  if (s.model == SensitivityModel::Scenario)
     add("the scenario file " + s.scenario, file_text(s.scenario));
   else
     add("the Ishigami a, b", text::exact(s.ishigami_a) + " " + text::exact(s.ishigami_b));
@@ -261,7 +261,7 @@ void fill_samples(Analysis& a) {
 // Runs every run not yet done; threads take them in index order. Returns the first failure under "stop".
 int run_all(Analysis& a, const SampleModel& model, const AnalysisOptions& o, AppendFile* ck) {
   const int d = a.design.d, K = static_cast<int>(a.spec.outputs.size());
-  const bool stop_on_failure = a.spec.on_failure == "stop";
+  const bool stop_on_failure = a.spec.on_failure == OnFailure::Stop;
   std::atomic<int> next{0};
   std::atomic<bool> stop{false};
   int first_failure = -1;
@@ -362,7 +362,7 @@ Analysis run_analysis(const Spec& spec, const SampleModel& model, const Analysis
   // A failure read from the checkpoint stops a "stop" analysis too (the run would fail again: runs are
   // deterministic).
   int failure = -1;
-  for (int r = 0; r < a.runs() && spec.on_failure == "stop"; ++r)
+  for (int r = 0; r < a.runs() && spec.on_failure == OnFailure::Stop; ++r)
     if (a.status[r] == 2) failure = failure < 0 ? r : failure;
   if (failure < 0) failure = run_all(a, model, o, o.checkpoint.empty() ? nullptr : &ck);
   if (o.ranks > 1) {  // gather: every rank reads the runs of the others from their checkpoint files
@@ -370,7 +370,7 @@ Analysis run_analysis(const Spec& spec, const SampleModel& model, const Analysis
     if (o.barrier) o.barrier();
     int gathered = 0;
     for (const auto& f : checkpoint_files(o.checkpoint)) read_checkpoint(f, key, inputs, a, K, &gathered);
-    for (int r = 0; r < a.runs() && spec.on_failure == "stop"; ++r)
+    for (int r = 0; r < a.runs() && spec.on_failure == OnFailure::Stop; ++r)
       if (a.status[r] == 2 && (failure < 0 || r < failure)) failure = r;
     for (int r = 0; r < a.runs() && failure < 0; ++r)
       if (a.status[r] == 0) throw SolverError("sensitivity: run " + std::to_string(r) + " was not run by any rank");

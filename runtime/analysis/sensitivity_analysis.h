@@ -26,12 +26,12 @@ struct OutputSpec {
 
 struct Spec {
   std::string file;
-  std::string model = "scenario";   // "scenario" | "ishigami" | "linear"
+  SensitivityModel model = SensitivityModel::Scenario;  // "scenario" | "ishigami" | "linear"
   std::string scenario;             // scenario file, resolved against the spec's folder
   std::vector<std::string> set;     // fixed overrides of the scenario's parameters (then the CLI's --set)
   int base_samples = 1024;          // N
   EstimatorOptions estimator;
-  std::string on_failure = "stop";  // "stop" | "exclude" (the failed run's whole base row)
+  OnFailure on_failure = OnFailure::Stop;  // "stop" | "exclude" (the failed run's whole base row)
   double ishigami_a = 7.0, ishigami_b = 0.1;
   std::vector<double> coefficients; // linear model
   std::vector<ParameterSpec> parameters;

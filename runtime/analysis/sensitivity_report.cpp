@@ -110,8 +110,8 @@ Json analysis_json(const Analysis& a) {
   Json dist = Json::array();
   for (const auto& p : a.spec.parameters) dist.push_back(Json(p.dist.describe()));
   j["distributions"] = dist;
-  j["model"] = a.spec.model;
-  if (a.spec.model == "scenario") j["scenario"] = a.spec.scenario;
+  j["model"] = to_string(a.spec.model);
+  if (a.spec.model == SensitivityModel::Scenario) j["scenario"] = a.spec.scenario;
   j["base_samples"] = a.spec.base_samples;
   j["runs_resumed"] = a.resumed;
   j["failed_runs"] = a.failed;
@@ -126,7 +126,7 @@ Json analysis_json(const Analysis& a) {
 std::string analysis_text(const Analysis& a) {
   std::string s = fmt::format(
       "sensitivity: {}, {} parameters, N = {}, {} runs ({} resumed, {} failed, {} base rows excluded), {:.1f} s\n",
-      a.spec.model, a.design.d, a.spec.base_samples, a.runs(), a.resumed, a.failed, a.excluded_rows, a.wall_seconds);
+      to_string(a.spec.model), a.design.d, a.spec.base_samples, a.runs(), a.resumed, a.failed, a.excluded_rows, a.wall_seconds);
   const int ci = static_cast<int>(a.spec.estimator.confidence * 100 + 0.5);
   for (std::size_t k = 0; k < a.spec.outputs.size(); ++k) {
     const Indices& I = a.indices[k];
@@ -159,9 +159,9 @@ void write_results(const std::string& tmp, const std::string& path, const Analys
   for (const auto& p : a.spec.parameters) {
     names.push_back(p.key);
     dists.push_back(p.dist.describe());
-    units.push_back(a.spec.model == "scenario" ? key_unit(p.key) : "1");
+    units.push_back(a.spec.model == SensitivityModel::Scenario ? key_unit(p.key) : "1");
   }
-  f.write_attribute("model", a.spec.model, kAscii);
+  f.write_attribute("model", std::string(to_string(a.spec.model)), kAscii);
   f.write_attribute("spec", a.spec.file, kAscii);
   f.write_attribute("scenario", a.spec.scenario, kAscii);
   f.write_attribute("parameters_canonical", parameters_text, kAscii);

@@ -5,11 +5,10 @@
 #include <filesystem>
 #include <mutex>
 
-#include <toml++/toml.h>
-
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/schema_toml.h"
 #include "common/table/table_io.h"
 #include "common/units.h"
 #include "runtime/output/output_expression.h"
@@ -27,130 +26,87 @@ std::string value_text(double v) {
   return b;
 }
 
-double number_at(const toml::table& t, const std::string& key, const std::string& where, double fallback, bool required) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required) throw InputError(where + ": '" + key + "' is required");
-    return fallback;
-  }
-  if (auto v = n->value<double>()) return *v;
-  throw InputError(where + "." + key + ": expected a number");
-}
-
-std::string text_at(const toml::table& t, const std::string& key, const std::string& where, const std::string& fallback) {
-  const toml::node* n = t.get(key);
-  if (!n) return fallback;
-  if (auto v = n->value<std::string>()) return *v;
-  throw InputError(where + "." + key + ": expected a string");
-}
-
-const toml::array* array_at(const toml::table& t, const std::string& key, const std::string& where) {
-  const toml::node* n = t.get(key);
-  if (!n) return nullptr;
-  if (const auto* a = n->as_array()) return a;
-  throw InputError(where + "." + key + ": expected an array");
-}
-
 // The CLI's sensitivity.KEY=VALUE into the [sensitivity] table (VALUE as TOML, a bare word as a string).
 void override_sensitivity(toml::table& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   const std::string key = assignment.substr(std::string("sensitivity.").size(), eq - std::string("sensitivity.").size());
   const std::string value = assignment.substr(eq + 1);
-  toml::table parsed;
-  check_toml_depth("v = " + value, "--set " + assignment);  // before toml++, which recurses per level
-  try {
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", value}};
-  }
+  const toml::table parsed = parse_toml_value(value, "--set " + assignment, NotToml::AsText);  // nesting guarded
   if (!root.get("sensitivity")) root.insert("sensitivity", toml::table{});
-  root.get("sensitivity")->as_table()->insert_or_assign(key, *parsed.get("v"));
+  if (!root.get("sensitivity")->as_table()) return;  // [sensitivity] not a table: refused when read
+  root.get("sensitivity")->as_table()->insert_or_assign(key, toml_value_node(parsed));
 }
 
-void read_sensitivity_table(Spec& s, const toml::table& t, const std::string& where) {
-  static const char* known[] = {"model", "scenario", "set", "base_samples", "bootstrap", "confidence", "seed",
-                                "on_failure", "ishigami_a", "ishigami_b", "coefficients"};
-  for (const auto& [k, v] : t) {
-    bool ok = false;
-    for (const char* n : known) ok = ok || k.str() == n;
-    if (!ok) throw InputError(where + ": unknown key '" + std::string(k.str()) + "'");
-  }
-  s.model = text_at(t, "model", where, "scenario");
-  if (s.model != "scenario" && s.model != "ishigami" && s.model != "linear")
-    throw InputError(where + ".model: must be scenario, ishigami or linear, got '" + s.model + "'");
-  s.scenario = text_at(t, "scenario", where, "");
-  if (const auto* a = array_at(t, "set", where))
-    for (const auto& e : *a) {
-      if (auto v = e.value<std::string>()) s.set.push_back(*v);
-      else throw InputError(where + ".set: expected strings \"section.key=value\"");
-    }
-  const double n = number_at(t, "base_samples", where, 1024, false);
-  if (!(n >= 2 && n <= 1 << 26 && n == std::floor(n))) throw InputError(where + ".base_samples: must be an integer 2 .. 2^26");
-  s.base_samples = static_cast<int>(n);
-  const double nb = number_at(t, "bootstrap", where, 1000, false);
-  if (!(nb >= 0 && nb <= 1e6 && nb == std::floor(nb))) throw InputError(where + ".bootstrap: must be an integer 0 .. 10^6");
-  s.estimator.bootstrap = static_cast<int>(nb);
-  s.estimator.confidence = number_at(t, "confidence", where, 0.95, false);
-  if (!(s.estimator.confidence > 0 && s.estimator.confidence < 1)) throw InputError(where + ".confidence: must be in (0, 1)");
-  const double seed = number_at(t, "seed", where, 20100101, false);
-  if (!(seed >= 0 && seed == std::floor(seed))) throw InputError(where + ".seed: must be a non-negative integer");
+// An integer-valued number key within [lo, hi] (the spec's counts are given as numbers: 1024, 1e3).
+int count_at(const TomlFields& f, const std::string& key, double fallback, double lo, double hi,
+             const std::string& range) {
+  const double n = f.number(key).value_or(fallback);
+  if (!(n >= lo && n <= hi && n == std::floor(n))) throw InputError(f.at(key) + ": must be an integer " + range);
+  return static_cast<int>(n);
+}
+
+void read_sensitivity_table(Spec& s, const TomlFields& t) {
+  s.model = t.choice<SensitivityModel>("model").value_or(SensitivityModel::Scenario);
+  s.scenario = t.text("scenario").value_or("");
+  if (const auto set = t.strings("set")) s.set = *set;
+  s.base_samples = count_at(t, "base_samples", 1024, 2, 1 << 26, "2 .. 2^26");
+  s.estimator.bootstrap = count_at(t, "bootstrap", 1000, 0, 1e6, "0 .. 10^6");
+  s.estimator.confidence = t.number("confidence").value_or(0.95);
+  if (!(s.estimator.confidence > 0 && s.estimator.confidence < 1))
+    throw InputError(t.at("confidence") + ": must be in (0, 1)");
+  const double seed = t.number("seed").value_or(20100101);
+  if (!(seed >= 0 && seed == std::floor(seed))) throw InputError(t.at("seed") + ": must be a non-negative integer");
   s.estimator.seed = static_cast<std::uint64_t>(seed);
-  s.on_failure = text_at(t, "on_failure", where, "stop");
-  if (s.on_failure != "stop" && s.on_failure != "exclude")
-    throw InputError(where + ".on_failure: must be stop or exclude, got '" + s.on_failure + "'");
-  s.ishigami_a = number_at(t, "ishigami_a", where, 7.0, false);
-  s.ishigami_b = number_at(t, "ishigami_b", where, 0.1, false);
-  if (const auto* a = array_at(t, "coefficients", where))
-    for (const auto& e : *a) {
-      if (auto v = e.value<double>()) s.coefficients.push_back(*v);
-      else throw InputError(where + ".coefficients: expected numbers");
-    }
+  s.on_failure = t.choice<OnFailure>("on_failure").value_or(OnFailure::Stop);
+  s.ishigami_a = t.number("ishigami_a").value_or(7.0);
+  s.ishigami_b = t.number("ishigami_b").value_or(0.1);
+  if (const auto c = t.numbers("coefficients")) s.coefficients = *c;
 }
 
-void read_parameters(Spec& s, const toml::table& root, const std::string& file) {
-  const auto* arr = array_at(root, "parameters", file);
+// Each table of the array `key` of the spec, read with its own TomlFields ("FILE: KEY[k]").
+template <class Read>
+void read_array_of_tables(const TomlFields& root, const std::string& key, const std::vector<std::string>& known,
+                          const Read& read) {
+  const toml::array* arr = root.array(key);
   if (!arr) return;
-  int k = 0;
-  for (const auto& e : *arr) {
-    const std::string where = file + ": parameters[" + std::to_string(k++) + "]";
-    const auto* t = e.as_table();
-    if (!t) throw InputError(where + ": expected a table [[parameters]]");
-    for (const auto& [key, v] : *t)
-      if (key.str() != "key" && key.str() != "distribution" && key.str() != "low" && key.str() != "high" &&
-          key.str() != "mean" && key.str() != "sd" && key.str() != "set")
-        throw InputError(where + ": unknown key '" + std::string(key.str()) + "'");
-    ParameterSpec p;
-    p.key = text_at(*t, "key", where, "");
-    if (p.key.empty()) throw InputError(where + ": 'key' is required (a --set key, section.key)");
-    p.set = text_at(*t, "set", where, "");
-    if (!p.set.empty() && (p.set.find("{}") == std::string::npos || p.set.find('=') == std::string::npos))
-      throw InputError(where + ".set: expected \"section.key=...{}...\" with {} standing for the value");
-    const std::string kind = text_at(*t, "distribution", where, "uniform");
-    const bool normal = kind == "normal";
-    const double a = number_at(*t, normal ? "mean" : "low", where, 0, true);
-    const double b = number_at(*t, normal ? "sd" : "high", where, 0, true);
-    p.dist = make_distribution(kind, a, b, where + " '" + p.key + "'");
-    for (const auto& q : s.parameters)
-      if (q.key == p.key) throw InputError(where + ": '" + p.key + "' is listed twice");
-    s.parameters.push_back(p);
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    const std::string path = key + "[" + std::to_string(k) + "]";
+    const auto* t = arr->get(k)->as_table();
+    if (!t) throw InputError(root.at(path) + ": expected a table [[" + key + "]]");
+    read(TomlFields(*t, root.where(), path, known));
   }
 }
 
-void read_outputs(Spec& s, const toml::table& root, const std::string& file) {
-  const auto* arr = array_at(root, "outputs", file);
-  if (!arr) return;
-  int k = 0;
-  for (const auto& e : *arr) {
-    const std::string where = file + ": outputs[" + std::to_string(k++) + "]";
-    const auto* t = e.as_table();
-    if (!t) throw InputError(where + ": expected a table [[outputs]]");
-    for (const auto& [key, v] : *t)
-      if (key.str() != "name" && key.str() != "expression" && key.str() != "units")
-        throw InputError(where + ": unknown key '" + std::string(key.str()) + "'");
+void read_parameters(Spec& s, const TomlFields& root) {
+  read_array_of_tables(
+      root, "parameters", {"key", "distribution", "low", "high", "mean", "sd", "set"}, [&s](const TomlFields& t) {
+        const std::string& where = t.where();
+        ParameterSpec p;
+        p.key = t.text("key").value_or("");
+        if (p.key.empty()) throw InputError(where + ": 'key' is required (a --set key, section.key)");
+        p.set = t.text("set").value_or("");
+        if (!p.set.empty() && (p.set.find("{}") == std::string::npos || p.set.find('=') == std::string::npos))
+          throw InputError(t.at("set") + ": expected \"section.key=...{}...\" with {} standing for the value");
+        const DistributionKind kind = t.choice<DistributionKind>("distribution").value_or(DistributionKind::Uniform);
+        const bool normal = kind == DistributionKind::Normal;
+        const char* first = normal ? "mean" : "low";
+        const char* second = normal ? "sd" : "high";
+        for (const char* k : {first, second})
+          if (!t.has(k)) throw InputError(where + ": '" + k + "' is required");
+        p.dist = make_distribution(kind, *t.number(first), *t.number(second), where + " '" + p.key + "'");
+        for (const auto& q : s.parameters)
+          if (q.key == p.key) throw InputError(where + ": '" + p.key + "' is listed twice");
+        s.parameters.push_back(p);
+      });
+}
+
+void read_outputs(Spec& s, const TomlFields& root) {
+  read_array_of_tables(root, "outputs", {"name", "expression", "units"}, [&s](const TomlFields& t) {
+    const std::string& where = t.where();
     OutputSpec o;
-    o.name = text_at(*t, "name", where, "");
-    o.expression = text_at(*t, "expression", where, "");
-    o.units = text_at(*t, "units", where, "");
+    o.name = t.text("name").value_or("");
+    o.expression = t.text("expression").value_or("");
+    o.units = t.text("units").value_or("");
     if (o.name.empty() || o.expression.empty()) throw InputError(where + ": 'name' and 'expression' are required");
     for (char c : o.name)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-')
@@ -158,25 +114,29 @@ void read_outputs(Spec& s, const toml::table& root, const std::string& file) {
     for (const auto& q : s.outputs)
       if (q.name == o.name) throw InputError(where + ": output '" + o.name + "' is listed twice");
     s.outputs.push_back(o);
-  }
+  });
 }
 
 // The analytic models' parameters and output.
 void complete_analytic(Spec& s) {
-  if (s.model == "ishigami") {
+  if (s.model == SensitivityModel::Ishigami) {
     if (s.parameters.empty())
-      for (int i = 1; i <= 3; ++i) s.parameters.push_back({"x" + std::to_string(i), make_distribution("uniform", -units::pi, units::pi, "ishigami"), ""});
+      for (int i = 1; i <= 3; ++i)
+        s.parameters.push_back({"x" + std::to_string(i),
+                                make_distribution(DistributionKind::Uniform, -units::pi, units::pi, "ishigami"), ""});
     if (s.parameters.size() != 3) throw InputError(s.file + ": the ishigami model has 3 parameters, the spec lists " + std::to_string(s.parameters.size()));
   } else {
     if (s.coefficients.empty()) throw InputError(s.file + ": the linear model needs sensitivity.coefficients");
     if (s.parameters.empty())
       for (std::size_t i = 1; i <= s.coefficients.size(); ++i)
-        s.parameters.push_back({"x" + std::to_string(i), make_distribution("uniform", 0, 1, "linear"), ""});
+        s.parameters.push_back(
+            {"x" + std::to_string(i), make_distribution(DistributionKind::Uniform, 0, 1, "linear"), ""});
     if (s.parameters.size() != s.coefficients.size())
       throw InputError(s.file + ": the linear model needs one parameter per coefficient");
   }
-  if (!s.outputs.empty()) throw InputError(s.file + ": the " + s.model + " model has one output, y: no [[outputs]]");
-  s.outputs.push_back({"y", s.model, "1"});
+  const std::string model = to_string(s.model);
+  if (!s.outputs.empty()) throw InputError(s.file + ": the " + model + " model has one output, y: no [[outputs]]");
+  s.outputs.push_back({"y", model, "1"});
 }
 
 }  // namespace
@@ -195,31 +155,23 @@ std::vector<std::string> Spec::names() const {
 }
 
 Spec read_spec(const std::string& path, const std::vector<std::string>& overrides) {
-  toml::table root;
-  const std::string text = read_toml_file(path, "sensitivity spec");  // regular, bounded, nesting checked
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
-  }
+  toml::table root = read_toml_document(path, "sensitivity spec");  // regular, bounded, nesting checked
   Spec s;
   s.file = path;
   for (const auto& o : overrides) {
     if (o.find('=') == std::string::npos) throw InputError("--set " + o + ": expected section.key=value");
     if (o.rfind("sensitivity.", 0) == 0) override_sensitivity(root, o);
   }
-  for (const auto& [k, v] : root)
-    if (k.str() != "sensitivity" && k.str() != "parameters" && k.str() != "outputs")
-      throw InputError(path + ": unknown table '" + std::string(k.str()) + "' (sensitivity, parameters, outputs)");
-  if (const toml::node* n = root.get("sensitivity")) {
-    if (!n->as_table()) throw InputError(path + ": [sensitivity] must be a table");
-    read_sensitivity_table(s, *n->as_table(), path + ": sensitivity");
-  }
+  const TomlFields f(root, path, "", {"sensitivity", "parameters", "outputs"});
+  if (const toml::table* t = f.table("sensitivity"))
+    read_sensitivity_table(s, TomlFields(*t, path, "sensitivity",
+                                         {"model", "scenario", "set", "base_samples", "bootstrap", "confidence", "seed",
+                                          "on_failure", "ishigami_a", "ishigami_b", "coefficients"}));
   for (const auto& o : overrides)
     if (o.rfind("sensitivity.", 0) != 0) s.set.push_back(o);
-  read_parameters(s, root, path);
-  read_outputs(s, root, path);
-  if (s.model != "scenario") return complete_analytic(s), s;
+  read_parameters(s, f);
+  read_outputs(s, f);
+  if (s.model != SensitivityModel::Scenario) return complete_analytic(s), s;
   if (s.scenario.empty()) throw InputError(path + ": sensitivity.scenario is required (the scenario file of the runs)");
   const std::filesystem::path sc(s.scenario);
   if (sc.is_relative()) s.scenario = (std::filesystem::path(path).parent_path() / sc).lexically_normal().string();
@@ -230,7 +182,7 @@ Spec read_spec(const std::string& path, const std::vector<std::string>& override
 
 // ---- models ----------------------------------------------------------------------------------------------
 SampleModel analytic_model(const Spec& spec) {
-  if (spec.model == "ishigami") {
+  if (spec.model == SensitivityModel::Ishigami) {
     const double a = spec.ishigami_a, b = spec.ishigami_b;
     return [a, b](const std::vector<double>& x) { return std::vector<double>{ishigami(x.data(), a, b)}; };
   }
@@ -243,7 +195,7 @@ SampleModel analytic_model(const Spec& spec) {
 }
 
 ExactIndices analytic_exact(const Spec& spec) {
-  if (spec.model == "ishigami") return ishigami_exact(spec.ishigami_a, spec.ishigami_b);
+  if (spec.model == SensitivityModel::Ishigami) return ishigami_exact(spec.ishigami_a, spec.ishigami_b);
   std::vector<double> var;
   for (const auto& p : spec.parameters) {
     const Distribution& D = p.dist;

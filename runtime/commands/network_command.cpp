@@ -57,11 +57,8 @@ NetworkResult run_network(const NetworkOptions& o) {
   if (o.file.empty() && o.text.empty()) throw InputError("network: FILE.json is required");
   network::NetworkFile f = o.text.empty() ? network::read_network_file(o.file)
                                           : network::read_network_text(o.text, o.file.empty() ? "network" : o.file);
-  if (!o.method.empty()) {
-    const auto method = network::parse_method(o.method);
-    if (!method)
-      throw InputError("network: --method: unknown integrator '" + o.method + "' (radau-iia or generalized-alpha)");
-    f.simulation.method = *method;
+  if (o.method) {
+    f.simulation.method = *o.method;
   }
   network::NetworkModel& m = *f.model;
   network::SimulationParameters planned = f.simulation;

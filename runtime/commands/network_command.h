@@ -1,10 +1,12 @@
 #pragma once
 // `vasotone network FILE.json`: a network in svZeroDSolver's JSON format run with the file's own
 // simulation_parameters (runtime/network/, docs/network.md); app/network_command.cpp binds the options and prints.
+#include <optional>
 #include <string>
 
 #include "common/json.h"
 #include "runtime/commands/command_input.h"
+#include "runtime/network/integrator.h"
 #include "runtime/network/output.h"
 #include "runtime/network/simulation.h"
 
@@ -16,7 +18,7 @@ struct NetworkOptions {
   std::string text;       // or the JSON itself (the Python module's dict); `file` then only names it in messages
   std::string csv;        // OUT.csv in the peer's layout; empty: none
   bool periodic = false;  // the last beat of the converged periodic state instead of the file's cycles
-  std::string method;     // --method: "radau-iia" | "generalized-alpha"; empty: the default (radau-iia)
+  std::optional<network::Method> method;  // --method: "radau-iia" | "generalized-alpha"; none: the default (radau-iia)
   // --periodic-tolerance: the beat-start change that ends the beats (docs/network.md: 1e-6 leaves the default
   // integrator's error on systemic-77 at 2.9e-7 / 1.5e-5 of the peaks; 1e-10 takes 53 beats instead of 6)
   double periodic_tolerance = 1e-6;

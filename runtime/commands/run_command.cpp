@@ -162,7 +162,7 @@ RunResult run_study(const RunOptions& o) {
 
   LocalModelOptions lo;
   lo.table_path = o.table;
-  lo.fallback = parse<Fallback>(o.fallback, "--fallback");
+  lo.fallback = o.fallback;
   lo.full_factory = o.full_factory;
   lo.notify = [&o](const std::string& line) { say(o.notify, line); };
   if (o.build_tables && (o.full || !o.table.empty()))

@@ -20,7 +20,7 @@ struct RunOptions {
   std::string table;             // empty: the table store's table of each segment's parameters
   std::string tables;            // the table store folder (--tables); empty: $VASOTONE_TABLES or tables/
   std::string out_dir;           // empty: out/<scenario name>
-  std::string fallback = "full"; // full | error: when the table does not cover a query
+  Fallback fallback = Fallback::Full;  // "full" | "error": when the table does not cover a query
   bool full = false;             // the full FE local model at every evaluation (needs full_factory)
   bool build_tables = false;     // build a missing table of a segment into the store first (needs build_table)
   TableBuilder build_table;      // empty without the FE model

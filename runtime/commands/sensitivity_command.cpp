@@ -32,7 +32,7 @@ std::string table_context(const SensitivityOptions& so, const Parameters& base) 
     h = table::read_table(path, false).parameter_hash;
   } catch (const InputError&) {
   }
-  return "table " + h + " fallback " + so.fallback + " hash " + table::parameter_hash(base);
+  return "table " + h + " fallback " + to_string(so.fallback) + " hash " + table::parameter_hash(base);
 }
 
 // The content of every other input the runs read, for the checkpoint key (AnalysisOptions::inputs): the table's data
@@ -53,12 +53,13 @@ std::vector<std::pair<std::string, std::string>> content_inputs(const Sensitivit
   Parameters p = base;
   for (const auto& [section, keys] : describe_sections(p))
     for (const KeySpec& k : keys) {
-      if (!k.text || k.text->empty()) continue;
+      const std::string* file = k.text();
+      if (!file || file->empty()) continue;
       std::error_code ec;
-      if (!std::filesystem::is_regular_file(*k.text, ec)) continue;
+      if (!std::filesystem::is_regular_file(*file, ec)) continue;
       // through the bounded reader (regular files only, a size cap): the files a spec names are inputs too
-      const std::string bytes = read_bounded_file(*k.text, section + "." + k.name, std::size_t{256} << 20);
-      in.push_back({"the file " + section + "." + k.name + " = " + *k.text, hash::fnv1a_hex(bytes)});
+      const std::string bytes = read_bounded_file(*file, section + "." + k.name, std::size_t{256} << 20);
+      in.push_back({"the file " + section + "." + k.name + " = " + *file, hash::fnv1a_hex(bytes)});
     }
   return in;
 }
@@ -73,7 +74,7 @@ sensitivity::SampleModel scenario_sample_model(const SensitivityOptions& so, sen
   sensitivity::ScenarioModelOptions mo;
   mo.full = so.full;
   mo.local.table_path = so.table;
-  mo.local.fallback = parse<Fallback>(so.fallback, "--fallback");
+  mo.local.fallback = so.fallback;
   mo.local.full_factory = so.full_factory;
   static std::mutex notify_mutex;
   mo.local.notify = [notify = so.notify](const std::string& line) {
@@ -137,7 +138,7 @@ SensitivityResult run_sensitivity(const SensitivityOptions& so) {
   sensitivity::SampleModel model;
   sensitivity::AnalysisOptions ao;
   std::string parameters_text, path = "analytic";
-  if (spec.model == "scenario") {
+  if (spec.model == SensitivityModel::Scenario) {
     model = scenario_sample_model(so, spec, ao, parameters_text);
     path = so.full ? "full FE" : "table";
   } else {
@@ -159,14 +160,15 @@ SensitivityResult run_sensitivity(const SensitivityOptions& so) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ao.threads = so.threads > 0 ? so.threads : std::max(1, cores / ao.ranks);
   {
-    const Parameters base = spec.model == "scenario" ? sensitivity::base_parameters(spec) : Parameters{};
-    check_analysis_size(so, spec, spec.model == "scenario" ? &base : nullptr, ao.threads, ao.ranks);
+    const Parameters base =
+        spec.model == SensitivityModel::Scenario ? sensitivity::base_parameters(spec) : Parameters{};
+    check_analysis_size(so, spec, spec.model == SensitivityModel::Scenario ? &base : nullptr, ao.threads, ao.ranks);
   }
   ao.checkpoint = r.dir + "/checkpoint.txt";
   ao.progress = so.progress;
   if (so.note)
     so.note(fmt::format("sensitivity: {} ({}), {} parameters, N = {}, {} runs on {} thread(s){}; checkpoint {}",
-                        spec.model, path, spec.parameters.size(), spec.base_samples,
+                        to_string(spec.model), path, spec.parameters.size(), spec.base_samples,
                         spec.base_samples * (spec.parameters.size() + 2), ao.threads,
                         ao.ranks > 1 ? fmt::format(" x {} MPI ranks", ao.ranks) : std::string(), ao.checkpoint));
   r.analysis = sensitivity::run_analysis(spec, model, ao);

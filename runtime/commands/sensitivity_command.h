@@ -14,7 +14,8 @@ namespace vasotone::commands {
 
 struct SensitivityOptions {
   ConfigInput input;  // only --set (applied to the spec); a --config is refused: the spec is the argument
-  std::string spec, out_dir, table, fallback = "full";  // out_dir empty: out/sensitivity/<spec name>
+  std::string spec, out_dir, table;    // out_dir empty: out/sensitivity/<spec name>
+  Fallback fallback = Fallback::Full;  // "full" | "error"
   bool full = false;  // the full FE local model in every run (needs full_factory)
   int threads = 0;    // 0: all cores (divided by the MPI ranks)
   bool allow_long = false;  // run an analysis estimated at over an hour or 4 GiB anyway

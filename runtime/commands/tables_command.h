@@ -37,7 +37,9 @@ std::string tables_info_text(const TablesInfoResult& r);
 
 struct TablesQueryOptions {
   ConfigInput input;
-  std::string file, pathology = "healthy", fallback = "full";
+  std::string file;
+  Pathology pathology = Pathology::Healthy;  // "healthy" | "calcified"
+  Fallback fallback = Fallback::Full;        // "full" | "error"
   double no_ratio = 1.0, mean_pressure_mmHg = 100.0;
   std::vector<double> pressures_mmHg;  // where to evaluate the lumen law; empty: the sweep pressures
   LocalModelFactory full_factory;      // for --fallback full (empty without the FE model)

@@ -5,13 +5,9 @@
 
 namespace vasotone::network {
 
-std::optional<Method> parse_method(const std::string& name) {
-  if (name == "radau-iia") return Method::RadauIIA;
-  if (name == "generalized-alpha") return Method::GeneralizedAlpha;
-  return std::nullopt;
-}
+std::optional<Method> parse_method(const std::string& name) { return parse_choice<Method>(name); }
 
-const char* method_name(Method m) { return m == Method::RadauIIA ? "radau-iia" : "generalized-alpha"; }
+const char* method_name(Method m) { return to_string(m); }
 
 std::unique_ptr<Integrator> make_integrator(Method m, NetworkModel& model, double dt, double rho, double atol,
                                             int max_iterations) {

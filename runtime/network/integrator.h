@@ -10,13 +10,26 @@
 #include <optional>
 #include <string>
 
+#include "common/choices.h"
 #include "runtime/network/model.h"
 
 namespace vasotone::network {
-
 enum class Method { RadauIIA, GeneralizedAlpha };
-std::optional<Method> parse_method(const std::string& name);  // "radau-iia" | "generalized-alpha"
-const char* method_name(Method m);
+}  // namespace vasotone::network
+
+namespace vasotone {
+// The integrator names, once (common/choices.h): `vasotone network --method`, the Python module's method.
+template <>
+struct Choice<network::Method> {
+  static constexpr ChoiceNames<network::Method> names[] = {{network::Method::RadauIIA, "radau-iia"},
+                                                           {network::Method::GeneralizedAlpha, "generalized-alpha"}};
+};
+}  // namespace vasotone
+
+namespace vasotone::network {
+
+std::optional<Method> parse_method(const std::string& name);  // parse_choice<Method>
+const char* method_name(Method m);                            // to_string(m)
 
 class Integrator {
  public:

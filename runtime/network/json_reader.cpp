@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "common/json.h"
 #include "runtime/network/factory.h"
 
 namespace vasotone::network {
@@ -408,6 +409,9 @@ NetworkFile read_network_text(const std::string& text, const std::string& source
   } catch (const json::exception& e) {
     throw InputError(source + ": not valid JSON: " + e.what());
   }
+  // A key given twice in one object: the parser kept the last silently (R_poiseuille 100 then 300 ran with 300;
+  // probe 2026-12-25, D12). A key-only SAX pass, refused naming the key and the object (common/json.h).
+  check_unique_json_keys(text, source);
   try {
     return build(root, maker);
   } catch (const InputError& e) {

@@ -45,7 +45,7 @@ TEST_CASE("grid file: regulated_step_responses and [training] are read, pressure
 TEST_CASE("grid file: bad build and training keys are refused with the key named") {
   CHECK_THAT(grid_error_of(kAxes + "regulated_step_responses = 1\n"), Catch::Contains("regulated_step_responses"));
   CHECK_THAT(grid_error_of(kAxes + "[training]\nfoo = 1\n"), Catch::Contains("training.foo"));
-  CHECK_THAT(grid_error_of(kAxes + "training = 3\n"), Catch::Contains("training must be a table"));
+  CHECK_THAT(grid_error_of(kAxes + "training = 3\n"), Catch::Contains("g.toml: training: expected a table"));
   CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = [1.5]\n"), Catch::Contains("training.schedules"));
   CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = [-1]\n"), Catch::Contains("training.schedules"));
   CHECK_THAT(grid_error_of(kAxes + "[training]\nschedules = []\n"), Catch::Contains("must not be empty"));

@@ -218,6 +218,11 @@ case("store-build-with-table", 2, "has no effect with --table",
 case("network-long", 2, "give --allow-long to run it anyway", "network @C@/network_long.json --csv out.csv")
 case("network-slow-windkessel", 2, "needs 4.61e+09 cycles of 10 steps, more than the limit of 1e8 steps",
      "network @C@/network_slow_windkessel.json --csv out.csv")
+# D12 (issue 27's leftover): a key given twice in one JSON object, refused by a key-only SAX pass naming the object.
+case("network-duplicate-key", 2, "key 'R_poiseuille' given twice in vessels[0].zero_d_element_values",
+     "network @C@/network_duplicate_key.json")
+case("network-duplicate-top", 2, "key 'simulation_parameters' given twice in the top-level object",
+     "network @C@/network_duplicate_top.json")
 case("network-huge-tolerance", 2, "key 'absolute_tolerance' must be <= 1e-2", "network @C@/network_huge_tolerance.json")
 case("network-span-overflow", 2, "key 't' spans more than a double holds", "network @C@/network_span_overflow.json")
 case("network-long-periodic", 2, "give --allow-long to run it anyway", "network @C@/network_long_periodic.json --periodic")

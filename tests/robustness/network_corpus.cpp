@@ -120,12 +120,21 @@ int write_network_corpus(const std::string& dir) {
 )"},
       // Within the reader's limits but estimated at far over an hour (a 2000-vessel chain): refused up front.
       {"long", chain(2000, 1000, 100000)},
+      // A key twice in one object, in a block and at the top level (a JSON parser keeps the last silently; D12).
+      {"duplicate_key", network({{"values", R"({"R_poiseuille": 100.0, "R_poiseuille": 300.0, "C": 1e-4})"}})},
+      {"duplicate_top", network({{"tail", R"(, "simulation_parameters": {"number_of_cardiac_cycles": 9})"}})},
       // A tolerance every first iterate meets (exit 0 with zeros once), and a time series spanning past a double.
-      {"huge_tolerance", network({{"sim", R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "absolute_tolerance": 1e300)"}})},
+      {"huge_tolerance",
+       network(
+           {{"sim",
+             R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "absolute_tolerance": 1e300)"}})},
       {"span_overflow", network({{"flow", R"({"Q": [5.0, 5.0], "t": [-1e308, 1e308]})"}})},
       // use_cycle_to_cycle_error with Rd C = 1e9 s: the derived cycle count (once an int wrapped to -2^31, exit 0).
-      {"slow_windkessel", network({{"sim", R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "use_cycle_to_cycle_error": true)"},
-                                   {"rcr", R"({"Rp": 100.0, "C": 1e6, "Rd": 1000.0, "Pd": 0.0})"}})},
+      {"slow_windkessel",
+       network(
+           {{"sim",
+             R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "use_cycle_to_cycle_error": true)"},
+            {"rcr", R"({"Rp": 100.0, "C": 1e6, "Rd": 1000.0, "Pd": 0.0})"}})},
       {"long_periodic", chain(2000, 1, 100000)},
       // A block type with terminal control sequences and 5000 characters: the error line shows them escaped and cut.
       {"escape_type", network({{"type", "\"\\u001b]0;title\\u0007" + std::string(5000, 'B') + "\""}})},

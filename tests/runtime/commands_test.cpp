@@ -53,7 +53,7 @@ TEST_CASE("commands: global, the reported segment and the surrogate of the resul
 TEST_CASE("commands: tables query, the law at the requested pressures and a note above its range", "[commands]") {
   commands::TablesQueryOptions o;
   o.file = kTable;
-  o.fallback = "error";
+  o.fallback = Fallback::Error;
   o.pressures_mmHg = {50.0, 100.0, 1000.0};
   int noted = 0;
   o.note = [&noted](const std::string&) { ++noted; };

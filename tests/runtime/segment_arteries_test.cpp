@@ -152,7 +152,7 @@ TEST_CASE("run: segments with different arteries use different tables; a missing
   o.notify = [&notes](const std::string& line) { notes += line + "\n"; };
 
   SECTION("--fallback error refuses the segment without a table, naming the command that builds it") {
-    o.fallback = "error";
+    o.fallback = Fallback::Error;
     CHECK_THROWS_WITH(commands::run_study(o),
                       Catch::Contains("segment 'right_iliac'") && Catch::Contains("no table for its parameters") &&
                           Catch::Contains("vasotone tables build") && Catch::Contains("--set 'tone.k_lambda=8'"));

@@ -248,7 +248,7 @@ TEST_CASE("sensitivity: a failing run stops the analysis, or its base row is exc
     return good(x);
   };
   CHECK_THROWS_WITH(sa::run_analysis(s, bad, {}), Catch::Contains("failed: ") && Catch::Contains("base row"));
-  s.on_failure = "exclude";
+  s.on_failure = vasotone::OnFailure::Exclude;
   const sa::Analysis a = sa::run_analysis(s, bad, {});
   CHECK(a.failed > 0);
   CHECK(a.excluded_rows > 0);

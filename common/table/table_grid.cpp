@@ -11,7 +11,8 @@ namespace {
 // The pressures of a [training] key: each > 0 mmHg, in Pa.
 std::vector<double> training_pressures(const TomlFields& t, const std::string& key) {
   std::vector<double> out;
-  for (double x : *t.numbers(key)) {
+  const std::vector<double> values = *t.numbers(key);  // a named copy: a range-for over *optional() dangles
+  for (double x : values) {
     if (!(x > 0)) throw InputError(t.at(key) + " must be > 0 mmHg");
     out.push_back(x * units::mmHg);
   }
@@ -78,7 +79,8 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
   for (const char* key : {"no_ratio", "mean_pressure_mmHg"})
     if (!f.has(key)) throw InputError(f.at(key) + " is required (a list of numbers)");
   g.grid.no_ratio = *f.numbers("no_ratio");
-  for (double p : *f.numbers("mean_pressure_mmHg")) g.grid.mean_pressure.push_back(p * units::mmHg);
+  const std::vector<double> pressures = *f.numbers("mean_pressure_mmHg");  // named: *optional() would dangle
+  for (double p : pressures) g.grid.mean_pressure.push_back(p * units::mmHg);
   const std::vector<std::pair<std::string, bool>> named = grid_variants(f);
   g.overrides = f.strings("set").value_or(std::vector<std::string>{});
   g.regulated_step_responses = f.boolean("regulated_step_responses").value_or(true);

@@ -133,6 +133,15 @@ case("io-sens-set-deep", 2, "nested deeper than",
      "sensitivity @C@/linear.toml --out out/s --set 'sensitivity.coefficients=" + "[" * 200 + "]" * 200 + "'")
 for name in ("calib_deep_header", "calib_deep_key"):
     case(f"io-{name}", 2, f"{name}.toml:2: nested deeper than", f"calibrate @C@/{name}.toml")
+# One schema (issue 28 item 3): every TOML input refuses a key or table given twice (toml++) with the reader's
+# FILE:LINE:COLUMN message, and parses a choice to its enum with the registry's message.
+case("schema-sens-duplicate-key", 2, "sens_duplicate_key.toml:3:", "sensitivity @C@/sens_duplicate_key.toml --out out/s")
+case("schema-calib-duplicate-table", 2, "calib_duplicate_table.toml:4:", "calibrate @C@/calib_duplicate_table.toml")
+case("schema-grid-duplicate-key", 2, "grid_duplicate_key.toml:2:", "tables build @C@/grid_duplicate_key.toml --out out/t.h5")
+case("schema-sens-bad-model", 2, 'sensitivity.model: must be one of "scenario", "ishigami", "linear", got "sobol"',
+     "sensitivity @C@/sens_bad_model.toml --out out/s")
+case("schema-calib-bad-residual", 2, 'residual: must be one of "relative", "absolute", got "squared"',
+     "calibrate @C@/calib_bad_residual.toml")
 case("io-calib-fifo-spec", 2, "not a regular file", "calibrate @C@/fifo")
 case("io-calib-dev_zero-spec", 2, "'/dev/zero' is not a regular file", "calibrate /dev/zero")
 case("io-calib-fifo-data", 2, "calibration data", "calibrate @C@/calib_fifo_data.toml")

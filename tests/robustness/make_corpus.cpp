@@ -471,6 +471,14 @@ void make_io_inputs(const std::string& source_dir) {
       "[[parameter]]\nname = \"elastin\"\nkeys = \"media.elastin_shear_modulus_kPa\"\nfactor = true\nlower = 0.5\n"
       "upper = 4\n";
   write_file("calib_fifo_data.toml", "data = \"fifo\"\n" + parameter);
+  // One schema (issue 28 item 3): a key or table given twice (toml++ refuses it in every TOML input), a choice
+  // that is none of its names (parsed to its enum with the registry's message).
+  write_file("sens_duplicate_key.toml", "[sensitivity]\nmodel = \"linear\"\nmodel = \"ishigami\"\n");
+  write_file("calib_duplicate_table.toml",
+             "data = \"x.csv\"\n[optimizer]\nseed = 1\n[optimizer]\nseed = 2\n" + parameter);
+  write_file("grid_duplicate_key.toml", "no_ratio = [1]\nno_ratio = [2]\nmean_pressure_mmHg = [100]\n");
+  write_file("sens_bad_model.toml", "[sensitivity]\nmodel = \"sobol\"\n");
+  write_file("calib_bad_residual.toml", "data = \"x.csv\"\nresidual = \"squared\"\n" + parameter);
   write_file("calib_zero_data.toml", "data = \"/dev/zero\"\n" + parameter);
   const std::string scenario = "[sensitivity]\nscenario = \"" + source_dir +
                                "/pipelines/scenarios/basal.toml\"\nbase_samples = 4\n"

@@ -161,7 +161,7 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
   o.input.sets = overrides(set);
   o.table = table;
   o.tables = tables;
-  o.fallback = fallback;
+  o.fallback = parse<Fallback>(fallback, "--fallback");  // the boundary: the options hold the enum
   o.full = full;
   o.build_tables = build_tables;
   o.allow_long = allow_long;

@@ -225,7 +225,7 @@ struct CouplingParams {
   // Table path: POD modes per species of the reduced chemistry a run uses (the leading ones of the table's;
   // 0: all). Runtime only: not in the table hash (docs/tables.md section 7.1).
   int reduced_chemistry_modes = 0;
-  // The fixed point's update (runtime/fixed_point.h): Aitken-Steffensen (two evaluations an update) or the
+  // The fixed point's update (runtime/coupling/fixed_point.h): Aitken-Steffensen (two evaluations an update) or the
   // secant with the slope carried from update to update and from step to step (one evaluation an update).
   FixedPointMethod fixed_point = FixedPointMethod::Aitken;
   // Where each evaluation's periodic solve starts: the previous slow step's accepted orbit (step) or the latest

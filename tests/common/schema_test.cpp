@@ -71,9 +71,10 @@ TEST_CASE("schema: typed bindings set, check and print their fields") {
   set("method", "sdirk3");
   CHECK(method == IntegrationMethod::Sdirk3);
   CHECK(key_text(keys[3]) == "\"sdirk3\"");  // the name quoted, as a text key printed it: the hash holds
-  CHECK(key_allowed(keys[3]) == "`\"cvode\"`, `\"backward-euler\"`, `\"sdirk3\"`");
+  CHECK(key_allowed(keys[3]) == "`\"cvode\"`, `\"backward-euler\"`, `\"sdirk3\"`, `\"radau-iia\"`");
   CHECK_THAT(error_of([&] { set("method", "rk4"); }),
-             Catch::Equals("f: method: must be one of \"cvode\", \"backward-euler\", \"sdirk3\", got \"rk4\""));
+             Catch::Equals("f: method: must be one of \"cvode\", \"backward-euler\", \"sdirk3\", \"radau-iia\", got "
+                           "\"rk4\""));
   CHECK(key_names(keys) == "length_cm, count, times_min, method");
 }
 

@@ -375,7 +375,10 @@ void SurrogateParams::describe(KeyList& k) {
 }
 
 void CouplingParams::describe(KeyList& k) {
-  k.real("tolerance", tolerance, 1.0, "Aitken-Steffensen tolerance on |C_{j+1}-C_j|/C_NO^b (Eq. 33)", "paper Sect. 2.4.3")
+  k.real("tolerance", tolerance, 1.0,
+         "fixed-point tolerance on |C_{j+1}-C_j|/C_NO^b (Eq. 33; the paper's 1e-3, tightened with the secant update: "
+         "docs/benchmarks.md)",
+         "paper Sect. 2.4.3")
       .positive();
   k.integer("max_iterations", max_iterations, "fixed-point iterations allowed per slow step", "vasotone").range(1, 10000);
   k.real("slow_time_step_min", slow_time_step, units::minute, "slow-time step delta t_k", "MODEL.md §2").positive();

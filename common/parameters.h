@@ -272,7 +272,7 @@ struct SurrogateParams {
 };
 
 struct CouplingParams {
-  double tolerance = 1e-3;        // Eq. 33
+  double tolerance = 1e-4;        // Eq. 33 (the paper: 1e-3; docs/benchmarks.md 2026-12-25 item 6)
   int max_iterations = 50;
   double slow_time_step = 60.0;   // delta t_k, s
   int full_model_threads = 2;     // threads of the full local model's sweep (not physics: not in the table hash)
@@ -283,15 +283,15 @@ struct CouplingParams {
   // Table path: POD modes per species of the reduced chemistry a run uses (the leading ones of the table's;
   // 0: all). Runtime only: not in the table hash (docs/tables.md section 7.1).
   int reduced_chemistry_modes = 0;
-  // The fixed point's update (runtime/fixed_point.h): Aitken-Steffensen (two evaluations an update) or the
+  // The fixed point's update (runtime/coupling/fixed_point.h): Aitken-Steffensen (two evaluations an update) or the
   // secant with the slope carried from update to update and from step to step (one evaluation an update).
-  FixedPointMethod fixed_point = FixedPointMethod::Aitken;
+  FixedPointMethod fixed_point = FixedPointMethod::Secant;
   // Where each evaluation's periodic solve starts: the previous slow step's accepted orbit (step) or the latest
   // evaluation's of this step (evaluation: same heart rate, nearby lumen laws, so fewer preliminary beats).
-  PeriodicWarmStart periodic_warm_start = PeriodicWarmStart::Step;
+  PeriodicWarmStart periodic_warm_start = PeriodicWarmStart::Evaluation;
   // Physical beats of the fixed point's iterates (their TAWSS and p_mean only); the accepted evaluation has
   // integration.physical_beats. 0: integration.physical_beats for all.
-  int iterate_physical_beats = 0;
+  int iterate_physical_beats = 1;
   // Table path: the reduced chemistry's substep, s (runtime only: not in the table hash). 0: chemistry.time_step_s.
   double reduced_chemistry_time_step = 0;
   void describe(KeyList& k);

@@ -73,6 +73,13 @@ Parameters heart_rate_study(double alpha) {
   p.scenario.heart_rate_values = {1.0, 1.0, 2.0};
   p.coupling.slow_time_step = 120.0;
   p.endothelium.alpha_dys = alpha;
+  // The paper's fixed point, checked to round-off below (one Aitken update lands on the fixed point of a nearly
+  // affine g; every periodic solve of a step from the same start and with n_h beats). The defaults (secant,
+  // warm starts from the latest evaluation, 1-beat iterates) stop within coupling.tolerance: 2e-8 in N here;
+  // tests/runtime/slow_step_test.cpp compares the two paths.
+  p.coupling.fixed_point = FixedPointMethod::Aitken;
+  p.coupling.iterate_physical_beats = 0;
+  p.coupling.periodic_warm_start = PeriodicWarmStart::Step;
   return p;
 }
 }  // namespace
@@ -146,6 +153,7 @@ void check_two_active_segments(Parameters p, double gain_second) {
   p.coupling.slow_time_step = 120.0;
   p.endothelium.alpha_dys = 0.5;
   p.coupling.tolerance = 1e-6;
+  p.coupling.iterate_physical_beats = 0;  // checked below the periodic solve's tolerance: as heart_rate_study
   int made = 0;
   const ScenarioResult r = run_scenario(
       p,

@@ -193,11 +193,9 @@ TEST_CASE("slow step: the fast fixed point (secant, warm starts, 1-beat iterates
     Parameters p = study();
     p.coupling.tolerance = tol;
     p.integration.periodic_tolerance = periodic_tol;
-    if (fast) {
-      p.coupling.fixed_point = FixedPointMethod::Secant;
-      p.coupling.periodic_warm_start = PeriodicWarmStart::Evaluation;
-      p.coupling.iterate_physical_beats = 1;
-    }
+    p.coupling.fixed_point = fast ? FixedPointMethod::Secant : FixedPointMethod::Aitken;
+    p.coupling.periodic_warm_start = fast ? PeriodicWarmStart::Evaluation : PeriodicWarmStart::Step;
+    p.coupling.iterate_physical_beats = fast ? 1 : 0;
     Setup S(stand_in(p), p);
     SlowStepSolver slow = S.solver();
     std::vector<double> out;

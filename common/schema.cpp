@@ -6,9 +6,12 @@
 #include <cstdio>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "common/errors.h"
 #include "common/input_file.h"
 #include "common/schema_toml.h"
+#include "common/text.h"
 
 namespace vasotone {
 
@@ -74,19 +77,7 @@ KeyList& KeyList::range(double lo, double hi) {
 }
 
 // ---- operations on keys ----------------------------------------------------------------------------------
-namespace {
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-}  // namespace
-
-std::string key_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string key_number(double v) { return fmt::format("{:.10g}", v); }
 
 const KeySpec* find_key(const std::vector<KeySpec>& keys, const std::string& name) {
   for (const auto& k : keys)
@@ -127,14 +118,14 @@ std::string key_allowed(const KeySpec& s) {
 
 namespace {
 struct TextOf {
-  std::string operator()(const RealKey& k) const { return g17(k.field.get() / k.to_si); }
+  std::string operator()(const RealKey& k) const { return text::exact(k.field.get() / k.to_si); }
   std::string operator()(const IntegerKey& k) const { return std::to_string(k.field.get()); }
   std::string operator()(const BooleanKey& k) const { return k.field.get() ? "true" : "false"; }
   std::string operator()(const TextKey& k) const { return "\"" + k.field.get() + "\""; }
   std::string operator()(const ChoiceKey& k) const { return "\"" + k.get() + "\""; }  // as a text key: the hash holds
   std::string operator()(const RealListKey& k) const {
     std::string out = "[";
-    for (std::size_t i = 0; i < k.field.get().size(); ++i) out += (i ? ", " : "") + g17(k.field.get()[i] / k.to_si);
+    for (std::size_t i = 0; i < k.field.get().size(); ++i) out += (i ? ", " : "") + text::exact(k.field.get()[i] / k.to_si);
     return out + "]";
   }
 };

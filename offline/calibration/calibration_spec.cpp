@@ -11,16 +11,11 @@
 #include "common/input_file.h"
 #include "common/schema_toml.h"
 #include "common/worker_threads.h"
+#include "common/text.h"
 
 namespace vasotone::offline {
 
 namespace {
-
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 
 const KeySpec* find_real_key(Parameters& p, const std::string& key, const std::string& where,
                              std::vector<std::pair<std::string, std::vector<KeySpec>>>& sections) {
@@ -88,7 +83,7 @@ FreeParameter parse_parameter(const TomlFields& t) {
   f.log_scale = t.boolean("log").value_or(f.lower > 0);
   if (f.log_scale && !(f.lower > 0)) throw InputError(where + " ('" + f.name + "'): log = true needs lower > 0");
   if (!std::isnan(f.start) && (f.start < f.lower || f.start > f.upper))
-    throw InputError(where + " ('" + f.name + "'): start " + g17(f.start) + " is outside [lower, upper]");
+    throw InputError(where + " ('" + f.name + "'): start " + text::exact(f.start) + " is outside [lower, upper]");
   return f;
 }
 
@@ -135,7 +130,7 @@ double key_value(const Parameters& p_in, const std::string& key, const std::stri
   return *s->real() / s->to_si();
 }
 
-void set_key_value(Parameters& p, const std::string& key, double value) { apply_override(p, key + "=" + g17(value)); }
+void set_key_value(Parameters& p, const std::string& key, double value) { apply_override(p, key + "=" + text::exact(value)); }
 
 CalibrationSpec parse_calibration_spec(const std::string& text, const std::string& origin) {
   const toml::table root = parse_toml_document(text, origin);  // nesting guarded before toml++

@@ -11,6 +11,7 @@
 #include "common/schema_toml.h"
 #include "common/table/table_io.h"
 #include "common/units.h"
+#include "common/text.h"
 #include "runtime/output/output_expression.h"
 #include "runtime/coupling/scenario_runner.h"
 #include "runtime/analysis/sensitivity_analysis.h"
@@ -19,12 +20,6 @@ namespace vasotone::sensitivity {
 
 namespace {
 
-
-std::string value_text(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
 
 // The CLI's sensitivity.KEY=VALUE into the [sensitivity] table (VALUE as TOML, a bare word as a string).
 void override_sensitivity(toml::table& root, const std::string& assignment) {
@@ -142,9 +137,9 @@ void complete_analytic(Spec& s) {
 }  // namespace
 
 std::string ParameterSpec::assignment(double value) const {
-  if (set.empty()) return key + "=" + value_text(value);
+  if (set.empty()) return key + "=" + text::exact(value);
   std::string s = set;
-  for (auto at = s.find("{}"); at != std::string::npos; at = s.find("{}", at)) s.replace(at, 2, value_text(value));
+  for (auto at = s.find("{}"); at != std::string::npos; at = s.find("{}", at)) s.replace(at, 2, text::exact(value));
   return s;
 }
 

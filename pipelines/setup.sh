@@ -27,6 +27,12 @@ if [[ ! -f $build/CMakeCache.txt ]] && command -v ninja > /dev/null; then genera
 cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DVASOTONE_UNITY_BUILD=ON >&2
 cmake --build "$build" -j2 >&2
 echo "setup: built $build/vasotone" >&2
+# The tests write ~1 GB (the robustness corpus, 0.74 GB, and as much again in the sanitizer stage's tree): say how
+# much room there is, so a run that fills the disk is recognised from its log.
+if free_kb=$(df -Pk "$build" 2> /dev/null | awk 'NR == 2 {print $4}') && [[ -n $free_kb ]]; then
+  echo "setup: $((free_kb / 1048576)) GiB free beside $build" >&2
+  if ((free_kb < 4 * 1048576)); then echo "setup: warning: under 4 GiB free; the tests need ~2 GiB" >&2; fi
+fi
 # The Python module (build/python/vasotone*.so, docs/python.md): a .pth file in the first site-packages folder
 # of Debian's /usr/bin/python3 (/usr/local/lib/python3.X/dist-packages) puts that folder on its path, so
 # `import vasotone` works without PYTHONPATH (the last setup.sh run decides which build is imported).

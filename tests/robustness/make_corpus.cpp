@@ -1,9 +1,10 @@
 // Generates the robustness corpus (tests/robustness/README.md) at test time: malformed tables made from the
 // shipped table, and malformed TOML, grid and CSV inputs. Usage: vasotone_make_corpus SHIPPED_TABLE OUTDIR
 //
-// good.h5 is the shipped table rewritten by this vasotone (so it carries /data_checksum). Every other table is
-// good.h5 edited one way; "sealed" edits recompute the checksum afterwards (a consistently crafted file, so
-// the reader's value checks are what must refuse it), the others leave it stale (damage, caught by it).
+// good.h5 is the shipped table rewritten by this vasotone (so it carries /data_checksum), its big fields flattened
+// (with_flat_fields). Every other table is good.h5 edited one way; "sealed" edits recompute the checksum afterwards
+// (a consistently crafted file, so the reader's value checks are what must refuse it), the others leave it stale
+// (damage, caught by it).
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,8 +109,26 @@ void truncated(const std::string& name, double fraction) {
   write_file(name + ".h5", bytes.substr(0, static_cast<std::size_t>(fraction * bytes.size())));
 }
 
+// Each nodal C_NO, C_ROS and element lambda_s field of a table replaced by its mean: the file keeps every dataset
+// and shape the reader checks, and its compressed fields shrink from 14.6 MB to a few kB. A corpus of ~150 copies
+// of the shipped table took 2.8 GB of the build tree; a CI machine's disk filled while writing it.
+table::TableData with_flat_fields(table::TableData t) {
+  const auto flatten = [](std::vector<double>& v) {
+    if (v.empty()) return;
+    double sum = 0;
+    for (double x : v) sum += x;
+    v.assign(v.size(), sum / static_cast<double>(v.size()));
+  };
+  for (auto& point : t.points) {
+    flatten(point.c_no);
+    flatten(point.c_ros);
+    flatten(point.lambda_s);
+  }
+  return t;
+}
+
 void make_tables(const std::string& shipped) {
-  table::write_table_atomic(out_dir + "/good.h5", table::read_table(shipped, true));
+  table::write_table_atomic(out_dir + "/good.h5", with_flat_fields(table::read_table(shipped, true)));
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   // Damage that only the data checksum sees: one bit of a surrogate coefficient (issue 16, defect 1), of a
   // compressed field chunk, of a fit.
@@ -216,7 +236,7 @@ void make_tables(const std::string& shipped) {
 }
 
 // ---- the reduced transient model (/reduced) of the shipped table, sealed but implausible (issue 27, item 4) -------
-// reduced_good.h5 is the shipped table itself (it has /reduced and a valid checksum); every case a sealed edit of it.
+// reduced_good.h5 is good.h5 with the shipped table's /reduced (a valid checksum); every case a sealed edit of it.
 void reduced_case(const std::string& name, const std::function<void(const h5::File&)>& edit) {
   const std::string path = out_dir + "/" + name + ".h5";
   fs::copy_file(out_dir + "/reduced_good.h5", path, fs::copy_options::overwrite_existing);
@@ -242,9 +262,20 @@ void set_variant(const h5::File& f, const std::string& group, double v) {
   g.write_attribute("variant", v);
 }
 
-void make_reduced_tables(const std::string& shipped) {
-  fs::copy_file(shipped, out_dir + "/reduced_good.h5", fs::copy_options::overwrite_existing);
+// good.h5 with the shipped table's /reduced group copied in, sealed.
+void make_reduced_good(const std::string& shipped) {
+  const std::string path = out_dir + "/reduced_good.h5";
+  fs::copy_file(out_dir + "/good.h5", path, fs::copy_options::overwrite_existing);
+  const h5::File source = h5::File::open(shipped, h5::File::Mode::read, {});
+  const h5::File f = h5::File::open(path, h5::File::Mode::read_write, {});
+  if (H5Ocopy(source.id(), "/reduced", f.id(), "/reduced", H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw std::runtime_error(shipped + ": cannot copy /reduced");
+  set_checksum(f, table::data_checksum(f));
   ++made;
+}
+
+void make_reduced_tables(const std::string& shipped) {
+  make_reduced_good(shipped);
   reduced_case("reduced_zero_weights", [](const h5::File& f) {
     map_values(f, "/reduced/v0/media_weight", [](hsize_t, double) { return 0.0; });
   });

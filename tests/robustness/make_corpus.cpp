@@ -566,9 +566,17 @@ int main(int argc, char** argv) {
     make_io_inputs(fs::absolute(argv[1]).parent_path().parent_path().string());  // SOURCE/tables/default.h5
     made += write_network_corpus(out_dir);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "make_corpus: %s\n", e.what());
+    std::error_code ec;
+    const auto room = fs::space(out_dir, ec);  // a full disk shows as HDF5's "cannot open the file"
+    std::fprintf(stderr, "make_corpus: %s (after %d inputs; %.0f MiB free in %s)\n", e.what(), made,
+                 ec ? -1.0 : static_cast<double>(room.available) / (1 << 20), out_dir.c_str());
     return 1;
   }
-  std::printf("robustness corpus: %d inputs in %s\n", made, out_dir.c_str());
+  std::error_code ec;
+  std::uintmax_t bytes = 0;
+  for (const auto& entry : fs::directory_iterator(out_dir, ec))
+    if (entry.is_regular_file(ec)) bytes += entry.file_size(ec);
+  std::printf("robustness corpus: %d inputs in %s (%.0f MiB)\n", made, out_dir.c_str(),
+              static_cast<double>(bytes) / (1 << 20));
   return 0;
 }

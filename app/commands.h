@@ -12,6 +12,7 @@
 #include "common/json.h"
 #include "common/parameters.h"
 #include "runtime/commands/command_input.h"
+#include "runtime/commands/run_command.h"
 #include "runtime/local/local_model.h"
 #include "runtime/local/table_store.h"
 
@@ -103,6 +104,7 @@ struct FeExtensions {
   std::function<void(table::TableData&)> finish_merged_table;   // `tables merge`: the surrogate lines
   std::function<void(sensitivity::AnalysisOptions&)> distribute;  // `sensitivity`: MPI ranks and barrier
   TableBuilder build_table;  // `run --build-tables`: tables build + tables train into the store
+  std::function<void(commands::RunOptions&)> distribute_run;  // `run` under mpirun: ranks, collective builds
 };
 void add_fe_extensions(FeExtensions& x);  // app/fe/ or app/no_fe/, whichever CMake compiles
 const FeExtensions& fe_extensions();

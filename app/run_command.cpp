@@ -1,5 +1,5 @@
-// `vasotone run SCENARIO.toml [--full] [--table FILE | --tables DIR [--build-tables]] [--fallback full|error] [--out
-// DIR] [--json]`: a paper study on the slow time scale (issue 6), on the tables (fast) or the full FE model
+// `vasotone run SCENARIO.toml [--full] [--table FILE | --tables DIR [--build-tables [--build-grid GRID]]] [--fallback
+// full|error] [--out DIR] [--json]` (with --build-tables also under mpirun -np N): a paper study on the slow time scale (issue 6), on the tables (fast) or the full FE model
 // (runtime/commands/run_command.h).
 #include <iostream>
 
@@ -23,6 +23,8 @@ void register_run(CLI::App& app) {
       ->check([](const std::string& v) { return v.empty() ? std::string("an empty folder name") : std::string(); });
   sub->add_flag("--build-tables", ro.build_tables,
                 "build the missing tables of the active segments into the store first (minutes each)");
+  sub->add_option("--build-grid", ro.build_grid,
+                  "the grid file of --build-tables' builds (default: the store's, pipelines/grids/fast.toml)");
   add_choice_option<Fallback>(sub, "--fallback", ro.fallback,
                               "when the table does not cover a query: full (solve it) or error");
   sub->add_option("--out", ro.out_dir, "output directory (default: out/<scenario name>)");
@@ -35,7 +37,9 @@ void register_run(CLI::App& app) {
     o.note = note_sink(c->common);
     o.notify = [](const std::string& line) { std::cerr << "vasotone: " << printable_message(line) << "\n"; };
     o.progress = stderr_line;
+    if (fe_extensions().distribute_run) fe_extensions().distribute_run(o);  // ranks under mpirun
     const commands::RunResult r = commands::run_study(o);
+    if (r.helper_rank) return;  // rank > 0 under mpirun: rank 0 reports
     emit(c->common, commands::run_json(r), commands::run_text(r));
     if (!r.scenario.complete) {
       std::cerr << "vasotone: run incomplete: " << printable_message(r.scenario.failure) << "\n";

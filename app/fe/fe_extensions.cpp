@@ -25,6 +25,7 @@ void add_fe_extensions(FeExtensions& x) {
   x.full_factory = offline::full_local_model_factory();
   x.finish_merged_table = [](table::TableData& t) { offline::refine_surrogate_lines(t); };
   x.build_table = offline::store_table_builder(stderr_line);
+  x.distribute_run = [](commands::RunOptions& o) { offline::distribute_run(o, stderr_line); };
   x.distribute = [](sensitivity::AnalysisOptions& ao) {
     std::shared_ptr<offline::Communicator> comm = offline::world_communicator();  // serial unless under mpirun
     ao.rank = comm->rank();

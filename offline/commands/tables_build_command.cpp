@@ -53,7 +53,7 @@ TablesBuildResult run_tables_build(const TablesBuildOptions& o) {
   const Parameters p = load_with_grid(o.input, g);
   const std::string out = store_file(o.out, o.tables, p);
   require_writable_file(out, "tables build: --out");  // before any point is computed
-  auto comm = offline::world_communicator();
+  const std::shared_ptr<offline::Communicator> comm = o.comm ? o.comm : offline::world_communicator();
   offline::BuildOptions bo;
   bo.out = out;
   bo.fresh = o.fresh;

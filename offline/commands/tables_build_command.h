@@ -2,12 +2,14 @@
 // `vasotone tables build [GRID.toml] [--out FILE.h5 | --tables DIR] [--shard K/N] [--fresh]` (also under mpirun -np N)
 // and `vasotone tables train [GRID] [--table FILE | --tables DIR]` (without a file: the table store's, by hash): the table commands that run the full FE model (docs/tables.md; the
 // others are runtime/commands/tables_command.h). app/fe/tables_build_command.cpp binds the options and prints.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/json.h"
 #include "common/table/table_io.h"
 #include "offline/tables/builder.h"
+#include "offline/tables/parallel.h"
 #include "runtime/commands/command_input.h"
 #include "runtime/reduced/reduced_transient_data.h"
 
@@ -25,6 +27,7 @@ struct TablesBuildOptions {
   std::string shard;   // K/N; empty: every point
   bool fresh = false;  // discard checkpoints of an earlier run instead of resuming
   LineSink log;        // progress lines (every rank's own)
+  std::shared_ptr<offline::Communicator> comm;  // the ranks that share the points; null: world_communicator()
 };
 
 struct TablesBuildResult {

@@ -1,7 +1,9 @@
 // Serial and MPI communicators for the table builder (offline/tables/parallel.h).
 #include "offline/tables/parallel.h"
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "common/errors.h"
 
@@ -85,7 +87,17 @@ class Mpi final : public Communicator {
   }
   int rank() const override { return rank_; }
   int size() const override { return size_; }
-  void barrier() override { MPI_Barrier(MPI_COMM_WORLD); }
+  // A barrier that sleeps while it waits: Open MPI's MPI_Barrier polls, and a rank that waits (for rank 0's
+  // training in `run --build-tables`, for the last points of a build) would take a core from the one still working.
+  void barrier() override {
+    MPI_Request request = MPI_REQUEST_NULL;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (done) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
   bool all(bool ok) override {
     int in = ok ? 1 : 0, out = 0;
     MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);

@@ -87,7 +87,7 @@ std::unique_ptr<LocalModel> segment_table_model(const std::string& segment, cons
     return make_table_local_model(sp, own);
   };
   if (const std::string found = store.find(hash); !found.empty()) return table_model(found);
-  const std::string grid = default_store_grid();
+  const std::string grid = o.build_grid.empty() ? default_store_grid() : o.build_grid;
   const double serial = estimated_build_minutes(grid, 1), two = estimated_build_minutes(grid, 2);
   const std::string estimate =
       serial > 0 ? fmt::format("about {:.0f} min on an idle 2-core machine, {:.0f} min with `mpirun -np 2` for the "
@@ -148,9 +148,29 @@ void check_study_size(const RunOptions& o, const Parameters& p, const Network& n
                     "of results; give --allow-long to run it anyway",
                     steps, static_cast<int>(segments), seconds / 3600, bytes / (1 << 30)));
 }
+
+// The options as a rank > 0 of an MPI launch uses them: no lines, no outputs (it helps build the tables).
+RunOptions helper_rank_options(RunOptions o) {
+  o.note = o.notify = o.progress = nullptr;
+  o.write_outputs = false;
+  return o;
+}
+
+void check_build_options(const RunOptions& o) {
+  if (o.build_tables && (o.full || !o.table.empty()))
+    throw InputError(std::string("--build-tables builds the table store's missing tables: it has no effect with ") +
+                     (o.full ? "--full" : "--table"));
+  if (!o.build_grid.empty() && !o.build_tables) throw InputError("--build-grid: it has no effect without --build-tables");
+  if (!o.build_grid.empty()) table::read_grid_file(o.build_grid);  // a bad grid named before anything runs
+  if (o.ranks > 1 && !o.build_tables)
+    throw InputError(fmt::format("run: started by an MPI launcher ({} ranks), which only --build-tables uses (the "
+                                 "ranks share the missing tables' points); give --build-tables or run it without mpirun",
+                                 o.ranks));
+}
 }  // namespace
 
-RunResult run_study(const RunOptions& o) {
+RunResult run_study(const RunOptions& given) {
+  const RunOptions o = given.rank > 0 ? helper_rank_options(given) : given;
   std::vector<std::string> configs;
   if (!o.input.config.empty()) configs.push_back(o.input.config);
   configs.push_back(o.scenario);
@@ -165,9 +185,7 @@ RunResult run_study(const RunOptions& o) {
   lo.fallback = o.fallback;
   lo.full_factory = o.full_factory;
   lo.notify = [&o](const std::string& line) { say(o.notify, line); };
-  if (o.build_tables && (o.full || !o.table.empty()))
-    throw InputError(std::string("--build-tables builds the table store's missing tables: it has no effect with ") +
-                     (o.full ? "--full" : "--table"));
+  check_build_options(o);
   if (o.full && !lo.full_factory)
     throw InputError("--full: this vasotone was built without the FE model (VASOTONE_WITH_FE=OFF)");
   const TableStore store(o.tables.empty() ? default_table_store() : o.tables);
@@ -184,6 +202,10 @@ RunResult run_study(const RunOptions& o) {
   // The local models are made before anything is printed, so an unusable table (--fallback error) is a
   // one-line input error; run_scenario gets them back, segment by segment.
   std::vector<std::unique_ptr<LocalModel>> made = first_local_models(p, net, make_local);
+  if (o.rank > 0) {  // its part of the table builds is done
+    res.helper_rank = true;
+    return res;
+  }
   std::size_t next = 0;
   const SegmentModelFactory models = [&](const std::string& segment, const Parameters& sp) {
     return next < made.size() && made[next] ? std::move(made[next++]) : make_local(segment, sp);

@@ -24,6 +24,11 @@ struct RunOptions {
   bool full = false;             // the full FE local model at every evaluation (needs full_factory)
   bool build_tables = false;     // build a missing table of a segment into the store first (needs build_table)
   TableBuilder build_table;      // empty without the FE model
+  std::string build_grid;        // the grid of those builds; empty: the store's (default_store_grid)
+  // Under an MPI launcher (offline::distribute_run): this process's rank and the number of ranks. The ranks share
+  // --build-tables' builds (required then); rank > 0 stops once every segment has its local model (no run, no
+  // outputs, no lines: RunResult::helper_rank), rank 0 runs the study.
+  int rank = 0, ranks = 1;
   bool allow_long = false;       // run a study estimated at over an hour or 4 GiB anyway
   bool write_outputs = true;     // false: no out/ folder, checkpoints or results files (the Python module)
   bool own_signals = true;       // SIGINT / SIGTERM handlers for the run; false: stop on interrupt_requested()
@@ -39,6 +44,7 @@ struct RunResult {
   ScenarioResult scenario;
   RunOutputPaths paths;  // results.h5 + slow.csv (or the -incomplete pair)
   int signal = 0;        // SIGINT / SIGTERM that stopped the run, 0 if none
+  bool helper_rank = false;  // rank > 0 of an MPI launch: it helped build the tables and ran nothing
   // 0 complete; 128 + signal when interrupted; 2 when bad input stopped it mid-run; 1 otherwise.
   int exit_code() const;
 };

@@ -88,6 +88,50 @@ TEST_CASE("tables build: serial and mpirun -np 2 give identical datasets") {
   fs::remove_all(dir);
 }
 
+// `mpirun -np 2 vasotone run --build-tables`: the two ranks build the segment's missing table (points shared, the
+// training on rank 0), rank 0 alone runs the study and writes its outputs; the serial run on that table agrees.
+TEST_CASE("run --build-tables under mpirun -np 2: the ranks build the table, rank 0 runs the study") {
+  if (!mpi_ready()) {
+    WARN("skipped: this vasotone has no MPI or mpirun is missing");
+    return;
+  }
+  const std::string dir = testing::temp_dir("cli_mpi_run");
+  const std::string grid = dir + "/grid.toml";
+  std::ofstream(grid) << kGrid << "[training]\nchemistry_pressures_mmHg = [110]\nmechanics_pressures_mmHg = [110]\n"
+                      << "schedules = [0]\n";
+  fs::create_directories(dir + "/store");
+  const std::string basal = std::string(VASOTONE_SOURCE_DIR) + "/pipelines/scenarios/basal.toml";
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string cmd = "mpirun -np 2 " + std::string(VASOTONE_BINARY) + " run " + basal + " --tables " + dir +
+                          "/store --build-tables --build-grid " + grid + kTableSets + " --out " + dir + "/mpi > " +
+                          dir + "/mpi.log 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream log(dir + "/mpi.log");
+  std::stringstream ss;
+  ss << log.rdbuf();
+  const std::string text = ss.str();
+  INFO(text);
+  CHECK(text.find("MPI, 2 ranks") != std::string::npos);
+  const auto count = [&](const std::string& needle) {
+    int n = 0;
+    for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+    return n;
+  };
+  CHECK(count("scenario 'basal': tau_b") == 1);  // one rank reported
+  CHECK(count("tables train: healthy") == 1);    // one rank trained
+  const Run serial = run("run " + basal + " --tables " + dir + "/store --fallback error" + kTableSets + " --out " + dir +
+                         "/serial");
+  REQUIRE(serial.status == 0);
+  std::ifstream a(dir + "/mpi/slow.csv"), b(dir + "/serial/slow.csv");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  CHECK(!sa.str().empty());
+  CHECK(sa.str() == sb.str());
+  fs::remove_all(dir);
+}
+
 TEST_CASE("tables build: killed mid-way and restarted, it ends with the uninterrupted table") {
   const std::string dir = testing::temp_dir("cli_kill");
   const std::string grid = write_grid(dir);

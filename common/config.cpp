@@ -14,6 +14,12 @@ namespace vasotone {
 
 namespace {
 
+// A segment's length_cm not given on a network file: the file's vessel_length answers, so the canonical text and
+// the JSON leave the key out (re-reading them gives the same default).
+bool length_from_file(const NetworkParams& net, const SegmentParams& seg, const std::string& key) {
+  return key == "length_cm" && !net.file.empty() && !seg.length_given;
+}
+
 std::string local_sections_text() {
   std::string out;
   for (const auto& sec : local_model_sections()) out += (out.empty() ? "" : ", ") + sec;
@@ -74,6 +80,7 @@ void apply_segment(SegmentParams& seg, const toml::table& t, const std::string& 
       throw InputError(where + "." + sanitised_excerpt(key) + ": unknown key (known: " + key_names(keys) +
                        ", local, and tables of the local-model sections " + local_sections_text() + ")");
     set_key(*s, node, where + "." + key);
+    if (key == "length_cm") seg.length_given = true;
   }
 }
 
@@ -181,6 +188,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
     const KeySpec* s = find_key(keys, parts[3]);
     if (!s) throw InputError(where + ": unknown key '" + parts[3] + "' (known: " + key_names(keys) + ")");
     set_key(*s, node, "--set " + path);
+    if (parts[3] == "length_cm") it->second.length_given = true;
     return;
   }
   if (parts.size() != 2) throw InputError(where + ": expected section.key=value");
@@ -306,7 +314,8 @@ Json parameters_to_json(const Parameters& p_in) {
       Json segs = Json::object();
       for (auto& [sname, seg] : p.network.segments) {
         Json js = Json::object();
-        for (const auto& k : describe_segment(seg)) js[k.name] = key_json(k);
+        for (const auto& k : describe_segment(seg))
+          if (!length_from_file(p.network, seg, k.name)) js[k.name] = key_json(k);
         if (!seg.local.empty()) js["local"] = Json(seg.local);
         if (!seg.local_overrides.empty()) {
           Json ov = Json::array();
@@ -343,7 +352,8 @@ std::string parameters_canonical(const Parameters& p_in, const std::vector<std::
     if (name == "network")
       for (auto& [sname, seg] : p.network.segments) {
         for (const auto& k : describe_segment(seg))
-          out += "network.segments." + sname + "." + k.name + "=" + key_text(k) + "\n";
+          if (!length_from_file(p.network, seg, k.name))
+            out += "network.segments." + sname + "." + k.name + "=" + key_text(k) + "\n";
         if (!seg.local.empty()) out += "network.segments." + sname + ".local=\"" + seg.local + "\"\n";
         for (const auto& a : seg.local_overrides) out += "network.segments." + sname + "." + a + "\n";
       }

@@ -111,6 +111,8 @@ double NetworkParams::file_pressure_unit() const {
 
 double NetworkParams::file_flow_unit() const { return file_units == NetworkFileUnits::Si ? 1.0 : units::mL_per_s; }
 
+double NetworkParams::file_length_unit() const { return file_units == NetworkFileUnits::Si ? 1.0 : units::cm; }
+
 void IntegrationParams::describe(KeyList& k) {
   k.choice("method", method,
          "fast-time integrator: SUNDIALS CVODE BDF, backward Euler (the paper's), fixed-step L-stable SDIRK3, or "

@@ -49,6 +49,9 @@ struct SegmentParams {
   double compliance = 0.0;   // m^3/Pa (passive segments)
   bool active = false;       // A(p) from the local model (Eq. 27 surrogate or tables)
   double length = 0.30;      // l_s, m (active segments)
+  // length_cm was given (config or --set). On a network file an active vessel without it takes the file's own
+  // vessel_length (runtime/global/file_network.h), and the canonical text and JSON leave the key out.
+  bool length_given = false;
   Pathology pathology = Pathology::Healthy;  // "healthy" | "calcified" (active segments)
   // The segment's own artery (active segments; docs/arteries.md): a TOML file of local-model sections
   // (local_model_sections()) applied over the run's parameters, then the inline overrides
@@ -71,6 +74,7 @@ struct NetworkParams {
   // Pa per file pressure unit and m^3/s per file flow unit (time is in s in every choice).
   double file_pressure_unit() const;
   double file_flow_unit() const;
+  double file_length_unit() const;  // m per file length unit (vessel_length): cm unless SI (1 mL = 1 cm^3)
   std::map<std::string, SegmentParams> segments = default_segments();
   static std::map<std::string, SegmentParams> default_segments();  // Table 3 / Sect. 2.4.2
   void describe(KeyList& k);   // scalar keys only; segments are [network.segments.NAME] tables

@@ -14,6 +14,7 @@
 #include "common/input_file.h"
 #include "common/newton.h"
 #include "common/sparse_direct.h"
+#include "common/text.h"
 #include "runtime/global/network.h"
 #include "runtime/network/active_vessel.h"
 #include "runtime/network/factory.h"
@@ -47,6 +48,7 @@ double FileInflow::flow(double t) const {
 struct FileNetwork::Built {
   nw::NetworkFile file;
   std::vector<nw::ActiveVessel*> active;  // FileNetwork::active_ order
+  std::vector<double> lengths;            // their lengths (m): length_cm, else the file's vessel_length
   double k = 1.0, a = 1.0;
   // Radau IIA on this model, kept across periodic solves with its factorisations (one per step size: the output
   // step and the pieces split at the inflow's kinks, which recur every beat); remade when the step changes.
@@ -311,13 +313,15 @@ class BeatRunner {
 
 FileNetwork::FileNetwork(const Parameters& p)
     : path_(p.network.file), viscosity_(p.blood.viscosity), u_p_(p.network.file_pressure_unit()),
-      u_q_(p.network.file_flow_unit()) {
+      u_q_(p.network.file_flow_unit()), u_l_(p.network.file_length_unit()) {
   text_ = read_bounded_file(path_, "network.file", nw::kMaxFileBytes);
   for (const auto& [name, seg] : p.network.segments) {
     active_.push_back(name);
     length_.push_back(seg.length);
+    length_given_.push_back(seg.length_given);
   }
   built_ = build(1.0, 1.0);
+  length_ = built_->lengths;
   const nw::NetworkModel& m = *built_->file.model;
   period0_ = m.period();
   for (const auto& e : m.elements())
@@ -336,6 +340,7 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
   std::map<std::string, std::size_t> wanted;
   for (std::size_t i = 0; i < active_.size(); ++i) wanted[active_[i]] = i;
   std::vector<bool> found(active_.size(), false);
+  b->lengths = length_;
   const nw::BlockMaker maker = [&](nw::BlockValues& v) -> std::unique_ptr<nw::Element> {
     const auto it = wanted.find(v.block());
     if (it == wanted.end()) return nullptr;
@@ -345,7 +350,14 @@ std::unique_ptr<FileNetwork::Built> FileNetwork::build(double k, double a) const
                        "; only a vessel of type BloodVessel or BloodVesselCRL can be active");
     (void)v.scalar("R_poiseuille", nw::Sign::NonNegative);  // replaced by R(p), C(p)
     (void)v.scalar("C", 0.0, nw::Sign::NonNegative);
-    std::map<std::string, nw::BlockValue> values = {{"length_m", {{length_[it->second]}}},
+    double& length = b->lengths[it->second];
+    if (!length_given_[it->second] && v.vessel_length()) {  // the file's own length unless length_cm is given
+      if (!(*v.vessel_length() > 0))
+        throw InputError(key + ": the file's vessel_length of '" + v.block() + "' is " +
+                         text::short_number(*v.vessel_length()) + ", not a length; give length_cm");
+      length = *v.vessel_length() * u_l_;
+    }
+    std::map<std::string, nw::BlockValue> values = {{"length_m", {{length}}},
                                                     {"viscosity_Pa_s", {{viscosity_}}},
                                                     {"L", {{v.scalar("L", 0.0, nw::Sign::NonNegative)}}},
                                                     {"stenosis_coefficient", {{v.scalar("stenosis_coefficient", 0.0)}}},

@@ -67,7 +67,9 @@ class FileNetwork {
   ~FileNetwork();
 
   const std::vector<std::string>& active() const { return active_; }  // p.network.segments order
-  const std::vector<double>& lengths() const { return length_; }      // their lengths l (m), same order
+  // Their lengths l (m), same order: length_cm where given, else the file's vessel_length (file units), else
+  // geometry.length_cm.
+  const std::vector<double>& lengths() const { return length_; }
   const std::string& path() const { return path_; }
   double period() const { return period0_; }  // the file's cardiac period T_0
   // The file's inflow at heart rate f (Hz), held as heart.held_constant says.
@@ -88,7 +90,8 @@ class FileNetwork {
   std::string path_, text_;
   std::vector<std::string> active_;
   std::vector<double> length_;
-  double viscosity_, u_p_, u_q_, period0_ = 1.0;
+  std::vector<bool> length_given_;  // length_cm given; else the file's vessel_length, if any, is the length
+  double viscosity_, u_p_, u_q_, u_l_, period0_ = 1.0;
   std::vector<network::TimeSeries> inflows_;  // the FLOW boundary conditions' Q(t), file units
   mutable std::mutex mutex_;
   mutable std::unique_ptr<Built> built_;

@@ -4,6 +4,7 @@
 // key left over an error (`_`-prefixed comment keys are dropped by the reader). Messages name the block, its kind
 // and the key: "block 'OUT' (RCR): key 'Rd' must be >= 0, got -1".
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ class BlockValues {
   TimeSeries series(const std::string& key, Sign sign = Sign::Any);
   // InputError naming the first key no constructor asked for.
   void finish() const;
+  // A vessel's `vessel_length` (file units), when the file gives one: not a value of the element (no element
+  // reads it; a study's active vessel takes it as its default length, runtime/global/file_network.h).
+  void set_vessel_length(double length) { vessel_length_ = length; }
+  std::optional<double> vessel_length() const { return vessel_length_; }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 
  private:
@@ -43,6 +48,7 @@ class BlockValues {
   std::string block_, kind_;
   std::map<std::string, BlockValue> values_;
   std::set<std::string> used_;
+  std::optional<double> vessel_length_;
 };
 
 }  // namespace vasotone::network

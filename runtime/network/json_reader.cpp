@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -98,8 +99,9 @@ BlockValues block_values(const json* obj, const std::string& name, const std::st
 
 std::unique_ptr<Element> make_block(const json* values, const std::string& name, const std::string& kind,
                                     const std::string& where, Category want, const char* section,
-                                    const BlockMaker& maker) {
+                                    const BlockMaker& maker, std::optional<double> vessel_length = {}) {
   BlockValues v = block_values(values, name, kind, where);
+  if (vessel_length) v.set_vessel_length(*vessel_length);
   std::unique_ptr<Element> e = maker ? maker(v) : nullptr;
   if (e)
     v.finish();
@@ -184,9 +186,11 @@ void read_vessels(const json& vessels, NetworkModel& m, std::map<long, std::stri
     if (ids.count(id))
       throw InputError(w + ": key 'vessel_id' " + std::to_string(id) + " is also vessel '" + ids[id] + "'");
     ids[id] = name;
-    if (v.contains("vessel_length")) number(v["vessel_length"], w, "vessel_length");
+    std::optional<double> length;
+    if (v.contains("vessel_length")) length = number(v["vessel_length"], w, "vessel_length");
     const std::string kind = text(member(v, "zero_d_element_type", w), w, "zero_d_element_type");
-    m.add(make_block(&member(v, "zero_d_element_values", w), name, kind, w, Category::Vessel, "vessels", maker));
+    m.add(make_block(&member(v, "zero_d_element_values", w), name, kind, w, Category::Vessel, "vessels", maker,
+                     length));
     if (!v.contains("boundary_conditions")) continue;
     const json& bc = v["boundary_conditions"];
     require_object(bc, w + ": boundary_conditions");

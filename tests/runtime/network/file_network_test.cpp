@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -150,6 +151,7 @@ TEST_CASE("network file: paper.json written in SI and in cgs units gives the sam
       auto& e = v["zero_d_element_values"];
       e["R_poiseuille"] = e["R_poiseuille"].get<double>() * P / V;
       e["C"] = e["C"].get<double>() * V / P;
+      if (volume_unit_m3 == 1.0) v["vessel_length"] = v["vessel_length"].get<double>() * 0.01;  // cm -> m
     }
     for (auto& bc : j["boundary_conditions"]) {
       auto& values = bc["bc_values"];
@@ -204,4 +206,44 @@ TEST_CASE("network file: a heart-rate schedule on paper.json follows the TOML de
       CHECK(relative(a.lambda_a_media_mean, b.lambda_a_media_mean) < 1e-9);
     }
   }
+}
+
+// An active vessel without length_cm takes the file's vessel_length (file units: cm, m in SI); length_cm wins; the
+// canonical text leaves the default out, so that reading it back gives the same lengths.
+TEST_CASE("network file: an active vessel's length defaults to the file's vessel_length", "[network][file]") {
+  nlohmann::json j = nlohmann::json::parse(read_bounded_file(kPaper, "test", 64u << 20));
+  for (auto& v : j["vessels"])
+    if (v["vessel_name"] == "active") v["vessel_length"] = 15.0;
+  const std::string path = (std::filesystem::temp_directory_path() / "vasotone-paper-length.json").string();
+  std::ofstream(path) << j.dump();
+  const std::string file = "[network]\nfile = \"" + path + "\"\n[network.segments.active]\nactive = true\n";
+  const Parameters from_file = fixed_step(file);
+  CHECK(FileNetwork(from_file).lengths().at(0) == Approx(0.15).epsilon(1e-15));
+  const std::string canonical = parameters_canonical(from_file, {});
+  CHECK(canonical.find("network.segments.active.length_cm") == std::string::npos);
+  Parameters again;
+  std::istringstream lines(canonical);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty()) apply_override(again, line);
+  CHECK(FileNetwork(again).lengths().at(0) == Approx(0.15).epsilon(1e-15));
+
+  const Parameters given = fixed_step(file + "length_cm = 20\n");
+  CHECK(FileNetwork(given).lengths().at(0) == Approx(0.20).epsilon(1e-15));
+  CHECK(parameters_canonical(given, {}).find("network.segments.active.length_cm=20") != std::string::npos);
+  Parameters set = from_file;
+  apply_override(set, "network.segments.active.length_cm=25");
+  CHECK(FileNetwork(set).lengths().at(0) == Approx(0.25).epsilon(1e-15));
+
+  for (auto& v : j["vessels"])
+    if (v["vessel_name"] == "active") v["vessel_length"] = 0.0;
+  std::ofstream(path) << j.dump();
+  try {
+    FileNetwork bad(fixed_step(file));
+    FAIL("a vessel_length of 0 was accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()),
+               Catch::Contains("network.segments.active") && Catch::Contains("vessel_length") && Catch::Contains("length_cm"));
+  }
+  CHECK(FileNetwork(fixed_step(file + "length_cm = 20\n")).lengths().at(0) == Approx(0.20).epsilon(1e-15));
+  std::filesystem::remove(path);
 }

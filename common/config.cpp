@@ -274,6 +274,17 @@ void check_segment_arteries(const Parameters& p) {
   }
 }
 
+namespace {
+// An active segment without length_cm takes its own artery's geometry.length_cm (its `local` file and overrides
+// over the run's [geometry]), whatever order the config files and --set came in (before: the [geometry] value
+// in force when the segment was first named, so `--set geometry.length_cm` after the network had no effect). On a
+// network file the file's vessel_length comes first (runtime/global/file_network.h); this is its fallback.
+void resolve_segment_lengths(Parameters& p) {
+  for (auto& [name, seg] : p.network.segments)
+    if (seg.active && !seg.length_given) seg.length = segment_parameters(p, name).geometry.length;
+}
+}  // namespace
+
 std::string segment_artery(const SegmentParams& s) {
   std::string name = "default";
   if (!s.local.empty()) name = std::filesystem::path(s.local).stem().string();
@@ -297,6 +308,7 @@ Parameters load_parameters(const std::vector<std::string>& config_paths, const s
   try {
     validate(p);
     check_segment_arteries(p);
+    resolve_segment_lengths(p);
   } catch (const InputError& e) {  // a combination of keys is wrong: say where they came from
     if (origin.empty()) throw;
     throw InputError(origin + (overrides.empty() ? "" : " (with --set)") + ": " + e.what());

@@ -5,9 +5,12 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/units.h"
 #include "support/json_values.h"
 
 using namespace vasotone;
@@ -110,4 +113,28 @@ TEST_CASE("params: derived values and the effective set round-trip through JSON"
   const auto slope = vasotone_test::json_values(j, "endothelial_slope_nM_per_s_per_Pa");
   REQUIRE(slope.size() == 1);
   CHECK(slope[0].get<double>() == 75.0 * 90.0 / (5.5 + 90.0));
+}
+
+// An active segment without length_cm takes its own artery's geometry.length_cm, whatever order the inputs came in
+// (probe 2026-12-25, D4: `--set geometry.length_cm=10` after the default network had no effect).
+TEST_CASE("config: an active segment's length defaults to its artery's geometry.length_cm", "[config]") {
+  const auto length_cm = [](const std::vector<std::string>& configs, const std::vector<std::string>& sets) {
+    return load_parameters(configs, sets).network.segments.at("active").length / units::cm;
+  };
+  CHECK(length_cm({}, {}) == Approx(30).epsilon(1e-15));
+  CHECK(length_cm({}, {"geometry.length_cm=10"}) == Approx(10).epsilon(1e-15));
+  CHECK(length_cm({}, {"network.segments.active.geometry.length_cm=12"}) == Approx(12).epsilon(1e-15));
+  CHECK(length_cm({}, {"geometry.length_cm=10", "network.segments.active.length_cm=20"}) == Approx(20).epsilon(1e-15));
+  const std::string carotid = std::string(VASOTONE_SOURCE_DIR) + "/pipelines/arteries/common-carotid.toml";
+  CHECK(length_cm({}, {"network.segments.active.local=\"" + carotid + "\""}) == Approx(10).epsilon(1e-15));
+  // A preset's [geometry] applied before the file that lists the segments.
+  const std::string preset = "/tmp/vasotone_config_test_length_preset.toml",
+                    network = "/tmp/vasotone_config_test_length_network.toml";
+  std::ofstream(preset) << "[geometry]\nlength_cm = 7\n";
+  std::ofstream(network) << "[network.segments.a]\nfrom = \"heart\"\nto = \"j\"\nresistance_mmHg_s_per_mL = 0.1\n"
+                            "compliance_mL_per_mmHg = 0.5\n[network.segments.active]\nfrom = \"j\"\nto = \"venous\"\n"
+                            "active = true\n";
+  CHECK(length_cm({preset, network}, {}) == Approx(7).epsilon(1e-15));
+  std::remove(preset.c_str());
+  std::remove(network.c_str());
 }

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace vasotone {
 
@@ -230,7 +231,10 @@ void ChemistryParams::describe(KeyList& k) {
          "MODEL.md §1");
   k.choice("diffusion_configuration", diffusion_configuration,
          "diffusion in the current (J C^-1, Eq. 22) or reference configuration", "MODEL.md §2");
-  k.real("time_step_s", time_step, 1.0, "internal time step of slow-time chemistry transients", "vasotone").positive();
+  // Bounds: below 1 ms the substeps of a slow step (minutes) run into the millions (probe 2026-12-25, D1: 1e-8
+  // overflowed the int substep count and ran one 30-s step), above an hour they are no transient.
+  k.real("time_step_s", time_step, 1.0, "internal time step of slow-time chemistry transients", "vasotone")
+      .range(1e-3, 3600);
   k.integer("intima_sublayers", intima_sublayers,
             "graded sub-layers the chemistry mesh puts into the first media element row (1 = none): the fast "
             "NO-ROS mode makes a ~4 um layer at the intima that the mechanics mesh does not resolve",
@@ -344,9 +348,9 @@ void CouplingParams::describe(KeyList& k) {
       .range(0, 1000);
   k.real("reduced_chemistry_time_step_s", reduced_chemistry_time_step, 1.0,
          "table path: largest substep of the reduced transient chemistry (backward Euler, then BDF2); 0: "
-         "chemistry.time_step_s",
+         "chemistry.time_step_s (else at least 1 ms)",
          "vasotone (docs/benchmarks.md)")
-      .non_negative();
+      .range(0, 3600);
 }
 
 void ScenarioParams::describe(KeyList& k) {
@@ -516,6 +520,9 @@ void validate(const Parameters& p) {
   // CVODE's beat map is only accurate to about its relative tolerance: a periodic tolerance below it makes the
   // cycle-to-cycle change stall at the integrator's noise (measured: rtol 1e-6 with periodic_tolerance 1e-7 never
   // converges, 1e-6 needs 38 beats instead of 5). The fixed-step integrators have a smooth beat map.
+  if (p.coupling.reduced_chemistry_time_step > 0 && p.coupling.reduced_chemistry_time_step < 1e-3)
+    throw InputError("coupling.reduced_chemistry_time_step_s = " + text::short_number(p.coupling.reduced_chemistry_time_step) +
+                     ": 0 (chemistry.time_step_s) or at least 0.001 s (below it a slow step takes millions of substeps)");
   const bool cvode = p.integration.method == IntegrationMethod::Cvode;
   if (cvode && p.integration.periodic_tolerance < p.integration.relative_tolerance)
     throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +

@@ -10,6 +10,7 @@
 #include <Eigen/SparseLU>
 #include <Eigen/UmfPackSupport>
 
+#include "common/substeps.h"
 #include "common/errors.h"
 #include "common/polygon.h"
 #include "common/stopwatch.h"
@@ -671,7 +672,7 @@ ChemSolveReport WallReactionDiffusion::advance(ChemTransient& s, double t_end, d
   ChemSolveReport total;
   const double span = t_end - s.t;
   if (span <= 1e-12 * std::max(1.0, std::abs(t_end))) return total;
-  const int nsteps = static_cast<int>(std::ceil(span / h_max - 1e-9));
+  const int nsteps = substep_count(span, h_max, "chemistry (chemistry.time_step_s)");
   const double h = span / nsteps;
   for (int k = 0; k < nsteps; ++k) {
     const ChemSolveReport r = step(s, h);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/substeps.h"
 #include "common/errors.h"
 #include "common/stopwatch.h"
 #include "common/tone_maps.h"
@@ -176,7 +177,7 @@ ChemCouplingReport WallChemistry::advance(double t_end, const StepObserver& obse
     I.deform(I.lambda_a(), rep);
     ++rep.iterations;
     const double span = t_next - I.tr.t;
-    const int n = std::max(1, static_cast<int>(std::ceil(span / h_max - 1e-9)));
+    const int n = substep_count(span, h_max, "chemistry (chemistry.time_step_s)");
     const double h = span / n;
     for (int k = 0; k < n; ++k) {
       const auto t0 = Clock::now();

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "common/substeps.h"
 #include "common/errors.h"
 #include "common/newton.h"
 
@@ -141,7 +142,7 @@ ReducedStepReport ReducedChemistry::advance(ReducedChemistryState& s, double n_e
   if (!(dt > 0) || !(h_max > 0)) throw InputError("reduced chemistry: dt and h_max must be > 0");
   const int ru = B_.r_u(), rv = B_.r_v();
   if (s.a.size() != ru || s.b.size() != rv) throw InputError("reduced chemistry: state does not fit the basis");
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-9)));
+  const int n = substep_count(dt, h_max, "reduced chemistry (coupling.reduced_chemistry_time_step_s)");
   const double h = dt / n, n0 = s.no_ratio;
   Eigen::VectorXd y(ru + rv), y_prev;
   y << s.a, s.b;

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/substeps.h"
 #include "common/units.h"
 #include "support/json_values.h"
 
@@ -137,4 +138,18 @@ TEST_CASE("config: an active segment's length defaults to its artery's geometry.
   CHECK(length_cm({preset, network}, {}) == Approx(7).epsilon(1e-15));
   std::remove(preset.c_str());
   std::remove(network.c_str());
+}
+
+// Probe 2026-12-25, D1: a tiny chemistry substep overflowed the int substep count (one 30-s step ran instead).
+TEST_CASE("config: the chemistry time steps are bounded, and a substep count beyond 10^8 is refused", "[config]") {
+  CHECK_THAT(error_of_set("chemistry.time_step_s=1e-8"), Catch::Contains("chemistry.time_step_s"));
+  CHECK_THAT(error_of_set("coupling.reduced_chemistry_time_step_s=1e-8"),
+             Catch::Contains("coupling.reduced_chemistry_time_step_s") && Catch::Contains("0.001"));
+  CHECK(error_of_set("coupling.reduced_chemistry_time_step_s=0").empty());
+  CHECK(error_of_set("chemistry.time_step_s=0.001").empty());
+  CHECK(substep_count(60, 30, "x") == 2);
+  CHECK(substep_count(60, 7, "x") == 9);
+  CHECK(substep_count(1e-12, 30, "x") == 1);
+  CHECK_THROWS_WITH(substep_count(1e9, 1e-3, "chemistry (chemistry.time_step_s)"),
+                    Catch::Contains("chemistry.time_step_s") && Catch::Contains("10^8"));
 }

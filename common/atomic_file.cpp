@@ -1,4 +1,5 @@
 // common/atomic_file.h
+#include "common/input_file.h"
 #include "common/atomic_file.h"
 
 #include <fcntl.h>
@@ -109,6 +110,7 @@ int share_folder_lock(const std::string& dir, const std::string& what) {
 }  // namespace
 
 void require_regular_target(const std::string& path, const std::string& what) {
+  check_file_name(path, what);
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return;  // missing (or unreachable: creating the temporary will say why)
   if (!S_ISREG(st.st_mode))
@@ -240,6 +242,7 @@ void require_writable_directory(const std::string& dir, const std::string& what)
 }
 
 void require_writable_file(const std::string& path, const std::string& what) {
+  check_file_name(path, what);
   const std::string dir = folder_of(path);
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw IoError(what + ": the folder '" + dir + "' does not exist");

@@ -285,6 +285,14 @@ void resolve_segment_lengths(Parameters& p) {
 }
 }  // namespace
 
+void check_segment_pathologies(const Parameters& p) {
+  for (const auto& [name, seg] : p.network.segments)
+    if (seg.active && seg.pathology != Pathology::Calcified && segment_parameters(p, name).calcification.enabled)
+      throw InputError("network.segments." + name +
+                       ": calcification.enabled = true has no effect on a study, where each active segment's "
+                       "pathology decides: give network.segments." + name + ".pathology = \"calcified\"");
+}
+
 std::string segment_artery(const SegmentParams& s) {
   std::string name = "default";
   if (!s.local.empty()) name = std::filesystem::path(s.local).stem().string();

@@ -21,6 +21,9 @@ Parameters segment_parameters(const Parameters& p, const std::string& segment);
 // segment_parameters of every segment that names an artery (and refuses one on a passive segment): what
 // load_parameters checks after validate().
 void check_segment_arteries(const Parameters& p);
+// A study's local models calcify by segment: InputError when a segment's own parameters (segment_parameters) set
+// calcification.enabled = true on a segment whose pathology is healthy (probe 2026-12-25, D3: it was ignored).
+void check_segment_pathologies(const Parameters& p);
 // The artery of a segment for reports: its file's stem ("common-carotid"), or "default" (the run's parameters),
 // with "+ N override(s)" when it has inline overrides.
 std::string segment_artery(const SegmentParams& s);

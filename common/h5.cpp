@@ -1,4 +1,5 @@
 // common/h5.h
+#include "common/input_file.h"
 #include "common/h5.h"
 
 #include <algorithm>
@@ -350,6 +351,7 @@ Dataset Group::write_strings(const std::string& name, const std::vector<std::str
 
 // ---- File ------------------------------------------------------------------------------------------
 File File::open(const std::string& path, Mode mode, Report report, const std::string& failure, hid_t fapl) {
+  check_file_name(path, "HDF5 file");
   if (report.prefix.empty()) report.prefix = path + ": ";
   Handle f(H5Fopen(path.c_str(), mode == Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, fapl), H5Fclose);
   if (!f.ok()) {
@@ -360,6 +362,7 @@ File File::open(const std::string& path, Mode mode, Report report, const std::st
 }
 
 File File::create(const std::string& path, Report report, const std::string& failure, hid_t fapl) {
+  check_file_name(path, "HDF5 file");
   if (report.prefix.empty()) report.prefix = path + ": ";
   const Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   Handle f(fcpl.ok() ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl) : -1, H5Fclose);

@@ -24,7 +24,14 @@ InputError too_large(const std::string& path, const std::string& what, std::size
 }
 }  // namespace
 
+void check_file_name(const std::string& path, const std::string& what) {
+  if (path.find('\0') != std::string::npos)
+    throw InputError(what + " '" + printable_message(path.substr(0, path.find('\0'))) +
+                     "...': the file name contains a NUL byte");
+}
+
 std::string read_bounded_file(const std::string& path, const std::string& what, std::size_t max_bytes) {
+  check_file_name(path, what);
   // Opened without blocking (a FIFO swapped in after a stat would block an ordinary open), then the opened
   // file itself is checked: only a regular file is read.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);

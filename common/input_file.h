@@ -15,6 +15,9 @@ inline constexpr std::size_t kMaxCsvBytes = 64u << 20;        // inflow waveform
 inline constexpr std::size_t kMaxCheckpointBytes = 1u << 30;  // sensitivity checkpoints (2^26 runs x outputs)
 inline constexpr int kMaxTomlDepth = 32;                      // nesting of tables, arrays and inline tables
 
+// InputError "`what`: the file name contains a NUL byte" if it does: the system calls would read the name up to it,
+// another file (probe 2026-12-25, D10: a config's "p.json\u0000junk", a Python string with "\0").
+void check_file_name(const std::string& path, const std::string& what);
 // The whole file; InputError "`what` 'path': ..." if missing, not a regular file, larger than max_bytes, or
 // unreadable.
 std::string read_bounded_file(const std::string& path, const std::string& what, std::size_t max_bytes);

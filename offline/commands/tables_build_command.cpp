@@ -26,6 +26,9 @@ namespace {
 // The grid a build without GRID uses, and the store's file for the parameters of a build without --out / --table.
 std::string grid_or_default(const std::string& grid) { return grid.empty() ? default_store_grid() : grid; }
 std::string store_file(const std::string& given, const std::string& store, const Parameters& p) {
+  if (!given.empty() && !store.empty())  // probe 2026-12-25, D9
+    throw InputError("--tables names the store for a table without a file name: it has no effect with a file (" + given +
+                     ")");
   if (!given.empty()) return given;
   return TableStore(store.empty() ? default_table_store() : store).path_for(table::parameter_hash(p));
 }

@@ -157,6 +157,8 @@ RunOptions helper_rank_options(RunOptions o) {
 }
 
 void check_build_options(const RunOptions& o) {
+  if (!o.table.empty() && !o.tables.empty())  // probe 2026-12-25, D9: --tables was dropped silently
+    throw InputError("--table FILE answers every segment: it has no effect with --tables (give one of them)");
   if (o.build_tables && (o.full || !o.table.empty()))
     throw InputError(std::string("--build-tables builds the table store's missing tables: it has no effect with ") +
                      (o.full ? "--full" : "--table"));
@@ -177,6 +179,7 @@ RunResult run_study(const RunOptions& given) {
   RunResult res;
   res.parameters = load_parameters(configs, o.input.sets);
   const Parameters& p = res.parameters;
+  check_segment_pathologies(p);
   Network net(p);  // topology errors before anything runs
   check_study_size(o, p, net);
 

@@ -1,6 +1,6 @@
 #pragma once
 // Shape-preserving piecewise cubic Hermite interpolation (PCHIP), shared by the table builder's surrogate-line
-// refinement (offline/tables) and the runtime's table interpolation (runtime/local_model_table).
+// refinement (offline/tables) and the runtime's table interpolation (runtime/local/table_interpolator.h).
 
 namespace vasotone {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The area of a closed polygon in the plane by the shoelace sum, the one copy (issue 28 item 6): exact for the
 // straight-sided bilinear quadrilaterals of the meshes (offline/mesh/mesh.h element_area and the table's element
-// areas in runtime/local/local_model_table.cpp), the lumen polygon of the FE cross-section
+// areas in runtime/local/table_lambda_fields.cpp), the lumen polygon of the FE cross-section
 // (offline/fe/cross_section_model.cpp, offline/fe/cross_section_system.cpp) and the orientation of the wall's outer
 // boundary (offline/chemistry/reaction_diffusion.cpp).
 //   2 A = sum_k (x_k y_{k+1} - x_{k+1} y_k),   k = 0..n-1, index n = 0;

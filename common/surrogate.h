@@ -55,7 +55,7 @@ class PchipArea {
 //   A(p) = a / (1 + exp(-b (p/c - 1))) + d.
 // Two other layouts exist only at the boundaries, through the named conversions below:
 //   the slope form (a, b, s = b/c, d) that the table's coefficient lines store (/surrogate/coefficients) and the
-//     runtime interpolates componentwise (runtime/local/local_model_table.h: near b -> 0, c -> 0 only s stays smooth);
+//     runtime interpolates componentwise (runtime/local/table_interpolator.h: near b -> 0, c -> 0 only s stays smooth);
 //   the array (a, b, c, d) of a table point's /points/fit row (common/table/table_io.cpp, offline/tables/checkpoint.cpp).
 struct Eq27 {
   double a = 0, b = 0, c = 1, d = 0;

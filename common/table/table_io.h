@@ -1,7 +1,7 @@
 #pragma once
 // The local-model table: its grid, its per-point results and its HDF5 file format (schema in
 // docs/tables.md). Shared by the offline builder (offline/tables) and the runtime interpolation
-// (runtime/local/local_model_table.h); plain HDF5 C API, readable with h5dump or h5py without vasotone.
+// (runtime/local/table_interpolator.h); plain HDF5 C API, readable with h5dump or h5py without vasotone.
 //
 // A table is a tensor grid over
 //   variant v  = (pathology, tone regulation on/off)             (categorical)
@@ -118,7 +118,7 @@ struct TableMesh {
 using PointStats = LocalSolverStats;
 inline constexpr int kStatsColumns = 4;
 
-// Slow-time transients from the table (docs/tables.md, runtime/local/local_model_table.h): the NO response of
+// Slow-time transients from the table (docs/tables.md, runtime/local/table_interpolator.h): the NO response of
 // the chemistry to a step in N is fitted, at two points per (variant, p_mean) line (the N nodes closest to
 // 1 and to 1.2; older tables: one, at N ~ 1), by sums of first-order lags with these fixed rates (1/s) and
 // non-negative weights that sum to 1: once for the media-mean NO, and once per radial row of media elements

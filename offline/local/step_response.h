@@ -1,6 +1,6 @@
 #pragma once
 // Step response of the wall chemistry, reduced to first-order lags, for slow-time transients from a
-// table (common/table/table_io.h kTransientRates, runtime/local/local_model_table.h, docs/tables.md).
+// table (common/table/table_io.h kTransientRates, runtime/local/table_interpolator.h, docs/tables.md).
 //
 // For a linear chemistry the media-mean NO ratio m(t) responds to the endothelial ratio N(t) through a
 // convolution whose normalised step response y(t) = (m(t) - m(0)) / (m(inf) - m(0)) is a sum of decaying

@@ -17,16 +17,6 @@
 
 namespace vasotone {
 
-double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback) {
-  if (times.empty()) return fallback;
-  if (t <= times.front()) return values.front();
-  if (t >= times.back()) return values.back();
-  std::size_t i = 1;
-  while (times[i] < t) ++i;
-  const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
-  return (1 - w) * values[i - 1] + w * values[i];
-}
-
 namespace {
 
 std::unique_ptr<Inflow> inflow_at(const Parameters& p, const Network& net, double rate) {

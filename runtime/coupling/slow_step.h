@@ -27,13 +27,16 @@
 
 #include "common/parameters.h"
 #include "runtime/coupling/fixed_point.h"
+#include "runtime/coupling/scenario_result.h"
 #include "runtime/global/inflow.h"
-#include "runtime/local/local_model.h"
 #include "runtime/global/network.h"
 #include "runtime/global/periodic.h"
-#include "runtime/coupling/scenario_runner.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone {
+
+// Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
+double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback);
 
 // An active segment as the slow step sees it.
 struct CoupledSegment {

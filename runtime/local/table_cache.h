@@ -9,7 +9,7 @@
 #include <string>
 
 #include "common/table/table_io.h"
-#include "runtime/local/local_model_table.h"
+#include "runtime/local/table_interpolator.h"
 #include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "common/units.h"
-#include "runtime/coupling/scenario_runner.h"
+#include "runtime/coupling/scenario_result.h"
 #include "runtime/global/network.h"
 #include "runtime/global/periodic.h"
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/coupling/scenario_runner.h"
+#include "runtime/coupling/scenario_result.h"
 
 namespace vasotone {
 

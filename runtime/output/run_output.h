@@ -10,8 +10,8 @@
 #include "common/h5.h"
 #include "common/json.h"
 #include "common/parameters.h"
+#include "runtime/coupling/scenario_result.h"
 #include "runtime/global/network.h"
-#include "runtime/coupling/scenario_runner.h"
 
 namespace vasotone {
 

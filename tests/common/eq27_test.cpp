@@ -62,7 +62,7 @@ TEST_CASE("Eq27: slope form and array layout round trips") {
 }
 
 TEST_CASE("Eq27: from_slope_form keeps c > 0 where interpolated b, s reach zero") {
-  // Near the c > 0 bound interpolated b and s can round to <= 0 (runtime/local/local_model_table.h).
+  // Near the c > 0 bound interpolated b and s can round to <= 0 (runtime/local/table_interpolator.h).
   const Eq27 e = Eq27::from_slope_form({1e-4, -1e-9, 0.0, 2e-5});
   CHECK(e.b == Eq27::kMinB);
   CHECK(e.c == Eq27::kMinB / Eq27::kMinS);

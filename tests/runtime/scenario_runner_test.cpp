@@ -15,11 +15,12 @@
 #include "common/h5.h"
 #include "common/tone_maps.h"
 #include "common/units.h"
+#include "runtime/coupling/scenario_runner.h"
+#include "runtime/coupling/slow_step.h"
 #include "runtime/global/inflow.h"
 #include "runtime/global/network.h"
 #include "runtime/global/periodic.h"
 #include "runtime/output/run_output.h"
-#include "runtime/coupling/scenario_runner.h"
 #include "tests/support/stand_in_local_model.h"
 
 using namespace vasotone;

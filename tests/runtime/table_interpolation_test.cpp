@@ -1,4 +1,4 @@
-// Interpolation kernels of the table model (runtime/local/local_model_table.h): PCHIP shape preservation and
+// Interpolation kernels of the table model (runtime/local/table_interpolator.h): PCHIP shape preservation and
 // order, C^1 continuity in N, p_mean interpolation order, the exact lag update.
 #include <catch2/catch.hpp>
 

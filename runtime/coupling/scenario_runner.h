@@ -11,14 +11,15 @@
 // Reading guide: one coupled slow step, from the driver to the element kernel.
 //   run_scenario (scenario_runner.cpp): basal_equilibrium -> tau_b; then per step k: SlowStepSolver::solve,
 //     the law-range check, SlowStepSolver::commit (runtime/coupling/slow_step.h: what is carried, iterated, committed).
-//   SlowStepSolver::solve (slow_step.cpp): initial_guess (the fixed point on LocalModel::advance_estimate where a
-//     local model offers one) -> solve_fixed_point -> solve_tawss_fixed_point (runtime/coupling/fixed_point.h,
-//     Aitken-Steffensen, Eq. 32-33) calling transfer(tau) = evaluate(tau): per active segment
-//     LocalModel::advance at N(tau) (Eq. 24a, 29), its Eq. 27 law into the Network, then solve_periodic
+//   SlowStepSolver::solve (slow_step.cpp): plan_step (LocalModel::plan_step: who answers the step), initial_guess
+//     (the fixed point on LocalModel::advance_estimate where a plan offers one) -> solve_fixed_point (then
+//     LocalModel::replan, once more where a model moved the step) -> solve_tawss_fixed_point
+//     (runtime/coupling/fixed_point.h, Aitken-Steffensen, Eq. 32-33) calling transfer(tau) = evaluate(tau): per active
+//     segment LocalModel::advance at N(tau) (Eq. 24a, 29), its Eq. 27 law into the Network, then solve_periodic
 //     (runtime/global/periodic.h: the global 0D network over beats, runtime/global/network.h) -> the TAWSS g(tau).
 //   LocalModel::advance on the table path is CompositeLocalModel::advance (runtime/local/composite_local_model.h):
-//     TableSteadyModel::usable (runtime/local/local_model_table.h), HandOverPolicy (runtime/local/hand_over_policy.h), then
-//     LagTransientModel::advance (runtime/local/lag_transient_model.h: lags, TableInterpolator) or the full model.
+//     TableSteadyModel::usable (runtime/local/local_model_table.h), HandOverPolicy (runtime/local/hand_over_policy.h),
+//     then LagTransientModel::advance (runtime/local/lag_transient_model.h: lags, TableInterpolator) or the full model.
 //   The full model (offline/local/full_local_model.cpp, FullLocalModel::advance): WallChemistry::advance
 //     (offline/chemistry/wall_chemistry.cpp: NO/ROS reaction-diffusion Eq. 22-23 with the tone maps Eq. 25-26,
 //     offline/chemistry/reaction_diffusion.cpp), then respond(): pressure_sweep (offline/sweep/pressure_sweep.cpp)

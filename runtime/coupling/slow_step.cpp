@@ -77,9 +77,9 @@ SlowStepSolver::Evaluation SlowStepSolver::solve(int k, double t, const Inflow& 
   iter_.t = t;
   iter_.inflow = &inflow;
   iter_.p_mean = carried_.p_mean;
-  iter_.sources.assign(segments_.size(), {});
   iter_.slope = carried_.slope;
-  if (local_mode_) return evaluate(prescribed_tawss(t), true);
+  if (k > 0) plan_step();
+  if (local_mode_) return solve_local();
   const std::vector<double> tau_start = k > 0 ? initial_guess(record) : carried_.tawss;
   return solve_fixed_point(tau_start, record);
 }
@@ -104,10 +104,11 @@ SlowStepSolver::Evaluation SlowStepSolver::evaluate(const std::vector<double>& t
   Evaluation e;
   e.tawss = tau;
   e.local.resize(n);
+  e.query.resize(n);
   e.end_state.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     LocalModel& model = *segments_[i].model;
-    const LocalQuery q = query(i, tau[i]);
+    const LocalQuery q = e.query[i] = query(i, tau[i]);
     if (iter_.k == 0) {
       e.local[i] = model.steady(q);
       e.end_state[i] = model.steady_state(q);
@@ -131,7 +132,6 @@ PeriodicSolution SlowStepSolver::global_solve(bool accepted) {
 
 std::vector<double> SlowStepSolver::transfer(const std::vector<double>& tau, bool accepted) {
   iter_.latest = evaluate(tau, accepted);
-  for (std::size_t i = 0; i < segments_.size(); ++i) iter_.sources[i].push_back(iter_.latest.local[i].source);
   follow_flow(iter_.latest.global);
   return tawss_of(iter_.latest.global);
 }
@@ -140,7 +140,8 @@ std::vector<double> SlowStepSolver::estimated_transfer(const std::vector<double>
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     LocalModel& model = *segments_[i].model;
     const LocalQuery q = query(i, tau[i]);
-    std::optional<LocalResponse> r = model.advance_estimate(carried_.chemistry[i], q, dt_);
+    std::optional<LocalResponse> r;
+    if (iter_.plan[i].estimate) r = model.advance_estimate(carried_.chemistry[i], q, dt_);
     if (!r) r = model.advance(carried_.chemistry[i], q, dt_, nullptr);
     net_.set_surrogate(segments_[i].index, r->surrogate);
   }
@@ -149,12 +150,14 @@ std::vector<double> SlowStepSolver::estimated_transfer(const std::vector<double>
   return tawss_of(sol);
 }
 
+void SlowStepSolver::plan_step() {
+  iter_.plan.resize(segments_.size());
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    iter_.plan[i] = segments_[i].model->plan_step(carried_.chemistry[i], query(i, carried_.tawss[i]), dt_);
+}
+
 std::vector<double> SlowStepSolver::initial_guess(SlowStep& record) {
-  bool offered = false;
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const LocalQuery q = query(i, carried_.tawss[i]);
-    offered = segments_[i].model->advance_estimate(carried_.chemistry[i], q, dt_).has_value() || offered;
-  }
+  const bool offered = std::any_of(iter_.plan.begin(), iter_.plan.end(), [](const StepPlan& s) { return s.estimate; });
   if (!offered) return carried_.tawss;
   const std::vector<double> p_mean_before = iter_.p_mean;
   try {
@@ -172,7 +175,6 @@ std::vector<double> SlowStepSolver::initial_guess(SlowStep& record) {
 
 SlowStepSolver::Evaluation SlowStepSolver::solve_fixed_point(std::vector<double> tau_start, SlowStep& record) {
   for (std::size_t solve = 0; solve <= segments_.size(); ++solve) {
-    for (auto& s : iter_.sources) s.clear();
     const VectorFixedPointResult fp = solve_tawss_fixed_point(
         [this](const std::vector<double>& tau) { return transfer(tau); },
         [this](int i, double tau) { return no_ratio(i, tau); }, tau_start, fixed_point_, iter_.slope);
@@ -185,19 +187,29 @@ SlowStepSolver::Evaluation SlowStepSolver::solve_fixed_point(std::vector<double>
     const std::vector<double> g_star = transfer(fp.tau, true);
     iter_.slope = fp.slope;
     update_secant_slopes(iter_.slope, fp.last_tau, fp.last_g, fp.tau, g_star);
-    if (!last_update_mixes_models()) break;
-    tau_start = fp.tau;  // one model changed during the iteration: solve again on the one that answers now
+    if (iter_.k == 0 || !replan()) break;
+    tau_start = fp.tau;  // a local model moved the step to another model: solve again on the one that answers now
   }
   return std::move(iter_.latest);
 }
 
-bool SlowStepSolver::last_update_mixes_models() const {
-  for (const auto& s : iter_.sources) {
-    const std::size_t n = s.size(), last = std::min<std::size_t>(n, 3);
-    for (std::size_t e = n - last; e < n; ++e)
-      if (s[e] != s.back()) return true;
+SlowStepSolver::Evaluation SlowStepSolver::solve_local() {
+  const std::vector<double> tau = prescribed_tawss(iter_.t);
+  iter_.latest = evaluate(tau, true);
+  // The TAWSS does not depend on the answers: one evaluation more, on the new model, answers a re-plan; its global
+  // solve starts where the first one did (the carried periodic start), as if the step had been planned so.
+  if (iter_.k > 0 && replan()) {
+    iter_.y_latest.resize(0);
+    iter_.latest = evaluate(tau, true);
   }
-  return false;
+  return std::move(iter_.latest);
+}
+
+bool SlowStepSolver::replan() {
+  bool changed = false;
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    changed = segments_[i].model->replan(carried_.chemistry[i], iter_.latest.query[i], dt_) || changed;
+  return changed;
 }
 
 LocalQuery SlowStepSolver::query(std::size_t i, double tau) const {

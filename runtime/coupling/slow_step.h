@@ -6,20 +6,21 @@
 //             accepted TAWSS (the next step's first iterate), the cycle-mean pressures in which the chemistry
 //             diffuses, the global model's periodic start, the secant slopes (coupling.fixed_point = "secant").
 //   Iteration what solve() iterates within a step: the TAWSS of the Aitken-Steffensen fixed point
-//             (runtime/coupling/fixed_point.h; the solver keeps the iterates), the cycle-mean pressures (each evaluation's
-//             local queries take those of the previous global solve: the chemistry's configuration follows the
-//             flow), the latest Evaluation and which model answered each evaluation.
+//             (runtime/coupling/fixed_point.h; the solver keeps the iterates), the cycle-mean pressures (each
+//             evaluation's local queries take those of the previous global solve: the chemistry's configuration follows
+//             the flow), the latest Evaluation and which model answered each evaluation.
 //   Evaluation one value of the transfer function g (Eq. 32) at a TAWSS vector: local responses and end states,
 //             the global solution; solve() returns the accepted one, commit() takes it.
 //
-// Coupled mode, step k > 0: where a local model answers the step expensively and offers a cheap estimate
-// (LocalModel::advance_estimate; the table path while a step runs on the full model), the fixed point with the
-// estimates gives the initial guess (else the previous step's TAWSS). The fixed point proper starts there. Its
-// accepted state must be a fixed point of one model per segment: while the last Aitken update (its two
-// evaluations and the closing one at the fixed point) mixes the models that answered, the step is solved again
-// from the result (decisions to hand over stick for the rest of a step, so each segment changes at most once;
-// at most one solve more than active segments). Step 0: steady local models (LocalModel::steady). Local mode
-// (Sect. 3.1): the TAWSS is prescribed (scenario.tawss_ratio_*), one evaluation, no fixed point.
+// Coupled mode, step k > 0: first every local model plans the step from its carried state (LocalModel::plan_step:
+// who answers it, e.g. the table path's transient model or the full model); where a plan is expensive and offers
+// a cheap estimate (LocalModel::advance_estimate), the fixed point with the estimates gives the initial guess
+// (else the previous step's TAWSS). The fixed point proper starts there, every evaluation of it answered as
+// planned. After it each local model judges its accepted answer (LocalModel::replan); where one moves the step
+// to another model (the table path's switch to the full model), the step is solved again from the result:
+// each segment changes at most once, so at most one solve more than active segments. Step 0: steady local
+// models (LocalModel::steady). Local mode (Sect. 3.1): the TAWSS is prescribed (scenario.tawss_ratio_*), no fixed
+// point: the step is planned, evaluated once, and evaluated once more where a local model re-plans it.
 #include <memory>
 #include <vector>
 
@@ -60,6 +61,7 @@ class SlowStepSolver {
   struct Evaluation {
     std::vector<double> tawss;               // where g was evaluated, Pa
     std::vector<LocalResponse> local;        // per active segment, at N(tawss)
+    std::vector<LocalQuery> query;           // per active segment, what its local model was asked
     std::vector<ChemistryState> end_state;   // the local models' states at the end of the step
     PeriodicSolution global;                 // the global model with these lumen laws: g(tawss) is its TAWSS
   };
@@ -87,7 +89,7 @@ class SlowStepSolver {
     const Inflow* inflow = nullptr;                 // its inflow
     std::vector<double> p_mean;                     // Pa: the next local queries' cycle-mean pressures
     Evaluation latest;                              // the last evaluation of the local models
-    std::vector<std::vector<LocalSource>> sources;  // per segment: which model answered each evaluation of this solve
+    std::vector<StepPlan> plan;                     // per segment: its local model's plan of the step (k > 0)
     Eigen::VectorXd y_latest;                       // the latest global solve's periodic start (empty: none yet)
     std::vector<double> slope;                      // the secant slopes (from the carried ones)
   };
@@ -100,13 +102,19 @@ class SlowStepSolver {
   std::vector<double> transfer(const std::vector<double>& tau, bool accepted = false);
   // The global model's periodic solution with the network's current lumen laws (coupling.periodic_warm_start).
   PeriodicSolution global_solve(bool accepted);
-  // g(tau) with every local model's estimate where it offers one (its transient step otherwise), for the guess.
+  // g(tau) with every local model's estimate where its plan offers one (its transient step otherwise), for the guess.
   std::vector<double> estimated_transfer(const std::vector<double>& tau);
-  // The fixed point with the estimates if any local model offers one at the carried TAWSS, else that TAWSS.
+  // Every local model's plan of the step from its carried state (LocalModel::plan_step) into iter_.plan.
+  void plan_step();
+  // The fixed point with the estimates if any local model's plan offers one, else the carried TAWSS.
   std::vector<double> initial_guess(SlowStep& record);
-  // The fixed point from tau_start, solved again while its last update mixes models; the accepted evaluation.
+  // The fixed point from tau_start, solved again once more for every re-plan; the accepted evaluation.
   Evaluation solve_fixed_point(std::vector<double> tau_start, SlowStep& record);
-  bool last_update_mixes_models() const;
+  // Local mode: the prescribed TAWSS evaluated (again after a re-plan); the accepted evaluation.
+  Evaluation solve_local();
+  // After a fixed point (k > 0): asks every local model to judge its accepted answer (LocalModel::replan); true
+  // when one moved the step to another model.
+  bool replan();
   LocalQuery query(std::size_t i, double tau) const;
   std::vector<double> tawss_of(const PeriodicSolution& sol) const;
   void follow_flow(const PeriodicSolution& sol);

@@ -34,6 +34,29 @@ ChemistryState CompositeLocalModel::steady_state(const LocalQuery& q) {
   return s;
 }
 
+StepPlan CompositeLocalModel::plan_step(const ChemistryState& start, const LocalQuery& q, double dt) {
+  (void)q;
+  StepPlan plan;
+  // Only a full-model start is decided here (stay, or hand back); a transient start is judged after the fixed point.
+  HandOverPolicy::Decision* d = full_start_decision(start, dt);
+  plan.estimate = d && d->full;
+  return plan;
+}
+
+bool CompositeLocalModel::replan(const ChemistryState& start, const LocalQuery& q, double dt) {
+  int v = -1;
+  if (!table_.usable(q, v) || !transient_covers(v) || !hand_over_enabled(v)) return false;
+  HandOverPolicy::Decision& d = policy_.decision_for(start);
+  if (d.full) return false;  // on the full model already: it stays there for the step
+  const double indicator =
+      HandOverPolicy::measured_at(d, q) ? d.indicator : transient_step(start, v, q, dt, true, false).indicator;
+  if (!policy_.switch_in(d, indicator, *transient_)) return false;
+  // A transient start passed the test one step earlier: the tabulated steady state at its steady N stands for it.
+  // A full-model start (the step after a hand-back) is itself.
+  d.full_start = start.owner == LocalSource::Full ? start : full_start_for(start, q);
+  return true;
+}
+
 LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const LocalQuery& q, double dt,
                                            ChemistryState* end) {
   if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0, got " + note_number(dt) + " s");
@@ -41,15 +64,11 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
   if (!table_.usable(q, v) || !transient_covers(v)) return advance_off_table(start, q, dt, end);
   // The element lambda_a fields: for a transient model that reads them, and for judging a full-model start.
   if (transient_->uses_lambda_fields(v) || start.owner == LocalSource::Full) table_.load_fields();
-  // While the tone switches the slow steps run on the full model; the decision is kept per start state, so all
-  // Aitken iterates of a slow step take the same model once it is made.
+  // The model of the step as planned (plan_step, replan): every Aitken iterate of it takes the same one.
   const bool hand_over = hand_over_enabled(v);
+  if (hand_over && start.owner == LocalSource::Full) full_start_decision(start, dt);  // without plan_step: now
   HandOverPolicy::Decision& d = policy_.decision_for(start);
   if (hand_over && d.full) return full().advance(d.full_start, q, dt, end);
-  if (hand_over && start.owner == LocalSource::Full) {  // stay, or hand back
-    if (!d.judged) policy_.judge_full_start(d, start, compare_with_table(start, v), dt);
-    if (d.full) return full().advance(start, q, dt, end);
-  }
   TransientStep step;
   // Under --fallback=error the indicator is still measured: a step the table cannot vouch for is refused.
   const bool vouch = !hand_over && o_.fallback == Fallback::Error && transient_->has_indicator(v);
@@ -61,12 +80,7 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
   }
   say_approximation(v, hand_over);
   if (!hand_over) judge_without_hand_over(step, vouch, q);
-  if (hand_over && policy_.switch_in(d, step.indicator, *transient_)) {
-    // A transient start passed the test one step earlier: the tabulated steady state at its steady N stands
-    // for it. A full-model start (the step after a hand-back) is itself.
-    d.full_start = start.owner == LocalSource::Full ? start : full_start_for(start, q);
-    return full().advance(d.full_start, q, dt, end);
-  }
+  if (hand_over) policy_.measured(d, q, step.indicator);  // judged by replan after the fixed point
   if (end) {
     *end = ChemistryState{};
     end->no_ratio = q.no_ratio;
@@ -83,15 +97,20 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
 std::optional<LocalResponse> CompositeLocalModel::advance_estimate(const ChemistryState& start, const LocalQuery& q,
                                                                    double dt) {
   // Only a step that stays on the full model is expensive; the policy's judgement is the one advance() uses.
-  if (start.owner != LocalSource::Full || !table_.in_use()) return std::nullopt;
+  const HandOverPolicy::Decision* d = full_start_decision(start, dt);
+  if (!d || !d->full) return std::nullopt;
+  return transient_only(start, q, dt);
+}
+
+HandOverPolicy::Decision* CompositeLocalModel::full_start_decision(const ChemistryState& start, double dt) {
+  if (start.owner != LocalSource::Full || !table_.in_use()) return nullptr;
   const int v = table_.variant(start.pathology);
-  if (v < 0 || !transient_->coverage_gap(v).empty()) return std::nullopt;
+  if (v < 0 || !transient_->coverage_gap(v).empty()) return nullptr;
   table_.load_fields();  // a full-model start is judged against the tabulated fields
-  if (!hand_over_enabled(v)) return std::nullopt;
+  if (!hand_over_enabled(v)) return nullptr;
   HandOverPolicy::Decision& d = policy_.decision_for(start);
   if (!d.judged) policy_.judge_full_start(d, start, compare_with_table(start, v), dt);
-  if (!d.full) return std::nullopt;
-  return transient_only(start, q, dt);
+  return &d;
 }
 
 LocalResponse CompositeLocalModel::advance_off_table(const ChemistryState& start, const LocalQuery& q, double dt,

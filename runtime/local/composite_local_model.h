@@ -2,17 +2,21 @@
 // The table path's local model (make_table_local_model, runtime/local/local_model.h): one LocalModel composed of plain
 // parts, each with its own state (docs/tables.md section 7):
 //   - TableSteadyModel (runtime/local/local_model_table.h): the table's steady interpolation; which queries it covers;
-//   - a TransientModel (runtime/local/transient_model.h; today LagTransientModel, runtime/local/lag_transient_model.h): the
+//   - a TransientModel (runtime/local/transient_model.h; today LagTransientModel, runtime/local/lag_transient_model.h):
+//   the
 //     slow transient between the tabulated steady states, with its a-posteriori indicator;
 //   - the full FE model (LocalModelOptions::full_factory), made on the first query that needs it;
 //   - a HandOverPolicy (runtime/local/hand_over_policy.h): when a slow step goes to the full model and when it comes
 //     back (coupling.table_transient_tolerance).
 // Who answers a query:
 //   steady(q), steady_state(q): the table if it covers q, else the full model;
+//   plan_step(start, q, dt), before a slow step's fixed point: a full-model start stays on the full model (an
+//     estimate offered) or is handed back to the transient model, by the policy; a transient start stays;
 //   advance(start, q, dt): the full model if the table or the transient model does not cover q (a transient
-//     state is continued from the tabulated steady state that stands for it); else the full model while the
-//     policy keeps the step there; else the transient model, whose step the policy judges by its indicator
-//     (switch in: that step and the slow steps after it go to the full model);
+//     state is continued from the tabulated steady state that stands for it); else the model of the plan (the
+//     transient model measuring its indicator, or the full model);
+//   replan(start, q, dt), after the fixed point: the policy judges the transient model's indicator at the
+//     accepted q (switch in: the step is solved again on the full model, and the slow steps after it run there);
 //   advance_estimate(start, q, dt): while a step runs on the full model, the transient model's answer (the
 //     coupling's initial guess, runtime/coupling/slow_step.h); std::nullopt otherwise.
 // A state of the full model is mapped onto the transient model by its media-mean NO (said once), a transient
@@ -42,6 +46,8 @@ class CompositeLocalModel final : public LocalModel {
   LocalResponse steady(const LocalQuery& q) override;
   ChemistryState steady_state(const LocalQuery& q) override;
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override;
+  StepPlan plan_step(const ChemistryState& start, const LocalQuery& q, double dt) override;
+  bool replan(const ChemistryState& start, const LocalQuery& q, double dt) override;
   std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) override;
   std::string describe() const override { return table_.describe(); }
   bool uses_table() const override { return table_.in_use(); }
@@ -57,6 +63,9 @@ class CompositeLocalModel final : public LocalModel {
   LocalResponse transient_only(const ChemistryState& start, const LocalQuery& q, double dt);
   // The full model's start standing for a transient state: its steady state at the state's steady N.
   ChemistryState full_start_for(const ChemistryState& transient_start, const LocalQuery& q);
+  // The policy's decision for a full-model start, judged once (stay or hand back); null for a transient start or
+  // where no hand-over is possible.
+  HandOverPolicy::Decision* full_start_decision(const ChemistryState& start, double dt);
   // What the policy's hand-back rule measures on a full-model state s (variant v).
   HandOverPolicy::SteadyComparison compare_with_table(const ChemistryState& s, int v) const;
   bool hand_over_enabled(int v) const;

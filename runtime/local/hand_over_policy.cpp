@@ -14,7 +14,7 @@ bool HandOverPolicy::enabled(bool has_indicator, bool full_model_allowed) const 
 
 HandOverPolicy::Decision& HandOverPolicy::decision_for(const ChemistryState& s) {
   Decision& d = decision_;
-  if (d.judged && d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
+  if (d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
     return d;
   d = Decision{};
   d.owner = s.owner;
@@ -37,8 +37,19 @@ void HandOverPolicy::judge_full_start(Decision& d, const ChemistryState& start, 
   }
 }
 
+void HandOverPolicy::measured(Decision& d, const LocalQuery& q, double indicator) const {
+  d.measured = true;
+  d.measured_at = q;
+  d.indicator = indicator;
+}
+
+bool HandOverPolicy::measured_at(const Decision& d, const LocalQuery& q) {
+  const LocalQuery& m = d.measured_at;
+  return d.measured && m.no_ratio == q.no_ratio && m.mean_pressure == q.mean_pressure && m.pathology == q.pathology;
+}
+
 bool HandOverPolicy::switch_in(Decision& d, double indicator, const TransientModel& model) {
-  // Judged at every iterate until one departs too far (also the first step after a hand-back).
+  // Judged after the step's fixed point (also the first step after a hand-back).
   d.judged = true;
   if (!(indicator > tolerance_)) return false;
   notes_.say("switching", "the tone is switching (" + model.indicator_text(indicator) + ", coupling.table_transient_tolerance = " +

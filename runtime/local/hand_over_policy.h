@@ -1,15 +1,17 @@
 #pragma once
 // When the composed local model (runtime/local/composite_local_model.h) hands slow steps to the full FE model and when
 // it hands them back: the rules of docs/tables.md section 7, with the tolerance coupling.table_transient_tolerance.
-//   - Switch in: a transient step whose indicator (TransientModel, e.g. the lag model's lambda_a departure)
-//     exceeds the tolerance runs on the full model from that iterate on, and so do the slow steps after it.
+//   - Switch in: a slow step whose accepted transient answer (the one at the step's fixed point) has an indicator
+//     (TransientModel, e.g. the lag model's lambda_a departure) beyond the tolerance is solved again on the full
+//     model (LocalModel::replan), and so are the slow steps after it.
 //   - Stay: a start state of the full model stays on it until settled().
 //   - Hand back: settled() is true; the composed model maps the state onto the transient model and that step is
 //     judged like any other.
-// A decision is kept per start state (all Aitken iterates of one slow step share the start), so once a step is
-// handed over every later iterate of it takes the full model; the coupling solves the step again when the
-// answer's model changed during its iteration (runtime/coupling/slow_step.h), so the accepted answer is a fixed point of
-// one model. The policy holds no model: the composed model measures, the policy decides and says so.
+// A decision is kept per start state (all Aitken iterates of one slow step share the start): made before the step's
+// fixed point (LocalModel::plan_step: a full-model start stays or is handed back), changed at most once after it
+// (LocalModel::replan: switch in), so every evaluation of one fixed point is answered by one model
+// (runtime/coupling/slow_step.h). The policy holds no model: the composed model measures, the policy decides and
+// says so.
 #include <string>
 #include <vector>
 
@@ -26,9 +28,13 @@ class HandOverPolicy {
     LocalSource owner = LocalSource::Table;  // the start state it is about (owner, N, p_mean, data)
     double no_ratio = 0, mean_pressure = 0;
     std::vector<double> data;
-    bool judged = false;        // a full-model start: judged once; a transient-model start: at every iterate
+    bool judged = false;        // a full-model start: judged once; a transient-model start: after the fixed point
     bool full = false;          // the step runs on the full model
     ChemistryState full_start;  // from this state (the start itself, or the full model's stand-in for it)
+    // The transient model's latest step from this start: its query and indicator (what replan judges).
+    bool measured = false;
+    LocalQuery measured_at;
+    double indicator = 0;
   };
   // What the hand-back rule measures on a state of the full model against the table's steady states.
   struct SteadyComparison {
@@ -46,6 +52,10 @@ class HandOverPolicy {
   // Stay or hand back: judges a not yet judged full-model start (d from decision_for(start)) once, from the
   // comparison c and the step dt (s); says "back on the table" once.
   void judge_full_start(Decision& d, const ChemistryState& start, const SteadyComparison& c, double dt);
+  // Remembers the indicator of a transient step from d's start at q (the latest one is what switch_in judges).
+  void measured(Decision& d, const LocalQuery& q, double indicator) const;
+  // Whether d's latest transient step was at q (then d.indicator is its indicator).
+  static bool measured_at(const Decision& d, const LocalQuery& q);
   // Switch in: judges a step of `model` whose indicator is `indicator`; true (d.full, said once with
   // model.indicator_text) when it exceeds the tolerance. The caller then sets d.full_start.
   bool switch_in(Decision& d, double indicator, const TransientModel& model);

@@ -67,6 +67,12 @@ struct LocalResponse {
   LocalSource source = LocalSource::Table;
 };
 
+// What a local model decided, before a slow step's fixed point, about the step from one start state
+// (LocalModel::plan_step).
+struct StepPlan {
+  bool estimate = false;  // the step is expensive and advance_estimate offers a cheap estimate (the initial guess)
+};
+
 // Chemistry state carried along the slow time (opaque outside its model).
 struct ChemistryState {
   double no_ratio = 1.0;            // endothelial N at the end of the last step
@@ -96,11 +102,30 @@ class LocalModel {
   virtual bool uses_table() const { return false; }
   // The table file that answers (uses_table()), empty otherwise.
   virtual std::string table_file() const { return {}; }
-  // A cheap estimate of advance(start, q, dt) for the coupling's initial guess (runtime/coupling/slow_step.h): offered
-  // when this model will answer the step from `start` expensively (the composed table model while a step runs
-  // on the full FE model: its transient model's answer, runtime/local/composite_local_model.h); std::nullopt (the
-  // default) when advance() is cheap itself or there is no estimate. It never changes what advance() answers
-  // and writes no end state.
+  // The slow step from `start` (q: the query at the carried TAWSS), decided once before its fixed point
+  // (runtime/coupling/slow_step.h): which model answers every advance() from `start` in this step (the composed
+  // table model: its transient model or the full FE model, runtime/local/composite_local_model.h), and whether
+  // advance_estimate() offers a cheap estimate for the initial guess. Default: the model answers itself, no estimate.
+  virtual StepPlan plan_step(const ChemistryState& start, const LocalQuery& q, double dt) {
+    (void)start;
+    (void)q;
+    (void)dt;
+    return {};
+  }
+  // After the step's fixed point, with q the query of the accepted evaluation (the last advance() from `start`):
+  // true when the model cannot vouch for its answer there and has moved the step to another model (the composed
+  // model: the transient model's indicator beyond coupling.table_transient_tolerance, the step to the full model);
+  // the coupling then solves the step again. A step changes model at most once. Default: false.
+  virtual bool replan(const ChemistryState& start, const LocalQuery& q, double dt) {
+    (void)start;
+    (void)q;
+    (void)dt;
+    return false;
+  }
+  // A cheap estimate of advance(start, q, dt) for the coupling's initial guess, offered when plan_step() said so
+  // (the composed table model while a step runs on the full FE model: its transient model's answer);
+  // std::nullopt (the default) when advance() is cheap itself or there is no estimate. It never changes what
+  // advance() answers and writes no end state.
   virtual std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) {
     (void)start;
     (void)q;

@@ -206,7 +206,7 @@ struct Fixture {
 };
 }  // namespace
 
-TEST_CASE("Composite model: switch in, stay with the transient model's estimate, hand back") {
+TEST_CASE("Composite model: switch in after the fixed point, stay with the transient model's estimate, hand back") {
   Fixture F;
   auto m = F.model(F.p);
   const double dt = 60.0, pm = kP[1];
@@ -219,19 +219,31 @@ TEST_CASE("Composite model: switch in, stay with the transient model's estimate,
   CHECK(s1.owner == LocalSource::Table);
   CHECK(s1.data == std::vector<double>{1.1});
   CHECK_FALSE(m->advance_estimate(s1, {1.2, pm, Pathology::Healthy}, dt).has_value());
+  CHECK_FALSE(m->plan_step(s1, {1.2, pm, Pathology::Healthy}, dt).estimate);
+  CHECK_FALSE(m->replan(s0, {1.1, pm, Pathology::Healthy}, dt));  // the accepted step s0 -> s1 within the tolerance
   CHECK(F.control.full_advances == 0);
-  // Indicator above: the step goes to the full model, from its steady state at the transient state's steady N.
+  // Indicator above: the iterates of the step's fixed point still go to the transient model (the plan), then the
+  // re-plan after it moves the step to the full model, from its steady state at the transient state's steady N.
   F.control.indicator = 2 * kTol;
   F.control.full_ros = 1.5;  // far from the table's steady ROS: the full model's states do not settle
-  ChemistryState s2;
-  CHECK(m->advance(s1, {1.2, pm, Pathology::Healthy}, dt, &s2).source == LocalSource::Full);
+  const LocalQuery q2{1.2, pm, Pathology::Healthy};
+  CHECK_FALSE(m->plan_step(s1, q2, dt).estimate);
+  CHECK(m->advance(s1, q2, dt, nullptr).source == LocalSource::Table);
+  CHECK(F.control.full_starts.empty());
+  const int measured = F.control.transient_steps;
+  CHECK(m->replan(s1, q2, dt));
+  CHECK(F.control.transient_steps == measured);  // judged by the indicator of the accepted evaluation at q2
   REQUIRE(F.control.full_starts == std::vector<double>{1.1});
   CHECK(said(F.notes, "the tone is switching (fake indicator 0.01"));
+  ChemistryState s2;
+  CHECK(m->advance(s1, q2, dt, &s2).source == LocalSource::Full);
   CHECK(s2.owner == LocalSource::Full);
-  // Another iterate of the same step, now with a quiet indicator: the decision sticks.
+  // Another iterate of the same step, now with a quiet indicator: the decision sticks; no second switch.
   F.control.indicator = 0;
   CHECK(m->advance(s1, {1.19, pm, Pathology::Healthy}, dt, nullptr).source == LocalSource::Full);
-  // The next step stays on the full model; its estimate is the transient model's answer.
+  CHECK_FALSE(m->replan(s1, {1.19, pm, Pathology::Healthy}, dt));
+  // The next step stays on the full model (its plan offers an estimate); the estimate is the transient model's answer.
+  CHECK(m->plan_step(s2, {1.3, pm, Pathology::Healthy}, dt).estimate);
   const int steps_before = F.control.transient_steps;
   const auto estimate = m->advance_estimate(s2, {1.3, pm, Pathology::Healthy}, dt);
   REQUIRE(estimate.has_value());
@@ -243,6 +255,7 @@ TEST_CASE("Composite model: switch in, stay with the transient model's estimate,
   CHECK(m->advance(s2, {1.3, pm, Pathology::Healthy}, dt, &s3).source == LocalSource::Full);
   CHECK_FALSE(said(F.notes, "back on the table"));
   // s3 has settled: back on the transient model (mapped by its media-mean NO), no estimate.
+  CHECK_FALSE(m->plan_step(s3, {1.3, pm, Pathology::Healthy}, dt).estimate);
   CHECK_FALSE(m->advance_estimate(s3, {1.3, pm, Pathology::Healthy}, dt).has_value());
   CHECK(said(F.notes, "back on the table"));
   ChemistryState s4;
@@ -272,8 +285,12 @@ TEST_CASE("Composite model: tolerance >= 1 or --fallback=error never hands over"
   CHECK(strict2->advance(s0, {1.5, kP[1], Pathology::Healthy}, 60.0, nullptr).source == LocalSource::Table);
   CHECK(F.control.full_advances == 0);
   F.control.indicator = std::numeric_limits<double>::infinity();
-  // The same step with the default tolerance and fallback is handed over.
+  CHECK_FALSE(strict2->replan(s0, {1.5, kP[1], Pathology::Healthy}, 60.0));
+  CHECK_FALSE(m->replan(s0, {1.5, kP[1], Pathology::Healthy}, 60.0));
+  // The same step with the default tolerance and fallback is handed over by the re-plan after its fixed point.
   auto on = F.model(F.p);
+  CHECK(on->advance(s0, {1.5, kP[1], Pathology::Healthy}, 60.0, nullptr).source == LocalSource::Table);
+  CHECK(on->replan(s0, {1.5, kP[1], Pathology::Healthy}, 60.0));
   CHECK(on->advance(s0, {1.5, kP[1], Pathology::Healthy}, 60.0, nullptr).source == LocalSource::Full);
   CHECK(F.control.full_advances == 1);
 }

@@ -4,8 +4,9 @@
 // tests/verification.
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <sys/stat.h>
+#include <array>
+#include <cmath>
 
 #include <filesystem>
 #include <fstream>
@@ -351,20 +352,40 @@ TEST_CASE("run checkpoint: appended step by step, equal to the whole result", "[
 }
 
 namespace {
-// A local model that answers as `a` (source table) until its `switch_at`-th transient evaluation of the run and
-// as `b` (source full, a 5 % larger lumen) from then on, as the table path does when it hands a switching
-// wall to the full model; while on `b` it offers `a`'s answer as its estimate (LocalModel::advance_estimate).
+// A local model that answers as `a` (source table) and, from the re-plan after the fixed point in which it made its
+// `switch_at`-th transient evaluation of the run, as `b` (source full, a 5 % larger lumen), as the table path does
+// when it hands a switching wall to the full model; while on `b` its plan offers `a`'s answer as the estimate
+// (LocalModel::advance_estimate). It counts the fixed points whose evaluations it answered with both.
 class SwitchingLocal final : public LocalModel {
  public:
   struct Counts {
-    int estimate_calls = 0, estimates = 0;  // advance_estimate calls, and those that gave an estimate
+    int plans = 0, estimates = 0;   // plan_step calls, and the estimates given
+    int replans = 0, switches = 0;  // replan calls, and those that moved the step to `b`
+    int mixed = 0;                  // fixed points answered by both `a` and `b`
   };
   SwitchingLocal(const Parameters& p, int switch_at, Counts* counts)
       : a_(stand_in(p, 2.0, 300.0)), b_(stand_in(p, 2.0, 300.0)), switch_at_(switch_at), counts_(counts) {}
   LocalResponse steady(const LocalQuery& q) override { return a_->steady(q); }
   ChemistryState steady_state(const LocalQuery& q) override { return a_->steady_state(q); }
+  StepPlan plan_step(const ChemistryState&, const LocalQuery&, double) override {
+    ++counts_->plans;
+    answered_ = {false, false};
+    StepPlan plan;
+    plan.estimate = on_b_;
+    return plan;
+  }
+  bool replan(const ChemistryState&, const LocalQuery&, double) override {
+    ++counts_->replans;
+    if (answered_[0] && answered_[1]) ++counts_->mixed;
+    answered_ = {false, false};
+    if (on_b_ || evaluations_ < switch_at_) return false;
+    on_b_ = true;
+    ++counts_->switches;
+    return true;
+  }
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
-    if (++evaluations_ >= switch_at_) on_b_ = true;
+    ++evaluations_;
+    answered_[on_b_ ? 1 : 0] = true;
     if (!on_b_) return a_->advance(start, q, dt, end);
     LocalResponse r = b_->advance(start, q, dt, end);
     r.surrogate.a *= 1.05;
@@ -373,7 +394,6 @@ class SwitchingLocal final : public LocalModel {
     return r;
   }
   std::optional<LocalResponse> advance_estimate(const ChemistryState& start, const LocalQuery& q, double dt) override {
-    ++counts_->estimate_calls;
     if (!on_b_) return std::nullopt;
     ++counts_->estimates;
     return a_->advance(start, q, dt, nullptr);
@@ -384,15 +404,17 @@ class SwitchingLocal final : public LocalModel {
   std::unique_ptr<LocalModel> a_, b_;
   int switch_at_, evaluations_ = 0;
   bool on_b_ = false;
+  std::array<bool, 2> answered_{};  // by a, by b: since the last plan or re-plan
   Counts* counts_;
 };
 }  // namespace
 
-TEST_CASE("scenario: a local model that changes source inside a step's fixed point is solved again on the new one",
+TEST_CASE("scenario: a local model that re-plans a step after its fixed point is solved again on the new model",
           "[scenario]") {
   const Parameters p = heart_rate_study(0.0);
   int switched_runs = 0;
-  // Wherever the switch falls (an early iterate, the last Aitken update, the closing evaluation), every committed
+  // Wherever the switch falls (an early iterate, the last Aitken update, the closing evaluation), every fixed point
+  // is answered by one model, the step is planned once and re-planned once per fixed point, and every committed
   // step is a fixed point of the model that answered it: the network's TAWSS with the committed lumen law gives
   // back the committed N.
   for (int switch_at = 1; switch_at <= 12; ++switch_at) {
@@ -409,13 +431,18 @@ TEST_CASE("scenario: a local model that changes source inside a step's fixed poi
       switched = switched || seg.local_source == LocalSource::Full;
     }
     CHECK(r.steps.front().segments.front().local_source == LocalSource::Table);  // k = 0: steady, never switched
+    CHECK(counts.mixed == 0);
+    CHECK(counts.plans == static_cast<int>(r.steps.size()) - 1);
+    CHECK(counts.switches <= 1);
+    CHECK(counts.replans == counts.plans + counts.switches);  // one more fixed point per switch
     if (!switched) continue;
     ++switched_runs;
     CHECK(r.steps.back().segments.front().local_source == LocalSource::Full);
     CHECK(counts.estimates > 0);  // the steps on the full model started from the estimates' fixed point
   }
   CHECK(switched_runs >= 10);
-  // Local mode (TAWSS prescribed) has no fixed point: no estimate is asked for.
+  // Local mode (TAWSS prescribed) has no fixed point: every step is planned and evaluated once, once more after the
+  // re-plan that switches (at the second transient evaluation, step 2); no estimate is asked for.
   Parameters local = p;
   local.scenario.mode = ScenarioMode::Local;
   local.scenario.tawss_ratio_times = {0, 300};
@@ -423,5 +450,13 @@ TEST_CASE("scenario: a local model that changes source inside a step's fixed poi
   SwitchingLocal::Counts counts;
   const ScenarioResult r = run_scenario(local, [&] { return std::make_unique<SwitchingLocal>(local, 2, &counts); }, nullptr);
   REQUIRE(r.complete);
-  CHECK(counts.estimate_calls == 0);
+  REQUIRE(r.steps.size() > 3);
+  CHECK(counts.plans == static_cast<int>(r.steps.size()) - 1);
+  CHECK(counts.replans == counts.plans);
+  CHECK(counts.switches == 1);
+  CHECK(counts.mixed == 0);
+  CHECK(counts.estimates == 0);
+  CHECK(r.steps[1].segments.front().local_source == LocalSource::Table);
+  CHECK(r.steps[2].segments.front().local_source == LocalSource::Full);  // the re-evaluation on the new model
+  CHECK(r.steps.back().segments.front().local_source == LocalSource::Full);
 }

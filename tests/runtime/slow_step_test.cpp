@@ -37,11 +37,11 @@ std::unique_ptr<vasotone_test::StandInLocal> stand_in(const Parameters& p) {
   return std::make_unique<vasotone_test::StandInLocal>(response, kTauC);
 }
 
-// The stand-in answered as if expensive (source full), offering its own answer as the estimate (counted).
+// The stand-in answered as if expensive (source full), its plan offering its own answer as the estimate (counted).
 struct Estimating final : LocalModel {
   std::unique_ptr<LocalModel> inner;
   bool offer = true;
-  int estimates = 0;
+  int estimates = 0, plans = 0;
   explicit Estimating(const Parameters& p) : inner(stand_in(p)) {}
   LocalResponse steady(const LocalQuery& q) override { return inner->steady(q); }
   ChemistryState steady_state(const LocalQuery& q) override { return inner->steady_state(q); }
@@ -49,6 +49,12 @@ struct Estimating final : LocalModel {
     LocalResponse r = inner->advance(s, q, dt, end);
     r.source = LocalSource::Full;
     return r;
+  }
+  StepPlan plan_step(const ChemistryState&, const LocalQuery&, double) override {
+    ++plans;
+    StepPlan plan;
+    plan.estimate = offer;
+    return plan;
   }
   std::optional<LocalResponse> advance_estimate(const ChemistryState& s, const LocalQuery& q, double dt) override {
     if (!offer) return std::nullopt;
@@ -142,8 +148,10 @@ TEST_CASE("slow step: a local model's estimates give the initial guess, the answ
     SlowStep r0, r1;
     slow.commit(slow.solve(0, 0.0, basal_rate, r0), {false}, r0);
     const int before = e->estimates;
+    CHECK(e->plans == 0);  // step 0 is steady: nothing to plan
     SlowStepSolver::Evaluation a = slow.solve(1, 120.0, doubled, r1);
     *estimates = e->estimates - before;
+    CHECK(e->plans == 1);  // once per step, before its fixed point
     CHECK(a.local.front().source == LocalSource::Full);
     return std::make_pair(a.tawss.front(), r1);
   };
@@ -159,7 +167,7 @@ TEST_CASE("slow step: a local model's estimates give the initial guess, the answ
   CHECK(tau_guessed == Approx(tau_plain).epsilon(1e-5));
 }
 
-TEST_CASE("slow step: local mode evaluates the prescribed TAWSS once, asks for no estimate", "[scenario]") {
+TEST_CASE("slow step: local mode plans and evaluates the prescribed TAWSS once, asks for no estimate", "[scenario]") {
   Parameters p = study();
   p.scenario.mode = ScenarioMode::Local;
   p.scenario.tawss_ratio_times = {0, 600};
@@ -178,6 +186,7 @@ TEST_CASE("slow step: local mode evaluates the prescribed TAWSS once, asks for n
   CHECK(a.tawss.front() == Approx(1.25 * tau_b).epsilon(1e-12));
   CHECK(r1.iterations == 0);
   CHECK(e->estimates == 0);
+  CHECK(e->plans == 1);
   slow.commit(std::move(a), {false}, r1);
   CHECK(r1.segments.front().tawss == Approx(1.25 * tau_b).epsilon(1e-12));  // the prescribed TAWSS is reported
   CHECK(slow.carried().p_mean.front() == basal.segments[segment].p_mean);  // local mode: the basal configuration

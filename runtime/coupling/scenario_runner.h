@@ -11,14 +11,15 @@
 // Reading guide: one coupled slow step, from the driver to the element kernel.
 //   run_scenario (scenario_runner.cpp): basal_equilibrium -> tau_b; then per step k: SlowStepSolver::solve,
 //     the law-range check, SlowStepSolver::commit (runtime/coupling/slow_step.h: what is carried, iterated, committed).
-//   SlowStepSolver::solve (slow_step.cpp): initial_guess (the fixed point on LocalModel::advance_estimate where a
-//     local model offers one) -> solve_fixed_point -> solve_tawss_fixed_point (runtime/coupling/fixed_point.h,
-//     Aitken-Steffensen, Eq. 32-33) calling transfer(tau) = evaluate(tau): per active segment
-//     LocalModel::advance at N(tau) (Eq. 24a, 29), its Eq. 27 law into the Network, then solve_periodic
+//   SlowStepSolver::solve (slow_step.cpp): plan_step (LocalModel::plan_step: who answers the step), initial_guess
+//     (the fixed point on LocalModel::advance_estimate where a plan offers one) -> solve_fixed_point (then
+//     LocalModel::replan, once more where a model moved the step) -> solve_tawss_fixed_point
+//     (runtime/coupling/fixed_point.h, Aitken-Steffensen, Eq. 32-33) calling transfer(tau) = evaluate(tau): per active
+//     segment LocalModel::advance at N(tau) (Eq. 24a, 29), its Eq. 27 law into the Network, then solve_periodic
 //     (runtime/global/periodic.h: the global 0D network over beats, runtime/global/network.h) -> the TAWSS g(tau).
 //   LocalModel::advance on the table path is CompositeLocalModel::advance (runtime/local/composite_local_model.h):
-//     TableSteadyModel::usable (runtime/local/local_model_table.h), HandOverPolicy (runtime/local/hand_over_policy.h), then
-//     LagTransientModel::advance (runtime/local/lag_transient_model.h: lags, TableInterpolator) or the full model.
+//     TableSteadyModel::usable (runtime/local/local_model_table.h), HandOverPolicy (runtime/local/hand_over_policy.h),
+//     then LagTransientModel::advance (runtime/local/lag_transient_model.h: lags, TableInterpolator) or the full model.
 //   The full model (offline/local/full_local_model.cpp, FullLocalModel::advance): WallChemistry::advance
 //     (offline/chemistry/wall_chemistry.cpp: NO/ROS reaction-diffusion Eq. 22-23 with the tone maps Eq. 25-26,
 //     offline/chemistry/reaction_diffusion.cpp), then respond(): pressure_sweep (offline/sweep/pressure_sweep.cpp)
@@ -29,55 +30,11 @@
 #include <vector>
 
 #include "common/parameters.h"
-#include "runtime/local/local_model.h"
+#include "runtime/coupling/scenario_result.h"
 #include "runtime/global/periodic.h"
+#include "runtime/local/local_model.h"
 
 namespace vasotone {
-
-// Per active segment and slow step; units SI.
-struct SegmentStep {
-  std::string segment;
-  double p_mean = 0, pulse_pressure = 0, tawss = 0, r_mean = 0, r_unloaded = 0;
-  double no_endothelial_ratio = 1, no_media_mean_ratio = 1, ros_media_mean_ratio = 1, lambda_a_media_mean = 0;
-  double R_mean = 0, C_mean = 0;
-  Surrogate surrogate;
-  LocalSource local_source = LocalSource::Table;  // which model answered the accepted iterate (the table
-                                                  // model hands a step to the full model when it falls back)
-  bool out_of_range = false;  // the segment's pressure over the beat left its law's range (surrogate.out_of_range = "note")
-};
-
-struct SlowStep {
-  double t = 0;           // s
-  double heart_rate = 0;  // Hz
-  int iterations = 0;     // Aitken-Steffensen updates (0 in local mode)
-  int evaluations = 0;    // global solves of the fixed point (including the initial guess's, LocalModel::advance_estimate)
-  bool converged = true;
-  std::vector<SegmentStep> segments;  // active segments, network order
-  PeriodicSolution global;            // the converged global solution (fast-time waveforms)
-};
-
-// Which local model answers an active segment (run --json "local_model", issue 26).
-struct SegmentLocalModel {
-  std::string segment;
-  std::string artery;                       // segment_artery (common/config.h): "default", or the artery file's stem
-  std::string parameter_hash;               // table::parameter_hash of the segment's own parameters
-  std::string table;                        // the table file that answers, empty when the full FE model does
-  LocalSource source = LocalSource::Table;  // Full when no table answers (LocalModel::uses_table)
-};
-
-struct ScenarioResult {
-  std::string name;
-  double tau_b = 0;                 // Pa, of the first active segment
-  std::vector<std::string> active;  // active segment names
-  std::vector<double> tau_b_segments;  // Pa, tau_b of every active segment (same order)
-  std::vector<SegmentLocalModel> local_models;  // per active segment (same order)
-  std::vector<SlowStep> steps;
-  bool complete = false;            // false when a step failed: steps holds what was done
-  std::string failure;
-  std::vector<std::string> notes;   // what the user must know about the answers (a law extrapolated, ...)
-  bool failure_is_input = false;    // the failure was bad input met mid-run (InputError, e.g. --fallback error)
-  bool interrupted = false;         // after_step asked to stop
-};
 
 // What run_scenario does when a segment's pressure over a beat leaves the range [p_lo, p_hi] its lumen law was
 // built on (common/surrogate.h): stop (the step fails naming segment, pressure and range; always with
@@ -87,8 +44,7 @@ struct RangePolicy {
   bool strict = false; // --fallback=error: stop whatever surrogate.out_of_range says
 };
 
-// Piecewise-linear schedule value at t (held constant outside the listed times; `fallback` if empty).
-double schedule_value(const std::vector<double>& times, const std::vector<double>& values, double t, double fallback);
+// schedule_value (the heart-rate and TAWSS schedules): runtime/coupling/slow_step.h.
 
 // tau_b as run_scenario computes it, without the slow steps (the default tau_b of `local chem` / `local sweep`):
 // the basal equilibrium of the global model (healthy cross-sections at N = 1, the t = 0 heart rate of the

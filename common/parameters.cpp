@@ -1,12 +1,12 @@
 #include "common/parameters.h"
 
-#include <cmath>
-#include <cstdio>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <set>
 
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace vasotone {
 
@@ -16,11 +16,6 @@ const std::string kT2 = "paper Table 2";
 const std::string kT3 = "paper Table 3";
 const std::string kAppA = "paper Appendix A";
 
-std::string format_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
 }  // namespace
 
 void BloodParams::describe(KeyList& k) {
@@ -444,12 +439,13 @@ void check_scenario(const Parameters& p) {
   check_name(sc.name, "scenario.name", false);
   const double steps = sc.duration / p.coupling.slow_time_step;
   if (!std::isfinite(steps) || steps > kMaxSlowSteps)
-    throw InputError("scenario.duration_min / coupling.slow_time_step_min = " + format_number(steps) +
-                     " slow steps, more than " + format_number(kMaxSlowSteps) + ": shorten the run or lengthen the step");
+    throw InputError("scenario.duration_min / coupling.slow_time_step_min = " + text::short_number(steps) +
+                     " slow steps, more than " + text::short_number(kMaxSlowSteps) +
+                     ": shorten the run or lengthen the step");
   if (std::fabs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
-    throw InputError("scenario.duration_min (" + format_number(sc.duration / 60) +
+    throw InputError("scenario.duration_min (" + text::short_number(sc.duration / 60) +
                      ") is not a whole number of coupling.slow_time_step_min (" +
-                     format_number(p.coupling.slow_time_step / 60) + "): the last step would be partial");
+                     text::short_number(p.coupling.slow_time_step / 60) + "): the last step would be partial");
   if (sc.mode == ScenarioMode::Coupled && !sc.tawss_ratio_times.empty())
     throw InputError("scenario.tawss_ratio_times_min: a TAWSS schedule needs mode = \"local\" (a coupled run "
                      "computes the TAWSS from the network)");
@@ -516,19 +512,19 @@ void validate(const Parameters& p) {
   // converges, 1e-6 needs 38 beats instead of 5). The fixed-step integrators have a smooth beat map.
   const bool cvode = p.integration.method == IntegrationMethod::Cvode;
   if (cvode && p.integration.periodic_tolerance < p.integration.relative_tolerance)
-    throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
+    throw InputError("integration.periodic_tolerance (" + text::short_number(p.integration.periodic_tolerance) +
                      ") must not be below integration.relative_tolerance (" +
-                     format_number(p.integration.relative_tolerance) +
+                     text::short_number(p.integration.relative_tolerance) +
                      ") with method \"cvode\": lower relative_tolerance too (10x below is the default ratio)");
   // CVODE's absolute tolerance sets a second floor: the beat map's noise is about 1e-2 absolute_tolerance_mmHg
   // relative to 1 mmHg (measured on the default network, docs/robustness.md: with 1e-6 mmHg the change
   // reaches 1e-8 and stalls above 1e-9 whatever relative_tolerance; with 1e-8 mmHg it reaches 1e-10).
   const double atol_floor = 1e-2 * p.integration.absolute_tolerance / units::mmHg;
   if (cvode && p.integration.periodic_tolerance < atol_floor * (1 - 1e-9))  // unit round-off
-    throw InputError("integration.periodic_tolerance (" + format_number(p.integration.periodic_tolerance) +
+    throw InputError("integration.periodic_tolerance (" + text::short_number(p.integration.periodic_tolerance) +
                      ") cannot be reached by \"cvode\" with integration.absolute_tolerance_mmHg " +
-                     format_number(p.integration.absolute_tolerance / units::mmHg) + ": the reachable range is " +
-                     format_number(std::max(atol_floor, p.integration.relative_tolerance)) +
+                     text::short_number(p.integration.absolute_tolerance / units::mmHg) + ": the reachable range is " +
+                     text::short_number(std::max(atol_floor, p.integration.relative_tolerance)) +
                      " .. 0.1 (>= relative_tolerance and >= 1e-2 absolute_tolerance_mmHg); lower "
                      "absolute_tolerance_mmHg too");
   check_scenario(p);

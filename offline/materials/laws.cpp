@@ -1,19 +1,14 @@
 #include "offline/materials/laws.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace vasotone::offline {
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return text::short_number(v); }  // as an ostream at precision 6: "%g"
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError(what);
 }

@@ -7,9 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "runtime/global/time_stepper.h"
@@ -103,11 +104,10 @@ class CvodeStepper : public TimeStepper {
     double t_reached = t_;
     const int flag = CVode(mem_, tout, nv_, &t_reached, CV_NORMAL);
     if (flag < 0) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "CVODE failed (flag %d) before t = %g s of a %g s beat", flag, tout,
-                    inflow_.period());
-      throw SolverError(buf + (last_error_.empty() ? std::string() : ": " + last_error_) +
-                        " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
+      throw SolverError(
+          fmt::format("CVODE failed (flag {}) before t = {:g} s of a {:g} s beat", flag, tout, inflow_.period()) +
+          (last_error_.empty() ? std::string() : ": " + last_error_) +
+          " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
     }
   }
   void read(Eigen::VectorXd& y) const {

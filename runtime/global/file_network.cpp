@@ -4,11 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/input_file.h"
@@ -419,10 +420,10 @@ PeriodicSolution FileNetwork::solve_periodic(const Network& net, const Inflow& i
     sol.beats_to_periodic = beats;
     if (sol.periodic_change < ip.periodic_tolerance) break;
     if (beats >= ip.max_beats) {
-      char detail[160];
-      std::snprintf(detail, sizeof detail, " beats (cycle-to-cycle change %.3g > integration.periodic_tolerance %.3g)",
-                    sol.periodic_change, ip.periodic_tolerance);
-      throw SolverError("periodic steady state not reached after " + std::to_string(beats) + detail);
+      throw SolverError(
+          fmt::format("periodic steady state not reached after {} beats (cycle-to-cycle change {:.3g} > "
+                      "integration.periodic_tolerance {:.3g})",
+                      beats, sol.periodic_change, ip.periodic_tolerance));
     }
     x = ip.periodic_acceleration == PeriodicAcceleration::Anderson ? mixer.next(x, phi, phi - x) : phi;
   }

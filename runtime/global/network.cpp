@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/newton.h"
@@ -400,13 +401,10 @@ Eigen::VectorXd Network::line_search_newton(double inflow) const {
       throw SolverError("network steady state: the Newton step is not finite at iteration " +
                         std::to_string(r.iterations) + " (singular Jacobian or non-finite residual)");
     case nl::Status::LineSearchFailed: {
-      char buf[320];
-      std::snprintf(buf, sizeof buf,
-                    "network steady state: the Newton line search stalled at iteration %d (flow-balance residual "
-                    "%.3e m^3/s not reduced by any step down to %g of the Newton step; largest node pressure "
-                    "%.4g mmHg)",
-                    r.iterations, r.merit, kMinStep, y.lpNorm<Eigen::Infinity>() / units::mmHg);
-      throw SolverError(buf);
+      throw SolverError(fmt::format(
+          "network steady state: the Newton line search stalled at iteration {} (flow-balance residual {:.3e} m^3/s "
+          "not reduced by any step down to {:g} of the Newton step; largest node pressure {:.4g} mmHg)",
+          r.iterations, r.merit, kMinStep, y.lpNorm<Eigen::Infinity>() / units::mmHg));
     }
     case nl::Status::MaxIterations: break;
   }

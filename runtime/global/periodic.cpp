@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/interrupt.h"
@@ -75,10 +76,10 @@ Eigen::VectorXd run_preliminary_beats(const Network& net, const Inflow& inflow, 
     if (!phi.allFinite()) throw SolverError("periodic steady state: non-finite pressures after beat " + std::to_string(beats));
     if (sol.periodic_change < ip.periodic_tolerance) break;
     if (beats >= ip.max_beats) {
-      char detail[160];
-      std::snprintf(detail, sizeof detail, " beats (cycle-to-cycle change %.3g > integration.periodic_tolerance %.3g)",
-                    sol.periodic_change, ip.periodic_tolerance);
-      throw SolverError("periodic steady state not reached after " + std::to_string(beats) + detail);
+      throw SolverError(
+          fmt::format("periodic steady state not reached after {} beats (cycle-to-cycle change {:.3g} > "
+                      "integration.periodic_tolerance {:.3g})",
+                      beats, sol.periodic_change, ip.periodic_tolerance));
     }
     x = anderson ? mixer.next(x, phi, g) : phi;
   }

@@ -1,19 +1,14 @@
 #include "runtime/network/block_values.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace vasotone::network {
 
 namespace {
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+std::string number(double x) { return text::exact(x); }  // as an ostream at precision 17: "%.17g"
 }  // namespace
 
 BlockValues::BlockValues(std::string block, std::string kind, std::map<std::string, BlockValue> values)

@@ -1,6 +1,6 @@
 #include "runtime/network/generalized_alpha.h"
 
-#include <cstdio>
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "common/newton.h"
@@ -49,9 +49,8 @@ State GeneralizedAlpha::step(const State& old, double t) {
   ++steps_;
   iterations_ += res.iterations;
   if (!res.converged()) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "network: generalized-alpha step from t = %.9g did not converge: ", t);
-    throw SolverError(std::string(buf) + res.message() +
+    throw SolverError(fmt::format("network: generalized-alpha step from t = {:.9g} did not converge: ", t) +
+                      res.message() +
                       (res.status == nonlinear::Status::Singular
                            ? " (singular system: check the connections, boundary conditions and parameters)"
                            : ""));

@@ -1,8 +1,9 @@
 #include "runtime/network/output.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include "common/text.h"
 
 namespace vasotone::network {
 
@@ -78,17 +79,13 @@ std::string to_csv(const OutputTable& table) {
   std::string s = "name,time";
   for (const std::string& c : table.columns) s += "," + c;
   s += "\n";
-  char buf[40];
   for (std::size_t r = 0; r < table.names.size(); ++r) {
     s += quoted_csv_name(table.names[r]);
     s += ",";
-    if (!std::isnan(table.times[r])) {
-      std::snprintf(buf, sizeof buf, "%.17g", table.times[r]);
-      s += buf;
-    }
+    if (!std::isnan(table.times[r])) s += text::exact(table.times[r]);
     for (double x : table.values[r]) {
-      std::snprintf(buf, sizeof buf, ",%.17g", x);
-      s += buf;
+      s += ",";
+      s += text::exact(x);
     }
     s += "\n";
   }

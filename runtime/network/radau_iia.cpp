@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 
@@ -214,13 +215,11 @@ State RadauIIA::step(const State& old, double t, double h) {
   ++steps_;
   iterations_ += it;
   if (*why) {
-    char buf[240];
-    std::snprintf(buf, sizeof buf,
-                  "network: Radau IIA step from t = %.9g (h = %.3g) did not converge: %s (max |residual| %.3g "
-                  "after %d iterations)",
-                  t, h, why, norm, it);
     f.h = -1.0;
-    throw SolverError(buf);
+    throw SolverError(fmt::format(
+        "network: Radau IIA step from t = {:.9g} (h = {:.3g}) did not converge: {} (max |residual| {:.3g} after {} "
+        "iterations)",
+        t, h, why, norm, it));
   }
   State s;
   s.yd = x.segment(2 * n, n);

@@ -5,12 +5,12 @@
 // (measured in docs/tables.md): sums, Gram matrices of the bases, one pass over the map's centres.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "common/errors.h"
 #include "common/table/table_io.h"
+#include "common/text.h"
 #include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone {
@@ -26,11 +26,7 @@ struct Check {
   }
 };
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string num(double x) { return text::short_number(x); }  // "%.6g"
 
 // The healthy-media elements of variant v in the table's mesh (tissue 0), in element order.
 std::vector<int> media_elements(const table::TableData& t, int v) {

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
+
+#include <fmt/format.h>
 
 namespace vasotone {
 namespace {
@@ -142,11 +143,10 @@ VectorFixedPointResult solve_tawss_fixed_point(
   }
   r.tau = tau;
   r.iterations = options.max_iterations;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, " %s iterations (last err %g > coupling.tolerance %g)",
-                options.method == FixedPointMethod::Secant ? "secant" : "Aitken-Steffensen", previous_error,
-                options.tolerance);
-  r.message = "TAWSS fixed point not converged after " + std::to_string(options.max_iterations) + buf;
+  r.message =
+      fmt::format("TAWSS fixed point not converged after {} {} iterations (last err {:g} > coupling.tolerance {:g})",
+                  options.max_iterations, options.method == FixedPointMethod::Secant ? "secant" : "Aitken-Steffensen",
+                  previous_error, options.tolerance);
   return r;
 }
 

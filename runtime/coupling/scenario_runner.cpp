@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+
+#include <fmt/format.h>
 
 #include "common/config.h"
 #include "common/errors.h"
@@ -35,11 +36,7 @@ std::unique_ptr<Inflow> inflow_at(const Parameters& p, const Network& net, doubl
   return std::make_unique<CosinePulse>(rate, p.heart.stroke_volume_at(rate));
 }
 
-std::string fixed1(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", x);
-  return buf;
-}
+std::string fixed1(double x) { return fmt::format("{:.1f}", x); }
 std::string mmHg(double pa) { return fixed1(pa / units::mmHg); }
 
 // The range check of every active segment's law on a committed global solution (RangePolicy). Returns, per
@@ -96,17 +93,18 @@ PeriodicSolution basal_equilibrium(const Parameters& p, Network& net, const std:
 
 // The progress line of an accepted step k of n: the model that answered is "full" if any active segment's was.
 std::string progress_line(const SlowStep& step, int k, int n) {
-  char buf[256];
   const SegmentStep& s0 = step.segments.front();
   bool any_full = false, any_outside = false;
   for (const auto& seg : step.segments) {
     any_full = any_full || seg.local_source == LocalSource::Full;
     any_outside = any_outside || seg.out_of_range;
   }
-  std::snprintf(buf, sizeof buf, "step %d/%d  t = %6.1f min  %5.1f bpm  TAWSS %.4f Pa  N_e %.4f  lambda_a %.4f  (%d iterations, %s%s)",
-                k, n, step.t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio, s0.lambda_a_media_mean,
-                step.iterations, any_full ? "full" : "table", any_outside ? ", LAW EXTRAPOLATED: pressure outside the sweep" : "");
-  return buf;
+  // {:>6.1f}: right-aligned like printf's %6.1f also for inf and nan (fmt aligns those left by default)
+  return fmt::format(
+      "step {}/{}  t = {:>6.1f} min  {:>5.1f} bpm  TAWSS {:.4f} Pa  N_e {:.4f}  lambda_a {:.4f}  ({} iterations, {}{})",
+      k, n, step.t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio, s0.lambda_a_media_mean,
+      step.iterations, any_full ? "full" : "table",
+      any_outside ? ", LAW EXTRAPOLATED: pressure outside the sweep" : "");
 }
 
 }  // namespace

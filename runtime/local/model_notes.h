@@ -3,12 +3,13 @@
 // kind (a fallback reason, a hand-over, a mapping between models), said once per model object, to
 // LocalModelOptions::notify (stderr when empty). Shared by the parts of one model, so each kind is said once
 // whichever part meets it.
-#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <set>
 #include <string>
 #include <utility>
+
+#include "common/text.h"
 
 namespace vasotone {
 
@@ -29,11 +30,7 @@ class ModelNotes {
   std::set<std::string> said_;
 };
 
-// A number as the notes print it ("%.6g").
-inline std::string note_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+// A number as the notes print it ("%.6g", common/text.h).
+inline std::string note_number(double x) { return text::short_number(x); }
 
 }  // namespace vasotone

@@ -9,6 +9,7 @@
 #include "common/errors.h"
 #include "common/newton.h"
 #include "common/tone_maps.h"
+#include "offline/fe/newton_policies.h"
 
 namespace vasotone::offline {
 
@@ -41,13 +42,14 @@ MixedProblem CrossSectionSolver::problem(double p, double lz, const std::vector<
 // Mixed Newton (u and the element pressures) with the strict-decrease line search on the weighted merit, for
 // the target (p, lz, s), starting from (uv, pv), updated in place (to the last accepted iterate). Returns true on
 // convergence; `why` and `last_residual` describe a failure. Factorizes into `tf` (default: the solver's own).
-// Policies: nonlinear::WeightedMerit (max_line_search halvings), EveryIteration, ResidualTest on both blocks with
-// the round-off plateau (PlateauRule: 1e3 tol, increment floor increment_tolerance * length_scale; the floor grows
+// Policies: nonlinear::WeightedMerit (max_line_search halvings), EveryIteration, PlateauResidualTest on both blocks
+// with the round-off plateau (PlateauRule: 1e3 tol, increment floor increment_tolerance * length_scale; the floor grows
 // with kappa and the number of dofs, on fine meshes it can exceed tol).
 bool CrossSectionSolver::newton(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz,
                                 const std::vector<InelasticState>& s, std::string& why, double& last_residual,
                                 TangentFactor* tf) {
-  using Solver = nonlinear::NewtonSolver<nonlinear::WeightedMerit, nonlinear::EveryIteration, nonlinear::ResidualTest>;
+  using Solver =
+      nonlinear::NewtonSolver<nonlinear::WeightedMerit, nonlinear::EveryIteration, nonlinear::PlateauResidualTest>;
   MixedProblem prob = problem(p, lz, s, tf ? *tf : factor_);
   Solver solver({options_.max_iterations}, nonlinear::WeightedMerit(options_.max_line_search), {},
                 {residual_tolerance(p), {1e3, options_.increment_tolerance * sys_->dofs().length_scale}});

@@ -7,6 +7,7 @@
 #include "common/newton.h"
 #include "common/stopwatch.h"
 #include "offline/fe/cross_section_solver.h"
+#include "offline/fe/newton_policies.h"
 
 namespace vasotone::offline {
 
@@ -46,8 +47,7 @@ bool CrossSectionSolver::chord(WarmPoint& w, Eigen::VectorXd& uv, Eigen::VectorX
   MixedProblem prob = problem(p, sys_->lambda_z(), s, w.factor);
   prob.with_tangent = false;
   prob.record_history = false;
-  Solver solver({chord_max_iterations}, nonlinear::MeritRatioStep(chord_max_rate), {},
-                {residual_tolerance(p), {0.0, 0.0}});
+  Solver solver({chord_max_iterations}, nonlinear::MeritRatioStep(chord_max_rate), {}, {residual_tolerance(p)});
   Eigen::VectorXd x = MixedProblem::stacked(uv, pv);
   const nonlinear::Result res = solver.solve(prob, x);
   prob.unstack(x, uv, pv);

@@ -51,8 +51,8 @@
 //    two-block ResidualTest (no plateau), 8 iterations, and ChordRefreshRule (refactorize after more than 4
 //    iterations or a merit ratio above 0.2). The homotopy in (p, lambda_z, state) runs on continuation() (step
 //    doubling/halving, max_step_cuts; offline/sweep/pressure_sweep.cpp drives it).
-//  - Not Newton loops, left as they are: runtime/local/reduced_transient_model.cpp (bisection and Illinois regula falsi
-//    on bracketed scalar equations), offline/local/local_steady.cpp (a driver of the chemistry and FE solves).
+//  - Not Newton loops: the bracketed scalar equations (bisection and Illinois regula falsi, common/bracketing.h),
+//    offline/local/local_steady.cpp (a driver of the chemistry and FE solves).
 #include <algorithm>
 #include <cmath>
 #include <limits>

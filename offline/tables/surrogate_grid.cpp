@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/bracketing.h"
 #include "common/errors.h"
 #include "common/pchip.h"
 #include "common/surrogate.h"
@@ -121,19 +122,15 @@ void add_kinks(table::SurrogateLine& L, const LineData& D, const RefineOptions& 
     const bool lo_bound = on_bound(L.coef[jn]);
     Eq27::SlopeForm c_bound = lo_bound ? L.coef[jn] : L.coef[jn + 1];
     double n_bound = lo_bound ? lo : hi;
-    for (int it = 0; it < o.kink_bisections; ++it) {
-      const double mid = 0.5 * (lo + hi);
+    auto lo_side = [&](double mid) {  // keeps the last point on the bound side
       const auto c = refit(mid);
-      if (on_bound(c) == lo_bound) {
-        lo = mid;
-      } else {
-        hi = mid;
-      }
       if (on_bound(c)) {
         n_bound = mid;
         c_bound = c;
       }
-    }
+      return on_bound(c) == lo_bound;
+    };
+    bracketing::bisect(lo, hi, lo_side, {o.kink_bisections});  // kink_bisections halvings, no width test
     // The node on the bound side closest to the switch: there both branches (nearly) coincide.
     if (n_bound > D.N[jn] && n_bound < D.N[jn + 1]) kink_nodes.push_back({n_bound, c_bound});
     else kink_nodes.push_back({lo_bound ? D.N[jn] : D.N[jn + 1], c_bound});

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/bracketing.h"
 #include "common/errors.h"
 #include "common/polygon.h"
 #include "common/units.h"
@@ -293,16 +294,10 @@ double TableInterpolator::no_ratio_for_media_mean(int v, double p_mean, double m
   double lo = no_.front(), hi = no_.back();
   double f_lo = evaluate(v, p_mean, lo, NoMean) - m, f_hi = evaluate(v, p_mean, hi, NoMean) - m;
   if (f_lo * f_hi > 0) return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
-  for (int it = 0; it < 100 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi), f = evaluate(v, p_mean, mid, NoMean) - m;
-    if ((f < 0) == (f_lo < 0)) {
-      lo = mid;
-      f_lo = f;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+  const bool lo_negative = f_lo < 0;
+  auto on_lo_side = [&](double N) { return (evaluate(v, p_mean, N, NoMean) - m < 0) == lo_negative; };
+  using bracketing::BisectionStop;
+  return bracketing::bisect(lo, hi, on_lo_side, {100, BisectionStop::Width::Relative, 1e-13}).mid();
 }
 
 std::array<double, table::kTransientRates> TableInterpolator::transient_weights(int v, double p_mean) const {
@@ -611,25 +606,9 @@ double TableInterpolator::no_ratio_for_lambda_mean(int v, double p_mean, double 
   if (std::abs(fb - fa) < 1e-9) return N_fallback;  // lambda_a does not depend on N (no regulation)
   if (fa * fb > 0) return std::abs(fa) < std::abs(fb) ? a : b;
   // Illinois (regula falsi with halving of the retained end): superlinear on this monotone function,
-  // always bracketed.
-  int side = 0;
-  for (int it = 0; it < 100; ++it) {
-    const double c = (a * fb - b * fa) / (fb - fa), fc = f(c);
-    if (fc == 0 || std::abs(b - a) < 1e-12 * (1 + std::abs(c))) return c;
-    if (fc * fb > 0) {
-      b = c;
-      fb = fc;
-      if (side == -1) fa *= 0.5;
-      side = -1;
-    } else {
-      a = c;
-      fa = fc;
-      if (side == +1) fb *= 0.5;
-      side = +1;
-    }
-    if (std::abs(fc) < 1e-13) return c;  // lambda_a units: far below the interpolation error
-  }
-  return 0.5 * (a + b);
+  // always bracketed. Stops at a bracket below 1e-12 (1 + |c|) or |f| < 1e-13 (lambda_a units: far below the
+  // interpolation error).
+  return bracketing::illinois(f, a, b, fa, fb, {bracketing::IllinoisRule::ScaledWidthThenResidual, 100, 1e-12, 1e-13});
 }
 
 // ---- the table's steady states (TableSteadyModel) --------------------------------------------------

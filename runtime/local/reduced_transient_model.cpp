@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/bracketing.h"
 #include "common/errors.h"
 #include "common/tone_maps.h"
 
@@ -121,11 +122,9 @@ double ReducedTransientModel::no_for_lambda_mean(int v, double p_mean, double m)
   const double f_hi = T.evaluate(v, p_mean, hi, TableInterpolator::LambdaMean);
   if (m <= f_lo) return lo;
   if (m >= f_hi) return hi;
-  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (T.evaluate(v, p_mean, mid, TableInterpolator::LambdaMean) < m ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  auto below = [&](double N) { return T.evaluate(v, p_mean, N, TableInterpolator::LambdaMean) < m; };
+  using bracketing::BisectionStop;
+  return bracketing::bisect(lo, hi, below, {60, BisectionStop::Width::Absolute, 1e-12}).mid();
 }
 
 // The map's sweep areas for a lambda_a field, made non-decreasing in pressure as the table's.
@@ -168,26 +167,9 @@ double ReducedTransientModel::configuration_no_ratio(const Part& P, int v, doubl
   double f_lo = f(lo), f_hi = f(hi);
   if (f_lo >= 0) return lo;
   if (f_hi <= 0) return hi;
-  const double tol = 1e-13 * target;
-  int side = 0;
-  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
-    double c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
-    const double f_c = f(c);
-    if (std::abs(f_c) <= tol) return c;
-    if (f_c > 0) {
-      hi = c;
-      f_hi = f_c;
-      if (side == -1) f_lo *= 0.5;  // the same end kept twice: halve its value (Illinois)
-      side = -1;
-    } else {
-      lo = c;
-      f_lo = f_c;
-      if (side == +1) f_hi *= 0.5;
-      side = +1;
-    }
-  }
-  return 0.5 * (lo + hi);
+  // Illinois while the bracket is wider than 1e-12, to |f| <= 1e-13 of the target area.
+  return bracketing::illinois(f, lo, hi, f_lo, f_hi,
+                              {bracketing::IllinoisRule::WidthOrResidual, 100, 1e-12, 1e-13 * target});
 }
 
 std::vector<double> ReducedTransientModel::rest_state(int v, const LocalQuery& q) const {

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Static checks of vasotone's C++ sources (docs/development.md, "Source checks").
-#   bash pipelines/tidy.sh [--build DIR] [--jobs N] [--fast] [FILE...]
+#   bash pipelines/tidy.sh [--build DIR] [--jobs N] [--keep OUT] [--fast] [FILE...]
 # With clang-tidy on the PATH and DIR/compile_commands.json (default DIR: build; every configure of this tree
 # writes the database, CMAKE_EXPORT_COMPILE_COMMANDS is ON in CMakeLists.txt): clang-tidy with the root
 # .clang-tidy (readability-function-size at 100 lines and the other checks listed there) over every non-test
 # source of the database (or the FILEs given), N at a time (default 2, niced). Every warning in the project's own
 # files is printed once (headers are seen by many sources), function-size offenders first with their line counts;
-# exit 1 if there is any. About 10-40 s of CPU per source: 10-20 min for the tree on 2 cores.
+# exit 1 if there is any. Each source's CPU time is measured; the summary gives their sum and the wall time
+# (docs/development.md, "Source checks", has the figures of a full run). --keep OUT: the per-source outputs go to
+# OUT and stay there (read a run that was stopped, or run the summary again: --keep OUT --summary).
 # Without clang-tidy or the database, or with --fast: the dependency-free scan pipelines/check_sources.py
 # (function size counted as clang-tidy counts it; the ctest test source-checks:function-size runs the same).
 # Both modes then check the file references in comments (check_sources.py references).
@@ -15,13 +17,17 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$here/build
 jobs=2
 fast=0
+keep=
+summary_only=0
 files=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$(cd "$2" && pwd); shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --fast) fast=1; shift ;;
-    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --keep) mkdir -p "$2"; keep=$(cd "$2" && pwd); shift 2 ;;
+    --summary) summary_only=1; shift ;;
+    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "tidy.sh: unknown option $1" >&2; exit 2 ;;
     *) files+=("$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"); shift ;;
   esac
@@ -49,8 +55,13 @@ for e in json.load(open(db)):
     print(f)
 ' "$build/compile_commands.json" "$here")
   fi
-  out=$(mktemp -d)
-  trap 'rm -rf "$out"' EXIT
+  if [ -n "$keep" ]; then
+    out=$keep
+  else
+    out=$(mktemp -d)
+    trap 'rm -rf "$out"' EXIT
+  fi
+  start=$(date +%s)
   echo "tidy.sh: clang-tidy ($(clang-tidy --version | grep -o 'version [0-9.]*')) on ${#files[@]} sources, $jobs at a time" >&2
   # GCC's precompiled headers (VASOTONE_PRECOMPILED_HEADERS, CMakeLists.txt) are not clang's: clang-tidy reads a
   # copy of the database without the forced `-include .../cmake_pch.hxx`, so each source stands on its own includes.
@@ -62,11 +73,17 @@ for e in db:
     e["command"] = pch.sub("", e["command"])
 json.dump(db, open(sys.argv[2], "w"))
 ' "$build/compile_commands.json" "$out/compile_commands.json"
-  export TIDY_OUT=$out TIDY_BUILD=$out TIDY_FILTER="^$here/(common|runtime|offline|python|bench)/"
-  printf '%s\n' "${files[@]}" | xargs -P "$jobs" -n1 bash -c '
+  export TIDY_OUT=$out TIDY_BUILD=$out TIDY_FILTER="^$here/(app|common|runtime|offline|python|bench)/"
+  # A source already done in a kept OUT (its .time written last) is not run again.
+  [ "$summary_only" = 1 ] || printf '%s\n' "${files[@]}" | xargs -P "$jobs" -n1 bash -c '
     o=$TIDY_OUT/$(printf "%s" "$1" | md5sum | cut -c1-16)
-    nice -n 10 clang-tidy -p "$TIDY_BUILD" --quiet --header-filter="$TIDY_FILTER" "$1" > "$o.out" 2> "$o.err" ||
-      printf "%s\n" "$1" > "$o.failed"' _
+    [ -s "$o.time" ] && exit 0
+    rm -f "$o.failed"
+    printf "%s\n" "$1" > "$o.source"
+    /usr/bin/time -f "%U %S" -o "$o.cpu" nice -n "${TIDY_NICE:-10}" clang-tidy -p "$TIDY_BUILD" --quiet --header-filter="$TIDY_FILTER" \
+      "$1" > "$o.out" 2> "$o.err" || printf "%s\n" "$1" > "$o.failed"
+    mv "$o.cpu" "$o.time"' _
+  echo "tidy.sh: wall $(( $(date +%s) - start )) s for this call" >&2
   # Every warning once, paths relative to the root; function-size warnings with their line count (the note that
   # follows them); sources clang-tidy could not compile.
   /usr/bin/python3 -c '
@@ -89,6 +106,16 @@ for path in sorted(glob.glob(os.path.join(out, "*.out"))):
         found[(check != "readability-function-size", rel, int(ln), check)] = \
             "%s:%s:%s: %s: %s [%s]" % (rel, ln, col, kind, text, check)
 failed = [open(p).read().strip() for p in sorted(glob.glob(os.path.join(out, "*.failed")))]
+cpu = []  # user + system seconds of each source done
+for p in glob.glob(os.path.join(out, "*.time")):
+    try:
+        u, s = open(p).read().split()[-2:]
+        cpu.append(float(u) + float(s))
+    except ValueError:
+        pass
+if cpu:
+    print("tidy.sh: %d sources done, %.0f s of CPU (user + system; %.1f s a source on average, the most %.0f s)"
+          % (len(cpu), sum(cpu), sum(cpu) / len(cpu), max(cpu)), file=sys.stderr)
 for key in sorted(found):
     print(found[key])
 for f in failed:

@@ -1,4 +1,5 @@
 // Reports of `vasotone sensitivity`: the --json object, the text summary and results.h5.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -127,7 +128,7 @@ std::string analysis_text(const Analysis& a) {
   std::string s = fmt::format(
       "sensitivity: {}, {} parameters, N = {}, {} runs ({} resumed, {} failed, {} base rows excluded), {:.1f} s\n",
       to_string(a.spec.model), a.design.d, a.spec.base_samples, a.runs(), a.resumed, a.failed, a.excluded_rows, a.wall_seconds);
-  const int ci = static_cast<int>(a.spec.estimator.confidence * 100 + 0.5);
+  const int ci = static_cast<int>(std::lround(a.spec.estimator.confidence * 100));
   for (std::size_t k = 0; k < a.spec.outputs.size(); ++k) {
     const Indices& I = a.indices[k];
     s += "output '" + a.spec.outputs[k].name + "' = " + a.spec.outputs[k].expression + " [" + a.spec.outputs[k].units + "]\n";

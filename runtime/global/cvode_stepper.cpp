@@ -37,8 +37,10 @@ class CvodeStepper : public TimeStepper {
     if (ctx_) SUNContext_Free(&ctx_);
   }
 
-  // CVODE's own messages (it prints them to stderr by default) become part of vasotone's SolverError.
-  static void error_cb(int, const char*, const char* function, char* msg, void* self) {
+  // CVODE's own messages (it prints them to stderr by default) become part of vasotone's SolverError. The
+  // signature is SUNDIALS' CVErrHandlerFn, `char* msg` included.
+  static void error_cb(int, const char*, const char* function, char* msg,  // NOLINT(readability-non-const-parameter)
+                       void* self) {
     static_cast<CvodeStepper*>(self)->last_error_ = std::string(function ? function : "CVODE") + ": " + (msg ? msg : "");
   }
 

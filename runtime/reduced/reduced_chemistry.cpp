@@ -24,8 +24,8 @@ ReducedDiffusion ReducedDiffusion::combine(const std::vector<const ReducedDiffus
 void ReducedChemistryBasis::check() const {
   const int ru = r_u(), rv = r_v();
   const auto n_el = element_no.rows();
-  const bool ok = ru > 0 && rv > 0 && T_u.size() == static_cast<std::size_t>(ru * ru * rv) &&
-                  T_v.size() == static_cast<std::size_t>(rv * ru * rv) && beta_u.size() == ru && beta_v.size() == rv &&
+  const bool ok = ru > 0 && rv > 0 && T_u.size() == static_cast<std::size_t>(ru) * ru * rv &&
+                  T_v.size() == static_cast<std::size_t>(rv) * ru * rv && beta_u.size() == ru && beta_v.size() == rv &&
                   element_no.cols() == ru && element_no_lift.size() == n_el && media_no.size() == ru &&
                   media_ros.size() == rv;
   if (!ok) throw InputError("reduced chemistry: inconsistent basis sizes (r_u = " + std::to_string(ru) + ", r_v = " +

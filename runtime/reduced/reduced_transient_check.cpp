@@ -125,7 +125,7 @@ void check_steady(const Check& c, const table::TableData& t, const ReducedVarian
   int at = -1;
   for (int jp = 0; jp < static_cast<int>(G.mean_pressure.size()); ++jp)
     for (int jn = 0; jn < nN; ++jn) {
-      const std::size_t k = static_cast<std::size_t>(jp * nN + jn);
+      const std::size_t k = static_cast<std::size_t>(jp) * nN + jn;
       const double N = G.no_ratio[static_cast<std::size_t>(jn)];
       const double reduced = 1.0 + r.basis.media_no.dot(r.steady[k].head(ru)) + (N - 1.0) * r.basis.media_no_lift;
       const double tab = t.points[static_cast<std::size_t>(G.index(r.variant, jp, jn))].no_media_mean;

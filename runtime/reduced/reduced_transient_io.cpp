@@ -223,16 +223,18 @@ ReducedVariant truncate_chemistry(const ReducedVariant& in, int r_u, int r_v) {
   ReducedVariant r = in;
   ReducedChemistryBasis& B = r.basis;
   B.C = in.basis.C.topLeftCorner(ru, rv);
-  B.T_u.assign(static_cast<std::size_t>(ru * ru * rv), 0.0);
-  B.T_v.assign(static_cast<std::size_t>(rv * ru * rv), 0.0);
+  B.T_u.assign(static_cast<std::size_t>(ru) * ru * rv, 0.0);
+  B.T_v.assign(static_cast<std::size_t>(rv) * ru * rv, 0.0);
   for (int i = 0; i < ru; ++i)
     for (int j = 0; j < ru; ++j)
       for (int k = 0; k < rv; ++k)
-        B.T_u[static_cast<std::size_t>((i * ru + j) * rv + k)] = in.basis.T_u[static_cast<std::size_t>((i * ru0 + j) * rv0 + k)];
+        B.T_u[(static_cast<std::size_t>(i) * ru + j) * rv + k] =
+            in.basis.T_u[(static_cast<std::size_t>(i) * ru0 + j) * rv0 + k];
   for (int i = 0; i < rv; ++i)
     for (int j = 0; j < ru; ++j)
       for (int k = 0; k < rv; ++k)
-        B.T_v[static_cast<std::size_t>((i * ru + j) * rv + k)] = in.basis.T_v[static_cast<std::size_t>((i * ru0 + j) * rv0 + k)];
+        B.T_v[(static_cast<std::size_t>(i) * ru + j) * rv + k] =
+            in.basis.T_v[(static_cast<std::size_t>(i) * ru0 + j) * rv0 + k];
   B.beta_u = in.basis.beta_u.head(ru);
   B.beta_v = in.basis.beta_v.head(rv);
   B.element_no = in.basis.element_no.leftCols(ru);

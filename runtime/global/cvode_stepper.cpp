@@ -7,9 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "common/errors.h"
 #include "runtime/global/time_stepper.h"
@@ -36,8 +37,10 @@ class CvodeStepper : public TimeStepper {
     if (ctx_) SUNContext_Free(&ctx_);
   }
 
-  // CVODE's own messages (it prints them to stderr by default) become part of vasotone's SolverError.
-  static void error_cb(int, const char*, const char* function, char* msg, void* self) {
+  // CVODE's own messages (it prints them to stderr by default) become part of vasotone's SolverError. The
+  // signature is SUNDIALS' CVErrHandlerFn, `char* msg` included.
+  static void error_cb(int, const char*, const char* function, char* msg,  // NOLINT(readability-non-const-parameter)
+                       void* self) {
     static_cast<CvodeStepper*>(self)->last_error_ = std::string(function ? function : "CVODE") + ": " + (msg ? msg : "");
   }
 
@@ -103,11 +106,10 @@ class CvodeStepper : public TimeStepper {
     double t_reached = t_;
     const int flag = CVode(mem_, tout, nv_, &t_reached, CV_NORMAL);
     if (flag < 0) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "CVODE failed (flag %d) before t = %g s of a %g s beat", flag, tout,
-                    inflow_.period());
-      throw SolverError(buf + (last_error_.empty() ? std::string() : ": " + last_error_) +
-                        " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
+      throw SolverError(
+          fmt::format("CVODE failed (flag {}) before t = {:g} s of a {:g} s beat", flag, tout, inflow_.period()) +
+          (last_error_.empty() ? std::string() : ": " + last_error_) +
+          " (integration.relative_tolerance / absolute_tolerance, or the inflow's period)");
     }
   }
   void read(Eigen::VectorXd& y) const {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/bracketing.h"
 #include "common/errors.h"
 
 namespace vasotone {
@@ -289,16 +290,10 @@ double TableInterpolator::no_ratio_for_media_mean(int v, double p_mean, double m
   double lo = no_.front(), hi = no_.back();
   double f_lo = evaluate(v, p_mean, lo, NoMean) - m, f_hi = evaluate(v, p_mean, hi, NoMean) - m;
   if (f_lo * f_hi > 0) return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
-  for (int it = 0; it < 100 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi), f = evaluate(v, p_mean, mid, NoMean) - m;
-    if ((f < 0) == (f_lo < 0)) {
-      lo = mid;
-      f_lo = f;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+  const bool lo_negative = f_lo < 0;
+  auto on_lo_side = [&](double N) { return (evaluate(v, p_mean, N, NoMean) - m < 0) == lo_negative; };
+  using bracketing::BisectionStop;
+  return bracketing::bisect(lo, hi, on_lo_side, {100, BisectionStop::Width::Relative, 1e-13}).mid();
 }
 
 std::array<double, table::kTransientRates> TableInterpolator::transient_weights(int v, double p_mean) const {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/bracketing.h"
 #include "common/errors.h"
 #include "common/polygon.h"
 
@@ -301,25 +302,9 @@ double TableInterpolator::no_ratio_for_lambda_mean(int v, double p_mean, double 
   if (std::abs(fb - fa) < 1e-9) return N_fallback;  // lambda_a does not depend on N (no regulation)
   if (fa * fb > 0) return std::abs(fa) < std::abs(fb) ? a : b;
   // Illinois (regula falsi with halving of the retained end): superlinear on this monotone function,
-  // always bracketed.
-  int side = 0;
-  for (int it = 0; it < 100; ++it) {
-    const double c = (a * fb - b * fa) / (fb - fa), fc = f(c);
-    if (fc == 0 || std::abs(b - a) < 1e-12 * (1 + std::abs(c))) return c;
-    if (fc * fb > 0) {
-      b = c;
-      fb = fc;
-      if (side == -1) fa *= 0.5;
-      side = -1;
-    } else {
-      a = c;
-      fa = fc;
-      if (side == +1) fb *= 0.5;
-      side = +1;
-    }
-    if (std::abs(fc) < 1e-13) return c;  // lambda_a units: far below the interpolation error
-  }
-  return 0.5 * (a + b);
+  // always bracketed. Stops at a bracket below 1e-12 (1 + |c|) or |f| < 1e-13 (lambda_a units: far below the
+  // interpolation error).
+  return bracketing::illinois(f, a, b, fa, fb, {bracketing::IllinoisRule::ScaledWidthThenResidual, 100, 1e-12, 1e-13});
 }
 
 }  // namespace vasotone

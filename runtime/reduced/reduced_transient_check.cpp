@@ -5,12 +5,12 @@
 // (measured in docs/tables.md): sums, Gram matrices of the bases, one pass over the map's centres.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "common/errors.h"
 #include "common/table/table_io.h"
+#include "common/text.h"
 #include "runtime/reduced/reduced_transient_data.h"
 
 namespace vasotone {
@@ -26,11 +26,7 @@ struct Check {
   }
 };
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string num(double x) { return text::short_number(x); }  // "%.6g"
 
 // The healthy-media elements of variant v in the table's mesh (tissue 0), in element order.
 std::vector<int> media_elements(const table::TableData& t, int v) {
@@ -129,7 +125,7 @@ void check_steady(const Check& c, const table::TableData& t, const ReducedVarian
   int at = -1;
   for (int jp = 0; jp < static_cast<int>(G.mean_pressure.size()); ++jp)
     for (int jn = 0; jn < nN; ++jn) {
-      const std::size_t k = static_cast<std::size_t>(jp * nN + jn);
+      const std::size_t k = static_cast<std::size_t>(jp) * nN + jn;
       const double N = G.no_ratio[static_cast<std::size_t>(jn)];
       const double reduced = 1.0 + r.basis.media_no.dot(r.steady[k].head(ru)) + (N - 1.0) * r.basis.media_no_lift;
       const double tab = t.points[static_cast<std::size_t>(G.index(r.variant, jp, jn))].no_media_mean;

@@ -494,6 +494,21 @@ void check_file_segments(const NetworkParams& net) {
 }
 }  // namespace
 
+namespace {
+// Keys that were silently ignored or ran into undefined behaviour (probe 2026-12-25, D8 and D1).
+void validate_segments_and_substeps(const Parameters& p) {
+  for (const auto& [name, s] : p.network.segments)
+    if (s.active && (s.resistance != 0 || s.compliance != 0))
+      throw InputError("network.segments." + name + ": " +
+                       (s.resistance != 0 ? "resistance_mmHg_s_per_mL" : "compliance_mL_per_mmHg") +
+                       " has no effect on an active segment (its R and C come from its lumen law A(p)): remove it");
+  const double h = p.coupling.reduced_chemistry_time_step;
+  if (h > 0 && h < 1e-3)
+    throw InputError("coupling.reduced_chemistry_time_step_s = " + text::short_number(h) +
+                     ": 0 (chemistry.time_step_s) or at least 0.001 s (below it a slow step takes millions of substeps)");
+}
+}  // namespace
+
 void validate(const Parameters& p) {
   if (!(p.tone.lambda_min < p.tone.lambda_basal && p.tone.lambda_basal < p.tone.lambda_max))
     throw InputError("tone: need lambda_min < lambda_basal < lambda_max, got " + std::to_string(p.tone.lambda_min) +
@@ -515,14 +530,7 @@ void validate(const Parameters& p) {
   // CVODE's beat map is only accurate to about its relative tolerance: a periodic tolerance below it makes the
   // cycle-to-cycle change stall at the integrator's noise (measured: rtol 1e-6 with periodic_tolerance 1e-7 never
   // converges, 1e-6 needs 38 beats instead of 5). The fixed-step integrators have a smooth beat map.
-  for (const auto& [name, s] : p.network.segments)  // probe 2026-12-25, D8: they were silently ignored
-    if (s.active && (s.resistance != 0 || s.compliance != 0))
-      throw InputError("network.segments." + name + ": " +
-                       (s.resistance != 0 ? "resistance_mmHg_s_per_mL" : "compliance_mL_per_mmHg") +
-                       " has no effect on an active segment (its R and C come from its lumen law A(p)): remove it");
-  if (p.coupling.reduced_chemistry_time_step > 0 && p.coupling.reduced_chemistry_time_step < 1e-3)
-    throw InputError("coupling.reduced_chemistry_time_step_s = " + text::short_number(p.coupling.reduced_chemistry_time_step) +
-                     ": 0 (chemistry.time_step_s) or at least 0.001 s (below it a slow step takes millions of substeps)");
+  validate_segments_and_substeps(p);
   const bool cvode = p.integration.method == IntegrationMethod::Cvode;
   if (cvode && p.integration.periodic_tolerance < p.integration.relative_tolerance)
     throw InputError("integration.periodic_tolerance (" + text::short_number(p.integration.periodic_tolerance) +

@@ -173,6 +173,7 @@ Json local_sweep_json(const LocalSweepResult& R) {
   j["lu_fallbacks"] = R.stats.lu_fallbacks;
   j["load_steps"] = R.stats.load_steps;
   j["step_cuts"] = R.stats.step_cuts;
+  j["snap_throughs"] = R.stats.snap_throughs;
   j["assembly_seconds"] = R.stats.assembly_seconds;
   j["factor_seconds"] = R.stats.factor_seconds;
   j["solve_seconds"] = R.stats.solve_seconds;

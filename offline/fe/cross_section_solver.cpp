@@ -198,17 +198,31 @@ void CrossSectionSolver::homotopy(double p1, const std::vector<InelasticState>& 
     ++stats_.load_steps;
     return true;
   };
-  // Step doubling after success (up to the whole homotopy), halving after failure, max_step_cuts cuts.
-  const nonlinear::ContinuationResult c = nonlinear::continuation(load_step, {1.0, 1.0, options_.max_step_cuts});
+  // Step doubling after success (up to the whole homotopy), halving after failure, max_step_cuts cuts. A stall (a
+  // limit point of the path: every cut fails) is passed by a snap-through to the target of the last failed step,
+  // and the continuation resumes from there over the rest of [0, 1] (its t rescaled), at most max_snap_throughs times.
+  double t_base = 0.0;
+  auto rest = [&](double a, double b) { return load_step(t_base + a * (1.0 - t_base), t_base + b * (1.0 - t_base)); };
+  nonlinear::ContinuationResult c = nonlinear::continuation(rest, {1.0, 1.0, options_.max_step_cuts});
+  std::string why_snap;
+  for (int snap = 0; !c.converged && snap < options_.max_snap_throughs; ++snap) {
+    const double t_past = t_base + c.t_failed * (1.0 - t_base);
+    double p, lz;
+    at(t_past, p, lz);
+    if (!snap_to(p, lz, st, why_snap)) break;
+    dt_prev = 0.0;  // no secant predictor across the jump
+    t_base = t_past;
+    c = nonlinear::continuation(rest, {1.0, 1.0, options_.max_step_cuts});
+  }
   if (!c.converged) {
     u_ = u_start;  // leave the model at its last converged solution
     pe_ = p_start;
-    throw SolverError("CrossSectionModel: Newton failed (" + why + ") at load step " + std::to_string(c.steps + 1) +
-                      " (homotopy t = " + fmt::format("{:.4g}", c.t) + " -> " + fmt::format("{:.4g}", c.t_failed) +
-                      ", lumen pressure " + fmt::format("{:.4g}", p_failed / units::mmHg) + " mmHg, target " +
-                      fmt::format("{:.4g}", p1 / units::mmHg) + " mmHg), residual " + fmt::format("{:.3e}", res) +
-                      " N/m (tolerance " + fmt::format("{:.3e}", residual_tolerance(p_failed)) + "), after " +
-                      std::to_string(c.cuts - 1) + " step cuts");
+    const double t = t_base + c.t * (1.0 - t_base), t_failed = t_base + c.t_failed * (1.0 - t_base);
+    throw SolverError(fmt::format(
+        "CrossSectionModel: Newton failed ({}) at load step {} (homotopy t = {:.4g} -> {:.4g}, lumen pressure {:.4g} "
+        "mmHg, target {:.4g} mmHg), residual {:.3e} N/m (tolerance {:.3e}), after {} step cuts{}",
+        why, c.steps + 1, t, t_failed, p_failed / units::mmHg, p1 / units::mmHg, res, residual_tolerance(p_failed),
+        c.cuts - 1, why_snap.empty() ? "" : "; then " + why_snap));
   }
   secant_.valid = same_state && lz0 == lambda_z && !stale_;
   stale_ = false;
@@ -218,6 +232,17 @@ void CrossSectionSolver::homotopy(double p1, const std::vector<InelasticState>& 
   pressure_ = p1;
   lz_current_ = lambda_z;
   state_ = s1;
+}
+
+bool CrossSectionSolver::snap_to(double p, double lz, const std::vector<InelasticState>& s, std::string& why) {
+  Eigen::VectorXd uv = u_, pv = pe_;
+  double res = 0.0;
+  if (!snap_through(uv, pv, p, lz, s, why, res)) return false;
+  u_.swap(uv);
+  pe_.swap(pv);
+  ++stats_.load_steps;
+  ++stats_.snap_throughs;
+  return true;
 }
 
 void CrossSectionSolver::restore(const Eigen::VectorXd& u, double pressure, const std::vector<InelasticState>& state) {

@@ -60,6 +60,12 @@ class CrossSectionSolver {
   MixedProblem problem(double p, double lz, const std::vector<InelasticState>& s, TangentFactor& f);
   bool newton(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
               std::string& why, double& last_residual, TangentFactor* tf = nullptr);
+  // Past a limit point of the homotopy: pseudo-transient continuation at the target, then Newton
+  // (offline/fe/snap_through.cpp). (uv, pv) are set only on success.
+  bool snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
+                    std::string& why, double& last_residual);
+  // snap_through from the current solution to (p, lz, s): on success the solution and the counts are updated.
+  bool snap_to(double p, double lz, const std::vector<InelasticState>& s, std::string& why);
   void first_solve(const std::vector<InelasticState>& s1);
   void homotopy(double p1, const std::vector<InelasticState>& s1);
   void resolve_at_new_parameters(double p1, const std::vector<InelasticState>& s1);

@@ -18,6 +18,7 @@ struct NewtonOptions {
   int max_iterations = 25;  // per load step
   int max_step_cuts = 12;   // bisections of the load step before SolverError
   int max_line_search = 8;  // backtracking halvings of the Newton step
+  int max_snap_throughs = 4;  // limit points passed per solve() when the step cuts stall (snap_through.cpp)
   bool cholesky = true;     // CHOLMOD LDL^T when positive definite, else UMFPACK LU (false: LU always)
 };
 
@@ -39,6 +40,7 @@ struct CrossSectionStats {
   int lu_fallbacks = 0;          // of which the LDL^T found the tangent indefinite and UMFPACK LU was used
   int load_steps = 0;            // accepted load steps (after cuts)
   int step_cuts = 0;
+  int snap_throughs = 0;  // limit points of a homotopy passed by CrossSectionSolver::snap_through
   double assembly_seconds = 0, factor_seconds = 0, solve_seconds = 0;
   std::vector<double> last_residual_history;  // ||r|| per iteration of the last load step
   // Sums the counts and times of another model's (e.g. the sweep's helper threads); keeps this history.
@@ -49,6 +51,7 @@ struct CrossSectionStats {
     lu_fallbacks += o.lu_fallbacks;
     load_steps += o.load_steps;
     step_cuts += o.step_cuts;
+    snap_throughs += o.snap_throughs;
     assembly_seconds += o.assembly_seconds;
     factor_seconds += o.factor_seconds;
     solve_seconds += o.solve_seconds;

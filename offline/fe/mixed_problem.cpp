@@ -22,6 +22,9 @@ bool MixedProblem::update_jacobian(const Eigen::VectorXd&) {
   ++stats.newton_iterations;
   const auto t0 = std::chrono::steady_clock::now();
   bool lu_fallback = false;
+  if (damping > 0.0)  // the u block only; the diagonal is in K's pattern (every dof couples to itself)
+    for (int i = 0; i < sys.dofs().n_dofs; ++i)
+      if (!sys.dofs().is_fixed[i]) scratch.K.coeffRef(i, i) += damping;
   const bool factored = f.factorize(scratch.K, cholesky, lu_fallback);
   if (lu_fallback) ++stats.lu_fallbacks;
   ++stats.factorizations;

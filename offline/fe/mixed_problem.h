@@ -32,6 +32,7 @@ struct MixedProblem {
   bool with_tangent = true;    // false: chord iterations on a stored factorization
   bool record_history = true;  // the residual of every iterate into stats.last_residual_history
   bool factor_failed = false;  // the last factorization failed (as opposed to a non-finite step)
+  double damping = 0.0;        // > 0: update_jacobian factorizes K + damping I (the snap-through's pseudo-time)
   Eigen::VectorXd rhs;
 
   bool residual(const Eigen::VectorXd& x, Eigen::VectorXd& F);

@@ -185,6 +185,7 @@ TEST_CASE("model: failure is a SolverError naming step, pressure and residual", 
   CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), test_laws());
   model.newton_options().max_iterations = 1;
   model.newton_options().max_step_cuts = 2;
+  model.newton_options().max_snap_throughs = 0;  // the pseudo-time walk would get there (next test)
   try {
     model.solve(200 * units::mmHg, media_state(model.mesh(), 0.75));
     FAIL("expected SolverError");
@@ -195,6 +196,36 @@ TEST_CASE("model: failure is a SolverError naming step, pressure and residual", 
     CHECK(msg.find("mmHg") != std::string::npos);
     CHECK(msg.find("residual") != std::string::npos);
   }
+}
+
+// The snap-through (offline/fe/snap_through.cpp) on a homotopy whose every load step fails: no step cuts and
+// Newton limited to 4 iterations, too few from the reference to 200 mmHg. The pseudo-time walk must reach the
+// equilibrium the ordinary continuation reaches (the reference: default options), to the Newton tolerance.
+TEST_CASE("model: a stalled homotopy snaps through to the continuation's equilibrium", "[fe][model]") {
+  const Parameters p = small_params();
+  const Mesh mesh = build_mesh(p.geometry, p.calcification);
+  const auto s = media_state(mesh, 0.75);
+  CrossSectionModel reference(p, mesh, test_laws()), stalled(p, mesh, test_laws());
+  reference.solve(200 * units::mmHg, s);
+  stalled.newton_options().max_iterations = 4;
+  stalled.newton_options().max_step_cuts = 0;
+  stalled.newton_options().max_snap_throughs = 0;
+  CHECK_THROWS_AS(stalled.solve(200 * units::mmHg, s), SolverError);  // the path without the snap fails
+  CHECK(stalled.stats().snap_throughs == 0);
+  stalled.newton_options().max_snap_throughs = 1;
+  stalled.solve(200 * units::mmHg, s);
+  CHECK(stalled.stats().snap_throughs == 1);
+  CHECK(stalled.lumen_area() == Approx(reference.lumen_area()).epsilon(1e-8));
+  // The same deformed shape up to a rigid translation: the three constrained dofs keep the value of the first
+  // solve's start, u = (lambda_z^-1/2 - 1) X when its Newton converges (the reference), u = 0 when it does not (the
+  // stalled model, 4 iterations): the fixed intima node then sits 0.7 mm apart. Positions about the centroid.
+  auto centred = [](const Eigen::Matrix2Xd& x) -> Eigen::Matrix2Xd { return x.colwise() - x.rowwise().mean(); };
+  CHECK((centred(stalled.current_nodes()) - centred(reference.current_nodes())).lpNorm<Eigen::Infinity>() <
+        1e-9 * p.geometry.inner_radius);
+  // Reactions at the three constrained dofs against the applied load, as for every converged solve.
+  const double f_scale =
+      200 * units::mmHg * p.geometry.axial_stretch * stalled.reference_lumen_area() / p.geometry.inner_radius;
+  CHECK(stalled.reactions().norm() < 1e-8 * f_scale);
 }
 
 TEST_CASE("element state helper: Eq. 26 in the healthy media, (1, 1) in adventitia and calcification", "[fe][state]") {

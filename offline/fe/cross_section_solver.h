@@ -64,6 +64,8 @@ class CrossSectionSolver {
   // (offline/fe/snap_through.cpp). (uv, pv) are set only on success.
   bool snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz, const std::vector<InelasticState>& s,
                     std::string& why, double& last_residual);
+  bool snap_walk(double start, Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz,
+                 const std::vector<InelasticState>& s, std::string& why, double& last_residual);
   // snap_through from the current solution to (p, lz, s): on success the solution and the counts are updated.
   bool snap_to(double p, double lz, const std::vector<InelasticState>& s, std::string& why);
   void first_solve(const std::vector<InelasticState>& s1);

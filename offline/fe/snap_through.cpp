@@ -19,17 +19,21 @@ namespace vasotone::offline {
 
 namespace {
 constexpr int snap_max_steps = 400;         // pseudo-time steps before giving up
-constexpr double snap_start = 1e-2;         // the first c, as a fraction of the shear stiffness (below)
+// The first c, as a fraction of the shear stiffness (below), of the walks tried in turn: 1e-2 first (the femoral
+// case's), then a slower and a faster walk (a walk that did not converge in 400 steps in the femoral table's
+// training, at 11.4 mmHg of a sweep step to 12.35 mmHg).
+constexpr double snap_starts[] = {1e-2, 1e-1, 1e-3};
 constexpr double snap_newton_ratio = 1e-3;  // try Newton once c has fallen below this fraction of its start
 }  // namespace
 
-bool CrossSectionSolver::snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz,
-                                      const std::vector<InelasticState>& s, std::string& why, double& last_residual) {
+// One walk from (uv, pv) with c starting at `start` of the shear stiffness on the diagonal.
+bool CrossSectionSolver::snap_walk(double start, Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz,
+                                   const std::vector<InelasticState>& s, std::string& why, double& last_residual) {
   MixedProblem prob = problem(p, lz, s, factor_);
   Eigen::VectorXd x = MixedProblem::stacked(uv, pv), F, dx, trial, F_trial;
   if (!prob.residual(x, F) || !F.allFinite()) return false;
   const Discretization& d = sys_->dofs();
-  // c starts at snap_start of the shear stiffness on the diagonal: the mean diagonal (dominated by the bulk
+  // c starts at `start` of the shear stiffness on the diagonal: the mean diagonal (dominated by the bulk
   // modulus kappa) times mu/kappa (the merit weight). Measured on the femoral case: 1e-2 of it snaps through in 82
   // steps; 1e-1 and 1e-3 in 182 (1e-3 to another of the equilibria at that pressure, and a second snap-through
   // at the next sweep point); 1 (steps of 1e-8 m) and the whole mean diagonal (1e-12 m) do not within 200.
@@ -37,7 +41,7 @@ bool CrossSectionSolver::snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, 
   int n_free = 0;
   for (int i = 0; i < d.n_dofs; ++i)
     if (!d.is_fixed[i]) c0 += std::abs(scratch_.K.coeff(i, i)), ++n_free;
-  c0 *= snap_start * sys_->merit_weight() / std::max(1, n_free);
+  c0 *= start * sys_->merit_weight() / std::max(1, n_free);
   double c = c0, merit = prob.residual_blocks(F).merit();
   for (int k = 0; k < snap_max_steps; ++k) {
     prob.damping = c;
@@ -69,7 +73,15 @@ bool CrossSectionSolver::snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, 
     prob.residual(x, F);  // newton() assembled elsewhere: back to x (and its G) for the next step
   }
   last_residual = merit;
-  why = "snap-through: no equilibrium after " + std::to_string(snap_max_steps) + " pseudo-time steps";
+  why = "snap-through: no equilibrium after " + std::to_string(snap_max_steps) + " pseudo-time steps (c from " +
+        std::to_string(start) + " of the shear stiffness)";
+  return false;
+}
+
+bool CrossSectionSolver::snap_through(Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, double lz,
+                                      const std::vector<InelasticState>& s, std::string& why, double& last_residual) {
+  for (double start : snap_starts)
+    if (snap_walk(start, uv, pv, p, lz, s, why, last_residual)) return true;
   return false;
 }
 

@@ -434,9 +434,25 @@ def self_test():
     return failures
 
 
+def check_test_names(files):
+    """A Catch2 TEST_CASE name with a ';': catch_discover_tests cuts it into two ctest names that select nothing,
+    so the test never runs (17 did not until 2026-12-25, one of them failing)."""
+    findings = []
+    pattern = re.compile(r'TEST_CASE\(\s*"((?:[^"\\]|\\.)*)"', re.S)
+    for path in files:
+        if not path.endswith(".cpp"):
+            continue
+        text = open(path, encoding="utf-8", errors="replace").read()
+        for m in pattern.finditer(text):
+            if ";" in m.group(1) or "[" in m.group(1):
+                line = text.count("\n", 0, m.start()) + 1
+                findings.append("%s:%d: test name %r has a ';' or '[' (ctest cannot select it)" % (path, line, m.group(1)))
+    return findings
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("check", choices=("function-size", "layers", "references", "self-test"))
+    p.add_argument("check", choices=("function-size", "layers", "references", "test-names", "self-test"))
     p.add_argument("--max-lines", type=int, default=100)
     p.add_argument("files", nargs="*")
     a = p.parse_args()
@@ -454,6 +470,10 @@ def main():
         files = a.files or list_sources(SOURCE_DIRS)
         findings = check_layers(files)
         what = "include(s) against the floors"
+    elif a.check == "test-names":
+        files = a.files or list_sources(("tests",))
+        findings = check_test_names(files)
+        what = "test name(s) ctest cannot select"
     else:
         files = a.files or list_sources(SOURCE_DIRS + ("tests",)) + script_files()
         findings = check_references(files)

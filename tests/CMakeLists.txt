@@ -153,8 +153,9 @@ endif()
 # Source checks (docs/development.md, "Source checks"), seconds, no dependency beyond python3: no function over
 # 100 lines outside tests/ (pipelines/check_sources.py counts as clang-tidy's readability-function-size does;
 # pipelines/tidy.sh runs clang-tidy itself), no include against the source tree's floors, no comment naming a
-# file that does not exist, and the scanner's own test on snippets with known answers.
-foreach(check function-size layers references self-test)
+# file that does not exist, no test name ctest cannot select (a ';' or '['), and the scanner's own test on snippets
+# with known answers.
+foreach(check function-size layers references test-names self-test)
   add_test(NAME source-checks:${check} COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/pipelines/check_sources.py ${check})
   set_tests_properties(source-checks:${check} PROPERTIES LABELS source-checks TIMEOUT 120)
 endforeach()

@@ -286,7 +286,7 @@ TEST_CASE("cli io: --threads beyond what the system gives is refused or reduced,
   CHECK(limited.out.find("threads could be created") != std::string::npos);
 }
 
-TEST_CASE("cli io: calibrate: a full disk is exit 1 with no empty outputs; symlinks are not written through",
+TEST_CASE("cli io: calibrate: a full disk is exit 1 with no empty outputs, symlinks are not written through",
           "[cli][io]") {
   const auto dir = fresh_dir("calibrate");
   std::ofstream(dir / "ok.csv") << "pressure_mmHg,area_cm2,lambda_a\n0,0.6,0.75\n100,1.5,0.75\n200,1.9,0.75\n";

@@ -28,7 +28,7 @@ TEST_CASE("grid file: without the build and training keys, every step response a
   CHECK(g.training.schedules.empty());
 }
 
-TEST_CASE("grid file: regulated_step_responses and [training] are read, pressures in mmHg converted to Pa") {
+TEST_CASE("grid file: regulated_step_responses and the training table are read, pressures in mmHg converted to Pa") {
   const table::GridFile g =
       table::parse_grid_toml(kAxes +
                                  "regulated_step_responses = false\n[training]\nchemistry_pressures_mmHg = [100, 200]\n"

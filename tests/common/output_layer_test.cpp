@@ -219,7 +219,7 @@ TEST_CASE("bounded reader: an excerpt of content is short and printable", "[comm
   CHECK(sanitised_excerpt(std::string(100, 'a'), 10) == "aaaaaaaaaa...");
 }
 
-TEST_CASE("external programs: an argument vector, no shell; exit status checked", "[common][io]") {
+TEST_CASE("external programs: an argument vector, no shell, exit status checked", "[common][io]") {
   const auto dir = fresh_dir("spawn");
   const std::string hostile = "x'; touch MARK; '$(touch MARK2)`touch MARK3`\n\"y";
   const ProgramResult r = run_program({"/usr/bin/touch", (dir / hostile).string()});
@@ -236,7 +236,7 @@ TEST_CASE("external programs: an argument vector, no shell; exit status checked"
   CHECK(absolute_path("-x/plot.py").front() == '/');  // never read as an option
 }
 
-TEST_CASE("worker threads: too many refused; threads the system cannot create run their share here", "[common][io]") {
+TEST_CASE("worker threads: too many refused, threads the system cannot create run their share here", "[common][io]") {
   CHECK(input_error_of([] { check_thread_count(kMaxThreads + 1, "--threads"); }).find("more than the 1024") !=
         std::string::npos);
   check_thread_count(kMaxThreads, "--threads");

@@ -21,7 +21,7 @@ using namespace vasotone;
 const std::string kTable = std::string(VASOTONE_SOURCE_DIR) + "/tables/default.h5";
 }  // namespace
 
-TEST_CASE("commands: params, JSON and text agree; --markdown reads no config", "[commands]") {
+TEST_CASE("commands: params, JSON and text agree, --markdown reads no config", "[commands]") {
   commands::ParamsOptions o;
   o.input.sets = {"tone.regulation=false"};
   const commands::ParamsResult r = commands::run_params(o);

@@ -136,7 +136,7 @@ TEST_CASE("table store: a table is found by the parameter hash it was built with
   CHECK(TableStore((dir / "none").string()).find(hash).empty());
 }
 
-TEST_CASE("run: segments with different arteries use different tables; a missing one falls back or refuses",
+TEST_CASE("run: segments with different arteries use different tables, a missing one falls back or refuses",
           "[arteries][store]") {
   const fs::path dir = artery_fresh_dir("segment-arteries-run");
   const fs::path store = artery_fresh_dir("segment-arteries-run-store");

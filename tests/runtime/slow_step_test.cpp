@@ -93,7 +93,7 @@ struct Setup {
 };
 }  // namespace
 
-TEST_CASE("slow step: solve() commits nothing; commit() carries the accepted evaluation", "[scenario]") {
+TEST_CASE("slow step: solve() commits nothing, commit() carries the accepted evaluation", "[scenario]") {
   Setup S(stand_in(study()));
   SlowStepSolver slow = S.solver();
   const double tau_b = S.basal.segments[S.segment].tawss;

@@ -129,7 +129,7 @@ TEST_CASE("calibration: a warm-started evaluation equals a cold one", "[calibrat
   CHECK(w.objective == Approx(c.objective).epsilon(1e-6));
 }
 
-TEST_CASE("calibration: the Hessian equals Gauss-Newton at a zero-residual optimum; a tied pair is singular",
+TEST_CASE("calibration: the Hessian equals Gauss-Newton at a zero-residual optimum, a tied pair is singular",
           "[calibration][identifiability]") {
   const CalibrationData d = parse_calibration_csv(synthetic_csv(elastin_true, collagen_true, 0.0), "synthetic.csv");
   CalibrationProblem pb(load_parameters("", coarse), two_factor_spec(), d);

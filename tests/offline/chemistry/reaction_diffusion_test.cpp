@@ -131,7 +131,7 @@ TEST_CASE("chemistry: a rigid motion with dilation leaves the operator unchanged
   CHECK((rr - rc).cwiseAbs().maxCoeff() < 1e-12 * rr.cwiseAbs().maxCoeff());
 }
 
-TEST_CASE("chemistry: element averages of a linear field are its centroid values; lumped mass sums to the area",
+TEST_CASE("chemistry: element averages of a linear field are its centroid values, lumped mass sums to the area",
           "[chemistry]") {
   chem_test::AnnulusSpec s;
   s.n_circ = 10;

@@ -132,7 +132,7 @@ TEST_CASE("model: patch test, homogeneous deformation reproduced exactly on a di
   CHECK(err < 1e-10 * umax);
 }
 
-TEST_CASE("model: Newton converges quadratically; reactions vanish at equilibrium", "[fe][model]") {
+TEST_CASE("model: Newton converges quadratically, reactions vanish at equilibrium", "[fe][model]") {
   const Parameters p = small_params();
   CrossSectionModel model(p, build_mesh(p.geometry, p.calcification), test_laws());
   const auto s = media_state(model.mesh(), 0.75);

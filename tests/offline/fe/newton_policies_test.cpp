@@ -93,7 +93,7 @@ TEST_CASE("WeightedMerit: the merit weight of the second block decides the step"
   REQUIRE(one.line_search().accepted);
 }
 
-TEST_CASE("WeightedMerit: the accepted trial's residual is not evaluated again; monitor sees every iterate",
+TEST_CASE("WeightedMerit: the accepted trial's residual is not evaluated again, monitor sees every iterate",
           "[newton]") {
   TwoBlock P;
   P.weight = 0.1;
@@ -224,7 +224,7 @@ TEST_CASE("Plateau rule: a stalled search and a round-off increment, each within
   }
 }
 
-TEST_CASE("MeritRatioStep: chord steps while the merit falls by the ratio; ChordRefreshRule", "[newton]") {
+TEST_CASE("MeritRatioStep: chord steps while the merit falls by the ratio, ChordRefreshRule", "[newton]") {
   // F = x - 1 with a stored slope c (the true one is 1): the chord step contracts the residual by |1 - 1/c|.
   struct StoredSlope {
     double c;

@@ -203,7 +203,7 @@ struct WholeResponse final : MaterialTerm {
 };
 }  // namespace
 
-TEST_CASE("materials: a tissue is a list of terms; added terms, more fibres than one FibreSum block", "[materials]") {
+TEST_CASE("materials: a tissue is a list of terms, added terms, more fibres than one FibreSum block", "[materials]") {
   std::mt19937 rng(37);
   const Parameters p;
   auto el = std::make_shared<Elastin>(p.media.elastin_shear_modulus);
@@ -441,7 +441,7 @@ TEST_CASE("materials: objectivity, basis consistency and symmetries", "[material
   CHECK(std::abs(media.evaluate(F, b, {}).W - media.evaluate(F * rotation_z(0.5), b, {}).W) > 1.0);
 }
 
-TEST_CASE("materials: tissues are the sums of their parts; adventitia ignores the inelastic state",
+TEST_CASE("materials: tissues are the sums of their parts, adventitia ignores the inelastic state",
           "[materials]") {
   std::mt19937 rng(31);
   const Parameters p;

@@ -56,7 +56,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("vasotone network: the CSV of a peer case meets the peer's rule; --json has the summary", "[network][cli]") {
+TEST_CASE("vasotone network: the CSV of a peer case meets the peer's rule, --json has the summary", "[network][cli]") {
   const std::string name = "pulsatileFlow_R_coronary_varres";
   std::string out;
   REQUIRE(run("network " + vasotone_test::peer_case(name) + " --method generalized-alpha --csv " +

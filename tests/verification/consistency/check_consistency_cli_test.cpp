@@ -200,7 +200,7 @@ TEST_CASE("table path: while the tone switches the steps run on the full model, 
   }
 }
 
-TEST_CASE("table path: a coupled study switching its tone passes against the full model; the error fallback refuses what the lag model cannot vouch for") {
+TEST_CASE("table path: a coupled study switching its tone passes against the full model, and the error fallback refuses what the lag model cannot vouch for") {
   const Fixture& f = fixture();
   const std::string fine = f.table("fine");
   // Heart rate 60 -> 66 bpm over 2 min (p_mean stays inside the table's 90-110 mmHg) (TAWSS and N rise across the switch with Aitken iterations), 1-min steps.
@@ -208,7 +208,11 @@ TEST_CASE("table path: a coupled study switching its tone passes against the ful
   write(hr,
         "[scenario]\nname = \"heart\"\nmode = \"coupled\"\nduration_min = 6\n"
         "heart_rate_times_min = [0, 1, 3]\nheart_rate_bpm = [60, 60, 66]\n[coupling]\nslow_time_step_min = 1\n");
-  const Run r = run("check consistency --table " + fine + " --scenario " + hr + " --json" + kCliSets);
+  // The hand-over tolerance 1e-3 (default 5e-3): this 10 % rate rise moves lambda_a by 0.0034 only, and the lag
+  // field departs by about 1e-3, so that the hand-over is exercised. (Under a test name with a ';' ctest ran none of
+  // this until 2026-12-25: at the default the secant coupling of 2026-12-24 hands nothing over here.)
+  const std::string tolerance = " --set coupling.table_transient_tolerance=1e-3";
+  const Run r = run("check consistency --table " + fine + " --scenario " + hr + " --json" + kCliSets + tolerance);
   INFO(r.err);
   CHECK(r.status == 0);
   CHECK(has(r.out, "\"pass\": true"));
@@ -218,7 +222,8 @@ TEST_CASE("table path: a coupled study switching its tone passes against the ful
   // --fallback=error: the table has no /reduced, so the lag model would answer the steps it cannot vouch for (those
   // handed over above): refused, naming the departure. With the hand-over off (tolerance 1) the lag model answers
   // every step, and says so.
-  const Run e = run("run " + hr + " --table " + fine + " --fallback error --json --out " + f.dir + "/heart-error" + kCliSets);
+  const Run e = run("run " + hr + " --table " + fine + " --fallback error --json --out " + f.dir + "/heart-error" +
+                    kCliSets + tolerance);
   INFO(e.err);
   CHECK(e.status == 1);
   CHECK(has(e.err, "cannot vouch for"));

@@ -62,7 +62,7 @@ const cs::QuantityResult& find(const cs::RunComparison& c, const std::string& ke
 }
 }  // namespace
 
-TEST_CASE("consistency: identical runs pass with zero differences; a rerun is identical") {
+TEST_CASE("consistency: identical runs pass with zero differences, a rerun is identical") {
   const Parameters p = short_study();
   const Network net(p);
   const ScenarioResult r1 = run_with(p, 1.0), r2 = run_with(p, 1.0);

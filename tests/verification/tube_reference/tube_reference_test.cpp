@@ -168,7 +168,7 @@ TEST_CASE("tube reference: its energies agree with offline/materials on J = 1", 
   CHECK(worst_S < 1e-10);
 }
 
-TEST_CASE("tube reference: paper media/adventitia at lambda_a = 0.75 has a monotone p(r_i); tone contracts it",
+TEST_CASE("tube reference: paper media/adventitia at lambda_a = 0.75 has a monotone p(r_i), tone contracts it",
           "[tube]") {
   const Parameters p;
   const ThickTube t = ThickTube::from_parameters(p, 0.75);

@@ -116,13 +116,23 @@ TEST_CASE("reduced transient model: the training-envelope indicator hands an unt
     const double pm = 100 * units::mmHg;
     const ChemistryState rest = model->steady_state({1.0, pm, Pathology::Healthy});
     ChemistryState end;
-    const LocalResponse quiet = model->advance(rest, {1.05, pm, Pathology::Healthy}, 30.0, &end);
+    // The slow step's protocol (runtime/local/local_model.h): plan_step, the fixed point's advance calls, replan at
+    // the accepted query; a re-plan moves the step to the full model, whose advance then answers it.
+    const LocalQuery ramp{1.05, pm, Pathology::Healthy};
+    model->plan_step(rest, ramp, 30.0);
+    const LocalResponse quiet = model->advance(rest, ramp, 30.0, &end);
     CHECK(quiet.source == LocalSource::Table);
+    CHECK_FALSE(model->replan(rest, ramp, 30.0));
     // A state of the reduced model far from every trained one: the rest state with one chemistry mode pushed far.
     ChemistryState odd = rest;
     REQUIRE(odd.data.size() > 3);
     odd.data[2] += 50.0 * (1.0 + std::abs(odd.data[2]));
-    const LocalResponse triggered = model->advance(odd, {1.0, pm, Pathology::Healthy}, 30.0, &end);
+    const LocalQuery hold{1.0, pm, Pathology::Healthy};
+    model->plan_step(odd, hold, 30.0);
+    const LocalResponse first = model->advance(odd, hold, 30.0, &end);
+    CHECK(first.source == LocalSource::Table);  // answered as planned during the fixed point
+    CHECK(model->replan(odd, hold, 30.0));      // the indicator, judged at the accepted query: handed over
+    const LocalResponse triggered = model->advance(odd, hold, 30.0, &end);
     INFO("lambda_a mean of the odd state's step: " << triggered.lambda_a_media_mean);
     CHECK(triggered.source == LocalSource::Full);
     bool said = false;

@@ -285,6 +285,18 @@ void resolve_segment_lengths(Parameters& p) {
 }
 }  // namespace
 
+void refuse_segment_arteries(const Parameters& p, const std::string& command) {
+  for (const auto& [name, seg] : p.network.segments) {
+    if (seg.local.empty() && seg.local_overrides.empty()) continue;
+    const std::string key = seg.local_overrides.empty()
+                                ? "local"
+                                : seg.local_overrides.front().substr(0, seg.local_overrides.front().find('='));
+    throw InputError("network.segments." + name + "." + key + ": a segment's own artery applies to `run` only; " +
+                     command + " computes one wall: give the local-model keys without the segment prefix (--set " +
+                     "SECTION.key=value, or --config ARTERY.toml)");
+  }
+}
+
 void check_segment_pathologies(const Parameters& p) {
   for (const auto& [name, seg] : p.network.segments)
     if (seg.active && seg.pathology != Pathology::Calcified && segment_parameters(p, name).calcification.enabled)

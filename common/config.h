@@ -21,6 +21,10 @@ Parameters segment_parameters(const Parameters& p, const std::string& segment);
 // segment_parameters of every segment that names an artery (and refuses one on a passive segment): what
 // load_parameters checks after validate().
 void check_segment_arteries(const Parameters& p);
+// The commands of one wall (tables build / train / query / info, local, calibrate): InputError when a segment names
+// its own artery (network.segments.NAME.local or .SECTION.key), which only a study (`run`) uses; they were ignored
+// there (probe 2026-12-25, D5). `command` names the command in the message.
+void refuse_segment_arteries(const Parameters& p, const std::string& command);
 // A study's local models calcify by segment: InputError when a segment's own parameters (segment_parameters) set
 // calcification.enabled = true on a segment whose pathology is healthy (probe 2026-12-25, D3: it was ignored).
 void check_segment_pathologies(const Parameters& p);

@@ -325,6 +325,7 @@ CalibrateResult run_calibrate(const CalibrateOptions& co) {
   sets.insert(sets.end(), co.input.sets.begin(), co.input.sets.end());
   const std::string config = co.input.config.empty() ? spec.config_path : co.input.config;
   const Parameters base = load_parameters(config, sets);
+  refuse_segment_arteries(base, "calibrate");
   // The folder before the fit: created, writable, locked against any other vasotone into it.
   std::unique_ptr<OutputDirectory> out;
   if (!co.out_dir.empty()) out = std::make_unique<OutputDirectory>(co.out_dir, "calibrate");

@@ -230,7 +230,7 @@ LocalChemResult run_local_chem(const LocalChemOptions& co) {
   const auto t_start = Clock::now();
   LocalChemResult R;
   R.options = co;
-  R.parameters = co.input.load();
+  R.parameters = co.input.load_wall("local chem");
   const Parameters& p = R.parameters;
   check_chem_options(co, p);
   const double p_mean = co.mean_pressure_mmHg * units::mmHg;

@@ -120,7 +120,7 @@ LocalSweepResult run_local_sweep(const LocalSweepOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   LocalSweepResult R;
-  R.parameters = o.input.load();
+  R.parameters = o.input.load_wall("local sweep");
   const Parameters& p = R.parameters;
   offline::CrossSectionModel model(p);
   R.state = sweep_element_state(p, model, o);

@@ -19,7 +19,9 @@ namespace vasotone::commands {
 Parameters load_with_grid(const ConfigInput& input, const table::GridFile& g) {
   std::vector<std::string> sets = g.overrides;  // the grid's overrides first, the command line's win
   sets.insert(sets.end(), input.sets.begin(), input.sets.end());
-  return load_parameters(input.config, sets);
+  Parameters p = load_parameters(input.config, sets);
+  refuse_segment_arteries(p, "a table build");
+  return p;
 }
 
 namespace {

@@ -16,6 +16,12 @@ struct ConfigInput {
   std::string config;
   std::vector<std::string> sets;
   Parameters load() const { return load_parameters(config, sets); }  // defaults + config + --set, validated
+  // load() for a command of one wall: a segment's own artery refused (refuse_segment_arteries).
+  Parameters load_wall(const std::string& command) const {
+    Parameters p = load();
+    refuse_segment_arteries(p, command);
+    return p;
+  }
 };
 
 // A line for the user (stderr in the CLI); may be empty.

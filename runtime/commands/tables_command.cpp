@@ -54,7 +54,7 @@ TablesInfoResult run_tables_info(const TablesInfoOptions& o) {
   TablesInfoResult r;
   r.file = o.file;
   r.table = table::read_table(o.file, false);
-  r.run_hash = table::parameter_hash(o.input.load());
+  r.run_hash = table::parameter_hash(o.input.load_wall("tables info"));
   const table::TableData& t = r.table;
   for (std::size_t i = 0; i < t.points.size(); ++i)
     if (t.done[i]) {
@@ -146,7 +146,7 @@ std::vector<double> query_pressures(const TablesQueryOptions& o, const Parameter
 }  // namespace
 
 TablesQueryResult run_tables_query(const TablesQueryOptions& o) {
-  const Parameters p = o.input.load();
+  const Parameters p = o.input.load_wall("tables query");
   TablesQueryResult r;
   auto add_note = [&r, &o](const std::string& s) {
     r.notes.push_back(s);

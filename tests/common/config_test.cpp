@@ -153,3 +153,16 @@ TEST_CASE("config: the chemistry time steps are bounded, and a substep count bey
   CHECK_THROWS_WITH(substep_count(1e9, 1e-3, "chemistry (chemistry.time_step_s)"),
                     Catch::Contains("chemistry.time_step_s") && Catch::Contains("10^8"));
 }
+
+// Probe 2026-12-25, D5: a segment's own artery given to a command of one wall was silently ignored.
+TEST_CASE("config: a segment's own artery is refused by the commands of one wall", "[config][errors]") {
+  CHECK_NOTHROW(refuse_segment_arteries(load_parameters("", {"tone.k_lambda=50"}), "tables query"));
+  CHECK_THROWS_WITH(
+      refuse_segment_arteries(load_parameters("", {"network.segments.active.tone.k_lambda=50"}), "tables query"),
+      Catch::Contains("network.segments.active.tone.k_lambda") && Catch::Contains("tables query") &&
+          Catch::Contains("without the segment prefix"));
+  const std::string carotid = std::string(VASOTONE_SOURCE_DIR) + "/pipelines/arteries/common-carotid.toml";
+  CHECK_THROWS_WITH(refuse_segment_arteries(load_parameters("", {"network.segments.active.local=\"" + carotid + "\""}),
+                                            "local sweep"),
+                    Catch::Contains("network.segments.active.local") && Catch::Contains("local sweep"));
+}

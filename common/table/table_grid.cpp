@@ -3,6 +3,7 @@
 #include "common/input_file.h"
 #include "common/schema_toml.h"
 #include "common/table/table_io.h"
+#include "common/text.h"
 #include "common/units.h"
 
 namespace vasotone::table {
@@ -80,7 +81,11 @@ GridFile parse_grid_toml(const std::string& text, const std::string& origin) {
     if (!f.has(key)) throw InputError(f.at(key) + " is required (a list of numbers)");
   g.grid.no_ratio = *f.numbers("no_ratio");
   const std::vector<double> pressures = *f.numbers("mean_pressure_mmHg");  // named: *optional() would dangle
-  for (double p : pressures) g.grid.mean_pressure.push_back(p * units::mmHg);
+  for (double p : pressures) {
+    if (!(p > 0 && p <= 1e5))  // probe 2026-12-25, D11: 1e306 mmHg started a build that failed as a solver error
+      throw InputError(f.at("mean_pressure_mmHg") + ": " + text::short_number(p) + " mmHg is not in (0, 1e5] mmHg");
+    g.grid.mean_pressure.push_back(p * units::mmHg);
+  }
   const std::vector<std::pair<std::string, bool>> named = grid_variants(f);
   g.overrides = f.strings("set").value_or(std::vector<std::string>{});
   g.regulated_step_responses = f.boolean("regulated_step_responses").value_or(true);

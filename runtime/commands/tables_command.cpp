@@ -159,7 +159,9 @@ TablesQueryResult run_tables_query(const TablesQueryOptions& o) {
   lo.notify = add_note;
   const double N = o.no_ratio, p_mmHg = o.mean_pressure_mmHg;
   if (!(N >= 0) || !std::isfinite(N)) throw InputError("--no-ratio must be a finite number >= 0");
-  if (!(p_mmHg >= 0) || !std::isfinite(p_mmHg)) throw InputError("--mean-pressure-mmHg must be >= 0");
+  // Finite in Pa too (probe 2026-12-25, D11: 1e308 mmHg is inf Pa, and the query failed as a solver error); no
+  // artery holds 10^5 mmHg.
+  if (!(p_mmHg >= 0) || !(p_mmHg <= 1e5)) throw InputError("--mean-pressure-mmHg must be in [0, 1e5] mmHg");
   auto model = make_table_local_model(p, lo);
   r.response = model->steady(LocalQuery{N, p_mmHg * units::mmHg, o.pathology});
   r.model = model->describe();

@@ -20,6 +20,10 @@ Surrogate eq27_law(BlockValues& v) {
   const Eq27 basal = Eq27::table4_basal();
   const double a = v.scalar("a_m2", basal.a), b = v.scalar("b", basal.b), c = v.scalar("c_Pa", basal.c, Sign::Positive),
                d = v.scalar("d_m2", basal.d);
+  // A lumen law: dA/dp = a b / c s (1 - s) >= 0 needs a b >= 0, and then A(p) >= A(0) > 0 for p >= 0 (probe
+  // 2026-12-25, D6: a negative area or slope ran to negative pressures with exit 0).
+  if (a * b < 0) v.fail("b", "makes a_m2 * b negative: the area would fall with the pressure (a negative compliance)");
+  if (!(a / (1.0 + std::exp(b)) + d > 0)) v.fail("d_m2", "makes the area at p = 0, a_m2 / (1 + e^b) + d_m2, not positive");
   return Surrogate::eq27(a, b, c, d);
 }
 }  // namespace

@@ -247,3 +247,23 @@ TEST_CASE("network file: an active vessel's length defaults to the file's vessel
   CHECK(FileNetwork(fixed_step(file + "length_cm = 20\n")).lengths().at(0) == Approx(0.20).epsilon(1e-15));
   std::filesystem::remove(path);
 }
+
+// Probe 2026-12-25, D6: a lumen law whose area falls with the pressure, or is not positive at p = 0, is refused.
+TEST_CASE("network file: an ActiveVessel's lumen law must be positive and non-decreasing", "[network][file]") {
+  const auto made = [](double a, double b, double d) {
+    network::BlockValues v("act", "ActiveVessel",
+                           {{"length_m", {{0.3}}}, {"viscosity_Pa_s", {{4e-3}}}, {"a_m2", {{a}}}, {"b", {{b}}},
+                            {"c_Pa", {{1e4}}}, {"d_m2", {{d}}}});
+    try {
+      network::make_element(v);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(made(1e-4, 2.0, 1e-5) == "accepted");
+  CHECK_THAT(made(1e-4, -5.0, 1e-5), Catch::Contains("'b'") && Catch::Contains("negative compliance"));
+  CHECK_THAT(made(-1e-3, 2.0, 0.0), Catch::Contains("'b'"));
+  CHECK_THAT(made(0.0, 2.0, 0.0), Catch::Contains("'d_m2'") && Catch::Contains("not positive"));
+  CHECK_THAT(made(1e-4, 2.0, -1e-4), Catch::Contains("'d_m2'"));
+}

@@ -142,6 +142,18 @@ void check_study_size(const RunOptions& o, const Parameters& p, const Network& n
   const double steps = std::round(p.scenario.duration / p.coupling.slow_time_step);
   const double segments = std::max<double>(1, net.active_segments().size());
   const double seconds = steps * segments * (o.full ? 0.5 : 0.002), bytes = steps * 0.2e6;
+  // The global model's own work per slow step (probe 2026-12-25, D2: 10^7 Radau steps a beat ran for hours, unseen
+  // by the estimate above): its fixed steps or output samples a beat, beyond 10^5 (the defaults: 100-2000).
+  const IntegrationParams& ip = p.integration;
+  const int fixed = ip.method == IntegrationMethod::BackwardEuler ? ip.steps_per_beat
+                    : ip.method == IntegrationMethod::Sdirk3      ? ip.sdirk_steps_per_beat
+                    : ip.method == IntegrationMethod::RadauIIA    ? ip.radau_steps_per_beat
+                                                                  : 0;
+  const int per_beat = std::max(fixed, ip.samples_per_beat);
+  if (per_beat > 100000 && !o.allow_long)
+    throw InputError(fmt::format("run: {} steps or samples a beat (integration.*_per_beat) make every slow step's "
+                                 "periodic solve minutes to hours long; give --allow-long to run it anyway",
+                                 per_beat));
   if ((seconds > 3600 || bytes > 4.0 * (1 << 30)) && !o.allow_long)
     throw InputError(
         fmt::format("run: {:.0f} slow steps ({} active segment(s)): estimated {:.3g} h and {:.3g} GiB "

@@ -118,6 +118,10 @@ case("csv-dev_zero", 2, "not a regular file", "global --set heart.waveform_csv=/
 # resource guards and counts
 case("guard-chem-duration", 2, "--allow-long", "local chem --duration-min 1e12")
 case("guard-points", 2, "--allow-long", "check consistency --points 2000000000")
+case("guard-run-steps-per-beat", 2, "steps or samples a beat",
+     "run @S@/pipelines/scenarios/basal.toml --set integration.method=backward-euler --set integration.steps_per_beat=10000000 --out out/x")
+case("guard-run-samples-per-beat", 2, "give --allow-long",
+     "run @S@/pipelines/scenarios/basal.toml --set integration.samples_per_beat=10000000 --out out/x")
 case("guard-points-only", 2, "would check nothing", "check consistency --points-only")
 case("guard-slow-steps", 2, "slow steps, more than", "run @S@/pipelines/scenarios/heart-rate-severe.toml --set coupling.slow_time_step_min=1e-9 --out out/x")
 case("guard-slow-step-inf", 2, "out of range once converted", "run @S@/pipelines/scenarios/basal.toml --set coupling.slow_time_step_min=1e308 --out out/x")

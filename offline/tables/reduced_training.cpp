@@ -260,6 +260,18 @@ ReducedVariant finish_variant(const Parameters& p, const table::Grid& g, const V
   return rv;
 }
 
+// A job's solver failure names the job (its variant, p_mean and schedule): a failed `tables train` said only what
+// failed, not where (the femoral preset's calcified wall, 2026-12-25).
+std::function<void()> named_job(std::string name, std::function<void()> job) {
+  return [name = std::move(name), job = std::move(job)] {
+    try {
+      job();
+    } catch (const SolverError& e) {
+      throw SolverError("training job " + name + ": " + e.what());
+    }
+  };
+}
+
 // The training jobs of every regulated variant: the chemistry jobs (the longest) first, then the mechanics, so that
 // the last jobs to finish are short ones.
 std::vector<std::function<void()>> training_jobs(const Parameters& p, const table::Grid& g, const std::vector<int>& mech_nodes,
@@ -276,9 +288,12 @@ std::vector<std::function<void()>> training_jobs(const Parameters& p, const tabl
       for (std::size_t jp = 0; jp < g.mean_pressure.size(); ++jp) {
         if (with_schedules[jp] != schedules) continue;
         const std::vector<TrainingSchedule>& S = schedules ? o.schedules : kNone;
-        jobs.push_back([&g, &o, &J, &S, vp, jp] {
+        const std::string name = fmt::format("{} (variant {}, chemistry at p_mean {:g} mmHg{})", jobs.size() + 1,
+                                             g.variants[static_cast<std::size_t>(J.variant)].name(),
+                                             g.mean_pressure[jp] / units::mmHg, schedules ? ", with schedules" : "");
+        jobs.push_back(named_job(name, [&g, &o, &J, &S, vp, jp] {
           J.chem[jp] = chemistry_job(vp, g.mean_pressure[jp], g.no_ratio, S, o.chemistry_step, o.chemistry_hold);
-        });
+        }));
       }
     }
   for (VariantJobs& J : out) {
@@ -289,9 +304,11 @@ std::vector<std::function<void()>> training_jobs(const Parameters& p, const tabl
       for (std::size_t s = 0; s < o.schedules.size(); ++s) {
         const double pm = g.mean_pressure[static_cast<std::size_t>(mech_nodes[m])];
         const std::size_t k = m * o.schedules.size() + s;
-        jobs.push_back([&o, &J, vp, path, pm, k, s] {
+        const std::string name = fmt::format("{} (variant {}, mechanics at p_mean {:g} mmHg, schedule {})", jobs.size() + 1,
+                                             g.variants[static_cast<std::size_t>(J.variant)].name(), pm / units::mmHg, s);
+        jobs.push_back(named_job(name, [&o, &J, vp, path, pm, k, s] {
           J.mech[k] = mechanics_job(vp, path, pm, o.schedules[s], o.mechanics_step, o.mechanics_hold);
-        });
+        }));
       }
   }
   return jobs;

@@ -28,8 +28,13 @@ cmake --build "$build" -j2 --target "${targets[@]}" >&2
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=abort_on_error=1:halt_on_error=1:print_stacktrace=1
 start=$(date +%s)
-# One unit test is left out: a coupled 8-step scenario with a mock FE hand-over (6 s in Release, over 13 min under
-# ASan in Debug: measured 2026-12-20 in the CI rehearsal), against the stage's 20-minute budget.
-ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime):|^robustness:' \
-  -E "changes source inside a step's fixed point"
+# One unit test is left out: coupled 8-step scenarios with a mock FE hand-over at 12 switch points (6 s in Release,
+# over 13 min under ASan in Debug: measured 2026-12-20 and again 2026-12-25 in the CI rehearsals), against the
+# stage's 20-minute budget. Its name since plan_step (2026-12-25); the exclusion must follow a rename.
+excluded="re-plans a step after its fixed point"
+if ! ctest --test-dir "$build" -N -R "$excluded" | grep -q "Total Tests: 1$"; then
+  echo "sanitize: the excluded test '$excluded' is not one test of $build (renamed?): update pipelines/sanitize.sh" >&2
+  exit 1
+fi
+ctest --test-dir "$build" --output-on-failure -j2 -R '^(common|runtime):|^robustness:' -E "$excluded"
 echo "sanitize: build-asan tests passed in $(( $(date +%s) - start )) s" >&2

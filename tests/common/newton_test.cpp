@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "support/scalar_newton_problem.h"
 #include "common/newton.h"
 
 using namespace vasotone::nonlinear;
@@ -42,33 +43,8 @@ struct Manufactured {
   }
 };
 
-// Scalar problems F(x) = f(x) with J = f'(x).
-template <class Fn, class Dfn>
-struct Scalar {
-  Fn f;
-  Dfn df;
-  double J = 0;
-  bool finite_only = true;
-  bool residual(const Vector& x, Vector& F) {
-    F.resize(1);
-    F[0] = f(x[0]);
-    return std::isfinite(F[0]);
-  }
-  bool update_jacobian(const Vector& x) {
-    J = df(x[0]);
-    return J != 0.0;
-  }
-  void solve(const Vector& F, Vector& dx) {
-    dx.resize(1);
-    dx[0] = -F[0] / J;
-  }
-  double norm(const Vector& v) const { return v.lpNorm<Eigen::Infinity>(); }
-};
-template <class Fn, class Dfn>
-Scalar<Fn, Dfn> scalar(Fn f, Dfn df) {
-  return {f, df};
-}
-Vector vec(double a) { return Vector::Constant(1, a); }
+using vasotone_test::scalar;
+using vasotone_test::vec;
 }  // namespace
 
 TEST_CASE("Newton: quadratic convergence on a manufactured problem (observed order)", "[newton]") {

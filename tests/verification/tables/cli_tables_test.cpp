@@ -25,6 +25,7 @@
 #include "offline/tables/builder.h"
 #include "offline/tables/checkpoint.h"
 #include "offline/tables/parallel.h"
+#include "runtime/reduced/reduced_transient_data.h"
 #include "support/json_values.h"
 
 using namespace vasotone;
@@ -170,6 +171,33 @@ TEST_CASE("tables build: killed mid-way and restarted, it ends with the uninterr
   CHECK(resumed.err.find("from checkpoints") != std::string::npos);
   CHECK(!testing::exists(ck));
   const std::string diff = testing::tables_differ(table::read_table(dir + "/ref.h5"), table::read_table(out));
+  INFO(diff);
+  CHECK(diff.empty());
+  fs::remove_all(dir);
+}
+
+// `tables train --threads 2` runs the independent training jobs side by side (offline/tables/reduced_training.cpp);
+// every job builds its own models from the basal state and writes its own slot, so the trained model must be the
+// one of `--threads 1` bit for bit (same_reduced: every /reduced dataset but the training's wall time), and the
+// steady points are untouched.
+TEST_CASE("tables train: two threads give the one-thread model bit for bit") {
+  const std::string dir = testing::temp_dir("cli_train_threads");
+  const std::string grid = dir + "/grid.toml";
+  std::ofstream(grid) << kGrid << "[training]\nchemistry_pressures_mmHg = [110]\nmechanics_pressures_mmHg = [110]\n"
+                      << "schedules = [0, 1]\n";
+  REQUIRE(run("tables build " + grid + " --out " + dir + "/one.h5").status == 0);
+  fs::copy_file(dir + "/one.h5", dir + "/two.h5");
+  for (const char* n : {"1", "2"}) {
+    const Run t = run("tables train " + grid + " --table " + dir + (n[0] == '1' ? "/one.h5" : "/two.h5") +
+                      " --threads " + n);
+    INFO(t.err);
+    REQUIRE(t.status == 0);
+  }
+  const auto a = read_reduced(dir + "/one.h5"), b = read_reduced(dir + "/two.h5");
+  REQUIRE(a.size() == 2);  // healthy and calcified, both regulated
+  CHECK(a[0].training_steps > 0);
+  CHECK(same_reduced(a, b));
+  const std::string diff = testing::tables_differ(table::read_table(dir + "/one.h5"), table::read_table(dir + "/two.h5"));
   INFO(diff);
   CHECK(diff.empty());
   fs::remove_all(dir);

@@ -130,6 +130,10 @@ bool CrossSectionModel::solve_warm(double lumen_pressure, const std::vector<Inel
                                    WarmStart& guess, bool newton_fallback) {
   return solver_->solve_warm(lumen_pressure, element_state, guess.d_.get(), newton_fallback);
 }
+bool CrossSectionModel::solve_from_warm(double lumen_pressure, const std::vector<InelasticState>& element_state,
+                                        const WarmStart& from, std::string& why) {
+  return solver_->solve_from_warm(lumen_pressure, element_state, from.d_.get(), why);
+}
 void CrossSectionModel::store_warm_start(WarmStart& w) {
   if (!w.d_) w.d_ = std::make_unique<WarmStart::Data>();
   solver_->store_warm_start(*w.d_);

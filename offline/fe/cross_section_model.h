@@ -122,6 +122,14 @@ class CrossSectionModel {
   // Newton from a far guess may land on another one than the caller's continuation would.
   bool solve_warm(double lumen_pressure, const std::vector<InelasticState>& element_state, WarmStart& guess,
                   bool newton_fallback = true);
+  // Equilibrium at (lumen_pressure, element_state) by the homotopy of solve() from `from`'s equilibrium (its
+  // pressure and state) instead of from the last converged solution: for a point of a repeated sweep whose pressure
+  // path from the previous point ends at a limit point (offline/sweep/pressure_sweep.cpp), the path in the field
+  // alone from the previous evaluation's equilibrium at that pressure. True with the model at the solution, as after
+  // solve(); false with the model unchanged and `why` the homotopy's failure (also when `from` is empty, of another
+  // model, or stored before set_parameters()).
+  bool solve_from_warm(double lumen_pressure, const std::vector<InelasticState>& element_state, const WarmStart& from,
+                       std::string& why);
   // Stores the last converged solution into `w`, with a fresh factorization of the tangent there.
   void store_warm_start(WarmStart& w);
   const WarmStats& warm_stats() const;

@@ -22,6 +22,8 @@ namespace vasotone::offline {
 struct WarmPoint {
   const void* owner = nullptr;  // the solver it was stored from (same mesh, same sparsity pattern)
   Eigen::VectorXd u, pe;
+  double pressure = 0.0;  // the lumen pressure and state u is an equilibrium for (solve_from_warm)
+  std::vector<InelasticState> state;
   TangentFactor factor;
   bool factored = false;
   WarmPoint() { factor.accept_indefinite = true; }
@@ -38,6 +40,7 @@ class CrossSectionSolver {
   // CrossSectionModel::solve, solve_warm, store_warm_start (see there).
   void solve(double p1, const std::vector<InelasticState>& s1);
   bool solve_warm(double p1, const std::vector<InelasticState>& s1, WarmPoint* w, bool newton_fallback);
+  bool solve_from_warm(double p1, const std::vector<InelasticState>& s1, const WarmPoint* w, std::string& why);
   void store_warm_start(WarmPoint& w);
   // Sets the solution to u at (pressure, state) and lambda_z of the system (CrossSectionModel::restore).
   void restore(const Eigen::VectorXd& u, double pressure, const std::vector<InelasticState>& state);
@@ -75,6 +78,7 @@ class CrossSectionSolver {
                    const std::vector<InelasticState>& s);
   bool chord(WarmPoint& w, Eigen::VectorXd& uv, Eigen::VectorXd& pv, double p, const std::vector<InelasticState>& s,
              int& iterations, double& rate);
+  void keep_in(WarmPoint& w) const;  // the solution (u, pe, pressure, state) into w
   void accept_warm(double p1, const std::vector<InelasticState>& s1, const Eigen::VectorXd& uv,
                    const Eigen::VectorXd& pv);
 

@@ -66,12 +66,14 @@ struct CrossSectionWarmStats {
   int failures = 0;          // neither converged (model unchanged; the caller falls back to solve())
   int chord_iterations = 0;  // residual-only assemblies + back-substitutions
   int refactorizations = 0;  // stored factorizations refreshed at a converged solution
+  int field_paths = 0;       // solved by the homotopy from a warm start's equilibrium (solve_from_warm)
   CrossSectionWarmStats& operator+=(const CrossSectionWarmStats& o) {
     chord_solves += o.chord_solves;
     newton_solves += o.newton_solves;
     failures += o.failures;
     chord_iterations += o.chord_iterations;
     refactorizations += o.refactorizations;
+    field_paths += o.field_paths;
     return *this;
   }
 };

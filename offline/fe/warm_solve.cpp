@@ -90,8 +90,7 @@ bool CrossSectionSolver::solve_warm(double p1, const std::vector<InelasticState>
     ++warm_.newton_solves;
   }
   accept_warm(p1, s1, uv, pv);
-  w->u = u_;
-  w->pe = pe_;
+  keep_in(*w);
   if ((ok && refresh) || !w->factored) factor_into(*w, u_, pe_, pressure_, state_);
   return true;
 }
@@ -112,9 +111,50 @@ void CrossSectionSolver::accept_warm(double p1, const std::vector<InelasticState
 void CrossSectionSolver::store_warm_start(WarmPoint& w) {
   if (!solved_) throw InputError("CrossSectionModel::store_warm_start: the model has not been solved yet");
   w.owner = this;
+  keep_in(w);
+  factor_into(w, u_, pe_, pressure_, state_);
+}
+
+void CrossSectionSolver::keep_in(WarmPoint& w) const {
   w.u = u_;
   w.pe = pe_;
-  factor_into(w, u_, pe_, pressure_, state_);
+  w.pressure = pressure_;
+  w.state = state_;
+}
+
+// The homotopy of solve() started from the warm start's equilibrium (its pressure and state) instead of the last
+// solution: on a sweep point, pressure fixed and the field alone moving from the previous evaluation's to this one.
+// Where the pressure path from the last solution ends at a limit point short of p1 (a fold of the pressure path), the
+// field path from an equilibrium past the fold can still reach it. On failure the model is left as it was.
+bool CrossSectionSolver::solve_from_warm(double p1, const std::vector<InelasticState>& s1, const WarmPoint* w,
+                                         std::string& why) {
+  if (!w || w->owner != this || !solved_ || stale_ || w->state.size() != s1.size() || lz_current_ != sys_->lambda_z()) {
+    why = "no warm start of this model at these parameters";
+    return false;
+  }
+  const Eigen::VectorXd u_keep = u_, pe_keep = pe_;
+  const double p_keep = pressure_;
+  const std::vector<InelasticState> s_keep = state_;
+  const Secant secant_keep = secant_;
+  u_ = w->u;
+  pe_ = w->pe;
+  pressure_ = w->pressure;
+  state_ = w->state;
+  secant_.valid = false;
+  try {
+    homotopy(p1, s1);
+  } catch (const SolverError& e) {
+    why = e.what();
+    u_ = u_keep;
+    pe_ = pe_keep;
+    pressure_ = p_keep;
+    state_ = s_keep;
+    secant_ = secant_keep;
+    return false;
+  }
+  ++warm_.field_paths;
+  reactions_stale_ = true;
+  return true;
 }
 
 }  // namespace vasotone::offline

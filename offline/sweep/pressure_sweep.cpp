@@ -1,6 +1,7 @@
 #include "offline/sweep/pressure_sweep.h"
 
 #include <chrono>
+#include <string>
 #include <thread>
 
 #include "common/errors.h"
@@ -61,7 +62,21 @@ void warm_point(CrossSectionModel& model, const std::vector<InelasticState>& sta
     ++warm.warm_points;
   } else {
     ++(w.valid() ? warm.fallbacks : warm.cold_points);
-    model.solve(p, state);  // continuation from the model's last solution (the previous point it solved)
+    try {
+      model.solve(p, state);  // continuation from the model's last solution (the previous point it solved)
+    } catch (const SolverError& e) {
+      // The pressure path at this field can end at a limit point short of p (a folded lobe of a calcified wall that
+      // opens: in the femoral preset's table training, from 5.84 mmHg towards 12.35 mmHg it stalled at 9.93 mmHg and
+      // no snap-through found the far branch). The previous evaluation's equilibrium at this pressure, carried to
+      // this field by the homotopy in the field alone, is the wall's own history (one slow step earlier). Only
+      // where the continuation threw: every point it solves is unchanged.
+      if (!w.valid()) throw;
+      std::string why;
+      if (!model.solve_from_warm(p, state, w, why))
+        throw SolverError(std::string(e.what()) +
+                          "; from the previous evaluation's equilibrium at this pressure: " + why);
+      ++warm.field_paths;
+    }
     model.store_warm_start(w);
   }
 }

@@ -48,18 +48,21 @@ struct SweepWarmStarts {
   int warm_points = 0;  // sweep points solved from their warm start (CrossSectionModel::solve_warm)
   int cold_points = 0;  // solved by the continuation of the plain sweep: no warm start yet
   int fallbacks = 0;    // the warm start failed: solved by the continuation (load steps from the previous point)
+  int field_paths = 0;  // the continuation failed too: solved from the warm start along the field (solve_from_warm)
   void add_counts(const SweepWarmStarts& o) {
     warm_points += o.warm_points;
     cold_points += o.cold_points;
     fallbacks += o.fallbacks;
+    field_paths += o.field_paths;
   }
 };
 // The same sweep (same pressures, same convergence test, same result within the Newton tolerance), each
 // point solved by Newton from `warm.points[k]` when it holds one; when it does not, or that Newton fails,
-// by continuation from the previous point as pressure_sweep() does. At p = 0, where the unloaded wall can
-// have more than one equilibrium, only chord iterations from the warm start are accepted (else the
-// continuation from the model's last solution, as in pressure_sweep()). Updates `warm` to this call's
-// solutions.
+// by continuation from the previous point as pressure_sweep() does; where that continuation fails (a limit point of
+// the pressure path), by the homotopy in the field alone from the warm start (CrossSectionModel::solve_from_warm).
+// At p = 0, where the unloaded wall can have more than one equilibrium, only chord iterations from the warm start
+// are accepted (else the continuation from the model's last solution, as in pressure_sweep()). Updates `warm` to
+// this call's solutions.
 SweepResult pressure_sweep(CrossSectionModel& model, const std::vector<InelasticState>& state, const SweepParams& sweep,
                            SweepWarmStarts& warm, const SweepObserver& observer = {});
 // The same warm-started sweep on several models of the same parameters, one thread each: p = 0 first on

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "common/errors.h"
@@ -152,6 +153,43 @@ TEST_CASE("solve_warm refuses a warm start it cannot use and leaves the model un
   CHECK(b.pressure() == 0.0);
   CHECK(a.solve_warm(100 * units::mmHg, s, w));        // its own: already converged, no iteration
   CHECK(a.warm_stats().chord_iterations == 0);
+}
+
+// CrossSectionModel::solve_from_warm: the homotopy from a warm start's equilibrium (its own pressure and field) to a
+// new field at the same pressure. Where the equilibrium is unique it must be the one solve() reaches from the
+// unloaded state (an independent path: pressure continuation from p = 0 on a fresh model); a warm start it cannot
+// use leaves the model as it was.
+TEST_CASE("solve_from_warm carries a warm start's equilibrium along the field to the equilibrium of solve()",
+          "[sweep][warm]") {
+  Parameters p;
+  p.geometry.mesh_circumferential = 48;
+  p.geometry.mesh_radial_media = 5;
+  p.geometry.mesh_radial_adventitia = 3;
+  CrossSectionModel a(p), fresh(p), other(p);
+  const double P = 100 * units::mmHg;
+  const auto s1 = field(p, a.mesh(), 0.80, 0.0), s2 = field(p, a.mesh(), 0.86, 0.006);
+  a.solve(P, s1);
+  CrossSectionModel::WarmStart w;
+  a.store_warm_start(w);
+  a.solve(0.0, s1);  // the model elsewhere: the homotopy must start from w, not from here
+  std::string why;
+  CrossSectionModel::WarmStart empty;
+  CHECK_FALSE(a.solve_from_warm(P, s2, empty, why));
+  CHECK(a.pressure() == 0.0);
+  other.solve(0.0, s1);
+  const double area_other = other.lumen_area();
+  CHECK_FALSE(other.solve_from_warm(P, s2, w, why));  // another model's warm start
+  CHECK(other.lumen_area() == area_other);
+  CHECK(other.pressure() == 0.0);
+
+  REQUIRE(a.solve_from_warm(P, s2, w, why));
+  CHECK(a.warm_stats().field_paths == 1);
+  CHECK(a.pressure() == P);
+  fresh.solve(P, s2);
+  CHECK(std::abs(a.lumen_area() - fresh.lumen_area()) < area_tolerance * fresh.lumen_area());
+  // The field change moves the area well beyond that tolerance: a homotopy that returned its start would fail.
+  a.solve(P, s1);
+  CHECK(std::abs(a.lumen_area() - fresh.lumen_area()) > 1e-3 * fresh.lumen_area());
 }
 
 TEST_CASE("the warm-started sweep on two models in two threads equals the one-model sweep", "[sweep][warm][threads]") {

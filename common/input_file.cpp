@@ -73,21 +73,53 @@ std::string sanitised_excerpt(const std::string& text, std::size_t max_chars) {
   return out;
 }
 
+namespace {
+// The length of the well-formed UTF-8 sequence at text[i] (RFC 3629: no overlong forms, no surrogates, at most
+// U+10FFFF), 0 if the bytes there are not one.
+std::size_t utf8_length(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u; };
+  const unsigned c = byte(i);
+  const auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xbf) {
+    return byte(k) >= lo && byte(k) <= hi;
+  };
+  if (c < 0x80) return 1;
+  if (c >= 0xc2 && c <= 0xdf) return cont(i + 1) ? 2 : 0;
+  if (c >= 0xe0 && c <= 0xef) {
+    const unsigned lo = c == 0xe0 ? 0xa0 : 0x80, hi = c == 0xed ? 0x9f : 0xbf;
+    return cont(i + 1, lo, hi) && cont(i + 2) ? 3 : 0;
+  }
+  if (c >= 0xf0 && c <= 0xf4) {
+    const unsigned lo = c == 0xf0 ? 0x90 : 0x80, hi = c == 0xf4 ? 0x8f : 0xbf;
+    return cont(i + 1, lo, hi) && cont(i + 2) && cont(i + 3) ? 4 : 0;
+  }
+  return 0;
+}
+}  // namespace
+
 std::string printable_message(const std::string& text, std::size_t max_bytes) {
+  static const char* hex = "0123456789abcdef";
+  const auto escape = [&](std::string& out, unsigned char c) {
+    out += "\\x";
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  };
   std::string out;
   std::size_t i = 0;
-  for (; i < text.size() && out.size() < max_bytes; ++i) {
+  while (i < text.size() && out.size() < max_bytes) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
+    const std::size_t n = utf8_length(text, i);
+    // Escaped: C0 controls and DEL, the C1 controls U+0080..U+009F (a terminal may take U+009B as CSI), and every
+    // byte that is not part of well-formed UTF-8 (probe 2026-12-25, D12: 0xff was echoed raw).
+    const bool c1 = n == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0;
+    if (n == 0 || c < 0x20 || c == 0x7f || c1) {
+      for (std::size_t k = 0; k < std::max<std::size_t>(n, 1); ++k)
+        escape(out, static_cast<unsigned char>(text[i + k]));
+      i += std::max<std::size_t>(n, 1);
     } else {
-      out += static_cast<char>(c);
+      out.append(text, i, n);
+      i += n;
     }
   }
-  while (i < text.size() && (static_cast<unsigned char>(text[i]) & 0xc0) == 0x80) out += text[i++];  // whole UTF-8
   if (i < text.size()) out += "... (" + std::to_string(text.size() - i) + " more bytes)";
   return out;
 }

@@ -29,9 +29,10 @@ std::string read_toml_file(const std::string& path, const std::string& what);
 // At most max_chars of `text`, every byte outside printable ASCII as '?', "..." if cut: what a message may
 // show of an input's content.
 std::string sanitised_excerpt(const std::string& text, std::size_t max_chars = 40);
-// A message as one printable line for a terminal (main's error line): control characters (newlines, ESC, ...) as
-// \xNN, UTF-8 kept, cut at max_bytes (on a character boundary) with the count of what was left out; a name or
-// value of the user's that reached a message can neither span lines, drive the terminal nor fill the screen.
+// A message as one printable line for a terminal (main's error line): control characters (newlines, ESC, C1
+// controls, ...) and bytes that are not well-formed UTF-8 as \xNN, UTF-8 kept, cut at max_bytes (on a character
+// boundary) with the count of what was left out; a name or value of the user's that reached a message can neither span
+// lines, drive the terminal nor fill the screen.
 std::string printable_message(const std::string& text, std::size_t max_bytes = 2000);
 
 }  // namespace vasotone

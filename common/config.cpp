@@ -14,6 +14,11 @@ namespace vasotone {
 
 namespace {
 
+// apply_override with the place an assignment came from: `source` names it in every message (a config file's
+// "FILE: network.segments.NAME.SECTION.key", a segment's key); empty: a --set, named "--set ASSIGNMENT" (probe
+// 2026-12-25, D12: a config file's inline artery keys were reported as "--set SECTION.key=value").
+void apply_assignment(Parameters& p, const std::string& assignment, const std::string& source);
+
 // A segment's length_cm not given on a network file: the file's vessel_length answers, so the canonical text and
 // the JSON leave the key out (re-reading them gives the same default).
 bool length_from_file(const NetworkParams& net, const SegmentParams& seg, const std::string& key) {
@@ -43,11 +48,7 @@ void apply_segment_section(SegmentParams& seg, const std::string& section, const
       throw InputError(where + "." + sanitised_excerpt(key) + ": expected a value (a local-model key of [" + section + "])");
     const std::string assignment = section + "." + key + "=" + toml_value_text(node);
     Parameters scratch;
-    try {
-      apply_override(scratch, assignment);
-    } catch (const InputError& e) {
-      throw InputError(where + "." + sanitised_excerpt(key) + ": " + e.what());
-    }
+    apply_assignment(scratch, assignment, where + "." + sanitised_excerpt(key));
     seg.local_overrides.push_back(assignment);
   }
 }
@@ -141,9 +142,12 @@ void apply_toml_text(Parameters& p, const std::string& text, const std::string& 
   apply_table(p, parse_toml_document(text, origin), origin);
 }
 
-void apply_override(Parameters& p, const std::string& assignment) {
+void apply_override(Parameters& p, const std::string& assignment) { apply_assignment(p, assignment, ""); }
+
+namespace {
+void apply_assignment(Parameters& p, const std::string& assignment, const std::string& source) {
   const auto eq = assignment.find('=');
-  const std::string where = "--set " + assignment;
+  const std::string where = source.empty() ? "--set " + assignment : source;
   if (eq == std::string::npos) throw InputError(where + ": expected section.key=value");
   const std::string path = trim(assignment.substr(0, eq));
   const std::string value = trim(assignment.substr(eq + 1));
@@ -170,11 +174,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
     if (segment_local) {  // network.segments.NAME.SECTION.key=value: the segment's own artery
       const std::string assignment = parts[3] + "." + parts[4] + "=" + value;
       Parameters scratch;
-      try {
-        apply_override(scratch, assignment);
-      } catch (const InputError& e) {
-        throw InputError(where + ": " + e.what());
-      }
+      apply_assignment(scratch, assignment, where);
       it->second.local_overrides.push_back(assignment);
       return;
     }
@@ -187,7 +187,7 @@ void apply_override(Parameters& p, const std::string& assignment) {
     auto keys = describe_segment(it->second);
     const KeySpec* s = find_key(keys, parts[3]);
     if (!s) throw InputError(where + ": unknown key '" + parts[3] + "' (known: " + key_names(keys) + ")");
-    set_key(*s, node, "--set " + path);
+    set_key(*s, node, source.empty() ? "--set " + path : source);
     if (parts[3] == "length_cm") it->second.length_given = true;
     return;
   }
@@ -197,12 +197,13 @@ void apply_override(Parameters& p, const std::string& assignment) {
     if (name != parts[0]) continue;
     const KeySpec* s = find_key(keys, parts[1]);
     if (!s) throw InputError(where + ": unknown key '" + parts[1] + "' in [" + name + "] (known: " + key_names(keys) + ")");
-    set_key(*s, node, "--set " + path);
+    set_key(*s, node, source.empty() ? "--set " + path : source);
     if (name == "network" && parts[1] == "file") drop_toml_segments(p.network);
     return;
   }
   throw InputError(where + ": unknown section '" + parts[0] + "'");
 }
+}  // namespace
 
 namespace {
 // A relative file name given in the config file at config_path, as a path from the working directory.
@@ -249,13 +250,7 @@ Parameters segment_parameters(const Parameters& p, const std::string& segment) {
   const std::string where = "network.segments." + segment;
   Parameters q = p;
   if (!s.local.empty()) apply_artery_file(q, s.local, where + ".local");
-  for (const auto& a : s.local_overrides) {
-    try {
-      apply_override(q, a);
-    } catch (const InputError& e) {
-      throw InputError(where + ": " + e.what());
-    }
-  }
+  for (const auto& a : s.local_overrides) apply_assignment(q, a, where + "." + a.substr(0, a.find('=')));
   try {
     validate(q);
   } catch (const InputError& e) {

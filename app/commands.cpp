@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "common/schema.h"
 
 namespace vasotone::cli {
 
@@ -11,6 +12,19 @@ int g_exit_code = 0;
 }
 int exit_code() { return g_exit_code; }
 void set_exit_code(int code) { g_exit_code = code; }
+
+CLI::Validator in_range(double lo, double hi) {
+  const std::string bounds = ">= " + key_number(lo) + " and <= " + key_number(hi);
+  return CLI::Validator(
+      [lo, hi, bounds](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0') return std::string("must be a number ") + bounds + ", got '" + text + "'";
+        if (!(v >= lo && v <= hi)) return "must be " + bounds + ", got " + text;
+        return std::string();
+      },
+      "in [" + key_number(lo) + ", " + key_number(hi) + "]", "in_range");
+}
 
 void add_common_options(CLI::App* sub, CommonOptions& o) {
   sub->add_option("--config", o.input.config, "TOML config file (defaults built in)");

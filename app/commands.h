@@ -31,6 +31,9 @@ struct CommonOptions {
 };
 
 void add_common_options(CLI::App* sub, CommonOptions& o);
+// A numeric option within [lo, hi], refused as "--OPTION: must be >= LO and <= HI, got V" (probe 2026-12-25, D12:
+// CLI::Range printed its bounds with %f, "Value 1e-300 not in range 0.000000 to 1.000000" for a bound of 1e-15).
+CLI::Validator in_range(double lo, double hi);
 // Print the result: JSON on stdout with --json, else the human summary on stdout.
 void emit(const CommonOptions& o, const Json& result, const std::string& human);
 // Progress and notes for humans: stderr, silent with --json unless VASOTONE_VERBOSE is set.

@@ -21,7 +21,7 @@ void register_network(CLI::App& app) {
   sub->add_flag("--allow-long", no.allow_long, "run a file estimated at over an hour or 4 GiB anyway");
   sub->add_option("--periodic-tolerance", no.periodic_tolerance,
                   "--periodic: end the beats when the beat-start change max|dy|/(1+|y|) is below it (default 1e-6)")
-      ->check(CLI::Range(1e-15, 1.0));
+      ->check(in_range(1e-15, 1.0));
   add_choice_option<network::Method>(
       sub, "--method", no.method,
       "the unsteady run's integrator: radau-iia (the default; order 5, steps at the inputs' sample "

@@ -34,12 +34,14 @@ void register_tables_train(CLI::App* tables) {
   commands::TablesTrainOptions& to = c->options;
   sub->add_option("GRID", to.grid_file, "the grid file the table was built from (its `set` overrides apply; default: "
                   "the table store's pipelines/grids/fast.toml)");
-  sub->add_option("--chemistry-modes", to.chemistry_modes, "POD modes per species (default 30; runs may use fewer: "
-                  "coupling.reduced_chemistry_modes)")->check(CLI::Range(1, 100));
+  sub->add_option("--chemistry-modes", to.chemistry_modes,
+                  "POD modes per species (default 30; runs may use fewer: "
+                  "coupling.reduced_chemistry_modes)")
+      ->check(in_range(1, 100));
   sub->add_option("--table", to.table, "the complete table to add the model to (replaced atomically; default: the "
                   "table store's HASH.h5 of these parameters)");
   sub->add_option("--tables", to.tables, "the table store folder without --table (default: $VASOTONE_TABLES, else tables/)");
-  sub->add_option("--threads", to.threads, "training threads (default 2)")->check(CLI::Range(1, 64));
+  sub->add_option("--threads", to.threads, "training threads (default 2)")->check(in_range(1, 64));
   set_callback(sub, c, commands::run_tables_train, commands::tables_train_json, commands::tables_train_text,
                [](commands::TablesTrainOptions& o, const CommonOptions&) { o.log = stderr_line; });
 }

@@ -51,10 +51,15 @@ double number(const json& j, const std::string& where, const std::string& key) {
 
 long integer(const json& j, const std::string& where, const std::string& key, long lo, long hi) {
   if (!j.is_number_integer()) throw InputError(where + ": key '" + key + "' must be an integer");
+  const auto range = [&](const std::string& got) {
+    return InputError(where + ": key '" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "], got " + got);
+  };
+  // An unsigned value beyond long (2^64 - 1) is named as written, not as the -1 that get<long> makes of it.
+  if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    throw range(std::to_string(j.get<unsigned long long>()));
   const long v = j.get<long>();
-  if (v < lo || v > hi)
-    throw InputError(where + ": key '" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got " + std::to_string(v));
+  if (v < lo || v > hi) throw range(std::to_string(v));
   return v;
 }
 

@@ -14,6 +14,8 @@ void register_global(CLI::App& app) {
                   "lambda_a = 0.75 (1.749,1.669,73.509,0.273)");
   sub->add_option("--segment", go.segment, "active segment reported at the top level (default: the first active one)");
   sub->add_option("--waveform", go.waveform, "write t, P±, Q±, p_s, q_s, r_s, tau_s of every segment over the physical beats (CSV)");
+  sub->add_flag("--allow-long", go.allow_long,
+                "run over 10^5 fixed steps or output samples a beat (integration.*_per_beat) anyway");
   set_callback(sub, c, commands::run_global, commands::global_json, commands::global_text);
 }
 

@@ -197,8 +197,10 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
 
 // vasotone.global_solve: `vasotone global --json` in-process (the commands layer's run_global), with the
 // waveforms as numpy arrays.
-py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate) {
+py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate,
+                      bool allow_long) {
   commands::GlobalOptions o;
+  o.allow_long = allow_long;
   o.input.config = config;
   o.input.sets = overrides(set);
   if (!surrogate.empty()) {
@@ -361,8 +363,9 @@ PYBIND11_MODULE(vasotone, m) {
         "table from the store `tables` (as --tables; default $VASOTONE_TABLES or the shipped table's folder); "
         "build_tables, allow_long: as --build-tables, --allow-long.");
   m.def("global_solve", &global_solve, py::arg("config") = "", py::arg("set") = py::dict(),
-        py::arg("surrogate") = std::vector<double>{},
-        "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2).");
+        py::arg("surrogate") = std::vector<double>{}, py::arg("allow_long") = false,
+        "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2; "
+        "allow_long as --allow-long).");
   py::class_<NetworkRun>(m, "NetworkRun", "the result of vasotone.network (the `vasotone network` table as numpy arrays)")
       .def_readonly("results", &NetworkRun::results, "{name: {'time': array, column: array, ...}} in the peer's columns")
       .def_readonly("summary", &NetworkRun::summary, "cycles, steps, newton_iterations, cardiac_period, ... (--json)")

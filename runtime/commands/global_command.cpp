@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "common/stopwatch.h"
 #include "common/units.h"
+#include "runtime/commands/beat_work.h"
 #include "runtime/commands/surrogate_json.h"
 #include "runtime/global/file_network.h"
 #include "runtime/global/inflow.h"
@@ -38,6 +39,18 @@ Surrogate parse_surrogate(const std::string& text) {
   for (double x : v)
     if (!std::isfinite(x)) throw InputError("--surrogate: values must be finite");
   if (!(v[2] > 0)) throw InputError("--surrogate: c must be > 0 mmHg");
+  // A lumen law, as an ActiveVessel's (runtime/network/active_vessel.cpp): dA/dp = a b / c s (1 - s) >= 0 needs
+  // a b >= 0, and then A(p) >= A(0) > 0 for p >= 0 (probe 2026-12-25, D11: a zero or negative area failed as a
+  // solver error, exit 1).
+  if (v[0] * v[1] < 0)
+    throw InputError(
+        fmt::format("--surrogate: a = {} cm^2 and b = {} have opposite signs: the area would fall with "
+                    "the pressure (a negative compliance)",
+                    v[0], v[1]));
+  const double area0 = v[0] / (1.0 + std::exp(v[1])) + v[3];
+  if (!(area0 > 0))
+    throw InputError(
+        fmt::format("--surrogate: the area at p = 0, a / (1 + e^b) + d = {:.4g} cm^2, must be > 0", area0));
   return Surrogate::from_paper_units(v[0], v[1], v[2], v[3]);
 }
 
@@ -65,6 +78,7 @@ GlobalResult run_global(const GlobalOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const Parameters p = o.input.load();
   Network net(p);
+  check_beat_work(p.integration, net.from_file(), o.allow_long, "global");
   if (!o.waveform.empty()) require_writable_file(o.waveform, "--waveform");  // before the solve
   GlobalResult r;
   r.law = o.surrogate.empty() ? Surrogate::table4_basal() : parse_surrogate(o.surrogate);

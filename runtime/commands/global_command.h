@@ -16,6 +16,7 @@ struct GlobalOptions {
   std::string surrogate;  // "a,b,c,d" (cm^2, -, mmHg, cm^2); empty: Table 4 at lambda_a = 0.75
   std::string segment;    // active segment reported at the top level; empty: the first active one
   std::string waveform;   // CSV of every segment's waveforms over the physical beats; empty: none
+  bool allow_long = false;  // run over 10^5 fixed steps or output samples a beat anyway (check_beat_work)
 };
 
 struct GlobalResult {
@@ -31,7 +32,8 @@ struct GlobalResult {
   double seconds = 0;                 // wall time: parameters, solve and CSV
 };
 
-// Throws InputError (bad --surrogate / --segment / parameters), SolverError, IoError.
+// Throws InputError (bad --surrogate / --segment / parameters, over 10^5 steps a beat without allow_long),
+// SolverError, IoError.
 GlobalResult run_global(const GlobalOptions& o);
 Json global_json(const GlobalResult& r);
 std::string global_text(const GlobalResult& r);

@@ -14,11 +14,12 @@
 
 #include <fmt/format.h>
 
-#include "common/interrupt.h"
 #include "common/config.h"
 #include "common/errors.h"
+#include "common/interrupt.h"
 #include "common/table/table_io.h"
 #include "common/units.h"
+#include "runtime/commands/beat_work.h"
 #include "runtime/global/network.h"
 #include "runtime/local/table_store.h"
 
@@ -142,18 +143,8 @@ void check_study_size(const RunOptions& o, const Parameters& p, const Network& n
   const double steps = std::round(p.scenario.duration / p.coupling.slow_time_step);
   const double segments = std::max<double>(1, net.active_segments().size());
   const double seconds = steps * segments * (o.full ? 0.5 : 0.002), bytes = steps * 0.2e6;
-  // The global model's own work per slow step (probe 2026-12-25, D2: 10^7 Radau steps a beat ran for hours, unseen
-  // by the estimate above): its fixed steps or output samples a beat, beyond 10^5 (the defaults: 100-2000).
-  const IntegrationParams& ip = p.integration;
-  const int fixed = ip.method == IntegrationMethod::BackwardEuler ? ip.steps_per_beat
-                    : ip.method == IntegrationMethod::Sdirk3      ? ip.sdirk_steps_per_beat
-                    : ip.method == IntegrationMethod::RadauIIA    ? ip.radau_steps_per_beat
-                                                                  : 0;
-  const int per_beat = std::max(fixed, ip.samples_per_beat);
-  if (per_beat > 100000 && !o.allow_long)
-    throw InputError(fmt::format("run: {} steps or samples a beat (integration.*_per_beat) make every slow step's "
-                                 "periodic solve minutes to hours long; give --allow-long to run it anyway",
-                                 per_beat));
+  // The global model's own work per slow step (probe 2026-12-25, D2), as `global` guards it.
+  check_beat_work(p.integration, net.from_file(), o.allow_long, "run");
   if ((seconds > 3600 || bytes > 4.0 * (1 << 30)) && !o.allow_long)
     throw InputError(
         fmt::format("run: {:.0f} slow steps ({} active segment(s)): estimated {:.3g} h and {:.3g} GiB "

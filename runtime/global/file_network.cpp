@@ -310,6 +310,20 @@ class BeatRunner {
   long steps_ = 0;
 };
 
+// A study solves one network's periodic states: a file of several unconnected networks, or one without a pressure
+// reference, is an input error named before anything runs (probe 2026-12-25, D11: "singular Jacobian", exit 1).
+void refuse_unsolvable_topology(const nw::NetworkModel& m, const std::string& path) {
+  const auto parts = m.connected_parts();
+  if (parts.size() > 1) {
+    const auto& e = m.elements();
+    throw InputError(
+        fmt::format("network.file '{}': the file holds {} unconnected networks ('{}' is not connected to "
+                    "'{}'); a study's network is one",
+                    path, parts.size(), e[parts[1].front()]->name(), e[parts[0].front()]->name()));
+  }
+  if (const std::string why = nw::unreferenced_pressure_level(m); !why.empty())
+    throw InputError("network.file '" + path + "': " + why + ", which the study's periodic states do not determine");
+}
 }  // namespace
 
 FileNetwork::FileNetwork(const Parameters& p)
@@ -330,6 +344,7 @@ FileNetwork::FileNetwork(const Parameters& p)
   if (inflows_.empty())
     throw InputError("network.file '" + path_ +
                      "': the file has no FLOW boundary condition (the heart-rate schedule scales the file's inflow)");
+  refuse_unsolvable_topology(m, path_);
 }
 
 FileNetwork::~FileNetwork() = default;

@@ -19,6 +19,7 @@ class CoronaryBC : public Element {
  public:
   explicit CoronaryBC(BlockValues& v);
   Category category() const override { return Category::Boundary; }
+  bool fixes_pressure_level() const override { return true; }
   std::string check_ends(int inlets, int outlets) const override { return expect_one_end(inlets, outlets); }
   int equations() const override { return 2; }
   std::vector<std::string> internal_names() const override { return {"volume_im"}; }

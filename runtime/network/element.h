@@ -108,6 +108,11 @@ class Element {
   // of use_cycle_to_cycle_error); 0 for kinds without one.
   virtual std::vector<const TimeSeries*> series() const { return {}; }
   virtual double windkessel_time_constant() const { return 0.0; }
+  // Whether the element's rows fix the pressure level: hold a pressure to a given value (PRESSURE's P(t),
+  // RESISTANCE's and RCR's Pd, CORONARY's P_v and Pim), not only differences and derivatives of pressures as the
+  // vessels and junctions do. In a connected part of the network without one, a solution shifted by a constant
+  // pressure is a solution too (unreferenced_pressure_level, runtime/network/model.h).
+  virtual bool fixes_pressure_level() const { return false; }
   virtual std::vector<Short> shorts() const { return {}; }
   // The elimination above: whether the kind's rows have that form (with its parameters), and the solved rows at
   // end pressures P_in, P_out (InternalError for a kind without it); the derivatives only with `derivatives`.

@@ -121,6 +121,44 @@ void NetworkModel::refuse_lossless_loops() const {
   }
 }
 
+std::vector<std::vector<int>> NetworkModel::connected_parts() const {
+  // Union-find over the elements, joined by every node's two blocks.
+  std::vector<int> parent(elements_.size());
+  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = static_cast<int>(k);
+  auto root = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (const Node& n : nodes_)
+    if (n.up >= 0 && n.down >= 0) parent[root(n.up)] = root(n.down);
+  std::vector<std::vector<int>> parts;
+  std::vector<int> part_of_root(elements_.size(), -1);
+  for (int k = 0; k < static_cast<int>(elements_.size()); ++k) {
+    int& part = part_of_root[root(k)];
+    if (part < 0) {
+      part = static_cast<int>(parts.size());
+      parts.emplace_back();
+    }
+    parts[part].push_back(k);
+  }
+  return parts;
+}
+
+std::string unreferenced_pressure_level(const NetworkModel& m) {
+  const auto& elements = m.elements();
+  const std::vector<std::vector<int>> parts = m.connected_parts();
+  for (const auto& part : parts) {
+    if (std::any_of(part.begin(), part.end(), [&](int k) { return elements[k]->fixes_pressure_level(); })) continue;
+    std::string names;
+    for (std::size_t i = 0; i < part.size() && i < 4; ++i) names += (i ? ", '" : "'") + elements[part[i]]->name() + "'";
+    if (part.size() > 4) names += " and " + std::to_string(part.size() - 4) + " more blocks";
+    return std::string(parts.size() > 1 ? "the part of the network with " : "the network of ") + names +
+           " has no pressure reference (no PRESSURE, RESISTANCE, RCR or CORONARY boundary condition): its pressures "
+           "are fixed only up to a constant";
+  }
+  return {};
+}
+
 double NetworkModel::largest_windkessel_time_constant() const {
   double tau = 0.0;
   for (const auto& e : elements_) tau = std::max(tau, e->windkessel_time_constant());

@@ -39,6 +39,9 @@ class NetworkModel {
   // The largest RCR time constant Rd C (0 without RCR outlets) and whether there is an RCR outlet.
   double largest_windkessel_time_constant() const;
   bool has_windkessel() const;
+  // The connected parts of the network (blocks joined through their nodes), each as its element indices in element
+  // order, the parts in the order of their first element.
+  std::vector<std::vector<int>> connected_parts() const;
 
   // The updates (runtime/network/element.h): a mode switch re-assembles the constant entries.
   void set_mode(bool steady);
@@ -62,5 +65,12 @@ class NetworkModel {
   double period_ = 1.0;
   bool steady_ = false, finalized_ = false;
 };
+
+// Empty if every connected part of the network holds an element that fixes the pressure level
+// (Element::fixes_pressure_level), else what is wrong, naming blocks of the first part without one: there every
+// solution shifted by a constant pressure is one too, so a run's level follows its initial condition and a
+// periodic state's is not determined (probe 2026-12-25, D7: FLOW at every end gave a "periodic" state whose
+// pressures followed initial_condition.pressure_all).
+std::string unreferenced_pressure_level(const NetworkModel& m);
 
 }  // namespace vasotone::network

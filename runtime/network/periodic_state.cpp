@@ -89,6 +89,13 @@ class Anderson {
 
 Trajectory periodic_state(NetworkModel& m, const SimulationParameters& p, const State& initial, double tolerance,
                           int max_beats) {
+  // A part without a pressure reference has a family of periodic states, one per pressure level (and none if its
+  // inflows do not balance): whichever the beats reach would be reported as "the" periodic state. Refused before
+  // any beat (probe 2026-12-25, D7); a run of the file's cycles (simulate) takes the level from the initial condition.
+  if (const std::string why = unreferenced_pressure_level(m); !why.empty())
+    throw InputError("network: no periodic state to find: " + why +
+                     ", which its periodic states do not determine (they would follow the initial condition); give "
+                     "it a boundary condition to a pressure, or run the file's cycles without --periodic");
   Trajectory out;
   const int pts = p.points_per_cycle;
   Eigen::VectorXd x = stack(steady_start(m, p, initial, out));

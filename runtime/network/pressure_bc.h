@@ -10,6 +10,7 @@ class PressureBC : public Element {
  public:
   explicit PressureBC(BlockValues& v) : Element(v.block(), v.kind()), P_(v.series("P")) {}
   Category category() const override { return Category::Boundary; }
+  bool fixes_pressure_level() const override { return true; }
   std::string check_ends(int inlets, int outlets) const override { return expect_one_end(inlets, outlets); }
   int equations() const override { return 1; }
   void update_constant(DaeSystem& s, const Context&) const override { set(s.F, row(0), end().pressure, 1.0); }

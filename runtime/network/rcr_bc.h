@@ -15,6 +15,7 @@ class RcrBC : public Element {
  public:
   explicit RcrBC(BlockValues& v);
   Category category() const override { return Category::Boundary; }
+  bool fixes_pressure_level() const override { return true; }
   std::string check_ends(int inlets, int outlets) const override { return expect_one_end(inlets, outlets); }
   int equations() const override { return 2; }
   std::vector<std::string> internal_names() const override { return {"pressure_c"}; }

@@ -11,6 +11,7 @@ class ResistanceBC : public Element {
   explicit ResistanceBC(BlockValues& v)
       : Element(v.block(), v.kind()), R_(v.scalar("R", Sign::NonNegative)), Pd_(v.scalar("Pd")) {}
   Category category() const override { return Category::Boundary; }
+  bool fixes_pressure_level() const override { return true; }
   std::string check_ends(int inlets, int outlets) const override { return expect_one_end(inlets, outlets); }
   int equations() const override { return 1; }
   void update_constant(DaeSystem& s, const Context&) const override {

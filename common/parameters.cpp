@@ -26,7 +26,10 @@ void BloodParams::describe(KeyList& k) {
 }
 
 void HeartParams::describe(KeyList& k) {
-  k.real("rate_bpm", rate, units::bpm, "heart rate f_h (Eq. 31)", kT3).positive();
+  // 10..600 bpm: below a human's slowest and up to a mouse's; 1e308 or 1e-300 failed as solver errors (probe
+  // 2026-12-25, D11).
+  k.real("rate_bpm", rate, units::bpm, "heart rate f_h (Eq. 31); 10..600 (a resting human 60, a mouse 600)", kT3)
+      .range(10, 600);
   k.real("stroke_volume_mL", stroke_volume, units::mL,
          "stroke volume V_h, held constant when the rate changes (Eq. 31b)",
          "Table 3 cardiac output 5.6 L/min at 60 bpm (MODEL.md §1)").positive();
@@ -355,8 +358,9 @@ void ScenarioParams::describe(KeyList& k) {
          "paper Sect. 3").non_negative();
   k.real_list("heart_rate_times_min", heart_rate_times, units::minute, "times of the heart-rate schedule",
               "MODEL.md §2 (Fig. 10)").non_negative();
-  k.real_list("heart_rate_bpm", heart_rate_values, units::bpm, "heart rate at those times (linear in between)",
-              "MODEL.md §2 (Fig. 10)").positive();
+  k.real_list("heart_rate_bpm", heart_rate_values, units::bpm,
+              "heart rate at those times (linear in between); 10..600 as heart.rate_bpm", "MODEL.md §2 (Fig. 10)")
+      .range(10, 600);
   k.real_list("tawss_ratio_times_min", tawss_ratio_times, units::minute, "times of the prescribed TAWSS schedule",
               "paper Sect. 3.1").non_negative();
   k.real_list("tawss_ratio", tawss_ratio_values, 1.0, "prescribed TAWSS / tau_b at those times (local mode)",

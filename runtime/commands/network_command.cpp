@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -36,6 +37,18 @@ void check_network_size(const NetworkOptions& o, int unknowns, const network::Si
                        e.seconds));
 }
 
+// --csv naming the network file itself (another spelling, a hard link): the CSV would replace the input (probe
+// 2026-12-25, D13).
+void refuse_csv_onto_input(const NetworkOptions& o) {
+  if (o.csv.empty() || !o.text.empty()) return;
+  std::error_code ec;
+  if (o.csv == o.file || std::filesystem::equivalent(o.csv, o.file, ec))
+    throw InputError(
+        fmt::format("--csv: '{}' is the network file itself: the results would overwrite their input; "
+                    "give another name",
+                    o.csv));
+}
+
 }  // namespace
 
 NetworkEstimate estimate_network_run(const NetworkOptions& o, int unknowns, const network::SimulationParameters& p) {
@@ -55,6 +68,7 @@ NetworkResult run_network(const NetworkOptions& o) {
   if (!o.input.config.empty() || !o.input.sets.empty())
     throw InputError("network: --config and --set do not apply (the file carries its own simulation_parameters)");
   if (o.file.empty() && o.text.empty()) throw InputError("network: FILE.json is required");
+  refuse_csv_onto_input(o);
   network::NetworkFile f = o.text.empty() ? network::read_network_file(o.file)
                                           : network::read_network_text(o.text, o.file.empty() ? "network" : o.file);
   if (o.method) {

@@ -72,9 +72,21 @@ std::string TableStore::find(const std::string& hash) const {
   for (std::filesystem::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec))
     if (it->path().extension() == ".h5") files.push_back(it->path().string());
   std::sort(files.begin(), files.end());
+  std::vector<std::string> found;
   for (const auto& f : files)
-    if (f != direct && stored_hash(f) == hash) return f;
-  return {};
+    if (f != direct && stored_hash(f) == hash) found.push_back(f);
+  // Two tables of one hash (copies, or builds on other grids, one perhaps without a variant): the store does not
+  // pick one by name (probe 2026-12-25, D13: the alphabetically first was taken even where it lacked the variant).
+  if (found.size() > 1) {
+    std::string names;
+    for (std::size_t i = 0; i < found.size() && i < 4; ++i) names += (i ? ", '" : "'") + found[i] + "'";
+    if (found.size() > 4) names += fmt::format(" and {} more", found.size() - 4);
+    throw InputError(
+        fmt::format("the table store '{}' holds {} tables of the parameter hash {} ({}): keep one, or "
+                    "name the one to use {}, which the store takes first",
+                    dir_, found.size(), hash, names, direct));
+  }
+  return found.empty() ? std::string() : found.front();
 }
 
 std::string default_store_grid() {

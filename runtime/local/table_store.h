@@ -3,8 +3,9 @@
 // hash they were built with (table::parameter_hash, common/table/table_io.h), so that every active segment with an
 // artery of its own (network.segments.NAME.local) finds its table. The folder is `--tables DIR`, else
 // $VASOTONE_TABLES, else the folder of the shipped table (default_table_path(), runtime/local/local_model.h).
-// A table for hash H is looked for as DIR/H.h5 first, then among every other *.h5 of DIR (name order) by its
-// /parameter_hash attribute; the hashes read are cached per process (keyed by path, size and modification time).
+// A table for hash H is looked for as DIR/H.h5 first, then among every other *.h5 of DIR by its /parameter_hash
+// attribute (two or more of them with H are refused: InputError naming them); the hashes read are cached per process
+// (keyed by path, size and modification time).
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,7 +22,8 @@ class TableStore {
   explicit TableStore(std::string dir) : dir_(std::move(dir)) {}
   const std::string& dir() const { return dir_; }
   // The table of the store built with parameter hash `hash`, or empty when there is none. A file that is not
-  // a readable table is skipped (the table model reports a damaged file when it is used).
+  // a readable table is skipped (the table model reports a damaged file when it is used). InputError when DIR/HASH.h5
+  // is missing and several other files carry the hash.
   std::string find(const std::string& hash) const;
   // Where a table for `hash` is built into: DIR/HASH.h5.
   std::string path_for(const std::string& hash) const { return dir_ + "/" + hash + ".h5"; }

@@ -214,7 +214,9 @@ case("network-directory", 2, "is not a regular file", "network @C@")
 case("network-csv-unwritable", 1, "--csv", "network @C@/network_good.json --csv /proc/no/such/dir/out.csv")
 # The probe of the new surfaces (2026-12-25): no periodic state refused, control characters escaped and long
 # messages cut, a table store that is not a folder named.
-case("network-drifting-periodic", 1, "no periodic state", "network @C@/network_drifting.json --periodic --csv out.csv")
+# (Since the fourth session's D7 a drifting file without a pressure reference is refused before any beat, exit 2;
+# the drift check itself is network-inductor-drift below.)
+case("network-drifting-periodic", 2, "has no pressure reference", "network @C@/network_drifting.json --periodic --csv out.csv")
 case("network-drifting-plain", 0, "rows written to", "network @C@/network_drifting.json --csv out.csv")
 case("network-escape-type", 2, "unknown type '\\x1b", "network @C@/network_escape_type.json --csv out.csv")
 case("network-escape-type-cut", 2, "more bytes)", "network @C@/network_escape_type.json --csv out.csv")
@@ -323,5 +325,49 @@ case("netfile-set-default-dropped", 0, "TAWSS",
 case("netfile-systemic-no-tables", 2, "segment 'carotid_common_left' (artery common-carotid): no table",
      "run @S@/pipelines/studies/systemic.toml --fallback error --out out/x")
 # ---- end of the network-file block
+# The fourth session's probe (2026-12-25), its open items closed. D2: `global` guards the steps a beat as `run` does.
+case("guard-global-steps-per-beat", 2, "10000000 steps or samples a beat (integration.steps_per_beat)",
+     "global --set integration.method=backward-euler --set integration.steps_per_beat=10000000")
+case("guard-global-samples-per-beat", 2, "give --allow-long", "global --set integration.samples_per_beat=10000000")
+case("guard-global-radau-file", 2, "10000000 steps or samples a beat (integration.radau_steps_per_beat)",
+     "global --config @S@/pipelines/studies/two-active-file.toml --set integration.method=radau-iia "
+     "--set integration.radau_steps_per_beat=10000000")
+case("guard-global-allow-long", 0, "periodic after",
+     "global --set integration.method=backward-euler --set integration.steps_per_beat=100001 --allow-long")
+# D7: no pressure reference (FLOW at every end): --periodic refused, a plain run's level from the initial condition;
+# a file in a study refused (and a file of two unconnected networks, D11).
+case("network-no-reference-periodic", 2, "has no pressure reference (no PRESSURE, RESISTANCE, RCR or CORONARY",
+     "network @C@/network_flow_both_ends.json --periodic --csv out.csv")
+case("network-no-reference-plain", 0, "rows written to", "network @C@/network_flow_both_ends.json --csv out.csv")
+case("network-inductor-drift", 1, "no periodic state", "network @C@/network_inductor_drift.json --periodic --csv out.csv")
+case("netfile-unreferenced", 2, "unreferenced.json': the network of ", f"global --config {NF}/unreferenced.toml")
+case("netfile-unreferenced-run", 2, "has no pressure reference",
+     f"run @S@/pipelines/scenarios/basal.toml --config {NF}/unreferenced.toml --out out/x")
+case("netfile-disconnected", 2, "disconnected.json': the file holds 2 unconnected networks ('iso' is not connected",
+     f"global --config {NF}/disconnected.toml")
+# D11: input errors, not solver failures.
+case("surrogate-opposite-signs", 2, "--surrogate: a = -1.7 cm^2 and b = 1.6 have opposite signs",
+     "global --surrogate -1.7,1.6,73,0.27")
+case("surrogate-zero-area", 2, "--surrogate: the area at p = 0", "global --surrogate 0,1.6,73,0")
+case("surrogate-negative-area", 2, "--surrogate: the area at p = 0", "global --surrogate 1.7,1.6,73,-1")
+case("bound-heart-rate-huge", 2, "heart.rate_bpm: must be >= 10 and <= 600, got 1e+308", "global --set heart.rate_bpm=1e308")
+case("bound-heart-rate-tiny", 2, "heart.rate_bpm: must be >= 10 and <= 600", "global --set heart.rate_bpm=1e-300")
+case("bound-heart-rate-schedule", 2, "scenario.heart_rate_bpm[5]: must be >= 10 and <= 600, got 1000000",
+     "run @S@/pipelines/scenarios/heart-rate-healthy.toml --set scenario.heart_rate_bpm=[60,60,120,120,180,1e6] --out out/x")
+# D12: messages. An unsigned overflow named as written; vasotone's range text for options; bytes that are not UTF-8
+# escaped; a config file's inline artery key named by the file, not as a --set.
+case("network-uint-overflow", 2, "key 'number_of_time_pts_per_cardiac_cycle' must be in [2, 10000000], got 18446744073709551615",
+     "network @C@/network_uint_overflow.json")
+case("option-range-text", 2, "--periodic-tolerance: must be >= 1e-15 and <= 1, got 1e-300",
+     "network @C@/network_good.json --periodic --periodic-tolerance 1e-300")
+case("message-not-utf8", 2, "--set heart.\\xff=70", "params --set $'heart.\\xff=70'")
+case("config-inline-artery-key", 2,
+     "segment_bogus.toml: network.segments.active.geometry.bogus: unknown key 'bogus' in [geometry] !! --set",
+     "params --config @C@/segment_bogus.toml")
+# D13: a store with two tables of one hash refused naming both; a --csv onto the network file refused.
+case("store-two-tables-one-hash", 2, "holds 2 tables of the parameter hash",
+     "run @S@/pipelines/scenarios/basal.toml --tables @C@/store_two --fallback error --out out/x")
+case("network-csv-onto-input", 2, "is the network file itself",
+     "network @C@/network_csv_self.json --csv @C@/./network_csv_self.json")
 open(__import__("os").path.join(__import__("os").path.dirname(__file__), "cases.txt"), "w").write("\n".join(lines) + "\n")
 print(sum(1 for l in lines if l and not l.startswith("#")), "cases")

@@ -546,6 +546,19 @@ void make_io_inputs(const std::string& source_dir) {
              "high = 1.0\n");
 }
 
+// The fourth session's probe (2026-12-25): D12, a config file whose inline artery key is unknown (reported with a
+// spurious "--set"); D13, a table store holding two tables of one hash (hard links to good.h5: no disk space).
+void make_probe4_inputs() {
+  write_file(
+      "segment_bogus.toml",
+      "[network.segments.active]\nactive = true\nlength_cm = 30\n[network.segments.active.geometry]\nbogus = 1\n");
+  fs::create_directories(out_dir + "/store_two");
+  for (const char* name : {"aaa.h5", "zzz.h5"}) {
+    fs::create_hard_link(out_dir + "/good.h5", out_dir + "/store_two/" + name);
+    ++made;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -565,6 +578,7 @@ int main(int argc, char** argv) {
     make_text_inputs();
     make_io_inputs(fs::absolute(argv[1]).parent_path().parent_path().string());  // SOURCE/tables/default.h5
     made += write_network_corpus(out_dir);
+    make_probe4_inputs();
   } catch (const std::exception& e) {
     std::error_code ec;
     const auto room = fs::space(out_dir, ec);  // a full disk shows as HDF5's "cannot open the file"

@@ -136,6 +136,30 @@ int write_network_corpus(const std::string& dir) {
              R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11, "use_cycle_to_cycle_error": true)"},
             {"rcr", R"({"Rp": 100.0, "C": 1e6, "Rd": 1000.0, "Pd": 0.0})"}})},
       {"long_periodic", chain(2000, 1, 100000)},
+      // The fourth session's probe (2026-12-25). D7: FLOW at both ends, balanced: every pressure level is a periodic
+      // state (--periodic refuses it; a plain run takes the level from the initial condition).
+      {"flow_both_ends",
+       R"({"simulation_parameters": {"number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11},
+ "vessels": [{"vessel_id": 0, "vessel_name": "v0", "zero_d_element_type": "BloodVessel",
+   "zero_d_element_values": {"R_poiseuille": 100.0, "C": 1e-4}, "boundary_conditions": {"inlet": "IN", "outlet": "OUT"}}],
+ "boundary_conditions": [{"bc_name": "IN", "bc_type": "FLOW", "bc_values": {"Q": [5.0, 7.0, 5.0], "t": [0.0, 0.5, 1.0]}},
+   {"bc_name": "OUT", "bc_type": "FLOW", "bc_values": {"Q": [6.0, 6.0], "t": [0.0, 1.0]}}]}
+)"},
+      // A pressure reference, and still no periodic state: an inductance between two pressures accelerates the flow
+      // every beat (the drift check of periodic_state).
+      {"inductor_drift",
+       R"({"simulation_parameters": {"number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 11},
+ "vessels": [{"vessel_id": 0, "vessel_name": "v0", "zero_d_element_type": "BloodVessel",
+   "zero_d_element_values": {"R_poiseuille": 0.0, "L": 1.0}, "boundary_conditions": {"inlet": "IN", "outlet": "OUT"}}],
+ "boundary_conditions": [{"bc_name": "IN", "bc_type": "PRESSURE", "bc_values": {"P": [10.0, 10.0], "t": [0.0, 1.0]}},
+   {"bc_name": "OUT", "bc_type": "PRESSURE", "bc_values": {"P": [0.0, 0.0], "t": [0.0, 1.0]}}]}
+)"},
+      // D12: 2^64 - 1 points per cycle (reported as "got -1").
+      {"uint_overflow",
+       network({{"sim",
+                 R"("number_of_cardiac_cycles": 2, "number_of_time_pts_per_cardiac_cycle": 18446744073709551615)"}})},
+      // D13: given as its own --csv.
+      {"csv_self", network()},
       // A block type with terminal control sequences and 5000 characters: the error line shows them escaped and cut.
       {"escape_type", network({{"type", "\"\\u001b]0;title\\u0007" + std::string(5000, 'B') + "\""}})},
   };

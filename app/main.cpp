@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "vasotone: " << printable_message(e.what()) << " (see --help)\n";
+    std::cerr << "vasotone: error: " << printable_message(e.what()) << " (see --help)\n";
     return 2;
   } catch (const vasotone::InputError& e) {
     std::cerr << "vasotone: error: " << printable_message(e.what()) << "\n";

@@ -131,9 +131,9 @@ bool ReducedChemistry::chord(Eigen::VectorXd& y, StepSolver& s, ReducedStepRepor
   rep.newton_iterations += r.iterations;
   rep.factorizations += r.jacobian_updates;
   if (!r.converged()) return false;
-  thread_local Eigen::VectorXd F;
-  s.residual(y, F);
-  rep.residual = F.lpNorm<Eigen::Infinity>();
+  // The residual at the iterate before the last step, as the solver evaluated it: one residual more (two bilinear
+  // terms) at the converged state, only for this report, was 9 % of the table path's slow steps (docs/benchmarks.md).
+  rep.residual = r.residual;
   return true;
 }
 

@@ -58,7 +58,7 @@ struct ReducedChemistryState {
 
 struct ReducedStepReport {
   int steps = 0, newton_iterations = 0, factorizations = 0;
-  double residual = 0;  // last Newton residual (max abs, 1/s)
+  double residual = 0;  // Newton residual (max abs, 1/s) at the iterate before the last step of the last solve
 };
 
 // The bilinear term t_i = sum_jk T[(i r_u + j) r_v + k] a_j b_k of one reduced tensor (r_out x r_u x r_v, the

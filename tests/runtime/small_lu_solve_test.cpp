@@ -24,6 +24,7 @@ TEST_CASE("small LU solve: bit for bit Eigen's lu.solve(-F) for n = 1..20, pivot
       small_lu_solve_negated(lu, F, x);
       REQUIRE(x.size() == n);
       for (int i = 0; i < n; ++i) REQUIRE(x[i] == ref[i]);  // exact equality: the same operations in the same order
-      CHECK((A * x + F).lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + A.lpNorm<Eigen::Infinity>() * x.lpNorm<Eigen::Infinity>()));
+      CHECK((A * x + F).lpNorm<Eigen::Infinity>() <=
+            1e-8 * (1.0 + A.lpNorm<Eigen::Infinity>() * x.lpNorm<Eigen::Infinity>()));
     }
 }

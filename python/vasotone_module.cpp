@@ -329,7 +329,8 @@ PYBIND11_MODULE(vasotone, m) {
   }
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
-  py::register_exception_translator([](std::exception_ptr p) {
+  // pybind11's ExceptionTranslator is void (*)(std::exception_ptr): the parameter is by value by its signature.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {

@@ -1,5 +1,7 @@
 #include "offline/commands/fe_hooks.h"
 
+#include <utility>
+
 #include "offline/commands/tables_build_command.h"
 #include "offline/local/full_local_model.h"
 
@@ -10,7 +12,8 @@ LocalModelFactory full_local_model_factory() {
 }
 
 TableBuilder store_table_builder(commands::LineSink log, std::shared_ptr<Communicator> comm) {
-  return [log, comm](const std::vector<std::string>& sets, const std::string& grid, const std::string& out) {
+  return [log = std::move(log), comm = std::move(comm)](const std::vector<std::string>& sets, const std::string& grid,
+                                                        const std::string& out) {
     commands::TablesBuildOptions b;
     b.input.sets = sets;
     b.grid_file = grid;

@@ -76,16 +76,16 @@ ChemistryRom build_chemistry_rom(WallChemistry& chem, const ChemistrySnapshots& 
   B.K_r = c.K * c.c_ros_b;
   B.K_n = c.K * c.c_no_b;
   B.C = rom.Phi.transpose() * rom.mass.asDiagonal() * rom.Psi;
-  B.T_u.assign(static_cast<std::size_t>(ru * ru * rv), 0.0);
-  B.T_v.assign(static_cast<std::size_t>(rv * ru * rv), 0.0);
+  B.T_u.assign(static_cast<std::size_t>(ru) * ru * rv, 0.0);
+  B.T_v.assign(static_cast<std::size_t>(rv) * ru * rv, 0.0);
   for (int a = 0; a < n; ++a) {
     if (rom.mass[a] == 0) continue;
     const double m = rom.mass[a];
     for (int j = 0; j < ru; ++j)
       for (int k = 0; k < rv; ++k) {
         const double mjk = m * rom.Phi(a, j) * rom.Psi(a, k);
-        for (int i = 0; i < ru; ++i) B.T_u[static_cast<std::size_t>((i * ru + j) * rv + k)] += rom.Phi(a, i) * mjk;
-        for (int i = 0; i < rv; ++i) B.T_v[static_cast<std::size_t>((i * ru + j) * rv + k)] += rom.Psi(a, i) * mjk;
+        for (int i = 0; i < ru; ++i) B.T_u[(static_cast<std::size_t>(i) * ru + j) * rv + k] += rom.Phi(a, i) * mjk;
+        for (int i = 0; i < rv; ++i) B.T_v[(static_cast<std::size_t>(i) * ru + j) * rv + k] += rom.Psi(a, i) * mjk;
       }
   }
   Eigen::VectorXd bu = rd.basal_imbalance_no(), bv = rd.basal_imbalance_ros();

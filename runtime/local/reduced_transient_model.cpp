@@ -55,7 +55,7 @@ bool ReducedTransientModel::owns(const ChemistryState& s) const {
 
 ReducedChemistryState ReducedTransientModel::unpack(const Part& P, const std::vector<double>& s, double N) const {
   const int ru = P.data_ptr->basis.r_u(), rv = P.data_ptr->basis.r_v();
-  if (s.size() != static_cast<std::size_t>(ru + rv + 1) || s.back() != kReducedStateTag)
+  if (s.size() != static_cast<std::size_t>(ru) + rv + 1 || s.back() != kReducedStateTag)
     throw InputError("reduced transient model: a state of another model or variant");
   ReducedChemistryState r;
   r.a = Eigen::Map<const Eigen::VectorXd>(s.data(), ru);
@@ -93,7 +93,7 @@ ReducedDiffusion ReducedTransientModel::diffusion_at(const Part& P, int v, doubl
   std::vector<double> w;
   for (int dp = 0; dp < (T.pressure_axis().size() > 1 ? 2 : 1); ++dp)
     for (int dn = 0; dn < 2; ++dn) {
-      parts.push_back(&P.data_ptr->diffusion[static_cast<std::size_t>((jp + dp) * nN + jn + dn)]);
+      parts.push_back(&P.data_ptr->diffusion[(static_cast<std::size_t>(jp) + dp) * nN + jn + dn]);
       w.push_back((dp ? wp : 1 - wp) * (dn ? wn : 1 - wn));
     }
   return ReducedDiffusion::combine(parts, w);

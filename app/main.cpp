@@ -30,9 +30,8 @@ std::string non_finite_argument(int argc, char** argv) {
   }
   return "";
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+int run_cli(int argc, char** argv) {
   if (const std::string bad = non_finite_argument(argc, argv); !bad.empty()) {
     std::cerr << "vasotone: error: '" << bad << "' is not a finite number (every numeric option needs one)\n";
     return 2;
@@ -72,4 +71,30 @@ int main(int argc, char** argv) {
     return 1;
   }
   return vasotone::cli::exit_code();
+}
+
+// An exception that escaped run_cli, as main's last word: printable_message allocates, so the fixed words alone if
+// that fails.
+void report_escaped(const char* what) noexcept {
+  try {
+    std::cerr << "vasotone: internal error: " << printable_message(what) << " (a bug: please report it)\n";
+  } catch (...) {
+    std::fputs("vasotone: internal error (a bug: please report it)\n", stderr);
+  }
+}
+}  // namespace
+
+// What escapes run_cli (CLI11's setup before the parse, an allocation in one of its handlers, a thrown value that is
+// not a std::exception) is still one line and exit 1, never std::terminate (docs/robustness.md, "Exit codes").
+int main(int argc, char** argv) {
+  try {
+    return run_cli(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("vasotone: out of memory (std::bad_alloc): the problem is too large for this machine\n", stderr);
+  } catch (const std::exception& e) {
+    report_escaped(e.what());
+  } catch (...) {
+    std::fputs("vasotone: internal error: an exception of unknown type (a bug: please report it)\n", stderr);
+  }
+  return 1;
 }

@@ -10,7 +10,9 @@
 #include <cstring>
 #include <filesystem>
 
-extern char** environ;
+// POSIX leaves declaring environ to the program (no header has to); glibc's headers also declare it under
+// _GNU_SOURCE, which g++ defines: hence clang-tidy's "redundant".
+extern char** environ;  // NOLINT(readability-redundant-declaration)
 
 namespace vasotone {
 

@@ -41,7 +41,8 @@ if [ "$fast" = 0 ] && command -v clang-tidy > /dev/null && [ -f "$build/compile_
     exit 2
   fi
   if [ ${#files[@]} -eq 0 ]; then
-    # every non-test source of the compilation database (tests/ may have long TEST_CASEs)
+    # every non-test source of the compilation database (tests/ may have long TEST_CASEs); not the files CMake
+    # writes into the tree (a precompiled-header tree lists each target's CMakeFiles/.../cmake_pch.hxx.cxx)
     mapfile -t files < <(/usr/bin/python3 -c '
 import json, os, sys
 db, root = sys.argv[1], sys.argv[2]
@@ -49,7 +50,7 @@ seen = set()
 for e in json.load(open(db)):
     f = os.path.normpath(os.path.join(e.get("directory", ""), e["file"]))
     rel = os.path.relpath(f, root)
-    if rel.startswith(("tests/", "..")) or f in seen:
+    if rel.startswith(("tests/", "..")) or "/CMakeFiles/" in f or f in seen:
         continue
     seen.add(f)
     print(f)

@@ -55,14 +55,13 @@ class FullLocalModel final : public LocalModel {
 
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) override {
     if (!(dt > 0)) throw InputError("local model: a transient step needs dt > 0");
-    if (start.owner != LocalSource::Full)
-      throw InputError("full local model: the start state was made by the table model (map it first)");
     Slot& s = slot(q.pathology);
+    if (start.data.size() != state_size(s))
+      throw InputError("full local model: the start state has " + std::to_string(start.data.size()) +
+                       " values, a state of this model " + std::to_string(state_size(s)) +
+                       " (a state of the table model is mapped first)");
     s.steady_valid = false;  // the fields become the transient's
-    const int n = static_cast<int>(start.data.size()) / 2;
-    if (n != s.chem->chemistry_mesh().mesh.num_nodes())
-      throw InputError("full local model: the start state has " + std::to_string(n) + " nodes, the mesh " +
-                       std::to_string(s.chem->chemistry_mesh().mesh.num_nodes()));
+    const int n = s.chem->chemistry_mesh().mesh.num_nodes();
     ChemFields f{Eigen::Map<const Eigen::VectorXd>(start.data.data(), n),
                  Eigen::Map<const Eigen::VectorXd>(start.data.data() + n, n)};
     s.chem->set_fields(f, 0.0);
@@ -85,6 +84,18 @@ class FullLocalModel final : public LocalModel {
     const LocalResponse r = respond(s);
     if (end) *end = state_of(s, q);
     return r;
+  }
+
+  bool owns(const ChemistryState& st) const override {
+    const Slot& s = slots_[static_cast<int>(st.pathology)];
+    return s.model && st.data.size() == state_size(s);
+  }
+
+  std::vector<double> active_stretch(const ChemistryState& st) const override {
+    if (!owns(st)) return {};
+    const Slot& s = slots_[static_cast<int>(st.pathology)];
+    const auto lambda = st.data.begin() + static_cast<std::ptrdiff_t>(2 * s.chem->chemistry_mesh().mesh.num_nodes());
+    return {lambda, st.data.end()};
   }
 
   std::string describe() const override {
@@ -110,6 +121,11 @@ class FullLocalModel final : public LocalModel {
       double mechanics = 0, chemistry = 0, sweep_fe = 0, fit = 0;
     } timing;
   };
+  // A state's values (state_of): u and v per chemistry node, lambda_a per mechanics element.
+  static std::size_t state_size(const Slot& s) {
+    return 2 * static_cast<std::size_t>(s.chem->chemistry_mesh().mesh.num_nodes()) +
+           static_cast<std::size_t>(s.model->mesh().num_elements());
+  }
   using Clock = std::chrono::steady_clock;
   static double seconds(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
@@ -212,12 +228,12 @@ class FullLocalModel final : public LocalModel {
     const WallSummary sum = s.chem->summary();
     st.no_media_mean = sum.media_mean_no_ratio;
     st.ros_media_mean = sum.media_mean_ros_ratio;
-    st.owner = LocalSource::Full;
     const ChemFields& f = s.chem->fields();
-    st.data.resize(static_cast<std::size_t>(f.u.size() + f.v.size()));
+    const std::vector<double> lambda_a = s.chem->element_lambda_a();
+    st.data.resize(static_cast<std::size_t>(f.u.size() + f.v.size()) + lambda_a.size());
     Eigen::Map<Eigen::VectorXd>(st.data.data(), f.u.size()) = f.u;
     Eigen::Map<Eigen::VectorXd>(st.data.data() + f.u.size(), f.v.size()) = f.v;
-    st.lambda_a = s.chem->element_lambda_a();
+    std::copy(lambda_a.begin(), lambda_a.end(), st.data.begin() + f.u.size() + f.v.size());
     return st;
   }
 

@@ -9,7 +9,8 @@
 // as WallChemistry::advance does at each slow-step start), ramps N linearly from start.no_ratio to
 // q.no_ratio over dt, integrates the chemistry (BDF2, steps <= chemistry.time_step_s) and sweeps the
 // cross-section with the lambda_a field at the end of the step. State data = the chemistry-mesh fields
-// u = C_NO/C_NO^b - 1 then v = C_ROS/C_ROS^b - 1.
+// u = C_NO/C_NO^b - 1 then v = C_ROS/C_ROS^b - 1, then the lambda_a field that goes with them (one value per
+// mechanics element: LocalModel::active_stretch); owns() tells a state of this model by that size.
 //
 // Warm starts (issue 6, the --full speed): between two evaluations the lambda_a field changes little, so
 // each sweep point and the mechanics at p_mean are solved by Newton from the previous evaluation's

@@ -131,7 +131,7 @@ MechJob mechanics_job(const Parameters& vp, Pathology path, double pm, const Tra
     const LocalResponse r = full->advance(st, {s.at(t), pm, path}, dt, &e);
     Eigen::VectorXd a(q.sweep.steps + 1);
     for (int k = 0; k <= q.sweep.steps; ++k) a[k] = r.surrogate.area(q.sweep.pressure(k));
-    J.fields.push_back(e.lambda_a);
+    J.fields.push_back(full->active_stretch(e));
     J.areas.push_back(a);
     st = e;
   }

@@ -53,7 +53,7 @@ bool CompositeLocalModel::replan(const ChemistryState& start, const LocalQuery& 
   if (!policy_.switch_in(d, indicator, *transient_)) return false;
   // A transient start passed the test one step earlier: the tabulated steady state at its steady N stands for it.
   // A full-model start (the step after a hand-back) is itself.
-  d.full_start = start.owner == LocalSource::Full ? start : full_start_for(start, q);
+  d.full_start = from_full(start) ? start : full_start_for(start, q);
   return true;
 }
 
@@ -63,10 +63,10 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
   int v = -1;
   if (!table_.usable(q, v) || !transient_covers(v)) return advance_off_table(start, q, dt, end);
   // The element lambda_a fields: for a transient model that reads them, and for judging a full-model start.
-  if (transient_->uses_lambda_fields(v) || start.owner == LocalSource::Full) table_.load_fields();
+  if (transient_->uses_lambda_fields(v) || from_full(start)) table_.load_fields();
   // The model of the step as planned (plan_step, replan): every Aitken iterate of it takes the same one.
   const bool hand_over = hand_over_enabled(v);
-  if (hand_over && start.owner == LocalSource::Full) full_start_decision(start, dt);  // without plan_step: now
+  if (hand_over && from_full(start)) full_start_decision(start, dt);  // without plan_step: now
   HandOverPolicy::Decision& d = policy_.decision_for(start);
   if (hand_over && d.full) return full().advance(d.full_start, q, dt, end);
   TransientStep step;
@@ -88,7 +88,6 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
     end->pathology = q.pathology;
     end->no_media_mean = step.response.no_media_mean;
     end->ros_media_mean = step.response.ros_media_mean;
-    end->owner = LocalSource::Table;
     end->data = std::move(step.state);
   }
   return step.response;
@@ -103,7 +102,7 @@ std::optional<LocalResponse> CompositeLocalModel::advance_estimate(const Chemist
 }
 
 HandOverPolicy::Decision* CompositeLocalModel::full_start_decision(const ChemistryState& start, double dt) {
-  if (start.owner != LocalSource::Full || !table_.in_use()) return nullptr;
+  if (!from_full(start) || !table_.in_use()) return nullptr;
   const int v = table_.variant(start.pathology);
   if (v < 0 || !transient_->coverage_gap(v).empty()) return nullptr;
   table_.load_fields();  // a full-model start is judged against the tabulated fields
@@ -115,7 +114,7 @@ HandOverPolicy::Decision* CompositeLocalModel::full_start_decision(const Chemist
 
 LocalResponse CompositeLocalModel::advance_off_table(const ChemistryState& start, const LocalQuery& q, double dt,
                                                      ChemistryState* end) {
-  if (start.owner == LocalSource::Full) return full().advance(start, q, dt, end);
+  if (from_full(start)) return full().advance(start, q, dt, end);
   notes_.say("convert-full", "transient continued on the full FE model from the tabulated steady state at N_eff");
   return full().advance(full_start_for(start, q), q, dt, end);
 }
@@ -146,10 +145,11 @@ ChemistryState CompositeLocalModel::full_start_for(const ChemistryState& transie
 
 HandOverPolicy::SteadyComparison CompositeLocalModel::compare_with_table(const ChemistryState& s, int v) const {
   HandOverPolicy::SteadyComparison c;
-  c.has_field = s.lambda_a.size() == static_cast<std::size_t>(table_.num_elements());
+  if (full_) c.lambda_a = full_->active_stretch(s);
+  c.has_field = c.lambda_a.size() == static_cast<std::size_t>(table_.num_elements());
   if (!c.has_field) return c;
   const TableInterpolator& T = table_.interpolator();
-  c.departure = T.departure_from_steady(v, s.mean_pressure, s.lambda_a, s.no_ratio, nullptr);
+  c.departure = T.departure_from_steady(v, s.mean_pressure, c.lambda_a, s.no_ratio, nullptr);
   const double n_m = T.no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
   c.ros_mismatch = std::abs(s.ros_media_mean - T.evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean));
   return c;

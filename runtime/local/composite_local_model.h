@@ -74,6 +74,8 @@ class CompositeLocalModel final : public LocalModel {
   void outside_envelope_without_hand_over(const LocalQuery& q);
   bool transient_covers(int v);  // notes / refuses as the table does when it does not
   LocalModel& full();
+  // Whether s is a state of the full model (made only once the full model is).
+  bool from_full(const ChemistryState& s) const { return full_ && full_->owns(s); }
 
   Parameters p_;
   LocalModelOptions o_;

@@ -14,10 +14,8 @@ bool HandOverPolicy::enabled(bool has_indicator, bool full_model_allowed) const 
 
 HandOverPolicy::Decision& HandOverPolicy::decision_for(const ChemistryState& s) {
   Decision& d = decision_;
-  if (d.owner == s.owner && d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data)
-    return d;
+  if (d.no_ratio == s.no_ratio && d.mean_pressure == s.mean_pressure && d.data == s.data) return d;
   d = Decision{};
-  d.owner = s.owner;
   d.no_ratio = s.no_ratio;
   d.mean_pressure = s.mean_pressure;
   d.data = s.data;
@@ -27,10 +25,10 @@ HandOverPolicy::Decision& HandOverPolicy::decision_for(const ChemistryState& s) 
 void HandOverPolicy::judge_full_start(Decision& d, const ChemistryState& start, const SteadyComparison& c, double dt) {
   if (d.judged) return;
   d.judged = true;
-  d.full = !settled(start, c, dt);
+  d.full = !settled(c, dt);
   if (d.full) {
     d.full_start = start;
-    last_full_lambda_ = start.lambda_a;
+    last_full_lambda_ = c.lambda_a;
   } else {
     notes_.say("settled", "the transient has settled: back on the table (said once)");
     last_full_lambda_.clear();
@@ -60,15 +58,15 @@ bool HandOverPolicy::switch_in(Decision& d, double indicator, const TransientMod
   return true;
 }
 
-bool HandOverPolicy::settled(const ChemistryState& s, const SteadyComparison& c, double dt) {
+bool HandOverPolicy::settled(const SteadyComparison& c, double dt) {
   if (!c.has_field) {
     notes_.say("no-field", "a state of the full model without its lambda_a field: mapped back onto the table at once");
     return true;
   }
-  if (last_full_lambda_.size() == s.lambda_a.size() && c.departure <= tolerance_) {
+  if (last_full_lambda_.size() == c.lambda_a.size() && c.departure <= tolerance_) {
     double change = 0;
-    for (std::size_t e = 0; e < s.lambda_a.size(); ++e)
-      change = std::max(change, std::abs(s.lambda_a[e] - last_full_lambda_[e]));
+    for (std::size_t e = 0; e < c.lambda_a.size(); ++e)
+      change = std::max(change, std::abs(c.lambda_a[e] - last_full_lambda_[e]));
     if (change * units::minute / dt <= 0.1 * tolerance_) return true;
   }
   if (c.departure > 0.5 * tolerance_) return false;

@@ -25,8 +25,7 @@ class HandOverPolicy {
  public:
   // The decision about the slow step from one start state.
   struct Decision {
-    LocalSource owner = LocalSource::Table;  // the start state it is about (owner, N, p_mean, data)
-    double no_ratio = 0, mean_pressure = 0;
+    double no_ratio = 0, mean_pressure = 0;  // the start state it is about (N, p_mean, data)
     std::vector<double> data;
     bool judged = false;        // a full-model start: judged once; a transient-model start: after the fixed point
     bool full = false;          // the step runs on the full model
@@ -41,6 +40,7 @@ class HandOverPolicy {
     bool has_field = false;   // the state carries its lambda_a field (one value per mechanics element)
     double departure = 0;     // max-norm departure of that field from the tabulated steady field with its mean
     double ros_mismatch = 0;  // |media-mean ROS - the tabulated steady value at the state's media-mean NO|
+    std::vector<double> lambda_a;  // the state's lambda_a field (LocalModel::active_stretch of the full model)
   };
 
   HandOverPolicy(double tolerance, ModelNotes& notes) : tolerance_(tolerance), notes_(notes) {}
@@ -67,7 +67,7 @@ class HandOverPolicy {
   // includes the table's own interpolation error, when the full model's field has stopped moving while within
   // the tolerance: it changed by at most a tenth of the tolerance per minute over the last step (the table's
   // steady states are then what the point checks of `check consistency` verify).
-  bool settled(const ChemistryState& s, const SteadyComparison& c, double dt);
+  bool settled(const SteadyComparison& c, double dt);
 
   double tolerance_;
   ModelNotes& notes_;

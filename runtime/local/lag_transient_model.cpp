@@ -22,7 +22,7 @@ std::string LagTransientModel::approximation(int v) const {
 bool LagTransientModel::has_indicator(int v) const { return table_.interpolator().has_element_fields(v); }
 
 bool LagTransientModel::owns(const ChemistryState& s) const {
-  return s.owner == LocalSource::Table && s.data.size() == static_cast<std::size_t>(table::kTransientRates);
+  return s.data.size() == static_cast<std::size_t>(table::kTransientRates);
 }
 
 std::vector<double> LagTransientModel::rest_state(int v, const LocalQuery& q) const {

@@ -80,10 +80,7 @@ struct ChemistryState {
   Pathology pathology = Pathology::Healthy;
   double no_media_mean = 1.0;       // summaries of the state (same definitions as LocalResponse)
   double ros_media_mean = 1.0;
-  LocalSource owner = LocalSource::Table;  // which implementation made it
-  std::vector<double> data;         // implementation-defined
-  std::vector<double> lambda_a;     // full model: the SMC active stretch per mechanics element (1 without
-                                    // SMC), for the table model's test whether the state has settled
+  std::vector<double> data;         // implementation-defined (which model made it: LocalModel::owns)
 };
 
 class LocalModel {
@@ -95,6 +92,18 @@ class LocalModel {
   virtual ChemistryState steady_state(const LocalQuery& q) = 0;
   // Transient over dt > 0 (s) from `start` (see the header comment); writes the end state to *end if given.
   virtual LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) = 0;
+  // Whether s is a state this model made (one it can advance from). Default: every state (a model with one kind).
+  virtual bool owns(const ChemistryState& s) const {
+    (void)s;
+    return true;
+  }
+  // The SMC active stretch lambda_a per mechanics element (1 without SMC) of a state this model made; empty when
+  // its states do not carry the field (the table model's). The full FE model's states carry it, for the composed
+  // model's test whether such a state has settled (runtime/local/hand_over_policy.h).
+  virtual std::vector<double> active_stretch(const ChemistryState& s) const {
+    (void)s;
+    return {};
+  }
   // One line for logs: "table tables/default.h5 (hash ...)" or "full FE (1536 elements)".
   virtual std::string describe() const = 0;
   // Whether the table answers the queries it covers (false for the full FE model, and for the table path when the

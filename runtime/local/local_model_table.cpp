@@ -119,7 +119,6 @@ ChemistryState TableSteadyModel::steady_state(int v, const LocalQuery& q) const 
   interp_->evaluate(v, q.mean_pressure, q.no_ratio, out);
   s.no_media_mean = out[TableInterpolator::NoMean];
   s.ros_media_mean = out[TableInterpolator::RosMean];
-  s.owner = LocalSource::Table;
   return s;
 }
 

@@ -49,7 +49,6 @@ std::string ReducedTransientModel::coverage_gap(int v) const { return part(v) ? 
 bool ReducedTransientModel::has_indicator(int v) const { return part(v) ? true : lag_.has_indicator(v); }
 
 bool ReducedTransientModel::owns(const ChemistryState& s) const {
-  if (s.owner != LocalSource::Table) return false;
   return lag_.owns(s) || (!s.data.empty() && s.data.back() == kReducedStateTag);
 }
 
@@ -197,7 +196,8 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
   const Part* P = part(v);
   if (!P) return lag_.state_for(other, v, q);
   const auto n = static_cast<std::size_t>(P->data_ptr->Phi.rows());
-  if (other.data.size() == 2 * n) {  // the full model's nodal fields (u, v): their Galerkin projection
+  // The full model's state (offline/local/full_local_model.h): its nodal fields (u, v), then its lambda_a field.
+  if (other.data.size() >= 2 * n) {  // the nodal fields' Galerkin projection
     const Eigen::Map<const Eigen::VectorXd> u(other.data.data(), static_cast<Eigen::Index>(n));
     const Eigen::Map<const Eigen::VectorXd> w(other.data.data() + n, static_cast<Eigen::Index>(n));
     ReducedChemistryState s;

@@ -4,7 +4,8 @@
 // change of the endothelial NO level, paper Sect. 3.1, 3.3). Today the table's lag model
 // (runtime/local/lag_transient_model.h); a reduced-order model can take its place behind this interface.
 //
-// Its state is a vector of doubles that the composed model carries in ChemistryState::data (owner Table). Every
+// Its state is a vector of doubles that the composed model carries in ChemistryState::data (told from the full
+// model's states by its size or tag: owns()). Every
 // step can report an a-posteriori indicator: how far the step leaves what this model carries faithfully (the lag
 // model: the departure of its reconstructed lambda_a field from the tabulated steady field with its mean; a
 // reduced model: its distance from the training envelope, +inf outside it). The HandOverPolicy

@@ -24,13 +24,19 @@ bool said(const std::vector<std::string>& notes, const std::string& part) {
   return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return n.find(part) != std::string::npos; });
 }
 
+// The stand-in full model's state: a tag (no transient state of the tests starts with it), then the lambda_a field.
+constexpr double kFullTag = -7.0;
 ChemistryState full_state(double N, const std::vector<double>& lambda_a) {
   ChemistryState s;
   s.no_ratio = N;
   s.mean_pressure = kP[1];
-  s.owner = LocalSource::Full;
-  s.lambda_a = lambda_a;
+  s.data = {kFullTag};
+  s.data.insert(s.data.end(), lambda_a.begin(), lambda_a.end());
   return s;
+}
+bool is_full_state(const ChemistryState& s) { return !s.data.empty() && s.data[0] == kFullTag; }
+std::vector<double> field_of(const ChemistryState& s) {
+  return is_full_state(s) ? std::vector<double>(s.data.begin() + 1, s.data.end()) : std::vector<double>{};
 }
 
 struct NoIndicator final : TransientModel {
@@ -88,13 +94,13 @@ TEST_CASE("Hand-over policy: a full-model start stays until settled, with hyster
   const double dt = 60.0;
   auto judge = [&](const ChemistryState& s, double departure, double ros_mismatch) {
     HandOverPolicy::Decision& d = policy.decision_for(s);
-    policy.judge_full_start(d, s, {true, departure, ros_mismatch}, dt);
+    policy.judge_full_start(d, s, {true, departure, ros_mismatch, field_of(s)}, dt);
     CHECK(d.judged);
     return d.full;
   };
   // Departure above half the tolerance: stays (even within the tolerance: hysteresis).
   CHECK(judge(full_state(1.0, {0.80}), 0.6 * kTol, 0.0));
-  CHECK(policy.decision_for(full_state(1.0, {0.80})).full_start.lambda_a == std::vector<double>{0.80});
+  CHECK(field_of(policy.decision_for(full_state(1.0, {0.80})).full_start) == std::vector<double>{0.80});
   // Within half the tolerance but the ROS not yet at the tabulated steady value: stays.
   CHECK(judge(full_state(1.01, {0.81}), 0.4 * kTol, 0.6 * kTol));
   // Field still moving (0.01 per minute > a tenth of the tolerance), departure within half, ROS within half: back.
@@ -110,7 +116,7 @@ TEST_CASE("Hand-over policy: a full-model start stays until settled, with hyster
   CHECK(judge(full_state(1.06, {0.8201}), 1.1 * kTol, 0.0));
   // A judged start is not judged again (another iterate of the same step).
   HandOverPolicy::Decision& d = policy.decision_for(full_state(1.06, {0.8201}));
-  policy.judge_full_start(d, full_state(1.06, {0.8201}), {true, 0.0, 0.0}, dt);
+  policy.judge_full_start(d, full_state(1.06, {0.8201}), {true, 0.0, 0.0, {0.8201}}, dt);
   CHECK(d.full);
   // A state without its lambda_a field: mapped back at once, said.
   HandOverPolicy::Decision& e = policy.decision_for(full_state(1.08, {}));
@@ -135,7 +141,7 @@ struct SetIndicator final : TransientModel {
   explicit SetIndicator(Control* control) : c(control) {}
   std::string coverage_gap(int) const override { return {}; }
   bool has_indicator(int) const override { return true; }
-  bool owns(const ChemistryState& s) const override { return s.owner == LocalSource::Table && s.data.size() == 1; }
+  bool owns(const ChemistryState& s) const override { return !is_full_state(s) && s.data.size() == 1; }
   std::vector<double> rest_state(int, const LocalQuery& q) const override { return {q.no_ratio}; }
   std::vector<double> state_for(const ChemistryState& o, int, const LocalQuery&) const override {
     return {o.no_media_mean};
@@ -174,12 +180,15 @@ struct FakeFull final : LocalModel {
     ++c->full_advances;
     if (end) {
       // The field moves by 0.02 per step: the stopped-field rule does not apply.
-      *end = full_state(q.no_ratio, {start.lambda_a.empty() ? 0.8 : start.lambda_a[0] + 0.02});
+      const std::vector<double> field = field_of(start);
+      *end = full_state(q.no_ratio, {field.empty() ? 0.8 : field[0] + 0.02});
       end->no_media_mean = 1.0;  // the table's N = 1: its ROS there is 1 (SyntheticTruth)
       end->ros_media_mean = c->full_ros;
     }
     return steady(q);
   }
+  bool owns(const ChemistryState& s) const override { return is_full_state(s); }
+  std::vector<double> active_stretch(const ChemistryState& s) const override { return field_of(s); }
   std::string describe() const override { return "fake full"; }
 };
 
@@ -211,12 +220,12 @@ TEST_CASE("Composite model: switch in after the fixed point, stay with the trans
   auto m = F.model(F.p);
   const double dt = 60.0, pm = kP[1];
   const ChemistryState s0 = m->steady_state({1.0, pm, Pathology::Healthy});
-  CHECK(s0.owner == LocalSource::Table);
+  CHECK_FALSE(is_full_state(s0));
   CHECK(s0.data == std::vector<double>{1.0});  // the transient model's rest state
   // Indicator within the tolerance: the transient model answers; no estimate is offered for a cheap step.
   ChemistryState s1;
   CHECK(m->advance(s0, {1.1, pm, Pathology::Healthy}, dt, &s1).source == LocalSource::Table);
-  CHECK(s1.owner == LocalSource::Table);
+  CHECK_FALSE(is_full_state(s1));
   CHECK(s1.data == std::vector<double>{1.1});
   CHECK_FALSE(m->advance_estimate(s1, {1.2, pm, Pathology::Healthy}, dt).has_value());
   CHECK_FALSE(m->plan_step(s1, {1.2, pm, Pathology::Healthy}, dt).estimate);
@@ -237,7 +246,7 @@ TEST_CASE("Composite model: switch in after the fixed point, stay with the trans
   CHECK(said(F.notes, "the tone is switching (fake indicator 0.01"));
   ChemistryState s2;
   CHECK(m->advance(s1, q2, dt, &s2).source == LocalSource::Full);
-  CHECK(s2.owner == LocalSource::Full);
+  CHECK(is_full_state(s2));
   // Another iterate of the same step, now with a quiet indicator: the decision sticks; no second switch.
   F.control.indicator = 0;
   CHECK(m->advance(s1, {1.19, pm, Pathology::Healthy}, dt, nullptr).source == LocalSource::Full);
@@ -261,7 +270,7 @@ TEST_CASE("Composite model: switch in after the fixed point, stay with the trans
   ChemistryState s4;
   CHECK(m->advance(s3, {1.3, pm, Pathology::Healthy}, dt, &s4).source == LocalSource::Table);
   CHECK(said(F.notes, "mapped onto the table by its media-mean NO"));
-  CHECK(s4.owner == LocalSource::Table);
+  CHECK_FALSE(is_full_state(s4));
   CHECK(s4.data == std::vector<double>{1.3});
 }
 

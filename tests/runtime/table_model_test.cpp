@@ -19,7 +19,8 @@ namespace {
 const std::vector<double> kN = {0.0, 0.25, 0.5, 0.75, 0.9, 1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0};
 const std::vector<double> kP = {60 * units::mmHg, 100 * units::mmHg, 140 * units::mmHg};
 
-// A stand-in for the full FE model: recognisable answers, counts its calls.
+// A stand-in for the full FE model: recognisable answers and states, counts its calls.
+constexpr double kFullTag = -7.0;
 struct FakeFull final : LocalModel {
   int* calls;
   explicit FakeFull(int* c) : calls(c) {}
@@ -34,10 +35,11 @@ struct FakeFull final : LocalModel {
     ++*calls;
     ChemistryState s;
     s.no_ratio = q.no_ratio;
-    s.owner = LocalSource::Full;
     s.no_media_mean = 1.0;
+    s.data = {kFullTag};
     return s;
   }
+  bool owns(const ChemistryState& s) const override { return s.data == std::vector<double>{kFullTag}; }
   LocalResponse advance(const ChemistryState&, const LocalQuery& q, double, ChemistryState* end) override {
     if (end) *end = steady_state(q);
     return steady(q);
@@ -112,7 +114,7 @@ TEST_CASE("Table model: the lag filter relaxes to the steady state with the fitt
     for (int j = 0; j < table::kTransientRates; ++j) n_eff += w[j] * (1.0 - std::exp(-rates[j] * t));
     const LocalResponse expect = m->steady({n_eff, p, Pathology::Healthy});
     CHECK(r.surrogate.a == Approx(expect.surrogate.a).epsilon(1e-12));
-    CHECK(next.owner == LocalSource::Table);
+    CHECK(next.data.size() == static_cast<std::size_t>(table::kTransientRates));  // the lag model's state
     cur = next;
   }
   CHECK(F.full_calls == 0);

@@ -46,7 +46,7 @@ std::vector<Sample> run(const Parameters& p, LocalModel& full, const Points& s, 
   for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
     ChemistryState e;
     const LocalResponse r = full.advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
-    out.push_back({e.lambda_a, areas_of(p, r), r.lambda_a_media_mean});
+    out.push_back({full.active_stretch(e), areas_of(p, r), r.lambda_a_media_mean});
     st = e;
   }
   return out;

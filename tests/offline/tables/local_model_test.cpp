@@ -148,7 +148,11 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
   ChemistryState s = m->steady_state({1.05, pm, Pathology::Healthy}), e;
   const LocalResponse a = m->advance(s, {1.05, pm, Pathology::Healthy}, 60.0, &e);
   for (double pk : S.sweep_pressure) CHECK(a.surrogate.area(pk) == Approx(r.surrogate.area(pk)).epsilon(1e-4));
-  CHECK(e.owner == LocalSource::Full);
+  CHECK(m->owns(e));
+  // A state carries its lambda_a field, one value per mechanics element: the steady one solve_local_steady's.
+  const std::vector<double> field = m->active_stretch(s);
+  REQUIRE(field.size() == S.lambda_a.size());
+  for (std::size_t k = 0; k < field.size(); ++k) CHECK(field[k] == Approx(S.lambda_a[k]).margin(1e-6));
   // A long hold after a step relaxes to the new steady state.
   ChemistryState cur = s;
   LocalResponse last;
@@ -160,6 +164,8 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
   CHECK(last.no_media_mean == Approx(target.no_media_mean).epsilon(1e-3));
   CHECK(last.lambda_a_media_mean == Approx(target.lambda_a_media_mean).epsilon(1e-3));
   ChemistryState foreign = s;
-  foreign.owner = LocalSource::Table;
+  foreign.data.assign(table::kTransientRates, 1.0);  // a state of the table's lag model
+  CHECK_FALSE(m->owns(foreign));
+  CHECK(m->active_stretch(foreign).empty());
   CHECK_THROWS_AS(m->advance(foreign, {1.0, pm, Pathology::Healthy}, 60.0, nullptr), InputError);
 }

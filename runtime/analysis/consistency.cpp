@@ -7,35 +7,20 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/output/columns.h"
 
 namespace vasotone::consistency {
 
 namespace {
 
-// The slow-time columns of a run (the `vasotone run --json` step keys, runtime/output/run_output.cpp) with their SegmentStep
-// field and output scale. tests/verification/consistency checks that the keys are the run's.
-struct SlowColumn {
-  double SegmentStep::*field;
-  double scale;  // SI -> output unit
-};
-const SlowColumn kSlowColumns[] = {
-    {&SegmentStep::p_mean, 1 / units::mmHg},
-    {&SegmentStep::pulse_pressure, 1 / units::mmHg},
-    {&SegmentStep::tawss, 1.0},
-    {&SegmentStep::r_mean, 1 / units::mm},
-    {&SegmentStep::r_unloaded, 1 / units::mm},
-    {&SegmentStep::no_endothelial_ratio, 1.0},
-    {&SegmentStep::no_media_mean_ratio, 1.0},
-    {&SegmentStep::ros_media_mean_ratio, 1.0},
-    {&SegmentStep::lambda_a_media_mean, 1.0},
-    {&SegmentStep::R_mean, 1 / units::mmHg_s_per_mL},
-    {&SegmentStep::C_mean, 1 / units::mL_per_mmHg},
-};
-constexpr std::size_t kNumSlowColumns = sizeof(kSlowColumns) / sizeof(kSlowColumns[0]);
+// The slow-time columns of a run are the output's (runtime/output/columns.h kSlowColumns: the `vasotone run --json`
+// step keys); tests/verification/consistency checks that the keys are the run's.
+constexpr std::size_t kNumSlowColumns = std::size(kSlowColumns);
 
 // Thresholds (docs/consistency.md; the reasons in runtime/analysis/consistency.h).
 constexpr double kPressure = 0.005, kRadius = 0.005, kTawss = 0.01, kTawssSteady = 0.002, kChemistry = 0.01,
@@ -97,13 +82,9 @@ RunRecord record_run(const ScenarioResult& r, Network net) {
       if (index[s] < 0) throw InputError("consistency: active segment '" + r.active[s] + "' is not in the network");
       net.set_surrogate(index[s],
                         step.segments[s].surrogate);  // the law this step's waveforms were solved with
-      for (std::size_t n = 0; n < sol.t.size(); ++n) {
-        const SegmentState st = net.segment_state(index[s], sol.y[n], sol.f[n]);
-        seg[s][0].push_back(st.p / units::mmHg);
-        seg[s][1].push_back(st.q / units::mL_per_s);
-        seg[s][2].push_back(st.radius / units::mm);
-        seg[s][3].push_back(st.tau);
-      }
+      // The waveforms compared are the first four output columns (kWaveColumns: p, q, r, tau).
+      WaveColumns w = waveform_columns(net, sol, index[s]);
+      for (std::size_t c = 0; c < seg[s].size(); ++c) seg[s][c] = std::move(w[c]);
     }
     rec.fast.push_back(std::move(seg));
     rec.t_s.push_back(sol.t);

@@ -38,8 +38,9 @@ Eigen::VectorXd areas_of(const Parameters& p, const LocalResponse& r) {
   for (int k = 0; k <= p.sweep.steps; ++k) a[k] = r.surrogate.area(p.sweep.pressure(k));
   return a;
 }
-ChemFields fields_of(const ChemistryState& s) {
-  const auto n = static_cast<Eigen::Index>(s.data.size() / 2);
+// A full-model state's chemistry fields: its data is u, v per node, then the lambda_a field (LocalModel::active_stretch).
+ChemFields fields_of(const LocalModel& full, const ChemistryState& s) {
+  const auto n = static_cast<Eigen::Index>((s.data.size() - full.active_stretch(s).size()) / 2);
   return {Eigen::Map<const Eigen::VectorXd>(s.data.data(), n), Eigen::Map<const Eigen::VectorXd>(s.data.data() + n, n)};
 }
 std::vector<double> lambda_field(const Parameters& p, const Mesh& m, const Eigen::VectorXd& no) {
@@ -69,12 +70,12 @@ TrainingData collect_training(LocalModel& full, const Parameters& p, double pm, 
   TrainingData d;
   for (const Points& s : training) {
     ChemistryState st = full.steady_state({s.front().second, pm, Pathology::Healthy});
-    d.snaps.add(fields_of(st), s.front().second);
+    d.snaps.add(fields_of(full, st), s.front().second);
     for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
       ChemistryState e;
       const LocalResponse r = full.advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
-      d.snaps.add(fields_of(e), at(s, t));
-      d.fields.push_back(e.lambda_a);
+      d.snaps.add(fields_of(full, e), at(s, t));
+      d.fields.push_back(full.active_stretch(e));
       d.outputs.push_back(areas_of(p, r));
       st = e;
     }
@@ -126,7 +127,7 @@ void check_schedule(const Reduced& R, const Points& s) {
   const Parameters& p = R.p;
   const Mesh& mesh = R.mesh;
   ChemistryState st = R.full.steady_state({s.front().second, R.pm, Pathology::Healthy});
-  ReducedChemistryState rs = R.rom.project(fields_of(st), s.front().second);
+  ReducedChemistryState rs = R.rom.project(fields_of(R.full, st), s.front().second);
   double e_area = 0, e_a0 = 0, e_la = 0, e_no = 0, e_ros = 0, e_la_only_map = 0;
   int outside = 0, n = 0;
   for (double t = R.dt; t <= s.back().first * 60 + 1e-9; t += R.dt) {
@@ -141,7 +142,7 @@ void check_schedule(const Reduced& R, const Points& s) {
     const Eigen::VectorXd ref = areas_of(p, r);
     e_area = std::max(e_area, (a.values.array() / ref.array() - 1).abs().maxCoeff());
     e_a0 = std::max(e_a0, std::abs(a.values[0] / ref[0] - 1));
-    e_la_only_map = std::max(e_la_only_map, (R.map.evaluate(e.lambda_a).values.array() / ref.array() - 1).abs().maxCoeff());
+    e_la_only_map = std::max(e_la_only_map, (R.map.evaluate(R.full.active_stretch(e)).values.array() / ref.array() - 1).abs().maxCoeff());
     e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.lambda_a_media_mean));
     e_no = std::max(e_no, std::abs(R.red.media_no_ratio(rs) / r.no_media_mean - 1));
     e_ros = std::max(e_ros, std::abs(R.red.media_ros_ratio(rs) / r.ros_media_mean - 1));
@@ -159,7 +160,7 @@ void check_schedule(const Reduced& R, const Points& s) {
 // full-model step of the same kind.
 void time_one_step(const Reduced& R) {
   const Parameters& p = R.p;
-  ReducedChemistryState rs = R.rom.project(fields_of(R.full.steady_state({1.0, R.pm, Pathology::Healthy})), 1.0);
+  ReducedChemistryState rs = R.rom.project(fields_of(R.full, R.full.steady_state({1.0, R.pm, Pathology::Healthy})), 1.0);
   const ReducedDiffusion D = R.grid.at(p.tone.lambda_basal);
   const int reps = 200;
   const auto t0 = std::chrono::steady_clock::now();

@@ -64,10 +64,12 @@ int main(int argc, char** argv) {
   auto write = [&](double t, double N, const LocalResponse& r, const ChemistryState& st) {
     std::vector<double> row{t, N, r.no_media_mean, r.ros_media_mean, r.lambda_a_media_mean, r.unloaded_radius};
     for (double pk : sweep_p) row.push_back(r.surrogate.area(pk));
-    row.insert(row.end(), st.lambda_a.begin(), st.lambda_a.end());
-    row.insert(row.end(), st.data.begin(), st.data.end());
-    n_data = st.data.size();
-    n_el = st.lambda_a.size();
+    // The state's lambda_a field, then its chemistry fields (its data is the fields, then the lambda_a field).
+    const std::vector<double> lambda_a = model->active_stretch(st);
+    n_el = lambda_a.size();
+    n_data = st.data.size() - n_el;
+    row.insert(row.end(), lambda_a.begin(), lambda_a.end());
+    row.insert(row.end(), st.data.begin(), st.data.begin() + static_cast<std::ptrdiff_t>(n_data));
     bin.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size() * sizeof(double)));
     ++steps;
   };

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     const long cold_steps = sol.steps;
     // Warm start: a slightly different law, started from the previous periodic state.
     Surrogate changed = Surrogate::table4_basal();
-    changed.a *= 1.01;
+    changed.coefficients.a *= 1.01;
     const Surrogate law = law_of(changed, pchip);
     for (int s : net.active_segments()) net.set_surrogate(s, law);
     PeriodicSolution w;

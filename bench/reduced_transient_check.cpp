@@ -102,7 +102,7 @@ DiffusionGrid diffusion_grid(WallChemistry& chem, const ChemistryRom& rom) {
     chem.reset_to_basal(0.0);
     chem.set_endothelium(endothelium_for_no_ratio(N));
     chem.solve_steady();
-    const double la = chem.summary().media_mean_lambda_a;
+    const double la = chem.summary().media.lambda_a;
     if (!g.la.empty() && la <= g.la.back() + 1e-9) continue;
     g.la.push_back(la);
     g.D.push_back(rom.diffusion(chem.solver()));
@@ -143,9 +143,9 @@ void check_schedule(const Reduced& R, const Points& s) {
     e_area = std::max(e_area, (a.values.array() / ref.array() - 1).abs().maxCoeff());
     e_a0 = std::max(e_a0, std::abs(a.values[0] / ref[0] - 1));
     e_la_only_map = std::max(e_la_only_map, (R.map.evaluate(R.full.active_stretch(e)).values.array() / ref.array() - 1).abs().maxCoeff());
-    e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.lambda_a_media_mean));
-    e_no = std::max(e_no, std::abs(R.red.media_no_ratio(rs) / r.no_media_mean - 1));
-    e_ros = std::max(e_ros, std::abs(R.red.media_ros_ratio(rs) / r.ros_media_mean - 1));
+    e_la = std::max(e_la, std::abs(media_mean(mesh, la) - r.media.lambda_a));
+    e_no = std::max(e_no, std::abs(R.red.media_no_ratio(rs) / r.media.no_ratio - 1));
+    e_ros = std::max(e_ros, std::abs(R.red.media_ros_ratio(rs) / r.media.ros_ratio - 1));
     outside += a.inside ? 0 : 1;
     ++n;
   }

@@ -78,12 +78,12 @@ int main(int argc, char** argv) {
       const std::string key = var.name();
       if (verbose)
         std::printf("%s %s: vs full Eq. 27 %.4f %%, vs FE %.3f %%, full fit vs FE %.3f %%, lambda_a %.4f (table %.4f)\n",
-                    key.c_str(), where.c_str(), 100 * ef, 100 * efe, 100 * eref, P.lambda_a_media_mean, r.lambda_a_media_mean);
+                    key.c_str(), where.c_str(), 100 * ef, 100 * efe, 100 * eref, P.media.lambda_a, r.media.lambda_a);
       fit_err[key].add(ef, where);
       fe_err[key].add(efe, where);
       ref_fit_err[key].add(eref, where);
-      no_err[key].add(std::abs(r.no_media_mean - P.no_media_mean), where);
-      lambda_err[key].add(std::abs(r.lambda_a_media_mean - P.lambda_a_media_mean), where);
+      no_err[key].add(std::abs(r.media.no_ratio - P.media.no_ratio), where);
+      lambda_err[key].add(std::abs(r.media.lambda_a - P.media.lambda_a), where);
       radius_err[key].add(std::abs(r.unloaded_radius / std::sqrt(P.unloaded_area / units::pi) - 1), where);
       // The same surrogate line interpolated in (a, b, c, d) instead of (a, b, s = b/c, d), at p_mean nodes.
       const auto& pn = T.grid.mean_pressure;

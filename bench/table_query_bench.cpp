@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < n; ++i) {
         const LocalQuery q{n0 + (n1 - n0) * uniform(), p0 + (p1 - p0) * uniform(), path_kind};
-        sink += model->steady(q).surrogate.a;
+        sink += model->steady(q).surrogate.coefficients.a;
       }
       const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
       if (rep > 0) best = std::min(best, ns);  // the first repetition is the warm-up
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < m; ++i) {
         const LocalQuery q{n0 + (std::min(n1, 3.0) - n0) * uniform(), p0 + (p1 - p0) * uniform(), path_kind};
-        sink += model->advance(st, q, 60.0, &next).surrogate.a;
+        sink += model->advance(st, q, 60.0, &next).surrogate.coefficients.a;
         st = next;
       }
       const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / m;

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   int steps = 0;
   std::size_t n_data = 0, n_el = 0;
   auto write = [&](double t, double N, const LocalResponse& r, const ChemistryState& st) {
-    std::vector<double> row{t, N, r.no_media_mean, r.ros_media_mean, r.lambda_a_media_mean, r.unloaded_radius};
+    std::vector<double> row{t, N, r.media.no_ratio, r.media.ros_ratio, r.media.lambda_a, r.unloaded_radius};
     for (double pk : sweep_p) row.push_back(r.surrogate.area(pk));
     // The state's lambda_a field, then its chemistry fields (its data is the fields, then the lambda_a field).
     const std::vector<double> lambda_a = model->active_stretch(st);
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     write(t, N, r, e);
     s = e;
     std::fprintf(stderr, "t %.1f min N %.4f A0 %.5f cm2 la %.4f\n", t / 60, N, std::pow(r.unloaded_radius, 2) * units::pi / 1e-4,
-                 r.lambda_a_media_mean);
+                 r.media.lambda_a);
   }
   std::ofstream js(out + ".json");
   js << "{\"steps\": " << steps << ", \"n_sweep\": " << sweep_p.size() << ", \"n_elements\": " << n_el

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/media_means.h"
 #include "common/surrogate.h"
 #include "common/units.h"
 
@@ -31,8 +32,7 @@ struct LocalSteadyState {
   std::vector<double> sweep_area;          // m^2, the FE lumen area at each
   Eq27 fit;                                // the constrained Eq. 27 fit to the sweep
   double fit_rms = 0;                      // m^2
-  // Area-weighted means over the healthy media: C_NO / C_NO^b, C_ROS / C_ROS^b and lambda_a (Eq. 25).
-  double no_media_mean = 1, ros_media_mean = 1, lambda_a_media_mean = 0.75;
+  MediaMeans media;                        // over the healthy media (common/media_means.h)
   double unloaded_area = 0;                // FE lumen area at p = 0 (sweep_area[0]), m^2
   LocalSolverStats stats;
   // sqrt(A(0) / pi), m.

@@ -98,23 +98,24 @@ struct Eq27 {
 };
 
 // The runtime lumen law of a segment: the Eq. 27 coefficients (always present: a user-facing output), the PCHIP
-// interpolant of the sweep when surrogate.law = "pchip", and the pressure range the law was built on.
-struct Surrogate : Eq27 {
+// interpolant of the sweep when surrogate.law = "pchip", and the pressure range the law was built on. It holds its
+// Eq27 (coefficients) and answers with the runtime law; the Eq. 27 area alone is eq27_area.
+struct Surrogate {
+  Eq27 coefficients;                       // Eq. 27, SI (a, d in m^2, c in Pa)
   std::shared_ptr<const PchipArea> pchip;  // the runtime law when set ("pchip"), else Eq. 27
   double p_lo = 0.0, p_hi = std::numeric_limits<double>::infinity();  // range the law was built on, Pa
   const char* law_name() const { return to_string(pchip ? SurrogateLaw::Pchip : SurrogateLaw::Eq27); }
 
   Surrogate() = default;
-  explicit Surrogate(const Eq27& e) : Eq27(e) {}
-  const Eq27& coefficients() const { return *this; }
+  explicit Surrogate(const Eq27& e) : coefficients(e) {}
 
   static Surrogate table4_basal() { return Surrogate(Eq27::table4_basal()); }
   static Surrogate from_paper_units(double a_cm2, double b, double c_mmHg, double d_cm2) {
     return Surrogate(Eq27::from_paper_units(a_cm2, b, c_mmHg, d_cm2));
   }
   static Surrogate eq27(double a, double b, double c, double d) { return Surrogate(Eq27{a, b, c, d}); }  // SI
-  double area(double p) const { return pchip ? pchip_eval(p, 0) : Eq27::area(p); }
-  double darea_dp(double p) const { return pchip ? pchip_eval(p, 1) : Eq27::darea_dp(p); }
+  double area(double p) const { return pchip ? pchip_eval(p, 0) : coefficients.area(p); }
+  double darea_dp(double p) const { return pchip ? pchip_eval(p, 1) : coefficients.darea_dp(p); }
   // A(p) and dA/dp with one exponential (the network's inner loop).
   void area_and_slope(double p, double& A, double& dA) const {
     if (pchip) {
@@ -122,11 +123,11 @@ struct Surrogate : Eq27 {
       pchip->evaluate(p, A, dA, d2);
       return;
     }
-    Eq27::area_and_slope(p, A, dA);
+    coefficients.area_and_slope(p, A, dA);
   }
-  double d2area_dp2(double p) const { return pchip ? pchip_eval(p, 2) : Eq27::d2area_dp2(p); }
+  double d2area_dp2(double p) const { return pchip ? pchip_eval(p, 2) : coefficients.d2area_dp2(p); }
   // The Eq. 27 area alone (whatever the runtime law).
-  double eq27_area(double p) const { return Eq27::area(p); }
+  double eq27_area(double p) const { return coefficients.area(p); }
 
  private:
   double pchip_eval(double p, int order) const {

@@ -144,7 +144,7 @@ void add_slow_columns(const ScenarioResult& r, RunResult& out) {
     py::dict seg;
     for (const auto& c : kSlowColumns) {
       std::vector<double> v;
-      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
+      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? c.value(s.segments[i]) * c.scale : NAN);
       seg[c.key] = array(v);
       if (i == 0) out.slow[c.key] = array(v);
     }
@@ -234,13 +234,13 @@ class Table {
     const LocalResponse r = model_->steady(q);
     py::dict j;
     j["source"] = local_source_name(r.source);
-    j["a_cm2"] = r.surrogate.a / units::cm2;
-    j["b"] = r.surrogate.b;
-    j["c_mmHg"] = r.surrogate.c / units::mmHg;
-    j["d_cm2"] = r.surrogate.d / units::cm2;
-    j["no_media_mean_ratio"] = r.no_media_mean;
-    j["ros_media_mean_ratio"] = r.ros_media_mean;
-    j["lambda_a_media_mean"] = r.lambda_a_media_mean;
+    j["a_cm2"] = r.surrogate.coefficients.a / units::cm2;
+    j["b"] = r.surrogate.coefficients.b;
+    j["c_mmHg"] = r.surrogate.coefficients.c / units::mmHg;
+    j["d_cm2"] = r.surrogate.coefficients.d / units::cm2;
+    j["no_media_mean_ratio"] = r.media.no_ratio;
+    j["ros_media_mean_ratio"] = r.media.ros_ratio;
+    j["lambda_a_media_mean"] = r.media.lambda_a;
     j["unloaded_radius_mm"] = r.unloaded_radius / units::mm;
     std::vector<double> pr, ar;
     for (int k = 0; k <= p_.sweep.steps; ++k) {

@@ -279,9 +279,9 @@ struct PointColumns {
     const Eq27::Array f = P.fit.to_array();
     std::copy(f.begin(), f.end(), fit.begin() + 4 * i);
     rms[i] = P.fit_rms;
-    nom[i] = P.no_media_mean;
-    rosm[i] = P.ros_media_mean;
-    lam[i] = P.lambda_a_media_mean;
+    nom[i] = P.media.no_ratio;
+    rosm[i] = P.media.ros_ratio;
+    lam[i] = P.media.lambda_a;
     ua[i] = P.unloaded_area;
     const int s[kStatsColumns] = {P.stats.tone_iterations, P.stats.chem_iterations, P.stats.fe_iterations,
                                   P.stats.fit_evaluations};
@@ -552,9 +552,9 @@ void read_points(const Reader& r, TableData& t, bool with_fields) {
     P.sweep_area.assign(sa.begin() + std::size_t(i) * ns, sa.begin() + std::size_t(i + 1) * ns);
     P.fit = Eq27::from_array({fit[4 * i], fit[4 * i + 1], fit[4 * i + 2], fit[4 * i + 3]});
     P.fit_rms = rms[i];
-    P.no_media_mean = nom[i];
-    P.ros_media_mean = rosm[i];
-    P.lambda_a_media_mean = lam[i];
+    P.media.no_ratio = nom[i];
+    P.media.ros_ratio = rosm[i];
+    P.media.lambda_a = lam[i];
     P.unloaded_area = ua[i];
     P.stats = {stats[kStatsColumns * i], stats[kStatsColumns * i + 1], stats[kStatsColumns * i + 2],
                stats[kStatsColumns * i + 3]};
@@ -646,14 +646,14 @@ void validate_values(const Reader& r, const TableData& t) {
     finite(P.lambda_s, "/points/lambda_s", i);
     finite({P.fit.a, P.fit.b, P.fit.c, P.fit.d}, "/points/fit", i);
     finite({P.fit_rms, P.unloaded_area}, "/points/fit_rms or /points/unloaded_area", i);
-    finite({P.no_media_mean, P.ros_media_mean, P.lambda_a_media_mean}, "/points/*_media_mean", i);
+    finite({P.media.no_ratio, P.media.ros_ratio, P.media.lambda_a}, "/points/*_media_mean", i);
     finite({P.transient_rms}, "/transient/rms", i);
     finite(std::vector<double>(P.transient_weights, P.transient_weights + kTransientRates), "/transient/weights", i);
     finite(std::vector<double>(&P.transient_row_weights[0][0], &P.transient_row_weights[0][0] + kMaxTransientRows * kTransientRates),
            "/transient/row_weights", i);
     if (!t.done[i]) continue;
     if (!(P.fit.c > 0)) r.fail("dataset /points/fit: c <= 0" + at);
-    if (P.no_media_mean < 0 || P.ros_media_mean < 0 || !(P.lambda_a_media_mean > 0))
+    if (P.media.no_ratio < 0 || P.media.ros_ratio < 0 || !(P.media.lambda_a > 0))
       r.fail("dataset /points/*_media_mean: negative NO/ROS ratio or lambda_a <= 0" + at);
     if (!(P.unloaded_area > 0)) r.fail("dataset /points/unloaded_area: not positive" + at);
   }

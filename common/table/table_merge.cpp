@@ -66,8 +66,8 @@ TableData merge_tables(const std::string& out, const std::vector<std::string>& i
         const bool same = a.c_no == b.c_no && a.c_ros == b.c_ros && a.lambda_a == b.lambda_a &&
                           a.lambda_s == b.lambda_s && a.sweep_pressure == b.sweep_pressure &&
                           a.sweep_area == b.sweep_area && a.fit.to_array() == b.fit.to_array() &&
-                          a.fit_rms == b.fit_rms && a.no_media_mean == b.no_media_mean &&
-                          a.ros_media_mean == b.ros_media_mean && a.lambda_a_media_mean == b.lambda_a_media_mean &&
+                          a.fit_rms == b.fit_rms && a.media.no_ratio == b.media.no_ratio &&
+                          a.media.ros_ratio == b.media.ros_ratio && a.media.lambda_a == b.media.lambda_a &&
                           a.unloaded_area == b.unloaded_area && a.has_transient == b.has_transient &&
                           std::equal(a.transient_weights, a.transient_weights + kTransientRates,
                                      b.transient_weights) &&

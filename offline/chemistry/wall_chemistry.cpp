@@ -249,9 +249,9 @@ WallSummary WallChemistry::summary() const {
     s.media_max_lambda_a = std::max(s.media_max_lambda_a, la[e]);
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  s.media_mean_no_ratio = a_m > 0 ? sn / a_m : nan;
-  s.media_mean_ros_ratio = a_m > 0 ? sr / a_m : nan;
-  s.media_mean_lambda_a = a_m > 0 ? sl / a_m : nan;
+  s.media.no_ratio = a_m > 0 ? sn / a_m : nan;
+  s.media.ros_ratio = a_m > 0 ? sr / a_m : nan;
+  s.media.lambda_a = a_m > 0 ? sl / a_m : nan;
   s.wall_mean_no_ratio = wn / a_w;
   s.wall_mean_ros_ratio = wr / a_w;
   s.calcified_mean_no_ratio = a_c > 0 ? cn / a_c : nan;

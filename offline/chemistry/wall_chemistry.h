@@ -23,6 +23,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/media_means.h"
 #include "common/parameters.h"
 #include "offline/chemistry/chemistry_mesh.h"
 #include "offline/chemistry/reaction_diffusion.h"
@@ -44,7 +45,7 @@ using EndothelialSchedule = std::function<EndothelialState(double t)>;
 EndothelialSchedule linear_ramp(EndothelialState from, EndothelialState to, double t0, double ramp);
 
 struct WallSummary {
-  double media_mean_no_ratio = 1, media_mean_ros_ratio = 1, media_mean_lambda_a = 0;
+  MediaMeans media{1, 1, 0};  // over the healthy media (JSON keys media_mean_no_ratio, ..._ros_ratio, ..._lambda_a)
   double media_min_no_ratio = 1, media_max_no_ratio = 1;        // over healthy media element averages
   double media_min_ros_ratio = 1, media_max_ros_ratio = 1;
   double media_min_lambda_a = 0, media_max_lambda_a = 0;

@@ -38,9 +38,9 @@ Json profile_json(const offline::RadialProfile& pr) {
 }
 
 void summary_json(Json& j, const offline::WallSummary& s) {
-  j["media_mean_no_ratio"] = s.media_mean_no_ratio;
-  j["media_mean_ros_ratio"] = s.media_mean_ros_ratio;
-  j["media_mean_lambda_a"] = s.media_mean_lambda_a;
+  j["media_mean_no_ratio"] = s.media.no_ratio;
+  j["media_mean_ros_ratio"] = s.media.ros_ratio;
+  j["media_mean_lambda_a"] = s.media.lambda_a;
   j["media_min_no_ratio"] = s.media_min_no_ratio;
   j["media_max_no_ratio"] = s.media_max_no_ratio;
   j["media_min_ros_ratio"] = s.media_min_ros_ratio;
@@ -121,9 +121,9 @@ ChemRun run_chem_transient(offline::WallChemistry& wc, const LocalChemOptions& c
     const offline::WallSummary s = w.summary();
     run.ts.push_back(w.time() / units::minute);
     run.s_en.push_back(w.endothelium(w.time()).no_ratio);
-    run.s_no.push_back(s.media_mean_no_ratio);
-    run.s_ros.push_back(s.media_mean_ros_ratio);
-    run.s_la.push_back(s.media_mean_lambda_a);
+    run.s_no.push_back(s.media.no_ratio);
+    run.s_ros.push_back(s.media.ros_ratio);
+    run.s_la.push_back(s.media.lambda_a);
     run.s_wall.push_back(s.wall_mean_no_ratio);
   };
   record(wc);
@@ -320,7 +320,7 @@ std::string local_chem_text(const LocalChemResult& R) {
   }
   h += fmt::format("media means (healthy media, reference area): NO {:.5f}, ROS {:.5f}, lambda_a {:.5f} [{:.4f}, "
                    "{:.4f}]\n",
-                   s.media_mean_no_ratio, s.media_mean_ros_ratio, s.media_mean_lambda_a, s.media_min_lambda_a,
+                   s.media.no_ratio, s.media.ros_ratio, s.media.lambda_a, s.media_min_lambda_a,
                    s.media_max_lambda_a);
   if (s.calcified_elements > 0)
     h += fmt::format("calcified sector ({} elements): NO {:.5f}, ROS {:.5f}\n", s.calcified_elements,

@@ -50,9 +50,9 @@ SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionMod
   s.description["mean_pressure_mmHg"] = o.mean_pressure_mmHg;
   s.description["mean_pressure_source"] = "--mean-pressure-mmHg (default 94 mmHg, the paper's basal segment mean)";
   s.description["diffusion_configuration"] = to_string(p.chemistry.diffusion_configuration);
-  s.description["media_mean_no_ratio"] = sm.media_mean_no_ratio;
-  s.description["media_mean_ros_ratio"] = sm.media_mean_ros_ratio;
-  s.description["media_mean_lambda_a"] = sm.media_mean_lambda_a;
+  s.description["media_mean_no_ratio"] = sm.media.no_ratio;
+  s.description["media_mean_ros_ratio"] = sm.media.ros_ratio;
+  s.description["media_mean_lambda_a"] = sm.media.lambda_a;
   s.description["media_min_lambda_a"] = sm.media_min_lambda_a;
   s.description["media_max_lambda_a"] = sm.media_max_lambda_a;
   s.description["coupling_iterations"] = r.iterations;
@@ -60,8 +60,8 @@ SweepState chemistry_element_state(const Parameters& p, offline::CrossSectionMod
   s.summary = fmt::format(
       "chemistry lambda_a field (endothelial NO ratio {:.4g} at {:.4g} mmHg): media mean lambda_a {:.4g} [{:.4g}, "
       "{:.4g}], NO ratio {:.4g}",
-      e.no_ratio, o.mean_pressure_mmHg, sm.media_mean_lambda_a, sm.media_min_lambda_a, sm.media_max_lambda_a,
-      sm.media_mean_no_ratio);
+      e.no_ratio, o.mean_pressure_mmHg, sm.media.lambda_a, sm.media_min_lambda_a, sm.media_max_lambda_a,
+      sm.media.no_ratio);
   if (!by_no) s.summary += fmt::format("; tau_b {:.4f} Pa from {}", tau_b.value, tau_b.source);
   return s;
 }
@@ -161,7 +161,7 @@ Json local_sweep_json(const LocalSweepResult& R) {
   Json fit = eq27_json(s);
   fit["rms_cm2"] = r.fit.rms / units::cm2;
   // The slope b/c stays finite when the c > 0 bound is active (b, c -> 0 together, sigmoid centre at p <= 0).
-  fit["slope_per_mmHg"] = s.b / (s.c / units::mmHg);
+  fit["slope_per_mmHg"] = s.coefficients.b / (s.coefficients.c / units::mmHg);
   fit["starts"] = r.fit.starts;
   j["fit"] = fit;
   j["state"] = R.state.description;
@@ -188,7 +188,7 @@ Json local_sweep_json(const LocalSweepResult& R) {
 std::string local_sweep_text(const LocalSweepResult& R) {
   const Parameters& p = R.parameters;
   const offline::SweepResult& r = R.sweep;
-  const Surrogate& s = r.fit.surrogate;
+  const Eq27& s = r.fit.surrogate.coefficients;
   std::string h = fmt::format("local sweep: {} geometry{}, {} elements, {}\n", to_string(p.geometry.shape),
                               p.calcification.enabled ? " with calcification" : "", R.elements, R.state.summary);
   h += "  p [mmHg]   A [cm^2]   r [mm]   Eq.27 A [cm^2]\n";

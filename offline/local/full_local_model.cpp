@@ -226,8 +226,7 @@ class FullLocalModel final : public LocalModel {
     st.mean_pressure = q.mean_pressure;
     st.pathology = q.pathology;
     const WallSummary sum = s.chem->summary();
-    st.no_media_mean = sum.media_mean_no_ratio;
-    st.ros_media_mean = sum.media_mean_ros_ratio;
+    st.media = sum.media;
     const ChemFields& f = s.chem->fields();
     const std::vector<double> lambda_a = s.chem->element_lambda_a();
     st.data.resize(static_cast<std::size_t>(f.u.size() + f.v.size()) + lambda_a.size());

@@ -23,12 +23,10 @@ SweepResult unregulated_sweep(const Parameters& p) {
 
 LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& sw) {
   LocalSteadyState S;
-  S.no_media_mean = sum.media_mean_no_ratio;
-  S.ros_media_mean = sum.media_mean_ros_ratio;
-  S.lambda_a_media_mean = sum.media_mean_lambda_a;
+  S.media = sum.media;
   S.sweep_pressure = sw.pressure;
   S.sweep_area = sw.area;
-  S.fit = sw.fit.surrogate.coefficients();
+  S.fit = sw.fit.surrogate.coefficients;
   S.fit_rms = sw.fit.rms;
   S.unloaded_area = sw.area.front();
   return S;
@@ -37,9 +35,7 @@ LocalSteadyState local_state_summary(const WallSummary& sum, const SweepResult& 
 LocalResponse steady_response(const LocalSteadyState& s, SurrogateLaw law, const char* what) {
   LocalResponse r;
   r.surrogate = make_area_law(Surrogate(s.fit), s.sweep_pressure, s.sweep_area, law, what);
-  r.no_media_mean = s.no_media_mean;
-  r.ros_media_mean = s.ros_media_mean;
-  r.lambda_a_media_mean = s.lambda_a_media_mean;
+  r.media = s.media;
   r.unloaded_radius = s.unloaded_radius();
   r.max_pressure = s.sweep_pressure.back();
   r.fit_rms = s.fit_rms;

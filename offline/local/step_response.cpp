@@ -88,10 +88,10 @@ StepResponse no_step_response(const Parameters& p, double N, double mean_pressur
   chem.reset_to_basal(0.0);
   chem.set_endothelium(endothelium_for_no_ratio(N + dN));
   chem.solve_steady();
-  R.m_inf = chem.summary().media_mean_no_ratio;
+  R.m_inf = chem.summary().media.no_ratio;
   chem.set_endothelium(endothelium_for_no_ratio(N));
   chem.solve_steady();
-  R.m0 = chem.summary().media_mean_no_ratio;
+  R.m0 = chem.summary().media.no_ratio;
   if (!(std::abs(R.m_inf - R.m0) > 1e-9))
     throw SolverError("no_step_response: the media-mean NO does not respond to N (calcified everywhere?)");
   const Mesh& mesh = chem.mesh();
@@ -122,7 +122,7 @@ StepResponse no_step_response(const Parameters& p, double N, double mean_pressur
   R.row_y.assign(rows, {});
   chem.advance(duration, [&](const WallChemistry& c) {
     R.t.push_back(c.time());
-    R.y.push_back((c.summary().media_mean_no_ratio - R.m0) / (R.m_inf - R.m0));
+    R.y.push_back((c.summary().media.no_ratio - R.m0) / (R.m_inf - R.m0));
     const std::vector<double> r = row_means(c.element_no_ratio());
     for (int j = 0; j < rows; ++j)
       R.row_y[j].push_back(std::abs(r_inf[j] - r0[j]) > 1e-12 ? (r[j] - r0[j]) / (r_inf[j] - r0[j]) : 1.0);

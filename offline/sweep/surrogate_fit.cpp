@@ -113,10 +113,10 @@ SurrogateFit fit_surrogate(const std::vector<double>& pressure, const std::vecto
   double a, d;
   project(D, b, k, a, d);
   best.evaluations = D.evaluations;
-  best.surrogate.a = a * A_scale;
-  best.surrogate.b = b;
-  best.surrogate.c = b / k * p_scale;
-  best.surrogate.d = d * A_scale;
+  best.surrogate.coefficients.a = a * A_scale;
+  best.surrogate.coefficients.b = b;
+  best.surrogate.coefficients.c = b / k * p_scale;
+  best.surrogate.coefficients.d = d * A_scale;
   double sse = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = best.surrogate.area(pressure[i]) - area[i];

@@ -99,9 +99,9 @@ std::vector<CheckpointRecord> read_checkpoint(const std::string& path, const Che
     P.transient_rms = tr[table::kTransientRates];
     P.fit = Eq27::from_array({tail[0], tail[1], tail[2], tail[3]});
     P.fit_rms = tail[4];
-    P.no_media_mean = tail[5];
-    P.ros_media_mean = tail[6];
-    P.lambda_a_media_mean = tail[7];
+    P.media.no_ratio = tail[5];
+    P.media.ros_ratio = tail[6];
+    P.media.lambda_a = tail[7];
     P.unloaded_area = tail[8];
     rec.seconds = tail[9];
     P.stats = {s[0], s[1], s[2], s[3]};
@@ -163,8 +163,8 @@ void CheckpointWriter::append(int index, const table::PointData& P, double secon
   put_doubles(buf, P.sweep_area, L.n_sweep, "sweep_area");
   const Eq27::Array fit = P.fit.to_array();
   const double tail[11] = {fit[0],            fit[1],             fit[2],
-                           fit[3],            P.fit_rms,          P.no_media_mean,
-                           P.ros_media_mean,  P.lambda_a_media_mean, P.unloaded_area,
+                           fit[3],            P.fit_rms,          P.media.no_ratio,
+                           P.media.ros_ratio,  P.media.lambda_a, P.unloaded_area,
                            seconds,           P.has_transient ? 1.0 : 0.0};
   put(buf, tail, sizeof tail);
   put(buf, P.transient_weights, sizeof P.transient_weights);

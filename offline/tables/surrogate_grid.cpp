@@ -106,7 +106,7 @@ struct Refit {
   Eq27::SlopeForm operator()(double n) const {
     ++rep.refits;
     const SurrogateFit f = fit_surrogate(D.p, D.area_at(n));
-    return f.surrogate.to_slope_form();
+    return f.surrogate.coefficients.to_slope_form();
   }
 };
 

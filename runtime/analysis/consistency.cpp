@@ -75,7 +75,7 @@ RunRecord record_run(const ScenarioResult& r, Network net) {
     rec.t_min.push_back(step.t / units::minute);
     for (std::size_t s = 0; s < ns; ++s)
       for (std::size_t q = 0; q < kNumSlowColumns; ++q)
-        rec.slow[s][q].push_back(step.segments[s].*(kSlowColumns[q].field) * kSlowColumns[q].scale);
+        rec.slow[s][q].push_back(kSlowColumns[q].value(step.segments[s]) * kSlowColumns[q].scale);
     const PeriodicSolution& sol = step.global;
     std::vector<std::array<std::vector<double>, 4>> seg(ns);
     for (std::size_t s = 0; s < ns; ++s) {
@@ -253,14 +253,14 @@ PointResult compare_point(const LocalResponse& t, const LocalResponse& f, const 
   }
   auto rel = [](double x, double ref) { return ref != 0 ? std::abs(x / ref - 1) : (x == 0 ? 0.0 : INFINITY); };
   r.unloaded_radius_rel = rel(t.unloaded_radius, f.unloaded_radius);
-  r.no_rel = rel(t.no_media_mean, f.no_media_mean);
-  r.ros_rel = rel(t.ros_media_mean, f.ros_media_mean);
-  r.lambda_rel = rel(t.lambda_a_media_mean, f.lambda_a_media_mean);
-  r.a_rel = rel(t.surrogate.a, f.surrogate.a);
-  r.d_rel = rel(t.surrogate.d, f.surrogate.d);
-  r.s_rel = rel(t.surrogate.b / t.surrogate.c, f.surrogate.b / f.surrogate.c);
-  r.c_rel = rel(t.surrogate.c, f.surrogate.c);
-  r.b_abs = std::abs(t.surrogate.b - f.surrogate.b);
+  r.no_rel = rel(t.media.no_ratio, f.media.no_ratio);
+  r.ros_rel = rel(t.media.ros_ratio, f.media.ros_ratio);
+  r.lambda_rel = rel(t.media.lambda_a, f.media.lambda_a);
+  r.a_rel = rel(t.surrogate.coefficients.a, f.surrogate.coefficients.a);
+  r.d_rel = rel(t.surrogate.coefficients.d, f.surrogate.coefficients.d);
+  r.s_rel = rel(t.surrogate.coefficients.b / t.surrogate.coefficients.c, f.surrogate.coefficients.b / f.surrogate.coefficients.c);
+  r.c_rel = rel(t.surrogate.coefficients.c, f.surrogate.coefficients.c);
+  r.b_abs = std::abs(t.surrogate.coefficients.b - f.surrogate.coefficients.b);
   r.pass = r.area_max_rel <= th.area && r.unloaded_radius_rel <= th.unloaded_radius && r.no_rel <= th.media_mean &&
            r.ros_rel <= th.media_mean && r.lambda_rel <= th.media_mean;
   return r;

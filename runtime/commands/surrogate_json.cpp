@@ -4,7 +4,8 @@
 
 namespace vasotone::commands {
 
-Json eq27_json(const Surrogate& s) {
+Json eq27_json(const Surrogate& law) {
+  const Eq27& s = law.coefficients;
   Json j = Json::object();
   j["a_cm2"] = s.a / units::cm2;
   j["b"] = s.b;

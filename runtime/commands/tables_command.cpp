@@ -194,9 +194,9 @@ Json tables_query_json(const TablesQueryResult& r) {
   j["surrogate"] = lumen_law_json(x.surrogate);
   j["pressure_mmHg"] = Json(r.pressure_mmHg);
   j["area_cm2"] = Json(r.area_cm2);
-  j["no_media_mean_ratio"] = x.no_media_mean;
-  j["ros_media_mean_ratio"] = x.ros_media_mean;
-  j["lambda_a_media_mean"] = x.lambda_a_media_mean;
+  j["no_media_mean_ratio"] = x.media.no_ratio;
+  j["ros_media_mean_ratio"] = x.media.ros_ratio;
+  j["lambda_a_media_mean"] = x.media.lambda_a;
   j["unloaded_radius_mm"] = x.unloaded_radius / units::mm;
   j["fit_rms_cm2"] = x.fit_rms / units::cm2;
   j["sweep_max_pressure_mmHg"] = x.max_pressure / units::mmHg;
@@ -208,14 +208,14 @@ Json tables_query_json(const TablesQueryResult& r) {
 
 std::string tables_query_text(const TablesQueryResult& r) {
   const LocalResponse& x = r.response;
-  const Surrogate& s = x.surrogate;
+  const Eq27& s = x.surrogate.coefficients;
   std::string h = fmt::format("source {} ({})\n", local_source_name(x.source), r.model);
   h += fmt::format("Eq. 27: a = {:.6g} cm^2, b = {:.6g}, c = {:.6g} mmHg, d = {:.6g} cm^2\n  p [mmHg]   A [cm^2]\n",
                    s.a / units::cm2, s.b, s.c / units::mmHg, s.d / units::cm2);
   for (std::size_t k = 0; k < r.pressure_mmHg.size(); ++k)
     h += fmt::format("{:10.2f}{:11.5f}\n", r.pressure_mmHg[k], r.area_cm2[k]);
-  h += fmt::format("media means: NO {:.6f}, ROS {:.6f}, lambda_a {:.6f}; unloaded radius {:.5f} mm\n", x.no_media_mean,
-                   x.ros_media_mean, x.lambda_a_media_mean, x.unloaded_radius / units::mm);
+  h += fmt::format("media means: NO {:.6f}, ROS {:.6f}, lambda_a {:.6f}; unloaded radius {:.5f} mm\n", x.media.no_ratio,
+                   x.media.ros_ratio, x.media.lambda_a, x.unloaded_radius / units::mm);
   return h;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/media_means.h"
 #include "common/surrogate.h"
 #include "runtime/global/periodic.h"
 #include "runtime/local/local_model.h"
@@ -16,7 +17,8 @@ namespace vasotone {
 struct SegmentStep {
   std::string segment;
   double p_mean = 0, pulse_pressure = 0, tawss = 0, r_mean = 0, r_unloaded = 0;
-  double no_endothelial_ratio = 1, no_media_mean_ratio = 1, ros_media_mean_ratio = 1, lambda_a_media_mean = 0;
+  double no_endothelial_ratio = 1;
+  MediaMeans media{1, 1, 0};  // slow.csv no_media_mean_ratio, ros_media_mean_ratio, lambda_a_media_mean
   double R_mean = 0, C_mean = 0;
   Surrogate surrogate;
   LocalSource local_source = LocalSource::Table;  // which model answered the accepted iterate (the table

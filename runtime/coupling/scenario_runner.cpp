@@ -92,7 +92,7 @@ std::string progress_line(const SlowStep& step, int k, int n) {
   // {:>6.1f}: right-aligned like printf's %6.1f also for inf and nan (fmt aligns those left by default)
   return fmt::format(
       "step {}/{}  t = {:>6.1f} min  {:>5.1f} bpm  TAWSS {:.4f} Pa  N_e {:.4f}  lambda_a {:.4f}  ({} iterations, {}{})",
-      k, n, step.t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio, s0.lambda_a_media_mean,
+      k, n, step.t / 60.0, step.heart_rate * 60.0, s0.tawss, s0.no_endothelial_ratio, s0.media.lambda_a,
       step.iterations, any_full ? "full" : "table",
       any_outside ? ", LAW EXTRAPOLATED: pressure outside the sweep" : "");
 }

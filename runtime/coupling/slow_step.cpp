@@ -36,9 +36,7 @@ SegmentStep segment_step(const Network& net, int s, const PeriodicSolution& sol,
   st.C_mean = m.C_mean;
   st.r_unloaded = r.unloaded_radius;
   st.no_endothelial_ratio = N;
-  st.no_media_mean_ratio = r.no_media_mean;
-  st.ros_media_mean_ratio = r.ros_media_mean;
-  st.lambda_a_media_mean = r.lambda_a_media_mean;
+  st.media = r.media;
   st.surrogate = r.surrogate;
   st.local_source = r.source;
   return st;

@@ -186,7 +186,8 @@ const Surrogate& Network::surrogate(int segment) const {
 }
 
 void Network::set_surrogate(int segment, const Surrogate& s) {
-  if (!(s.c > 0) || !std::isfinite(s.a) || !std::isfinite(s.b) || !std::isfinite(s.d))
+  const Eq27& k = s.coefficients;
+  if (!(k.c > 0) || !std::isfinite(k.a) || !std::isfinite(k.b) || !std::isfinite(k.d))
     throw InputError("segment '" + names_[segment] + "': surrogate needs finite a, b, d and c > 0");
   // A(p) is monotone between the ends of its range: a law whose lumen area is not positive and finite there would
   // give a NaN radius and TAWSS (a crafted or overflowing table), never a result.

@@ -86,8 +86,7 @@ LocalResponse CompositeLocalModel::advance(const ChemistryState& start, const Lo
     end->no_ratio = q.no_ratio;
     end->mean_pressure = q.mean_pressure;
     end->pathology = q.pathology;
-    end->no_media_mean = step.response.no_media_mean;
-    end->ros_media_mean = step.response.ros_media_mean;
+    end->media = step.response.media;
     end->data = std::move(step.state);
   }
   return step.response;
@@ -150,8 +149,8 @@ HandOverPolicy::SteadyComparison CompositeLocalModel::compare_with_table(const C
   if (!c.has_field) return c;
   const TableInterpolator& T = table_.interpolator();
   c.departure = T.departure_from_steady(v, s.mean_pressure, c.lambda_a, s.no_ratio, nullptr);
-  const double n_m = T.no_ratio_for_media_mean(v, s.mean_pressure, s.no_media_mean);
-  c.ros_mismatch = std::abs(s.ros_media_mean - T.evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean));
+  const double n_m = T.no_ratio_for_media_mean(v, s.mean_pressure, s.media.no_ratio);
+  c.ros_mismatch = std::abs(s.media.ros_ratio - T.evaluate(v, s.mean_pressure, n_m, TableInterpolator::RosMean));
   return c;
 }
 

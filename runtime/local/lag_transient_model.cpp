@@ -32,7 +32,7 @@ std::vector<double> LagTransientModel::rest_state(int v, const LocalQuery& q) co
 
 std::vector<double> LagTransientModel::state_for(const ChemistryState& other, int v, const LocalQuery& q) const {
   LocalQuery at = q;
-  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean);
+  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.media.no_ratio);
   return rest_state(v, at);
 }
 
@@ -70,7 +70,7 @@ TransientStep LagTransientModel::advance(const std::vector<double>& state, doubl
     out.response.surrogate = m.surrogate;
     out.response.unloaded_radius = m.unloaded_radius;
     out.response.fit_rms = m.fit_rms;
-    out.response.lambda_a_media_mean = lambda_mean;
+    out.response.media.lambda_a = lambda_mean;
   }
   out.state.assign(x.begin(), x.end());
   return out;

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "common/media_means.h"
 #include "common/parameters.h"
 #include "common/surrogate.h"
 
@@ -58,9 +59,7 @@ inline const char* local_source_name(LocalSource s) { return s == LocalSource::T
 
 struct LocalResponse {
   Surrogate surrogate;               // Eq. 27, SI (a, d in m^2, c in Pa)
-  double no_media_mean = 1.0;        // area-weighted mean over the healthy media of C_NO / C_NO^b
-  double ros_media_mean = 1.0;       // same for C_ROS / C_ROS^b
-  double lambda_a_media_mean = 0.75; // same for the SMC active stretch lambda_a (Eq. 25)
+  MediaMeans media;                  // over the healthy media: NO, ROS, lambda_a (common/media_means.h)
   double unloaded_radius = 0.0;      // sqrt(A(0) / pi) with A(0) the FE lumen area at p = 0, m
   double max_pressure = 0.0;         // upper end of the sweep: A(p) above it is an extrapolation, Pa
   double fit_rms = 0.0;              // rms of the Eq. 27 fit to the sweep points, m^2 (interpolated for tables)
@@ -78,8 +77,7 @@ struct ChemistryState {
   double no_ratio = 1.0;            // endothelial N at the end of the last step
   double mean_pressure = 0.0;       // p_mean of the last step, Pa
   Pathology pathology = Pathology::Healthy;
-  double no_media_mean = 1.0;       // summaries of the state (same definitions as LocalResponse)
-  double ros_media_mean = 1.0;
+  MediaMeans media;                 // summaries of the state (as LocalResponse; lambda_a not read)
   std::vector<double> data;         // implementation-defined (which model made it: LocalModel::owns)
 };
 

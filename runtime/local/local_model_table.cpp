@@ -117,8 +117,8 @@ ChemistryState TableSteadyModel::steady_state(int v, const LocalQuery& q) const 
   s.pathology = q.pathology;
   double out[TableInterpolator::kQuantities];
   interp_->evaluate(v, q.mean_pressure, q.no_ratio, out);
-  s.no_media_mean = out[TableInterpolator::NoMean];
-  s.ros_media_mean = out[TableInterpolator::RosMean];
+  s.media.no_ratio = out[TableInterpolator::NoMean];
+  s.media.ros_ratio = out[TableInterpolator::RosMean];
   return s;
 }
 

@@ -206,7 +206,7 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
     return pack(s);
   }
   LocalQuery at = q;
-  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean);
+  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.media.no_ratio);
   return rest_state(v, at);
 }
 
@@ -252,9 +252,9 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
     out.response.surrogate =
         make_area_law(out.response.surrogate, T.sweep_pressures(), A, SurrogateLaw::Pchip, "reduced transient model");
   out.response.unloaded_radius = std::sqrt(std::max(0.0, a.values[0]) / units::pi);
-  out.response.no_media_mean = P->chem->media_no_ratio(s);
-  out.response.ros_media_mean = P->chem->media_ros_ratio(s);
-  out.response.lambda_a_media_mean = m_end;
+  out.response.media.no_ratio = P->chem->media_no_ratio(s);
+  out.response.media.ros_ratio = P->chem->media_ros_ratio(s);
+  out.response.media.lambda_a = m_end;
   out.response.source = LocalSource::Table;
   out.outside_envelope = !a.inside;
   if (with_indicator) out.indicator = a.inside ? 0.0 : std::numeric_limits<double>::infinity();

@@ -37,9 +37,9 @@ TableInterpolator::TableInterpolator(const table::TableData& t)
                                        f[1],
                                        f[2],
                                        f[3],
-                                       P.no_media_mean,
-                                       P.ros_media_mean,
-                                       P.lambda_a_media_mean,
+                                       P.media.no_ratio,
+                                       P.media.ros_ratio,
+                                       P.media.lambda_a,
                                        std::sqrt(std::max(P.unloaded_area, 0.0) / units::pi),
                                        P.fit_rms};
         for (int k = 0; k < kQuantities; ++k) values_[v][(std::size_t(k) * np + jp) * nn + jn] = q[k];
@@ -276,9 +276,9 @@ LocalResponse TableInterpolator::response(int v, double p_mean, double N, bool p
   r.surrogate.p_lo = sweep_p_.empty() ? 0.0 : sweep_p_.front();
   r.surrogate.p_hi = p_max_;
   if (pchip_law) r.surrogate.pchip = PchipArea::make(sweep_p_, sweep_areas(v, p_mean, N), "table sweep areas");
-  r.no_media_mean = q[NoMean];
-  r.ros_media_mean = q[RosMean];
-  r.lambda_a_media_mean = q[LambdaMean];
+  r.media.no_ratio = q[NoMean];
+  r.media.ros_ratio = q[RosMean];
+  r.media.lambda_a = q[LambdaMean];
   r.unloaded_radius = q[UnloadedRadius];
   r.fit_rms = q[FitRms];
   r.max_pressure = p_max_;

@@ -15,25 +15,26 @@
 
 namespace vasotone {
 
-// One slow-step column: its key (with its unit), the unit as output expressions print it, the factor from SI.
+// One slow-step column: its key (with its unit), the unit as output expressions print it, the factor from SI, and
+// the SI value of a segment's step.
 struct SlowColumn {
   const char* key;
   const char* unit;
   double scale;  // SI -> the key's unit
-  double SegmentStep::*field;
+  double (*value)(const SegmentStep&);
 };
 inline constexpr SlowColumn kSlowColumns[] = {
-    {"p_mean_mmHg", "mmHg", 1 / units::mmHg, &SegmentStep::p_mean},
-    {"pulse_pressure_mmHg", "mmHg", 1 / units::mmHg, &SegmentStep::pulse_pressure},
-    {"tawss_Pa", "Pa", 1.0, &SegmentStep::tawss},
-    {"r_mean_mm", "mm", 1 / units::mm, &SegmentStep::r_mean},
-    {"r_unloaded_mm", "mm", 1 / units::mm, &SegmentStep::r_unloaded},
-    {"no_endothelial_ratio", "1", 1.0, &SegmentStep::no_endothelial_ratio},
-    {"no_media_mean_ratio", "1", 1.0, &SegmentStep::no_media_mean_ratio},
-    {"ros_media_mean_ratio", "1", 1.0, &SegmentStep::ros_media_mean_ratio},
-    {"lambda_a_media_mean", "1", 1.0, &SegmentStep::lambda_a_media_mean},
-    {"R_mmHg_s_per_mL", "mmHg s/mL", 1 / units::mmHg_s_per_mL, &SegmentStep::R_mean},
-    {"C_mL_per_mmHg", "mL/mmHg", 1 / units::mL_per_mmHg, &SegmentStep::C_mean},
+    {"p_mean_mmHg", "mmHg", 1 / units::mmHg, [](const SegmentStep& s) { return s.p_mean; }},
+    {"pulse_pressure_mmHg", "mmHg", 1 / units::mmHg, [](const SegmentStep& s) { return s.pulse_pressure; }},
+    {"tawss_Pa", "Pa", 1.0, [](const SegmentStep& s) { return s.tawss; }},
+    {"r_mean_mm", "mm", 1 / units::mm, [](const SegmentStep& s) { return s.r_mean; }},
+    {"r_unloaded_mm", "mm", 1 / units::mm, [](const SegmentStep& s) { return s.r_unloaded; }},
+    {"no_endothelial_ratio", "1", 1.0, [](const SegmentStep& s) { return s.no_endothelial_ratio; }},
+    {"no_media_mean_ratio", "1", 1.0, [](const SegmentStep& s) { return s.media.no_ratio; }},
+    {"ros_media_mean_ratio", "1", 1.0, [](const SegmentStep& s) { return s.media.ros_ratio; }},
+    {"lambda_a_media_mean", "1", 1.0, [](const SegmentStep& s) { return s.media.lambda_a; }},
+    {"R_mmHg_s_per_mL", "mmHg s/mL", 1 / units::mmHg_s_per_mL, [](const SegmentStep& s) { return s.R_mean; }},
+    {"C_mL_per_mmHg", "mL/mmHg", 1 / units::mL_per_mmHg, [](const SegmentStep& s) { return s.C_mean; }},
 };
 
 // One waveform column: its key and the SI value of one unit of it (the samples are divided by it).

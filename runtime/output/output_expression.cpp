@@ -18,13 +18,13 @@ struct Column {
   const char* name;
   const char* unit;
   double scale;                // SI -> column unit
-  double SegmentStep::*field;  // nullptr: heart_rate of the step
+  double (*value)(const SegmentStep&);  // nullptr: heart_rate of the step
 };
 // The slow.csv columns (runtime/output/columns.h) and the heart rate.
 const std::vector<Column>& columns() {
   static const std::vector<Column> all = [] {
     std::vector<Column> v;
-    for (const SlowColumn& c : kSlowColumns) v.push_back({c.key, c.unit, c.scale, c.field});
+    for (const SlowColumn& c : kSlowColumns) v.push_back({c.key, c.unit, c.scale, c.value});
     v.push_back({"heart_rate_bpm", "bpm", 1 / units::bpm, nullptr});
     return v;
   }();
@@ -212,9 +212,9 @@ int segment_index(const ScenarioResult& r, const std::string& name) {
 double series_value(const ScenarioResult& r, const Node& n, std::size_t k, int seg) {
   const Column& c = columns()[n.column];
   const SlowStep& s = r.steps[k];
-  if (!c.field) return s.heart_rate * c.scale;
+  if (!c.value) return s.heart_rate * c.scale;
   if (seg >= static_cast<int>(s.segments.size())) throw SolverError("output: step without segment data");
-  return s.segments[static_cast<std::size_t>(seg)].*(c.field) * c.scale;
+  return c.value(s.segments[static_cast<std::size_t>(seg)]) * c.scale;
 }
 
 double aggregate(const ScenarioResult& r, const Node& n) {

@@ -80,7 +80,7 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
     js["t_min"] = s.t / units::minute;
     js["heart_rate_bpm"] = s.heart_rate / units::bpm;
     const SegmentStep& a = s.segments.empty() ? SegmentStep{} : s.segments.front();
-    for (const auto& c : kSlowColumns) js[c.key] = a.*(c.field) * c.scale;
+    for (const auto& c : kSlowColumns) js[c.key] = c.value(a) * c.scale;
     js["iterations"] = s.iterations;
     js["converged"] = s.converged;
     js["local_model"] = local_source_name(a.local_source);
@@ -90,7 +90,7 @@ Json scenario_json(const ScenarioResult& r, const Parameters& p) {
       Json segs = Json::object();
       for (const auto& seg : s.segments) {
         Json o = Json::object();
-        for (const auto& c : kSlowColumns) o[c.key] = seg.*(c.field) * c.scale;
+        for (const auto& c : kSlowColumns) o[c.key] = c.value(seg) * c.scale;
         o["local_model"] = local_source_name(seg.local_source);
         o["out_of_range"] = seg.out_of_range;
         segs[seg.segment] = o;
@@ -123,7 +123,7 @@ std::string csv_row(const ScenarioResult& r, const SlowStep& s) {
   for (std::size_t i = 0; i < r.active.size(); ++i)
     for (const auto& c : kSlowColumns) {
       f << ",";
-      if (i < s.segments.size()) f << s.segments[i].*(c.field) * c.scale;
+      if (i < s.segments.size()) f << c.value(s.segments[i]) * c.scale;
     }
   f << "\n";
   return f.str();
@@ -155,20 +155,20 @@ std::vector<SlowSeries> slow_series(const ScenarioResult& r) {
   const struct {
     const char* key;
     double scale;
-    double Surrogate::*field;
-  } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Surrogate::a},
-              {"surrogate_b", 1.0, &Surrogate::b},
-              {"surrogate_c_mmHg", 1 / units::mmHg, &Surrogate::c},
-              {"surrogate_d_cm2", 1 / units::cm2, &Surrogate::d}};
+    double Eq27::*field;
+  } coef[] = {{"surrogate_a_cm2", 1 / units::cm2, &Eq27::a},
+              {"surrogate_b", 1.0, &Eq27::b},
+              {"surrogate_c_mmHg", 1 / units::mmHg, &Eq27::c},
+              {"surrogate_d_cm2", 1 / units::cm2, &Eq27::d}};
   for (std::size_t i = 0; i < r.active.size(); ++i) {
     const std::string& g = r.active[i];
     for (const auto& c : kSlowColumns)
       out.push_back({g, c.key, [i, c](const SlowStep& s) {
-                       return i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN;
+                       return i < s.segments.size() ? c.value(s.segments[i]) * c.scale : NAN;
                      }});
     for (const auto& c : coef)
       out.push_back({g, c.key, [i, c](const SlowStep& s) {
-                       return i < s.segments.size() ? s.segments[i].surrogate.*(c.field) * c.scale : NAN;
+                       return i < s.segments.size() ? s.segments[i].surrogate.coefficients.*(c.field) * c.scale : NAN;
                      }});
     // 1 where the segment's beat pressure left its law's range (the law extrapolated: surrogate.out_of_range).
     out.push_back({g, "out_of_range", [i](const SlowStep& s) {

@@ -128,7 +128,7 @@ void check_steady(const Check& c, const table::TableData& t, const ReducedVarian
       const std::size_t k = static_cast<std::size_t>(jp) * nN + jn;
       const double N = G.no_ratio[static_cast<std::size_t>(jn)];
       const double reduced = 1.0 + r.basis.media_no.dot(r.steady[k].head(ru)) + (N - 1.0) * r.basis.media_no_lift;
-      const double tab = t.points[static_cast<std::size_t>(G.index(r.variant, jp, jn))].no_media_mean;
+      const double tab = t.points[static_cast<std::size_t>(G.index(r.variant, jp, jn))].media.no_ratio;
       const double err = std::abs(reduced - tab) / std::max(1e-3, std::abs(tab));
       if (!(err <= worst)) worst = err, at = G.index(r.variant, jp, jn);
     }

@@ -143,9 +143,9 @@ TEST_CASE("global --json: every number parses back to the bits of the same solve
   expected["/physical_beats"] = p.integration.physical_beats;
   expected["/heart_rate_bpm"] = 60.0 / sol.period;
   expected["/steps"] = static_cast<double>(sol.steps);
-  expected["/surrogate/a_cm2"] = law.a / units::cm2;
-  expected["/surrogate/b"] = law.b;
-  expected["/surrogate/c_mmHg"] = law.c / units::mmHg;
-  expected["/surrogate/d_cm2"] = law.d / units::cm2;
+  expected["/surrogate/a_cm2"] = law.coefficients.a / units::cm2;
+  expected["/surrogate/b"] = law.coefficients.b;
+  expected["/surrogate/c_mmHg"] = law.coefficients.c / units::mmHg;
+  expected["/surrogate/d_cm2"] = law.coefficients.d / units::cm2;
   require_round_trip(printed, expected, {"/seconds"});
 }

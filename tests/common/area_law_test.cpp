@@ -128,7 +128,7 @@ TEST_CASE("make_area_law: Eq. 27 is kept and the range is the sweep's whichever 
   CHECK(e.area(123.0) == fit.area(123.0));
   const Surrogate q = make_area_law(fit, w.p, w.A, SurrogateLaw::Pchip, "t");
   REQUIRE(q.pchip);
-  CHECK(q.a == fit.a);
+  CHECK(q.coefficients.a == fit.coefficients.a);
   CHECK(q.area(w.p[3]) == Approx(w.A[3]).epsilon(1e-14));
   double A, dA;
   q.area_and_slope(w.p[3] + 10.0, A, dA);

@@ -78,7 +78,7 @@ TEST_CASE("Surrogate: its Eq. 27 law is the Eq27 coefficients' unless a PCHIP la
   const Eq27 e = Eq27::table4_basal();
   const Surrogate s(e);
   CHECK(std::string(s.law_name()) == "eq27");
-  CHECK(s.coefficients().to_array() == e.to_array());
+  CHECK(s.coefficients.to_array() == e.to_array());
   for (double p : {0.0, 100 * units::mmHg}) {
     CHECK(s.area(p) == e.area(p));
     CHECK(s.darea_dp(p) == e.darea_dp(p));

@@ -41,7 +41,7 @@ TEST_CASE("commands: global, the reported segment and the surrogate of the resul
   CHECK(r.active[static_cast<std::size_t>(r.report)]);
   const std::string j = commands::global_json(r).dump(2);
   CHECK(vasotone_test::has_value(j, "segment", nlohmann::json(r.segments[static_cast<std::size_t>(r.report)]).dump()));
-  CHECK(r.law.c / units::mmHg == Approx(73.509));
+  CHECK(r.law.coefficients.c / units::mmHg == Approx(73.509));
   CHECK(commands::global_text(r).find("segment '" + r.segments[static_cast<std::size_t>(r.report)] + "': TAWSS") == 0);
   o.surrogate = "1,2,3";
   CHECK_THROWS_WITH(commands::run_global(o), Catch::Contains("--surrogate"));
@@ -95,7 +95,7 @@ TEST_CASE("commands: run, the header says full FE when the table is not used", "
       auto response = [](double media_no) {
         LocalResponse r;
         r.surrogate = Surrogate::table4_basal();
-        r.no_media_mean = media_no;
+        r.media.no_ratio = media_no;
         r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
         return r;
       };

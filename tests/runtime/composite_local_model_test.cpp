@@ -144,7 +144,7 @@ struct SetIndicator final : TransientModel {
   bool owns(const ChemistryState& s) const override { return !is_full_state(s) && s.data.size() == 1; }
   std::vector<double> rest_state(int, const LocalQuery& q) const override { return {q.no_ratio}; }
   std::vector<double> state_for(const ChemistryState& o, int, const LocalQuery&) const override {
-    return {o.no_media_mean};
+    return {o.media.no_ratio};
   }
   double steady_no_ratio(const ChemistryState& s, int) const override { return s.data.at(0); }
   TransientStep advance(const std::vector<double>&, double, int, const LocalQuery& q, double,
@@ -152,7 +152,7 @@ struct SetIndicator final : TransientModel {
     ++c->transient_steps;
     TransientStep t;
     t.response.surrogate = Surrogate::table4_basal();
-    t.response.no_media_mean = q.no_ratio;
+    t.response.media.no_ratio = q.no_ratio;
     t.response.source = LocalSource::Table;
     t.state = {q.no_ratio};
     t.indicator = with_indicator ? c->indicator : 0.0;
@@ -172,8 +172,8 @@ struct FakeFull final : LocalModel {
   ChemistryState steady_state(const LocalQuery& q) override {
     c->full_starts.push_back(q.no_ratio);
     ChemistryState s = full_state(q.no_ratio, {0.8});
-    s.no_media_mean = 1.0;
-    s.ros_media_mean = c->full_ros;
+    s.media.no_ratio = 1.0;
+    s.media.ros_ratio = c->full_ros;
     return s;
   }
   LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double, ChemistryState* end) override {
@@ -182,8 +182,8 @@ struct FakeFull final : LocalModel {
       // The field moves by 0.02 per step: the stopped-field rule does not apply.
       const std::vector<double> field = field_of(start);
       *end = full_state(q.no_ratio, {field.empty() ? 0.8 : field[0] + 0.02});
-      end->no_media_mean = 1.0;  // the table's N = 1: its ROS there is 1 (SyntheticTruth)
-      end->ros_media_mean = c->full_ros;
+      end->media.no_ratio = 1.0;  // the table's N = 1: its ROS there is 1 (SyntheticTruth)
+      end->media.ros_ratio = c->full_ros;
     }
     return steady(q);
   }
@@ -257,7 +257,7 @@ TEST_CASE("Composite model: switch in after the fixed point, stay with the trans
   const auto estimate = m->advance_estimate(s2, {1.3, pm, Pathology::Healthy}, dt);
   REQUIRE(estimate.has_value());
   CHECK(estimate->source == LocalSource::Table);
-  CHECK(estimate->no_media_mean == 1.3);
+  CHECK(estimate->media.no_ratio == 1.3);
   CHECK(F.control.transient_steps == steps_before + 1);
   F.control.full_ros = 1.0;  // from now on the full model's states sit on the table's steady ROS
   ChemistryState s3;

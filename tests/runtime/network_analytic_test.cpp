@@ -318,11 +318,11 @@ TEST_CASE("network: a lumen law that is not positive and finite over its range i
   Network net(p);
   const int s = net.active_segments().front();
   Surrogate negative = Surrogate::table4_basal();
-  negative.d = -2 * negative.a;  // A(0) = a / (1 + e^b) + d < 0
+  negative.coefficients.d = -2 * negative.coefficients.a;  // A(0) = a / (1 + e^b) + d < 0
   CHECK_THROWS_WITH(net.set_surrogate(s, negative), Catch::Contains("at 0.000000 mmHg is not positive"));
   Surrogate huge = Surrogate::table4_basal();
-  huge.a = huge.d = 1.7e308;  // a / (1 + e^b) + d = 1.5 a > DBL_MAX
-  huge.b = 1e-3;
+  huge.coefficients.a = huge.coefficients.d = 1.7e308;  // a / (1 + e^b) + d = 1.5 a > DBL_MAX
+  huge.coefficients.b = 1e-3;
   CHECK_THROWS_WITH(net.set_surrogate(s, huge), Catch::Contains("is not finite"));
   Surrogate ranged = Surrogate::table4_basal();
   ranged.p_hi = 400 * units::mmHg;  // within its range the basal law is positive and finite: accepted

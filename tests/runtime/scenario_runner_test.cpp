@@ -34,9 +34,9 @@ std::unique_ptr<vasotone_test::StandInLocal> stand_in(const Parameters& p, doubl
     LocalResponse r;
     const double la = active_stretch(p, media_no * p.chemistry.no_basal_concentration);
     r.surrogate = Surrogate::table4_basal();
-    r.surrogate.a *= std::pow(la / p.tone.lambda_basal, gain);
-    r.no_media_mean = media_no;
-    r.lambda_a_media_mean = la;
+    r.surrogate.coefficients.a *= std::pow(la / p.tone.lambda_basal, gain);
+    r.media.no_ratio = media_no;
+    r.media.lambda_a = la;
     r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
     return r;
   };
@@ -108,7 +108,7 @@ TEST_CASE("scenario: the basal state is an exact equilibrium of the coupled mode
     // the later ones', from the warm start, differ within integration.periodic_tolerance: 1.2e-8 in lambda_a).
     REQUIRE(a.tawss == Approx(r.tau_b).epsilon(1e-7));
     REQUIRE(a.no_endothelial_ratio == Approx(1.0).epsilon(1e-7));
-    REQUIRE(a.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-7));
+    REQUIRE(a.media.lambda_a == Approx(p.tone.lambda_basal).epsilon(1e-7));
     REQUIRE(s.iterations <= 1);
   }
 }
@@ -388,8 +388,8 @@ class SwitchingLocal final : public LocalModel {
     answered_[on_b_ ? 1 : 0] = true;
     if (!on_b_) return a_->advance(start, q, dt, end);
     LocalResponse r = b_->advance(start, q, dt, end);
-    r.surrogate.a *= 1.05;
-    r.surrogate.d *= 1.05;
+    r.surrogate.coefficients.a *= 1.05;
+    r.surrogate.coefficients.d *= 1.05;
     r.source = LocalSource::Full;
     return r;
   }

@@ -49,7 +49,7 @@ LocalModelFactory artery_stand_in_full() {
     auto response = [](double media_no) {
       LocalResponse r;
       r.surrogate = Surrogate::table4_basal();
-      r.no_media_mean = media_no;
+      r.media.no_ratio = media_no;
       r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
       r.source = LocalSource::Full;  // stands in for the full FE model
       return r;

@@ -29,9 +29,9 @@ std::unique_ptr<vasotone_test::StandInLocal> stand_in(const Parameters& p) {
     LocalResponse r;
     const double la = active_stretch(p, media_no * p.chemistry.no_basal_concentration);
     r.surrogate = Surrogate::table4_basal();
-    r.surrogate.a *= std::pow(la / p.tone.lambda_basal, 2.0);
-    r.no_media_mean = media_no;
-    r.lambda_a_media_mean = la;
+    r.surrogate.coefficients.a *= std::pow(la / p.tone.lambda_basal, 2.0);
+    r.media.no_ratio = media_no;
+    r.media.lambda_a = la;
     return r;
   };
   return std::make_unique<vasotone_test::StandInLocal>(response, kTauC);
@@ -106,7 +106,7 @@ TEST_CASE("slow step: solve() commits nothing, commit() carries the accepted eva
   CHECK(r0.converged);
   slow.commit(std::move(e0), {false}, r0);
   REQUIRE(r0.segments.size() == 1);
-  const double m0 = slow.carried().chemistry.front().no_media_mean;
+  const double m0 = slow.carried().chemistry.front().media.no_ratio;
   CHECK(m0 == Approx(1.0).epsilon(1e-8));
   // Step 1 at twice the heart rate, solved twice: the same answer, the carried state untouched in between.
   SlowStep r1, r1_again;
@@ -114,7 +114,7 @@ TEST_CASE("slow step: solve() commits nothing, commit() carries the accepted eva
   const std::vector<double> carried_tawss = slow.carried().tawss;
   const SlowStepSolver::Evaluation b = slow.solve(1, 120.0, doubled, r1_again);
   CHECK(slow.carried().tawss == carried_tawss);
-  CHECK(slow.carried().chemistry.front().no_media_mean == m0);
+  CHECK(slow.carried().chemistry.front().media.no_ratio == m0);
   CHECK(a.tawss == b.tawss);
   CHECK(r1.iterations == r1_again.iterations);
   CHECK(r1.iterations >= 1);
@@ -123,11 +123,11 @@ TEST_CASE("slow step: solve() commits nothing, commit() carries the accepted eva
   CHECK(tau > 1.005 * tau_b);  // more flow, partly compensated by the dilation
   CHECK(slow.no_ratio(0, a.global.segments[S.segment].tawss) == Approx(N).margin(1e-5));
   const double m1 = m0 + (1.0 - std::exp(-120.0 / kTauC)) * (N - m0);
-  CHECK(a.end_state.front().no_media_mean == Approx(m1).epsilon(1e-12));
+  CHECK(a.end_state.front().media.no_ratio == Approx(m1).epsilon(1e-12));
   const Eigen::VectorXd y_accepted = a.global.y_start;
   slow.commit(b, {true}, r1);
   CHECK(slow.carried().tawss == a.tawss);
-  CHECK(slow.carried().chemistry.front().no_media_mean == Approx(m1).epsilon(1e-12));
+  CHECK(slow.carried().chemistry.front().media.no_ratio == Approx(m1).epsilon(1e-12));
   CHECK(slow.carried().y_warm == y_accepted);
   CHECK(slow.carried().p_mean.front() == a.global.segments[S.segment].p_mean);
   REQUIRE(r1.segments.size() == 1);

@@ -169,7 +169,7 @@ TEST_CASE("Table PCHIP lumen law: the sweep areas, exact at grid points, third o
       CHECK(r.surrogate.p_hi == sweep.back());
       for (int k = 0; k < 3; ++k) CHECK(r.surrogate.area(sweep[k]) == Approx(T.sweep_area(N, pm[jp], k)).epsilon(1e-13));
       // The Eq. 27 coefficients are the same whichever law runs.
-      CHECK(r.surrogate.a == Approx(T.a(N, pm[jp])).epsilon(1e-13));
+      CHECK(r.surrogate.coefficients.a == Approx(T.a(N, pm[jp])).epsilon(1e-13));
     }
   // Between N nodes: third order (the same PCHIP in N as every tabulated quantity).
   std::vector<double> e;

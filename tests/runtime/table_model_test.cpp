@@ -35,7 +35,7 @@ struct FakeFull final : LocalModel {
     ++*calls;
     ChemistryState s;
     s.no_ratio = q.no_ratio;
-    s.no_media_mean = 1.0;
+    s.media.no_ratio = 1.0;
     s.data = {kFullTag};
     return s;
   }
@@ -79,11 +79,11 @@ TEST_CASE("Table model: steady responses equal the tabulated truth at nodes, sou
   for (double N : {0.5, 1.0, 2.0}) {
     const LocalResponse r = m->steady({N, kP[1], Pathology::Healthy});
     CHECK(r.source == LocalSource::Table);
-    CHECK(r.surrogate.a == Approx(T.a(N, kP[1])).epsilon(1e-12));
-    CHECK(r.surrogate.b == Approx(T.b(N, kP[1])).epsilon(1e-12));
-    CHECK(r.surrogate.c == Approx(T.b(N, kP[1]) / T.s(N, kP[1])).epsilon(1e-12));
-    CHECK(r.surrogate.d == Approx(T.d(N, kP[1])).epsilon(1e-12));
-    CHECK(r.no_media_mean == Approx(T.no_mean(N, kP[1])).epsilon(1e-12));
+    CHECK(r.surrogate.coefficients.a == Approx(T.a(N, kP[1])).epsilon(1e-12));
+    CHECK(r.surrogate.coefficients.b == Approx(T.b(N, kP[1])).epsilon(1e-12));
+    CHECK(r.surrogate.coefficients.c == Approx(T.b(N, kP[1]) / T.s(N, kP[1])).epsilon(1e-12));
+    CHECK(r.surrogate.coefficients.d == Approx(T.d(N, kP[1])).epsilon(1e-12));
+    CHECK(r.media.no_ratio == Approx(T.no_mean(N, kP[1])).epsilon(1e-12));
     CHECK(r.unloaded_radius == Approx(std::sqrt(T.unloaded_area(N, 0) / units::pi)).epsilon(1e-12));
     CHECK(r.max_pressure == Approx(250 * units::mmHg));
   }
@@ -99,7 +99,7 @@ TEST_CASE("Table model: the lag filter relaxes to the steady state with the fitt
   // Constant N from the steady state: nothing moves.
   ChemistryState e;
   LocalResponse r = m->advance(s, {1.0, p, Pathology::Healthy}, 60.0, &e);
-  CHECK(r.surrogate.a == Approx(m->steady({1.0, p, Pathology::Healthy}).surrogate.a).epsilon(1e-14));
+  CHECK(r.surrogate.coefficients.a == Approx(m->steady({1.0, p, Pathology::Healthy}).surrogate.coefficients.a).epsilon(1e-14));
   // Step to N = 2 held (ramp over a tiny first step): N_eff follows 1 + sum w_k (1 - exp(-r_k t)).
   const auto& rates = table::transient_rates();
   const auto w = weights();
@@ -113,7 +113,7 @@ TEST_CASE("Table model: the lag filter relaxes to the steady state with the fitt
     double n_eff = 1.0;
     for (int j = 0; j < table::kTransientRates; ++j) n_eff += w[j] * (1.0 - std::exp(-rates[j] * t));
     const LocalResponse expect = m->steady({n_eff, p, Pathology::Healthy});
-    CHECK(r.surrogate.a == Approx(expect.surrogate.a).epsilon(1e-12));
+    CHECK(r.surrogate.coefficients.a == Approx(expect.surrogate.coefficients.a).epsilon(1e-12));
     CHECK(next.data.size() == static_cast<std::size_t>(table::kTransientRates));  // the lag model's state
     cur = next;
   }

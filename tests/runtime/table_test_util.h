@@ -71,9 +71,9 @@ inline table::TableData synthetic_table(const std::vector<double>& no_ratio, con
     const double b = T.b(N, pm);
     P.fit = {T.a(N, pm), b, b / T.s(N, pm), T.d(N, pm)};
     P.sweep_area = {T.sweep_area(N, pm, 0), T.sweep_area(N, pm, 1), T.sweep_area(N, pm, 2)};
-    P.no_media_mean = T.no_mean(N, pm);
-    P.ros_media_mean = T.ros_mean(N, pm);
-    P.lambda_a_media_mean = T.lambda_mean(N, pm);
+    P.media.no_ratio = T.no_mean(N, pm);
+    P.media.ros_ratio = T.ros_mean(N, pm);
+    P.media.lambda_a = T.lambda_mean(N, pm);
     P.unloaded_area = T.unloaded_area(N, pm);
     P.fit_rms = 1e-8;
     if (!w.empty() && t.grid.no_of(i) == j1) {

@@ -110,8 +110,8 @@ TEST_CASE("TOML network on the elements: f(y) and df/dy against the hand formula
   Network net(p);
   REQUIRE(net.num_states() == 3);
   Surrogate stiff = Surrogate::table4_basal();
-  stiff.a *= 0.6;
-  stiff.c *= 1.3;
+  stiff.coefficients.a *= 0.6;
+  stiff.coefficients.c *= 1.3;
   net.set_surrogate(net.segment_index("b"), Surrogate::table4_basal());
   net.set_surrogate(net.segment_index("c"), pchip_law(stiff));
   const HandNetwork h = hand(p, net);
@@ -214,11 +214,11 @@ TEST_CASE("TOML network on the elements: a copy holds its own laws", "[network][
   net.set_surrogate(c, Surrogate::table4_basal());
   Network copy = net;
   Surrogate other = Surrogate::table4_basal();
-  other.a *= 1.5;
+  other.coefficients.a *= 1.5;
   copy.set_surrogate(b, other);
-  REQUIRE(net.surrogate(b).a == Surrogate::table4_basal().a);
-  REQUIRE(copy.surrogate(b).a == other.a);
-  REQUIRE(copy.surrogate(c).a == net.surrogate(c).a);
+  REQUIRE(net.surrogate(b).coefficients.a == Surrogate::table4_basal().coefficients.a);
+  REQUIRE(copy.surrogate(b).coefficients.a == other.coefficients.a);
+  REQUIRE(copy.surrogate(c).coefficients.a == net.surrogate(c).coefficients.a);
   const Eigen::VectorXd y = Eigen::Vector3d(100, 90, 45) * units::mmHg;
   Eigen::VectorXd f0, f1;
   net.rhs(1e-4, y, f0);

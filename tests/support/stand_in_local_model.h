@@ -21,16 +21,16 @@ class StandInLocal : public vasotone::LocalModel {
   vasotone::ChemistryState steady_state(const vasotone::LocalQuery& q) override {
     vasotone::ChemistryState s;
     s.no_ratio = q.no_ratio;
-    s.no_media_mean = q.no_ratio;
+    s.media.no_ratio = q.no_ratio;
     return s;
   }
   vasotone::LocalResponse advance(const vasotone::ChemistryState& start, const vasotone::LocalQuery& q, double dt,
                                   vasotone::ChemistryState* end) override {
-    const double m = start.no_media_mean + (1.0 - std::exp(-dt / tau_c_)) * (q.no_ratio - start.no_media_mean);
+    const double m = start.media.no_ratio + (1.0 - std::exp(-dt / tau_c_)) * (q.no_ratio - start.media.no_ratio);
     if (end) {
       *end = start;
       end->no_ratio = q.no_ratio;
-      end->no_media_mean = m;
+      end->media.no_ratio = m;
     }
     return response_(m);
   }

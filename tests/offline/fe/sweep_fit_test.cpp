@@ -59,13 +59,13 @@ TEST_CASE("Eq. 27 fit recovers Table 4's well-posed rows from exact samples", "[
     const Surrogate s = Surrogate::from_paper_units(r[0], r[1], r[2], r[3]);
     const auto p = sweep_pressures();
     const SurrogateFit f = fit_surrogate(p, sample(s, p));
-    INFO("row a=" << r[0] << " fitted a=" << f.surrogate.a / units::cm2 << " b=" << f.surrogate.b
-                  << " c=" << f.surrogate.c / units::mmHg << " d=" << f.surrogate.d / units::cm2);
+    INFO("row a=" << r[0] << " fitted a=" << f.surrogate.coefficients.a / units::cm2 << " b=" << f.surrogate.coefficients.b
+                  << " c=" << f.surrogate.coefficients.c / units::mmHg << " d=" << f.surrogate.coefficients.d / units::cm2);
     CHECK(f.rms < 1e-9 * units::cm2);
-    CHECK(f.surrogate.a == Approx(s.a).epsilon(1e-4));
-    CHECK(f.surrogate.b == Approx(s.b).epsilon(1e-4));
-    CHECK(f.surrogate.c == Approx(s.c).epsilon(1e-4));
-    CHECK(f.surrogate.d == Approx(s.d).margin(1e-4 * units::cm2));
+    CHECK(f.surrogate.coefficients.a == Approx(s.coefficients.a).epsilon(1e-4));
+    CHECK(f.surrogate.coefficients.b == Approx(s.coefficients.b).epsilon(1e-4));
+    CHECK(f.surrogate.coefficients.c == Approx(s.coefficients.c).epsilon(1e-4));
+    CHECK(f.surrogate.coefficients.d == Approx(s.coefficients.d).margin(1e-4 * units::cm2));
   }
 }
 
@@ -73,7 +73,7 @@ TEST_CASE("Eq. 27 fit: nearly degenerate row (Table 4, lambda_a = 1.3) reproduce
   const Surrogate s = Surrogate::from_paper_units(3.463, 0.013, 0.748, -0.765);
   const auto p = sweep_pressures();
   const SurrogateFit f = fit_surrogate(p, sample(s, p));
-  CHECK(f.surrogate.c > 0);
+  CHECK(f.surrogate.coefficients.c > 0);
   CHECK(f.rms < 1e-6 * units::cm2);
   // Between the samples too (the coefficients themselves are poorly determined here).
   for (double x = 0; x <= 250; x += 5)
@@ -102,8 +102,8 @@ TEST_CASE("Eq. 27 fit is at least as good as a brute-force (b, c) grid, with c >
     const SurrogateFit f = fit_surrogate(p, data);
     const double ref = grid_rms(p, data);
     INFO("fit rms " << f.rms / units::cm2 << " cm2, grid rms " << ref / units::cm2 << " cm2, c = "
-                    << f.surrogate.c / units::mmHg << " mmHg");
-    CHECK(f.surrogate.c > 0);
+                    << f.surrogate.coefficients.c / units::mmHg << " mmHg");
+    CHECK(f.surrogate.coefficients.c > 0);
     // Slack 1e-8 cm^2: a degenerate limit (the straight line) is approached, not attained, by both.
     CHECK(f.rms <= ref * (1 + 1e-6) + 1e-8 * units::cm2);
   }

@@ -168,7 +168,7 @@ TEST_CASE("the warm-started sweep on two models in two threads equals the one-mo
     const SweepResult b = pressure_sweep(models, s, p.sweep, parallel_warm);
     CHECK(b.pressure == a.pressure);
     CHECK(max_relative(b.area, a.area) < area_tolerance);
-    CHECK(std::abs(b.fit.surrogate.a / a.fit.surrogate.a - 1) < 1e-6);
+    CHECK(std::abs(b.fit.surrogate.coefficients.a / a.fit.surrogate.coefficients.a - 1) < 1e-6);
     // The first model is left unloaded, as by the one-model sweep.
     CHECK(std::abs(first.lumen_area() / b.area.front() - 1) < 1e-14);
   }

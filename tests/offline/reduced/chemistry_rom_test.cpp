@@ -110,12 +110,12 @@ TEST_CASE("reduced chemistry: POD-Galerkin against the full chemistry on an unse
     chem.reset_to_basal(0.0);
     chem.set_endothelium(endothelium_for_no_ratio(N));
     chem.solve_steady();
-    grid_la.push_back(chem.summary().media_mean_lambda_a);
+    grid_la.push_back(chem.summary().media.lambda_a);
     grid_D.push_back(rom.diffusion(chem.solver()));
     // The reduced steady state in the full steady configuration equals the full steady state's media NO.
     ReducedChemistryState s = rom.project(chem.fields(), N);
     red.solve_steady(s, N, grid_D.back());
-    max_steady_no = std::max(max_steady_no, std::abs(red.media_no_ratio(s) / chem.summary().media_mean_no_ratio - 1));
+    max_steady_no = std::max(max_steady_no, std::abs(red.media_no_ratio(s) / chem.summary().media.no_ratio - 1));
   }
   std::printf("  steady media NO, reduced vs full, max rel %.2e\n", max_steady_no);
   CHECK(max_steady_no < 5e-3);  // 2.2e-3 with 6 modes, 1.5e-4 with 30
@@ -149,13 +149,13 @@ TEST_CASE("reduced chemistry: POD-Galerkin against the full chemistry on an unse
       double d = 0;
       for (int e = 0; e < mesh.num_elements(); ++e) d = std::max(d, std::abs(la[e] - la_full[e]));
       err_la[k] = std::max(err_la[k], d);
-      err_la_mean[k] = std::max(err_la_mean[k], std::abs(mean_media(mesh, la) - full.media_mean_lambda_a));
-      err_no[k] = std::max(err_no[k], std::abs(red.media_no_ratio(*s) / full.media_mean_no_ratio - 1));
-      err_ros[k] = std::max(err_ros[k], std::abs(red.media_ros_ratio(*s) / full.media_mean_ros_ratio - 1));
+      err_la_mean[k] = std::max(err_la_mean[k], std::abs(mean_media(mesh, la) - full.media.lambda_a));
+      err_no[k] = std::max(err_no[k], std::abs(red.media_no_ratio(*s) / full.media.no_ratio - 1));
+      err_ros[k] = std::max(err_ros[k], std::abs(red.media_ros_ratio(*s) / full.media.ros_ratio - 1));
       ++k;
     }
     std::printf("  t %4.1f min N %.3f  lambda_a mean full %.4f, reduced exact-config %.4f / interpolated %.4f\n",
-                (t + dt) / 60, n1, full.media_mean_lambda_a,
+                (t + dt) / 60, n1, full.media.lambda_a,
                 mean_media(mesh, lambda_field(p, mesh, red.element_no_ratio(exact))),
                 mean_media(mesh, lambda_field(p, mesh, red.element_no_ratio(interp))));
   }

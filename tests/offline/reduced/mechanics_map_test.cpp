@@ -46,7 +46,7 @@ std::vector<Sample> run(const Parameters& p, LocalModel& full, const Points& s, 
   for (double t = dt; t <= s.back().first * 60 + 1e-9; t += dt) {
     ChemistryState e;
     const LocalResponse r = full.advance(st, {at(s, t), pm, Pathology::Healthy}, dt, &e);
-    out.push_back({full.active_stretch(e), areas_of(p, r), r.lambda_a_media_mean});
+    out.push_back({full.active_stretch(e), areas_of(p, r), r.media.lambda_a});
     st = e;
   }
   return out;
@@ -83,8 +83,8 @@ TEST_CASE("reduced mechanics: lambda_a field -> sweep areas on unseen transients
   std::vector<Eigen::VectorXd> st_areas;
   for (double N : {0.0, 0.5, 0.8, 0.9, 0.95, 0.975, 1.0, 1.0125, 1.025, 1.0375, 1.05, 1.0625, 1.075, 1.1, 1.15, 1.2, 1.5, 2.5}) {
     const LocalResponse r = full->steady({N, 100 * units::mmHg, Pathology::Healthy});
-    if (!st_mean.empty() && r.lambda_a_media_mean <= st_mean.back() + 1e-9) continue;
-    st_mean.push_back(r.lambda_a_media_mean);
+    if (!st_mean.empty() && r.media.lambda_a <= st_mean.back() + 1e-9) continue;
+    st_mean.push_back(r.media.lambda_a);
     st_areas.push_back(areas_of(p, r));
   }
   auto by_mean = [&](double m) {

@@ -32,8 +32,8 @@ TEST_CASE("solve_local_steady at N = 1 is the basal state exactly, and its sweep
   CHECK(*std::max_element(S.c_no.begin(), S.c_no.end()) == Approx(c_no_b).epsilon(1e-9));
   CHECK(*std::min_element(S.c_no.begin(), S.c_no.end()) == Approx(c_no_b).epsilon(1e-9));
   CHECK(*std::max_element(S.c_ros.begin(), S.c_ros.end()) == Approx(c_ros_b).epsilon(1e-9));
-  CHECK(S.no_media_mean == Approx(1.0).epsilon(1e-10));
-  CHECK(S.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-12));
+  CHECK(S.media.no_ratio == Approx(1.0).epsilon(1e-10));
+  CHECK(S.media.lambda_a == Approx(p.tone.lambda_basal).epsilon(1e-12));
   offline::CrossSectionModel model(p);
   const offline::SweepResult sw =
       offline::pressure_sweep(model, offline::uniform_active_state(p, model.mesh(), p.tone.lambda_basal), p.sweep);
@@ -49,11 +49,11 @@ TEST_CASE("more endothelial NO relaxes the wall: lambda_a, unloaded and loaded a
   double la = 0, a0 = 0, a100 = 0;
   for (double N : {0.9, 0.97, 1.0, 1.03, 1.1}) {
     const auto S = offline::solve_local_steady(p, N, pm);
-    CHECK(S.lambda_a_media_mean > la);
+    CHECK(S.media.lambda_a > la);
     CHECK(S.unloaded_area > a0);
     CHECK(S.fit.area(100 * units::mmHg) > a100);
-    CHECK((S.no_media_mean - 1) * (N - 1) >= 0);  // the media follows the endothelium
-    la = S.lambda_a_media_mean;
+    CHECK((S.media.no_ratio - 1) * (N - 1) >= 0);  // the media follows the endothelium
+    la = S.media.lambda_a;
     a0 = S.unloaded_area;
     a100 = S.fit.area(100 * units::mmHg);
   }
@@ -77,7 +77,7 @@ TEST_CASE("calcified and unregulated variants: no SMC in the calcified sector, l
   const auto U = offline::solve_local_steady(p, 1.5, 150 * units::mmHg, &sw);
   for (int e = 0; e < mesh.num_elements(); ++e)
     CHECK(U.lambda_a[e] == (mesh.tissue[e] == offline::Tissue::Media ? p.tone.lambda_basal : 1.0));
-  CHECK(U.no_media_mean > 1.0);  // the chemistry still responds
+  CHECK(U.media.no_ratio > 1.0);  // the chemistry still responds
   // The reused sweep is the one the point would have run (to the FE Newton tolerance).
   const auto V = offline::solve_local_steady(p, 1.5, 150 * units::mmHg);
   for (std::size_t k = 0; k < V.sweep_area.size(); ++k) CHECK(U.sweep_area[k] == Approx(V.sweep_area[k]).epsilon(1e-7));
@@ -143,7 +143,7 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
     CHECK(r.surrogate.eq27_area(pk) == Approx(S.fit.area(pk)).epsilon(1e-5));
     CHECK(r.surrogate.area(pk) == Approx(S.sweep_area[k]).epsilon(1e-5));  // the PCHIP law passes through the points
   }
-  CHECK(r.lambda_a_media_mean == Approx(S.lambda_a_media_mean).epsilon(1e-6));
+  CHECK(r.media.lambda_a == Approx(S.media.lambda_a).epsilon(1e-6));
   // From a steady state at N held constant, a transient stays there.
   ChemistryState s = m->steady_state({1.05, pm, Pathology::Healthy}), e;
   const LocalResponse a = m->advance(s, {1.05, pm, Pathology::Healthy}, 60.0, &e);
@@ -161,8 +161,8 @@ TEST_CASE("full-FE LocalModel: steady equals solve_local_steady, transients star
     cur = e;
   }
   const LocalResponse target = m->steady({0.95, pm, Pathology::Healthy});
-  CHECK(last.no_media_mean == Approx(target.no_media_mean).epsilon(1e-3));
-  CHECK(last.lambda_a_media_mean == Approx(target.lambda_a_media_mean).epsilon(1e-3));
+  CHECK(last.media.no_ratio == Approx(target.media.no_ratio).epsilon(1e-3));
+  CHECK(last.media.lambda_a == Approx(target.media.lambda_a).epsilon(1e-3));
   ChemistryState foreign = s;
   foreign.data.assign(table::kTransientRates, 1.0);  // a state of the table's lag model
   CHECK_FALSE(m->owns(foreign));

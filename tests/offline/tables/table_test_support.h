@@ -43,11 +43,11 @@ inline table::PointData stand_in_point(const Parameters& vp, const offline::Poin
     d.sweep_pressure.push_back(p);
     d.sweep_area.push_back(S.area(p));
   }
-  d.fit = S.coefficients();
+  d.fit = S.coefficients;
   d.fit_rms = 1e-7 * N;
-  d.no_media_mean = 1 + 0.5 * (N - 1);
-  d.ros_media_mean = 1 - 0.1 * (N - 1);
-  d.lambda_a_media_mean = d.lambda_a[0];
+  d.media.no_ratio = 1 + 0.5 * (N - 1);
+  d.media.ros_ratio = 1 - 0.1 * (N - 1);
+  d.media.lambda_a = d.lambda_a[0];
   d.unloaded_area = d.sweep_area[0];
   d.stats = {1, 2, 3, 4};
   if (s.transient) {
@@ -79,8 +79,8 @@ inline std::string tables_differ(const table::TableData& a, const table::TableDa
     if (p.lambda_a != q.lambda_a || p.lambda_s != q.lambda_s) return "lambda fields at point " + std::to_string(i);
     if (p.sweep_pressure != q.sweep_pressure || p.sweep_area != q.sweep_area) return "sweep at point " + std::to_string(i);
     if (p.fit.to_array() != q.fit.to_array()) return "fit at point " + std::to_string(i);
-    if (p.fit_rms != q.fit_rms || p.no_media_mean != q.no_media_mean || p.ros_media_mean != q.ros_media_mean ||
-        p.lambda_a_media_mean != q.lambda_a_media_mean || p.unloaded_area != q.unloaded_area)
+    if (p.fit_rms != q.fit_rms || p.media.no_ratio != q.media.no_ratio || p.media.ros_ratio != q.media.ros_ratio ||
+        p.media.lambda_a != q.media.lambda_a || p.unloaded_area != q.unloaded_area)
       return "scalars at point " + std::to_string(i);
     if (p.stats.tone_iterations != q.stats.tone_iterations || p.stats.fe_iterations != q.stats.fe_iterations ||
         p.stats.chem_iterations != q.stats.chem_iterations || p.stats.fit_evaluations != q.stats.fit_evaluations)

@@ -203,7 +203,7 @@ TEST_CASE("network file: a heart-rate schedule on paper.json follows the TOML de
       CHECK(relative(a.tawss, b.tawss) < 1e-9);
       CHECK(relative(a.p_mean, b.p_mean) < 1e-9);
       CHECK(relative(a.pulse_pressure, b.pulse_pressure) < 1e-9);
-      CHECK(relative(a.lambda_a_media_mean, b.lambda_a_media_mean) < 1e-9);
+      CHECK(relative(a.media.lambda_a, b.media.lambda_a) < 1e-9);
     }
   }
 }

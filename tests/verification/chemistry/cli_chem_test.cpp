@@ -50,9 +50,9 @@ TEST_CASE("local chem --steady --json equals the library result (circular, refer
   wc.solve_steady();
   const WallSummary s = wc.summary();
   const nlohmann::json j = parse(r.out);
-  CHECK(j["media_mean_no_ratio"].get<double>() == Approx(s.media_mean_no_ratio).epsilon(1e-9));
-  CHECK(j["media_mean_ros_ratio"].get<double>() == Approx(s.media_mean_ros_ratio).epsilon(1e-9));
-  CHECK(j["media_mean_lambda_a"].get<double>() == Approx(s.media_mean_lambda_a).epsilon(1e-9));
+  CHECK(j["media_mean_no_ratio"].get<double>() == Approx(s.media.no_ratio).epsilon(1e-9));
+  CHECK(j["media_mean_ros_ratio"].get<double>() == Approx(s.media.ros_ratio).epsilon(1e-9));
+  CHECK(j["media_mean_lambda_a"].get<double>() == Approx(s.media.lambda_a).epsilon(1e-9));
   const nlohmann::json& target = j["target"];
   CHECK(target["endothelial_no_ratio"].get<double>() ==
         Approx(endothelium_for_tawss(p, 1.5 * 1.74, 1.74).no_ratio).epsilon(1e-12));

@@ -174,11 +174,11 @@ TEST_CASE("chemistry vs 1D radial BVP: circular wall, reference configuration, s
       wc.solve_steady();
       const WallSummary sm = wc.summary();
       const int k = sub == 1 ? 1 : 0;
-      err_no[k] = sm.media_mean_no_ratio / ref.media_mean_no - 1;
-      err_ros[k] = sm.media_mean_ros_ratio / ref.media_mean_ros - 1;
+      err_no[k] = sm.media.no_ratio / ref.media_mean_no - 1;
+      err_ros[k] = sm.media.ros_ratio / ref.media_mean_ros - 1;
       std::cout << "tau/tau_b = " << ratio << ", intima sub-layers " << sub << ": endothelial NO ratio "
-                << e.no_ratio << "; media mean NO ratio FE " << sm.media_mean_no_ratio << ", 1D " << ref.media_mean_no
-                << " (rel diff " << err_no[k] << "); ROS FE " << sm.media_mean_ros_ratio << ", 1D "
+                << e.no_ratio << "; media mean NO ratio FE " << sm.media.no_ratio << ", 1D " << ref.media_mean_no
+                << " (rel diff " << err_no[k] << "); ROS FE " << sm.media.ros_ratio << ", 1D "
                 << ref.media_mean_ros << " (rel diff " << err_ros[k] << ")\n";
       if (sub == 1) continue;
       CHECK(std::abs(err_no[k]) < 0.01);

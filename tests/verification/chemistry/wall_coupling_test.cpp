@@ -50,9 +50,9 @@ TEST_CASE("chemistry basal state is an exact steady state (default lobed mesh, c
   CHECK(rt.iterations == 60);  // one deformation update per 1-min slow step
   CHECK(worst < 1e-13);
   const WallSummary s = wc.summary();
-  CHECK(std::abs(s.media_mean_no_ratio - 1) < 1e-13);
-  CHECK(std::abs(s.media_mean_ros_ratio - 1) < 1e-13);
-  CHECK(std::abs(s.media_mean_lambda_a - p.tone.lambda_basal) < 1e-13);
+  CHECK(std::abs(s.media.no_ratio - 1) < 1e-13);
+  CHECK(std::abs(s.media.ros_ratio - 1) < 1e-13);
+  CHECK(std::abs(s.media.lambda_a - p.tone.lambda_basal) < 1e-13);
 }
 
 TEST_CASE("negative control: with Table 2's printed C_ROS^b, P_ROS^b the basal state is not steady", "[chemistry][basal]") {
@@ -65,9 +65,9 @@ TEST_CASE("negative control: with Table 2's printed C_ROS^b, P_ROS^b the basal s
   wc.reset_to_basal();
   wc.advance(10 * units::minute);
   const WallSummary s = wc.summary();
-  std::cout << "printed ROS pair, 10 min from 'basal': media mean NO ratio " << s.media_mean_no_ratio << ", ROS "
-            << s.media_mean_ros_ratio << "\n";
-  CHECK(std::abs(s.media_mean_no_ratio - 1) > 0.05);
+  std::cout << "printed ROS pair, 10 min from 'basal': media mean NO ratio " << s.media.no_ratio << ", ROS "
+            << s.media.ros_ratio << "\n";
+  CHECK(std::abs(s.media.no_ratio - 1) > 0.05);
 }
 
 TEST_CASE("chemistry <-> mechanics fixed point at p_mean is consistent (+50 % TAWSS)", "[chemistry][coupling]") {
@@ -103,9 +103,9 @@ TEST_CASE("chemistry <-> mechanics fixed point at p_mean is consistent (+50 % TA
   WallChemistry wr(pr, model.mesh());
   wr.set_endothelium(endothelium_for_tawss(p, 1.5 * kTauB, kTauB));
   wr.solve_steady();
-  std::cout << "  media mean NO ratio: current configuration " << wc.summary().media_mean_no_ratio
-            << ", reference configuration " << wr.summary().media_mean_no_ratio << "\n";
-  CHECK(std::abs(wc.summary().media_mean_no_ratio - wr.summary().media_mean_no_ratio) > 1e-3);
+  std::cout << "  media mean NO ratio: current configuration " << wc.summary().media.no_ratio
+            << ", reference configuration " << wr.summary().media.no_ratio << "\n";
+  CHECK(std::abs(wc.summary().media.no_ratio - wr.summary().media.no_ratio) > 1e-3);
 }
 
 TEST_CASE("tone.regulation = false holds lambda_a = lambda_b while NO changes", "[chemistry][coupling]") {
@@ -116,7 +116,7 @@ TEST_CASE("tone.regulation = false holds lambda_a = lambda_b while NO changes", 
   wc.set_endothelium(endothelium_for_tawss(p, 1.5 * kTauB, kTauB));
   wc.solve_steady();
   const WallSummary s = wc.summary();
-  CHECK(s.media_mean_no_ratio > 1.1);
+  CHECK(s.media.no_ratio > 1.1);
   CHECK(s.media_min_lambda_a == p.tone.lambda_basal);
   CHECK(s.media_max_lambda_a == p.tone.lambda_basal);
 }
@@ -128,14 +128,14 @@ TEST_CASE("calcified wall: lambda_a non-uniform around the calcification, none i
   WallChemistry wc(p, model, kMeanPressure);
   wc.solve_steady();  // basal endothelium: only the calcification perturbs the wall
   const WallSummary s = wc.summary();
-  std::cout << "calcified, basal TAWSS: healthy media NO ratio mean " << s.media_mean_no_ratio << " ["
+  std::cout << "calcified, basal TAWSS: healthy media NO ratio mean " << s.media.no_ratio << " ["
             << s.media_min_no_ratio << ", " << s.media_max_no_ratio << "], ROS [" << s.media_min_ros_ratio << ", "
             << s.media_max_ros_ratio << "], lambda_a [" << s.media_min_lambda_a << ", " << s.media_max_lambda_a
             << "]; calcified NO " << s.calcified_mean_no_ratio << ", ROS " << s.calcified_mean_ros_ratio << "\n";
   CHECK(s.calcified_elements > 0);
   CHECK(s.media_max_lambda_a - s.media_min_lambda_a > 0.1);  // non-uniform tone
   CHECK(s.media_min_no_ratio < 0.9);                         // NO depleted next to the calcification
-  CHECK(s.calcified_mean_no_ratio < s.media_mean_no_ratio);
+  CHECK(s.calcified_mean_no_ratio < s.media.no_ratio);
   const std::vector<double> la = wc.element_lambda_a();
   for (int e = 0; e < wc.mesh().num_elements(); ++e)
     if (wc.mesh().tissue[e] != Tissue::Media) CHECK(la[e] == 1.0);

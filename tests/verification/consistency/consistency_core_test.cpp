@@ -28,10 +28,10 @@ std::unique_ptr<vasotone_test::StandInLocal> stand_in(double scale, double gain,
   auto response = [scale, gain](double m) {
     LocalResponse r;
     r.surrogate = Surrogate::table4_basal();
-    r.surrogate.a *= scale * std::pow(m, gain);
-    r.no_media_mean = m;
-    r.ros_media_mean = 1.0 / m;
-    r.lambda_a_media_mean = 0.75 / m;
+    r.surrogate.coefficients.a *= scale * std::pow(m, gain);
+    r.media.no_ratio = m;
+    r.media.ros_ratio = 1.0 / m;
+    r.media.lambda_a = 0.75 / m;
     r.unloaded_radius = std::sqrt(r.surrogate.area(0) / units::pi);
     return r;
   };
@@ -150,7 +150,7 @@ TEST_CASE("consistency: a surrogate 3 % larger in a fails the radii by what Eq. 
   CHECK(!c.pass);
   // Unloaded radius sqrt(A(0)/pi): at step 0 the media NO is 1 on both (N = 1 at tau_b) up to the fixed point.
   Surrogate s = Surrogate::table4_basal(), s3 = s;
-  s3.a *= 1.03;
+  s3.coefficients.a *= 1.03;
   const double expected = std::sqrt(s3.area(0) / s.area(0)) - 1;  // ~1.4 %
   const auto& ru = find(c, "r_unloaded_mm");
   CHECK(!ru.pass);
@@ -276,14 +276,14 @@ TEST_CASE("consistency: point comparison of two local answers") {
   CHECK(cs::compare_point(f, f, pressures).pass);
   CHECK(cs::compare_point(f, f, pressures).area_max_rel == 0.0);
   LocalResponse t = f;
-  t.surrogate.d *= 1.02;  // A = a sigma + d: the relative change is largest where A is smallest, at p = 0
+  t.surrogate.coefficients.d *= 1.02;  // A = a sigma + d: the relative change is largest where A is smallest, at p = 0
   const cs::PointResult r = cs::compare_point(t, f, pressures);
-  CHECK(r.area_max_rel == Approx(0.02 * f.surrogate.d / f.surrogate.area(0)));
+  CHECK(r.area_max_rel == Approx(0.02 * f.surrogate.coefficients.d / f.surrogate.area(0)));
   CHECK(r.area_at_p == 0.0);
   CHECK(r.d_rel == Approx(0.02));
   CHECK(r.pass == (r.area_max_rel <= 0.005));
   t = f;
-  t.no_media_mean = 1.02;
+  t.media.no_ratio = 1.02;
   CHECK(!cs::compare_point(t, f, pressures).pass);
 }
 

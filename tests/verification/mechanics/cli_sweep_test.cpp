@@ -41,7 +41,7 @@ TEST_CASE("CLI: vasotone local sweep --json prints the sweep and its Eq. 27 fit"
   const nlohmann::json& fit = out["fit"];
   const auto s = vasotone::Surrogate::from_paper_units(fit["a_cm2"].get<double>(), fit["b"].get<double>(),
                                                         fit["c_mmHg"].get<double>(), fit["d_cm2"].get<double>());
-  CHECK(s.c > 0);
+  CHECK(s.coefficients.c > 0);
   double sse = 0;
   for (std::size_t k = 0; k < A.size(); ++k) sse += std::pow(s.area(p[k] * vasotone::units::mmHg) / vasotone::units::cm2 - A[k], 2);
   CHECK(std::sqrt(sse / A.size()) == Approx(fit["rms_cm2"].get<double>()).epsilon(1e-6));

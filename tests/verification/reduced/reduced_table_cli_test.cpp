@@ -133,7 +133,7 @@ TEST_CASE("reduced transient model: the training-envelope indicator hands an unt
     CHECK(first.source == LocalSource::Table);  // answered as planned during the fixed point
     CHECK(model->replan(odd, hold, 30.0));      // the indicator, judged at the accepted query: handed over
     const LocalResponse triggered = model->advance(odd, hold, 30.0, &end);
-    INFO("lambda_a mean of the odd state's step: " << triggered.lambda_a_media_mean);
+    INFO("lambda_a mean of the odd state's step: " << triggered.media.lambda_a);
     CHECK(triggered.source == LocalSource::Full);
     bool said = false;
     for (const auto& m : notes) said = said || m.find("training envelope") != std::string::npos;

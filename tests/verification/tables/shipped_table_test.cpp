@@ -53,8 +53,8 @@ TEST_CASE("shipped table: complete, built with the default parameters, recompute
     INFO("point " << i << " (" << s.variant.name() << ", N = " << s.no_ratio << ", p_mean = " << pr.p_mmHg << " mmHg)");
     REQUIRE(d.sweep_area.size() == T.sweep_area.size());
     for (std::size_t k = 0; k < d.sweep_area.size(); ++k) CHECK(d.sweep_area[k] == Approx(T.sweep_area[k]).epsilon(1e-8));
-    CHECK(d.no_media_mean == Approx(T.no_media_mean).epsilon(1e-8));
-    CHECK(d.lambda_a_media_mean == Approx(T.lambda_a_media_mean).epsilon(1e-8));
+    CHECK(d.media.no_ratio == Approx(T.media.no_ratio).epsilon(1e-8));
+    CHECK(d.media.lambda_a == Approx(T.media.lambda_a).epsilon(1e-8));
     const Eq27 a = d.fit, b = T.fit;
     for (double pk : d.sweep_pressure) CHECK(a.area(pk) == Approx(b.area(pk)).epsilon(1e-6));
   }
@@ -75,9 +75,9 @@ TEST_CASE("shipped table: the basal state (N = 1) is exact at any p_mean") {
   for (double pm : {94.0, 123.0, 281.0}) {
     const LocalResponse r = m->steady({1.0, pm * units::mmHg, Pathology::Healthy});
     CHECK(r.source == LocalSource::Table);
-    CHECK(r.lambda_a_media_mean == Approx(p.tone.lambda_basal).epsilon(1e-12));
-    CHECK(r.no_media_mean == Approx(1.0).epsilon(1e-12));
-    CHECK(r.ros_media_mean == Approx(1.0).epsilon(1e-12));
+    CHECK(r.media.lambda_a == Approx(p.tone.lambda_basal).epsilon(1e-12));
+    CHECK(r.media.no_ratio == Approx(1.0).epsilon(1e-12));
+    CHECK(r.media.ros_ratio == Approx(1.0).epsilon(1e-12));
     for (std::size_t k = 0; k < sw.pressure.size(); ++k) {
       CHECK(r.surrogate.eq27_area(sw.pressure[k]) == Approx(sw.fit.surrogate.area(sw.pressure[k])).epsilon(1e-6));
       CHECK(r.surrogate.area(sw.pressure[k]) == Approx(sw.area[k]).epsilon(1e-6));  // the PCHIP law: the FE points

@@ -54,12 +54,12 @@ Errors compare_ramp(const Parameters& p, const std::string& table_path, double n
       for (double pj : {0.0, 60 * units::mmHg, 120 * units::mmHg, 250 * units::mmHg})
         std::printf("      p %5.0f mmHg: A table %.4f full %.4f cm^2 (full a %.4g b %.3g c %.4g d %.4g, rms %.3g; unloaded r %.4f vs %.4f mm)\n",
                     pj / units::mmHg, rt.surrogate.area(pj) / units::cm2, rf.surrogate.area(pj) / units::cm2,
-                    rf.surrogate.a / units::cm2, rf.surrogate.b, rf.surrogate.c / units::mmHg, rf.surrogate.d / units::cm2,
+                    rf.surrogate.coefficients.a / units::cm2, rf.surrogate.coefficients.b, rf.surrogate.coefficients.c / units::mmHg, rf.surrogate.coefficients.d / units::cm2,
                     rf.fit_rms / units::cm2, rt.unloaded_radius / units::mm, rf.unloaded_radius / units::mm);
-    e.no = std::max(e.no, std::abs(rt.no_media_mean - rf.no_media_mean));
-    e.lambda = std::max(e.lambda, std::abs(rt.lambda_a_media_mean - rf.lambda_a_media_mean));
+    e.no = std::max(e.no, std::abs(rt.media.no_ratio - rf.media.no_ratio));
+    e.lambda = std::max(e.lambda, std::abs(rt.media.lambda_a - rf.media.lambda_a));
     std::printf("  t = %4.0f s  N = %.3f  NO mean table %.4f full %.4f  lambda_a table %.4f full %.4f  A(p) %.2f %%\n", t, N,
-                rt.no_media_mean, rf.no_media_mean, rt.lambda_a_media_mean, rf.lambda_a_media_mean, 100 * ea);
+                rt.media.no_ratio, rf.media.no_ratio, rt.media.lambda_a, rf.media.lambda_a, 100 * ea);
     st = nt;
     sf = nf;
   }

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "common/media_means.h"
 #include "common/parameters.h"
 #include "common/surrogate.h"
 
@@ -58,9 +59,7 @@ inline const char* local_source_name(LocalSource s) { return s == LocalSource::T
 
 struct LocalResponse {
   Surrogate surrogate;               // Eq. 27, SI (a, d in m^2, c in Pa)
-  double no_media_mean = 1.0;        // area-weighted mean over the healthy media of C_NO / C_NO^b
-  double ros_media_mean = 1.0;       // same for C_ROS / C_ROS^b
-  double lambda_a_media_mean = 0.75; // same for the SMC active stretch lambda_a (Eq. 25)
+  MediaMeans media;                  // over the healthy media: NO, ROS, lambda_a (common/media_means.h)
   double unloaded_radius = 0.0;      // sqrt(A(0) / pi) with A(0) the FE lumen area at p = 0, m
   double max_pressure = 0.0;         // upper end of the sweep: A(p) above it is an extrapolation, Pa
   double fit_rms = 0.0;              // rms of the Eq. 27 fit to the sweep points, m^2 (interpolated for tables)
@@ -78,12 +77,8 @@ struct ChemistryState {
   double no_ratio = 1.0;            // endothelial N at the end of the last step
   double mean_pressure = 0.0;       // p_mean of the last step, Pa
   Pathology pathology = Pathology::Healthy;
-  double no_media_mean = 1.0;       // summaries of the state (same definitions as LocalResponse)
-  double ros_media_mean = 1.0;
-  LocalSource owner = LocalSource::Table;  // which implementation made it
-  std::vector<double> data;         // implementation-defined
-  std::vector<double> lambda_a;     // full model: the SMC active stretch per mechanics element (1 without
-                                    // SMC), for the table model's test whether the state has settled
+  MediaMeans media;                 // summaries of the state (as LocalResponse; lambda_a not read)
+  std::vector<double> data;         // implementation-defined (which model made it: LocalModel::owns)
 };
 
 class LocalModel {
@@ -95,6 +90,18 @@ class LocalModel {
   virtual ChemistryState steady_state(const LocalQuery& q) = 0;
   // Transient over dt > 0 (s) from `start` (see the header comment); writes the end state to *end if given.
   virtual LocalResponse advance(const ChemistryState& start, const LocalQuery& q, double dt, ChemistryState* end) = 0;
+  // Whether s is a state this model made (one it can advance from). Default: every state (a model with one kind).
+  virtual bool owns(const ChemistryState& s) const {
+    (void)s;
+    return true;
+  }
+  // The SMC active stretch lambda_a per mechanics element (1 without SMC) of a state this model made; empty when
+  // its states do not carry the field (the table model's). The full FE model's states carry it, for the composed
+  // model's test whether such a state has settled (runtime/local/hand_over_policy.h).
+  virtual std::vector<double> active_stretch(const ChemistryState& s) const {
+    (void)s;
+    return {};
+  }
   // One line for logs: "table tables/default.h5 (hash ...)" or "full FE (1536 elements)".
   virtual std::string describe() const = 0;
   // Whether the table answers the queries it covers (false for the full FE model, and for the table path when the

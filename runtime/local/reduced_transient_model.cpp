@@ -49,7 +49,6 @@ std::string ReducedTransientModel::coverage_gap(int v) const { return part(v) ? 
 bool ReducedTransientModel::has_indicator(int v) const { return part(v) ? true : lag_.has_indicator(v); }
 
 bool ReducedTransientModel::owns(const ChemistryState& s) const {
-  if (s.owner != LocalSource::Table) return false;
   return lag_.owns(s) || (!s.data.empty() && s.data.back() == kReducedStateTag);
 }
 
@@ -197,7 +196,8 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
   const Part* P = part(v);
   if (!P) return lag_.state_for(other, v, q);
   const auto n = static_cast<std::size_t>(P->data_ptr->Phi.rows());
-  if (other.data.size() == 2 * n) {  // the full model's nodal fields (u, v): their Galerkin projection
+  // The full model's state (offline/local/full_local_model.h): its nodal fields (u, v), then its lambda_a field.
+  if (other.data.size() >= 2 * n) {  // the nodal fields' Galerkin projection
     const Eigen::Map<const Eigen::VectorXd> u(other.data.data(), static_cast<Eigen::Index>(n));
     const Eigen::Map<const Eigen::VectorXd> w(other.data.data() + n, static_cast<Eigen::Index>(n));
     ReducedChemistryState s;
@@ -206,7 +206,7 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
     return pack(s);
   }
   LocalQuery at = q;
-  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean);
+  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.media.no_ratio);
   return rest_state(v, at);
 }
 
@@ -252,9 +252,9 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
     out.response.surrogate =
         make_area_law(out.response.surrogate, T.sweep_pressures(), A, SurrogateLaw::Pchip, "reduced transient model");
   out.response.unloaded_radius = std::sqrt(std::max(0.0, a.values[0]) / units::pi);
-  out.response.no_media_mean = P->chem->media_no_ratio(s);
-  out.response.ros_media_mean = P->chem->media_ros_ratio(s);
-  out.response.lambda_a_media_mean = m_end;
+  out.response.media.no_ratio = P->chem->media_no_ratio(s);
+  out.response.media.ros_ratio = P->chem->media_ros_ratio(s);
+  out.response.media.lambda_a = m_end;
   out.response.source = LocalSource::Table;
   out.outside_envelope = !a.inside;
   if (with_indicator) out.indicator = a.inside ? 0.0 : std::numeric_limits<double>::infinity();

@@ -144,7 +144,7 @@ void add_slow_columns(const ScenarioResult& r, RunResult& out) {
     py::dict seg;
     for (const auto& c : kSlowColumns) {
       std::vector<double> v;
-      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? s.segments[i].*(c.field) * c.scale : NAN);
+      for (const auto& s : r.steps) v.push_back(i < s.segments.size() ? c.value(s.segments[i]) * c.scale : NAN);
       seg[c.key] = array(v);
       if (i == 0) out.slow[c.key] = array(v);
     }
@@ -197,8 +197,10 @@ RunResult run(const std::string& scenario, const py::dict& set, bool full, const
 
 // vasotone.global_solve: `vasotone global --json` in-process (the commands layer's run_global), with the
 // waveforms as numpy arrays.
-py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate) {
+py::dict global_solve(const std::string& config, const py::dict& set, const std::vector<double>& surrogate,
+                      bool allow_long) {
   commands::GlobalOptions o;
+  o.allow_long = allow_long;
   o.input.config = config;
   o.input.sets = overrides(set);
   if (!surrogate.empty()) {
@@ -234,13 +236,13 @@ class Table {
     const LocalResponse r = model_->steady(q);
     py::dict j;
     j["source"] = local_source_name(r.source);
-    j["a_cm2"] = r.surrogate.a / units::cm2;
-    j["b"] = r.surrogate.b;
-    j["c_mmHg"] = r.surrogate.c / units::mmHg;
-    j["d_cm2"] = r.surrogate.d / units::cm2;
-    j["no_media_mean_ratio"] = r.no_media_mean;
-    j["ros_media_mean_ratio"] = r.ros_media_mean;
-    j["lambda_a_media_mean"] = r.lambda_a_media_mean;
+    j["a_cm2"] = r.surrogate.coefficients.a / units::cm2;
+    j["b"] = r.surrogate.coefficients.b;
+    j["c_mmHg"] = r.surrogate.coefficients.c / units::mmHg;
+    j["d_cm2"] = r.surrogate.coefficients.d / units::cm2;
+    j["no_media_mean_ratio"] = r.media.no_ratio;
+    j["ros_media_mean_ratio"] = r.media.ros_ratio;
+    j["lambda_a_media_mean"] = r.media.lambda_a;
     j["unloaded_radius_mm"] = r.unloaded_radius / units::mm;
     std::vector<double> pr, ar;
     for (int k = 0; k <= p_.sweep.steps; ++k) {
@@ -329,7 +331,8 @@ PYBIND11_MODULE(vasotone, m) {
   }
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
-  py::register_exception_translator([](std::exception_ptr p) {
+  // pybind11's ExceptionTranslator is void (*)(std::exception_ptr): the parameter is by value by its signature.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
@@ -361,8 +364,9 @@ PYBIND11_MODULE(vasotone, m) {
         "table from the store `tables` (as --tables; default $VASOTONE_TABLES or the shipped table's folder); "
         "build_tables, allow_long: as --build-tables, --allow-long.");
   m.def("global_solve", &global_solve, py::arg("config") = "", py::arg("set") = py::dict(),
-        py::arg("surrogate") = std::vector<double>{},
-        "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2).");
+        py::arg("surrogate") = std::vector<double>{}, py::arg("allow_long") = false,
+        "One periodic solve of the network as `vasotone global` (surrogate a,b,c,d in cm^2, -, mmHg, cm^2; "
+        "allow_long as --allow-long).");
   py::class_<NetworkRun>(m, "NetworkRun", "the result of vasotone.network (the `vasotone network` table as numpy arrays)")
       .def_readonly("results", &NetworkRun::results, "{name: {'time': array, column: array, ...}} in the peer's columns")
       .def_readonly("summary", &NetworkRun::summary, "cycles, steps, newton_iterations, cardiac_period, ... (--json)")

@@ -7,35 +7,20 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/errors.h"
 #include "common/units.h"
+#include "runtime/output/columns.h"
 
 namespace vasotone::consistency {
 
 namespace {
 
-// The slow-time columns of a run (the `vasotone run --json` step keys, runtime/output/run_output.cpp) with their SegmentStep
-// field and output scale. tests/verification/consistency checks that the keys are the run's.
-struct SlowColumn {
-  double SegmentStep::*field;
-  double scale;  // SI -> output unit
-};
-const SlowColumn kSlowColumns[] = {
-    {&SegmentStep::p_mean, 1 / units::mmHg},
-    {&SegmentStep::pulse_pressure, 1 / units::mmHg},
-    {&SegmentStep::tawss, 1.0},
-    {&SegmentStep::r_mean, 1 / units::mm},
-    {&SegmentStep::r_unloaded, 1 / units::mm},
-    {&SegmentStep::no_endothelial_ratio, 1.0},
-    {&SegmentStep::no_media_mean_ratio, 1.0},
-    {&SegmentStep::ros_media_mean_ratio, 1.0},
-    {&SegmentStep::lambda_a_media_mean, 1.0},
-    {&SegmentStep::R_mean, 1 / units::mmHg_s_per_mL},
-    {&SegmentStep::C_mean, 1 / units::mL_per_mmHg},
-};
-constexpr std::size_t kNumSlowColumns = sizeof(kSlowColumns) / sizeof(kSlowColumns[0]);
+// The slow-time columns of a run are the output's (runtime/output/columns.h kSlowColumns: the `vasotone run --json`
+// step keys); tests/verification/consistency checks that the keys are the run's.
+constexpr std::size_t kNumSlowColumns = std::size(kSlowColumns);
 
 // Thresholds (docs/consistency.md; the reasons in runtime/analysis/consistency.h).
 constexpr double kPressure = 0.005, kRadius = 0.005, kTawss = 0.01, kTawssSteady = 0.002, kChemistry = 0.01,
@@ -90,20 +75,16 @@ RunRecord record_run(const ScenarioResult& r, Network net) {
     rec.t_min.push_back(step.t / units::minute);
     for (std::size_t s = 0; s < ns; ++s)
       for (std::size_t q = 0; q < kNumSlowColumns; ++q)
-        rec.slow[s][q].push_back(step.segments[s].*(kSlowColumns[q].field) * kSlowColumns[q].scale);
+        rec.slow[s][q].push_back(kSlowColumns[q].value(step.segments[s]) * kSlowColumns[q].scale);
     const PeriodicSolution& sol = step.global;
     std::vector<std::array<std::vector<double>, 4>> seg(ns);
     for (std::size_t s = 0; s < ns; ++s) {
       if (index[s] < 0) throw InputError("consistency: active segment '" + r.active[s] + "' is not in the network");
       net.set_surrogate(index[s],
                         step.segments[s].surrogate);  // the law this step's waveforms were solved with
-      for (std::size_t n = 0; n < sol.t.size(); ++n) {
-        const SegmentState st = net.segment_state(index[s], sol.y[n], sol.f[n]);
-        seg[s][0].push_back(st.p / units::mmHg);
-        seg[s][1].push_back(st.q / units::mL_per_s);
-        seg[s][2].push_back(st.radius / units::mm);
-        seg[s][3].push_back(st.tau);
-      }
+      // The waveforms compared are the first four output columns (kWaveColumns: p, q, r, tau).
+      WaveColumns w = waveform_columns(net, sol, index[s]);
+      for (std::size_t c = 0; c < seg[s].size(); ++c) seg[s][c] = std::move(w[c]);
     }
     rec.fast.push_back(std::move(seg));
     rec.t_s.push_back(sol.t);
@@ -272,14 +253,14 @@ PointResult compare_point(const LocalResponse& t, const LocalResponse& f, const 
   }
   auto rel = [](double x, double ref) { return ref != 0 ? std::abs(x / ref - 1) : (x == 0 ? 0.0 : INFINITY); };
   r.unloaded_radius_rel = rel(t.unloaded_radius, f.unloaded_radius);
-  r.no_rel = rel(t.no_media_mean, f.no_media_mean);
-  r.ros_rel = rel(t.ros_media_mean, f.ros_media_mean);
-  r.lambda_rel = rel(t.lambda_a_media_mean, f.lambda_a_media_mean);
-  r.a_rel = rel(t.surrogate.a, f.surrogate.a);
-  r.d_rel = rel(t.surrogate.d, f.surrogate.d);
-  r.s_rel = rel(t.surrogate.b / t.surrogate.c, f.surrogate.b / f.surrogate.c);
-  r.c_rel = rel(t.surrogate.c, f.surrogate.c);
-  r.b_abs = std::abs(t.surrogate.b - f.surrogate.b);
+  r.no_rel = rel(t.media.no_ratio, f.media.no_ratio);
+  r.ros_rel = rel(t.media.ros_ratio, f.media.ros_ratio);
+  r.lambda_rel = rel(t.media.lambda_a, f.media.lambda_a);
+  r.a_rel = rel(t.surrogate.coefficients.a, f.surrogate.coefficients.a);
+  r.d_rel = rel(t.surrogate.coefficients.d, f.surrogate.coefficients.d);
+  r.s_rel = rel(t.surrogate.coefficients.b / t.surrogate.coefficients.c, f.surrogate.coefficients.b / f.surrogate.coefficients.c);
+  r.c_rel = rel(t.surrogate.coefficients.c, f.surrogate.coefficients.c);
+  r.b_abs = std::abs(t.surrogate.coefficients.b - f.surrogate.coefficients.b);
   r.pass = r.area_max_rel <= th.area && r.unloaded_radius_rel <= th.unloaded_radius && r.no_rel <= th.media_mean &&
            r.ros_rel <= th.media_mean && r.lambda_rel <= th.media_mean;
   return r;

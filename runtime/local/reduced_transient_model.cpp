@@ -49,13 +49,12 @@ std::string ReducedTransientModel::coverage_gap(int v) const { return part(v) ? 
 bool ReducedTransientModel::has_indicator(int v) const { return part(v) ? true : lag_.has_indicator(v); }
 
 bool ReducedTransientModel::owns(const ChemistryState& s) const {
-  if (s.owner != LocalSource::Table) return false;
   return lag_.owns(s) || (!s.data.empty() && s.data.back() == kReducedStateTag);
 }
 
 ReducedChemistryState ReducedTransientModel::unpack(const Part& P, const std::vector<double>& s, double N) const {
   const int ru = P.data_ptr->basis.r_u(), rv = P.data_ptr->basis.r_v();
-  if (s.size() != static_cast<std::size_t>(ru + rv + 1) || s.back() != kReducedStateTag)
+  if (s.size() != static_cast<std::size_t>(ru) + rv + 1 || s.back() != kReducedStateTag)
     throw InputError("reduced transient model: a state of another model or variant");
   ReducedChemistryState r;
   r.a = Eigen::Map<const Eigen::VectorXd>(s.data(), ru);
@@ -93,7 +92,7 @@ ReducedDiffusion ReducedTransientModel::diffusion_at(const Part& P, int v, doubl
   std::vector<double> w;
   for (int dp = 0; dp < (T.pressure_axis().size() > 1 ? 2 : 1); ++dp)
     for (int dn = 0; dn < 2; ++dn) {
-      parts.push_back(&P.data_ptr->diffusion[static_cast<std::size_t>((jp + dp) * nN + jn + dn)]);
+      parts.push_back(&P.data_ptr->diffusion[(static_cast<std::size_t>(jp) + dp) * nN + jn + dn]);
       w.push_back((dp ? wp : 1 - wp) * (dn ? wn : 1 - wn));
     }
   return ReducedDiffusion::combine(parts, w);
@@ -197,7 +196,8 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
   const Part* P = part(v);
   if (!P) return lag_.state_for(other, v, q);
   const auto n = static_cast<std::size_t>(P->data_ptr->Phi.rows());
-  if (other.data.size() == 2 * n) {  // the full model's nodal fields (u, v): their Galerkin projection
+  // The full model's state (offline/local/full_local_model.h): its nodal fields (u, v), then its lambda_a field.
+  if (other.data.size() >= 2 * n) {  // the nodal fields' Galerkin projection
     const Eigen::Map<const Eigen::VectorXd> u(other.data.data(), static_cast<Eigen::Index>(n));
     const Eigen::Map<const Eigen::VectorXd> w(other.data.data() + n, static_cast<Eigen::Index>(n));
     ReducedChemistryState s;
@@ -206,7 +206,7 @@ std::vector<double> ReducedTransientModel::state_for(const ChemistryState& other
     return pack(s);
   }
   LocalQuery at = q;
-  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.no_media_mean);
+  at.no_ratio = table_.interpolator().no_ratio_for_media_mean(v, q.mean_pressure, other.media.no_ratio);
   return rest_state(v, at);
 }
 
@@ -252,9 +252,9 @@ TransientStep ReducedTransientModel::advance(const std::vector<double>& state, d
     out.response.surrogate =
         make_area_law(out.response.surrogate, T.sweep_pressures(), A, SurrogateLaw::Pchip, "reduced transient model");
   out.response.unloaded_radius = std::sqrt(std::max(0.0, a.values[0]) / units::pi);
-  out.response.no_media_mean = P->chem->media_no_ratio(s);
-  out.response.ros_media_mean = P->chem->media_ros_ratio(s);
-  out.response.lambda_a_media_mean = m_end;
+  out.response.media.no_ratio = P->chem->media_no_ratio(s);
+  out.response.media.ros_ratio = P->chem->media_ros_ratio(s);
+  out.response.media.lambda_a = m_end;
   out.response.source = LocalSource::Table;
   out.outside_envelope = !a.inside;
   if (with_indicator) out.indicator = a.inside ? 0.0 : std::numeric_limits<double>::infinity();

@@ -61,6 +61,16 @@ const FeExtensions& fe_extensions() {
 
 LocalModelFactory full_model_factory() { return fe_extensions().full_factory; }
 
+// The subcommands, in --help's order. A new one: its register_X here (declaration and call), the binding in its
+// own file of app/ (e.g. app/network_command.cpp), the computation in runtime/commands/ (e.g.
+// runtime/commands/network_command.h); docs/development.md, "a new subcommand".
+void register_params(CLI::App& app);
+void register_global(CLI::App& app);
+void register_run(CLI::App& app);
+void register_tables(CLI::App& app);
+void register_sensitivity(CLI::App& app);
+void register_network(CLI::App& app);
+
 void register_all(CLI::App& app) {
   register_params(app);
   register_global(app);

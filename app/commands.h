@@ -87,13 +87,9 @@ CLI::Option* add_choice_option(CLI::App* sub, const std::string& name, Field& fi
       ->check(CLI::IsMember(choice_names<E>()));
 }
 
+// Every subcommand on `app`. The list is in app/commands.cpp: each register_X is defined in its own file of app/
+// (e.g. app/network_command.cpp) and declared beside the list, so a new subcommand touches the list and its own files.
 void register_all(CLI::App& app);
-void register_params(CLI::App& app);
-void register_global(CLI::App& app);
-void register_run(CLI::App& app);
-void register_tables(CLI::App& app);
-void register_sensitivity(CLI::App& app);
-void register_network(CLI::App& app);
 // The full FE local model, or an empty factory when this executable has no FE code.
 LocalModelFactory full_model_factory();
 

@@ -94,7 +94,7 @@ class FullLocalModel final : public LocalModel {
   std::vector<double> active_stretch(const ChemistryState& st) const override {
     if (!owns(st)) return {};
     const Slot& s = slots_[static_cast<int>(st.pathology)];
-    const auto lambda = st.data.begin() + static_cast<std::ptrdiff_t>(2 * s.chem->chemistry_mesh().mesh.num_nodes());
+    const auto lambda = st.data.begin() + 2 * static_cast<std::ptrdiff_t>(s.chem->chemistry_mesh().mesh.num_nodes());
     return {lambda, st.data.end()};
   }
 

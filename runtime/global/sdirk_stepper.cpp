@@ -8,7 +8,6 @@
 
 #include "common/errors.h"
 #include "common/newton.h"
-#include "runtime/global/small_lu_solve.h"
 #include "runtime/global/time_stepper.h"
 
 namespace vasotone {
@@ -37,7 +36,7 @@ struct StageEquations {
     return true;
   }
   bool update_jacobian(const Eigen::VectorXd&) { return false; }  // never called (CallerFactored)
-  void solve(const Eigen::VectorXd& F, Eigen::VectorXd& dY) { small_lu_solve_negated(lu, F, dY); }  // = lu.solve(-F)
+  void solve(const Eigen::VectorXd& F, Eigen::VectorXd& dY) { dY = lu.solve(-F); }
   double norm(const Eigen::VectorXd& v) const { return v.lpNorm<Eigen::Infinity>(); }
 };
 
